@@ -23,9 +23,11 @@ def wrap_angle(a: float) -> float:
     Exactly -pi maps to +pi, so a turn of exactly half a circle is always
     counter-clockwise (the explicit tie-break of DESIGN.md).
     """
-    a = math.fmod(a + math.pi, TWO_PI)
-    if a <= 0.0:
-        a += TWO_PI
+    if -math.pi < a <= math.pi:
+        return a
+    a = (a + math.pi) % TWO_PI  # Python-style modulo: result in [0, 2 pi)
+    if a == 0.0:
+        return math.pi
     return a - math.pi
 
 
