@@ -1,0 +1,118 @@
+"""``simulate``: scenario in, per-episode results out (the library's main entry point)."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from uavintercept.initial import initial_state
+from uavintercept.params import GameParams
+from uavintercept.results import Results, tables_from_rollout
+from uavintercept.scenario import Scenario, ScenarioError
+from uavintercept.sim import rollout
+from uavintercept.strategies import build_strategy
+from uavintercept.trajectory import Recorder, Trajectories
+
+DEFAULT_BATCH = 1024
+
+
+def with_strategies(
+    scenario: Scenario, attacker: str | None = None, defenders: str | None = None
+) -> Scenario:
+    """The scenario with its strategy names replaced (validated)."""
+    changes = {}
+    if attacker is not None:
+        changes["attackers.strategy"] = attacker
+    if defenders is not None:
+        changes["defenders.strategy"] = defenders
+    return scenario.replace(**changes) if changes else scenario
+
+
+def simulate(
+    scenario: Scenario,
+    *,
+    episodes: int = 1,
+    seed: int | None = None,
+    attacker: str | None = None,
+    defenders: str | None = None,
+    record: int | list[int] | None = None,
+    batch_size: int = DEFAULT_BATCH,
+    first_episode: int = 0,
+    total_episodes: int | None = None,
+    on_step: Callable[[int, int], None] | None = None,
+) -> Results:
+    """Run ``episodes`` episodes of ``scenario``.
+
+    Args:
+        scenario: a validated Scenario (``load_scenario``).
+        episodes: number of episodes.
+        seed: the run's seed (default ``scenario.seed``); episode k draws from
+            ``SeedSequence([seed, k])`` whatever the batch size.
+        attacker, defenders: strategy names overriding the scenario's.
+        record: episodes whose trajectories are kept: a count (the first ones) or a list of
+            episode numbers; default all episodes up to 10, else the first one.
+        batch_size: episodes simulated together (changes speed, never results).
+        first_episode: number of the first episode (for chunked experiments).
+        total_episodes: episode count of the whole design, for the bearing stratification
+            (default ``first_episode + episodes``).
+        on_step: progress callback (steps done, steps at most); changes no number.
+
+    Returns:
+        Results with ``.episodes`` (a DataFrame, one row per episode) and ``.trajectories``.
+    """
+    if episodes < 1:
+        raise ScenarioError(f"episodes = {episodes}: must be at least 1")
+    if batch_size < 1:
+        raise ScenarioError(f"batch_size = {batch_size}: must be at least 1")
+    scenario = with_strategies(scenario, attacker, defenders)
+    seed = scenario.seed if seed is None else int(seed)
+    params = GameParams.from_scenario(scenario)
+    strat_d = build_strategy(scenario.defenders.strategy, "defenders", scenario)
+    strat_a = build_strategy(scenario.attackers.strategy, "attackers", scenario)
+    ids = np.arange(first_episode, first_episode + episodes)
+    total = total_episodes or first_episode + episodes
+    wanted = _recorded(record, ids)
+    started = time.perf_counter()
+    parts, trajs, steps_done, agent_steps = [], [], 0, 0
+    chunks = [ids[k : k + batch_size] for k in range(0, episodes, batch_size)]
+    for chunk in chunks:
+        state, rngs = initial_state(params, chunk, total, seed)
+        rows = np.flatnonzero(np.isin(chunk, wanted))
+        recorder = Recorder(rows, chunk[rows], strat_d.record, strat_a.record) if len(rows) else None
+        done_before = steps_done
+
+        def report(step: int, _state, base=done_before) -> None:
+            if on_step is not None:
+                on_step(base + step, params.steps * len(chunks))
+
+        out = rollout(params, strat_d, strat_a, state, rngs, recorder, report)
+        steps_done += params.steps
+        parts.append(
+            tables_from_rollout(params, out, state.attackers.pos, chunk, seed, strat_d, strat_a)
+        )
+        agent_steps += int(np.round(out.final.time_s / params.dt).sum()) * (
+            scenario.defenders.count + scenario.attackers.count
+        )
+        if recorder is not None:
+            trajs.append(recorder.result())
+    return Results.combine(
+        parts, Trajectories.concat(trajs), scenario, seed,
+        wall_s=time.perf_counter() - started, agent_steps=agent_steps,
+    )
+
+
+def _recorded(record: int | list[int] | None, ids: np.ndarray) -> np.ndarray:
+    if record is None:
+        return ids if len(ids) <= 10 else ids[:1]
+    if isinstance(record, int):
+        if record < 0:
+            raise ScenarioError(f"record = {record}: must be a count >= 0 or a list of episodes")
+        return ids[:record]
+    missing = sorted(set(record) - set(ids.tolist()))
+    if missing:
+        raise ScenarioError(
+            f"record: episodes {missing} are not in this run ({ids[0]}..{ids[-1]})"
+        )
+    return np.asarray(record, dtype=np.int64)

@@ -1,0 +1,88 @@
+"""Initial states: fixed starts, or the stratified, jittered bearing sampler of protocol P1.
+
+Every episode k draws from its own generator ``default_rng(SeedSequence([seed, k]))``, so an
+episode's start does not depend on the batch size, the chunking or the number of workers.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from uavintercept.params import GameParams
+from uavintercept.state import GameState, Outcome, TeamState
+
+
+def episode_rngs(seed: int, episodes: np.ndarray) -> list[np.random.Generator]:
+    """One independent generator per episode index."""
+    return [np.random.default_rng(np.random.SeedSequence([seed, int(k)])) for k in episodes]
+
+
+def chord_points(params: GameParams, count: int) -> np.ndarray:
+    """SPEC 4.2 default anchors: ``count`` points at fractions (2i+1)/(2 count) of the chord
+    C_lo -> C_hi of the protected area, C_beta = O + R_E e(beta) (count, 2), km."""
+    lo, hi = np.radians(params.scenario.attackers.approach_bearing_deg)
+    c_lo = params.center + params.radius * np.array([np.cos(lo), np.sin(lo)])
+    c_hi = params.center + params.radius * np.array([np.cos(hi), np.sin(hi)])
+    frac = (2 * np.arange(count) + 1) / (2 * count)
+    return c_lo + frac[:, None] * (c_hi - c_lo)
+
+
+def attacker_bearings(
+    params: GameParams, episodes: np.ndarray, total: int, rngs: list[np.random.Generator]
+) -> np.ndarray:
+    """Start bearings (B, M), rad: attacker 0 stratified and jittered (SPEC 6(c)-1),
+    beta_k = lo + (hi - lo)(k + U_k)/total; further attackers uniform on [lo, hi]."""
+    lo, hi = np.radians(params.scenario.attackers.approach_bearing_deg)
+    M = params.scenario.attackers.count
+    u = np.stack([rng.random(M) for rng in rngs]) if rngs else np.zeros((0, M))
+    beta = lo + (hi - lo) * u
+    beta[:, 0] = lo + (hi - lo) * (episodes + u[:, 0]) / total
+    return beta
+
+
+def initial_state(
+    params: GameParams, episodes: np.ndarray, total: int, seed: int
+) -> tuple[GameState, list[np.random.Generator]]:
+    """The state at t = 0 for the given episode indices, and each episode's generator.
+
+    Args:
+        params: the compiled scenario.
+        episodes: (B,) episode indices k.
+        total: the number of episodes of the whole run (for the stratification).
+        seed: the run's seed.
+    """
+    s = params.scenario
+    B = len(episodes)
+    rngs = episode_rngs(seed, episodes)
+    if s.attackers.start_km is not None:
+        a_pos = np.broadcast_to(np.asarray(s.attackers.start_km, float), (B, s.attackers.count, 2))
+    else:
+        beta = attacker_bearings(params, episodes, total, rngs)
+        r0 = s.attackers.start_radius_km
+        a_pos = params.center + r0 * np.stack([np.cos(beta), np.sin(beta)], axis=-1)
+    a_pos = np.ascontiguousarray(a_pos, dtype=np.float64)
+    d_start = s.defenders.start_km
+    d_xy = np.asarray(d_start, float) if d_start is not None else chord_points(
+        params, s.defenders.count
+    )
+    d_pos = np.ascontiguousarray(np.broadcast_to(d_xy, (B, s.defenders.count, 2)), np.float64)
+    a_heading = _headings(s.attackers.start_heading_deg, a_pos, params.center, toward=True)
+    d_heading = _headings(s.defenders.start_heading_deg, d_pos, params.center, toward=False)
+    state = GameState(
+        defenders=TeamState(d_pos, d_heading, np.ones(d_pos.shape[:2], np.bool_)),
+        attackers=TeamState(a_pos, a_heading, np.ones(a_pos.shape[:2], np.bool_)),
+        time_s=np.zeros(B),
+        done=np.zeros(B, np.bool_),
+        outcome=np.full(B, Outcome.RUNNING, np.int8),
+    )
+    return state, rngs
+
+
+def _headings(given_deg, pos: np.ndarray, center: np.ndarray, toward: bool) -> np.ndarray:
+    """Configured headings, else toward O (attackers, SPEC 6(b)) or away from O (defenders)."""
+    if given_deg is not None:
+        h = np.radians(np.asarray(given_deg, float))
+        h = np.arctan2(np.sin(h), np.cos(h))  # into (-pi, pi]
+        return np.ascontiguousarray(np.broadcast_to(h, pos.shape[:2]), np.float64)
+    d = (center - pos) if toward else (pos - center)
+    return np.arctan2(d[..., 1], d[..., 0])

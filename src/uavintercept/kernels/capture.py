@@ -1,0 +1,93 @@
+"""Sub-step event tests (SPEC 6(b)): first time within a step that a distance reaches a radius."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+
+@njit(cache=True)
+def first_contact(r0x: float, r0y: float, drx: float, dry: float, radius: float) -> float:
+    """First s in [0, 1] with |r0 + s dr| <= radius, or inf if the segment never gets there.
+
+    Straight-line relative motion within a step (SPEC 6(b) capture test).
+    """
+    c = r0x * r0x + r0y * r0y - radius * radius
+    if c <= 0.0:
+        return 0.0
+    a = drx * drx + dry * dry
+    if a == 0.0:
+        return math.inf
+    half_b = r0x * drx + r0y * dry
+    if half_b >= 0.0:  # not closing at the start; a convex distance never comes back
+        return math.inf
+    disc = half_b * half_b - a * c
+    if disc < 0.0:
+        return math.inf
+    # numerically stable smaller root of a s^2 + 2 half_b s + c = 0
+    s = c / (-half_b + math.sqrt(disc))
+    return s if s <= 1.0 else math.inf
+
+
+@njit(cache=True, parallel=True)
+def step_events_batch(
+    att_pos0: np.ndarray,
+    att_pos1: np.ndarray,
+    att_active: np.ndarray,
+    def_pos0: np.ndarray,
+    def_pos1: np.ndarray,
+    def_active: np.ndarray,
+    capture_radius: float,
+    center: np.ndarray,
+    area_radius: float,
+    skip: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Capture and breach fractions of the step for every active attacker.
+
+    Args:
+        att_pos0, att_pos1: (B, M, 2) attacker positions at the start and end of the step, km.
+        att_active: (B, M) bool.
+        def_pos0, def_pos1: (B, N, 2) defender positions at the start and end of the step, km.
+        def_active: (B, N) bool.
+        capture_radius: r_c, km.
+        center: (2,) centre O of the protected area, km.
+        area_radius: R_E, km.
+        skip: (B,) bool.
+
+    Returns:
+        capture_s (B, M): first fraction of the step with some defender within r_c (inf: none);
+        capturer (B, M) int64: that defender (-1: none; the lowest index on an exact tie);
+        breach_s (B, M): first fraction with the attacker within R_E of O (inf: none).
+    """
+    B, M = att_active.shape
+    N = def_active.shape[1]
+    capture_s = np.full((B, M), np.inf)
+    capturer = np.full((B, M), -1, dtype=np.int64)
+    breach_s = np.full((B, M), np.inf)
+    for b in prange(B):
+        if skip[b]:
+            continue
+        for j in range(M):
+            if not att_active[b, j]:
+                continue
+            ax0 = att_pos0[b, j, 0]
+            ay0 = att_pos0[b, j, 1]
+            dax = att_pos1[b, j, 0] - ax0
+            day = att_pos1[b, j, 1] - ay0
+            breach_s[b, j] = first_contact(ax0 - center[0], ay0 - center[1], dax, day, area_radius)
+            for i in range(N):
+                if not def_active[b, i]:
+                    continue
+                s = first_contact(
+                    def_pos0[b, i, 0] - ax0,
+                    def_pos0[b, i, 1] - ay0,
+                    def_pos1[b, i, 0] - def_pos0[b, i, 0] - dax,
+                    def_pos1[b, i, 1] - def_pos0[b, i, 1] - day,
+                    capture_radius,
+                )
+                if s < capture_s[b, j]:
+                    capture_s[b, j] = s
+                    capturer[b, j] = i
+    return capture_s, capturer, breach_s

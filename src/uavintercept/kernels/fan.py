@@ -1,0 +1,73 @@
+"""Fan-sensor detection (SPEC 5(b)): range and bearing test, every pair, every episode."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from uavintercept.kernels.geom import wrap_angle
+
+
+@njit(cache=True)
+def in_fan(
+    ox: float, oy: float, heading: float, range_km: float, half_angle: float, tx: float, ty: float
+) -> bool:
+    """True when target (tx, ty) is inside the observer's fan; the boundary counts as inside."""
+    dx = tx - ox
+    dy = ty - oy
+    if dx * dx + dy * dy > range_km * range_km:
+        return False
+    if dx == 0.0 and dy == 0.0:
+        return True
+    return abs(wrap_angle(math.atan2(dy, dx) - heading)) <= half_angle
+
+
+@njit(cache=True, parallel=True)
+def fan_detect_batch(
+    obs_pos: np.ndarray,
+    obs_heading: np.ndarray,
+    obs_active: np.ndarray,
+    obs_range: np.ndarray,
+    obs_half_angle: np.ndarray,
+    tgt_pos: np.ndarray,
+    tgt_active: np.ndarray,
+    skip: np.ndarray,
+) -> np.ndarray:
+    """Which observers see which targets.
+
+    Args:
+        obs_pos: (B, P, 2) observer positions, km.
+        obs_heading: (B, P) observer headings, rad.
+        obs_active: (B, P) bool.
+        obs_range: (P,) fan ranges, km.
+        obs_half_angle: (P,) fan half-angles, rad.
+        tgt_pos: (B, Q, 2) target positions, km.
+        tgt_active: (B, Q) bool.
+        skip: (B,) bool; skipped episodes report no detection.
+
+    Returns:
+        (B, P, Q) bool, True where observer p sees target q.
+    """
+    B, P = obs_heading.shape
+    Q = tgt_pos.shape[1]
+    seen = np.zeros((B, P, Q), dtype=np.bool_)
+    for b in prange(B):
+        if skip[b]:
+            continue
+        for p in range(P):
+            if not obs_active[b, p]:
+                continue
+            for q in range(Q):
+                if tgt_active[b, q]:
+                    seen[b, p, q] = in_fan(
+                        obs_pos[b, p, 0],
+                        obs_pos[b, p, 1],
+                        obs_heading[b, p],
+                        obs_range[p],
+                        obs_half_angle[p],
+                        tgt_pos[b, q, 0],
+                        tgt_pos[b, q, 1],
+                    )
+    return seen

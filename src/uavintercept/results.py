@@ -1,0 +1,190 @@
+"""Per-episode tables, summaries, and saving them (Parquet, JSON, NPZ, PNG).
+
+Columns carry their units. ``outcome`` is ``captured`` / ``breached`` / ``timeout`` for an
+episode; per attacker also ``running`` (still in play when a breach ended the episode).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+import numpy as np
+import pandas as pd
+
+from uavintercept import __version__
+from uavintercept.scenario import Scenario
+from uavintercept.state import Outcome
+from uavintercept.trajectory import Trajectories
+
+if TYPE_CHECKING:
+    from uavintercept.params import GameParams
+    from uavintercept.sim import Rollout
+
+LABELS = np.array([o.label for o in Outcome])
+
+
+def _nan_min(a: np.ndarray, axis: int) -> np.ndarray:
+    return np.where(np.isnan(a).all(axis=axis), np.nan, np.nanmin(np.where(
+        np.isnan(a), np.inf, a), axis=axis))
+
+
+def tables_from_rollout(
+    params: GameParams, out: Rollout, start_pos: np.ndarray, episodes: np.ndarray, seed: int,
+    strat_d, strat_a,
+) -> dict[str, pd.DataFrame]:
+    """Episode, attacker and detection tables of one finished batch.
+
+    Args:
+        params: the compiled scenario.
+        out: the finished rollout.
+        start_pos: (B, M, 2) the attackers' start positions, km.
+        episodes: (B,) episode numbers.
+        seed: the run's seed.
+        strat_d, strat_a: the strategies (for their extra episode columns).
+    """
+    log, final, tracks, know = out.log, out.final, out.tracks, out.knowledge
+    B, M = log.outcome.shape
+    N = tracks.pair_first_s.shape[1]
+    end = final.time_s
+    t_det_d = _nan_min(tracks.first_s, axis=1)
+    t_det_a = _nan_min(know.pair_first_s.reshape(B, -1), axis=1)
+    # the episode's capturing defender is the one that took the last attacker
+    last = np.argmax(np.where(log.outcome == Outcome.CAPTURED, log.end_s, -np.inf), axis=1)
+    capturer = np.where(final.outcome == Outcome.CAPTURED, log.capturer[np.arange(B), last], -1)
+    rel = start_pos[:, 0, :] - params.center
+    start = np.degrees(np.arctan2(rel[:, 1], rel[:, 0]))
+    ep = pd.DataFrame({
+        "episode": episodes.astype(np.int64),
+        "seed": np.full(B, seed, np.int64),
+        "outcome": LABELS[final.outcome],
+        "end_time_s": end,
+        "first_detection_by_defenders_s": t_det_d,
+        "first_detection_by_attacker_s": t_det_a,
+        "engagement_time_s": end - t_det_d,
+        "in_fan_time_s": log.in_fan_s.sum(axis=1),
+        "capturing_defender": capturer.astype(np.int64),
+        "first_detector": tracks.first_detector[:, 0].astype(np.int64),
+        "min_clearance_km": log.min_clearance_km.min(axis=1),
+        "attacker_start_bearing_deg": start,
+    })
+    for strat in (strat_d, strat_a):
+        for name, col in strat.episode_columns(
+            out.defender_memory if strat is strat_d else out.attacker_memory
+        ).items():
+            ep[name] = col
+    att = pd.DataFrame({
+        "episode": np.repeat(episodes, M).astype(np.int64),
+        "attacker": np.tile(np.arange(M), B),
+        "outcome": LABELS[log.outcome.ravel()],
+        "end_time_s": log.end_s.ravel(),
+        "capturing_defender": log.capturer.ravel(),
+        "breach_time_s": log.breach_s.ravel(),
+        "first_detection_by_defenders_s": tracks.first_s.ravel(),
+        "in_fan_time_s": log.in_fan_s.ravel(),
+        "min_clearance_km": log.min_clearance_km.ravel(),
+    })
+    det = _detections(episodes, tracks.pair_first_s, know.pair_first_s, N, M)
+    return {"episodes": ep, "attackers": att, "detections": det}
+
+
+def _detections(episodes, by_d: np.ndarray, by_a: np.ndarray, N: int, M: int) -> pd.DataFrame:
+    """Long table of first sightings, one row per (episode, observer, target) pair."""
+    B = len(episodes)
+    d_obs, d_tgt = np.meshgrid(np.arange(N), np.arange(M), indexing="ij")
+    a_obs, a_tgt = np.meshgrid(np.arange(M), np.arange(N), indexing="ij")
+    rows = [
+        pd.DataFrame({"episode": np.repeat(episodes, N * M), "observer_team": "defenders",
+                      "observer": np.tile(d_obs.ravel(), B), "target": np.tile(d_tgt.ravel(), B),
+                      "first_seen_s": by_d.reshape(B, -1).ravel()}),
+        pd.DataFrame({"episode": np.repeat(episodes, N * M), "observer_team": "attackers",
+                      "observer": np.tile(a_obs.ravel(), B), "target": np.tile(a_tgt.ravel(), B),
+                      "first_seen_s": by_a.reshape(B, -1).ravel()}),
+    ]
+    return pd.concat(rows, ignore_index=True)
+
+
+@dataclass
+class Results:
+    """The outcome of ``simulate``.
+
+    Attributes:
+        episodes: one row per episode (see the module docstring for the columns).
+        attackers: one row per (episode, attacker).
+        detections: first sightings per (episode, observer, target).
+        trajectories: the recorded episodes, or None.
+        scenario: the scenario that ran (with the strategy overrides applied).
+        seed: the run's seed.
+        wall_s: wall-clock time of the simulation, s.
+        agent_steps: agent-steps simulated (each agent, each step it was in play).
+    """
+
+    episodes: pd.DataFrame
+    attackers: pd.DataFrame
+    detections: pd.DataFrame
+    trajectories: Trajectories | None
+    scenario: Scenario
+    seed: int
+    wall_s: float = 0.0
+    agent_steps: int = 0
+    extra: dict = field(default_factory=dict)
+
+    @classmethod
+    def combine(cls, parts, trajectories, scenario, seed, wall_s, agent_steps) -> Results:
+        """Join the tables of several batches."""
+        tables = {k: pd.concat([p[k] for p in parts], ignore_index=True) for k in parts[0]}
+        return cls(tables["episodes"], tables["attackers"], tables["detections"], trajectories,
+                   scenario, seed, wall_s, agent_steps)
+
+    def summary(self) -> dict:
+        """Counts per outcome and time statistics (JSON-ready)."""
+        ep = self.episodes
+        counts = {o.label: int((ep["outcome"] == o.label).sum()) for o in Outcome if o.value}
+        return {
+            "package": "uavintercept",
+            "version": __version__,
+            "scenario_name": self.scenario.name,
+            "seed": self.seed,
+            "episodes": len(ep),
+            "outcomes": counts,
+            "capture_rate": counts["captured"] / len(ep),
+            "breach_rate": counts["breached"] / len(ep),
+            "end_time_s": _stats(ep["end_time_s"]),
+            "interception_time_s": _stats(ep.loc[ep["outcome"] == "captured", "end_time_s"]),
+            "first_detection_by_defenders_s": _stats(ep["first_detection_by_defenders_s"]),
+            "engagement_time_s": _stats(ep["engagement_time_s"]),
+            "in_fan_time_s": _stats(ep["in_fan_time_s"]),
+            "wall_s": self.wall_s,
+            "agent_steps": self.agent_steps,
+            "agent_steps_per_s": self.agent_steps / self.wall_s if self.wall_s > 0 else None,
+            "scenario": self.scenario.model_dump(mode="json", exclude_none=True),
+        }
+
+
+def _stats(col: pd.Series) -> dict:
+    values = col.dropna().to_numpy(dtype=float)
+    if len(values) == 0:
+        return {"count": 0}
+    return {
+        "count": int(len(values)),
+        "mean": float(values.mean()),
+        "median": float(np.median(values)),
+        "min": float(values.min()),
+        "max": float(values.max()),
+        "std": float(values.std(ddof=1)) if len(values) > 1 else math.nan,
+    }
+
+
+def to_json(data: dict) -> str:
+    """JSON with NaN written as null."""
+    def clean(x):
+        if isinstance(x, float) and not math.isfinite(x):
+            return None
+        if isinstance(x, dict):
+            return {k: clean(v) for k, v in x.items()}
+        if isinstance(x, list | tuple):
+            return [clean(v) for v in x]
+        return x
+    return json.dumps(clean(data), indent=2)

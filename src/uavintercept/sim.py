@@ -1,0 +1,103 @@
+"""The game loop on one screen: sense -> decide -> move -> resolve events (SPEC §0).
+
+Every agent's command is computed from the state at time t, then everyone moves (decide, then
+integrate). The loop is plain Python; each line calls batch-wide kernels.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from uavintercept import sensing
+from uavintercept.events import EventLog, initial_clearance, resolve_step
+from uavintercept.kernels.motion import BOUNDARY_CLAMP, BOUNDARY_FORBID, move_batch
+from uavintercept.options import Boundary
+from uavintercept.params import GameParams, TeamParams
+from uavintercept.state import GameState, TeamState
+from uavintercept.strategies.base import Memory, Strategy
+from uavintercept.trajectory import Recorder
+
+_BOUNDARY = {Boundary.CLAMP: BOUNDARY_CLAMP, Boundary.FORBID: BOUNDARY_FORBID}
+
+
+@dataclass
+class Rollout:
+    """What one batch of episodes leaves behind.
+
+    Attributes:
+        final: the GameState when every episode had ended.
+        log: per-attacker events (EventLog, (B, M) arrays).
+        tracks: the defenders' tracks (first detections, first detectors).
+        knowledge: the attackers' known sets (first sightings).
+        defender_memory, attacker_memory: the strategies' final memories.
+        steps: number of steps played (the longest episode).
+    """
+
+    final: GameState
+    log: EventLog
+    tracks: sensing.TrackState
+    knowledge: sensing.AttackerKnowledge
+    defender_memory: Memory
+    attacker_memory: Memory
+    steps: int
+
+
+def move(params: GameParams, team: TeamState, tp: TeamParams, desired, done) -> TeamState:
+    """Turn-limited constant-speed move of one team (SPEC §0 steps 3-4)."""
+    pos, heading = move_batch(
+        team.pos, team.heading, team.active, np.ascontiguousarray(desired, np.float64),
+        tp.speed, tp.turn_step, params.dt, params.region,
+        _BOUNDARY[params.scenario.motion.boundary], done,
+    )
+    return TeamState(pos, heading, team.active)
+
+
+def rollout(
+    params: GameParams,
+    defenders: Strategy,
+    attackers: Strategy,
+    state: GameState,
+    rngs: list[np.random.Generator],
+    recorder: Recorder | None = None,
+    on_step: Callable[[int, GameState], None] | None = None,
+) -> Rollout:
+    """Play the episodes of ``state`` to the end.
+
+    Args:
+        params: the compiled scenario.
+        defenders, attackers: the two strategies.
+        state: the initial state (B episodes).
+        rngs: one generator per episode (strategies may draw from them at init).
+        recorder: optional; records the states of its chosen episodes every step.
+        on_step: optional callback (step index, state) for progress display; it must not
+            change anything.
+    """
+    B, N = state.defenders.active.shape
+    M = state.attackers.active.shape[1]
+    tracks = sensing.TrackState.empty(B, N, M)
+    knowledge = sensing.AttackerKnowledge.empty(B, M, N)
+    log = EventLog.empty(B, M)
+    initial_clearance(params, state, log)
+    mem_d = defenders.init_memory(params, state, rngs)
+    mem_a = attackers.init_memory(params, state, rngs)
+    step = 0
+    while step < params.steps and not state.done.all():
+        det = sensing.detect(params, state)
+        sensing.update_knowledge(params, state, det, tracks, knowledge)
+        wish_d, mem_d = defenders.act(params, sensing.defender_view(state, tracks, det), mem_d)
+        wish_a, mem_a = attackers.act(params, sensing.attacker_view(state, knowledge), mem_a)
+        if recorder is not None:
+            recorder.record(state, det, tracks, knowledge, mem_d, mem_a)
+        moved_d = move(params, state.defenders, params.defenders, wish_d, state.done)
+        moved_a = move(params, state.attackers, params.attackers, wish_a, state.done)
+        in_fan = det.by_defenders.any(axis=1)
+        state = resolve_step(params, state, moved_d, moved_a, in_fan, log)
+        step += 1
+        if on_step is not None:
+            on_step(step, state)
+    if recorder is not None:
+        recorder.finish(state)
+    return Rollout(state, log, tracks, knowledge, mem_d, mem_a, step)

@@ -1,0 +1,59 @@
+"""Batch-first game state: every array has the episode axis B first (a single episode is B = 1)."""
+
+from __future__ import annotations
+
+from enum import IntEnum
+from typing import NamedTuple
+
+import numpy as np
+
+
+class Outcome(IntEnum):
+    """How an episode (or one attacker) ended."""
+
+    RUNNING = 0
+    CAPTURED = 1
+    BREACHED = 2
+    TIMEOUT = 3
+
+    @property
+    def label(self) -> str:
+        """Lower-case name used in result tables (``captured``, ``breached``, ...)."""
+        return self.name.lower()
+
+
+class TeamState(NamedTuple):
+    """Kinematic state of one team.
+
+    Attributes:
+        pos: (B, N, 2) positions, km.
+        heading: (B, N) headings, rad, counter-clockwise from +x, in (-pi, pi].
+        active: (B, N) bool, False once an agent has left the game (captured attacker).
+    """
+
+    pos: np.ndarray
+    heading: np.ndarray
+    active: np.ndarray
+
+
+class GameState(NamedTuple):
+    """The whole game at one time.
+
+    Attributes:
+        defenders: TeamState with N agents.
+        attackers: TeamState with M agents.
+        time_s: (B,) simulation time, s.
+        done: (B,) bool, True once an episode has ended (its state is frozen).
+        outcome: (B,) int8 Outcome codes.
+    """
+
+    defenders: TeamState
+    attackers: TeamState
+    time_s: np.ndarray
+    done: np.ndarray
+    outcome: np.ndarray
+
+    @property
+    def batch(self) -> int:
+        """Number of episodes B."""
+        return self.time_s.shape[0]

@@ -1,0 +1,127 @@
+"""Recorded trajectories (T, E, ...) for plots, animation and replay.
+
+Only the chosen episodes E are recorded, so a large Monte Carlo never holds every trajectory.
+Arrays are time-major: index [t, e] is the state of recorded episode e at step t. The last
+row is the final state (each episode frozen at its own end time).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+STATE_KEYS = ("time_s", "done", "def_pos", "def_heading", "def_active", "att_pos",
+              "att_heading", "att_active")
+
+
+class Recorder:
+    """Collects the states of a subset of a batch's episodes, step by step.
+
+    Args:
+        rows: indices into the batch of the episodes to record.
+        episodes: the global episode numbers of those rows.
+        defender_keys, attacker_keys: strategy memory keys to record (``Strategy.record``).
+    """
+
+    def __init__(self, rows: np.ndarray, episodes: np.ndarray, defender_keys=(), attacker_keys=()):
+        self.rows = np.asarray(rows, dtype=np.int64)
+        self.episodes = np.asarray(episodes, dtype=np.int64)
+        self.keys = {"defenders": tuple(defender_keys), "attackers": tuple(attacker_keys)}
+        self.frames: dict[str, list[np.ndarray]] = {}
+
+    def _put(self, key: str, value: np.ndarray) -> None:
+        self.frames.setdefault(key, []).append(np.array(value[self.rows]))
+
+    def _state(self, state) -> None:
+        d, a = state.defenders, state.attackers
+        for key, value in zip(STATE_KEYS, (state.time_s, state.done, d.pos.astype(np.float32),
+                                           d.heading.astype(np.float32), d.active,
+                                           a.pos.astype(np.float32),
+                                           a.heading.astype(np.float32), a.active), strict=True):
+            self._put(key, value)
+
+    def record(self, state, det, tracks, knowledge, mem_d, mem_a) -> None:
+        """Record the state at t with what both sides sensed and decided from it."""
+        self._state(state)
+        self._put("seen_by_defenders", det.by_defenders)
+        self._put("seen_by_attackers", det.by_attackers)
+        self._put("tracked", tracks.tracked)
+        self._put("known", knowledge.known)
+        for team, mem in (("defenders", mem_d), ("attackers", mem_a)):
+            for key in self.keys[team]:
+                self._put(f"{team}.{key}", mem[key])
+
+    def finish(self, state) -> None:
+        """Append the final state; sensing and strategy rows repeat their last values."""
+        self._state(state)
+        for key, frames in self.frames.items():
+            if key not in STATE_KEYS:
+                frames.append(frames[-1] if frames else None)
+
+    def result(self) -> Trajectories:
+        """The recorded arrays, stacked time-major."""
+        data = {k: np.stack(v) for k, v in self.frames.items() if v and v[0] is not None}
+        return Trajectories(data=data, episodes=self.episodes.copy())
+
+
+@dataclass
+class Trajectories:
+    """Recorded episodes.
+
+    Attributes:
+        data: arrays keyed by name: ``time_s`` (T, E), ``def_pos`` (T, E, N, 2) km,
+            ``def_heading`` (T, E, N) rad, ``att_pos`` (T, E, M, 2), ``att_heading`` (T, E, M),
+            ``*_active``, ``done``, ``seen_by_defenders`` (T, E, N, M), ``seen_by_attackers``
+            (T, E, M, N), ``tracked`` (T, E, M), ``known`` (T, E, M, N), and strategy records
+            ``defenders.<key>`` / ``attackers.<key>``.
+        episodes: (E,) the episode number of each recorded column.
+    """
+
+    data: dict[str, np.ndarray]
+    episodes: np.ndarray
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        return self.data[key]
+
+    def column(self, episode: int) -> int:
+        """Index of ``episode`` among the recorded episodes."""
+        hits = np.flatnonzero(self.episodes == episode)
+        if len(hits) == 0:
+            raise KeyError(
+                f"episode {episode} was not recorded; recorded: {self.episodes.tolist()}"
+            )
+        return int(hits[0])
+
+    def steps(self, episode: int) -> int:
+        """Number of recorded rows up to and including the episode's end."""
+        e = self.column(episode)
+        done = self.data["done"][:, e]
+        ended = np.flatnonzero(done)
+        return int(ended[0]) + 1 if len(ended) else len(done)
+
+    def save(self, path: Path) -> None:
+        """Write a compressed ``.npz``."""
+        np.savez_compressed(path, episodes=self.episodes, **self.data)
+
+    @classmethod
+    def load(cls, path: Path) -> Trajectories:
+        """Read a file written by ``save``."""
+        with np.load(path) as f:
+            data = {k: f[k] for k in f.files if k != "episodes"}
+            return cls(data=data, episodes=f["episodes"])
+
+    @classmethod
+    def concat(cls, parts: list[Trajectories]) -> Trajectories | None:
+        """Join recordings of several batches (padding shorter ones with their last row)."""
+        parts = [p for p in parts if p is not None and p.data]
+        if not parts:
+            return None
+        T = max(len(p.data["time_s"]) for p in parts)
+        data = {}
+        for key in parts[0].data:
+            padded = [np.concatenate([p.data[key]] + [p.data[key][-1:]] * (T - len(p.data[key])))
+                      for p in parts]
+            data[key] = np.concatenate(padded, axis=1)
+        return cls(data=data, episodes=np.concatenate([p.episodes for p in parts]))
