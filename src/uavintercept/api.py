@@ -80,7 +80,9 @@ def simulate(
     for chunk in chunks:
         state, rngs = initial_state(params, chunk, total, seed)
         rows = np.flatnonzero(np.isin(chunk, wanted))
-        recorder = Recorder(rows, chunk[rows], strat_d.record, strat_a.record) if len(rows) else None
+        recorder = (
+            Recorder(rows, chunk[rows], strat_d.record, strat_a.record) if len(rows) else None
+        )
         done_before = steps_done
 
         def report(step: int, _state, base=done_before) -> None:
@@ -98,8 +100,12 @@ def simulate(
         if recorder is not None:
             trajs.append(recorder.result())
     return Results.combine(
-        parts, Trajectories.concat(trajs), scenario, seed,
-        wall_s=time.perf_counter() - started, agent_steps=agent_steps,
+        parts,
+        Trajectories.concat(trajs),
+        scenario,
+        seed,
+        wall_s=time.perf_counter() - started,
+        agent_steps=agent_steps,
     )
 
 
@@ -112,7 +118,5 @@ def _recorded(record: int | list[int] | None, ids: np.ndarray) -> np.ndarray:
         return ids[:record]
     missing = sorted(set(record) - set(ids.tolist()))
     if missing:
-        raise ScenarioError(
-            f"record: episodes {missing} are not in this run ({ids[0]}..{ids[-1]})"
-        )
+        raise ScenarioError(f"record: episodes {missing} are not in this run ({ids[0]}..{ids[-1]})")
     return np.asarray(record, dtype=np.int64)

@@ -42,9 +42,14 @@ class EventLog(NamedTuple):
     def empty(cls, B: int, M: int) -> EventLog:
         """Nothing happened yet."""
         nan = np.full((B, M), np.nan)
-        return cls(np.full((B, M), Outcome.RUNNING, np.int8), nan.copy(),
-                   np.full((B, M), -1, np.int64), nan.copy(), np.full((B, M), np.inf),
-                   np.zeros((B, M)))
+        return cls(
+            np.full((B, M), Outcome.RUNNING, np.int8),
+            nan.copy(),
+            np.full((B, M), -1, np.int64),
+            nan.copy(),
+            np.full((B, M), np.inf),
+            np.zeros((B, M)),
+        )
 
 
 def resolve_step(
@@ -68,8 +73,16 @@ def resolve_step(
     running = ~before.done
     a0, d0 = before.attackers, before.defenders
     cap_s, capturer, breach_s = step_events_batch(
-        a0.pos, attackers.pos, a0.active, d0.pos, defenders.pos, d0.active,
-        params.capture_radius, params.center, params.radius, before.done,
+        a0.pos,
+        attackers.pos,
+        a0.active,
+        d0.pos,
+        defenders.pos,
+        d0.active,
+        params.capture_radius,
+        params.center,
+        params.radius,
+        before.done,
     )
     ends_on_breach = params.scenario.protected_area.ends_episode
     first_breach = np.isfinite(breach_s) & np.isnan(log.breach_s)
@@ -100,8 +113,9 @@ def resolve_step(
     a_pos = np.where(running[:, None, None], a_pos, a0.pos)
     d_pos = _interpolate(d0.pos, defenders.pos, np.broadcast_to(played[:, None], d0.active.shape))
     clearance = np.linalg.norm(a_pos - params.center, axis=-1) - params.radius
-    np.minimum(log.min_clearance_km, np.where(a0.active, clearance, np.inf),
-               out=log.min_clearance_km)
+    np.minimum(
+        log.min_clearance_km, np.where(a0.active, clearance, np.inf), out=log.min_clearance_km
+    )
 
     outcome = before.outcome.copy()
     outcome[ending & episode_breach] = Outcome.BREACHED
@@ -110,10 +124,12 @@ def resolve_step(
     timed_out = timeout[:, None] & active
     log.outcome[timed_out] = Outcome.TIMEOUT
     return GameState(
-        defenders=TeamState(d_pos, np.where(running[:, None], defenders.heading, d0.heading),
-                            d0.active),
-        attackers=TeamState(a_pos, np.where(running[:, None], attackers.heading, a0.heading),
-                            active),
+        defenders=TeamState(
+            d_pos, np.where(running[:, None], defenders.heading, d0.heading), d0.active
+        ),
+        attackers=TeamState(
+            a_pos, np.where(running[:, None], attackers.heading, a0.heading), active
+        ),
         time_s=np.where(running, t + played * dt, t),
         done=before.done | ending,
         outcome=outcome,

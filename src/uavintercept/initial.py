@@ -62,8 +62,10 @@ def initial_state(
         a_pos = params.center + r0 * np.stack([np.cos(beta), np.sin(beta)], axis=-1)
     a_pos = np.ascontiguousarray(a_pos, dtype=np.float64)
     d_start = s.defenders.start_km
-    d_xy = np.asarray(d_start, float) if d_start is not None else chord_points(
-        params, s.defenders.count
+    d_xy = (
+        np.asarray(d_start, float)
+        if d_start is not None
+        else chord_points(params, s.defenders.count)
     )
     d_pos = np.ascontiguousarray(np.broadcast_to(d_xy, (B, s.defenders.count, 2)), np.float64)
     a_heading = _headings(s.attackers.start_heading_deg, a_pos, params.center, toward=True)

@@ -27,13 +27,19 @@ LABELS = np.array([o.label for o in Outcome])
 
 
 def _nan_min(a: np.ndarray, axis: int) -> np.ndarray:
-    return np.where(np.isnan(a).all(axis=axis), np.nan, np.nanmin(np.where(
-        np.isnan(a), np.inf, a), axis=axis))
+    return np.where(
+        np.isnan(a).all(axis=axis), np.nan, np.nanmin(np.where(np.isnan(a), np.inf, a), axis=axis)
+    )
 
 
 def tables_from_rollout(
-    params: GameParams, out: Rollout, start_pos: np.ndarray, episodes: np.ndarray, seed: int,
-    strat_d, strat_a,
+    params: GameParams,
+    out: Rollout,
+    start_pos: np.ndarray,
+    episodes: np.ndarray,
+    seed: int,
+    strat_d,
+    strat_a,
 ) -> dict[str, pd.DataFrame]:
     """Episode, attacker and detection tables of one finished batch.
 
@@ -56,36 +62,40 @@ def tables_from_rollout(
     capturer = np.where(final.outcome == Outcome.CAPTURED, log.capturer[np.arange(B), last], -1)
     rel = start_pos[:, 0, :] - params.center
     start = np.degrees(np.arctan2(rel[:, 1], rel[:, 0]))
-    ep = pd.DataFrame({
-        "episode": episodes.astype(np.int64),
-        "seed": np.full(B, seed, np.int64),
-        "outcome": LABELS[final.outcome],
-        "end_time_s": end,
-        "first_detection_by_defenders_s": t_det_d,
-        "first_detection_by_attacker_s": t_det_a,
-        "engagement_time_s": end - t_det_d,
-        "in_fan_time_s": log.in_fan_s.sum(axis=1),
-        "capturing_defender": capturer.astype(np.int64),
-        "first_detector": tracks.first_detector[:, 0].astype(np.int64),
-        "min_clearance_km": log.min_clearance_km.min(axis=1),
-        "attacker_start_bearing_deg": start,
-    })
+    ep = pd.DataFrame(
+        {
+            "episode": episodes.astype(np.int64),
+            "seed": np.full(B, seed, np.int64),
+            "outcome": LABELS[final.outcome],
+            "end_time_s": end,
+            "first_detection_by_defenders_s": t_det_d,
+            "first_detection_by_attacker_s": t_det_a,
+            "engagement_time_s": end - t_det_d,
+            "in_fan_time_s": log.in_fan_s.sum(axis=1),
+            "capturing_defender": capturer.astype(np.int64),
+            "first_detector": tracks.first_detector[:, 0].astype(np.int64),
+            "min_clearance_km": log.min_clearance_km.min(axis=1),
+            "attacker_start_bearing_deg": start,
+        }
+    )
     for strat in (strat_d, strat_a):
         for name, col in strat.episode_columns(
             out.defender_memory if strat is strat_d else out.attacker_memory
         ).items():
             ep[name] = col
-    att = pd.DataFrame({
-        "episode": np.repeat(episodes, M).astype(np.int64),
-        "attacker": np.tile(np.arange(M), B),
-        "outcome": LABELS[log.outcome.ravel()],
-        "end_time_s": log.end_s.ravel(),
-        "capturing_defender": log.capturer.ravel(),
-        "breach_time_s": log.breach_s.ravel(),
-        "first_detection_by_defenders_s": tracks.first_s.ravel(),
-        "in_fan_time_s": log.in_fan_s.ravel(),
-        "min_clearance_km": log.min_clearance_km.ravel(),
-    })
+    att = pd.DataFrame(
+        {
+            "episode": np.repeat(episodes, M).astype(np.int64),
+            "attacker": np.tile(np.arange(M), B),
+            "outcome": LABELS[log.outcome.ravel()],
+            "end_time_s": log.end_s.ravel(),
+            "capturing_defender": log.capturer.ravel(),
+            "breach_time_s": log.breach_s.ravel(),
+            "first_detection_by_defenders_s": tracks.first_s.ravel(),
+            "in_fan_time_s": log.in_fan_s.ravel(),
+            "min_clearance_km": log.min_clearance_km.ravel(),
+        }
+    )
     det = _detections(episodes, tracks.pair_first_s, know.pair_first_s, N, M)
     return {"episodes": ep, "attackers": att, "detections": det}
 
@@ -96,12 +106,24 @@ def _detections(episodes, by_d: np.ndarray, by_a: np.ndarray, N: int, M: int) ->
     d_obs, d_tgt = np.meshgrid(np.arange(N), np.arange(M), indexing="ij")
     a_obs, a_tgt = np.meshgrid(np.arange(M), np.arange(N), indexing="ij")
     rows = [
-        pd.DataFrame({"episode": np.repeat(episodes, N * M), "observer_team": "defenders",
-                      "observer": np.tile(d_obs.ravel(), B), "target": np.tile(d_tgt.ravel(), B),
-                      "first_seen_s": by_d.reshape(B, -1).ravel()}),
-        pd.DataFrame({"episode": np.repeat(episodes, N * M), "observer_team": "attackers",
-                      "observer": np.tile(a_obs.ravel(), B), "target": np.tile(a_tgt.ravel(), B),
-                      "first_seen_s": by_a.reshape(B, -1).ravel()}),
+        pd.DataFrame(
+            {
+                "episode": np.repeat(episodes, N * M),
+                "observer_team": "defenders",
+                "observer": np.tile(d_obs.ravel(), B),
+                "target": np.tile(d_tgt.ravel(), B),
+                "first_seen_s": by_d.reshape(B, -1).ravel(),
+            }
+        ),
+        pd.DataFrame(
+            {
+                "episode": np.repeat(episodes, N * M),
+                "observer_team": "attackers",
+                "observer": np.tile(a_obs.ravel(), B),
+                "target": np.tile(a_tgt.ravel(), B),
+                "first_seen_s": by_a.reshape(B, -1).ravel(),
+            }
+        ),
     ]
     return pd.concat(rows, ignore_index=True)
 
@@ -135,8 +157,16 @@ class Results:
     def combine(cls, parts, trajectories, scenario, seed, wall_s, agent_steps) -> Results:
         """Join the tables of several batches."""
         tables = {k: pd.concat([p[k] for p in parts], ignore_index=True) for k in parts[0]}
-        return cls(tables["episodes"], tables["attackers"], tables["detections"], trajectories,
-                   scenario, seed, wall_s, agent_steps)
+        return cls(
+            tables["episodes"],
+            tables["attackers"],
+            tables["detections"],
+            trajectories,
+            scenario,
+            seed,
+            wall_s,
+            agent_steps,
+        )
 
     def summary(self) -> dict:
         """Counts per outcome and time statistics (JSON-ready)."""
@@ -179,6 +209,7 @@ def _stats(col: pd.Series) -> dict:
 
 def to_json(data: dict) -> str:
     """JSON with NaN written as null."""
+
     def clean(x):
         if isinstance(x, float) and not math.isfinite(x):
             return None
@@ -187,4 +218,5 @@ def to_json(data: dict) -> str:
         if isinstance(x, list | tuple):
             return [clean(v) for v in x]
         return x
+
     return json.dumps(clean(data), indent=2)

@@ -61,7 +61,9 @@ class Region(Frozen):
         if (turns <= 1e-12 * scale).any():
             if (turns < -1e-12 * scale).all():
                 raise ValueError("must list the vertices counter-clockwise; these are clockwise")
-            raise ValueError(f"has a repeated or collinear vertex (convex, strictly turning), got {v}")
+            raise ValueError(
+                f"has a repeated or collinear vertex (convex, strictly turning), got {v}"
+            )
         return v
 
     def as_array(self) -> np.ndarray:
@@ -218,7 +220,10 @@ class Scenario(Frozen):
             raise ScenarioError(f"{source}: {describe_error(err)}") from None
 
     def replace(self, **changes: object) -> Scenario:
-        """A validated copy with dotted-path changes, e.g. ``replace(**{"attackers.strategy": "x"})``."""
+        """A validated copy with dotted-path changes.
+
+        Example: ``s.replace(dt_s=0.1, **{"attackers.strategy": "vo-evasion"})``.
+        """
         data = self.model_dump(mode="python")
         for path, value in changes.items():
             node = data
@@ -240,7 +245,7 @@ def describe_error(err: ValidationError) -> str:
     shown = "" if isinstance(value, dict) else f" (got {value!r})"
     if first["type"] == "value_error":
         shown = ""
-    return f"{loc or 'scenario'}: {msg}{shown}"
+    return f"{loc}: {msg}{shown}" if loc else f"{msg}{shown}"
 
 
 PRESETS_PACKAGE = "uavintercept.presets"

@@ -17,13 +17,19 @@ from uavintercept.options import AttackerMemory, DefenderTracks, VelocityKnowled
 from uavintercept.params import GameParams
 from uavintercept.state import GameState, TeamState
 
-_DEFENDER_MODES = {DefenderTracks.PERSISTENT: tk.MEMORY_PERSISTENT,
-                   DefenderTracks.TRACK_LOSS: tk.MEMORY_TRACK_LOSS}
-_ATTACKER_MODES = {AttackerMemory.PERSISTENT: tk.MEMORY_PERSISTENT,
-                   AttackerMemory.LAST_SEEN: tk.MEMORY_LAST_SEEN,
-                   AttackerMemory.VISIBLE_ONLY: tk.MEMORY_VISIBLE_ONLY}
-_VELOCITY = {VelocityKnowledge.EXACT: tk.VELOCITY_EXACT,
-             VelocityKnowledge.FINITE_DIFFERENCE: tk.VELOCITY_FINITE_DIFFERENCE}
+_DEFENDER_MODES = {
+    DefenderTracks.PERSISTENT: tk.MEMORY_PERSISTENT,
+    DefenderTracks.TRACK_LOSS: tk.MEMORY_TRACK_LOSS,
+}
+_ATTACKER_MODES = {
+    AttackerMemory.PERSISTENT: tk.MEMORY_PERSISTENT,
+    AttackerMemory.LAST_SEEN: tk.MEMORY_LAST_SEEN,
+    AttackerMemory.VISIBLE_ONLY: tk.MEMORY_VISIBLE_ONLY,
+}
+_VELOCITY = {
+    VelocityKnowledge.EXACT: tk.VELOCITY_EXACT,
+    VelocityKnowledge.FINITE_DIFFERENCE: tk.VELOCITY_FINITE_DIFFERENCE,
+}
 
 
 class Detections(NamedTuple):
@@ -48,9 +54,15 @@ class TrackState(NamedTuple):
     def empty(cls, B: int, N: int, M: int) -> TrackState:
         """No attacker detected yet."""
         nan = np.full((B, M), np.nan)
-        return cls(np.zeros((B, M), np.bool_), np.zeros((B, M, 2)), np.zeros((B, M)),
-                   nan.copy(), nan.copy(), np.full((B, M), -1, np.int64),
-                   np.full((B, N, M), np.nan))
+        return cls(
+            np.zeros((B, M), np.bool_),
+            np.zeros((B, M, 2)),
+            np.zeros((B, M)),
+            nan.copy(),
+            nan.copy(),
+            np.full((B, M), -1, np.int64),
+            np.full((B, N, M), np.nan),
+        )
 
 
 class AttackerKnowledge(NamedTuple):
@@ -67,9 +79,15 @@ class AttackerKnowledge(NamedTuple):
     @classmethod
     def empty(cls, B: int, M: int, N: int) -> AttackerKnowledge:
         """No defender seen yet."""
-        return cls(np.zeros((B, M, N), np.bool_), np.zeros((B, M, N, 2)), np.zeros((B, M, N)),
-                   np.zeros((B, M, N, 2)), np.zeros((B, M, N)), np.full((B, M, N), np.nan),
-                   np.full((B, M, N), np.nan))
+        return cls(
+            np.zeros((B, M, N), np.bool_),
+            np.zeros((B, M, N, 2)),
+            np.zeros((B, M, N)),
+            np.zeros((B, M, N, 2)),
+            np.zeros((B, M, N)),
+            np.full((B, M, N), np.nan),
+            np.full((B, M, N), np.nan),
+        )
 
 
 class DefenderView(NamedTuple):
@@ -116,10 +134,26 @@ def detect(params: GameParams, state: GameState) -> Detections:
     """Both sides' fan tests on the state at time t (SPEC 5(b) detection test)."""
     d, a = state.defenders, state.attackers
     pd, pa = params.defenders, params.attackers
-    by_d = fan_detect_batch(d.pos, d.heading, d.active, pd.sensor_range, pd.sensor_half_angle,
-                            a.pos, a.active, state.done)
-    by_a = fan_detect_batch(a.pos, a.heading, a.active, pa.sensor_range, pa.sensor_half_angle,
-                            d.pos, d.active, state.done)
+    by_d = fan_detect_batch(
+        d.pos,
+        d.heading,
+        d.active,
+        pd.sensor_range,
+        pd.sensor_half_angle,
+        a.pos,
+        a.active,
+        state.done,
+    )
+    by_a = fan_detect_batch(
+        a.pos,
+        a.heading,
+        a.active,
+        pa.sensor_range,
+        pa.sensor_half_angle,
+        d.pos,
+        d.active,
+        state.done,
+    )
     return Detections(by_d, by_a)
 
 
@@ -134,24 +168,50 @@ def update_knowledge(
     s = params.scenario
     a, d = state.attackers, state.defenders
     tk.update_defender_tracks(
-        det.by_defenders, a.pos, a.heading, a.active, params.attackers.speed, d.pos,
-        state.time_s, state.done, _DEFENDER_MODES[s.tracking.defenders], s.tracking.coast_s,
-        params.dt, *tracks,
+        det.by_defenders,
+        a.pos,
+        a.heading,
+        a.active,
+        params.attackers.speed,
+        d.pos,
+        state.time_s,
+        state.done,
+        _DEFENDER_MODES[s.tracking.defenders],
+        s.tracking.coast_s,
+        params.dt,
+        *tracks,
     )
     tk.update_attacker_memory(
-        det.by_attackers, d.pos, d.heading, params.defenders.speed, a.pos, state.time_s,
-        state.done, _ATTACKER_MODES[s.tracking.attacker_memory], _VELOCITY[s.tracking.velocity],
-        s.attackers.share_knowledge, *memory,
+        det.by_attackers,
+        d.pos,
+        d.heading,
+        params.defenders.speed,
+        a.pos,
+        state.time_s,
+        state.done,
+        _ATTACKER_MODES[s.tracking.attacker_memory],
+        _VELOCITY[s.tracking.velocity],
+        s.attackers.share_knowledge,
+        *memory,
     )
 
 
 def defender_view(state: GameState, tracks: TrackState, det: Detections) -> DefenderView:
     """The defenders' view at time t."""
-    return DefenderView(state.defenders, state.time_s, state.done, tracks.tracked, tracks.pos,
-                        tracks.heading, tracks.first_detector, det.by_defenders)
+    return DefenderView(
+        state.defenders,
+        state.time_s,
+        state.done,
+        tracks.tracked,
+        tracks.pos,
+        tracks.heading,
+        tracks.first_detector,
+        det.by_defenders,
+    )
 
 
 def attacker_view(state: GameState, memory: AttackerKnowledge) -> AttackerView:
     """The attackers' view at time t."""
-    return AttackerView(state.attackers, state.time_s, state.done, memory.known, memory.pos,
-                        memory.heading)
+    return AttackerView(
+        state.attackers, state.time_s, state.done, memory.known, memory.pos, memory.heading
+    )

@@ -48,9 +48,16 @@ class Rollout:
 def move(params: GameParams, team: TeamState, tp: TeamParams, desired, done) -> TeamState:
     """Turn-limited constant-speed move of one team (SPEC §0 steps 3-4)."""
     pos, heading = move_batch(
-        team.pos, team.heading, team.active, np.ascontiguousarray(desired, np.float64),
-        tp.speed, tp.turn_step, params.dt, params.region,
-        _BOUNDARY[params.scenario.motion.boundary], done,
+        team.pos,
+        team.heading,
+        team.active,
+        np.ascontiguousarray(desired, np.float64),
+        tp.speed,
+        tp.turn_step,
+        params.dt,
+        params.region,
+        _BOUNDARY[params.scenario.motion.boundary],
+        done,
     )
     return TeamState(pos, heading, team.active)
 

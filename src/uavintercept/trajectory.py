@@ -12,8 +12,16 @@ from pathlib import Path
 
 import numpy as np
 
-STATE_KEYS = ("time_s", "done", "def_pos", "def_heading", "def_active", "att_pos",
-              "att_heading", "att_active")
+STATE_KEYS = (
+    "time_s",
+    "done",
+    "def_pos",
+    "def_heading",
+    "def_active",
+    "att_pos",
+    "att_heading",
+    "att_active",
+)
 
 
 class Recorder:
@@ -36,10 +44,20 @@ class Recorder:
 
     def _state(self, state) -> None:
         d, a = state.defenders, state.attackers
-        for key, value in zip(STATE_KEYS, (state.time_s, state.done, d.pos.astype(np.float32),
-                                           d.heading.astype(np.float32), d.active,
-                                           a.pos.astype(np.float32),
-                                           a.heading.astype(np.float32), a.active), strict=True):
+        for key, value in zip(
+            STATE_KEYS,
+            (
+                state.time_s,
+                state.done,
+                d.pos.astype(np.float32),
+                d.heading.astype(np.float32),
+                d.active,
+                a.pos.astype(np.float32),
+                a.heading.astype(np.float32),
+                a.active,
+            ),
+            strict=True,
+        ):
             self._put(key, value)
 
     def record(self, state, det, tracks, knowledge, mem_d, mem_a) -> None:
@@ -121,7 +139,9 @@ class Trajectories:
         T = max(len(p.data["time_s"]) for p in parts)
         data = {}
         for key in parts[0].data:
-            padded = [np.concatenate([p.data[key]] + [p.data[key][-1:]] * (T - len(p.data[key])))
-                      for p in parts]
+            padded = [
+                np.concatenate([p.data[key]] + [p.data[key][-1:]] * (T - len(p.data[key])))
+                for p in parts
+            ]
             data[key] = np.concatenate(padded, axis=1)
         return cls(data=data, episodes=np.concatenate([p.episodes for p in parts]))

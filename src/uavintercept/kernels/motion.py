@@ -30,7 +30,12 @@ def turn_toward(heading: float, desired: float, max_step: float) -> float:
 
 @njit(cache=True)
 def _forbid_heading(
-    x: float, y: float, heading: float, new_heading: float, max_step: float, step_km: float,
+    x: float,
+    y: float,
+    heading: float,
+    new_heading: float,
+    max_step: float,
+    step_km: float,
     region: np.ndarray,
 ) -> float:
     """The reachable heading nearest ``new_heading`` whose next position stays in the region."""

@@ -8,6 +8,7 @@ Python calling kernels; none is passed into Numba.
 
 from __future__ import annotations
 
+from enum import IntEnum
 from typing import ClassVar, Protocol, runtime_checkable
 
 import numpy as np
@@ -17,6 +18,18 @@ from uavintercept.sensing import AttackerView, DefenderView
 from uavintercept.state import GameState
 
 Memory = dict[str, np.ndarray]
+
+
+class RoleCode(IntEnum):
+    """What a defender is executing at a step; recorded as ``defenders.role`` (int8)."""
+
+    SEARCH = 0
+    AREA_REDUCTION = 1
+    DISTANCE_REDUCTION = 2
+    PURSUIT = 3  # Pierson et al. [8]
+    PURE_PURSUIT = 4
+    LOITER = 5
+    OVERLAP_AREA_REDUCTION = 6  # the guard's overlap mode (SPEC 2.4)
 
 
 @runtime_checkable

@@ -11,10 +11,7 @@ from uavintercept.params import GameParams
 from uavintercept.scenario import Scenario
 from uavintercept.sensing import AttackerView, DefenderView
 from uavintercept.state import GameState
-from uavintercept.strategies.base import Memory, StrategyBase, bearing, nearest_tracked
-
-ROLE_LOITER = 0
-ROLE_PURSUIT = 1
+from uavintercept.strategies.base import Memory, RoleCode, StrategyBase, bearing, nearest_tracked
 
 
 @dataclass(frozen=True)
@@ -62,13 +59,21 @@ class PurePursuitDefenders(StrategyBase):
         out = bearing(params.center, start)
         reach = params.radius + self.loiter_offset_km
         station = params.center + reach * np.stack([np.cos(out), np.sin(out)], axis=-1)
-        station = np.stack([np.clip(station[..., k], params.region[:, k].min(),
-                                    params.region[:, k].max()) for k in range(2)], axis=-1)
+        station = np.stack(
+            [
+                np.clip(station[..., k], params.region[:, k].min(), params.region[:, k].max())
+                for k in range(2)
+            ],
+            axis=-1,
+        )
         turn_radius = params.defenders.speed * params.dt / params.defenders.turn_step
         orbit = np.maximum(5.0, 2.0 * np.nan_to_num(turn_radius, nan=0.0))
-        role = np.full(start.shape[:2], ROLE_LOITER, dtype=np.int8)
-        return {"station": station, "orbit_km": np.broadcast_to(orbit, role.shape).copy(),
-                "role": role}
+        role = np.full(start.shape[:2], RoleCode.LOITER, dtype=np.int8)
+        return {
+            "station": station,
+            "orbit_km": np.broadcast_to(orbit, role.shape).copy(),
+            "role": role,
+        }
 
     def act(self, params: GameParams, view: DefenderView, memory: Memory):
         """Pure pursuit of the nearest tracked attacker, else the loiter pattern."""
@@ -81,6 +86,6 @@ class PurePursuitDefenders(StrategyBase):
         loiter = bearing(pos, memory["station"]) - 0.5 * np.pi * np.minimum(
             1.0, memory["orbit_km"] / dist
         )
-        chase = has_target[:, None]
-        memory["role"] = np.where(chase, ROLE_PURSUIT, ROLE_LOITER).astype(np.int8)
+        chase = np.broadcast_to(has_target[:, None], pos.shape[:2])
+        memory["role"] = np.where(chase, RoleCode.PURE_PURSUIT, RoleCode.LOITER).astype(np.int8)
         return np.where(chase, pursue, loiter), memory

@@ -1,0 +1,124 @@
+"""The command line: the default run, a file, and every bad-input case (exit 2, one line)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pandas as pd
+import pytest
+from typer.testing import CliRunner
+
+from uavintercept.cli import app
+
+runner = CliRunner()
+FILES = {"episodes.parquet", "summary.json", "trajectories.npz", "snapshot.png"}
+
+
+def test_run_without_arguments(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    res = runner.invoke(app, ["run"])
+    assert res.exit_code == 0, res.output
+    out = tmp_path / "results" / "seed-fig8"
+    assert {p.name for p in out.iterdir()} >= FILES
+    assert "seed-fig8" in res.output and "captured" in res.output
+    ep = pd.read_parquet(out / "episodes.parquet")
+    for col in (
+        "episode",
+        "seed",
+        "outcome",
+        "end_time_s",
+        "first_detection_by_defenders_s",
+        "first_detection_by_attacker_s",
+        "engagement_time_s",
+        "capturing_defender",
+    ):
+        assert col in ep.columns
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["scenario"]["name"] == "seed-fig8" and summary["version"]
+    # rerunning into our own directory is allowed
+    assert runner.invoke(app, ["run"]).exit_code == 0
+
+
+def test_run_with_file_and_options(tmp_path):
+    scen = tmp_path / "mine.toml"
+    res = runner.invoke(app, ["scenario", "show", "seed-montecarlo"])
+    scen.write_text(res.stdout.replace('name = "seed-montecarlo"', 'name = "mine"'))
+    out = tmp_path / "o"
+    res = runner.invoke(
+        app,
+        [
+            "run",
+            str(scen),
+            "--episodes",
+            "5",
+            "--seed",
+            "4",
+            "--out",
+            str(out),
+            "--attacker",
+            "direct",
+            "--defenders",
+            "pure-pursuit",
+        ],
+    )
+    assert res.exit_code == 0, res.output
+    ep = pd.read_parquet(out / "episodes.parquet")
+    assert len(ep) == 5 and (ep["seed"] == 4).all()
+
+
+def bad_cases(tmp_path):
+    foreign = tmp_path / "foreign"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("mine")
+    malformed = tmp_path / "bad.toml"
+    malformed.write_text("name = [")
+    unknown_key = tmp_path / "key.toml"
+    unknown_key.write_text("colour = 1")
+    return [
+        (["run", str(malformed)], "not valid TOML"),
+        (["run", str(unknown_key)], "unknown key 'colour'"),
+        (["run", "no-such-preset"], "unknown scenario"),
+        (["run", "--attacker", "nope"], "unknown strategy 'nope'"),
+        (["run", "--defenders", "direct"], "is a strategy for the attackers"),
+        (["run", "--out", str(foreign)], "was not written by uavintercept"),
+        (["scenario", "validate", str(malformed)], "not valid TOML"),
+        (["scenario", "show", "nope"], "unknown scenario"),
+    ]
+
+
+def test_bad_input_exit_2_one_line_nothing_left(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    for args, expected in bad_cases(tmp_path):
+        res = runner.invoke(app, args)
+        assert res.exit_code == 2, (args, res.output)
+        assert expected in res.output.replace("\n", " "), (args, res.output)
+        assert "Traceback" not in res.output
+    assert not (tmp_path / "results").exists()
+    assert [p.name for p in (tmp_path / "foreign").iterdir()] == ["notes.txt"]
+
+
+@pytest.mark.parametrize("field", ["dt_s = -1", "[defenders]\ncount = 2\nstart_km = [[60, 50]]"])
+def test_real_process_exit_code(tmp_path, field):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(field)
+    proc = subprocess.run(
+        [sys.executable, "-m", "uavintercept", "run", str(bad)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr
+    assert proc.stderr.strip().count("\n") == 0 and "error:" in proc.stderr
+    assert not (tmp_path / "results").exists()
+
+
+def test_strategies_and_schema():
+    res = runner.invoke(app, ["strategies"])
+    assert res.exit_code == 0 and "direct" in res.output and "pure-pursuit" in res.output
+    res = runner.invoke(app, ["scenario", "schema"])
+    assert json.loads(res.stdout)["title"] == "Scenario"
+    res = runner.invoke(app, ["scenario", "validate", "seed-fig8"])
+    assert res.exit_code == 0 and "ok" in res.output

@@ -1,0 +1,82 @@
+"""Turn-limited motion: the turn limit is never exceeded, agents never leave the region."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from tests.conftest import random_convex_polygon
+from uavintercept.kernels.geom import point_in_convex, wrap_angle
+from uavintercept.kernels.motion import BOUNDARY_CLAMP, BOUNDARY_FORBID, move_batch, turn_toward
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    k=st.integers(3, 9),
+    turn_deg=st.floats(0.5, 90),
+    boundary=st.sampled_from([BOUNDARY_CLAMP, BOUNDARY_FORBID]),
+)
+def test_turn_limit_and_region(seed, k, turn_deg, boundary):
+    rng = np.random.default_rng(seed)
+    region = random_convex_polygon(rng, k)
+    B, N = 8, 5
+    # start inside: random convex combinations of the vertices
+    w = rng.dirichlet(np.ones(len(region)), (B, N))
+    pos = w @ region
+    heading = rng.uniform(-np.pi, np.pi, (B, N))
+    speed = rng.uniform(0.5, 8.0, N)
+    step = np.full(N, math.radians(turn_deg))
+    for _ in range(40):
+        desired = rng.uniform(-np.pi, np.pi, (B, N))
+        new_pos, new_heading = move_batch(
+            pos,
+            heading,
+            np.ones((B, N), bool),
+            desired,
+            speed,
+            step,
+            1.0,
+            region,
+            boundary,
+            np.zeros(B, bool),
+        )
+        turned = np.abs(
+            [
+                [wrap_angle(a - b) for a, b in zip(r1, r0, strict=True)]
+                for r1, r0 in zip(new_heading, heading, strict=True)
+            ]
+        )
+        assert (turned <= step[None, :] + 1e-12).all()
+        for b in range(B):
+            for i in range(N):
+                assert point_in_convex(new_pos[b, i, 0], new_pos[b, i, 1], region, 1e-9)
+        moved = np.linalg.norm(new_pos - pos, axis=-1)
+        assert (moved <= speed[None, :] + 1e-9).all()
+        pos, heading = new_pos, new_heading
+
+
+def test_turn_toward_saturates_and_reaches():
+    assert turn_toward(0.0, 0.05, 0.1) == 0.05
+    assert math.isclose(turn_toward(0.0, 1.0, 0.1), 0.1)
+    assert math.isclose(turn_toward(0.0, -1.0, 0.1), -0.1)
+    # an error of exactly pi turns counter-clockwise, both ways round
+    assert turn_toward(0.0, math.pi, 0.1) > 0
+    assert turn_toward(0.0, -math.pi, 0.1) > 0
+    assert turn_toward(1.0, 2.0, math.inf) == 2.0
+
+
+def test_inactive_and_skipped_do_not_move():
+    region = np.array([[0, 0], [10, 0], [10, 10], [0, 10.0]])
+    pos = np.full((2, 2, 2), 5.0)
+    heading = np.zeros((2, 2))
+    active = np.array([[True, False], [True, True]])
+    skip = np.array([False, True])
+    new_pos, _ = move_batch(
+        pos, heading, active, heading, np.ones(2), np.ones(2), 1.0, region, BOUNDARY_CLAMP, skip
+    )
+    assert new_pos[0, 0, 0] == 6.0
+    assert (new_pos[0, 1] == 5.0).all() and (new_pos[1] == 5.0).all()
