@@ -8,7 +8,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tests.conftest import random_convex_polygon
+from reference.voronoi_oracle import random_convex_region
 from uavintercept.kernels.geom import point_in_convex, wrap_angle
 from uavintercept.kernels.motion import BOUNDARY_CLAMP, BOUNDARY_FORBID, move_batch, turn_toward
 
@@ -16,13 +16,12 @@ from uavintercept.kernels.motion import BOUNDARY_CLAMP, BOUNDARY_FORBID, move_ba
 @settings(max_examples=60, deadline=None)
 @given(
     seed=st.integers(0, 2**32 - 1),
-    k=st.integers(3, 9),
     turn_deg=st.floats(0.5, 90),
     boundary=st.sampled_from([BOUNDARY_CLAMP, BOUNDARY_FORBID]),
 )
-def test_turn_limit_and_region(seed, k, turn_deg, boundary):
+def test_turn_limit_and_region(seed, turn_deg, boundary):
     rng = np.random.default_rng(seed)
-    region = random_convex_polygon(rng, k)
+    region = random_convex_region(rng)
     B, N = 8, 5
     # start inside: random convex combinations of the vertices
     w = rng.dirichlet(np.ones(len(region)), (B, N))

@@ -7,18 +7,18 @@ bearings are degrees counter-clockwise from +x.
 from __future__ import annotations
 
 import math
-from enum import Enum
+from enum import StrEnum
 
 import numpy as np
 
 from uavintercept.kernels.geom import closest_point_on_boundary
-from uavintercept.kernels.polygon import clip_halfplane
+from uavintercept.kernels.polygon import area_centroid, clip_halfplane
 
 ON_BOUNDARY_KM = 1e-6  # SPEC 4.2: an anchor must lie this close to the boundary
 AREA_RTOL = 1e-9  # shares must sum to the region's area to this relative tolerance
 
 
-class TrackDirection(str, Enum):
+class TrackDirection(StrEnum):
     """SPEC 4.4 sweep direction (`search.track_direction`)."""
 
     MIN_WIDTH = "min_width"
@@ -26,13 +26,19 @@ class TrackDirection(str, Enum):
 
 
 def _area(P: np.ndarray) -> float:
-    d = P - P[0]
-    return 0.5 * float(np.sum(d[:, 0] * np.roll(d[:, 1], -1) - np.roll(d[:, 0], -1) * d[:, 1]))
+    return area_centroid(np.ascontiguousarray(P), len(P))[0]
 
 
-def _points(value: object, name: str, shape: tuple[int | None, ...]) -> np.ndarray:
-    arr = np.asarray(value, dtype=float)
-    if arr.ndim != len(shape) or any(s is not None and s != a for s, a in zip(shape, arr.shape)):
+def check_points(value: object, name: str, shape: tuple[int | None, ...]) -> np.ndarray:
+    """Return ``value`` as a finite float64 array of ``shape`` (None = any length).
+
+    Raises:
+        ValueError: naming ``name``, the shape or values found and the shape expected.
+    """
+    arr = np.ascontiguousarray(value, dtype=float)
+    if arr.ndim != len(shape) or any(
+        s is not None and s != a for s, a in zip(shape, arr.shape, strict=True)
+    ):
         want = "(" + ", ".join("n" if s is None else str(s) for s in shape) + ")"
         raise ValueError(f"{name} must have shape {want}, got {arr.shape}")
     if not np.all(np.isfinite(arr)):
@@ -41,7 +47,7 @@ def _points(value: object, name: str, shape: tuple[int | None, ...]) -> np.ndarr
 
 
 def _positive(value: float, name: str) -> float:
-    if not (math.isfinite(value) and value > 0.0):
+    if not (isinstance(value, int | float | np.number) and math.isfinite(value) and value > 0.0):
         raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
     return float(value)
 
@@ -54,7 +60,7 @@ def check_convex_polygon(vertices: object, name: str = "region_vertices") -> np.
             coincident consecutive vertices, zero area, clockwise order, or is not convex
             (collinear vertices are allowed).
     """
-    P = _points(vertices, name, (None, 2))
+    P = check_points(vertices, name, (None, 2))
     if P.shape[0] < 3:
         raise ValueError(f"{name} needs at least 3 vertices, got {P.shape[0]}")
     scale = float(np.max(np.abs(P - P.mean(axis=0)))) or 1.0
@@ -113,7 +119,7 @@ def search_region(
         (K', 2) CCW vertices of S, starting at C_lo when C_lo lies in D.
     """
     D = check_convex_polygon(region_vertices, "region_vertices")
-    O = _points(center_xy, "center_xy", (2,))
+    O = check_points(center_xy, "center_xy", (2,))
     R = _positive(radius_km, "radius_km")
     _check_bearings(bearing_lo_deg, bearing_hi_deg)
     e_lo, e_hi = _unit(bearing_lo_deg), _unit(bearing_hi_deg)
@@ -136,7 +142,7 @@ def chord_anchors(
     Returns:
         (count, 2) anchor positions (km), the first nearest C_lo.
     """
-    O = _points(center_xy, "center_xy", (2,))
+    O = check_points(center_xy, "center_xy", (2,))
     R = _positive(radius_km, "radius_km")
     _check_bearings(bearing_lo_deg, bearing_hi_deg)
     if not isinstance(count, int | np.integer) or count < 1:
@@ -157,52 +163,42 @@ def project_to_boundary(region_vertices: object, points_xy: object) -> np.ndarra
         (P, 2) boundary points (km).
     """
     D = check_convex_polygon(region_vertices, "region_vertices")
-    pts = _points(points_xy, "points_xy", (None, 2))
+    pts = check_points(points_xy, "points_xy", (None, 2))
     return np.array([closest_point_on_boundary(x, y, D) for x, y in pts]).reshape(-1, 2)
 
 
-# ---- SPEC 4.3 DIVIDE: boundary positions are arclength parameters t (unrolled past 1 lap)
+# SPEC 4.3 DIVIDE. A boundary position t = k + f is the point at fraction f of edge k
+# (k = 0..K-1), unrolled past one lap (t in [0, 2K)); vertex k sits at every t = k (mod K).
 
 
-def _arclength(P: np.ndarray) -> tuple[np.ndarray, float]:
+def _at(P: np.ndarray, t: float) -> np.ndarray:
+    k = math.floor(t)
+    return P[k % len(P)] + (t - k) * (P[(k + 1) % len(P)] - P[k % len(P)])
+
+
+def _param(P: np.ndarray, x: np.ndarray) -> float:
     e = np.roll(P, -1, axis=0) - P
-    cum = np.concatenate([[0.0], np.cumsum(np.hypot(e[:, 0], e[:, 1]))])
-    return cum[:-1], float(cum[-1])
+    f = np.clip(np.sum((x - P) * e, axis=1) / np.sum(e * e, axis=1), 0.0, 1.0)
+    k = int(np.argmin(np.hypot(*(P + f[:, None] * e - x).T)))
+    return (k + float(f[k])) % len(P)
 
 
-def _at(P: np.ndarray, cum: np.ndarray, per: float, t: float) -> np.ndarray:
-    t = t % per
-    k = min(int(np.searchsorted(cum, t, side="right")) - 1, len(P) - 1)
-    q = P[(k + 1) % len(P)]
-    nxt = cum[k + 1] if k + 1 < len(P) else per
-    return P[k] + (t - cum[k]) / (nxt - cum[k]) * (q - P[k])
-
-
-def _param(P: np.ndarray, cum: np.ndarray, per: float, x: np.ndarray) -> float:
-    e = np.roll(P, -1, axis=0) - P
-    s = np.clip(np.sum((x - P) * e, axis=1) / np.sum(e * e, axis=1), 0.0, 1.0)
-    d = np.hypot(*(P + s[:, None] * e - x).T)
-    k = int(np.argmin(d))
-    return float(cum[k] + s[k] * (per - cum[k] if k + 1 == len(P) else cum[k + 1] - cum[k]))
-
-
-def _vertex_params(cum: np.ndarray, per: float, ta: float, tb: float) -> np.ndarray:
-    ts = np.concatenate([cum + j * per for j in range(int(ta // per), int(tb // per) + 1)])
-    return ts[(ts > ta) & (ts < tb)]
-
-
-def _arc_polygon(P: np.ndarray, cum: np.ndarray, per: float, ta: float, tb: float) -> np.ndarray:
+def _arc(P: np.ndarray, ta: float, tb: float) -> np.ndarray:
     """Polygon of the CCW boundary arc ta -> tb closed by the chord (the region of F)."""
-    ts = np.concatenate([[ta], _vertex_params(cum, per, ta, tb), [tb]])
-    Q = np.array([_at(P, cum, per, t) for t in ts])
+    ts = [ta, *range(math.floor(ta) + 1, math.ceil(tb)), tb]
+    Q = np.array([_at(P, t) for t in ts])
     keep = np.hypot(*(Q - np.roll(Q, 1, axis=0)).T) > 1e-12 * (1.0 + np.abs(Q).max())
     return Q[keep] if keep.sum() >= 3 else Q
 
 
-def _solve(P: np.ndarray, cum: np.ndarray, per: float, ta: float, lo: float, hi: float, req: float):
-    """Closed form for F(ta, y) = req, y in [lo, hi]: F is linear in y on each edge (SPEC 4.3)."""
-    ts = np.concatenate([[lo], _vertex_params(cum, per, lo, hi), [hi]])
-    F = [_area(_arc_polygon(P, cum, per, ta, t)) if t > ta else 0.0 for t in ts]
+def _enclosed(P: np.ndarray, ta: float, tb: float) -> float:
+    return _area(_arc(P, ta, tb)) if tb > ta else 0.0
+
+
+def _solve(P: np.ndarray, ta: float, lo: float, hi: float, req: float) -> float:
+    """y in [lo, hi] with F(ta, y) = req; closed form, F is linear in y on one edge."""
+    ts = [lo, *range(math.floor(lo) + 1, math.ceil(hi)), hi]
+    F = [_enclosed(P, ta, t) for t in ts]
     for j in range(len(ts) - 1):
         if F[j + 1] >= req:
             frac = (req - F[j]) / (F[j + 1] - F[j]) if F[j + 1] > F[j] else 1.0
@@ -211,35 +207,25 @@ def _solve(P: np.ndarray, cum: np.ndarray, per: float, ta: float, lo: float, hi:
 
 
 def _divide(P: np.ndarray, sites: np.ndarray, areas: np.ndarray) -> list[np.ndarray]:
-    n = len(sites)
+    n, K, total = len(sites), len(P), _area(P)
     if n == 1:
         return [P]
-    cum, per = _arclength(P)
-    order = np.argsort([_param(P, cum, per, s) for s in sites], kind="stable")
-    t = np.array([_param(P, cum, per, s) for s in sites[order]])
-    a = areas[order].copy()
-    a[-1] = _area(P) - a[:-1].sum()  # renormalise: kills round-off drift
-    rest = _area(P) - (_area(_arc_polygon(P, cum, per, t[0], t[-1])) if t[-1] > t[0] else 0.0)
-    if rest <= a[-1]:  # case A: cut from s_1
-        for k in range(1, n):
-            req = a[:k].sum()
-            if t[k] > t[0] and _area(_arc_polygon(P, cum, per, t[0], t[k])) >= req:
-                y = _solve(P, cum, per, t[0], t[k - 1], t[k], req)
-                right = _arc_polygon(P, cum, per, t[0], y)
-                left = _arc_polygon(P, cum, per, y, t[0] + per)
-                split = (np.arange(k), np.arange(k, n))
-                break
-        else:
-            raise AssertionError("DIVIDE case A found no root")  # unreachable (SPEC 4.3 proof)
+    params = np.array([_param(P, s) for s in sites])
+    order = np.argsort(params, kind="stable")  # CCW from vertex 0; s_1 = order[0]
+    areas = areas.copy()
+    areas[order[-1]] = total - areas[order[:-1]].sum()  # renormalise: kills round-off drift
+    t, a = params[order], areas[order]
+    if total - _enclosed(P, t[0], t[-1]) <= a[-1]:  # case A: cut from s_1
+        k = next((k for k in range(1, n) if _enclosed(P, t[0], t[k]) >= a[:k].sum()), n - 1)
+        y = _solve(P, t[0], t[k - 1], t[k], a[:k].sum())
+        parts = [(_arc(P, t[0], y), order[:k]), (_arc(P, y, t[0] + K), order[k:])]
     else:  # case B: carve out the last site alone
-        z = _solve(P, cum, per, t[-1], t[-1], t[0] + per, a[-1])
-        right = _arc_polygon(P, cum, per, t[-1], z)
-        left = _arc_polygon(P, cum, per, z, t[-1] + per)
-        split = (np.array([n - 1]), np.arange(n - 1))
+        z = _solve(P, t[-1], t[-1], t[0] + K, a[-1])
+        parts = [(_arc(P, t[-1], z), order[-1:]), (_arc(P, z, t[-1] + K), order[:-1])]
     pieces: list[np.ndarray] = [P] * n
-    for poly, idx in zip((right, left), split):
-        for j, piece in zip(idx, _divide(poly, sites[order][idx], a[idx])):
-            pieces[order[j]] = piece
+    for poly, idx in parts:
+        for j, piece in zip(idx, _divide(poly, sites[idx], areas[idx]), strict=True):
+            pieces[j] = piece
     return pieces
 
 
@@ -271,12 +257,12 @@ def anchored_partition(
             a non-positive share or shares that do not add up.
     """
     P = check_convex_polygon(region_vertices, "region_vertices")
-    sites = _points(anchors_xy, "anchors_xy", (None, 2))
-    a = _points(areas, "areas", (len(sites),))
+    sites = check_points(anchors_xy, "anchors_xy", (None, 2))
+    a = check_points(areas, "areas", (len(sites),))
     if len(sites) == 0:
         raise ValueError("anchors_xy must hold at least one anchor")
     snapped = project_to_boundary(P, sites)
-    for i, (s, q) in enumerate(zip(sites, snapped)):
+    for i, (s, q) in enumerate(zip(sites, snapped, strict=True)):
         dist = float(np.hypot(*(s - q)))
         if dist > ON_BOUNDARY_KM:
             raise ValueError(
@@ -306,16 +292,28 @@ def _track_direction(Q: np.ndarray, mode: TrackDirection, axis_deg: float | None
     raise ValueError(f"unknown track direction {mode!r}")
 
 
-def _chord(Q: np.ndarray, nrm: np.ndarray, d: np.ndarray, level: float) -> np.ndarray:
+def _track(Q: np.ndarray, nrm: np.ndarray, d: np.ndarray, level: float, W: float) -> np.ndarray:
+    """Chord of Q on the line nrm.q = level, plus end legs along the boundary to the extreme
+    points (along d) of Q within the swath strip |nrm.q - level| <= W/2, which puts every
+    point of that strip within W/2 of the polyline."""
     g = Q @ nrm - level
     gn, Qn = np.roll(g, -1), np.roll(Q, -1, axis=0)
-    pts = [Q[g == 0.0]]
     cut = g * gn < 0.0
     t = g[cut] / (g[cut] - gn[cut])
-    pts.append(Q[cut] + t[:, None] * (Qn[cut] - Q[cut]))
-    pts = np.concatenate(pts)
+    pts = np.concatenate([Q[g == 0.0], Q[cut] + t[:, None] * (Qn[cut] - Q[cut])])
     s = pts @ d
-    return np.array([pts[np.argmin(s)], pts[np.argmax(s)]])
+    chord = [pts[np.argmin(s)], pts[np.argmax(s)]]
+    strip = _clip(_clip(Q, nrm, level + 0.5 * W), -nrm, -(level - 0.5 * W))
+    ss, lat = strip @ d, np.abs(strip @ nrm - level)
+    tol = 1e-9 * (1.0 + float(np.abs(Q).max()))
+    first = strip[np.argmin(np.where(ss <= ss.min() + tol, lat, np.inf))]  # nearest the line
+    last = strip[np.argmin(np.where(ss >= ss.max() - tol, lat, np.inf))]
+    wps = chord.copy()
+    if np.hypot(*(first - chord[0])) > tol:
+        wps.insert(0, first)
+    if np.hypot(*(last - chord[1])) > tol:
+        wps.append(last)
+    return np.array(wps)
 
 
 def sweep_path(
@@ -329,9 +327,10 @@ def sweep_path(
 ) -> np.ndarray:
     """SPEC 4.4 boustrophedon waypoints covering a convex piece.
 
-    Tracks are chords of the piece at offsets W/2, 3W/2, ... from its supporting line
-    (the last clamped to w - W/2; a piece narrower than W gets one track at w/2). The
-    first track is the outermost one with the endpoint nearest the anchor, entered there.
+    Tracks are chords of the piece at offsets W/2, 3W/2, ... from its supporting line (the
+    last clamped to w - W/2; a piece narrower than W gets one track at w/2). Each chord gets
+    short end legs along the boundary to the extreme points of its swath strip, so that
+    slanted ends are covered. The path starts at the outer track end nearest the anchor.
 
     Args:
         piece_vertices: (K, 2) convex CCW piece (km).
@@ -339,15 +338,16 @@ def sweep_path(
         swath_km: swath width W (km), > 0.
         direction: ``"min_width"`` (tracks parallel to the edge of minimum width) or
             ``"cross_threat_axis"`` (tracks perpendicular to the threat axis).
-        center_xy: (2,) centre O (km); for ``cross_threat_axis`` the axis is the bearing
-            from O to the piece's centroid.
+        center_xy: (2,) centre O (km); for ``cross_threat_axis`` the threat axis is the
+            bearing from O to the piece's centroid.
         threat_axis_deg: explicit threat-axis bearing (deg), instead of ``center_xy``.
 
     Returns:
-        (2 n_tracks, 2) waypoints (km): entry and exit of each track in flying order.
+        (n_wp, 2) waypoints (km) in flying order; the caller flies the anchor to the first
+        one, and after the last flies the pattern in reverse (SPEC 4.4 ordering).
     """
     Q = check_convex_polygon(piece_vertices, "piece_vertices")
-    anchor = _points(anchor_xy, "anchor_xy", (2,))
+    anchor = check_points(anchor_xy, "anchor_xy", (2,))
     W = _positive(swath_km, "swath_km")
     try:
         mode = TrackDirection(direction)
@@ -357,31 +357,28 @@ def sweep_path(
     if mode is TrackDirection.CROSS_THREAT_AXIS:
         if (center_xy is None) == (threat_axis_deg is None):
             raise ValueError("cross_threat_axis needs exactly one of center_xy, threat_axis_deg")
+        if threat_axis_deg is not None and not math.isfinite(threat_axis_deg):
+            raise ValueError(f"threat_axis_deg must be a finite bearing, got {threat_axis_deg!r}")
         if threat_axis_deg is None:
-            dx, dy = _centroid(Q) - _points(center_xy, "center_xy", (2,))
-            threat_axis_deg = math.degrees(math.atan2(dy, dx))
+            _, cx, cy = area_centroid(Q, len(Q))
+            ox, oy = check_points(center_xy, "center_xy", (2,))
+            threat_axis_deg = math.degrees(math.atan2(cy - oy, cx - ox))
     d = _track_direction(Q, mode, threat_axis_deg)
     nrm = np.array([-d[1], d[0]])
     h = Q @ nrm
     w = float(h.max() - h.min())
     n_tr = max(1, math.ceil(w / W - 1e-9))
     offsets = [0.5 * w] if n_tr == 1 else [min((k + 0.5) * W, w - 0.5 * W) for k in range(n_tr)]
-    tracks = [_chord(Q, nrm, d, h.min() + o) for o in offsets]
-    ends = np.array([tracks[0], tracks[-1]])  # (2 tracks, 2 ends, 2)
-    first, side = np.unravel_index(np.argmin(np.hypot(*(ends - anchor).T).T), (2, 2))
-    if first == 1:
-        tracks = tracks[::-1]
+    tracks = [_track(Q, nrm, d, h.min() + o, W) for o in offsets]
+    ends = np.array([tracks[0][0], tracks[0][-1], tracks[-1][0], tracks[-1][-1]])
+    first = int(np.argmin(np.hypot(*(ends - anchor).T)))  # SPEC 4.4: start nearest the anchor
+    tracks = tracks if first < 2 else tracks[::-1]
+    forward = first % 2 == 0
     wps = []
-    for tr in tracks:
-        wps += [tr[side], tr[1 - side]]
-        side = 1 - side
-    return np.array(wps)
-
-
-def _centroid(Q: np.ndarray) -> np.ndarray:
-    Qn = np.roll(Q, -1, axis=0)
-    w = Q[:, 0] * Qn[:, 1] - Qn[:, 0] * Q[:, 1]
-    return np.sum((Q + Qn) * w[:, None], axis=0) / (3.0 * w.sum())
+    for tr in tracks:  # boustrophedon: alternate the flying direction
+        wps.append(tr if forward else tr[::-1])
+        forward = not forward
+    return np.concatenate(wps)
 
 
 def coverage(piece_vertices: object, path_xy: object, swath_km: float, grid_km: float) -> float:
@@ -397,7 +394,7 @@ def coverage(piece_vertices: object, path_xy: object, swath_km: float, grid_km: 
         Covered fraction in [0, 1].
     """
     Q = check_convex_polygon(piece_vertices, "piece_vertices")
-    path = _points(path_xy, "path_xy", (None, 2))
+    path = check_points(path_xy, "path_xy", (None, 2))
     W = _positive(swath_km, "swath_km")
     g = _positive(grid_km, "grid_km")
     if len(path) == 0:

@@ -1,0 +1,269 @@
+"""Voronoi cells clipped to the convex region, by half-plane clipping (SPEC 2.1, 2.2, 2.7, 10.1).
+
+V_a = D ∩ ⋂_i {q : (q - m_i).(x_i - x_a) <= 0}, m_i = (x_a + x_i)/2, built by successive
+Sutherland-Hodgman clips of the region D (no scipy). A cell is a padded ``(K + P, 2)`` buffer
+plus a vertex count (K region vertices, P other generators).
+
+Shared edge with generator i: the cell vertices within ``ON_EDGE_KM`` of the bisector of
+x_a and x_i; b1 and b2 are the extreme ones along t_i = perp(x_i - x_a) (b1 the smallest
+t_i-coordinate, t_i the CCW rotation of x_i - x_a by 90 deg). L_i = |b2 - b1|,
+M_i = (b1 + b2)/2; i is a Voronoi neighbour iff L_i > min_edge_km. Non-neighbours (and
+coincident, inactive or skipped generators) get L_i = 0 and b1 = b2 = M_i = nan.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from uavintercept.kernels.geom import project_to_convex
+from uavintercept.kernels.polygon import area_centroid, clip_halfplane, closest_point_convex
+
+# SPEC 2.7: generators closer than this (km) to the site are skipped.
+COINCIDENT_KM = 1e-9
+# A cell vertex within this distance (km) of a bisector lies on that bisector (SPEC 2.1).
+ON_EDGE_KM = 1e-9
+# SPEC 0.5 geometry.min_edge_km: default neighbour threshold eps_len.
+MIN_EDGE_KM = 1e-6
+
+
+@njit(cache=True)
+def clip_cell(
+    sx: float, sy: float, gens: np.ndarray, gen_active: np.ndarray, region: np.ndarray
+) -> tuple[np.ndarray, int]:
+    """Voronoi cell of the site (sx, sy) w.r.t. the active generators, inside ``region``.
+
+    The site is used as given (callers clamp it into the region first, SPEC 2.7).
+
+    Args:
+        sx, sy: site position (km).
+        gens: (P, 2) float64 other generators.
+        gen_active: (P,) bool; inactive generators are ignored.
+        region: (K, 2) float64 convex CCW region.
+
+    Returns:
+        ``(cell, count)``: cell is a (K + P, 2) padded CCW polygon.
+    """
+    K = region.shape[0]
+    P = gens.shape[0]
+    cap = K + P
+    cur = np.zeros((cap, 2))
+    nxt = np.zeros((cap, 2))
+    cur[:K] = region
+    n = K
+    for i in range(P):
+        if not gen_active[i]:
+            continue
+        ax = gens[i, 0] - sx
+        ay = gens[i, 1] - sy
+        if math.hypot(ax, ay) < COINCIDENT_KM:  # SPEC 2.7: skip that bisector
+            continue
+        c = ax * 0.5 * (sx + gens[i, 0]) + ay * 0.5 * (sy + gens[i, 1])  # a.m_i
+        n = clip_halfplane(cur, n, ax, ay, c, nxt)
+        cur, nxt = nxt, cur
+    return cur, n
+
+
+@njit(cache=True)
+def shared_edge(
+    cell: np.ndarray, n: int, sx: float, sy: float, gx: float, gy: float
+) -> tuple[float, float, float, float, float]:
+    """Shared edge of the cell of (sx, sy) with the generator (gx, gy) (SPEC 2.1).
+
+    Args:
+        cell: (Kmax, 2) float64 padded cell of the site, count ``n``.
+        sx, sy: the cell's site (km); gx, gy: the other generator (km).
+
+    Returns:
+        ``(b1x, b1y, b2x, b2y, length)``: extreme cell vertices on the bisector along
+        t = perp(g - s); all nan with length 0 when no vertex lies on it or the generator
+        coincides with the site. Length is not thresholded here.
+    """
+    ax = gx - sx
+    ay = gy - sy
+    d = math.hypot(ax, ay)
+    if d < COINCIDENT_KM or n == 0:
+        return np.nan, np.nan, np.nan, np.nan, 0.0
+    ux, uy = ax / d, ay / d
+    mx, my = 0.5 * (sx + gx), 0.5 * (sy + gy)
+    lo = np.inf
+    hi = -np.inf
+    for k in range(n):
+        rx = cell[k, 0] - mx
+        ry = cell[k, 1] - my
+        if abs(ux * rx + uy * ry) <= ON_EDGE_KM:
+            tau = -uy * rx + ux * ry  # coordinate along t = (-u_y, u_x)
+            lo = min(lo, tau)
+            hi = max(hi, tau)
+    if lo > hi:
+        return np.nan, np.nan, np.nan, np.nan, 0.0
+    return mx - uy * lo, my + ux * lo, mx - uy * hi, my + ux * hi, hi - lo
+
+
+@njit(cache=True)
+def site_cell(
+    site: np.ndarray,
+    others: np.ndarray,
+    others_active: np.ndarray,
+    region: np.ndarray,
+    min_edge_km: float,
+) -> tuple[np.ndarray, int, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """One site's clipped Voronoi cell and its shared edges (SPEC 2.1, 2.7).
+
+    Args:
+        site: (2,) float64 site (km); clamped into ``region`` first (SPEC 2.7).
+        others: (P, 2) float64 other generators (km).
+        others_active: (P,) bool mask of the generators that take part.
+        region: (K, 2) float64 convex CCW region.
+        min_edge_km: neighbour threshold eps_len (km), e.g. ``MIN_EDGE_KM``.
+
+    Returns:
+        ``(cell (K+P, 2), count, b1 (P, 2), b2 (P, 2), edge_len (P,), edge_mid (P, 2))``;
+        non-neighbours have edge_len 0 and nan b1, b2, edge_mid.
+    """
+    sx, sy = project_to_convex(site[0], site[1], region)
+    cell, n = clip_cell(sx, sy, others, others_active, region)
+    P = others.shape[0]
+    b1 = np.full((P, 2), np.nan)
+    b2 = np.full((P, 2), np.nan)
+    length = np.zeros(P)
+    mid = np.full((P, 2), np.nan)
+    for i in range(P):
+        if not others_active[i]:
+            continue
+        e1x, e1y, e2x, e2y, L = shared_edge(cell, n, sx, sy, others[i, 0], others[i, 1])
+        if min_edge_km < L:
+            b1[i, 0], b1[i, 1], b2[i, 0], b2[i, 1] = e1x, e1y, e2x, e2y
+            length[i] = L
+            mid[i, 0], mid[i, 1] = 0.5 * (e1x + e2x), 0.5 * (e1y + e2y)
+    return cell, n, b1, b2, length, mid
+
+
+@njit(cache=True, parallel=True)
+def attacker_cells_batch(
+    att_pos: np.ndarray,
+    att_active: np.ndarray,
+    def_pos: np.ndarray,
+    def_active: np.ndarray,
+    region: np.ndarray,
+    center: np.ndarray,
+    min_edge_km: float,
+    skip: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Every active attacker's cell, shared edges with defenders, area and I* (SPEC 2.1, 2.4, 10.1).
+
+    Generators of attacker m: all active defenders and all other active attackers. Every
+    attacker is clamped into the region first (SPEC 2.7), as a site and as a generator.
+
+    Args:
+        att_pos: (B, M, 2) float64 attacker positions (km).
+        att_active: (B, M) bool.
+        def_pos: (B, N, 2) float64 defender positions (km).
+        def_active: (B, N) bool.
+        region: (K, 2) float64 convex CCW region D.
+        center: (2,) float64 centre O of the protected area (km).
+        min_edge_km: neighbour threshold eps_len (km).
+        skip: (B,) bool; episodes to leave untouched (e.g. finished ones).
+
+    Returns:
+        ``(cells (B, M, K+N+M, 2), counts (B, M) int64, edge_mid (B, M, N, 2),
+        edge_len (B, M, N), area (B, M), critical (B, M, 2))``. Inactive attackers and skipped
+        episodes: count 0, zero cell, area 0, critical nan, edge_len 0, edge_mid nan.
+        critical is I* = argmin over V_m of |q - O| (O itself when O lies in V_m).
+    """
+    B, M = att_active.shape
+    N = def_active.shape[1]
+    K = region.shape[0]
+    cells = np.zeros((B, M, K + N + M, 2))
+    counts = np.zeros((B, M), dtype=np.int64)
+    edge_mid = np.full((B, M, N, 2), np.nan)
+    edge_len = np.zeros((B, M, N))
+    area = np.zeros((B, M))
+    critical = np.full((B, M, 2), np.nan)
+    for b in prange(B):
+        if skip[b]:
+            continue
+        gens = np.empty((N + M, 2))
+        gen_active = np.empty(N + M, dtype=np.bool_)
+        gens[:N] = def_pos[b]
+        gen_active[:N] = def_active[b]
+        for j in range(M):  # SPEC 2.7: attackers clamped into D, as sites and as generators
+            gens[N + j, 0], gens[N + j, 1] = project_to_convex(
+                att_pos[b, j, 0], att_pos[b, j, 1], region
+            )
+        for m in range(M):
+            if not att_active[b, m]:
+                continue
+            gen_active[N:] = att_active[b]
+            gen_active[N + m] = False  # not its own generator
+            sx, sy = gens[N + m, 0], gens[N + m, 1]
+            cell, n = clip_cell(sx, sy, gens, gen_active, region)
+            cells[b, m, :n] = cell[:n]
+            counts[b, m] = n
+            area[b, m] = area_centroid(cell, n)[0]
+            critical[b, m, 0], critical[b, m, 1] = closest_point_convex(
+                center[0], center[1], cell, n
+            )
+            for i in range(N):
+                if not def_active[b, i]:
+                    continue
+                e1x, e1y, e2x, e2y, L = shared_edge(cell, n, sx, sy, gens[i, 0], gens[i, 1])
+                if min_edge_km < L:
+                    edge_len[b, m, i] = L
+                    edge_mid[b, m, i, 0] = 0.5 * (e1x + e2x)
+                    edge_mid[b, m, i, 1] = 0.5 * (e1y + e2y)
+    return cells, counts, edge_mid, edge_len, area, critical
+
+
+@njit(cache=True)
+def area_gradients(
+    site: np.ndarray, others: np.ndarray, edge_len: np.ndarray, edge_mid: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """SPEC 2.2: dA/dx_i for every generator i and dA/dx_a for the site.
+
+    Args:
+        site: (2,) float64 site x_a (km), as used for the cell (clamped).
+        others: (P, 2) float64 generators x_i (km).
+        edge_len: (P,) float64 shared-edge lengths L_i (0 for non-neighbours).
+        edge_mid: (P, 2) float64 shared-edge midpoints M_i.
+
+    Returns:
+        ``(dA_dxi (P, 2), dA_dxa (2,))`` in km (km^2 per km).
+        dA/dx_i = -(L_i/|x_i - x_a|)(M_i - x_i); dA/dx_a = sum_i (L_i/|x_i - x_a|)(M_i - x_a).
+    """
+    P = others.shape[0]
+    d_i = np.zeros((P, 2))
+    d_a = np.zeros(2)
+    for i in range(P):
+        if edge_len[i] <= 0.0:
+            continue
+        w = edge_len[i] / math.hypot(others[i, 0] - site[0], others[i, 1] - site[1])
+        for k in range(2):
+            d_i[i, k] = -w * (edge_mid[i, k] - others[i, k])
+            d_a[k] += w * (edge_mid[i, k] - site[k])
+    return d_i, d_a
+
+
+@njit(cache=True)
+def area_rate(
+    site: np.ndarray,
+    others: np.ndarray,
+    u_site: np.ndarray,
+    u_others: np.ndarray,
+    edge_len: np.ndarray,
+    edge_mid: np.ndarray,
+) -> float:
+    """SPEC 2.2: dA/dt = sum_i (L_i/|x_i - x_a|)[(M_i - x_a).u_a - (M_i - x_i).u_i] (km^2/s).
+
+    Args:
+        site: (2,) site x_a; others: (P, 2) generators x_i (km).
+        u_site: (2,) site velocity u_a; u_others: (P, 2) velocities u_i (km/s).
+        edge_len: (P,) L_i (0 for non-neighbours); edge_mid: (P, 2) M_i.
+    """
+    d_i, d_a = area_gradients(site, others, edge_len, edge_mid)
+    rate = d_a[0] * u_site[0] + d_a[1] * u_site[1]
+    for i in range(others.shape[0]):
+        rate += d_i[i, 0] * u_others[i, 0] + d_i[i, 1] * u_others[i, 1]
+    return rate
