@@ -8,9 +8,10 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from reference.voronoi_oracle import random_convex_region
 from uavintercept.kernels.geom import point_in_convex, wrap_angle
 from uavintercept.kernels.motion import BOUNDARY_CLAMP, BOUNDARY_FORBID, move_batch, turn_toward
+
+from reference.voronoi_oracle import random_convex_region
 
 
 @settings(max_examples=60, deadline=None)

@@ -7,7 +7,6 @@ import math
 import numpy as np
 import pytest
 import shapely
-from reference.voronoi_oracle import random_convex_region
 from shapely.geometry import Point, Polygon
 
 from uavintercept.geometry import (
@@ -20,6 +19,8 @@ from uavintercept.geometry import (
 )
 from uavintercept.kernels.geom import point_in_convex
 from uavintercept.partition import check_convex_polygon
+
+from reference.voronoi_oracle import random_convex_region
 
 SQUARE = np.array([[0.0, 0.0], [200.0, 0.0], [200.0, 200.0], [0.0, 200.0]])
 O, R_E, W = (40.0, 40.0), 25.0, 34.64

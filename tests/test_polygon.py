@@ -7,7 +7,6 @@ import math
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from reference.voronoi_oracle import random_convex_region
 from shapely.geometry import LineString, Point, Polygon
 from shapely.ops import nearest_points
 
@@ -18,6 +17,8 @@ from uavintercept.kernels.polygon import (
     clip_segment_to_disk,
     closest_point_convex,
 )
+
+from reference.voronoi_oracle import random_convex_region
 
 
 def _halfplane_polygon(a: np.ndarray, c: float, big: float = 1e4) -> Polygon:

@@ -8,11 +8,6 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from reference.voronoi_oracle import (
-    random_convex_region,
-    random_interior_points,
-    voronoi_cells_oracle,
-)
 from shapely.geometry import Polygon
 
 from uavintercept.geometry import voronoi_cell
@@ -24,6 +19,12 @@ from uavintercept.kernels.voronoi import (
     area_rate,
     attacker_cells_batch,
     site_cell,
+)
+
+from reference.voronoi_oracle import (
+    random_convex_region,
+    random_interior_points,
+    voronoi_cells_oracle,
 )
 
 
