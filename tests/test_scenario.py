@@ -39,9 +39,16 @@ strategy = "direct"
 def test_issue_layout_loads_and_matches_preset(fig8):
     s = Scenario.from_toml(ISSUE_TOML)
     assert s.defenders.count == 4 and s.attackers.start_km == [(180.0, 80.0)]
-    assert s.model_dump(exclude={"defenders": {"strategy"}}) == fig8.model_dump(
-        exclude={"defenders": {"strategy"}}
+    assert s.defenders.strategy == "pure-pursuit" and s.attackers.strategy == "direct"
+    # the preset is the same case with the study's strategies and headings from the search
+    same = s.replace(
+        **{
+            "defenders.strategy": "voronoi-defense",
+            "attackers.strategy": "vo-evasion",
+            "defenders.start_heading_deg": None,
+        }
     )
+    assert same == fig8
 
 
 @pytest.mark.parametrize("name", preset_names())

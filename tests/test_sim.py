@@ -77,7 +77,7 @@ def test_timeout_and_breach(fig8):
     assert row["outcome"] == "timeout" and row["end_time_s"] == pytest.approx(50.0)
     # defenders that cannot see: the attacker flies straight in and breaches
     blind = fig8.replace(**{"defenders.sensor": {"range_km": 0.01, "half_angle_deg": 1.0}})
-    row = simulate(blind).episodes.iloc[0]
+    row = simulate(blind, defenders="pure-pursuit", attacker="direct").episodes.iloc[0]
     dist = np.hypot(180 - 40, 80 - 40) - 25
     assert row["outcome"] == "breached"
     assert row["end_time_s"] == pytest.approx(dist / 0.3063, abs=1e-6)
@@ -91,7 +91,7 @@ def test_breach_not_ending_play(fig8):
             "t_max_s": 600.0,
         }
     )
-    r = simulate(blind)
+    r = simulate(blind, defenders="pure-pursuit", attacker="direct")
     assert r.episodes.iloc[0]["outcome"] == "timeout"
     assert r.attackers.iloc[0]["breach_time_s"] == pytest.approx(
         (np.hypot(140, 40) - 25) / 0.3063, abs=1e-6

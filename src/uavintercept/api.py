@@ -12,6 +12,7 @@ from uavintercept.params import GameParams
 from uavintercept.results import Results, tables_from_rollout
 from uavintercept.scenario import Scenario, ScenarioError
 from uavintercept.sim import rollout
+from uavintercept.state import GameState
 from uavintercept.strategies import build_strategy
 from uavintercept.trajectory import Recorder, Trajectories
 
@@ -79,6 +80,7 @@ def simulate(
     chunks = [ids[k : k + batch_size] for k in range(0, episodes, batch_size)]
     for chunk in chunks:
         state, rngs = initial_state(params, chunk, total, seed)
+        state = strategy_headings(params, state, strat_d, strat_a)
         rows = np.flatnonzero(np.isin(chunk, wanted))
         recorder = (
             Recorder(rows, chunk[rows], strat_d.record, strat_a.record) if len(rows) else None
@@ -107,6 +109,18 @@ def simulate(
         wall_s=time.perf_counter() - started,
         agent_steps=agent_steps,
     )
+
+
+def strategy_headings(params: GameParams, state: GameState, strat_d, strat_a) -> GameState:
+    """Start headings chosen by a strategy (``initial_headings``) where the scenario gives none."""
+    teams = {}
+    for name, strat in (("defenders", strat_d), ("attackers", strat_a)):
+        team = getattr(state, name)
+        chooser = getattr(strat, "initial_headings", None)
+        if chooser is not None and getattr(params.scenario, name).start_heading_deg is None:
+            team = team._replace(heading=np.ascontiguousarray(chooser(params, state), np.float64))
+        teams[name] = team
+    return state._replace(**teams)
 
 
 def _recorded(record: int | list[int] | None, ids: np.ndarray) -> np.ndarray:

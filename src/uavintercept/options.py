@@ -57,10 +57,13 @@ class GuardMode(StrEnum):
 
 
 class SearchRegion(StrEnum):
-    """Which region the defenders search before detection (SPEC 4(c)-1)."""
+    """Which region the defenders search before detection (SPEC 4(c)-1).
+
+    SPEC's non-convex alternative D minus E is not offered: the anchored division here is the
+    convex algorithm of SPEC 4.3.
+    """
 
     SECTOR = "sector"
-    COMPLEMENT = "complement"
     WHOLE = "whole"
     POLYGON = "polygon"  # search.polygon_km, given by the user
 

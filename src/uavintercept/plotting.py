@@ -17,6 +17,14 @@ from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Circle, Polygon, Wedge  # noqa: E402
 
+from uavintercept.overlays import (  # noqa: E402
+    CASE_NAMES,
+    draw_attacker_cell,
+    draw_division,
+    draw_evasion,
+    evasion_moments,
+    first_tracked_step,
+)
 from uavintercept.scenario import Scenario  # noqa: E402
 from uavintercept.strategies.base import RoleCode  # noqa: E402
 from uavintercept.trajectory import Trajectories  # noqa: E402
@@ -175,25 +183,68 @@ def legend(ax, roles: list[RoleCode]) -> None:
     """Legend with the role colours that appear, the attacker and the marks."""
     handles = [Line2D([], [], color=ROLE_COLORS[r], lw=2, label=ROLE_LABELS[r]) for r in roles]
     handles.append(Line2D([], [], color=ATTACKER_COLOR, ls="--", label="attacker"))
-    handles += [h for h in ax.get_legend_handles_labels()[0] if isinstance(h, Line2D)]
+    handles += [
+        h
+        for h in ax.get_legend_handles_labels()[0]
+        if isinstance(h, Line2D) or "Voronoi" in h.get_label()
+    ]
+    if any(isinstance(p, Polygon) and p.get_linestyle() == ":" for p in ax.patches):
+        handles.append(Line2D([], [], color="#e6b800", ls=":", label="search division"))
     ax.legend(handles=handles, loc="upper left", fontsize=7, framealpha=0.85)
+
+
+def draw_evasion_zoom(
+    ax, traj: Trajectories, scenario: Scenario, episode: int, k: int, half_km: float = 25.0
+) -> None:
+    """A close-up of one evasion: positions, fans, threat cones and the decision."""
+    e = traj.column(episode)
+    draw_frame(ax, traj, scenario, episode, step=k, marks=False)
+    draw_evasion(ax, traj, scenario, e, k)
+    a = traj["att_pos"][k, e, 0]
+    ax.set_xlim(a[0] - half_km, a[0] + half_km)
+    ax.set_ylim(a[1] - half_km, a[1] + half_km)
+    case = int(traj["attackers.case"][k, e, 0])
+    dp, dm = traj["attackers.dplus"][k, e, 0], traj["attackers.dminus"][k, e, 0]
+    wish = traj["attackers.desired"][k, e, 0] - traj["att_heading"][k, e, 0]
+    turn = np.degrees(np.angle(np.exp(1j * wish)))
+    ax.set_title(
+        f"why it turned, t = {traj['time_s'][k, e]:.0f} s: {CASE_NAMES.get(case, case)}"
+        f"\nmargins CCW {np.degrees(dp):+.1f} deg, CW {np.degrees(dm):+.1f} deg; "
+        f"wished turn {turn:+.1f} deg",
+        fontsize=8,
+    )
 
 
 def snapshot(
     traj: Trajectories, scenario: Scenario, episode: int, path: Path, title: str = ""
 ) -> Path:
-    """Write the whole-episode figure (trajectories, last-step fans, detection marks) as PNG."""
-    fig, ax = plt.subplots(figsize=(7.5, 7.5), dpi=120)
+    """Write the whole-episode figure (trajectories, last-step fans, detection marks) as PNG.
+
+    When the attacker evaded, a second panel zooms on its first evasion and explains it.
+    """
+    moments = evasion_moments(traj, episode)
+    panels = 2 if moments else 1
+    fig, axes = plt.subplots(1, panels, figsize=(7.5 * panels, 7.5), dpi=110, squeeze=False)
+    ax = axes[0, 0]
+    draw_division(ax, scenario)
     draw_frame(ax, traj, scenario, episode)
+    k_det = first_tracked_step(traj, episode)
+    if k_det is not None:
+        draw_attacker_cell(ax, traj, scenario, traj.column(episode), k_det)
     roles = traj.data.get("defenders.role")
     used = (
         sorted({RoleCode(int(r)) for r in np.unique(roles[:, traj.column(episode)])})
         if (roles is not None)
         else []
     )
+    e = traj.column(episode)
+    for n, k in enumerate(moments):
+        draw_evasion(ax, traj, scenario, e, k, tag=f"E{n + 1}: {traj['time_s'][k, e]:.0f} s")
     legend(ax, used)
     if title:
         ax.set_title(title, fontsize=10)
+    if moments:
+        draw_evasion_zoom(axes[0, 1], traj, scenario, episode, moments[0])
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)

@@ -7,6 +7,13 @@ from typing import Any
 
 from uavintercept.scenario import Scenario, ScenarioError
 from uavintercept.strategies.baselines import DirectAttacker, PurePursuitDefenders
+from uavintercept.strategies.cell_centroid import CellCentroidAttacker
+from uavintercept.strategies.vo_evasion import VOEvasionAttacker
+from uavintercept.strategies.voronoi_defense import (
+    AreaReductionDefense,
+    PiersonDefense,
+    VoronoiDefense,
+)
 
 
 @dataclass(frozen=True)
@@ -21,6 +28,29 @@ class StrategyInfo:
 REGISTRY: dict[str, StrategyInfo] = {
     "direct": StrategyInfo(
         "attackers", "fly straight at the centre of the protected area", DirectAttacker
+    ),
+    "vo-evasion": StrategyInfo(
+        "attackers",
+        "fly at the protected area; evade threatening known defenders by velocity obstacles",
+        VOEvasionAttacker,
+    ),
+    "cell-centroid": StrategyInfo(
+        "attackers",
+        "Pierson's evader: to its Voronoi cell's centroid, or away from the nearest defender",
+        CellCentroidAttacker,
+    ),
+    "voronoi-defense": StrategyInfo(
+        "defenders",
+        "search the anchored pieces, then hunter AR, guard DR, others Pierson pursuit",
+        VoronoiDefense,
+    ),
+    "pierson": StrategyInfo(
+        "defenders", "search, then Pierson et al.'s pursuit for every defender", PiersonDefense
+    ),
+    "area-reduction": StrategyInfo(
+        "defenders",
+        "search, then area reduction (shared-edge midpoint) for every defender",
+        AreaReductionDefense,
     ),
     "pure-pursuit": StrategyInfo(
         "defenders",

@@ -1,0 +1,302 @@
+"""Voronoi defence after detection: roles (SPEC 2.6, 10.1) and their headings (2.3-2.5).
+
+Inputs are the attackers' cells from ``kernels.voronoi.attacker_cells_batch`` (computed on the
+defenders' tracks). Role assignment keeps its state (hunters, guards) in arrays the strategy
+owns; every decision is recomputed each step from the state at time t.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from uavintercept.kernels.polygon import clip_segment_to_disk
+
+# behaviours (options.Role)
+AR = 0
+DR = 1
+PIERSON = 2
+PURE_PURSUIT = 3
+# guard rules (options.GuardRule)
+GUARD_NEAREST_CRITICAL = 0
+GUARD_AT_DETECTION = 1
+GUARD_NEAREST_CENTER = 2
+GUARD_FACE_OWNER = 3
+# guard modes (options.GuardMode)
+MODE_DR_OVERLAP = 0
+MODE_DR_ONLY = 1
+MODE_SWITCHING = 2
+# recorded role codes (strategies.base.RoleCode)
+CODE_SEARCH = 0
+CODE_AR = 1
+CODE_DR = 2
+CODE_PURSUIT = 3
+CODE_PURE_PURSUIT = 4
+CODE_OVERLAP_AR = 6
+
+
+@njit(cache=True)
+def _dist(ax: float, ay: float, bx: float, by: float) -> float:
+    return math.hypot(ax - bx, ay - by)
+
+
+@njit(cache=True)
+def _face_distance(b, i, j, def_pos, tgt_pos, edge_mid, edge_len, qx, qy) -> float:
+    """Distance from (qx, qy) to defender i's shared edge with attacker j (inf: none)."""
+    L = edge_len[b, j, i]
+    if L <= 0.0:
+        return np.inf
+    nx = def_pos[b, i, 0] - tgt_pos[b, j, 0]
+    ny = def_pos[b, i, 1] - tgt_pos[b, j, 1]
+    nn = math.hypot(nx, ny)
+    ux, uy = -ny / nn, nx / nn  # the bisector's direction
+    s = (qx - edge_mid[b, j, i, 0]) * ux + (qy - edge_mid[b, j, i, 1]) * uy
+    s = min(0.5 * L, max(-0.5 * L, s))
+    return _dist(qx, qy, edge_mid[b, j, i, 0] + s * ux, edge_mid[b, j, i, 1] + s * uy)
+
+
+@njit(cache=True)
+def _pick_guard(
+    b,
+    j,
+    rule,
+    free,
+    def_pos,
+    tgt_pos,
+    center,
+    critical,
+    edge_mid,
+    edge_len,
+    fixed,
+    previous,
+    hysteresis,
+) -> int:
+    """The guard of attacker j among the free defenders (SPEC 2.6, 2(c)-3), or -1."""
+    N = free.shape[0]
+    if rule == GUARD_AT_DETECTION:
+        g = fixed[b, j]
+        return g if g >= 0 and free[g] else -1
+    qx, qy = critical[b, j, 0], critical[b, j, 1]
+    if rule == GUARD_NEAREST_CENTER:
+        qx, qy = center[0], center[1]
+    best, best_d = -1, np.inf
+    for i in range(N):
+        if not free[i]:
+            continue
+        if rule == GUARD_FACE_OWNER:
+            d = _face_distance(b, i, j, def_pos, tgt_pos, edge_mid, edge_len, qx, qy)
+            if d < best_d:
+                best, best_d = i, d
+    if best >= 0 and best_d < 1e-6:
+        return best  # the owner of the face of V_j that holds I*
+    best, best_d = -1, np.inf
+    for i in range(N):
+        if free[i]:
+            d = _dist(def_pos[b, i, 0], def_pos[b, i, 1], qx, qy)
+            if d < best_d:
+                best, best_d = i, d
+    g = previous[b, j]
+    keep = g >= 0 and free[g] and rule != GUARD_FACE_OWNER
+    # hysteresis: keep the previous guard unless another is closer by more than the margin
+    if keep and _dist(def_pos[b, g, 0], def_pos[b, g, 1], qx, qy) <= best_d + hysteresis:
+        return g
+    return best
+
+
+@njit(cache=True)
+def _aim(
+    b,
+    i,
+    j,
+    behaviour,
+    mode,
+    band_km,
+    def_pos,
+    tgt_pos,
+    center,
+    radius,
+    critical,
+    edge_mid,
+    edge_len,
+) -> tuple[float, float, int]:
+    """Aim point of defender i against attacker j, and the role code actually executed."""
+    if behaviour == PURE_PURSUIT:
+        return tgt_pos[b, j, 0], tgt_pos[b, j, 1], CODE_PURE_PURSUIT
+    if behaviour == DR:
+        clearance = _dist(critical[b, j, 0], critical[b, j, 1], center[0], center[1]) - radius
+        if mode == MODE_SWITCHING and clearance > band_km:
+            behaviour = AR  # far from E: the guard reduces the area like the others
+        elif mode == MODE_DR_ONLY or clearance >= 0.0:
+            return critical[b, j, 0], critical[b, j, 1], CODE_DR  # SPEC 2.4: head for I*
+        else:  # overlap mode: midpoint of B_g inside E (SPEC 2.4), else I*
+            L = edge_len[b, j, i]
+            if L > 0.0:
+                nx = def_pos[b, i, 0] - tgt_pos[b, j, 0]
+                ny = def_pos[b, i, 1] - tgt_pos[b, j, 1]
+                nn = math.hypot(nx, ny)
+                ux, uy = -0.5 * L * ny / nn, 0.5 * L * nx / nn
+                mx, my = edge_mid[b, j, i, 0], edge_mid[b, j, i, 1]
+                length, cx, cy = clip_segment_to_disk(
+                    mx - ux, my - uy, mx + ux, my + uy, center[0], center[1], radius
+                )
+                if length > 0.0:
+                    return cx, cy, CODE_OVERLAP_AR
+            return critical[b, j, 0], critical[b, j, 1], CODE_DR
+    code = CODE_AR if behaviour == AR else CODE_PURSUIT
+    if edge_len[b, j, i] > 0.0:  # SPEC 2.3: neighbour -> midpoint of the shared edge
+        return edge_mid[b, j, i, 0], edge_mid[b, j, i, 1], code
+    return tgt_pos[b, j, 0], tgt_pos[b, j, 1], code  # not a neighbour: head at the attacker
+
+
+@njit(cache=True)
+def _start_tracks(
+    b, def_pos, def_active, tracked, first_detector, center, hunter_of, started, fixed_guard
+) -> None:
+    """First step an attacker is tracked: fix its hunter and the 'at detection' guard."""
+    N = def_pos.shape[1]
+    M = tracked.shape[1]
+    for j in range(M):
+        if not tracked[b, j] or started[b, j]:
+            continue
+        started[b, j] = True
+        h = first_detector[b, j]
+        for k in range(M):  # a defender hunts at most one attacker (SPEC 10.1)
+            if k != j and hunter_of[b, k] == h:
+                h = -1
+        hunter_of[b, j] = h
+        best, best_d = -1, np.inf
+        for i in range(N):
+            if def_active[b, i] and i != hunter_of[b, j]:
+                d = _dist(def_pos[b, i, 0], def_pos[b, i, 1], center[0], center[1])
+                if d < best_d:
+                    best, best_d = i, d
+        fixed_guard[b, j] = best
+
+
+@njit(cache=True, parallel=True)
+def defense_batch(
+    def_pos: np.ndarray,
+    def_heading: np.ndarray,
+    def_active: np.ndarray,
+    tgt_pos: np.ndarray,
+    tracked: np.ndarray,
+    first_detector: np.ndarray,
+    edge_mid: np.ndarray,
+    edge_len: np.ndarray,
+    critical: np.ndarray,
+    center: np.ndarray,
+    radius: float,
+    roles: np.ndarray,
+    guard_rule: int,
+    guard_mode: int,
+    band_km: float,
+    hysteresis_km: float,
+    hunter_of: np.ndarray,
+    guard_of: np.ndarray,
+    started: np.ndarray,
+    fixed_guard: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Roles and desired headings of engaged defenders (episodes with a tracked attacker).
+
+    Args:
+        def_pos, def_heading, def_active: (B, N, 2), (B, N), (B, N).
+        tgt_pos, tracked, first_detector: the defenders' tracks, (B, M, 2), (B, M), (B, M).
+        edge_mid, edge_len, critical: from ``attacker_cells_batch`` on the tracks:
+            (B, M, N, 2), (B, M, N) (0: not a neighbour), (B, M, 2) (I*).
+        center, radius: O (2,) and R_E, km.
+        roles: (3,) int64 behaviours of the hunter, the guard and the others (AR, DR, ...).
+        guard_rule, guard_mode: GUARD_* and MODE_* codes.
+        band_km: the switching mode's guard band c_band, km.
+        hysteresis_km: guard hysteresis, km.
+        hunter_of, guard_of: (B, M) int64, in/out: each attacker's hunter and guard (-1).
+        started: (B, M) bool, in/out: the attacker's hunter has been fixed.
+        fixed_guard: (B, M) int64, in/out: the defender nearest O at detection.
+
+    Returns:
+        desired (B, N) headings (current heading where not engaged), role (B, N) int8 codes
+        (CODE_SEARCH where not engaged), target (B, N) int64 attacker (-1).
+    """
+    B, N = def_heading.shape
+    M = tracked.shape[1]
+    desired = def_heading.copy()
+    role = np.zeros((B, N), np.int8)
+    target = np.full((B, N), -1, np.int64)
+    for b in prange(B):
+        if not tracked[b].any():
+            continue
+        _start_tracks(
+            b, def_pos, def_active, tracked, first_detector, center, hunter_of, started, fixed_guard
+        )
+        behaviour = np.full(N, -1, np.int64)
+        free = def_active[b].copy()
+        for j in range(M):  # hunters: AR (by default) on their own attacker
+            h = hunter_of[b, j]
+            if tracked[b, j] and h >= 0 and def_active[b, h]:
+                behaviour[h], target[b, h], free[h] = roles[0], j, False
+        clearance = np.full(M, np.inf)
+        for j in range(M):
+            if tracked[b, j]:
+                clearance[j] = _dist(critical[b, j, 0], critical[b, j, 1], center[0], center[1])
+        for j in np.argsort(clearance):  # guards, most threatened attacker first
+            if not tracked[b, j]:
+                guard_of[b, j] = -1
+                continue
+            g = _pick_guard(
+                b,
+                j,
+                guard_rule,
+                free,
+                def_pos,
+                tgt_pos,
+                center,
+                critical,
+                edge_mid,
+                edge_len,
+                fixed_guard,
+                guard_of,
+                hysteresis_km,
+            )
+            guard_of[b, j] = g
+            if g >= 0:
+                behaviour[g], target[b, g], free[g] = roles[1], j, False
+        for i in range(N):  # everyone else: the nearest neighbouring attacker, else nearest
+            if not free[i]:
+                continue
+            best, best_nb, d_best, d_nb = -1, -1, np.inf, np.inf
+            for j in range(M):
+                if tracked[b, j]:
+                    d = _dist(
+                        def_pos[b, i, 0], def_pos[b, i, 1], tgt_pos[b, j, 0], tgt_pos[b, j, 1]
+                    )
+                    if d < d_best:
+                        best, d_best = j, d
+                    if edge_len[b, j, i] > 0.0 and d < d_nb:
+                        best_nb, d_nb = j, d
+            use_nb = best_nb >= 0 and roles[2] != PURE_PURSUIT
+            behaviour[i], target[b, i] = roles[2], best_nb if use_nb else best
+        for i in range(N):
+            j = target[b, i]
+            if j < 0:
+                continue
+            ax, ay, code = _aim(
+                b,
+                i,
+                j,
+                behaviour[i],
+                guard_mode,
+                band_km,
+                def_pos,
+                tgt_pos,
+                center,
+                radius,
+                critical,
+                edge_mid,
+                edge_len,
+            )
+            role[b, i] = code
+            dx, dy = ax - def_pos[b, i, 0], ay - def_pos[b, i, 1]
+            if math.hypot(dx, dy) > 1e-9:  # SPEC 2.7: at the aim point, hold the heading
+                desired[b, i] = math.atan2(dy, dx)
+    return desired, role, target

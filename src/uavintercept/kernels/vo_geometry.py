@@ -1,0 +1,255 @@
+"""Velocity-obstacle geometry of SPEC §1.1-1.5 (Numba, ``cache=True``).
+
+Scalar building blocks for the attacker's evasion: the threat test (1.2), the tangent
+headings in closed form for any speed ratio (1.3), and the one-sided escape margins (1.5).
+The decision rule of 1.6 lives in :mod:`uavintercept.kernels.velocity_obstacle`.
+
+Conventions (SPEC §0): lengths in km, speeds in km/s, angles in radians, headings CCW from
++x. ``(ax, ay)`` is the attacker, ``(dx, dy)`` one defender, ``rho = v_i / v_a``.
+
+Degenerate geometry, as documented for the package:
+
+- coincident positions (distance < ``EPS_D_KM``): no threat (the line of sight is undefined
+  and the capture test of §0 has already ended that engagement);
+- ``|u_r| <= EPS_V_REL * v_a`` (e.g. flying parallel at equal speed): no threat (SPEC 1.2);
+- inside the threat circle (D <= d): gamma = pi/2 (SPEC 1(c)-3).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from uavintercept.kernels.geom import TWO_PI, cross2, wrap_angle
+
+THREAT_RAY = 0  # forward-cone test, SPEC 1.2 (default)
+THREAT_LINE = 1  # the seed literally: d_min < d on the whole line, SPEC 1(c)-1
+EPS_V_REL = 1e-9  # epsilon_v of SPEC 1.2, relative to the attacker speed
+EPS_D_KM = 1e-9  # positions closer than this are coincident
+N_CANDIDATE_SLOTS = 9  # 4 tangent rays x 2 roots + theta_i (SPEC 1.3, 1.5)
+HALF_PI = 0.5 * math.pi
+
+
+@njit(cache=True)
+def relative_velocity(
+    heading_rad: float, speed_km_s: float, def_heading_rad: float, def_speed_km_s: float
+) -> tuple[float, float]:
+    """u_r = u_a - u_i in km/s (SPEC 1.1)."""
+    urx = speed_km_s * math.cos(heading_rad) - def_speed_km_s * math.cos(def_heading_rad)
+    ury = speed_km_s * math.sin(heading_rad) - def_speed_km_s * math.sin(def_heading_rad)
+    return urx, ury
+
+
+@njit(cache=True)
+def los_angles(
+    ax: float, ay: float, dx: float, dy: float, threat_radius_km: float
+) -> tuple[float, float, float]:
+    """Line of sight: (phi_i, gamma_i, D_i) of SPEC 1.1 (rad, rad, km).
+
+    gamma = arcsin(min(1, d / D)); gamma = pi/2 when D <= d (SPEC 1(c)-3).
+    """
+    px = dx - ax
+    py = dy - ay
+    dist_km = math.hypot(px, py)
+    phi = math.atan2(py, px)
+    if dist_km <= threat_radius_km:
+        return phi, HALF_PI, dist_km
+    return phi, math.asin(threat_radius_km / dist_km), dist_km
+
+
+@njit(cache=True)
+def clearance_rad(
+    ax: float,
+    ay: float,
+    heading_rad: float,
+    speed_km_s: float,
+    dx: float,
+    dy: float,
+    def_heading_rad: float,
+    def_speed_km_s: float,
+    threat_radius_km: float,
+    threat_test: int,
+    horizon_s: float,
+) -> float:
+    """Signed angular clearance alpha - gamma (rad) of one defender; negative means threat.
+
+    Ray test: alpha = angle(u_r, p) in [0, pi] (SPEC 1.2). Line test: min(alpha, pi - alpha),
+    so "clearance < 0" is exactly d_min < d on the whole line (SPEC 1(c)-1). Returns +pi when
+    the defender cannot be a threat: coincident, ``|u_r| <= eps_v``, or closest approach
+    t* = (u_r . p) / |u_r|^2 later than ``horizon_s`` (``np.inf`` = no horizon).
+    """
+    px = dx - ax
+    py = dy - ay
+    if math.hypot(px, py) < EPS_D_KM:
+        return math.pi  # coincident: documented as no threat
+    urx, ury = relative_velocity(heading_rad, speed_km_s, def_heading_rad, def_speed_km_s)
+    ur2 = urx * urx + ury * ury
+    if math.sqrt(ur2) <= EPS_V_REL * speed_km_s:
+        return math.pi  # SPEC 1.2: |u_r| > eps_v required
+    dot = urx * px + ury * py
+    if dot > horizon_s * ur2:
+        return math.pi  # SPEC 1.2 option: t* > tau_max
+    alpha = math.atan2(abs(cross2(urx, ury, px, py)), dot)  # angle(u_r, p) in [0, pi]
+    if threat_test == THREAT_LINE:
+        alpha = min(alpha, math.pi - alpha)  # both halves of line l
+    _, gamma, _ = los_angles(ax, ay, dx, dy, threat_radius_km)
+    return alpha - gamma
+
+
+@njit(cache=True)
+def threat(
+    ax: float,
+    ay: float,
+    heading_rad: float,
+    speed_km_s: float,
+    dx: float,
+    dy: float,
+    def_heading_rad: float,
+    def_speed_km_s: float,
+    threat_radius_km: float,
+    threat_test: int,
+    horizon_s: float,
+    extra_rad: float,
+) -> bool:
+    """Threat test of SPEC 1.2: |u_r| > eps_v and alpha < gamma + ``extra_rad``.
+
+    ``extra_rad`` is 0 for the plain test, the H1 margin for a defender that was a threat at
+    the previous step (SPEC 1(c)-6), or a small negative tolerance for safety checks.
+    """
+    c = clearance_rad(
+        ax,
+        ay,
+        heading_rad,
+        speed_km_s,
+        dx,
+        dy,
+        def_heading_rad,
+        def_speed_km_s,
+        threat_radius_km,
+        threat_test,
+        horizon_s,
+    )
+    return c < extra_rad
+
+
+@njit(cache=True)
+def tangent_root(psi_rad: float, def_heading_rad: float, rho: float, which: int):
+    """Root ``which`` (0 or 1) of v_a e(theta) - u_i = lambda e(psi), lambda > 0 (SPEC 1.3).
+
+    Returns (theta, valid). General rho: sin(theta - psi) = k, k = rho sin(theta_i - psi),
+    beta_1 = arcsin k, beta_2 = pi - arcsin k, valid iff lambda / v_a = cos(beta) -
+    rho cos(theta_i - psi) > 0. rho == 1 exactly: the closed form theta = 2 psi + pi - theta_i,
+    valid iff cos(psi - theta_i) < 0 (root 1 is then theta_i, handled as slot 8 of
+    :func:`candidate_heading`).
+    """
+    if rho == 1.0:
+        if which != 0:
+            return def_heading_rad, False
+        theta = wrap_angle(2.0 * psi_rad + math.pi - def_heading_rad)  # SPEC 1.3 equal speeds
+        return theta, math.cos(psi_rad - def_heading_rad) < 0.0
+    k = rho * math.sin(def_heading_rad - psi_rad)  # SPEC 1.3: sin(theta - psi) = k
+    if abs(k) > 1.0:
+        return def_heading_rad, False
+    asin_k = math.asin(k)
+    beta = asin_k if which == 0 else math.pi - asin_k
+    lam = math.cos(beta) - rho * math.cos(def_heading_rad - psi_rad)  # lambda / v_a
+    return wrap_angle(psi_rad + beta), lam > 0.0
+
+
+@njit(cache=True)
+def candidate_heading(
+    slot: int,
+    phi_rad: float,
+    gamma_rad: float,
+    def_heading_rad: float,
+    rho: float,
+    threat_test: int,
+):
+    """Candidate arc endpoint number ``slot`` in [0, 9) of SPEC 1.5, as (theta, valid).
+
+    Slots 0-3: roots on the tangent rays psi+ = phi + gamma and psi- = phi - gamma; slots 4-7:
+    the backward rays phi + pi +- gamma, used by the line test only (both halves of line l
+    bound its threatened set); slot 8: theta_i when rho == 1 (u_r = 0, SPEC 1(c)-4).
+    """
+    if slot == 8:
+        return def_heading_rad, rho == 1.0
+    ray = slot // 2
+    if ray >= 2 and threat_test != THREAT_LINE:
+        return def_heading_rad, False
+    psi = phi_rad + (gamma_rad if ray % 2 == 0 else -gamma_rad)
+    if ray >= 2:
+        psi += math.pi
+    return tangent_root(psi, def_heading_rad, rho, slot % 2)
+
+
+@njit(cache=True)
+def one_sided_extents(
+    heading_rad: float,
+    phi_rad: float,
+    gamma_rad: float,
+    def_heading_rad: float,
+    rho: float,
+    threat_test: int,
+) -> tuple[float, float]:
+    """Unwrapped distances (rad) to the nearest candidate on each side of the heading.
+
+    Returns (ccw in [0, 2 pi), cw in (-2 pi, 0]); (inf, -inf) when no candidate exists
+    (rho > 1 with every heading threatened, SPEC 1.4). Clipping them to pi / -pi gives
+    exactly Delta+ / Delta- of SPEC 1.5 (:func:`margins`).
+    """
+    ccw = np.inf
+    cw = -np.inf
+    for slot in range(N_CANDIDATE_SLOTS):
+        c, ok = candidate_heading(slot, phi_rad, gamma_rad, def_heading_rad, rho, threat_test)
+        if not ok:
+            continue
+        w = wrap_angle(c - heading_rad)
+        ccw = min(ccw, w if w >= 0.0 else w + TWO_PI)
+        cw = max(cw, w if w <= 0.0 else w - TWO_PI)
+    return ccw, cw
+
+
+@njit(cache=True)
+def margins(
+    heading_rad: float,
+    phi_rad: float,
+    gamma_rad: float,
+    def_heading_rad: float,
+    rho: float,
+    threat_test: int,
+) -> tuple[float, float]:
+    """Delta+ = min{wrap(c - theta_a) >= 0} (+pi if none), Delta- likewise (SPEC 1.5)."""
+    ccw, cw = one_sided_extents(heading_rad, phi_rad, gamma_rad, def_heading_rad, rho, threat_test)
+    return min(ccw, math.pi), max(cw, -math.pi)
+
+
+@njit(cache=True)
+def fill_candidates(
+    ax: float,
+    ay: float,
+    dx: float,
+    dy: float,
+    def_heading_rad: float,
+    def_speed_km_s: float,
+    speed_km_s: float,
+    threat_radius_km: float,
+    threat_test: int,
+    out: np.ndarray,
+) -> int:
+    """Write the valid candidates C_i of SPEC 1.5 into ``out`` (>= 9,); return their count.
+
+    For tests and figures; the decision kernels enumerate slots without allocating.
+    """
+    phi, gamma, dist_km = los_angles(ax, ay, dx, dy, threat_radius_km)
+    if dist_km < EPS_D_KM:
+        return 0
+    rho = def_speed_km_s / speed_km_s
+    n = 0
+    for slot in range(N_CANDIDATE_SLOTS):
+        c, ok = candidate_heading(slot, phi, gamma, def_heading_rad, rho, threat_test)
+        if ok:
+            out[n] = c
+            n += 1
+    return n

@@ -1,0 +1,78 @@
+"""Statistics of paired designs (SPEC 6(c)-4): Delta T over pairs captured in both arms."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+PERCENTILES = (5.0, 50.0, 92.4, 95.0)
+SEED_MAX_GAIN_S = 5.84  # the study's "maximum 5.84 s" (SPEC 6(a))
+OUTCOMES = ("captured", "breached", "timeout")
+
+
+def wilson_interval(successes: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
+    """Wilson score interval of a binomial proportion (95% by default)."""
+    if n == 0:
+        return (math.nan, math.nan)
+    p = successes / n
+    denom = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+def paired_statistics(pairs: pd.DataFrame, a: str, b: str) -> dict:
+    """Delta T = T(a) - T(b) over pairs captured in both arms, and the 2x2 outcome table.
+
+    Args:
+        pairs: one row per episode with ``outcome_<arm>`` and ``end_time_s_<arm>``.
+        a, b: arm names (``evasion``, ``no_evasion``).
+
+    Returns:
+        A JSON-ready dict: ``n_pairs``, ``n_both_captured``, ``delta_t_s`` (the values),
+        ``p_positive`` with ``p_positive_wilson95``, ``max``, ``median``, ``mean``,
+        ``percentiles`` (5, 50, 92.4, 95), ``p_le_5_84``, and ``outcome_table``
+        (rows: arm b's outcome, columns: arm a's).
+    """
+    both = (pairs[f"outcome_{a}"] == "captured") & (pairs[f"outcome_{b}"] == "captured")
+    delta = (pairs.loc[both, f"end_time_s_{a}"] - pairs.loc[both, f"end_time_s_{b}"]).to_numpy()
+    n = len(delta)
+    positive = int((delta > 0).sum())
+    table = {
+        ob: {
+            oa: int(((pairs[f"outcome_{b}"] == ob) & (pairs[f"outcome_{a}"] == oa)).sum())
+            for oa in OUTCOMES
+        }
+        for ob in OUTCOMES
+    }
+    out = {
+        "arms": [a, b],
+        "n_pairs": int(len(pairs)),
+        "n_both_captured": n,
+        "outcome_table": table,
+        "capture_rate": {
+            arm: float((pairs[f"outcome_{arm}"] == "captured").mean()) for arm in (a, b)
+        },
+        "breach_rate": {
+            arm: float((pairs[f"outcome_{arm}"] == "breached").mean()) for arm in (a, b)
+        },
+        "delta_t_s": delta.tolist(),
+    }
+    if n == 0:
+        return out
+    out.update(
+        {
+            "p_positive": positive / n,
+            "n_positive": positive,
+            "p_positive_wilson95": list(wilson_interval(positive, n)),
+            "max": float(delta.max()),
+            "min": float(delta.min()),
+            "median": float(np.median(delta)),
+            "mean": float(delta.mean()),
+            "percentiles": {f"{q:g}": float(np.percentile(delta, q)) for q in PERCENTILES},
+            "p_le_5_84": float((delta <= SEED_MAX_GAIN_S).mean()),
+        }
+    )
+    return out

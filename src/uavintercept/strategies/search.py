@@ -1,0 +1,143 @@
+"""The defenders' search plan (SPEC §4): search region, anchors, anchored division, sweeps.
+
+Built once per scenario; the per-step waypoint follower is ``kernels.search.search_batch``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from uavintercept import partition
+from uavintercept.options import AnchorSource, SearchRegion
+from uavintercept.scenario import Scenario, ScenarioError
+
+MAX_TRACKS = 2000  # a swath this narrow is a configuration mistake, not a search plan
+PASS_TURN_DIAMETERS = 2.0  # a waypoint behind the defender within this many turn radii is passed
+
+
+@dataclass(frozen=True)
+class SearchPlan:
+    """Pieces, anchors and waypoint lists of every defender.
+
+    Attributes:
+        region: (K, 2) the searched convex polygon S, km.
+        anchors: (N, 2) the partition anchors, km.
+        pieces: N convex pieces (K_i, 2), km, piece i anchored at anchor i.
+        swath_km: (N,) swath widths W, km.
+        waypoints: (N, W_max, 2) padded waypoint lists, km.
+        counts: (N,) waypoint counts.
+        coverage: (N,) fraction of each piece within W/2 of its path (one cycle), on a grid.
+    """
+
+    region: np.ndarray
+    anchors: np.ndarray
+    pieces: list[np.ndarray]
+    swath_km: np.ndarray
+    waypoints: np.ndarray
+    counts: np.ndarray
+    coverage: np.ndarray
+
+    @classmethod
+    def from_scenario(cls, s: Scenario) -> SearchPlan:
+        """Divide the search region and lay the sweeps; raise ScenarioError naming the field."""
+        try:
+            return cls._build(s)
+        except ValueError as err:
+            if isinstance(err, ScenarioError):
+                raise
+            raise ScenarioError(f"{s.name}: search: {err}") from None
+
+    @classmethod
+    def _build(cls, s: Scenario) -> SearchPlan:
+        opt, d = s.search, s.defenders
+        region = search_polygon(s)
+        anchors = _anchors(s, region)
+        swath = _swaths(s)
+        span = float(np.max(np.linalg.norm(region[:, None] - region[None], axis=-1)))
+        if span / swath.min() > MAX_TRACKS:
+            raise ScenarioError(
+                f"search: a swath of {swath.min():.4g} km (from the defenders' sensor, or "
+                f"search.swath_km) needs over {MAX_TRACKS} sweep tracks across a {span:.0f} km "
+                f"search region; set search.swath_km or use other defender strategies"
+            )
+        shares = (
+            np.asarray(opt.area_shares, float)
+            if opt.area_shares is not None
+            else d.per_agent("speed_km_s") * swath
+        )  # SPEC 4.2, 10.2: proportional to v W
+        areas = shares / shares.sum() * _area(region)
+        pieces = partition.anchored_partition(region, anchors, areas)
+        paths = [
+            partition.sweep_path(p, a, w, opt.track_direction, center_xy=s.protected_area.center_km)
+            for p, a, w in zip(pieces, anchors, swath, strict=True)
+        ]
+        counts = np.array([len(p) for p in paths], np.int64)
+        wps = np.zeros((len(paths), counts.max(), 2))
+        for i, p in enumerate(paths):
+            wps[i, : len(p)] = p
+        grid = max(0.5, math.sqrt(_area(region)) / 200)
+        cov = np.array(
+            [
+                partition.coverage(p, w, sw, grid)
+                for p, w, sw in zip(pieces, paths, swath, strict=True)
+            ]
+        )
+        return cls(region, anchors, pieces, swath, wps, counts, cov)
+
+
+def _area(poly: np.ndarray) -> float:
+    x, y = poly[:, 0], poly[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def search_polygon(s: Scenario) -> np.ndarray:
+    """The searched region S of ``search.region`` (SPEC 4.1, 4(c)-1)."""
+    opt = s.search
+    if opt.region == SearchRegion.SECTOR:
+        lo, hi = s.attackers.approach_bearing_deg
+        return partition.search_region(
+            s.region.as_array(), s.protected_area.center_km, s.protected_area.radius_km, lo, hi
+        )
+    if opt.region == SearchRegion.WHOLE:
+        return s.region.as_array()
+    if opt.region == SearchRegion.POLYGON:
+        return partition.check_convex_polygon(opt.polygon_km, "search.polygon_km")
+    raise ScenarioError(f"search.region = {opt.region!r} is not handled")
+
+
+def _anchors(s: Scenario, region: np.ndarray) -> np.ndarray:
+    """SPEC 4.2: chord points, or the defenders' starts (projected if the user asked)."""
+    opt, d = s.search, s.defenders
+    if opt.anchors == AnchorSource.CHORD:
+        lo, hi = s.attackers.approach_bearing_deg
+        return partition.chord_anchors(
+            s.protected_area.center_km, s.protected_area.radius_km, lo, hi, d.count
+        )
+    if d.start_km is None:
+        raise ScenarioError(f'search.anchors = "{opt.anchors}" needs defenders.start_km')
+    starts = np.asarray(d.start_km, float)
+    if opt.anchors == AnchorSource.START_PROJECTED:
+        return partition.project_to_boundary(region, starts)
+    if opt.anchors == AnchorSource.START:
+        return starts
+    raise ScenarioError(f"search.anchors = {opt.anchors!r} is not handled")
+
+
+def _swaths(s: Scenario) -> np.ndarray:
+    """W per defender: given, or 2 R_s sin(min(psi_s, 90 deg)) (SPEC 4.4, 10.3)."""
+    d = s.defenders
+    if s.search.swath_km is not None:
+        return np.full(d.count, s.search.swath_km)
+    half = math.radians(min(d.sensor.half_angle_deg, 90.0))
+    return np.full(d.count, 2.0 * d.sensor.range_km * math.sin(half))
+
+
+def pass_radius_km(s: Scenario) -> np.ndarray:
+    """(N,) the follower's 'waypoint passed' radius: PASS_TURN_DIAMETERS turn radii, >= 1 km."""
+    d = s.defenders
+    rate = d.per_agent("max_turn_rate_deg_s")
+    radius = np.where(np.isfinite(rate), d.per_agent("speed_km_s") / rate, 0.0)
+    return np.maximum(1.0, PASS_TURN_DIAMETERS * radius)

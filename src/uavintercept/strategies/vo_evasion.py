@@ -1,0 +1,101 @@
+"""Attacker ``vo-evasion``: head for the protected area; evade threatening defenders (SPEC §1).
+
+The intent (fly at O) and the avoidance (the velocity-obstacle correction of the known,
+threatening defenders) are both computed by ``kernels.velocity_obstacle.vo_decide_batch``;
+this module only resolves the options once and keeps the memory the rule needs (the previous
+side and threat set, for ties and the damping options) and the explanation of every step.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from uavintercept.kernels import velocity_obstacle as vo
+from uavintercept.options import EvasionOptions, MultiThreat, ThreatTest
+from uavintercept.params import GameParams
+from uavintercept.scenario import Scenario
+from uavintercept.sensing import AttackerView
+from uavintercept.state import GameState
+from uavintercept.strategies.base import Memory, StrategyBase, bearing
+
+_THREAT_TEST = {ThreatTest.RAY: vo.THREAT_RAY, ThreatTest.LINE: vo.THREAT_LINE}
+_MULTI = {MultiThreat.FOUR_D_RULE: vo.MULTI_FOUR_D, MultiThreat.UNION: vo.MULTI_UNION}
+
+
+@dataclass(frozen=True)
+class VOEvasionAttacker(StrategyBase):
+    """The study's evasive attacker, options of SPEC §0.5 ``[evasion]``.
+
+    With ``enabled = False`` it flies at O exactly like ``direct`` (the paired "no evasion"
+    arm of protocol P1); detection and knowledge are unchanged.
+
+    Recorded per step (``attackers.<key>`` in the trajectory): ``case`` (the rule that decided,
+    ``evasion.VOCase`` codes, -1 when not evading), ``threats`` (B, M, N), ``dplus`` /
+    ``dminus`` (the combined escape margins, rad), ``desired`` (theta*, rad).
+    """
+
+    team: ClassVar[str] = "attackers"
+    record: ClassVar[tuple[str, ...]] = ("case", "threats", "dplus", "dminus", "desired")
+    options: EvasionOptions = EvasionOptions()
+
+    @classmethod
+    def from_scenario(cls, scenario: Scenario) -> VOEvasionAttacker:
+        """Read ``[evasion]``."""
+        return cls(options=scenario.evasion)
+
+    def init_memory(self, params: GameParams, state: GameState, rngs) -> Memory:
+        """Previous side and threats, the last explanation, and per-episode counters."""
+        B, M = state.attackers.active.shape
+        N = state.defenders.active.shape[1]
+        return {
+            "side": np.zeros((B, M), np.int64),
+            "threats": np.zeros((B, M, N), np.bool_),
+            "case": np.full((B, M), vo.NOT_DECIDED, np.int64),
+            "dplus": np.full((B, M), np.nan),
+            "dminus": np.full((B, M), np.nan),
+            "desired": state.attackers.heading.copy(),
+            "steps_threat_1": np.zeros(B, np.int64),
+            "steps_threat_2": np.zeros(B, np.int64),
+            "steps_threat_3": np.zeros(B, np.int64),
+            "first_evasion_s": np.full(B, np.nan),
+        }
+
+    def act(self, params: GameParams, view: AttackerView, memory: Memory):
+        """theta* from the velocity-obstacle rule (or straight at O when disabled)."""
+        own = view.own
+        if not self.options.enabled:
+            heading = bearing(own.pos, params.center)
+            memory["desired"] = heading
+            return heading, memory
+        o = self.options
+        heading, case, threats, dplus, dminus, side = vo.vo_decide_batch(
+            own.pos, own.heading, params.attackers.speed, own.active, view.threat_pos,
+            view.threat_heading, params.defenders.speed, view.known, params.center,
+            params.threat_radius, params.attackers.turn_step, _THREAT_TEST[o.threat_test],
+            math.inf if o.horizon_s is None else o.horizon_s, _MULTI[o.multi_threat],
+            o.multi_factor, math.radians(o.clear_margin_deg),
+            0.0 if o.side_switch_deg is None else math.radians(o.side_switch_deg),
+            o.lookahead, o.avoid_all_known, memory["side"], memory["threats"], view.done,
+        )  # fmt: skip
+        n_threats = threats.sum(axis=2).max(axis=1)
+        for k in (1, 2, 3):
+            memory[f"steps_threat_{k}"] += n_threats >= k
+        first = np.isnan(memory["first_evasion_s"]) & (n_threats >= 1)
+        memory["first_evasion_s"][first] = view.time_s[first]
+        memory.update(
+            side=side, threats=threats, case=case, dplus=dplus, dminus=dminus, desired=heading
+        )
+        return heading, memory
+
+    def episode_columns(self, memory: Memory) -> dict[str, np.ndarray]:
+        """Steps with at least 1, 2 and 3 threats (SPEC 6(c)-3) and the first evasion time."""
+        return {
+            "steps_threat_ge1": memory["steps_threat_1"],
+            "steps_threat_ge2": memory["steps_threat_2"],
+            "steps_threat_ge3": memory["steps_threat_3"],
+            "first_evasion_s": memory["first_evasion_s"],
+        }

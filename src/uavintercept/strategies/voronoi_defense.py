@@ -1,0 +1,216 @@
+"""Defenders: parallel search before detection, Voronoi defence after it (SPEC §2-§4, 10.1).
+
+Before any attacker is tracked, every defender flies the boustrophedon sweep of its anchored
+piece of the search region. Once the network tracks an attacker, the roles of SPEC 2.6 take
+over: the hunter (its first detector) reduces the attacker's Voronoi cell (AR), the guard
+keeps the cell away from the protected area (DR, overlap mode inside it), and the others
+pursue (Pierson et al.). ``pierson`` and ``area-reduction`` are the same machinery with every
+defender given one behaviour.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+import numpy as np
+
+from uavintercept.kernels import defense as kd
+from uavintercept.kernels.search import search_batch
+from uavintercept.kernels.voronoi import attacker_cells_batch
+from uavintercept.options import DefenseOptions, GuardMode, GuardRule, Role, Roles
+from uavintercept.params import GameParams
+from uavintercept.scenario import Scenario
+from uavintercept.sensing import DefenderView
+from uavintercept.state import GameState
+from uavintercept.strategies.base import Memory, StrategyBase
+from uavintercept.strategies.search import SearchPlan, pass_radius_km
+
+_ROLE = {
+    Role.AR: kd.AR,
+    Role.DR: kd.DR,
+    Role.PIERSON: kd.PIERSON,
+    Role.PURE_PURSUIT: kd.PURE_PURSUIT,
+}
+_RULE = {
+    GuardRule.NEAREST_CRITICAL_POINT: kd.GUARD_NEAREST_CRITICAL,
+    GuardRule.NEAREST_CENTER_AT_DETECTION: kd.GUARD_AT_DETECTION,
+    GuardRule.NEAREST_CENTER: kd.GUARD_NEAREST_CENTER,
+    GuardRule.CRITICAL_FACE_OWNER: kd.GUARD_FACE_OWNER,
+}
+_MODE = {
+    GuardMode.DR_OVERLAP: kd.MODE_DR_OVERLAP,
+    GuardMode.DR_ONLY: kd.MODE_DR_ONLY,
+    GuardMode.SWITCHING: kd.MODE_SWITCHING,
+}
+
+
+@dataclass(frozen=True)
+class VoronoiDefense(StrategyBase):
+    """Search, then the role map ``roles`` (hunter, guard, others) of SPEC 2.6.
+
+    Recorded per step: ``role`` (RoleCode per defender), ``target`` (attacker index),
+    ``cell_area`` (km^2 of each attacker's cell on the tracks, nan when untracked).
+    """
+
+    team: ClassVar[str] = "defenders"
+    record: ClassVar[tuple[str, ...]] = ("role", "target", "cell_area")
+    options: DefenseOptions = DefenseOptions()
+    plan: SearchPlan = field(default=None, repr=False)  # type: ignore[assignment]
+    pass_km: np.ndarray = field(default=None, repr=False)  # type: ignore[assignment]
+
+    @classmethod
+    def from_scenario(cls, scenario: Scenario) -> VoronoiDefense:
+        """Read ``[defense]`` and lay out the search plan of ``[search]``."""
+        return cls(
+            options=scenario.defense,
+            plan=SearchPlan.from_scenario(scenario),
+            pass_km=pass_radius_km(scenario),
+        )
+
+    def roles(self) -> np.ndarray:
+        """(3,) behaviours of the hunter, the guard and the others."""
+        r = self.options.roles
+        return np.array([_ROLE[r.hunter], _ROLE[r.guard], _ROLE[r.others]], np.int64)
+
+    def initial_headings(self, params: GameParams, state: GameState) -> np.ndarray:
+        """Each defender starts heading at its first waypoint (SPEC 6(b))."""
+        first = self.plan.waypoints[:, 0, :]
+        delta = first[None] - state.defenders.pos
+        return np.arctan2(delta[..., 1], delta[..., 0])
+
+    def init_memory(self, params: GameParams, state: GameState, rngs) -> Memory:
+        """Waypoint progress, role bookkeeping and the cell-area record."""
+        B, N = state.defenders.active.shape
+        M = state.attackers.active.shape[1]
+        index = np.zeros((B, N), np.int64)
+        direction = np.ones((B, N), np.int64)
+        if params.scenario.search.randomize_phase:  # SPEC 6(c)-1: a random point of the cycle
+            for b, rng in enumerate(rngs):
+                index[b] = (rng.random(N) * self.plan.counts).astype(np.int64)
+                direction[b] = np.where(rng.random(N) < 0.5, 1, -1)
+        return {
+            "wp_index": index,
+            "wp_direction": direction,
+            "engaged": np.zeros(B, np.bool_),
+            "hunter_of": np.full((B, M), -1, np.int64),
+            "guard_of": np.full((B, M), -1, np.int64),
+            "started": np.zeros((B, M), np.bool_),
+            "fixed_guard": np.full((B, M), -1, np.int64),
+            "role": np.zeros((B, N), np.int8),
+            "target": np.full((B, N), -1, np.int64),
+            "cell_area": np.full((B, M), np.nan),
+            "area_steps": np.zeros(B, np.int64),
+            "area_growth_steps": np.zeros(B, np.int64),
+        }
+
+    def act(self, params: GameParams, view: DefenderView, memory: Memory):
+        """Search where no attacker is tracked; the Voronoi roles elsewhere."""
+        own, o = view.own, self.options
+        engaged = view.tracked.any(axis=1) & ~view.done
+        resume = memory["engaged"] & ~engaged  # a lost track: back to the nearest waypoint
+        searching = ~engaged & ~view.done
+        wish = search_batch(
+            own.pos,
+            own.heading,
+            own.active,
+            self.plan.waypoints,
+            self.plan.counts,
+            own_switch_km(params),
+            self.pass_km,
+            searching,
+            resume,
+            memory["wp_index"],
+            memory["wp_direction"],
+        )
+        _, _, mid, length, area, critical = attacker_cells_batch(
+            view.target_pos,
+            view.tracked,
+            own.pos,
+            own.active,
+            params.region,
+            params.center,
+            o.min_edge_km,
+            ~engaged,
+        )
+        desired, role, target = kd.defense_batch(
+            own.pos,
+            own.heading,
+            own.active,
+            view.target_pos,
+            view.tracked,
+            view.first_detector,
+            mid,
+            length,
+            critical,
+            params.center,
+            params.radius,
+            self.roles(),
+            _RULE[o.guard_rule],
+            _MODE[o.guard_mode],
+            o.guard_band_km,
+            o.guard_hysteresis_km,
+            memory["hunter_of"],
+            memory["guard_of"],
+            memory["started"],
+            memory["fixed_guard"],
+        )
+        area = np.where(view.tracked & engaged[:, None], area, np.nan)
+        _count_area_growth(memory, area)
+        memory.update(engaged=engaged, role=role, target=target, cell_area=area)
+        return np.where(engaged[:, None], desired, wish), memory
+
+    def episode_columns(self, memory: Memory) -> dict[str, np.ndarray]:
+        """Steps with a tracked cell and steps in which its area grew (SPEC 2.2 under turns)."""
+        return {
+            "cell_area_steps": memory["area_steps"],
+            "cell_area_growth_steps": memory["area_growth_steps"],
+        }
+
+
+def own_switch_km(params: GameParams) -> np.ndarray:
+    """SPEC 4.4: a waypoint is reached within 1.5 v dt."""
+    return 1.5 * params.defenders.speed * params.dt
+
+
+def _count_area_growth(memory: Memory, area: np.ndarray) -> None:
+    prev = memory["cell_area"]
+    both = ~np.isnan(area) & ~np.isnan(prev)
+    memory["area_steps"] += both.any(axis=1)
+    memory["area_growth_steps"] += (both & (area > prev * (1 + 1e-9))).any(axis=1)
+
+
+def uniform_roles(role: Role) -> DefenseOptions:
+    """Defense options giving every defender the same behaviour."""
+    return DefenseOptions(roles=Roles(hunter=role, guard=role, others=role))
+
+
+@dataclass(frozen=True)
+class UniformDefense(VoronoiDefense):
+    """A VoronoiDefense whose role map is one behaviour for everyone (set by subclasses)."""
+
+    behaviour: ClassVar[Role] = Role.PIERSON
+
+    @classmethod
+    def from_scenario(cls, scenario: Scenario):
+        """Search plan as usual; every defender gets ``behaviour`` after detection."""
+        opts = scenario.defense.model_copy(
+            update={"roles": Roles(hunter=cls.behaviour, guard=cls.behaviour, others=cls.behaviour)}
+        )
+        return cls(
+            options=opts, plan=SearchPlan.from_scenario(scenario), pass_km=pass_radius_km(scenario)
+        )
+
+
+@dataclass(frozen=True)
+class PiersonDefense(UniformDefense):
+    """Search, then Pierson et al.'s pursuit for every defender (SPEC §3)."""
+
+    behaviour: ClassVar[Role] = Role.PIERSON
+
+
+@dataclass(frozen=True)
+class AreaReductionDefense(UniformDefense):
+    """Search, then area reduction for every defender (SPEC 2.3)."""
+
+    behaviour: ClassVar[Role] = Role.AR
