@@ -9,7 +9,7 @@ from uavintercept import simulate
 from uavintercept.initial import initial_state
 from uavintercept.kernels.voronoi import MIN_EDGE_KM, area_rate, site_cell
 from uavintercept.params import GameParams
-from uavintercept.scenario import Scenario
+from uavintercept.scenario import Scenario, ScenarioError
 from uavintercept.sim import rollout
 from uavintercept.strategies import build_strategy
 from uavintercept.strategies.base import RoleCode
@@ -228,3 +228,44 @@ def _grid(poly: np.ndarray, step: float) -> np.ndarray:
     rel = pts[:, None, :] - poly[None]
     inside = (e[None, :, 0] * rel[..., 1] - e[None, :, 1] * rel[..., 0] >= 0).all(axis=1)
     return pts[inside]
+
+
+BAD_SEARCH = [
+    ({"search.area_shares": [4000.0] * 4}, "search.area_shares add up to 16000 km^2"),
+    (
+        {
+            "search.anchors": "start",
+            "defenders.start_km": [[70, 60], [57.52, 53.1], [53.1, 57.52], [48.68, 61.94]],
+        },
+        'defenders.start_km (search.anchors = "start"): anchor 0',
+    ),
+    ({"search.region": "whole"}, "the chord anchors"),
+    (
+        {"search.region": "polygon", "search.polygon_km": [[0, 0], [10, 0], [20, 0]]},
+        "search.polygon_km is degenerate",
+    ),
+    ({"search.swath_km": 0.0}, "search.swath_km"),
+    ({"search.swath_km": -3.0}, "search.swath_km"),
+]
+
+
+@pytest.mark.parametrize(("changes", "expected"), BAD_SEARCH)
+def test_bad_search_settings_name_the_field(fig8, changes, expected):
+    with pytest.raises(ScenarioError) as info:
+        simulate(fig8.replace(**changes))
+    assert expected in str(info.value)
+    assert "\n" not in str(info.value)
+
+
+def test_projected_starts_and_given_areas_work(fig8):
+    from uavintercept.partition import polygon_area
+    from uavintercept.strategies.search import SearchPlan
+
+    starts = [[70, 60], [57.5, 53.1], [53.1, 57.5], [48.7, 61.9]]
+    s = fig8.replace(**{"search.anchors": "start_projected", "defenders.start_km": starts})
+    plan = SearchPlan.from_scenario(s)
+    total = polygon_area(plan.region)
+    np.testing.assert_allclose([polygon_area(p) for p in plan.pieces], total / 4, rtol=1e-9)
+    shares = [0.4 * total, 0.2 * total, 0.2 * total, 0.2 * total]
+    pieces = SearchPlan.from_scenario(fig8.replace(**{"search.area_shares": shares})).pieces
+    np.testing.assert_allclose([polygon_area(p) for p in pieces], shares, rtol=1e-9)

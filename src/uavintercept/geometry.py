@@ -10,17 +10,16 @@ from __future__ import annotations
 import numpy as np
 
 from uavintercept.kernels.voronoi import MIN_EDGE_KM, site_cell
+from uavintercept.options import TrackDirection
 from uavintercept.partition import (
-    TrackDirection,
     anchored_partition,
     check_convex_polygon,
     check_points,
     chord_anchors,
-    coverage,
     project_to_boundary,
     search_region,
-    sweep_path,
 )
+from uavintercept.sweep import coverage, sweep_path
 
 __all__ = [
     "TrackDirection",

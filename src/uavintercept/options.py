@@ -156,7 +156,7 @@ class SearchOptions(_Options):
     region: SearchRegion = SearchRegion.SECTOR
     polygon_km: list[tuple[float, float]] | None = None  # with region = "polygon"
     anchors: AnchorSource = AnchorSource.CHORD
-    area_shares: list[Positive] | None = None  # relative shares; default proportional to v*W
+    area_shares: list[Positive] | None = None  # km^2 per piece, adding up to |S|; default ∝ v W
     swath_km: Positive | None = None  # default 2 R_s sin(psi_s) per defender
     track_direction: TrackDirection = TrackDirection.MIN_WIDTH
     randomize_phase: bool = False  # P1's optional second factor (SPEC 6(c)-1)

@@ -7,7 +7,6 @@ bearings are degrees counter-clockwise from +x.
 from __future__ import annotations
 
 import math
-from enum import StrEnum
 
 import numpy as np
 
@@ -18,14 +17,7 @@ ON_BOUNDARY_KM = 1e-6  # SPEC 4.2: an anchor must lie this close to the boundary
 AREA_RTOL = 1e-9  # shares must sum to the region's area to this relative tolerance
 
 
-class TrackDirection(StrEnum):
-    """SPEC 4.4 sweep direction (`search.track_direction`)."""
-
-    MIN_WIDTH = "min_width"
-    CROSS_THREAT_AXIS = "cross_threat_axis"
-
-
-def _area(P: np.ndarray) -> float:
+def polygon_area(P: np.ndarray) -> float:
     return area_centroid(np.ascontiguousarray(P), len(P))[0]
 
 
@@ -46,7 +38,7 @@ def check_points(value: object, name: str, shape: tuple[int | None, ...]) -> np.
     return arr
 
 
-def _positive(value: float, name: str) -> float:
+def check_positive(value: float, name: str) -> float:
     if not (isinstance(value, int | float | np.number) and math.isfinite(value) and value > 0.0):
         raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
     return float(value)
@@ -69,7 +61,7 @@ def check_convex_polygon(vertices: object, name: str = "region_vertices") -> np.
     if np.any(elen <= 1e-12 * scale):
         k = int(np.argmin(elen))
         raise ValueError(f"{name}: vertices {k} and {(k + 1) % len(P)} coincide (degenerate)")
-    area = _area(P)
+    area = polygon_area(P)
     if abs(area) <= 1e-12 * scale * scale:
         raise ValueError(f"{name} is degenerate: its area is {area:.3g} km^2")
     if area < 0.0:
@@ -83,13 +75,13 @@ def check_convex_polygon(vertices: object, name: str = "region_vertices") -> np.
     return P
 
 
-def _clip(P: np.ndarray, a: np.ndarray, c: float) -> np.ndarray:
+def clip_polygon(P: np.ndarray, a: np.ndarray, c: float) -> np.ndarray:
     out = np.zeros((P.shape[0] + 1, 2))
     n = clip_halfplane(np.ascontiguousarray(P), P.shape[0], a[0], a[1], c, out)
     return out[:n]
 
 
-def _unit(deg: float) -> np.ndarray:
+def unit_vector(deg: float) -> np.ndarray:
     return np.array([math.cos(math.radians(deg)), math.sin(math.radians(deg))])
 
 
@@ -120,15 +112,19 @@ def search_region(
     """
     D = check_convex_polygon(region_vertices, "region_vertices")
     O = check_points(center_xy, "center_xy", (2,))
-    R = _positive(radius_km, "radius_km")
+    R = check_positive(radius_km, "radius_km")
     _check_bearings(bearing_lo_deg, bearing_hi_deg)
-    e_lo, e_hi = _unit(bearing_lo_deg), _unit(bearing_hi_deg)
-    e_mid = _unit(0.5 * (bearing_lo_deg + bearing_hi_deg))
+    e_lo, e_hi = unit_vector(bearing_lo_deg), unit_vector(bearing_hi_deg)
+    e_mid = unit_vector(0.5 * (bearing_lo_deg + bearing_hi_deg))
     c_lo = O + R * e_lo
-    S = _clip(D, np.array([e_lo[1], -e_lo[0]]), e_lo[1] * O[0] - e_lo[0] * O[1])  # left of ray lo
-    S = _clip(S, np.array([-e_hi[1], e_hi[0]]), -e_hi[1] * O[0] + e_hi[0] * O[1])  # right of hi
-    S = _clip(S, -e_mid, float(-e_mid @ c_lo))  # beyond the chord C_lo-C_hi
-    if S.shape[0] < 3 or _area(S) <= 0.0:
+    S = clip_polygon(
+        D, np.array([e_lo[1], -e_lo[0]]), e_lo[1] * O[0] - e_lo[0] * O[1]
+    )  # left of ray lo
+    S = clip_polygon(
+        S, np.array([-e_hi[1], e_hi[0]]), -e_hi[1] * O[0] + e_hi[0] * O[1]
+    )  # right of hi
+    S = clip_polygon(S, -e_mid, float(-e_mid @ c_lo))  # beyond the chord C_lo-C_hi
+    if S.shape[0] < 3 or polygon_area(S) <= 0.0:
         raise ValueError("search_region: the sector beyond the chord does not meet region_vertices")
     first = int(np.argmin(np.hypot(*(S - c_lo).T)))
     return np.roll(S, -first, axis=0)
@@ -143,11 +139,11 @@ def chord_anchors(
         (count, 2) anchor positions (km), the first nearest C_lo.
     """
     O = check_points(center_xy, "center_xy", (2,))
-    R = _positive(radius_km, "radius_km")
+    R = check_positive(radius_km, "radius_km")
     _check_bearings(bearing_lo_deg, bearing_hi_deg)
     if not isinstance(count, int | np.integer) or count < 1:
         raise ValueError(f"count must be an integer >= 1, got {count!r}")
-    c_lo, c_hi = O + R * _unit(bearing_lo_deg), O + R * _unit(bearing_hi_deg)
+    c_lo, c_hi = O + R * unit_vector(bearing_lo_deg), O + R * unit_vector(bearing_hi_deg)
     f = (2.0 * np.arange(count) + 1.0) / (2.0 * count)
     return c_lo + f[:, None] * (c_hi - c_lo)
 
@@ -192,7 +188,7 @@ def _arc(P: np.ndarray, ta: float, tb: float) -> np.ndarray:
 
 
 def _enclosed(P: np.ndarray, ta: float, tb: float) -> float:
-    return _area(_arc(P, ta, tb)) if tb > ta else 0.0
+    return polygon_area(_arc(P, ta, tb)) if tb > ta else 0.0
 
 
 def _solve(P: np.ndarray, ta: float, lo: float, hi: float, req: float) -> float:
@@ -207,7 +203,7 @@ def _solve(P: np.ndarray, ta: float, lo: float, hi: float, req: float) -> float:
 
 
 def _divide(P: np.ndarray, sites: np.ndarray, areas: np.ndarray) -> list[np.ndarray]:
-    n, K, total = len(sites), len(P), _area(P)
+    n, K, total = len(sites), len(P), polygon_area(P)
     if n == 1:
         return [P]
     params = np.array([_param(P, s) for s in sites])
@@ -272,146 +268,10 @@ def anchored_partition(
     if np.any(a <= 0.0):
         i = int(np.argmin(a))
         raise ValueError(f"areas[{i}] = {a[i]!r} km^2; every share must be > 0")
-    total = _area(P)
+    total = polygon_area(P)
     if abs(a.sum() - total) > AREA_RTOL * total:
         raise ValueError(
             f"areas sum to {a.sum()!r} km^2 but region_vertices has area {total!r} km^2 "
             f"(allowed relative difference {AREA_RTOL})"
         )
     return [_tidy(piece) for piece in _divide(P, snapped, a)]
-
-
-def _track_direction(Q: np.ndarray, mode: TrackDirection, axis_deg: float | None) -> np.ndarray:
-    if mode is TrackDirection.MIN_WIDTH:  # SPEC 4.4: parallel to the edge of minimum width
-        e = np.roll(Q, -1, axis=0) - Q
-        u = e / np.hypot(*e.T)[:, None]
-        widths = [np.max((Q - Q[k]) @ np.array([-u[k, 1], u[k, 0]])) for k in range(len(Q))]
-        return u[int(np.argmin(widths))]
-    if mode is TrackDirection.CROSS_THREAT_AXIS:  # perpendicular to the threat axis
-        return _unit(axis_deg + 90.0)
-    raise ValueError(f"unknown track direction {mode!r}")
-
-
-def _track(Q: np.ndarray, nrm: np.ndarray, d: np.ndarray, level: float, W: float) -> np.ndarray:
-    """Chord of Q on the line nrm.q = level, plus end legs along the boundary to the extreme
-    points (along d) of Q within the swath strip |nrm.q - level| <= W/2, which puts every
-    point of that strip within W/2 of the polyline."""
-    g = Q @ nrm - level
-    gn, Qn = np.roll(g, -1), np.roll(Q, -1, axis=0)
-    cut = g * gn < 0.0
-    t = g[cut] / (g[cut] - gn[cut])
-    pts = np.concatenate([Q[g == 0.0], Q[cut] + t[:, None] * (Qn[cut] - Q[cut])])
-    s = pts @ d
-    chord = [pts[np.argmin(s)], pts[np.argmax(s)]]
-    strip = _clip(_clip(Q, nrm, level + 0.5 * W), -nrm, -(level - 0.5 * W))
-    ss, lat = strip @ d, np.abs(strip @ nrm - level)
-    tol = 1e-9 * (1.0 + float(np.abs(Q).max()))
-    first = strip[np.argmin(np.where(ss <= ss.min() + tol, lat, np.inf))]  # nearest the line
-    last = strip[np.argmin(np.where(ss >= ss.max() - tol, lat, np.inf))]
-    wps = chord.copy()
-    if np.hypot(*(first - chord[0])) > tol:
-        wps.insert(0, first)
-    if np.hypot(*(last - chord[1])) > tol:
-        wps.append(last)
-    return np.array(wps)
-
-
-def sweep_path(
-    piece_vertices: object,
-    anchor_xy: object,
-    swath_km: float,
-    direction: TrackDirection | str = TrackDirection.MIN_WIDTH,
-    *,
-    center_xy: object | None = None,
-    threat_axis_deg: float | None = None,
-) -> np.ndarray:
-    """SPEC 4.4 boustrophedon waypoints covering a convex piece.
-
-    Tracks are chords of the piece at offsets W/2, 3W/2, ... from its supporting line (the
-    last clamped to w - W/2; a piece narrower than W gets one track at w/2). Each chord gets
-    short end legs along the boundary to the extreme points of its swath strip, so that
-    slanted ends are covered. The path starts at the outer track end nearest the anchor.
-
-    Args:
-        piece_vertices: (K, 2) convex CCW piece (km).
-        anchor_xy: (2,) the defender's anchor (km).
-        swath_km: swath width W (km), > 0.
-        direction: ``"min_width"`` (tracks parallel to the edge of minimum width) or
-            ``"cross_threat_axis"`` (tracks perpendicular to the threat axis).
-        center_xy: (2,) centre O (km); for ``cross_threat_axis`` the threat axis is the
-            bearing from O to the piece's centroid.
-        threat_axis_deg: explicit threat-axis bearing (deg), instead of ``center_xy``.
-
-    Returns:
-        (n_wp, 2) waypoints (km) in flying order; the caller flies the anchor to the first
-        one, and after the last flies the pattern in reverse (SPEC 4.4 ordering).
-    """
-    Q = check_convex_polygon(piece_vertices, "piece_vertices")
-    anchor = check_points(anchor_xy, "anchor_xy", (2,))
-    W = _positive(swath_km, "swath_km")
-    try:
-        mode = TrackDirection(direction)
-    except ValueError:
-        valid = [m.value for m in TrackDirection]
-        raise ValueError(f"direction={direction!r} is not valid; choose one of {valid}") from None
-    if mode is TrackDirection.CROSS_THREAT_AXIS:
-        if (center_xy is None) == (threat_axis_deg is None):
-            raise ValueError("cross_threat_axis needs exactly one of center_xy, threat_axis_deg")
-        if threat_axis_deg is not None and not math.isfinite(threat_axis_deg):
-            raise ValueError(f"threat_axis_deg must be a finite bearing, got {threat_axis_deg!r}")
-        if threat_axis_deg is None:
-            _, cx, cy = area_centroid(Q, len(Q))
-            ox, oy = check_points(center_xy, "center_xy", (2,))
-            threat_axis_deg = math.degrees(math.atan2(cy - oy, cx - ox))
-    d = _track_direction(Q, mode, threat_axis_deg)
-    nrm = np.array([-d[1], d[0]])
-    h = Q @ nrm
-    w = float(h.max() - h.min())
-    n_tr = max(1, math.ceil(w / W - 1e-9))
-    offsets = [0.5 * w] if n_tr == 1 else [min((k + 0.5) * W, w - 0.5 * W) for k in range(n_tr)]
-    tracks = [_track(Q, nrm, d, h.min() + o, W) for o in offsets]
-    ends = np.array([tracks[0][0], tracks[0][-1], tracks[-1][0], tracks[-1][-1]])
-    first = int(np.argmin(np.hypot(*(ends - anchor).T)))  # SPEC 4.4: start nearest the anchor
-    tracks = tracks if first < 2 else tracks[::-1]
-    forward = first % 2 == 0
-    wps = []
-    for tr in tracks:  # boustrophedon: alternate the flying direction
-        wps.append(tr if forward else tr[::-1])
-        forward = not forward
-    return np.concatenate(wps)
-
-
-def coverage(piece_vertices: object, path_xy: object, swath_km: float, grid_km: float) -> float:
-    """Fraction of the piece's grid points within swath/2 of the path polyline (SPEC 4.4).
-
-    Args:
-        piece_vertices: (K, 2) convex CCW piece (km).
-        path_xy: (n, 2) waypoints (km), n >= 1.
-        swath_km: swath width W (km).
-        grid_km: spacing of the square sample grid (km), cell-centred on the bounding box.
-
-    Returns:
-        Covered fraction in [0, 1].
-    """
-    Q = check_convex_polygon(piece_vertices, "piece_vertices")
-    path = check_points(path_xy, "path_xy", (None, 2))
-    W = _positive(swath_km, "swath_km")
-    g = _positive(grid_km, "grid_km")
-    if len(path) == 0:
-        raise ValueError("path_xy must hold at least one waypoint")
-    lo, hi = Q.min(axis=0), Q.max(axis=0)
-    gx, gy = np.meshgrid(np.arange(lo[0] + g / 2, hi[0], g), np.arange(lo[1] + g / 2, hi[1], g))
-    pts = np.column_stack([gx.ravel(), gy.ravel()])
-    e = np.roll(Q, -1, axis=0) - Q
-    side = e[:, 0] * (pts[:, 1, None] - Q[:, 1]) - e[:, 1] * (pts[:, 0, None] - Q[:, 0])
-    pts = pts[np.all(side >= 0.0, axis=1)]
-    if len(pts) == 0:
-        raise ValueError(f"grid_km={grid_km!r} is too coarse: no grid point lies in the piece")
-    a, b = path[:-1], path[1:]
-    if len(path) == 1:
-        a, b = path, path
-    ab = b - a
-    ll = np.maximum(np.sum(ab * ab, axis=1), 1e-300)
-    s = np.clip(((pts[:, None, :] - a) * ab).sum(axis=2) / ll, 0.0, 1.0)
-    dist = np.hypot(*(a + s[..., None] * ab - pts[:, None, :]).transpose(2, 0, 1)).min(axis=1)
-    return float(np.mean(dist <= 0.5 * W * (1.0 + 1e-12)))

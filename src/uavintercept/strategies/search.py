@@ -10,10 +10,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from uavintercept import partition
+from uavintercept import partition, sweep
 from uavintercept.options import AnchorSource, SearchRegion
 from uavintercept.scenario import Scenario, ScenarioError
 
+ANCHOR_SNAP_KM = 0.01  # an anchor this close to the search boundary counts as on it (snapped)
+AREA_RTOL = 1e-6  # given piece areas must add up to the search region's area to this
 MAX_TRACKS = 2000  # a swath this narrow is a configuration mistake, not a search plan
 PASS_TURN_DIAMETERS = 2.0  # a waypoint behind the defender within this many turn radii is passed
 
@@ -52,7 +54,7 @@ class SearchPlan:
 
     @classmethod
     def _build(cls, s: Scenario) -> SearchPlan:
-        opt, d = s.search, s.defenders
+        opt = s.search
         region = search_polygon(s)
         anchors = _anchors(s, region)
         swath = _swaths(s)
@@ -63,34 +65,37 @@ class SearchPlan:
                 f"search.swath_km) needs over {MAX_TRACKS} sweep tracks across a {span:.0f} km "
                 f"search region; set search.swath_km or use other defender strategies"
             )
-        shares = (
-            np.asarray(opt.area_shares, float)
-            if opt.area_shares is not None
-            else d.per_agent("speed_km_s") * swath
-        )  # SPEC 4.2, 10.2: proportional to v W
-        areas = shares / shares.sum() * _area(region)
+        areas = _areas(s, region, swath)
         pieces = partition.anchored_partition(region, anchors, areas)
         paths = [
-            partition.sweep_path(p, a, w, opt.track_direction, center_xy=s.protected_area.center_km)
+            sweep.sweep_path(p, a, w, opt.track_direction, center_xy=s.protected_area.center_km)
             for p, a, w in zip(pieces, anchors, swath, strict=True)
         ]
         counts = np.array([len(p) for p in paths], np.int64)
         wps = np.zeros((len(paths), counts.max(), 2))
         for i, p in enumerate(paths):
             wps[i, : len(p)] = p
-        grid = max(0.5, math.sqrt(_area(region)) / 200)
+        grid = max(0.5, math.sqrt(partition.polygon_area(region)) / 200)
         cov = np.array(
-            [
-                partition.coverage(p, w, sw, grid)
-                for p, w, sw in zip(pieces, paths, swath, strict=True)
-            ]
+            [sweep.coverage(p, w, sw, grid) for p, w, sw in zip(pieces, paths, swath, strict=True)]
         )
         return cls(region, anchors, pieces, swath, wps, counts, cov)
 
 
-def _area(poly: np.ndarray) -> float:
-    x, y = poly[:, 0], poly[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+def _areas(s: Scenario, region: np.ndarray, swath: np.ndarray) -> np.ndarray:
+    """Piece areas (N,), km^2: given (they must add up to |S|), else proportional to v W."""
+    total = partition.polygon_area(region)
+    given = s.search.area_shares
+    if given is None:  # SPEC 4.2, 10.2: shares proportional to v W
+        weight = s.defenders.per_agent("speed_km_s") * swath
+        return weight / weight.sum() * total
+    areas = np.asarray(given, float)
+    if abs(areas.sum() - total) > AREA_RTOL * total:
+        raise ScenarioError(
+            f"search.area_shares add up to {areas.sum():.6g} km^2 but the search region "
+            f"({s.search.region}) has {total:.6g} km^2; give areas in km^2 that add up to it"
+        )
+    return areas
 
 
 def search_polygon(s: Scenario) -> np.ndarray:
@@ -113,17 +118,35 @@ def _anchors(s: Scenario, region: np.ndarray) -> np.ndarray:
     opt, d = s.search, s.defenders
     if opt.anchors == AnchorSource.CHORD:
         lo, hi = s.attackers.approach_bearing_deg
-        return partition.chord_anchors(
+        chord = partition.chord_anchors(
             s.protected_area.center_km, s.protected_area.radius_km, lo, hi, d.count
         )
+        return _on_boundary(region, chord, 'the chord anchors (search.anchors = "chord")', s)
     if d.start_km is None:
         raise ScenarioError(f'search.anchors = "{opt.anchors}" needs defenders.start_km')
     starts = np.asarray(d.start_km, float)
     if opt.anchors == AnchorSource.START_PROJECTED:
         return partition.project_to_boundary(region, starts)
     if opt.anchors == AnchorSource.START:
-        return starts
+        return _on_boundary(region, starts, 'defenders.start_km (search.anchors = "start")', s)
     raise ScenarioError(f"search.anchors = {opt.anchors!r} is not handled")
+
+
+def _on_boundary(region: np.ndarray, anchors: np.ndarray, what: str, s: Scenario) -> np.ndarray:
+    """The anchors snapped onto the boundary of S if each lies within ANCHOR_SNAP_KM of it;
+    else a ScenarioError naming the first that does not."""
+    snapped = partition.project_to_boundary(region, anchors)
+    gap = np.linalg.norm(snapped - anchors, axis=1)
+    bad = np.flatnonzero(gap > ANCHOR_SNAP_KM)
+    if len(bad):
+        k = int(bad[0])
+        raise ScenarioError(
+            f"{what}: anchor {k} at {np.round(anchors[k], 3).tolist()} km is {gap[k]:.3f} km "
+            f"from the boundary of the search region ({s.search.region}); the anchored "
+            f'division needs anchors on it. Set search.anchors = "start_projected" to project '
+            f"the defenders' starts onto it"
+        )
+    return snapped
 
 
 def _swaths(s: Scenario) -> np.ndarray:
