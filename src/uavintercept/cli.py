@@ -149,6 +149,68 @@ def run(
 
 
 @app.command()
+@user_errors
+def experiment(
+    scenario: Annotated[str, typer.Argument(help="preset name or TOML file")],
+    paired: Annotated[str, typer.Option(help="paired design")] = "evasion",
+    episodes: Annotated[int | None, typer.Option(min=1, help="pairs (default: scenario)")] = None,
+    seed: Annotated[int | None, typer.Option(help="design seed (default: scenario)")] = None,
+    chunk_size: Annotated[int, typer.Option(min=1, help="episodes per chunk file")] = 66,
+    out: Annotated[Path | None, typer.Option(help="experiment directory")] = None,
+    force: Annotated[bool, typer.Option(help="start afresh over another experiment")] = False,
+) -> None:
+    """Run (or resume) a paired Monte Carlo experiment, e.g. evasion on versus off."""
+    from uavintercept.experiment import run_experiment
+
+    sc = load_scenario(scenario)
+    out = out or Path("results") / f"{sc.name}-{paired}"
+    progress = LazyProgress(f"{sc.name} {paired}", delay_s=0.0)
+    try:
+        res = run_experiment(
+            sc,
+            out=out,
+            paired=paired,
+            episodes=episodes,
+            seed=seed,
+            chunk_size=chunk_size,
+            force=force,
+            on_chunk=progress,
+        )
+    finally:
+        progress.close()
+    console.print(paired_table(res.statistics))
+    console.print(
+        f"wrote {out}: episodes.parquet, pairs.parquet, statistics.json, chunks/", highlight=False
+    )
+
+
+def paired_table(st: dict) -> Table:
+    """The paired statistics of SPEC 6(c)-4 as a table."""
+    a, b = st["arms"]
+    t = Table(title=f"{st['n_pairs']} pairs, {a} vs {b}", header_style="bold")
+    t.add_column("quantity")
+    t.add_column("value", justify="right")
+    for arm in (a, b):
+        t.add_row(
+            f"capture / breach rate, {arm}",
+            f"{st['capture_rate'][arm]:.1%} / {st['breach_rate'][arm]:.1%}",
+        )
+    t.add_row("pairs captured in both", str(st["n_both_captured"]))
+    if st["n_both_captured"]:
+        lo, hi = st["p_positive_wilson95"]
+        t.add_row("P(dT > 0)", f"{st['p_positive']:.1%} [{lo:.1%}, {hi:.1%}]")
+        t.add_row(
+            "dT max / median / mean (s)", f"{st['max']:.2f} / {st['median']:.2f} / {st['mean']:.2f}"
+        )
+        t.add_row(
+            "dT percentiles 5/50/92.4/95 (s)",
+            " / ".join(f"{v:.2f}" for v in st["percentiles"].values()),
+        )
+        t.add_row("P(dT <= 5.84 s)", f"{st['p_le_5_84']:.1%}")
+    return t
+
+
+@app.command()
 def strategies() -> None:
     """List the registered strategies, one line each."""
     from uavintercept.strategies import REGISTRY
