@@ -211,6 +211,30 @@ def paired_table(st: dict) -> Table:
 
 
 @app.command()
+@user_errors
+def reproduce(
+    episodes: Annotated[int, typer.Option(min=1, help="pairs of the Monte Carlo")] = 330,
+    out: Annotated[Path, typer.Option(help="report directory")] = Path("docs"),
+    work: Annotated[Path, typer.Option(help="experiment tables")] = Path("results/reproduce"),
+    variants: Annotated[str | None, typer.Option(help="comma-separated variant names")] = None,
+    calibration_episodes: Annotated[int | None, typer.Option(min=1)] = None,
+) -> None:
+    """Reproduce the study: Fig. 8, the paired Monte Carlo, the calibration grid."""
+    from uavintercept.reproduce import reproduce as run_reproduction
+
+    names = [v.strip() for v in variants.split(",")] if variants else None
+    report = run_reproduction(
+        episodes=episodes,
+        out=out,
+        work=work,
+        variants=names,
+        calibration_episodes=calibration_episodes,
+        on_progress=lambda msg: err_console.print(f"[dim]{msg}[/]"),
+    )
+    console.print(f"wrote [bold]{report}[/] and its figures", highlight=False)
+
+
+@app.command()
 def strategies() -> None:
     """List the registered strategies, one line each."""
     from uavintercept.strategies import REGISTRY

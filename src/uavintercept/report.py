@@ -1,0 +1,158 @@
+"""Markdown of the reproduction report, rendered from the ``facts`` of ``reproduce()``.
+
+Every number below is formatted from ``facts``; the only typed figures are the study's own,
+which come from ``reproduce.STUDY``.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+MATCH_DISTANCE = 0.3  # sum of relative gaps under which a variant "comes close" to the study
+
+
+def _s(x: float, digits: int = 1) -> str:
+    return "n/a" if x is None or not math.isfinite(x) else f"{x:.{digits}f} s"
+
+
+def _pct(x: float) -> str:
+    return "n/a" if x is None or not math.isfinite(x) else f"{100 * x:.1f}%"
+
+
+def _fig8_section(f: dict) -> list[str]:
+    st = f["study"]
+    g = f["fig8"]
+    return [
+        "## 1. The Fig. 8 case",
+        "",
+        "![Fig. 8 case at the study's four moments](figures/fig8-panels.png)",
+        "",
+        "| quantity | study | ours |",
+        "| --- | --- | --- |",
+        f"| outcome | captured | {g['outcome']} |",
+        f"| total time (start to end) | {_s(st['total_s'])} (derived: 42 s / 22.5%) | "
+        f"{_s(g['end_time_s'])} |",
+        f"| first detection by the defenders | {_s(st['total_s'] - st['engagement_s'])} "
+        f"(derived) | {_s(g['first_detection_by_defenders_s'])} |",
+        f"| engagement time (end − first detection) | {_s(st['engagement_s'])} | "
+        f"{_s(g['engagement_time_s'])} |",
+        f"| engagement share of the total | {_pct(st['engagement_share'])} | "
+        f"{_pct(g['engagement_share'])} |",
+        f"| time inside a defender fan (τ_FOV) | — | {_s(g['in_fan_time_s'])} "
+        f"({_pct(g['in_fan_share'])}) |",
+        f"| first evasion by the attacker | — | {_s(g['first_evasion_s'])} |",
+        "",
+    ]
+
+
+def _mc_section(f: dict) -> list[str]:
+    st, mc = f["study"], f["montecarlo"]
+    lines = [
+        f"## 2. Protocol P1: {mc['n_pairs']} paired runs, evasion on and off",
+        "",
+        "ΔT = T(evasion) − T(no evasion) over the pairs captured in both arms.",
+        "",
+        "| quantity | study | ours |",
+        "| --- | --- | --- |",
+        f"| pairs | {st['pairs']} | {mc['n_pairs']} |",
+        f"| pairs captured in both arms | — | {mc['n_both_captured']} |",
+    ]
+    if mc["n_both_captured"]:
+        lo, hi = mc["p_positive_wilson95"]
+        pc = mc["percentiles"]
+        lines += [
+            f"| P(ΔT > 0) | {_pct(st['p_positive'])} (305/330, reading R1) | "
+            f"{_pct(mc['p_positive'])} (95% Wilson {_pct(lo)} to {_pct(hi)}) |",
+            f"| max ΔT | {_s(st['max_gain_s'], 2)} | {_s(mc['max'], 2)} |",
+            f"| median / mean ΔT | — | {_s(mc['median'], 2)} / {_s(mc['mean'], 2)} |",
+            "| ΔT percentiles 5 / 50 / 92.4 / 95 | 92.4th ≈ 5.84 s (reading R2) | "
+            + " / ".join(_s(pc[k], 2) for k in ("5", "50", "92.4", "95"))
+            + " |",
+            f"| P(ΔT ≤ 5.84 s) | — | {_pct(mc['p_le_5_84'])} |",
+        ]
+    lines += [
+        f"| capture rate, evasion / none | — | {_pct(mc['capture_rate']['evasion'])} / "
+        f"{_pct(mc['capture_rate']['no_evasion'])} |",
+        f"| breach rate, evasion / none | — | {_pct(mc['breach_rate']['evasion'])} / "
+        f"{_pct(mc['breach_rate']['no_evasion'])} |",
+        "",
+        "Outcomes of the pairs (rows: no evasion; columns: evasion):",
+        "",
+        "| no evasion \\ evasion | captured | breached | timeout |",
+        "| --- | --- | --- | --- |",
+    ]
+    for row, cols in mc["outcome_table"].items():
+        lines.append(f"| {row} | " + " | ".join(str(cols[c]) for c in cols) + " |")
+    lines += ["", "![Delta T distribution](figures/delta-t.png)", ""]
+    return lines
+
+
+def _calibration_section(f: dict) -> list[str]:
+    rows = f["variants"]
+    if not rows:
+        return []
+    lines = [
+        f"## 3. Calibration: {len(rows)} variants, {f['calibration_episodes']} pairs each",
+        "",
+        "Distance = sum of the relative gaps to the study's three figures (engagement share, "
+        "P(ΔT > 0), max ΔT); smaller is closer.",
+        "",
+        "| variant | what changes | engagement share (study 22.5%) | P(ΔT > 0) (study 92.4%) "
+        "| max ΔT (study 5.84 s) | breach rate, evasion / none | distance |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for r in rows:
+        mc = r["mc"]
+        lines.append(
+            f"| {r['name']} | {r['description']} | {_pct(r['fig8']['engagement_share'])} | "
+            f"{_pct(mc.get('p_positive', math.nan))} | {_s(mc.get('max', math.nan), 2)} | "
+            f"{_pct(mc['breach_rate']['evasion'])} / {_pct(mc['breach_rate']['no_evasion'])} | "
+            f"{r['distance']:.2f} |"
+        )
+    return lines + [""] + _verdict(f) + [""]
+
+
+def _verdict(f: dict) -> list[str]:
+    rows = {r["name"]: r for r in f["variants"]}
+    best = rows[f["closest"]]
+    mc = best["mc"]
+    close = best["distance"] < MATCH_DISTANCE
+    head = (
+        "comes close to the study"
+        if close
+        else "is the closest, but no variant reproduces the study"
+    )
+    return [
+        f"**Verdict.** Variant `{best['name']}` ({best['description']}) {head}: engagement "
+        f"share {_pct(best['fig8']['engagement_share'])} (study 22.5%), "
+        f"P(ΔT > 0) {_pct(mc.get('p_positive', math.nan))} (study 92.4%), max ΔT "
+        f"{_s(mc.get('max', math.nan), 2)} (study 5.84 s), with breach rates "
+        f"{_pct(mc['breach_rate']['evasion'])} (evasion) and "
+        f"{_pct(mc['breach_rate']['no_evasion'])} (none).",
+    ]
+
+
+def write_report(facts: dict, path: Path) -> Path:
+    """Render the report and write it atomically."""
+    lines = [
+        "# Reproducing the reference study",
+        "",
+        "J. Li, J. Zhu, Y. Liu, X. Fu, *Dynamic Evasive Strategy of UAV Swarm Active "
+        "Interception*, Section 4. Made by",
+        "",
+        f"```bash\n{facts['command']}\n```",
+        "",
+        f"with uavintercept {facts['version']}. Every number is read from the run's tables "
+        "(also in `reproduction.json`); the study's figures are in the *study* columns. "
+        "The model and its interpretations are in [model.md](model.md).",
+        "",
+        *_fig8_section(facts),
+        *_mc_section(facts),
+        *_calibration_section(facts),
+    ]
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text("\n".join(lines))
+    os.replace(tmp, path)
+    return path
