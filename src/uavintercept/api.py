@@ -101,7 +101,7 @@ def simulate(
         )
         if recorder is not None:
             trajs.append(recorder.result())
-    return Results.combine(
+    res = Results.combine(
         parts,
         Trajectories.concat(trajs),
         scenario,
@@ -109,6 +109,11 @@ def simulate(
         wall_s=time.perf_counter() - started,
         agent_steps=agent_steps,
     )
+    for team, strat in (("defenders", strat_d), ("attackers", strat_a)):
+        describe = getattr(strat, "describe", None)
+        if describe is not None:
+            res.extra[team] = describe()
+    return res
 
 
 def strategy_headings(params: GameParams, state: GameState, strat_d, strat_a) -> GameState:

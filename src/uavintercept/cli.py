@@ -158,11 +158,14 @@ def experiment(
     chunk_size: Annotated[int, typer.Option(min=1, help="episodes per chunk file")] = 66,
     out: Annotated[Path | None, typer.Option(help="experiment directory")] = None,
     force: Annotated[bool, typer.Option(help="start afresh over another experiment")] = False,
+    attacker: Annotated[str | None, typer.Option(help="attacker strategy name")] = None,
+    defenders: Annotated[str | None, typer.Option(help="defender strategy name")] = None,
 ) -> None:
     """Run (or resume) a paired Monte Carlo experiment, e.g. evasion on versus off."""
+    from uavintercept.api import with_strategies
     from uavintercept.experiment import run_experiment
 
-    sc = load_scenario(scenario)
+    sc = with_strategies(load_scenario(scenario), attacker, defenders)
     out = out or Path("results") / f"{sc.name}-{paired}"
     progress = LazyProgress(f"{sc.name} {paired}", delay_s=0.0)
     try:

@@ -25,6 +25,7 @@ from uavintercept.output import MARKER, OutputError
 from uavintercept.results import to_json
 from uavintercept.scenario import Scenario, ScenarioError
 from uavintercept.stats import paired_statistics
+from uavintercept.strategies import build_strategy
 
 MANIFEST = "experiment.json"
 
@@ -140,11 +141,14 @@ def run_experiment(
     if n < 1 or chunk_size < 1:
         raise ScenarioError(f"episodes = {n}, chunk_size = {chunk_size}: both must be >= 1")
     out = Path(out)
+    arm_scenarios = [scenario.replace(**arm.changes) for arm in arms]
+    for sc in arm_scenarios:  # fail on a bad strategy name or setting before writing anything
+        build_strategy(sc.defenders.strategy, "defenders", sc)
+        build_strategy(sc.attackers.strategy, "attackers", sc)
     _prepare(out, _manifest(scenario, paired, n, seed, chunk_size), force)
     starts = list(range(0, n, chunk_size))
     total, done = len(starts) * len(arms), 0
-    for arm in arms:
-        arm_scenario = scenario.replace(**arm.changes)
+    for arm, arm_scenario in zip(arms, arm_scenarios, strict=True):
         for first in starts:
             path = out / "chunks" / f"{arm.name}-{first:06d}.parquet"
             if not path.exists():

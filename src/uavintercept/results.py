@@ -141,6 +141,7 @@ class Results:
         seed: the run's seed.
         wall_s: wall-clock time of the simulation, s.
         agent_steps: agent-steps simulated (each agent, each step it was in play).
+        extra: what the strategies report of themselves (``describe()``), per team.
     """
 
     episodes: pd.DataFrame
@@ -189,6 +190,7 @@ class Results:
             "wall_s": self.wall_s,
             "agent_steps": self.agent_steps,
             "agent_steps_per_s": self.agent_steps / self.wall_s if self.wall_s > 0 else None,
+            "strategies": self.extra,
             "scenario": self.scenario.model_dump(mode="json", exclude_none=True),
         }
 

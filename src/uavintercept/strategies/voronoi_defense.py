@@ -68,6 +68,18 @@ class VoronoiDefense(StrategyBase):
             pass_km=pass_radius_km(scenario),
         )
 
+    def describe(self) -> dict:
+        """The search plan: piece areas (km^2), swaths (km), waypoints and grid coverage."""
+        from uavintercept.partition import polygon_area
+
+        return {
+            "search_region_km2": polygon_area(self.plan.region),
+            "piece_area_km2": [polygon_area(p) for p in self.plan.pieces],
+            "swath_km": self.plan.swath_km.tolist(),
+            "waypoints": self.plan.counts.tolist(),
+            "coverage_per_cycle": self.plan.coverage.tolist(),
+        }
+
     def roles(self) -> np.ndarray:
         """(3,) behaviours of the hunter, the guard and the others."""
         r = self.options.roles
