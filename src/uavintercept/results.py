@@ -26,10 +26,10 @@ if TYPE_CHECKING:
 LABELS = np.array([o.label for o in Outcome])
 
 
-def _nan_min(a: np.ndarray, axis: int) -> np.ndarray:
-    return np.where(
-        np.isnan(a).all(axis=axis), np.nan, np.nanmin(np.where(np.isnan(a), np.inf, a), axis=axis)
-    )
+def _first_time(a: np.ndarray, axis: int) -> np.ndarray:
+    """Earliest time along ``axis`` ignoring nan (never), nan where all are nan."""
+    earliest = np.min(np.where(np.isnan(a), np.inf, a), axis=axis)
+    return np.where(np.isinf(earliest), np.nan, earliest)
 
 
 def tables_from_rollout(
@@ -55,8 +55,8 @@ def tables_from_rollout(
     B, M = log.outcome.shape
     N = tracks.pair_first_s.shape[1]
     end = final.time_s
-    t_det_d = _nan_min(tracks.first_s, axis=1)
-    t_det_a = _nan_min(know.pair_first_s.reshape(B, -1), axis=1)
+    t_det_d = _first_time(tracks.first_s, axis=1)
+    t_det_a = _first_time(know.pair_first_s.reshape(B, -1), axis=1)
     # the episode's capturing defender is the one that took the last attacker
     last = np.argmax(np.where(log.outcome == Outcome.CAPTURED, log.end_s, -np.inf), axis=1)
     capturer = np.where(final.outcome == Outcome.CAPTURED, log.capturer[np.arange(B), last], -1)
