@@ -122,3 +122,25 @@ def test_strategies_and_schema():
     assert json.loads(res.stdout)["title"] == "Scenario"
     res = runner.invoke(app, ["scenario", "validate", "seed-fig8"])
     assert res.exit_code == 0 and "ok" in res.output
+
+
+def test_animate_command(tmp_path):
+    out = tmp_path / "r"
+    assert runner.invoke(app, ["run", "--out", str(out)]).exit_code == 0
+    res = runner.invoke(
+        app,
+        [
+            "animate",
+            str(out),
+            "--out",
+            str(tmp_path / "a.gif"),
+            "--step-stride",
+            "60",
+            "--dpi",
+            "40",
+        ],
+    )
+    assert res.exit_code == 0, res.output
+    assert (tmp_path / "a.gif").stat().st_size > 1000
+    res = runner.invoke(app, ["animate", str(out), "--out", str(tmp_path / "a.avi")])
+    assert res.exit_code == 2 and "unknown format" in res.output
