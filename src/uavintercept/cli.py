@@ -8,18 +8,17 @@ from __future__ import annotations
 
 import json
 import sys
-import time
 from functools import wraps
 from pathlib import Path
 from typing import Annotated
 
 import typer
 from rich.console import Console
-from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
 from uavintercept import __version__
 from uavintercept.api import simulate
+from uavintercept.cli_display import LazyProgress, err_console, paired_table, summary_table
 from uavintercept.output import OutputError, write_run
 from uavintercept.scenario import Scenario, ScenarioError, load_scenario, preset_names
 
@@ -31,7 +30,6 @@ app = typer.Typer(
 scenario_app = typer.Typer(help="Inspect, validate and describe scenarios.")
 app.add_typer(scenario_app, name="scenario")
 console = Console()
-err_console = Console(stderr=True)
 DEFAULT_SCENARIO = "seed-fig8"
 
 
@@ -47,67 +45,6 @@ def user_errors(func):
             raise typer.Exit(2) from None
 
     return wrapper
-
-
-class LazyProgress:
-    """A progress bar that appears only once a run has lasted more than ``delay_s``."""
-
-    def __init__(self, label: str, delay_s: float = 1.0):
-        self.label, self.delay_s = label, delay_s
-        self.start = time.perf_counter()
-        self.bar: Progress | None = None
-        self.task = None
-
-    def __call__(self, done: int, total: int) -> None:
-        if self.bar is None:
-            if time.perf_counter() - self.start < self.delay_s:
-                return
-            self.bar = Progress(
-                TextColumn("{task.description}"),
-                BarColumn(),
-                TextColumn("{task.percentage:>3.0f}%"),
-                TimeRemainingColumn(),
-                console=err_console,
-                transient=True,
-            )
-            self.bar.start()
-            self.task = self.bar.add_task(self.label, total=total)
-        self.bar.update(self.task, completed=done, total=total)
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.stop()
-
-
-def summary_table(summary: dict) -> Table:
-    """A readable summary of a run."""
-    t = Table(
-        title=f"{summary['scenario_name']}: {summary['episodes']} episode(s), "
-        f"seed {summary['seed']}",
-        show_header=True,
-        header_style="bold",
-    )
-    t.add_column("quantity")
-    t.add_column("value", justify="right")
-    for name, count in summary["outcomes"].items():
-        t.add_row(name, f"{count} ({100 * count / summary['episodes']:.1f}%)")
-    for key, label in (
-        ("interception_time_s", "interception time (s)"),
-        ("first_detection_by_defenders_s", "first detection by defenders (s)"),
-        ("engagement_time_s", "engagement time (s)"),
-        ("in_fan_time_s", "time in a defender fan (s)"),
-        ("end_time_s", "episode end time (s)"),
-    ):
-        st = summary[key]
-        if st.get("count"):
-            value = (
-                f"{st['median']:.2f}"
-                if st["count"] == 1
-                else f"median {st['median']:.2f} [{st['min']:.2f}, {st['max']:.2f}]"
-            )
-            t.add_row(label, value)
-    t.add_row("wall time (s)", f"{summary['wall_s']:.2f}")
-    return t
 
 
 @app.command()
@@ -185,32 +122,6 @@ def experiment(
     console.print(
         f"wrote {out}: episodes.parquet, pairs.parquet, statistics.json, chunks/", highlight=False
     )
-
-
-def paired_table(st: dict) -> Table:
-    """The paired statistics of SPEC 6(c)-4 as a table."""
-    a, b = st["arms"]
-    t = Table(title=f"{st['n_pairs']} pairs, {a} vs {b}", header_style="bold")
-    t.add_column("quantity")
-    t.add_column("value", justify="right")
-    for arm in (a, b):
-        t.add_row(
-            f"capture / breach rate, {arm}",
-            f"{st['capture_rate'][arm]:.1%} / {st['breach_rate'][arm]:.1%}",
-        )
-    t.add_row("pairs captured in both", str(st["n_both_captured"]))
-    if st["n_both_captured"]:
-        lo, hi = st["p_positive_wilson95"]
-        t.add_row("P(dT > 0)", f"{st['p_positive']:.1%} [{lo:.1%}, {hi:.1%}]")
-        t.add_row(
-            "dT max / median / mean (s)", f"{st['max']:.2f} / {st['median']:.2f} / {st['mean']:.2f}"
-        )
-        t.add_row(
-            "dT percentiles 5/50/92.4/95 (s)",
-            " / ".join(f"{v:.2f}" for v in st["percentiles"].values()),
-        )
-        t.add_row("P(dT <= 5.84 s)", f"{st['p_le_5_84']:.1%}")
-    return t
 
 
 @app.command()
