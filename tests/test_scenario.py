@@ -73,7 +73,7 @@ BAD = [
     ("name = [", "not valid TOML"),
     ("bogus = 1", "unknown key 'bogus'"),
     ("[defenders]\nspeeed_km_s = 1", "unknown key 'defenders.speeed_km_s'"),
-    ("[region]\nvertices_km = [[0,0],[200,0],[100,50],[200,200],[0,200]]", "must be convex"),
+    ("[region]\nvertices_km = [[0,0],[200,0],[100,50],[200,200],[0,200]]", "is not convex"),
     ("[region]\nvertices_km = [[0,0],[0,200],[200,200],[200,0]]", "counter-clockwise"),
     ("[protected_area]\ncenter_km = [10, 10]\nradius_km = 25", "not inside the region"),
     ("[attackers]\nstart_km = [[250, 80]]", "attackers.start_km[0]"),

@@ -9,9 +9,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from uavintercept.evasion import MultiThreatRule, ThreatTest, VOCase, vo_explain, vo_heading
+from uavintercept.evasion import VOCase, vo_explain, vo_heading
 from uavintercept.kernels import velocity_obstacle as vo
 from uavintercept.kernels.vo_geometry import fill_candidates
+from uavintercept.options import MultiThreat, ThreatTest
 
 from reference.vo_sampler import (
     angular_distance,
@@ -313,7 +314,7 @@ def test_farthest_pair_tie_goes_to_the_lowest_index_pair():
 def test_union_mode_escapes_every_threat_minimally():
     rng = np.random.default_rng(7)
     axy, heading, dxy, dh, ds = random_geometries(rng, 3000, 1.0, 6.0, 40.0, n_def=3, toward=True)
-    results = decide_all(axy, heading, dxy, dh, ds, multi_threat=MultiThreatRule.UNION)
+    results = decide_all(axy, heading, dxy, dh, ds, multi_threat=MultiThreat.UNION)
     keep = np.array([r.case == VOCase.UNION_MANY for r in results])
     assert all(r.case != VOCase.MIDPOINT and r.case != VOCase.NEAREST_OF_MANY for r in results)
     args = (axy[keep], heading[keep], dxy[keep], dh[keep], ds[keep])
@@ -594,7 +595,7 @@ def test_kernel_rejects_unknown_mode_codes():
 @given(
     st.lists(st.tuples(st.floats(-30, 30), st.floats(-30, 30), st.floats(-7, 7),
                        st.sampled_from([0.0, 0.5, 1.0, 1.5])), min_size=0, max_size=5),
-    st.floats(-7, 7), st.sampled_from(list(ThreatTest)), st.sampled_from(list(MultiThreatRule)),
+    st.floats(-7, 7), st.sampled_from(list(ThreatTest)), st.sampled_from(list(MultiThreat)),
     st.booleans(), st.integers(-1, 1),
 )  # fmt: skip
 def test_heading_is_always_a_finite_angle_in_the_half_open_interval(
@@ -641,8 +642,8 @@ GOOD = {
         ("threat_radius", -5.0, "threat_radius must be > 0.0; got -5.0"),
         ("goal_xy", [math.nan, 0.0], "goal_xy must be finite"),
         ("multi_factor", 0.0, "multi_factor must be > 0.0"),
-        ("threat_test", "ray", "threat_test must be one of ThreatTest.RAY, ThreatTest.LINE"),
-        ("multi_threat", 3, "multi_threat must be one of MultiThreatRule.FOUR_D_RULE"),
+        ("threat_test", "cone", "threat_test must be one of 'ray', 'line'; got 'cone'"),
+        ("multi_threat", 3, "multi_threat must be one of 'four_d_rule', 'union'"),
         ("horizon_s", 0.0, "horizon_s must be > 0.0"),
         ("horizon_s", -math.inf, "horizon_s must be a finite number or \\+inf"),
         ("clear_margin_rad", -0.1, "clear_margin_rad must be >= 0.0"),

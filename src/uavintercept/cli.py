@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import sys
+import warnings
 from functools import wraps
 from pathlib import Path
 from typing import Annotated
@@ -31,6 +32,12 @@ scenario_app = typer.Typer(help="Inspect, validate and describe scenarios.")
 app.add_typer(scenario_app, name="scenario")
 console = Console()
 DEFAULT_SCENARIO = "seed-fig8"
+
+
+@app.callback()
+def _setup() -> None:
+    """UAV swarm active interception: simulate, sweep, reproduce."""
+    warnings.formatwarning = lambda message, *args, **kwargs: f"warning: {message}\n"
 
 
 def user_errors(func):
@@ -132,6 +139,7 @@ def reproduce(
     work: Annotated[Path, typer.Option(help="experiment tables")] = Path("results/reproduce"),
     variants: Annotated[str | None, typer.Option(help="comma-separated variant names")] = None,
     calibration_episodes: Annotated[int | None, typer.Option(min=1)] = None,
+    force: Annotated[bool, typer.Option(help="redo experiments run with other settings")] = False,
 ) -> None:
     """Reproduce the study: Fig. 8, the paired Monte Carlo, the calibration grid."""
     from uavintercept.reproduce import reproduce as run_reproduction

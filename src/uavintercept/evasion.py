@@ -13,11 +13,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from enum import IntEnum
+from enum import IntEnum, StrEnum
 
 import numpy as np
 
 from uavintercept.kernels import velocity_obstacle as _vo
+from uavintercept.options import MultiThreat, ThreatTest
 
 
 class VOCase(IntEnum):
@@ -31,18 +32,9 @@ class VOCase(IntEnum):
     UNION_MANY = _vo.UNION_MANY  # |T| >= 3, union mode
 
 
-class ThreatTest(IntEnum):
-    """``evasion.threat_test`` (SPEC 1.2, 1(c)-1)."""
-
-    RAY = _vo.THREAT_RAY  # forward cone (default)
-    LINE = _vo.THREAT_LINE  # the seed literally: d_min < d on the whole line
-
-
-class MultiThreatRule(IntEnum):
-    """``evasion.multi_threat`` (SPEC 1.6, three or more threats)."""
-
-    FOUR_D_RULE = _vo.MULTI_FOUR_D  # the seed's rule
-    UNION = _vo.MULTI_UNION  # union rule for any |T|
+# the options' enums (uavintercept.options) as the kernel's integer codes
+THREAT_TEST_CODE = {ThreatTest.RAY: _vo.THREAT_RAY, ThreatTest.LINE: _vo.THREAT_LINE}
+MULTI_THREAT_CODE = {MultiThreat.FOUR_D_RULE: _vo.MULTI_FOUR_D, MultiThreat.UNION: _vo.MULTI_UNION}
 
 
 @dataclass(frozen=True)
@@ -112,14 +104,12 @@ def _flag(name: str, value: object) -> bool:
     return bool(value)
 
 
-def _member(name: str, enum: type[IntEnum], value: object) -> int:
-    """The integer code of an enum member (an ``int`` equal to a member's value is accepted)."""
-    choices = ", ".join(f"{enum.__name__}.{m.name}" for m in enum)
-    if isinstance(value, bool):
-        raise ValueError(f"{name} must be one of {choices}; got {value!r}")
+def _member(name: str, enum: type[StrEnum], codes: dict, value: object) -> int:
+    """The kernel code of an options enum member (its string value is accepted too)."""
+    choices = ", ".join(repr(m.value) for m in enum)
     try:
-        return int(enum(value))
-    except ValueError:
+        return codes[enum(value)]
+    except (ValueError, KeyError):
         raise ValueError(f"{name} must be one of {choices}; got {value!r}") from None
 
 
@@ -156,7 +146,7 @@ def vo_explain(
     goal_xy: np.ndarray,
     multi_factor: float = 4.0,
     threat_test: ThreatTest = ThreatTest.RAY,
-    multi_threat: MultiThreatRule = MultiThreatRule.FOUR_D_RULE,
+    multi_threat: MultiThreat = MultiThreat.FOUR_D_RULE,
     horizon_s: float = math.inf,
     clear_margin_rad: float = 0.0,
     side_switch_rad: float = 0.0,
@@ -211,8 +201,8 @@ def vo_explain(
     radius = _scalar("threat_radius", threat_radius, low=0.0, strict=True)
     goal = _array("goal_xy", goal_xy, (2,))
     factor = _scalar("multi_factor", multi_factor, low=0.0, strict=True)
-    test = _member("threat_test", ThreatTest, threat_test)
-    multi = _member("multi_threat", MultiThreatRule, multi_threat)
+    test = _member("threat_test", ThreatTest, THREAT_TEST_CODE, threat_test)
+    multi = _member("multi_threat", MultiThreat, MULTI_THREAT_CODE, multi_threat)
     horizon = _scalar("horizon_s", horizon_s, low=0.0, strict=True, allow_inf=True)
     margin = _scalar("clear_margin_rad", clear_margin_rad, low=0.0, high=0.5 * math.pi)
     switch = _scalar("side_switch_rad", side_switch_rad, low=0.0, allow_inf=True)
@@ -257,7 +247,7 @@ def vo_heading(
     goal_xy: np.ndarray,
     multi_factor: float = 4.0,
     threat_test: ThreatTest = ThreatTest.RAY,
-    multi_threat: MultiThreatRule = MultiThreatRule.FOUR_D_RULE,
+    multi_threat: MultiThreat = MultiThreat.FOUR_D_RULE,
     horizon_s: float = math.inf,
     clear_margin_rad: float = 0.0,
     side_switch_rad: float = 0.0,

@@ -38,6 +38,8 @@ class Arm:
     changes: dict
 
 
+# what a design needs of the attacker strategy to make its arms differ
+DESIGN_ATTACKERS = {"evasion": ("vo-evasion",)}
 DESIGNS: dict[str, tuple[Arm, Arm]] = {
     # SPEC 6(c)-2: evade = True and evade = False, everything else identical
     "evasion": (
@@ -140,6 +142,12 @@ def run_experiment(
     seed = scenario.experiment.seed if seed is None else seed
     if n < 1 or chunk_size < 1:
         raise ScenarioError(f"episodes = {n}, chunk_size = {chunk_size}: both must be >= 1")
+    if scenario.attackers.strategy not in DESIGN_ATTACKERS[paired]:
+        raise ScenarioError(
+            f"--paired {paired}: the attacker strategy '{scenario.attackers.strategy}' ignores "
+            f"the design's switch, so both arms would be identical; use "
+            + " or ".join(DESIGN_ATTACKERS[paired])
+        )
     out = Path(out)
     arm_scenarios = [scenario.replace(**arm.changes) for arm in arms]
     for sc in arm_scenarios:  # fail on a bad strategy name or setting before writing anything

@@ -9,22 +9,13 @@ from __future__ import annotations
 import numpy as np
 
 from uavintercept.params import GameParams
+from uavintercept.partition import chord_anchors
 from uavintercept.state import GameState, Outcome, TeamState
 
 
 def episode_rngs(seed: int, episodes: np.ndarray) -> list[np.random.Generator]:
     """One independent generator per episode index."""
     return [np.random.default_rng(np.random.SeedSequence([seed, int(k)])) for k in episodes]
-
-
-def chord_points(params: GameParams, count: int) -> np.ndarray:
-    """SPEC 4.2 default anchors: ``count`` points at fractions (2i+1)/(2 count) of the chord
-    C_lo -> C_hi of the protected area, C_beta = O + R_E e(beta) (count, 2), km."""
-    lo, hi = np.radians(params.scenario.attackers.approach_bearing_deg)
-    c_lo = params.center + params.radius * np.array([np.cos(lo), np.sin(lo)])
-    c_hi = params.center + params.radius * np.array([np.cos(hi), np.sin(hi)])
-    frac = (2 * np.arange(count) + 1) / (2 * count)
-    return c_lo + frac[:, None] * (c_hi - c_lo)
 
 
 def attacker_bearings(
@@ -62,11 +53,11 @@ def initial_state(
         a_pos = params.center + r0 * np.stack([np.cos(beta), np.sin(beta)], axis=-1)
     a_pos = np.ascontiguousarray(a_pos, dtype=np.float64)
     d_start = s.defenders.start_km
-    d_xy = (
-        np.asarray(d_start, float)
-        if d_start is not None
-        else chord_points(params, s.defenders.count)
-    )
+    if d_start is not None:
+        d_xy = np.asarray(d_start, float)
+    else:  # SPEC 4.2: evenly spaced on the protected area's chord
+        lo, hi = s.attackers.approach_bearing_deg
+        d_xy = chord_anchors(params.center, params.radius, lo, hi, s.defenders.count)
     d_pos = np.ascontiguousarray(np.broadcast_to(d_xy, (B, s.defenders.count, 2)), np.float64)
     a_heading = _headings(s.attackers.start_heading_deg, a_pos, params.center, toward=True)
     d_heading = _headings(s.defenders.start_heading_deg, d_pos, params.center, toward=False)

@@ -112,6 +112,7 @@ class Boundary(StrEnum):
     FORBID = "forbid"
 
 
+Finite = Annotated[float, Field(allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 
@@ -122,7 +123,7 @@ class EvasionOptions(_Options):
     enabled: bool = True
     threat_test: ThreatTest = ThreatTest.RAY
     multi_threat: MultiThreat = MultiThreat.FOUR_D_RULE
-    multi_factor: NonNegative = 4.0  # the "4d" rule's factor
+    multi_factor: Positive = 4.0  # the "4d" rule's factor
     avoid_all_known: bool = False
     clear_margin_deg: NonNegative = 0.0  # H1 (off at 0)
     side_switch_deg: Positive | None = None  # H2 (off when absent)
@@ -154,7 +155,7 @@ class SearchOptions(_Options):
     """Anchored division and parallel search (SPEC §4)."""
 
     region: SearchRegion = SearchRegion.SECTOR
-    polygon_km: list[tuple[float, float]] | None = None  # with region = "polygon"
+    polygon_km: list[tuple[Finite, Finite]] | None = None  # with region = "polygon"
     anchors: AnchorSource = AnchorSource.CHORD
     area_shares: list[Positive] | None = None  # km^2 per piece, adding up to |S|; default ∝ v W
     swath_km: Positive | None = None  # default 2 R_s sin(psi_s) per defender

@@ -116,9 +116,9 @@ def fig8_facts(scenario: Scenario) -> tuple[dict, object]:
     }, res
 
 
-def monte_carlo_facts(scenario: Scenario, out: Path, episodes: int, on_chunk=None) -> dict:
+def monte_carlo_facts(scenario: Scenario, out: Path, episodes: int, force: bool = False) -> dict:
     """Protocol P1 statistics (paired evasion on/off) and the per-arm breach rates."""
-    res = run_experiment(scenario, out=out, episodes=episodes, on_chunk=on_chunk)
+    res = run_experiment(scenario, out=out, episodes=episodes, force=force)
     st = dict(res.statistics)
     ep = res.episodes
     for arm in ("evasion", "no_evasion"):
@@ -147,6 +147,7 @@ def reproduce(
     work: Path = Path("results/reproduce"),
     variants: list[str] | None = None,
     calibration_episodes: int | None = None,
+    force: bool = False,
     on_progress: Callable[[str], None] | None = None,
 ) -> Path:
     """Run the Fig. 8 case, protocol P1 and the calibration grid; write the report.
@@ -157,6 +158,7 @@ def reproduce(
         work: directory for the experiments' tables (resumable).
         variants: calibration variant names (default: all of ``VARIANTS``).
         calibration_episodes: pairs per calibration variant (default ``episodes``).
+        force: start afresh experiments in ``work`` that were run with other settings.
         on_progress: callback with a line describing the stage being run.
 
     Returns:
@@ -175,7 +177,7 @@ def reproduce(
     f8, f8_res = fig8_facts(fig8)
     fig8_panels(f8_res.trajectories, fig8, figures / "fig8-panels.png")
     say(f"protocol P1, {episodes} pairs")
-    mc = monte_carlo_facts(mc_base, work / "montecarlo", episodes)
+    mc = monte_carlo_facts(mc_base, work / "montecarlo", episodes, force)
     delta_t_plot(
         np.asarray(mc["delta_t_s"]),
         figures / "delta-t.png",
@@ -186,7 +188,9 @@ def reproduce(
     for v in chosen:
         say(f"calibration variant {v.name}, {n_cal} pairs")
         vf8, _ = fig8_facts(fig8.replace(**v.changes))
-        vmc = monte_carlo_facts(mc_base.replace(**v.changes), work / f"variant-{v.name}", n_cal)
+        vmc = monte_carlo_facts(
+            mc_base.replace(**v.changes), work / f"variant-{v.name}", n_cal, force
+        )
         rows.append(
             {
                 "name": v.name,

@@ -28,7 +28,8 @@ from uavintercept.options import (
 )
 
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-Point = tuple[float, float]
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+Point = tuple[Finite, Finite]
 
 
 class ScenarioError(ValueError):
@@ -49,21 +50,9 @@ class Region(Frozen):
     @field_validator("vertices_km")
     @classmethod
     def _convex_ccw(cls, v: list[Point]) -> list[Point]:
-        pts = np.asarray(v, dtype=float)
-        if len(pts) < 3 or not np.isfinite(pts).all():
-            raise ValueError(f"needs at least 3 finite [x, y] vertices, got {len(pts)}")
-        edges = np.roll(pts, -1, axis=0) - pts
-        turns = edges[:, 0] * np.roll(edges, -1, axis=0)[:, 1]
-        turns -= edges[:, 1] * np.roll(edges, -1, axis=0)[:, 0]
-        scale = float(np.abs(pts).max()) ** 2 or 1.0
-        if (turns < -1e-12 * scale).any() and (turns > 1e-12 * scale).any():
-            raise ValueError(f"must be convex, got {v}")
-        if (turns <= 1e-12 * scale).any():
-            if (turns < -1e-12 * scale).all():
-                raise ValueError("must list the vertices counter-clockwise; these are clockwise")
-            raise ValueError(
-                f"has a repeated or collinear vertex (convex, strictly turning), got {v}"
-            )
+        from uavintercept.partition import check_convex_polygon
+
+        check_convex_polygon(v, "the region")
         return v
 
     def as_array(self) -> np.ndarray:
@@ -98,7 +87,7 @@ class Team(Frozen):
     max_turn_rate_deg_s: float | str | list[float] = 5.0
     sensor: Sensor = Sensor()
     start_km: list[Point] | None = None
-    start_heading_deg: list[float] | None = None
+    start_heading_deg: list[Finite] | None = None
     strategy: str
 
     @field_validator("speed_km_s")
@@ -267,7 +256,11 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
     if path.suffix == ".toml" or path.exists():
         if not path.is_file():
             raise ScenarioError(f"scenario file '{path}' does not exist")
-        return Scenario.from_toml(path.read_text(), source=str(path))
+        try:
+            text = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError as err:
+            raise ScenarioError(f"{path}: not a UTF-8 text file ({err.reason})") from None
+        return Scenario.from_toml(text, source=str(path))
     name = str(name_or_path)
     if name not in preset_names():
         choices = ", ".join(preset_names())

@@ -6,6 +6,8 @@ value and says what is allowed.
 
 from __future__ import annotations
 
+import math
+import warnings
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -73,11 +75,38 @@ def check_geometry(s: Scenario) -> None:
         raise ValueError('search.polygon_km is given but search.region is not "polygon"')
     if s.search.region == "polygon" and s.search.polygon_km is None:
         raise ValueError('search.region = "polygon" needs search.polygon_km')
+    warn_on_kinematics(s)
     shares = s.search.area_shares
     if shares is not None and len(shares) != s.defenders.count:
         raise ValueError(
             f"search.area_shares lists {len(shares)} values but defenders.count = "
             f"{s.defenders.count}"
+        )
+
+
+def warn_on_kinematics(s: Scenario) -> None:
+    """SPEC 10.2 warnings: slower defenders void the Voronoi guarantee; a turn radius of at
+    least half the swath makes the lawnmower search miss strips."""
+    v_d = s.defenders.per_agent("speed_km_s")
+    v_a = s.attackers.per_agent("speed_km_s")
+    if v_d.min() < v_a.max():
+        warnings.warn(
+            f"defenders.speed_km_s: a defender ({v_d.min():g} km/s) is slower than an attacker "
+            f"({v_a.max():g} km/s); the Voronoi laws no longer guarantee dA/dt <= 0 or capture "
+            "(SPEC 10.2)",
+            UserWarning,
+            stacklevel=3,
+        )
+    rate = s.defenders.per_agent("max_turn_rate_deg_s")
+    turn_radius = np.where(np.isfinite(rate) & (rate > 0), v_d / rate, 0.0)
+    half = math.radians(min(s.defenders.sensor.half_angle_deg, 90.0))
+    swath = s.search.swath_km or 2.0 * s.defenders.sensor.range_km * math.sin(half)
+    if turn_radius.max() >= swath / 2:
+        warnings.warn(
+            f"defenders: a turn radius of {turn_radius.max():.2f} km is at least half the search "
+            f"swath ({swath:.2f} km); the sweep cannot turn between tracks (SPEC 4.4, 10.2)",
+            UserWarning,
+            stacklevel=3,
         )
 
 

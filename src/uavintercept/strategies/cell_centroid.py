@@ -21,8 +21,6 @@ from uavintercept.scenario import Scenario
 from uavintercept.sensing import AttackerView
 from uavintercept.strategies.base import Memory, StrategyBase, bearing
 
-MIN_EDGE_KM = 1e-6
-
 
 @njit(cache=True, parallel=True)
 def centroids_batch(cells: np.ndarray, counts: np.ndarray) -> np.ndarray:
@@ -45,40 +43,47 @@ class CellCentroidAttacker(StrategyBase):
     team: ClassVar[str] = "attackers"
     record: ClassVar[tuple[str, ...]] = ("neighbours",)
 
+    min_edge_km: float = 1e-6
+    shared: bool = True  # attackers pool what they know: one cell computation serves all
+
     @classmethod
     def from_scenario(cls, scenario: Scenario) -> CellCentroidAttacker:
-        """No parameters."""
-        return cls()
+        """Read ``defense.min_edge_km`` (the Voronoi neighbour test) and the sharing switch."""
+        return cls(
+            min_edge_km=scenario.defense.min_edge_km, shared=scenario.attackers.share_knowledge
+        )
 
     def act(self, params: GameParams, view: AttackerView, memory: Memory):
         """Centroid of the own cell, else away from the nearest known defender, else at O."""
         own = view.own
-        B, M = own.active.shape
         heading = bearing(own.pos, params.center)
-        neighbours = np.zeros((B, M), np.int64)
-        for j in range(M):  # attacker j's cell from j's own estimates of the defenders
+        neighbours = np.zeros(own.active.shape, np.int64)
+        # with shared knowledge every attacker holds the same estimates: one pass serves all
+        views = [0] if self.shared else range(own.active.shape[1])
+        for k in views:
             cells, counts, _, length, _, _ = attacker_cells_batch(
-                own.pos,
-                own.active,
-                view.threat_pos[:, j],
-                view.known[:, j],
-                params.region,
-                params.center,
-                MIN_EDGE_KM,
-                view.done,
-            )
-            centroid = centroids_batch(cells, counts)[:, j]
-            has_nb = (length[:, j] > 0).any(axis=1)
-            rel = view.threat_pos[:, j] - own.pos[:, j, None, :]
-            dist = np.where(view.known[:, j], np.linalg.norm(rel, axis=-1), np.inf)
-            nearest = np.take_along_axis(rel, dist.argmin(axis=1)[:, None, None], axis=1)[:, 0]
-            away = np.arctan2(-nearest[:, 1], -nearest[:, 0])
-            to_centroid = bearing(own.pos[:, j], centroid)
-            any_known = view.known[:, j].any(axis=1)
-            heading[:, j] = np.where(has_nb, to_centroid, np.where(any_known, away, heading[:, j]))
-            neighbours[:, j] = (length[:, j] > 0).sum(axis=1)
+                own.pos, own.active, view.threat_pos[:, k], view.known[:, k], params.region,
+                params.center, self.min_edge_km, view.done,
+            )  # fmt: skip
+            centroid = centroids_batch(cells, counts)
+            for j in range(own.active.shape[1]) if self.shared else [k]:
+                heading[:, j] = self._heading(
+                    own.pos[:, j], view, j, length[:, j], centroid[:, j], heading[:, j]
+                )
+                neighbours[:, j] = (length[:, j] > 0).sum(axis=1)
         memory["neighbours"] = neighbours
         return heading, memory
+
+    @staticmethod
+    def _heading(pos, view: AttackerView, j: int, length, centroid, toward_o) -> np.ndarray:
+        """SPEC 3(b) for attacker j: (B,) headings."""
+        known = view.known[:, j]
+        rel = view.threat_pos[:, j] - pos[:, None, :]
+        dist = np.where(known, np.linalg.norm(rel, axis=-1), np.inf)
+        nearest = np.take_along_axis(rel, dist.argmin(axis=1)[:, None, None], axis=1)[:, 0]
+        away = np.arctan2(-nearest[:, 1], -nearest[:, 0])
+        has_nb = (length > 0).any(axis=1)
+        return np.where(has_nb, bearing(pos, centroid), np.where(known.any(axis=1), away, toward_o))
 
     def init_memory(self, params: GameParams, state, rngs) -> Memory:
         """The neighbour count record."""

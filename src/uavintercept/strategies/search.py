@@ -95,7 +95,7 @@ def _areas(s: Scenario, region: np.ndarray, swath: np.ndarray) -> np.ndarray:
             f"search.area_shares add up to {areas.sum():.6g} km^2 but the search region "
             f"({s.search.region}) has {total:.6g} km^2; give areas in km^2 that add up to it"
         )
-    return areas
+    return areas * (total / areas.sum())  # absorb the rounding the tolerance allowed
 
 
 def search_polygon(s: Scenario) -> np.ndarray:

@@ -14,16 +14,14 @@ from typing import ClassVar
 
 import numpy as np
 
+from uavintercept.evasion import MULTI_THREAT_CODE, THREAT_TEST_CODE
 from uavintercept.kernels import velocity_obstacle as vo
-from uavintercept.options import EvasionOptions, MultiThreat, ThreatTest
+from uavintercept.options import EvasionOptions
 from uavintercept.params import GameParams
 from uavintercept.scenario import Scenario
 from uavintercept.sensing import AttackerView
 from uavintercept.state import GameState
 from uavintercept.strategies.base import Memory, StrategyBase, bearing
-
-_THREAT_TEST = {ThreatTest.RAY: vo.THREAT_RAY, ThreatTest.LINE: vo.THREAT_LINE}
-_MULTI = {MultiThreat.FOUR_D_RULE: vo.MULTI_FOUR_D, MultiThreat.UNION: vo.MULTI_UNION}
 
 
 @dataclass(frozen=True)
@@ -75,8 +73,8 @@ class VOEvasionAttacker(StrategyBase):
         heading, case, threats, dplus, dminus, side = vo.vo_decide_batch(
             own.pos, own.heading, params.attackers.speed, own.active, view.threat_pos,
             view.threat_heading, params.defenders.speed, view.known, params.center,
-            params.threat_radius, params.attackers.turn_step, _THREAT_TEST[o.threat_test],
-            math.inf if o.horizon_s is None else o.horizon_s, _MULTI[o.multi_threat],
+            params.threat_radius, params.attackers.turn_step, THREAT_TEST_CODE[o.threat_test],
+            math.inf if o.horizon_s is None else o.horizon_s, MULTI_THREAT_CODE[o.multi_threat],
             o.multi_factor, math.radians(o.clear_margin_deg),
             0.0 if o.side_switch_deg is None else math.radians(o.side_switch_deg),
             o.lookahead, o.avoid_all_known, memory["side"], memory["threats"], view.done,
