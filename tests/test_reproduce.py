@@ -74,3 +74,15 @@ def test_unknown_variant_is_one_clear_line(tmp_path):
         app, ["reproduce", "--episodes", "1", "--out", str(tmp_path), "--variants", "nope"]
     )
     assert res.exit_code == 2 and "unknown ['nope']" in res.output
+
+
+def test_calibrated_preset_is_the_reported_closest_variant():
+    from pathlib import Path
+
+    from uavintercept.reproduce import VARIANTS
+    from uavintercept.scenario import load_scenario
+
+    facts = json.loads((Path(__file__).parents[1] / "docs" / "reproduction.json").read_text())
+    variant = {v.name: v for v in VARIANTS}[facts["closest"]]
+    expected = load_scenario("seed-montecarlo").replace(name="seed-calibrated", **variant.changes)
+    assert load_scenario("seed-calibrated") == expected
