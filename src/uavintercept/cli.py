@@ -188,6 +188,20 @@ def animate(
 
 
 @app.command()
+@user_errors
+def bench(
+    quick: Annotated[bool, typer.Option(help="one timed run per row (rougher, faster)")] = False,
+    episodes: Annotated[int, typer.Option(min=1, help="batch size B")] = 660,
+    scenario: Annotated[str, typer.Option(help="preset or TOML file")] = "seed-montecarlo",
+) -> None:
+    """Throughput on this machine: agent-steps/s and episodes/s beside the baselines."""
+    from uavintercept.bench import format_table, run_bench
+
+    err_console.print("[dim]timing (the first call may compile kernels)...[/]")
+    sys.stdout.write(format_table(run_bench(quick, episodes=episodes, scenario=scenario)) + "\n")
+
+
+@app.command()
 def strategies() -> None:
     """List the registered strategies, one line each."""
     from uavintercept.strategies import REGISTRY

@@ -12,7 +12,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from uavintercept.kernels.capture import step_events_batch
+from uavintercept.kernels.capture import resolve_events_batch
 from uavintercept.params import GameParams
 from uavintercept.state import GameState, Outcome, TeamState
 
@@ -57,88 +57,43 @@ def resolve_step(
     before: GameState,
     defenders: TeamState,
     attackers: TeamState,
-    in_fan: np.ndarray,
+    seen_by_defenders: np.ndarray,
     log: EventLog,
 ) -> GameState:
     """Apply one step's events and return the state at t + dt (``log`` updated in place).
+
+    Per attacker j of a running episode: the first fractions s of the step at which some
+    defender comes within r_c (capture, the earliest defender) and at which j enters the
+    protected area (breach) are found on the segments (``kernels.capture``). A capture at
+    the same instant as a breach counts as a capture; the first breach time is logged even
+    when breaches do not end play. Captured or breached attackers leave the game at
+    t + s dt. The episode ends on a breach (if ``protected_area.ends_episode``), when no
+    attacker is left, or at ``t_max_s``; an episode ended by an event plays the step only up
+    to its last event (everyone interpolated to it), and tau_FOV counts the played part.
+    Finished episodes stay frozen.
 
     Args:
         params: compiled scenario.
         before: the state at t.
         defenders, attackers: the teams after moving (t + dt), before events.
-        in_fan: (B, M) bool, attacker j was inside some defender fan at t.
+        seen_by_defenders: (B, N, M) bool, defender i saw attacker j at t.
         log: the per-attacker log, updated in place.
     """
-    dt, t = params.dt, before.time_s
-    running = ~before.done
     a0, d0 = before.attackers, before.defenders
-    cap_s, capturer, breach_s = step_events_batch(
-        a0.pos,
-        attackers.pos,
-        a0.active,
-        d0.pos,
-        defenders.pos,
-        d0.active,
-        params.capture_radius,
-        params.center,
-        params.radius,
-        before.done,
-    )
-    ends_on_breach = params.scenario.protected_area.ends_episode
-    first_breach = np.isfinite(breach_s) & np.isnan(log.breach_s)
-    log.breach_s[first_breach] = (t[:, None] + breach_s * dt)[first_breach]
-    event_s = np.minimum(cap_s, breach_s) if ends_on_breach else cap_s
-    # a capture at the same instant as the breach counts as a capture
-    captured = np.isfinite(cap_s) & (cap_s <= event_s)
-    breached = ~captured & np.isfinite(event_s)
-    hit = captured | breached
-    log.outcome[captured] = Outcome.CAPTURED
-    log.outcome[breached] = Outcome.BREACHED
-    log.end_s[hit] = (t[:, None] + event_s * dt)[hit]
-    log.capturer[captured] = capturer[captured]
-
-    active = a0.active & ~hit
-    episode_breach = breached.any(axis=1)
-    all_captured = ~(active | breached).any(axis=1) & running
-    timeout = running & ~episode_breach & ~all_captured & (t + dt >= params.t_max - TIME_TOL_S)
-    ending = running & (episode_breach | all_captured | timeout)
-    # the fraction of this step actually played: up to the event that ends the episode
-    played = np.ones_like(t)
-    ends_by_event = ending & ~timeout
-    played[ends_by_event] = np.where(hit, event_s, -np.inf)[ends_by_event].max(axis=1)
-    played[~running] = 0.0
-    log.in_fan_s[...] += np.where(in_fan & a0.active, played[:, None] * dt, 0.0)
-
-    a_pos = _interpolate(a0.pos, attackers.pos, np.where(hit, event_s, 1.0))
-    a_pos = np.where(running[:, None, None], a_pos, a0.pos)
-    d_pos = _interpolate(d0.pos, defenders.pos, np.broadcast_to(played[:, None], d0.active.shape))
-    clearance = np.linalg.norm(a_pos - params.center, axis=-1) - params.radius
-    np.minimum(
-        log.min_clearance_km, np.where(a0.active, clearance, np.inf), out=log.min_clearance_km
-    )
-
-    outcome = before.outcome.copy()
-    outcome[ending & episode_breach] = Outcome.BREACHED
-    outcome[ending & ~episode_breach & all_captured] = Outcome.CAPTURED
-    outcome[timeout] = Outcome.TIMEOUT
-    timed_out = timeout[:, None] & active
-    log.outcome[timed_out] = Outcome.TIMEOUT
+    d_pos, d_heading, a_pos, a_heading, active, time_s, done, outcome = resolve_events_batch(
+        params.dt, params.t_max, TIME_TOL_S, before.time_s, before.done, before.outcome,
+        a0.pos, a0.heading, a0.active, attackers.pos, attackers.heading,
+        d0.pos, d0.heading, d0.active, defenders.pos, defenders.heading,
+        seen_by_defenders, params.capture_radius, params.center, params.radius,
+        params.scenario.protected_area.ends_episode, *log,
+    )  # fmt: skip
     return GameState(
-        defenders=TeamState(
-            d_pos, np.where(running[:, None], defenders.heading, d0.heading), d0.active
-        ),
-        attackers=TeamState(
-            a_pos, np.where(running[:, None], attackers.heading, a0.heading), active
-        ),
-        time_s=np.where(running, t + played * dt, t),
-        done=before.done | ending,
+        defenders=TeamState(d_pos, d_heading, d0.active),
+        attackers=TeamState(a_pos, a_heading, active),
+        time_s=time_s,
+        done=done,
         outcome=outcome,
     )
-
-
-def _interpolate(p0: np.ndarray, p1: np.ndarray, s: np.ndarray) -> np.ndarray:
-    """p0 + s (p1 - p0) with s (B, K) broadcast over the xy axis."""
-    return p0 + s[..., None] * (p1 - p0)
 
 
 def initial_clearance(params: GameParams, state: GameState, log: EventLog) -> None:

@@ -196,6 +196,30 @@ def update_knowledge(
     )
 
 
+def sense(
+    params: GameParams,
+    state: GameState,
+    tracks: TrackState,
+    memory: AttackerKnowledge,
+) -> Detections:
+    """:func:`detect`, then :func:`update_knowledge`, fused in one kernel (the loop's path).
+
+    The same numbers as the two calls (``tests/test_perf_paths.py``), in one parallel pass
+    over the episodes instead of four.
+    """
+    s = params.scenario
+    d, a = state.defenders, state.attackers
+    pd, pa = params.defenders, params.attackers
+    by_d, by_a = tk.sense_batch(
+        d.pos, d.heading, d.active, pd.sensor_range, pd.sensor_half_angle, pd.speed,
+        a.pos, a.heading, a.active, pa.sensor_range, pa.sensor_half_angle, pa.speed,
+        state.time_s, state.done, _DEFENDER_MODES[s.tracking.defenders],
+        s.tracking.coast_s, params.dt, _ATTACKER_MODES[s.tracking.attacker_memory],
+        _VELOCITY[s.tracking.velocity], s.attackers.share_knowledge, *tracks, *memory,
+    )  # fmt: skip
+    return Detections(by_d, by_a)
+
+
 def defender_view(state: GameState, tracks: TrackState, det: Detections) -> DefenderView:
     """The defenders' view at time t."""
     return DefenderView(

@@ -13,7 +13,12 @@ import numpy as np
 
 from uavintercept import sensing
 from uavintercept.events import EventLog, initial_clearance, resolve_step
-from uavintercept.kernels.motion import BOUNDARY_CLAMP, BOUNDARY_FORBID, move_batch
+from uavintercept.kernels.motion import (
+    BOUNDARY_CLAMP,
+    BOUNDARY_FORBID,
+    move_batch,
+    move_teams_batch,
+)
 from uavintercept.options import Boundary
 from uavintercept.params import GameParams, TeamParams
 from uavintercept.state import GameState, TeamState
@@ -62,6 +67,19 @@ def move(params: GameParams, team: TeamState, tp: TeamParams, desired, done) -> 
     return TeamState(pos, heading, team.active)
 
 
+def move_teams(params: GameParams, state: GameState, wish_d, wish_a) -> tuple[TeamState, TeamState]:
+    """:func:`move` of both teams, fused in one kernel (the loop's path, same numbers)."""
+    d, a = state.defenders, state.attackers
+    pd, pa = params.defenders, params.attackers
+    d_pos, d_heading, a_pos, a_heading = move_teams_batch(
+        d.pos, d.heading, d.active, np.ascontiguousarray(wish_d, np.float64), pd.speed,
+        pd.turn_step, a.pos, a.heading, a.active, np.ascontiguousarray(wish_a, np.float64),
+        pa.speed, pa.turn_step, params.dt, params.region,
+        _BOUNDARY[params.scenario.motion.boundary], state.done,
+    )  # fmt: skip
+    return TeamState(d_pos, d_heading, d.active), TeamState(a_pos, a_heading, a.active)
+
+
 def rollout(
     params: GameParams,
     defenders: Strategy,
@@ -82,6 +100,7 @@ def rollout(
         on_step: optional callback (step index, state) for progress display; it must not
             change anything.
     """
+    state = _own_arrays(state)
     B, N = state.defenders.active.shape
     M = state.attackers.active.shape[1]
     tracks = sensing.TrackState.empty(B, N, M)
@@ -92,19 +111,36 @@ def rollout(
     mem_a = attackers.init_memory(params, state, rngs)
     step = 0
     while step < params.steps and not state.done.all():
-        det = sensing.detect(params, state)
-        sensing.update_knowledge(params, state, det, tracks, knowledge)
+        det = sensing.sense(params, state, tracks, knowledge)  # detect + update_knowledge
         wish_d, mem_d = defenders.act(params, sensing.defender_view(state, tracks, det), mem_d)
         wish_a, mem_a = attackers.act(params, sensing.attacker_view(state, knowledge), mem_a)
         if recorder is not None:
             recorder.record(state, det, tracks, knowledge, mem_d, mem_a)
-        moved_d = move(params, state.defenders, params.defenders, wish_d, state.done)
-        moved_a = move(params, state.attackers, params.attackers, wish_a, state.done)
-        in_fan = det.by_defenders.any(axis=1)
-        state = resolve_step(params, state, moved_d, moved_a, in_fan, log)
+        moved_d, moved_a = move_teams(params, state, wish_d, wish_a)  # both teams' move()
+        state = resolve_step(params, state, moved_d, moved_a, det.by_defenders, log)
         step += 1
         if on_step is not None:
             on_step(step, state)
     if recorder is not None:
         recorder.finish(state)
     return Rollout(state, log, tracks, knowledge, mem_d, mem_a, step)
+
+
+def _own_arrays(state: GameState) -> GameState:
+    """The state with C-contiguous, writeable arrays (copied where not).
+
+    A broadcast start (one episode) is a read-only view; a read-only argument is another
+    type to Numba, which would compile every kernel a second time for the first step.
+    """
+
+    def own(x: np.ndarray) -> np.ndarray:
+        return np.require(x, requirements=["C", "W"])
+
+    d, a = state.defenders, state.attackers
+    return GameState(
+        TeamState(own(d.pos), own(d.heading), own(d.active)),
+        TeamState(own(a.pos), own(a.heading), own(a.active)),
+        own(state.time_s),
+        own(state.done),
+        own(state.outcome),
+    )

@@ -7,6 +7,19 @@ import math
 import numpy as np
 from numba import njit, prange
 
+# parallel=PRANGE_ONLY: only the prange loop runs in parallel; Numba does not turn the
+# kernel's array allocations into parallel loops of their own (each one compiled apart).
+PRANGE_ONLY = {
+    "comprehension": False,
+    "reduction": False,
+    "inplace_binop": False,
+    "setitem": False,
+    "numpy": False,
+    "stencil": False,
+    "fusion": False,
+    "prange": True,
+}
+
 
 @njit(cache=True)
 def first_contact(r0x: float, r0y: float, drx: float, dry: float, radius: float) -> float:
@@ -29,6 +42,44 @@ def first_contact(r0x: float, r0y: float, drx: float, dry: float, radius: float)
     # numerically stable smaller root of a s^2 + 2 half_b s + c = 0
     s = c / (-half_b + math.sqrt(disc))
     return s if s <= 1.0 else math.inf
+
+
+@njit(cache=True)
+def attacker_events(
+    b: int,
+    j: int,
+    att_pos0: np.ndarray,
+    att_pos1: np.ndarray,
+    def_pos0: np.ndarray,
+    def_pos1: np.ndarray,
+    def_active: np.ndarray,
+    capture_radius: float,
+    center: np.ndarray,
+    area_radius: float,
+) -> tuple[float, int, float]:
+    """(capture_s, capturer, breach_s) of active attacker j of episode b (see below)."""
+    N = def_active.shape[1]
+    ax0 = att_pos0[b, j, 0]
+    ay0 = att_pos0[b, j, 1]
+    dax = att_pos1[b, j, 0] - ax0
+    day = att_pos1[b, j, 1] - ay0
+    breach = first_contact(ax0 - center[0], ay0 - center[1], dax, day, area_radius)
+    capture = math.inf
+    who = -1
+    for i in range(N):
+        if not def_active[b, i]:
+            continue
+        s = first_contact(
+            def_pos0[b, i, 0] - ax0,
+            def_pos0[b, i, 1] - ay0,
+            def_pos1[b, i, 0] - def_pos0[b, i, 0] - dax,
+            def_pos1[b, i, 1] - def_pos0[b, i, 1] - day,
+            capture_radius,
+        )
+        if s < capture:
+            capture = s
+            who = i
+    return capture, who, breach
 
 
 @njit(cache=True, parallel=True)
@@ -62,32 +113,171 @@ def step_events_batch(
         breach_s (B, M): first fraction with the attacker within R_E of O (inf: none).
     """
     B, M = att_active.shape
-    N = def_active.shape[1]
     capture_s = np.full((B, M), np.inf)
     capturer = np.full((B, M), -1, dtype=np.int64)
     breach_s = np.full((B, M), np.inf)
-    for b in prange(B):
+    for pb in prange(B):
+        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
         if skip[b]:
             continue
         for j in range(M):
-            if not att_active[b, j]:
-                continue
-            ax0 = att_pos0[b, j, 0]
-            ay0 = att_pos0[b, j, 1]
-            dax = att_pos1[b, j, 0] - ax0
-            day = att_pos1[b, j, 1] - ay0
-            breach_s[b, j] = first_contact(ax0 - center[0], ay0 - center[1], dax, day, area_radius)
-            for i in range(N):
-                if not def_active[b, i]:
-                    continue
-                s = first_contact(
-                    def_pos0[b, i, 0] - ax0,
-                    def_pos0[b, i, 1] - ay0,
-                    def_pos1[b, i, 0] - def_pos0[b, i, 0] - dax,
-                    def_pos1[b, i, 1] - def_pos0[b, i, 1] - day,
-                    capture_radius,
-                )
-                if s < capture_s[b, j]:
-                    capture_s[b, j] = s
-                    capturer[b, j] = i
+            if att_active[b, j]:
+                capture_s[b, j], capturer[b, j], breach_s[b, j] = attacker_events(
+                    b, j, att_pos0, att_pos1, def_pos0, def_pos1, def_active, capture_radius,
+                    center, area_radius,
+                )  # fmt: skip
     return capture_s, capturer, breach_s
+
+
+# outcome codes (state.Outcome)
+RUNNING = 0
+CAPTURED = 1
+BREACHED = 2
+TIMEOUT = 3
+
+
+@njit(cache=True, parallel=PRANGE_ONLY)
+def resolve_events_batch(
+    dt: float,
+    t_max: float,
+    time_tol: float,
+    time_s: np.ndarray,
+    done: np.ndarray,
+    outcome: np.ndarray,
+    att_pos0: np.ndarray,
+    att_heading0: np.ndarray,
+    att_active: np.ndarray,
+    att_pos1: np.ndarray,
+    att_heading1: np.ndarray,
+    def_pos0: np.ndarray,
+    def_heading0: np.ndarray,
+    def_active: np.ndarray,
+    def_pos1: np.ndarray,
+    def_heading1: np.ndarray,
+    seen_by_defenders: np.ndarray,
+    capture_radius: float,
+    center: np.ndarray,
+    area_radius: float,
+    ends_on_breach: bool,
+    log_outcome: np.ndarray,
+    log_end_s: np.ndarray,
+    log_capturer: np.ndarray,
+    log_breach_s: np.ndarray,
+    log_min_clearance: np.ndarray,
+    log_in_fan_s: np.ndarray,
+):
+    """One step's events, the log and the state at t + dt, for every episode (SPEC §0, 6(b)).
+
+    The rule of ``events.resolve_step`` (which documents it), episode by episode. The
+    per-attacker log arrays (B, M) are updated in place.
+
+    Args:
+        dt, t_max, time_tol: time step, time limit and the timeout tolerance, s.
+        time_s, done, outcome: (B,) the episodes at t.
+        att_pos0, att_heading0, att_active: attackers at t.
+        att_pos1, att_heading1: attackers after moving, before events.
+        def_pos0, def_heading0, def_active, def_pos1, def_heading1: the same for defenders.
+        seen_by_defenders: (B, N, M) bool, this step's fan detections of the defenders.
+        capture_radius, center, area_radius: r_c, O and R_E (km).
+        ends_on_breach: a breach ends the episode (``protected_area.ends_episode``).
+        log_*: the EventLog arrays, in/out.
+
+    Returns:
+        (def_pos, def_heading, att_pos, att_heading, att_active, time_s, done, outcome) at
+        t + dt.
+    """
+    B, M = att_active.shape
+    N = def_active.shape[1]
+    d_pos = np.empty_like(def_pos0)
+    d_heading = np.empty_like(def_heading0)
+    a_pos = np.empty_like(att_pos0)
+    a_heading = np.empty_like(att_heading0)
+    active = att_active.copy()
+    new_time = time_s.copy()
+    new_done = done.copy()
+    new_outcome = outcome.copy()
+    events = np.empty((B, M))
+    hits = np.empty((B, M), np.bool_)
+    for pb in prange(B):
+        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
+        event = events[b]
+        hit = hits[b]
+        running = not done[b]
+        t = time_s[b]
+        episode_breach = False
+        any_left = False  # an attacker still active or breached at t + dt
+        for j in range(M):
+            cap = math.inf
+            who = -1
+            breach = math.inf
+            if running and att_active[b, j]:
+                cap, who, breach = attacker_events(
+                    b, j, att_pos0, att_pos1, def_pos0, def_pos1, def_active, capture_radius,
+                    center, area_radius,
+                )  # fmt: skip
+            if breach < math.inf and math.isnan(log_breach_s[b, j]):
+                log_breach_s[b, j] = t + breach * dt
+            ev = min(cap, breach) if ends_on_breach else cap
+            captured = cap < math.inf and cap <= ev  # a capture at the breach instant wins
+            breached = not captured and ev < math.inf
+            event[j] = ev
+            hit[j] = captured or breached
+            if captured:
+                log_outcome[b, j] = CAPTURED
+                log_capturer[b, j] = who
+            elif breached:
+                log_outcome[b, j] = BREACHED
+            if hit[j]:
+                log_end_s[b, j] = t + ev * dt
+                active[b, j] = False
+            episode_breach = episode_breach or breached
+            any_left = any_left or active[b, j] or breached
+        all_captured = running and not any_left
+        timeout = running and not episode_breach and not all_captured and t + dt >= t_max - time_tol
+        ending = running and (episode_breach or all_captured or timeout)
+        # the fraction of this step actually played: up to the event that ends the episode
+        played = 1.0
+        if ending and not timeout:
+            played = -math.inf
+            for j in range(M):
+                played = max(played, event[j] if hit[j] else -math.inf)
+        if not running:
+            played = 0.0
+        for j in range(M):
+            in_fan = False  # tau_FOV: inside at least one defender fan at t
+            for i in range(N):
+                in_fan = in_fan or seen_by_defenders[b, i, j]
+            if in_fan and att_active[b, j]:
+                log_in_fan_s[b, j] += played * dt
+            else:
+                log_in_fan_s[b, j] += 0.0
+            s = event[j] if hit[j] else 1.0
+            for k in range(2):
+                p0 = att_pos0[b, j, k]
+                a_pos[b, j, k] = p0 + s * (att_pos1[b, j, k] - p0) if running else p0
+            if att_active[b, j]:
+                dx = a_pos[b, j, 0] - center[0]
+                dy = a_pos[b, j, 1] - center[1]
+                c = math.sqrt(dx * dx + dy * dy) - area_radius
+                m = log_min_clearance[b, j]
+                log_min_clearance[b, j] = m if (m <= c or math.isnan(m)) else c  # np.minimum
+            a_heading[b, j] = att_heading1[b, j] if running else att_heading0[b, j]
+        for i in range(N):
+            for k in range(2):
+                p0 = def_pos0[b, i, k]
+                d_pos[b, i, k] = p0 + played * (def_pos1[b, i, k] - p0)
+            d_heading[b, i] = def_heading1[b, i] if running else def_heading0[b, i]
+        if ending and episode_breach:
+            new_outcome[b] = BREACHED
+        elif ending and all_captured:
+            new_outcome[b] = CAPTURED
+        elif timeout:
+            new_outcome[b] = TIMEOUT
+        if timeout:
+            for j in range(M):
+                if active[b, j]:
+                    log_outcome[b, j] = TIMEOUT
+        if running:
+            new_time[b] = t + played * dt
+        new_done[b] = done[b] or ending
+    return d_pos, d_heading, a_pos, a_heading, active, new_time, new_done, new_outcome

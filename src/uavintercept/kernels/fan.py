@@ -53,21 +53,42 @@ def fan_detect_batch(
     B, P = obs_heading.shape
     Q = tgt_pos.shape[1]
     seen = np.zeros((B, P, Q), dtype=np.bool_)
-    for b in prange(B):
-        if skip[b]:
-            continue
-        for p in range(P):
-            if not obs_active[b, p]:
-                continue
-            for q in range(Q):
-                if tgt_active[b, q]:
-                    seen[b, p, q] = in_fan(
-                        obs_pos[b, p, 0],
-                        obs_pos[b, p, 1],
-                        obs_heading[b, p],
-                        obs_range[p],
-                        obs_half_angle[p],
-                        tgt_pos[b, q, 0],
-                        tgt_pos[b, q, 1],
-                    )
+    for pb in prange(B):
+        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
+        if not skip[b]:
+            fan_detect_episode(
+                b, obs_pos, obs_heading, obs_active, obs_range, obs_half_angle, tgt_pos,
+                tgt_active, seen,
+            )  # fmt: skip
     return seen
+
+
+@njit(cache=True)
+def fan_detect_episode(
+    b: int,
+    obs_pos: np.ndarray,
+    obs_heading: np.ndarray,
+    obs_active: np.ndarray,
+    obs_range: np.ndarray,
+    obs_half_angle: np.ndarray,
+    tgt_pos: np.ndarray,
+    tgt_active: np.ndarray,
+    seen: np.ndarray,
+) -> None:
+    """Row ``b`` of :func:`fan_detect_batch`, written into ``seen`` (B, P, Q) (zeros in)."""
+    P = obs_heading.shape[1]
+    Q = tgt_pos.shape[1]
+    for p in range(P):
+        if not obs_active[b, p]:
+            continue
+        for q in range(Q):
+            if tgt_active[b, q]:
+                seen[b, p, q] = in_fan(
+                    obs_pos[b, p, 0],
+                    obs_pos[b, p, 1],
+                    obs_heading[b, p],
+                    obs_range[p],
+                    obs_half_angle[p],
+                    tgt_pos[b, q, 0],
+                    tgt_pos[b, q, 1],
+                )

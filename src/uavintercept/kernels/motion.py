@@ -7,7 +7,9 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from uavintercept.kernels.geom import point_in_convex, project_to_convex, wrap_angle
+from uavintercept.kernels.capture import PRANGE_ONLY
+from uavintercept.kernels.geom import point_in_convex, wrap_angle
+from uavintercept.kernels.polygon import project_into
 
 BOUNDARY_CLAMP = 0
 BOUNDARY_FORBID = 1
@@ -84,23 +86,73 @@ def move_batch(
     """
     new_pos = pos.copy()
     new_heading = heading.copy()
-    B, N = heading.shape
-    for b in prange(B):
+    for pb in prange(heading.shape[0]):
+        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
+        if not skip[b]:
+            move_episode(
+                b, pos, heading, active, desired, speed, turn_step, dt, region, boundary,
+                new_pos, new_heading,
+            )  # fmt: skip
+    return new_pos, new_heading
+
+
+@njit(cache=True)
+def move_episode(
+    b: int,
+    pos: np.ndarray,
+    heading: np.ndarray,
+    active: np.ndarray,
+    desired: np.ndarray,
+    speed: np.ndarray,
+    turn_step: np.ndarray,
+    dt: float,
+    region: np.ndarray,
+    boundary: int,
+    new_pos: np.ndarray,
+    new_heading: np.ndarray,
+) -> None:
+    """Episode ``b`` of :func:`move_batch`, written into ``new_pos`` and ``new_heading``."""
+    for i in range(heading.shape[1]):
+        if not active[b, i]:
+            continue
+        th = turn_toward(heading[b, i], desired[b, i], turn_step[i])
+        step_km = speed[i] * dt
+        x = pos[b, i, 0]
+        y = pos[b, i, 1]
+        if boundary == BOUNDARY_FORBID:
+            th = _forbid_heading(x, y, heading[b, i], th, turn_step[i], step_km, region)
+        nx, ny = project_into(x + step_km * math.cos(th), y + step_km * math.sin(th), region)
+        new_pos[b, i, 0] = nx
+        new_pos[b, i, 1] = ny
+        new_heading[b, i] = th
+
+
+@njit(cache=True, parallel=PRANGE_ONLY)
+def move_teams_batch(
+    def_pos, def_heading, def_active, def_desired, def_speed, def_turn_step,
+    att_pos, att_heading, att_active, att_desired, att_speed, att_turn_step,
+    dt, region, boundary, skip,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+    """:func:`move_batch` of the defenders and of the attackers in one pass over the episodes.
+
+    Returns:
+        The defenders' new positions and headings, then the attackers'.
+    """
+    d_pos = def_pos.copy()
+    d_heading = def_heading.copy()
+    a_pos = att_pos.copy()
+    a_heading = att_heading.copy()
+    B = def_heading.shape[0]
+    for pb in prange(B):
+        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
         if skip[b]:
             continue
-        for i in range(N):
-            if not active[b, i]:
-                continue
-            th = turn_toward(heading[b, i], desired[b, i], turn_step[i])
-            step_km = speed[i] * dt
-            x = pos[b, i, 0]
-            y = pos[b, i, 1]
-            if boundary == BOUNDARY_FORBID:
-                th = _forbid_heading(x, y, heading[b, i], th, turn_step[i], step_km, region)
-            nx, ny = project_to_convex(
-                x + step_km * math.cos(th), y + step_km * math.sin(th), region
-            )
-            new_pos[b, i, 0] = nx
-            new_pos[b, i, 1] = ny
-            new_heading[b, i] = th
-    return new_pos, new_heading
+        move_episode(
+            b, def_pos, def_heading, def_active, def_desired, def_speed, def_turn_step, dt,
+            region, boundary, d_pos, d_heading,
+        )  # fmt: skip
+        move_episode(
+            b, att_pos, att_heading, att_active, att_desired, att_speed, att_turn_step, dt,
+            region, boundary, a_pos, a_heading,
+        )  # fmt: skip
+    return d_pos, d_heading, a_pos, a_heading

@@ -12,11 +12,29 @@ import math
 import numpy as np
 from numba import njit
 
-from uavintercept.kernels.geom import closest_point_on_segment, project_to_convex
+from uavintercept.kernels.geom import closest_point_on_segment, cross2, project_to_convex
 
 # A vertex closer than this (km) to a clip line counts as lying on it: it is kept and no
 # intersection is created next to it, so the output has no near-duplicate vertices.
 ON_LINE_KM = 1e-10
+
+
+@njit(cache=True)
+def project_into(px: float, py: float, verts: np.ndarray) -> tuple[float, float]:
+    """``geom.project_to_convex``, with a cheap exact test for the common inside case first.
+
+    A point with every edge cross product >= 0 is one ``point_in_convex`` accepts (the same
+    products, before its division by the edge length), so it is returned as is; any other
+    point goes through ``project_to_convex`` unchanged.
+    """
+    n = verts.shape[0]
+    for k in range(n):
+        j = (k + 1) % n
+        ex = verts[j, 0] - verts[k, 0]
+        ey = verts[j, 1] - verts[k, 1]
+        if cross2(ex, ey, px - verts[k, 0], py - verts[k, 1]) < 0.0:
+            return project_to_convex(px, py, verts)
+    return px, py
 
 
 @njit(cache=True)
@@ -34,7 +52,14 @@ def clip_halfplane(src: np.ndarray, n: int, ax: float, ay: float, c: float, dst:
         The vertex count written to ``dst`` (0 when nothing is kept). Vertices within
         ``ON_LINE_KM`` of the line count as on it and are kept unchanged.
     """
-    norm = math.hypot(ax, ay)
+    return clip_halfplane_norm(src, n, ax, ay, c, dst, math.hypot(ax, ay))
+
+
+@njit(cache=True)
+def clip_halfplane_norm(
+    src: np.ndarray, n: int, ax: float, ay: float, c: float, dst: np.ndarray, norm: float
+) -> int:
+    """:func:`clip_halfplane` with ``norm = math.hypot(ax, ay)`` already computed."""
     if norm == 0.0:  # a = 0: the half-plane is everything (c >= 0) or nothing
         if c < 0.0:
             return 0
@@ -43,12 +68,16 @@ def clip_halfplane(src: np.ndarray, n: int, ax: float, ay: float, c: float, dst:
             dst[k, 1] = src[k, 1]
         return n
     m = 0
+    if n == 0:
+        return 0
+    s0 = (ax * src[0, 0] + ay * src[0, 1] - c) / norm  # signed distance, > 0 outside
+    sq = s0
     for k in range(n):
         j = (k + 1) % n
         px, py = src[k, 0], src[k, 1]
         qx, qy = src[j, 0], src[j, 1]
-        sp = (ax * px + ay * py - c) / norm  # signed distance, > 0 outside
-        sq = (ax * qx + ay * qy - c) / norm
+        sp = sq  # each vertex's distance is computed once
+        sq = (ax * qx + ay * qy - c) / norm if j != 0 else s0
         if sp <= ON_LINE_KM:  # p inside or on the line: keep it
             dst[m, 0] = px
             dst[m, 1] = py
@@ -116,7 +145,7 @@ def closest_point_convex(px: float, py: float, verts: np.ndarray, n: int) -> tup
         return verts[0, 0], verts[0, 1]
     if n == 2:
         return closest_point_on_segment(px, py, verts[0, 0], verts[0, 1], verts[1, 0], verts[1, 1])
-    return project_to_convex(px, py, verts[:n])  # SPEC 2.4: I* = argmin over V_a of |q - O|
+    return project_into(px, py, verts[:n])  # SPEC 2.4: I* = argmin over V_a of |q - O|
 
 
 @njit(cache=True)

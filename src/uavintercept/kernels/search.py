@@ -14,6 +14,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from uavintercept.kernels.capture import PRANGE_ONLY
+
 
 @njit(cache=True)
 def _advance(index: int, direction: int, count: int) -> tuple[int, int]:
@@ -39,7 +41,7 @@ def _nearest(x: float, y: float, wp: np.ndarray, count: int) -> int:
     return k_best
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=PRANGE_ONLY)
 def search_batch(
     pos: np.ndarray,
     heading: np.ndarray,
@@ -73,7 +75,8 @@ def search_batch(
     """
     B, N = heading.shape
     desired = heading.copy()
-    for b in prange(B):
+    for pb in prange(B):
+        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
         if not searching[b]:
             continue
         for i in range(N):

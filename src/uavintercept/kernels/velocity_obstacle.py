@@ -39,6 +39,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from uavintercept.kernels.capture import PRANGE_ONLY
 from uavintercept.kernels.geom import wrap_angle
 from uavintercept.kernels.vo_escape import (
     choose_side,
@@ -46,8 +47,19 @@ from uavintercept.kernels.vo_escape import (
     nearest_safe_extent,
     union_extents,
 )
-from uavintercept.kernels.vo_geometry import THREAT_LINE, THREAT_RAY, threat
-from uavintercept.kernels.vo_threats import goal_heading, multi_threat_rule, threat_mask
+from uavintercept.kernels.vo_geometry import (
+    TABLE_COLS,
+    THREAT_LINE,
+    THREAT_RAY,
+    defender_table,
+    threat,
+)
+from uavintercept.kernels.vo_threats import (
+    goal_heading,
+    multi_threat_rule,
+    threat_mask,
+    threat_mask_table,
+)
 
 __all__ = [
     "MIDPOINT",
@@ -63,6 +75,7 @@ __all__ = [
     "UNION_MANY",
     "threat",
     "threat_mask",
+    "count_threats_batch",
     "vo_decide",
     "vo_decide_batch",
 ]
@@ -76,19 +89,19 @@ UNION_MANY = 5  # |T| >= 3 in the robust union mode
 NOT_DECIDED = -1  # batch only: skipped episode or inactive attacker
 MULTI_FOUR_D = 0  # evasion.multi_threat = four_d_rule (the seed)
 MULTI_UNION = 1  # evasion.multi_threat = union
+# Arguments passed as typed values, not literals: a literal argument makes Numba compile a
+# separate specialisation of the callee for each value (compile time, not results).
+CCW = np.int64(1)
+CW = np.int64(-1)
+WHOLE_SET = np.int64(-1)  # ``only`` < 0: the whole set
 
 
 @njit(cache=True)
 def escape_heading(
-    ax: float,
-    ay: float,
+    table: np.ndarray,
     heading: float,
     speed: float,
-    def_xy: np.ndarray,
-    def_heading: np.ndarray,
-    def_speed: np.ndarray,
     known: np.ndarray,
-    threat_radius: float,
     threat_test: int,
     horizon_s: float,
     side_switch_rad: float,
@@ -100,46 +113,37 @@ def escape_heading(
 ) -> tuple[float, float, float, int]:
     """theta* = theta_a + (Delta+ if Delta+ <= |Delta-| else Delta-) over the set (SPEC 1.6).
 
-    The set is T (``only < 0``) or the single defender ``only``. Returns (heading, Delta+,
-    Delta-, side) with Delta+/- the combined margins used (clipped to +-pi).
+    The set is T (``only < 0``) or the single defender ``only``; ``table`` is the
+    ``defender_table`` of the known defenders. Returns (heading, Delta+, Delta-, side) with
+    Delta+/- the combined margins used (clipped to +-pi).
     """
-    ccw, cw = union_extents(
-        ax, ay, heading, speed, def_xy, def_heading, def_speed, threat_radius, threat_test,
-        horizon_s, threats, only,
-    )  # fmt: skip
+    ccw, cw = union_extents(table, heading, speed, threat_test, horizon_s, threats, only)
     # nearest headings beyond the union's ends that are safe from the whole set (SPEC 1.4:
     # for rho <= 1 and the ray test these are the ends themselves)
     cost_ccw = nearest_safe_extent(
-        ax, ay, heading, speed, def_xy, def_heading, def_speed, threats, only, threat_radius,
-        threat_test, horizon_s, ccw, 1,
-    )  # fmt: skip
+        table, heading, speed, threats, only, threat_test, horizon_s, ccw, CCW
+    )
     cost_cw = nearest_safe_extent(
-        ax, ay, heading, speed, def_xy, def_heading, def_speed, threats, only, threat_radius,
-        threat_test, horizon_s, -cw, -1,
-    )  # fmt: skip
-    if cost_ccw == np.inf and cost_cw == np.inf:  # 1(c)-4: every heading threatened
-        delta = fallback_delta(
-            ax, ay, heading, speed, def_xy, def_heading, def_speed, threat_radius,
-            threat_test, horizon_s, threats, only,
-        )  # fmt: skip
-        if delta != 0.0:
-            side = 1 if delta > 0.0 else -1
-        else:
-            side = choose_side(0.0, 0.0, prev_side, False, 0.0)
-        return wrap_angle(heading + delta), math.pi, -math.pi, side
-    hold = False  # H2: a defender of the escape set was already a threat
+        table, heading, speed, threats, only, threat_test, horizon_s, -cw, CW
+    )
+    hold = np.bool_(False)  # H2: a defender of the escape set was already a threat
     for i in range(threats.shape[0]):
         if threats[i] and (only < 0 or i == only) and prev_threats[i]:
             hold = True
+    if cost_ccw == np.inf and cost_cw == np.inf:  # 1(c)-4: every heading threatened
+        delta = fallback_delta(table, heading, speed, threat_test, horizon_s, threats, only)
+        if delta != 0.0:
+            side = 1 if delta > 0.0 else -1
+        else:
+            side = choose_side(0.0, 0.0, prev_side, hold, 0.0)  # (no H2: switch 0)
+        return wrap_angle(heading + delta), math.pi, -math.pi, side
     if avoid_all_known:  # 1(c)-13: extend the escape until safe from every known defender
         ext_ccw = nearest_safe_extent(
-            ax, ay, heading, speed, def_xy, def_heading, def_speed, known, -1, threat_radius,
-            threat_test, horizon_s, cost_ccw, 1,
-        )  # fmt: skip
+            table, heading, speed, known, WHOLE_SET, threat_test, horizon_s, cost_ccw, CCW
+        )
         ext_cw = nearest_safe_extent(
-            ax, ay, heading, speed, def_xy, def_heading, def_speed, known, -1, threat_radius,
-            threat_test, horizon_s, cost_cw, -1,
-        )  # fmt: skip
+            table, heading, speed, known, WHOLE_SET, threat_test, horizon_s, cost_cw, CW
+        )
         if ext_ccw < np.inf or ext_cw < np.inf:  # else no safe heading: faithful rule
             cost_ccw = ext_ccw
             cost_cw = ext_cw
@@ -187,17 +191,54 @@ def vo_decide(
         no margins were used: NO_THREAT, MIDPOINT), side: the side turned, or ``prev_side``
         when no side was chosen).
     """
+    table = np.empty((def_heading.shape[0], TABLE_COLS))
+    return _decide(
+        table, ax, ay, heading, speed, def_xy, def_heading, def_speed, known, threat_radius,
+        goal_x, goal_y, max_turn_step_rad, threat_test, horizon_s, multi_mode, multi_factor,
+        clear_margin_rad, side_switch_rad, lookahead, avoid_all_known, prev_side, prev_threats,
+        out_threats,
+    )  # fmt: skip
+
+
+@njit(cache=True)
+def _decide(
+    table: np.ndarray,
+    ax: float,
+    ay: float,
+    heading: float,
+    speed: float,
+    def_xy: np.ndarray,
+    def_heading: np.ndarray,
+    def_speed: np.ndarray,
+    known: np.ndarray,
+    threat_radius: float,
+    goal_x: float,
+    goal_y: float,
+    max_turn_step_rad: float,
+    threat_test: int,
+    horizon_s: float,
+    multi_mode: int,
+    multi_factor: float,
+    clear_margin_rad: float,
+    side_switch_rad: float,
+    lookahead: bool,
+    avoid_all_known: bool,
+    prev_side: int,
+    prev_threats: np.ndarray,
+    out_threats: np.ndarray,
+) -> tuple[float, int, float, float, int]:
+    """:func:`vo_decide` with a scratch ``table`` (N, TABLE_COLS) for ``defender_table``."""
     if threat_test != THREAT_RAY and threat_test != THREAT_LINE:
         raise ValueError("threat_test must be THREAT_RAY (0) or THREAT_LINE (1)")
-    n_threats = threat_mask(
-        ax, ay, heading, speed, def_xy, def_heading, def_speed, known, threat_radius,
-        threat_test, horizon_s, clear_margin_rad, prev_threats, out_threats,
+    defender_table(ax, ay, speed, def_xy, def_heading, def_speed, known, threat_radius, table)
+    n_threats = threat_mask_table(
+        table, heading, speed, known, threat_test, horizon_s, clear_margin_rad, prev_threats,
+        out_threats,
     )  # fmt: skip
     if n_threats == 0:
         goal = goal_heading(
-            ax, ay, heading, speed, def_xy, def_heading, def_speed, known, threat_radius,
-            threat_test, horizon_s, clear_margin_rad, prev_threats, goal_x, goal_y,
-            max_turn_step_rad, lookahead,
+            table, ax, ay, heading, speed, known, threat_test, horizon_s, clear_margin_rad,
+            prev_threats, goal_x, goal_y, max_turn_step_rad, lookahead,
         )  # fmt: skip
         return goal, NO_THREAT, np.nan, np.nan, prev_side
     case = ONE_THREAT if n_threats == 1 else TWO_THREATS
@@ -216,14 +257,13 @@ def vo_decide(
         else:
             raise ValueError("multi_mode must be MULTI_FOUR_D (0) or MULTI_UNION (1)")
     new_heading, dplus, dminus, side = escape_heading(
-        ax, ay, heading, speed, def_xy, def_heading, def_speed, known, threat_radius,
-        threat_test, horizon_s, side_switch_rad, avoid_all_known, prev_side, prev_threats,
-        out_threats, only,
+        table, heading, speed, known, threat_test, horizon_s, side_switch_rad, avoid_all_known,
+        prev_side, prev_threats, out_threats, only,
     )  # fmt: skip
     return new_heading, case, dplus, dminus, side
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=PRANGE_ONLY)
 def vo_decide_batch(
     att_pos: np.ndarray,
     att_heading: np.ndarray,
@@ -269,14 +309,16 @@ def vo_decide_batch(
     dplus = np.full((n_batch, n_att), np.nan)
     dminus = np.full((n_batch, n_att), np.nan)
     side = prev_side.copy()
-    for b in prange(n_batch):
+    tables = np.empty((n_batch, n_att, n_def, TABLE_COLS))
+    for pb in prange(n_batch):
+        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
         if skip[b]:
             continue
         for j in range(n_att):
             if not att_active[b, j]:
                 continue
-            h, c, dp, dm, s = vo_decide(
-                att_pos[b, j, 0], att_pos[b, j, 1], att_heading[b, j], att_speed[j],
+            h, c, dp, dm, s = _decide(
+                tables[b, j], att_pos[b, j, 0], att_pos[b, j, 1], att_heading[b, j], att_speed[j],
                 def_pos[b, j], def_heading[b, j], def_speed, known[b, j], threat_radius,
                 goal_xy[0], goal_xy[1], max_turn_step_rad[j], threat_test, horizon_s,
                 multi_mode, multi_factor, clear_margin_rad, side_switch_rad, lookahead,
@@ -288,3 +330,36 @@ def vo_decide_batch(
             dminus[b, j] = dm
             side[b, j] = s
     return heading, case, threats, dplus, dminus, side
+
+
+@njit(cache=True)
+def count_threats_batch(
+    threats: np.ndarray,
+    time_s: np.ndarray,
+    steps_1: np.ndarray,
+    steps_2: np.ndarray,
+    steps_3: np.ndarray,
+    first_evasion_s: np.ndarray,
+) -> None:
+    """Per-episode threat counters (SPEC 6(c)-3), updated in place.
+
+    Args:
+        threats: (B, M, N) bool, this step's threat sets T.
+        time_s: (B,) the time of the step, s.
+        steps_1, steps_2, steps_3: (B,) int64, steps in which some attacker had at least
+            1, 2 and 3 threats.
+        first_evasion_s: (B,) first time some attacker had a threat (nan: not yet).
+    """
+    B, M, N = threats.shape
+    for b in range(B):
+        most = 0
+        for j in range(M):
+            n = 0
+            for i in range(N):
+                n += threats[b, j, i]
+            most = max(most, n)
+        steps_1[b] += most >= 1
+        steps_2[b] += most >= 2
+        steps_3[b] += most >= 3
+        if math.isnan(first_evasion_s[b]) and most >= 1:
+            first_evasion_s[b] = time_s[b]

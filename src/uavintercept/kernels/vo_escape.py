@@ -17,29 +17,31 @@ from uavintercept.kernels.geom import TWO_PI, wrap_angle
 from uavintercept.kernels.vo_geometry import (
     EPS_D_KM,
     N_CANDIDATE_SLOTS,
+    T_DIST,
+    T_GAMMA,
+    T_HEADING,
+    T_PHI,
+    T_RHO,
     candidate_heading,
-    clearance_rad,
-    los_angles,
+    clearance_row,
     one_sided_extents,
-    threat,
 )
 
 TIE_TOL_RAD = 1e-12  # Delta+ vs |Delta-| tie (1(c)-9), immune to rounding drift
 SAFE_TOL_RAD = 1e-9  # a tangent heading (alpha = gamma) counts as safe
 FALLBACK_SAMPLES = 720  # sampler of 1(c)-4 / 1.8: 0.5 degree steps
 FALLBACK_TIE_TOL_RAD = 1e-12  # clearances this close tie: the smaller |Delta| wins
+# exact sample skipping in the fallback (see fallback_delta): bounds hold far beyond rounding
+SKIP_MARGIN_RAD = 1e-9
+SLOPE_RHO_GAP = 1e-3  # no slope bound for 0 < |1 - rho| <= this (|u_r| can get tiny)
+SINGULAR_RAD = 1e-3  # rho = 1: no bound across headings this close to theta_i (u_r = 0)
 
 
 @njit(cache=True)
 def union_extents(
-    ax: float,
-    ay: float,
+    table: np.ndarray,
     heading: float,
     speed: float,
-    def_xy: np.ndarray,
-    def_heading: np.ndarray,
-    def_speed: np.ndarray,
-    threat_radius: float,
     threat_test: int,
     horizon_s: float,
     threats: np.ndarray,
@@ -47,33 +49,27 @@ def union_extents(
 ) -> tuple[float, float]:
     """Ends (ccw >= 0, cw <= 0, unwrapped rad) of the union of the threatened arcs (SPEC 1.6).
 
-    The set is T (``only < 0``) or the single defender ``only``. All true threats' arcs
-    contain the heading, so the union is one arc; an arc kept only by the H1 margin has zero
-    width; (inf, -inf) when a threat has no candidate at all (rho > 1, everything threatened).
+    The set is T (``only < 0``) or the single defender ``only``; ``table`` is the
+    ``defender_table`` of its members. All true threats' arcs contain the heading, so the
+    union is one arc; an arc kept only by the H1 margin has zero width; (inf, -inf) when a
+    threat has no candidate at all (rho > 1, everything threatened).
     """
+    vx = speed * math.cos(heading)
+    vy = speed * math.sin(heading)
     ccw = 0.0
     cw = 0.0
-    for i in range(def_heading.shape[0]):
+    for i in range(threats.shape[0]):
         if not threats[i] or (only >= 0 and i != only):
             continue
-        if not threat(
-            ax,
-            ay,
-            heading,
-            speed,
-            def_xy[i, 0],
-            def_xy[i, 1],
-            def_heading[i],
-            def_speed[i],
-            threat_radius,
-            threat_test,
-            horizon_s,
-            0.0,
-        ):
+        if not clearance_row(vx, vy, speed, table, i, threat_test, horizon_s) < 0.0:
             continue  # kept by the H1 margin only: zero-width arc
-        phi, gamma, _ = los_angles(ax, ay, def_xy[i, 0], def_xy[i, 1], threat_radius)
         up, down = one_sided_extents(
-            heading, phi, gamma, def_heading[i], def_speed[i] / speed, threat_test
+            heading,
+            table[i, T_PHI],
+            table[i, T_GAMMA],
+            table[i, T_HEADING],
+            table[i, T_RHO],
+            threat_test,
         )
         ccw = max(ccw, up)  # SPEC 1.6: Delta+ = max_i Delta_i+
         cw = min(cw, down)  # Delta- = min_i Delta_i-
@@ -101,15 +97,57 @@ def choose_side(
 
 
 @njit(cache=True)
+def clearance_slope(rho: float) -> float:
+    """A bound on |d(alpha - gamma)/d theta_a| for a defender with speed ratio rho (rad/rad).
+
+    u_r = v_a e(theta) - v_i e(theta_i) turns at |d psi/d theta| = |1 - rho c| /
+    (1 + rho^2 - 2 rho c), c = cos(theta - theta_i), which is monotone in c: at most
+    1 / |1 - rho|, and exactly 1/2 for rho = 1 (away from theta = theta_i, where u_r = 0).
+    alpha is the angle between u_r and the fixed line of sight, so it changes no faster.
+    Returns inf where no useful bound holds (rho within 1e-3 of 1, but not 1).
+    """
+    if rho == 1.0:
+        return 0.5
+    if abs(1.0 - rho) > SLOPE_RHO_GAP:
+        return 1.0 / abs(1.0 - rho)
+    return np.inf
+
+
+@njit(cache=True)
+def _side_reach(table, slope, ref_h, ref_d, ref_c, side, best) -> float:
+    """Largest |Delta| on ``side`` up to which no sample can beat ``best`` (-1: none).
+
+    Defender i's clearance at a sample |Delta| further on the side than its last evaluated
+    one is at most ref_c + slope (|Delta| - ref_d); it cannot win while that plus the margin
+    stays <= best + tol. For rho = 1 the bound stops short of the headings within
+    ``SINGULAR_RAD`` of theta_i, where u_r vanishes.
+    """
+    out = -1.0
+    for i in range(slope.shape[0]):
+        c_ref = ref_c[side, i]
+        if slope[i] == np.inf or math.isnan(c_ref):
+            continue
+        room = best + FALLBACK_TIE_TOL_RAD - SKIP_MARGIN_RAD - c_ref
+        if room < 0.0:
+            continue
+        reach = ref_d[side, i] + room / slope[i]
+        if table[i, T_RHO] == 1.0:  # stop before the path comes near theta_i
+            gap = table[i, T_HEADING] - ref_h[side, i]
+            if side == 0:  # the side's headings decrease
+                gap = -gap
+            gap = gap % TWO_PI
+            if gap <= SINGULAR_RAD or gap >= TWO_PI - SINGULAR_RAD:
+                continue  # already near it
+            reach = min(reach, ref_d[side, i] + gap - SINGULAR_RAD)
+        out = max(out, reach)
+    return out
+
+
+@njit(cache=True)
 def fallback_delta(
-    ax: float,
-    ay: float,
+    table: np.ndarray,
     heading: float,
     speed: float,
-    def_xy: np.ndarray,
-    def_heading: np.ndarray,
-    def_speed: np.ndarray,
-    threat_radius: float,
     threat_test: int,
     horizon_s: float,
     threats: np.ndarray,
@@ -119,72 +157,79 @@ def fallback_delta(
 
     Samples 0, +h, -h, +2h, ... +pi with h = 2 pi / FALLBACK_SAMPLES; the first best wins
     (within ``FALLBACK_TIE_TOL_RAD``), so ties go to the smaller |Delta|, CCW first.
+
+    Exact shortcuts (the result is that of evaluating every sample): a sample stops being
+    evaluated once one clearance shows it cannot beat the best so far; and, without a
+    horizon, samples are skipped while the last clearance computed for some defender on the
+    same side, plus ``clearance_slope`` times the heading gap and a ``SKIP_MARGIN_RAD``
+    margin far above rounding, still cannot beat the best (``_side_reach``).
     """
+    n = threats.shape[0]
     step = TWO_PI / FALLBACK_SAMPLES
+    slope = np.full(n, np.inf)
+    if horizon_s == np.inf:  # a finite horizon makes the clearance jump: no bound
+        for i in range(n):
+            if threats[i] and (only < 0 or i == only) and table[i, T_DIST] >= EPS_D_KM:
+                slope[i] = clearance_slope(table[i, T_RHO])
+    # per side (0: Delta <= 0, 1: Delta > 0), each defender's last evaluated sample: its
+    # heading, |Delta| and clearance; samples with |Delta| <= reach[side] cannot win
+    ref_h = np.zeros((2, n))
+    ref_d = np.zeros((2, n))
+    ref_c = np.full((2, n), np.nan)
+    reach = np.full(2, -1.0)
     best = -np.inf
     best_delta = 0.0
     for k in range(FALLBACK_SAMPLES):
         m = (k + 1) // 2
         delta = m * step if k % 2 == 1 else -m * step
+        side = k % 2
+        if abs(delta) <= reach[side]:
+            continue
+        h = heading + delta
+        vx = speed * math.cos(h)
+        vy = speed * math.sin(h)
         worst = math.pi
-        for i in range(def_heading.shape[0]):
+        for i in range(n):
             if threats[i] and (only < 0 or i == only):
-                worst = min(
-                    worst,
-                    clearance_rad(
-                        ax,
-                        ay,
-                        heading + delta,
-                        speed,
-                        def_xy[i, 0],
-                        def_xy[i, 1],
-                        def_heading[i],
-                        def_speed[i],
-                        threat_radius,
-                        threat_test,
-                        horizon_s,
-                    ),
-                )
+                c = clearance_row(vx, vy, speed, table, i, threat_test, horizon_s)
+                ref_h[side, i] = h
+                ref_d[side, i] = abs(delta)
+                ref_c[side, i] = c
+                worst = min(worst, c)
+                if worst <= best + FALLBACK_TIE_TOL_RAD:
+                    break  # worst only falls further: this sample cannot win
         if worst > best + FALLBACK_TIE_TOL_RAD:
             best = worst
             best_delta = delta
+            for other in range(2):  # a higher best reaches further on both sides
+                reach[other] = max(
+                    reach[other], _side_reach(table, slope, ref_h, ref_d, ref_c, other, best)
+                )
+        else:
+            reach[side] = max(
+                reach[side], _side_reach(table, slope, ref_h, ref_d, ref_c, side, best)
+            )
     return best_delta
 
 
 @njit(cache=True)
 def safe_for_all(
-    ax: float,
-    ay: float,
+    table: np.ndarray,
     heading: float,
     speed: float,
-    def_xy: np.ndarray,
-    def_heading: np.ndarray,
-    def_speed: np.ndarray,
     members: np.ndarray,
     only: int,
-    threat_radius: float,
     threat_test: int,
     horizon_s: float,
 ) -> bool:
     """True when no defender of the set is a threat at ``heading`` (tangents count as safe)."""
-    for k in range(def_heading.shape[0]):
+    vx = speed * math.cos(heading)
+    vy = speed * math.sin(heading)
+    for k in range(members.shape[0]):
         if (
             members[k]
             and (only < 0 or k == only)
-            and threat(
-                ax,
-                ay,
-                heading,
-                speed,
-                def_xy[k, 0],
-                def_xy[k, 1],
-                def_heading[k],
-                def_speed[k],
-                threat_radius,
-                threat_test,
-                horizon_s,
-                -SAFE_TOL_RAD,
-            )
+            and clearance_row(vx, vy, speed, table, k, threat_test, horizon_s) < -SAFE_TOL_RAD
         ):
             return False
     return True
@@ -192,16 +237,11 @@ def safe_for_all(
 
 @njit(cache=True)
 def nearest_safe_extent(
-    ax: float,
-    ay: float,
+    table: np.ndarray,
     heading: float,
     speed: float,
-    def_xy: np.ndarray,
-    def_heading: np.ndarray,
-    def_speed: np.ndarray,
     members: np.ndarray,
     only: int,
-    threat_radius: float,
     threat_test: int,
     horizon_s: float,
     start_rad: float,
@@ -214,50 +254,34 @@ def nearest_safe_extent(
     the union end ``start_rad`` and every candidate beyond it. With the threat set T it
     makes the union rule exact when a threat's set is not one arc (rho > 1, or the line
     test's two cones, SPEC 1.4); with the known set K it is ``avoid_all_known`` (1(c)-13).
+    ``table`` is the ``defender_table`` of the members.
     """
     best = np.inf
     if start_rad <= math.pi and safe_for_all(
-        ax,
-        ay,
-        heading + direction * start_rad,
-        speed,
-        def_xy,
-        def_heading,
-        def_speed,
-        members,
-        only,
-        threat_radius,
-        threat_test,
-        horizon_s,
+        table, heading + direction * start_rad, speed, members, only, threat_test, horizon_s
     ):
         best = start_rad
-    for k in range(def_heading.shape[0]):
-        phi, gamma, dist_km = los_angles(ax, ay, def_xy[k, 0], def_xy[k, 1], threat_radius)
-        if not members[k] or (only >= 0 and k != only) or dist_km < EPS_D_KM:
+    for k in range(members.shape[0]):
+        if not members[k] or (only >= 0 and k != only) or table[k, T_DIST] < EPS_D_KM:
             continue
         for slot in range(N_CANDIDATE_SLOTS):
             c, ok = candidate_heading(
-                slot, phi, gamma, def_heading[k], def_speed[k] / speed, threat_test
+                slot,
+                table[k, T_PHI],
+                table[k, T_GAMMA],
+                table[k, T_HEADING],
+                table[k, T_RHO],
+                threat_test,
             )
+            if not ok:
+                continue
             w = wrap_angle(direction * (c - heading))
             e = w if w >= 0.0 else w + TWO_PI
             if (
-                ok
-                and start_rad <= e < best
+                start_rad <= e < best
                 and e <= math.pi
                 and safe_for_all(
-                    ax,
-                    ay,
-                    heading + direction * e,
-                    speed,
-                    def_xy,
-                    def_heading,
-                    def_speed,
-                    members,
-                    only,
-                    threat_radius,
-                    threat_test,
-                    horizon_s,
+                    table, heading + direction * e, speed, members, only, threat_test, horizon_s
                 )
             ):
                 best = e

@@ -60,6 +60,34 @@ def los_angles(
 
 
 @njit(cache=True)
+def clearance_core(
+    urx: float,
+    ury: float,
+    px: float,
+    py: float,
+    gamma_rad: float,
+    speed_km_s: float,
+    threat_test: int,
+    horizon_s: float,
+) -> float:
+    """alpha - gamma (rad) from the relative velocity u_r and the line of sight p = x_i - x_a.
+
+    The heading-dependent half of :func:`clearance_rad` (SPEC 1.2), for callers that hold
+    the defender's heading-independent terms (``defender_table``).
+    """
+    ur2 = urx * urx + ury * ury
+    if math.sqrt(ur2) <= EPS_V_REL * speed_km_s:
+        return math.pi  # SPEC 1.2: |u_r| > eps_v required
+    dot = urx * px + ury * py
+    if dot > horizon_s * ur2:
+        return math.pi  # SPEC 1.2 option: t* > tau_max
+    alpha = math.atan2(abs(cross2(urx, ury, px, py)), dot)  # angle(u_r, p) in [0, pi]
+    if threat_test == THREAT_LINE:
+        alpha = min(alpha, math.pi - alpha)  # both halves of line l
+    return alpha - gamma_rad
+
+
+@njit(cache=True)
 def clearance_rad(
     ax: float,
     ay: float,
@@ -85,17 +113,82 @@ def clearance_rad(
     if math.hypot(px, py) < EPS_D_KM:
         return math.pi  # coincident: documented as no threat
     urx, ury = relative_velocity(heading_rad, speed_km_s, def_heading_rad, def_speed_km_s)
-    ur2 = urx * urx + ury * ury
-    if math.sqrt(ur2) <= EPS_V_REL * speed_km_s:
-        return math.pi  # SPEC 1.2: |u_r| > eps_v required
-    dot = urx * px + ury * py
-    if dot > horizon_s * ur2:
-        return math.pi  # SPEC 1.2 option: t* > tau_max
-    alpha = math.atan2(abs(cross2(urx, ury, px, py)), dot)  # angle(u_r, p) in [0, pi]
-    if threat_test == THREAT_LINE:
-        alpha = min(alpha, math.pi - alpha)  # both halves of line l
     _, gamma, _ = los_angles(ax, ay, dx, dy, threat_radius_km)
-    return alpha - gamma
+    return clearance_core(urx, ury, px, py, gamma, speed_km_s, threat_test, horizon_s)
+
+
+# Columns of a defender table (``defender_table``): the heading-independent terms of one
+# attacker's view of each defender, computed once per decision instead of once per heading.
+T_PX = 0  # line of sight p = x_i - x_a, km
+T_PY = 1
+T_DVX = 2  # defender velocity v_i e(theta_i), km/s
+T_DVY = 3
+T_PHI = 4  # phi_i, rad (SPEC 1.1)
+T_GAMMA = 5  # gamma_i, rad
+T_DIST = 6  # D_i, km
+T_RHO = 7  # rho = v_i / v_a
+T_HEADING = 8  # theta_i, rad
+TABLE_COLS = 9
+
+
+@njit(cache=True)
+def defender_table(
+    ax: float,
+    ay: float,
+    speed_km_s: float,
+    def_xy: np.ndarray,
+    def_heading: np.ndarray,
+    def_speed: np.ndarray,
+    members: np.ndarray,
+    threat_radius_km: float,
+    table: np.ndarray,
+) -> None:
+    """Fill rows ``members`` of ``table`` (N, TABLE_COLS) with the T_* terms (SPEC 1.1).
+
+    The same operations as :func:`clearance_rad` and :func:`los_angles`, so a clearance from
+    the table (:func:`clearance_row`) is bit-identical to ``clearance_rad``.
+    """
+    for i in range(def_heading.shape[0]):
+        if not members[i]:
+            continue
+        phi, gamma, dist_km = los_angles(ax, ay, def_xy[i, 0], def_xy[i, 1], threat_radius_km)
+        table[i, T_PX] = def_xy[i, 0] - ax
+        table[i, T_PY] = def_xy[i, 1] - ay
+        table[i, T_DVX] = def_speed[i] * math.cos(def_heading[i])
+        table[i, T_DVY] = def_speed[i] * math.sin(def_heading[i])
+        table[i, T_PHI] = phi
+        table[i, T_GAMMA] = gamma
+        table[i, T_DIST] = dist_km
+        table[i, T_RHO] = def_speed[i] / speed_km_s
+        table[i, T_HEADING] = def_heading[i]
+
+
+@njit(cache=True)
+def clearance_row(
+    vx: float,
+    vy: float,
+    speed_km_s: float,
+    table: np.ndarray,
+    i: int,
+    threat_test: int,
+    horizon_s: float,
+) -> float:
+    """:func:`clearance_rad` of defender row ``i`` for the attacker velocity (vx, vy), km/s.
+
+    (vx, vy) = v_a e(theta) is shared by every defender at one heading theta.
+    """
+    if table[i, T_DIST] < EPS_D_KM:
+        return math.pi  # coincident: documented as no threat
+    return clearance_core(
+        vx - table[i, T_DVX],
+        vy - table[i, T_DVY],
+        table[i, T_PX],
+        table[i, T_PY],
+        table[i, T_GAMMA],
+        speed_km_s,
+        threat_test,
+        horizon_s,
+    )
 
 
 @njit(cache=True)

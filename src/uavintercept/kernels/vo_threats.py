@@ -12,7 +12,7 @@ import numpy as np
 from numba import njit
 
 from uavintercept.kernels.geom import wrap_angle
-from uavintercept.kernels.vo_geometry import threat
+from uavintercept.kernels.vo_geometry import TABLE_COLS, clearance_row, defender_table
 
 DIST_TIE_TOL_KM = 1e-9  # nearest / farthest-pair ties: lowest index wins
 
@@ -35,23 +35,34 @@ def threat_mask(
     out: np.ndarray,
 ) -> int:
     """Fill ``out`` (N,) with T of SPEC 1.6 over the known defenders; return |T|."""
+    table = np.empty((def_heading.shape[0], TABLE_COLS))
+    defender_table(ax, ay, speed, def_xy, def_heading, def_speed, known, threat_radius, table)
+    return threat_mask_table(
+        table, heading, speed, known, threat_test, horizon_s, clear_margin_rad, prev_threats, out
+    )
+
+
+@njit(cache=True)
+def threat_mask_table(
+    table: np.ndarray,
+    heading: float,
+    speed: float,
+    known: np.ndarray,
+    threat_test: int,
+    horizon_s: float,
+    clear_margin_rad: float,
+    prev_threats: np.ndarray,
+    out: np.ndarray,
+) -> int:
+    """:func:`threat_mask` from a ``defender_table`` of the known defenders."""
+    vx = speed * math.cos(heading)
+    vy = speed * math.sin(heading)
     count = 0
-    for i in range(def_heading.shape[0]):
+    for i in range(known.shape[0]):
         extra = clear_margin_rad if prev_threats[i] else 0.0  # H1 hysteresis, 1(c)-6
-        out[i] = known[i] and threat(
-            ax,
-            ay,
-            heading,
-            speed,
-            def_xy[i, 0],
-            def_xy[i, 1],
-            def_heading[i],
-            def_speed[i],
-            threat_radius,
-            threat_test,
-            horizon_s,
-            extra,
-        )
+        out[i] = known[i] and clearance_row(
+            vx, vy, speed, table, i, threat_test, horizon_s
+        ) < extra  # fmt: skip
         if out[i]:
             count += 1
     return count
@@ -106,15 +117,12 @@ def multi_threat_rule(
 
 @njit(cache=True)
 def goal_heading(
+    table: np.ndarray,
     ax: float,
     ay: float,
     heading: float,
     speed: float,
-    def_xy: np.ndarray,
-    def_heading: np.ndarray,
-    def_speed: np.ndarray,
     known: np.ndarray,
-    threat_radius: float,
     threat_test: int,
     horizon_s: float,
     clear_margin_rad: float,
@@ -128,22 +136,18 @@ def goal_heading(
 
     H3: if the heading reached after one turn-limited step toward the goal (§0 turn with
     ``max_turn_step_rad``) would make a known defender a threat, keep the current heading.
+    ``table`` is the ``defender_table`` of the known defenders.
     """
     goal = wrap_angle(math.atan2(goal_y - ay, goal_x - ax))  # (-pi, pi]
     if not lookahead:
         return goal
     turn = min(max(wrap_angle(goal - heading), -max_turn_step_rad), max_turn_step_rad)
-    scratch = np.empty(def_heading.shape[0], dtype=np.bool_)
-    n_next = threat_mask(
-        ax,
-        ay,
+    scratch = np.empty(known.shape[0], dtype=np.bool_)
+    n_next = threat_mask_table(
+        table,
         heading + turn,
         speed,
-        def_xy,
-        def_heading,
-        def_speed,
         known,
-        threat_radius,
         threat_test,
         horizon_s,
         clear_margin_rad,

@@ -18,8 +18,14 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from uavintercept.kernels.capture import PRANGE_ONLY
 from uavintercept.kernels.geom import project_to_convex
-from uavintercept.kernels.polygon import area_centroid, clip_halfplane, closest_point_convex
+from uavintercept.kernels.polygon import (
+    area_centroid,
+    clip_halfplane_norm,
+    closest_point_convex,
+    project_into,
+)
 
 # SPEC 2.7: generators closer than this (km) to the site are skipped.
 COINCIDENT_KM = 1e-9
@@ -46,24 +52,50 @@ def clip_cell(
     Returns:
         ``(cell, count)``: cell is a (K + P, 2) padded CCW polygon.
     """
+    cap = region.shape[0] + gens.shape[0]
+    bufs = np.zeros((2, cap, 2))
+    dist = np.empty(gens.shape[0])
+    k, n = clip_cell_into(sx, sy, gens, gen_active, region, bufs, dist)
+    return bufs[k], n
+
+
+@njit(cache=True)
+def clip_cell_into(
+    sx: float,
+    sy: float,
+    gens: np.ndarray,
+    gen_active: np.ndarray,
+    region: np.ndarray,
+    bufs: np.ndarray,
+    dist: np.ndarray,
+) -> tuple[int, int]:
+    """:func:`clip_cell` into the caller's buffers, without allocating.
+
+    Args:
+        bufs: (2, >= K + P, 2) float64 scratch; the cell is left in ``bufs[k]``.
+        dist: (P,) float64, out: |g_i - s| of the active generators (for ``shared_edge``).
+
+    Returns:
+        ``(k, count)``.
+    """
     K = region.shape[0]
-    P = gens.shape[0]
-    cap = K + P
-    cur = np.zeros((cap, 2))
-    nxt = np.zeros((cap, 2))
-    cur[:K] = region
+    for v in range(K):  # (a loop: a slice copy compiles numba's shape-error formatting)
+        bufs[0, v, 0] = region[v, 0]
+        bufs[0, v, 1] = region[v, 1]
     n = K
-    for i in range(P):
+    k = 0
+    for i in range(gens.shape[0]):
         if not gen_active[i]:
             continue
         ax = gens[i, 0] - sx
         ay = gens[i, 1] - sy
-        if math.hypot(ax, ay) < COINCIDENT_KM:  # SPEC 2.7: skip that bisector
+        dist[i] = math.hypot(ax, ay)
+        if dist[i] < COINCIDENT_KM:  # SPEC 2.7: skip that bisector
             continue
         c = ax * 0.5 * (sx + gens[i, 0]) + ay * 0.5 * (sy + gens[i, 1])  # a.m_i
-        n = clip_halfplane(cur, n, ax, ay, c, nxt)
-        cur, nxt = nxt, cur
-    return cur, n
+        n = clip_halfplane_norm(bufs[k], n, ax, ay, c, bufs[1 - k], dist[i])
+        k = 1 - k
+    return k, n
 
 
 @njit(cache=True)
@@ -81,9 +113,16 @@ def shared_edge(
         t = perp(g - s); all nan with length 0 when no vertex lies on it or the generator
         coincides with the site. Length is not thresholded here.
     """
+    return shared_edge_d(cell, n, sx, sy, gx, gy, math.hypot(gx - sx, gy - sy))
+
+
+@njit(cache=True)
+def shared_edge_d(
+    cell: np.ndarray, n: int, sx: float, sy: float, gx: float, gy: float, d: float
+) -> tuple[float, float, float, float, float]:
+    """:func:`shared_edge` with ``d = |g - s|`` already computed (``math.hypot``)."""
     ax = gx - sx
     ay = gy - sy
-    d = math.hypot(ax, ay)
     if d < COINCIDENT_KM or n == 0:
         return np.nan, np.nan, np.nan, np.nan, 0.0
     ux, uy = ax / d, ay / d
@@ -141,7 +180,7 @@ def site_cell(
     return cell, n, b1, b2, length, mid
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=PRANGE_ONLY)
 def attacker_cells_batch(
     att_pos: np.ndarray,
     att_active: np.ndarray,
@@ -182,25 +221,36 @@ def attacker_cells_batch(
     edge_len = np.zeros((B, M, N))
     area = np.zeros((B, M))
     critical = np.full((B, M, 2), np.nan)
-    for b in prange(B):
+    all_gens = np.empty((B, N + M, 2))  # per-episode scratch, allocated once
+    all_active = np.empty((B, N + M), dtype=np.bool_)
+    all_bufs = np.empty((B, 2, K + N + M, 2))
+    all_dist = np.empty((B, N + M))
+    for pb in prange(B):
+        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
         if skip[b]:
             continue
-        gens = np.empty((N + M, 2))
-        gen_active = np.empty(N + M, dtype=np.bool_)
-        gens[:N] = def_pos[b]
-        gen_active[:N] = def_active[b]
+        gens = all_gens[b]
+        gen_active = all_active[b]
+        dist = all_dist[b]
+        for i in range(N):  # (explicit loops: slice copies in a prange body compile slowly)
+            gens[i, 0] = def_pos[b, i, 0]
+            gens[i, 1] = def_pos[b, i, 1]
+            gen_active[i] = def_active[b, i]
         for j in range(M):  # SPEC 2.7: attackers clamped into D, as sites and as generators
-            gens[N + j, 0], gens[N + j, 1] = project_to_convex(
+            gens[N + j, 0], gens[N + j, 1] = project_into(
                 att_pos[b, j, 0], att_pos[b, j, 1], region
             )
         for m in range(M):
             if not att_active[b, m]:
                 continue
-            gen_active[N:] = att_active[b]
-            gen_active[N + m] = False  # not its own generator
+            for j in range(M):
+                gen_active[N + j] = att_active[b, j] and j != m  # not its own generator
             sx, sy = gens[N + m, 0], gens[N + m, 1]
-            cell, n = clip_cell(sx, sy, gens, gen_active, region)
-            cells[b, m, :n] = cell[:n]
+            buf, n = clip_cell_into(sx, sy, gens, gen_active, region, all_bufs[b], dist)
+            cell = all_bufs[b, buf]
+            for k in range(n):
+                cells[b, m, k, 0] = cell[k, 0]
+                cells[b, m, k, 1] = cell[k, 1]
             counts[b, m] = n
             area[b, m] = area_centroid(cell, n)[0]
             critical[b, m, 0], critical[b, m, 1] = closest_point_convex(
@@ -209,7 +259,9 @@ def attacker_cells_batch(
             for i in range(N):
                 if not def_active[b, i]:
                     continue
-                e1x, e1y, e2x, e2y, L = shared_edge(cell, n, sx, sy, gens[i, 0], gens[i, 1])
+                e1x, e1y, e2x, e2y, L = shared_edge_d(
+                    cell, n, sx, sy, gens[i, 0], gens[i, 1], dist[i]
+                )
                 if min_edge_km < L:
                     edge_len[b, m, i] = L
                     edge_mid[b, m, i, 0] = 0.5 * (e1x + e2x)

@@ -79,11 +79,14 @@ class VOEvasionAttacker(StrategyBase):
             0.0 if o.side_switch_deg is None else math.radians(o.side_switch_deg),
             o.lookahead, o.avoid_all_known, memory["side"], memory["threats"], view.done,
         )  # fmt: skip
-        n_threats = threats.sum(axis=2).max(axis=1)
-        for k in (1, 2, 3):
-            memory[f"steps_threat_{k}"] += n_threats >= k
-        first = np.isnan(memory["first_evasion_s"]) & (n_threats >= 1)
-        memory["first_evasion_s"][first] = view.time_s[first]
+        vo.count_threats_batch(
+            threats,
+            view.time_s,
+            memory["steps_threat_1"],
+            memory["steps_threat_2"],
+            memory["steps_threat_3"],
+            memory["first_evasion_s"],
+        )
         memory.update(
             side=side, threats=threats, case=case, dplus=dplus, dminus=dminus, desired=heading
         )

@@ -11,6 +11,7 @@ defender given one behaviour.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import ClassVar
 
 import numpy as np
@@ -85,6 +86,11 @@ class VoronoiDefense(StrategyBase):
         r = self.options.roles
         return np.array([_ROLE[r.hunter], _ROLE[r.guard], _ROLE[r.others]], np.int64)
 
+    @cached_property
+    def role_codes(self) -> np.ndarray:
+        """``roles()``, computed once per strategy object."""
+        return self.roles()
+
     def initial_headings(self, params: GameParams, state: GameState) -> np.ndarray:
         """Each defender starts heading at its first waypoint (SPEC 6(b))."""
         first = self.plan.waypoints[:, 0, :]
@@ -105,6 +111,7 @@ class VoronoiDefense(StrategyBase):
             "wp_index": index,
             "wp_direction": direction,
             "engaged": np.zeros(B, np.bool_),
+            "was_done": np.zeros(B, np.bool_),
             "hunter_of": np.full((B, M), -1, np.int64),
             "guard_of": np.full((B, M), -1, np.int64),
             "started": np.zeros((B, M), np.bool_),
@@ -119,9 +126,10 @@ class VoronoiDefense(StrategyBase):
     def act(self, params: GameParams, view: DefenderView, memory: Memory):
         """Search where no attacker is tracked; the Voronoi roles elsewhere."""
         own, o = view.own, self.options
-        engaged = view.tracked.any(axis=1) & ~view.done
-        resume = memory["engaged"] & ~engaged  # a lost track: back to the nearest waypoint
-        searching = ~engaged & ~view.done
+        # engaged: some attacker tracked; resume: a lost track, back to the nearest waypoint
+        engaged, resume, searching, idle, frozen = kd.engagement_batch(
+            view.tracked, view.done, memory["engaged"], memory["was_done"]
+        )
         wish = search_batch(
             own.pos,
             own.heading,
@@ -143,7 +151,7 @@ class VoronoiDefense(StrategyBase):
             params.region,
             params.center,
             o.min_edge_km,
-            ~engaged,
+            idle,
         )
         desired, role, target = kd.defense_batch(
             own.pos,
@@ -157,7 +165,7 @@ class VoronoiDefense(StrategyBase):
             critical,
             params.center,
             params.radius,
-            self.roles(),
+            self.role_codes,
             _RULE[o.guard_rule],
             _MODE[o.guard_mode],
             o.guard_band_km,
@@ -166,11 +174,23 @@ class VoronoiDefense(StrategyBase):
             memory["guard_of"],
             memory["started"],
             memory["fixed_guard"],
+            frozen,
+            memory["role"],
+            memory["target"],
         )
-        area = np.where(view.tracked & engaged[:, None], area, np.nan)
-        _count_area_growth(memory, area)
-        memory.update(engaged=engaged, role=role, target=target, cell_area=area)
-        return np.where(engaged[:, None], desired, wish), memory
+        # defence headings where engaged; the cell-area record (nan where not tracked)
+        heading, area = kd.combine_batch(
+            engaged,
+            view.tracked,
+            desired,
+            wish,
+            area,
+            memory["cell_area"],
+            memory["area_steps"],
+            memory["area_growth_steps"],
+        )
+        memory.update(engaged=engaged, was_done=view.done, role=role, target=target, cell_area=area)
+        return heading, memory
 
     def episode_columns(self, memory: Memory) -> dict[str, np.ndarray]:
         """Steps with a tracked cell and steps in which its area grew (SPEC 2.2 under turns)."""
@@ -183,13 +203,6 @@ class VoronoiDefense(StrategyBase):
 def own_switch_km(params: GameParams) -> np.ndarray:
     """SPEC 4.4: a waypoint is reached within 1.5 v dt."""
     return 1.5 * params.defenders.speed * params.dt
-
-
-def _count_area_growth(memory: Memory, area: np.ndarray) -> None:
-    prev = memory["cell_area"]
-    both = ~np.isnan(area) & ~np.isnan(prev)
-    memory["area_steps"] += both.any(axis=1)
-    memory["area_growth_steps"] += (both & (area > prev * (1 + 1e-9))).any(axis=1)
 
 
 def uniform_roles(role: Role) -> DefenseOptions:

@@ -1,0 +1,350 @@
+"""The loop's fused and shortcut paths against the plain ones, bit for bit.
+
+- ``sim.rollout`` (fused sensing, fused move of both teams, event resolution in one kernel)
+  against a reference loop made of the unfused calls (``sensing.detect`` +
+  ``update_knowledge``, ``sim.move`` per team) and the NumPy event resolution below, on
+  several scenarios: every table, log and final array must be identical.
+- The strategies' bookkeeping kernels against the NumPy expressions they replaced.
+- The fallback sampler's exact shortcuts against the plain 720-sample loop.
+- ``argsort_into`` against Numba's ``np.argsort``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from numba import njit
+
+from uavintercept import sensing, sim
+from uavintercept.events import TIME_TOL_S, EventLog, initial_clearance
+from uavintercept.initial import initial_state
+from uavintercept.kernels import capture
+from uavintercept.kernels import defense as kd
+from uavintercept.kernels import velocity_obstacle as vo
+from uavintercept.kernels.capture import step_events_batch
+from uavintercept.kernels.defense import argsort_into
+from uavintercept.kernels.vo_escape import FALLBACK_SAMPLES, FALLBACK_TIE_TOL_RAD, fallback_delta
+from uavintercept.kernels.vo_geometry import TABLE_COLS, clearance_row, defender_table
+from uavintercept.params import GameParams
+from uavintercept.scenario import load_scenario
+from uavintercept.state import GameState, Outcome, TeamState
+from uavintercept.strategies import build_strategy
+
+
+def numpy_resolve_step(params, before, defenders, attackers, in_fan, log) -> GameState:
+    """The event resolution as it was written in NumPy (the oracle of the fused kernel)."""
+    dt, t = params.dt, before.time_s
+    running = ~before.done
+    a0, d0 = before.attackers, before.defenders
+    cap_s, capturer, breach_s = step_events_batch(
+        a0.pos, attackers.pos, a0.active, d0.pos, defenders.pos, d0.active,
+        params.capture_radius, params.center, params.radius, before.done,
+    )  # fmt: skip
+    ends_on_breach = params.scenario.protected_area.ends_episode
+    first_breach = np.isfinite(breach_s) & np.isnan(log.breach_s)
+    log.breach_s[first_breach] = (t[:, None] + breach_s * dt)[first_breach]
+    event_s = np.minimum(cap_s, breach_s) if ends_on_breach else cap_s
+    captured = np.isfinite(cap_s) & (cap_s <= event_s)
+    breached = ~captured & np.isfinite(event_s)
+    hit = captured | breached
+    log.outcome[captured] = Outcome.CAPTURED
+    log.outcome[breached] = Outcome.BREACHED
+    log.end_s[hit] = (t[:, None] + event_s * dt)[hit]
+    log.capturer[captured] = capturer[captured]
+    active = a0.active & ~hit
+    episode_breach = breached.any(axis=1)
+    all_captured = ~(active | breached).any(axis=1) & running
+    timeout = running & ~episode_breach & ~all_captured & (t + dt >= params.t_max - TIME_TOL_S)
+    ending = running & (episode_breach | all_captured | timeout)
+    played = np.ones_like(t)
+    ends_by_event = ending & ~timeout
+    played[ends_by_event] = np.where(hit, event_s, -np.inf)[ends_by_event].max(axis=1)
+    played[~running] = 0.0
+    log.in_fan_s[...] += np.where(in_fan & a0.active, played[:, None] * dt, 0.0)
+    s = np.where(hit, event_s, 1.0)
+    a_pos = a0.pos + s[..., None] * (attackers.pos - a0.pos)
+    a_pos = np.where(running[:, None, None], a_pos, a0.pos)
+    d_pos = d0.pos + played[:, None, None] * (defenders.pos - d0.pos)
+    clearance = np.linalg.norm(a_pos - params.center, axis=-1) - params.radius
+    np.minimum(
+        log.min_clearance_km, np.where(a0.active, clearance, np.inf), out=log.min_clearance_km
+    )
+    outcome = before.outcome.copy()
+    outcome[ending & episode_breach] = Outcome.BREACHED
+    outcome[ending & ~episode_breach & all_captured] = Outcome.CAPTURED
+    outcome[timeout] = Outcome.TIMEOUT
+    log.outcome[timeout[:, None] & active] = Outcome.TIMEOUT
+    return GameState(
+        TeamState(d_pos, np.where(running[:, None], defenders.heading, d0.heading), d0.active),
+        TeamState(a_pos, np.where(running[:, None], attackers.heading, a0.heading), active),
+        np.where(running, t + played * dt, t),
+        before.done | ending,
+        outcome,
+    )
+
+
+def reference_rollout(params, defenders, attackers, state, rngs):
+    """``sim.rollout`` written with the unfused calls, step by step."""
+    B, N = state.defenders.active.shape
+    M = state.attackers.active.shape[1]
+    tracks = sensing.TrackState.empty(B, N, M)
+    knowledge = sensing.AttackerKnowledge.empty(B, M, N)
+    log = EventLog.empty(B, M)
+    initial_clearance(params, state, log)
+    mem_d = defenders.init_memory(params, state, rngs)
+    mem_a = attackers.init_memory(params, state, rngs)
+    step = 0
+    while step < params.steps and not state.done.all():
+        det = sensing.detect(params, state)
+        sensing.update_knowledge(params, state, det, tracks, knowledge)
+        wish_d, mem_d = defenders.act(params, sensing.defender_view(state, tracks, det), mem_d)
+        wish_a, mem_a = attackers.act(params, sensing.attacker_view(state, knowledge), mem_a)
+        moved_d = sim.move(params, state.defenders, params.defenders, wish_d, state.done)
+        moved_a = sim.move(params, state.attackers, params.attackers, wish_a, state.done)
+        in_fan = det.by_defenders.any(axis=1)
+        state = numpy_resolve_step(params, state, moved_d, moved_a, in_fan, log)
+        step += 1
+    return state, log, tracks, knowledge, mem_d, mem_a, step
+
+
+def assert_identical(a, b, where: str) -> None:
+    if isinstance(a, dict):
+        assert a.keys() == b.keys(), where
+        for k in a:
+            assert_identical(a[k], b[k], f"{where}.{k}")
+    elif isinstance(a, tuple):
+        for k, (x, y) in enumerate(zip(a, b, strict=True)):
+            assert_identical(x, y, f"{where}[{k}]")
+    else:
+        x, y = np.asarray(a), np.asarray(b)
+        assert x.dtype == y.dtype and x.shape == y.shape, where
+        if x.dtype.kind == "f":
+            assert np.array_equal(x, y, equal_nan=True), where
+            assert np.array_equal(np.signbit(x), np.signbit(y)), where
+        else:
+            assert np.array_equal(x, y), where
+
+
+SCENARIOS = {
+    "montecarlo": ("seed-montecarlo", {}, 24),
+    "three attackers, breach does not end play": (
+        "seed-fig8",
+        {
+            "attackers.count": 3,
+            "attackers.start_km": [[180, 80], [150, 150], [60, 180]],
+            "protected_area.ends_episode": False,
+            "t_max_s": 900.0,
+        },
+        3,
+    ),
+    "track loss, last seen, forbid boundary": (
+        "seed-montecarlo",
+        {
+            "tracking.defenders": "track_loss",
+            "tracking.attacker_memory": "last_seen",
+            "tracking.velocity": "finite_difference",
+            "motion.boundary": "forbid",
+            "defenders.count": 6,
+            "defenders.start_km": None,
+        },
+        12,
+    ),
+    "pure pursuit, direct, timeout": (
+        "seed-montecarlo",
+        {"defenders.strategy": "pure-pursuit", "attackers.strategy": "direct", "t_max_s": 200.0},
+        8,
+    ),
+}
+
+
+@pytest.mark.parametrize("name", list(SCENARIOS))
+def test_fused_rollout_equals_reference_loop(name):
+    preset, changes, episodes = SCENARIOS[name]
+    scenario = load_scenario(preset).replace(**changes) if changes else load_scenario(preset)
+    params = GameParams.from_scenario(scenario)
+    runs = []
+    for play in (sim.rollout, reference_rollout):
+        d = build_strategy(scenario.defenders.strategy, "defenders", scenario)
+        a = build_strategy(scenario.attackers.strategy, "attackers", scenario)
+        state, rngs = initial_state(params, np.arange(episodes), episodes, scenario.seed)
+        out = play(params, d, a, state, rngs)
+        if isinstance(out, sim.Rollout):
+            out = (
+                out.final, out.log, out.tracks, out.knowledge, out.defender_memory,
+                out.attacker_memory, out.steps,
+            )  # fmt: skip
+        runs.append(out)
+    fused, ref = runs
+    assert fused[-1] == ref[-1]
+    for label, x, y in zip(
+        ("final", "log", "tracks", "knowledge", "defender memory", "attacker memory"),
+        fused[:-1],
+        ref[:-1],
+        strict=True,
+    ):
+        assert_identical(tuple(x) if not isinstance(x, dict) else x, y, label)
+    assert fused[0].done.all() or fused[-1] == params.steps
+
+
+def test_outcome_codes_of_the_event_kernel():
+    assert (capture.RUNNING, capture.CAPTURED, capture.BREACHED, capture.TIMEOUT) == (
+        Outcome.RUNNING,
+        Outcome.CAPTURED,
+        Outcome.BREACHED,
+        Outcome.TIMEOUT,
+    )
+
+
+def test_defence_bookkeeping_kernels_equal_numpy():
+    rng = np.random.default_rng(7)
+    B, N, M = 40, 5, 3
+    for _ in range(20):
+        tracked = rng.random((B, M)) < 0.4
+        done = rng.random(B) < 0.3
+        was = rng.random(B) < 0.5
+        was_done = done & (rng.random(B) < 0.5)
+        engaged, resume, searching, idle, frozen = kd.engagement_batch(tracked, done, was, was_done)
+        want = tracked.any(axis=1) & ~done
+        assert_identical(
+            (engaged, resume, searching, idle, frozen),
+            (want, was & ~want, ~want & ~done, ~want, done & was_done),
+            "engagement",
+        )
+        desired, wish = rng.random((B, N)), rng.random((B, N))
+        area = rng.random((B, M)) * 100
+        prev = np.where(rng.random((B, M)) < 0.3, np.nan, area * rng.uniform(0.9, 1.1, (B, M)))
+        steps, growth = rng.integers(0, 9, B), rng.integers(0, 9, B)
+        steps0, growth0 = steps.copy(), growth.copy()
+        heading, recorded = kd.combine_batch(
+            engaged, tracked, desired, wish, area, prev, steps, growth
+        )
+        want_area = np.where(tracked & engaged[:, None], area, np.nan)
+        both = ~np.isnan(want_area) & ~np.isnan(prev)
+        assert_identical(recorded, want_area, "area")
+        assert_identical(heading, np.where(engaged[:, None], desired, wish), "heading")
+        assert_identical(steps, steps0 + both.any(axis=1), "area steps")
+        grew = (both & (want_area > prev * (1 + 1e-9))).any(axis=1)
+        assert_identical(growth, growth0 + grew, "growth steps")
+
+
+def test_threat_counter_kernel_equals_numpy():
+    rng = np.random.default_rng(3)
+    B, M, N = 30, 3, 6
+    counters = [np.zeros(B, np.int64) for _ in range(3)]
+    first = np.full(B, np.nan)
+    want = [c.copy() for c in counters]
+    want_first = first.copy()
+    for step in range(15):
+        threats = rng.random((B, M, N)) < 0.15
+        t = np.full(B, float(step))
+        vo.count_threats_batch(threats, t, *counters, first)
+        n = threats.sum(axis=2).max(axis=1)
+        for k in range(3):
+            want[k] += n >= k + 1
+        new = np.isnan(want_first) & (n >= 1)
+        want_first[new] = t[new]
+    assert_identical(tuple(counters) + (first,), tuple(want) + (want_first,), "counters")
+
+
+@njit(cache=False)
+def plain_fallback(table, heading, speed, threat_test, horizon_s, threats, only):
+    """The 720-sample fallback with no shortcut: every sample, every defender."""
+    step = 2.0 * math.pi / FALLBACK_SAMPLES
+    best = -np.inf
+    best_delta = 0.0
+    for k in range(FALLBACK_SAMPLES):
+        m = (k + 1) // 2
+        delta = m * step if k % 2 == 1 else -m * step
+        h = heading + delta
+        vx = speed * math.cos(h)
+        vy = speed * math.sin(h)
+        worst = math.pi
+        for i in range(threats.shape[0]):
+            if threats[i] and (only < 0 or i == only):
+                worst = min(worst, clearance_row(vx, vy, speed, table, i, threat_test, horizon_s))
+        if worst > best + FALLBACK_TIE_TOL_RAD:
+            best = worst
+            best_delta = delta
+    return best_delta
+
+
+@pytest.mark.parametrize("rho", [1.0, 0.7, 1.4, 1.0005])
+@pytest.mark.parametrize("threat_test", [vo.THREAT_RAY, vo.THREAT_LINE])
+def test_fallback_shortcuts_are_exact(rho, threat_test):
+    rng = np.random.default_rng(int(rho * 1000) + threat_test)
+    speed = 0.3063
+    for trial in range(150):
+        n = int(rng.integers(1, 6))
+        ax, ay = rng.uniform(-5, 5, 2)
+        # defenders around the attacker, many inside the threat radius (where the rule falls
+        # back), with headings near the attacker's and exact opposites
+        dist = rng.uniform(0.0, 12.0, n)
+        bearing = rng.uniform(-math.pi, math.pi, n)
+        xy = np.stack([ax + dist * np.cos(bearing), ay + dist * np.sin(bearing)], axis=1)
+        heading = float(rng.uniform(-math.pi, math.pi))
+        dh = np.where(rng.random(n) < 0.3, heading + math.pi, rng.uniform(-math.pi, math.pi, n))
+        members = rng.random(n) < 0.8
+        members[0] = True
+        table = np.zeros((n, TABLE_COLS))
+        defender_table(ax, ay, speed, xy, dh, np.full(n, rho * speed), members, 5.0, table)
+        for horizon in (np.inf, 40.0):
+            only = -1 if trial % 4 else int(rng.integers(0, n))
+            got = fallback_delta(table, heading, speed, threat_test, horizon, members, only)
+            want = plain_fallback(table, heading, speed, threat_test, horizon, members, only)
+            assert got == want and math.copysign(1, got) == math.copysign(1, want)
+
+
+@njit(cache=False)
+def numba_argsort(a):
+    return np.argsort(a)
+
+
+def test_argsort_port_equals_numba_argsort():
+    rng = np.random.default_rng(11)
+    for trial in range(3000):
+        n = int(rng.integers(0, 70))
+        a = rng.integers(0, 4, n).astype(float) if trial % 3 == 0 else rng.random(n)
+        if trial % 5 == 0 and n:
+            a[rng.integers(0, n, max(1, n // 4))] = np.nan
+        if trial % 7 == 0 and n:
+            a[rng.integers(0, n, max(1, n // 4))] = np.inf
+        order = np.empty(n, np.int64)
+        argsort_into(a, order)
+        assert np.array_equal(order, numba_argsort(a))
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {},
+        {"attackers.count": 3, "defense.guard_rule": "nearest_center"},
+        {"attackers.count": 2, "defense.guard_rule": "critical_face_owner"},
+        {"defense.guard_rule": "nearest_center_at_detection", "defense.guard_mode": "switching"},
+    ],
+)
+def test_ended_episodes_defence_is_a_fixed_point(changes):
+    """What ``defense_batch`` copies for episodes ended before the previous step (``frozen``)
+    is what recomputing gives: from an ended state, a second decision repeats the first and
+    changes no memory."""
+    scenario = load_scenario("seed-montecarlo").replace(**changes)
+    params = GameParams.from_scenario(scenario)
+    d = build_strategy(scenario.defenders.strategy, "defenders", scenario)
+    a = build_strategy(scenario.attackers.strategy, "attackers", scenario)
+    state, rngs = initial_state(params, np.arange(12), 12, scenario.seed)
+    out = sim.rollout(params, d, a, state, rngs)
+    assert out.final.done.all()
+    N, M = scenario.defenders.count, scenario.attackers.count
+    det = sensing.Detections(np.zeros((12, N, M), bool), np.zeros((12, M, N), bool))
+    view = sensing.defender_view(out.final, out.tracks, det)
+    keys = ("role", "target", "hunter_of", "guard_of", "started", "fixed_guard")
+    mem = out.defender_memory
+    runs = []
+    for was_done in (False, False, True):  # recompute, recompute, then the frozen copy
+        mem["was_done"] = np.full(12, was_done)
+        heading, mem = d.act(params, view, mem)
+        runs.append({k: mem[k].copy() for k in keys} | {"heading": heading})
+    for later in runs[1:]:
+        for key in runs[0]:
+            assert_identical(later[key], runs[0][key], key)
