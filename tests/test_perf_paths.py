@@ -33,8 +33,8 @@ from uavintercept.state import GameState, Outcome, TeamState
 from uavintercept.strategies import build_strategy
 
 
-def numpy_resolve_step(params, before, defenders, attackers, in_fan, log) -> GameState:
-    """The event resolution as it was written in NumPy (the oracle of the fused kernel)."""
+def numpy_resolve_step(params, before, defenders, attackers, in_fan, log, last) -> GameState:
+    """The event resolution written in NumPy (the oracle of the fused kernel)."""
     dt, t = params.dt, before.time_s
     running = ~before.done
     a0, d0 = before.attackers, before.defenders
@@ -43,9 +43,19 @@ def numpy_resolve_step(params, before, defenders, attackers, in_fan, log) -> Gam
         params.capture_radius, params.center, params.radius, before.done,
     )  # fmt: skip
     ends_on_breach = params.scenario.protected_area.ends_episode
-    first_breach = np.isfinite(breach_s) & np.isnan(log.breach_s)
+    # an episode-ending breach (before any capture of that attacker): nothing after it happens
+    ending_breach = (
+        np.where(breach_s < cap_s, breach_s, np.inf)
+        if ends_on_breach
+        else (np.full_like(breach_s, np.inf))
+    )
+    limit = ending_breach.min(axis=1, keepdims=True)
+    first_breach = (
+        np.isfinite(breach_s) & (breach_s <= cap_s) & (breach_s <= limit) & np.isnan(log.breach_s)
+    )
     log.breach_s[first_breach] = (t[:, None] + breach_s * dt)[first_breach]
     event_s = np.minimum(cap_s, breach_s) if ends_on_breach else cap_s
+    event_s = np.where(event_s > limit, np.inf, event_s)
     captured = np.isfinite(cap_s) & (cap_s <= event_s)
     breached = ~captured & np.isfinite(event_s)
     hit = captured | breached
@@ -56,14 +66,16 @@ def numpy_resolve_step(params, before, defenders, attackers, in_fan, log) -> Gam
     active = a0.active & ~hit
     episode_breach = breached.any(axis=1)
     all_captured = ~(active | breached).any(axis=1) & running
-    timeout = running & ~episode_breach & ~all_captured & (t + dt >= params.t_max - TIME_TOL_S)
+    timeout = (
+        running & ~episode_breach & ~all_captured & (last | (t + dt >= params.t_max - TIME_TOL_S))
+    )
     ending = running & (episode_breach | all_captured | timeout)
     played = np.ones_like(t)
     ends_by_event = ending & ~timeout
     played[ends_by_event] = np.where(hit, event_s, -np.inf)[ends_by_event].max(axis=1)
     played[~running] = 0.0
-    log.in_fan_s[...] += np.where(in_fan & a0.active, played[:, None] * dt, 0.0)
-    s = np.where(hit, event_s, 1.0)
+    s = np.where(hit, event_s, played[:, None])
+    log.in_fan_s[...] += np.where(in_fan & a0.active, s * dt, 0.0)
     a_pos = a0.pos + s[..., None] * (attackers.pos - a0.pos)
     a_pos = np.where(running[:, None, None], a_pos, a0.pos)
     d_pos = d0.pos + played[:, None, None] * (defenders.pos - d0.pos)
@@ -104,7 +116,8 @@ def reference_rollout(params, defenders, attackers, state, rngs):
         moved_d = sim.move(params, state.defenders, params.defenders, wish_d, state.done)
         moved_a = sim.move(params, state.attackers, params.attackers, wish_a, state.done)
         in_fan = det.by_defenders.any(axis=1)
-        state = numpy_resolve_step(params, state, moved_d, moved_a, in_fan, log)
+        last = step + 1 >= params.steps
+        state = numpy_resolve_step(params, state, moved_d, moved_a, in_fan, log, last)
         step += 1
     return state, log, tracks, knowledge, mem_d, mem_a, step
 

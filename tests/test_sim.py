@@ -131,3 +131,41 @@ def test_scenario_default_defender_starts_on_chord():
     start = r.trajectories["def_pos"][0, 0]
     expected = [[61.94, 48.68], [57.52, 53.10], [53.10, 57.52], [48.68, 61.94]]
     np.testing.assert_allclose(start, expected, atol=0.01)
+
+
+def test_timeout_with_a_step_that_does_not_add_up(fig8):
+    """dt = 0.1 s: the accumulated time falls short of t_max, yet the episode times out."""
+    blind = fig8.replace(
+        **{
+            "defenders.sensor": {"range_km": 0.01, "half_angle_deg": 1.0},
+            "attackers.sensor": {"range_km": 0.01, "half_angle_deg": 1.0},
+            "protected_area.ends_episode": False,
+            "dt_s": 0.1,
+            "t_max_s": 2305.0,
+        }
+    )
+    row = simulate(blind, defenders="pure-pursuit", attacker="direct", record=0).episodes.iloc[0]
+    assert row["outcome"] == "timeout"
+    assert row["end_time_s"] == pytest.approx(2305.0, abs=1e-6)
+
+
+def test_a_breach_ends_the_step_for_everyone(fig8):
+    """Two attackers: the first breach ends the episode at that instant (SPEC §0, 6(b))."""
+    s = fig8.replace(
+        **{
+            "attackers.count": 2,
+            "attackers.start_km": [[66.0, 40.0], [150, 150]],
+            "defenders.sensor": {"range_km": 0.01, "half_angle_deg": 1.0},
+        }
+    )
+    r = simulate(s, defenders="pure-pursuit", attacker="direct")
+    ep = r.episodes.iloc[0]
+    att = r.attackers
+    assert ep["outcome"] == "breached"
+    assert ep["end_time_s"] == pytest.approx(1.0 / 0.3063, abs=1e-6)  # 1 km from the edge
+    assert list(att["outcome"]) == ["breached", "running"]
+    t = r.trajectories
+    k = t.steps(0) - 1
+    assert t["time_s"][k, 0] == pytest.approx(ep["end_time_s"])
+    moved = np.linalg.norm(t["att_pos"][k, 0, 1] - np.array([150.0, 150.0]))
+    assert moved == pytest.approx(0.3063 * ep["end_time_s"], abs=1e-4)

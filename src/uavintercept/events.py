@@ -59,17 +59,19 @@ def resolve_step(
     attackers: TeamState,
     seen_by_defenders: np.ndarray,
     log: EventLog,
+    last_step: bool = False,
 ) -> GameState:
     """Apply one step's events and return the state at t + dt (``log`` updated in place).
 
     Per attacker j of a running episode: the first fractions s of the step at which some
     defender comes within r_c (capture, the earliest defender) and at which j enters the
     protected area (breach) are found on the segments (``kernels.capture``). A capture at
-    the same instant as a breach counts as a capture; the first breach time is logged even
-    when breaches do not end play. Captured or breached attackers leave the game at
-    t + s dt. The episode ends on a breach (if ``protected_area.ends_episode``), when no
-    attacker is left, or at ``t_max_s``; an episode ended by an event plays the step only up
-    to its last event (everyone interpolated to it), and tau_FOV counts the played part.
+    the same instant as a breach counts as a capture; the first breach time is logged (also
+    when breaches do not end play) unless a capture came first. Captured or breached
+    attackers leave the game at t + s dt. The episode ends on a breach (if
+    ``protected_area.ends_episode``; nothing after that breach happens), when no attacker is
+    left, or at ``t_max_s``; an episode ended by an event plays the step only up to that event
+    (everyone interpolated to it), and tau_FOV counts each attacker's played part.
     Finished episodes stay frozen.
 
     Args:
@@ -78,10 +80,12 @@ def resolve_step(
         defenders, attackers: the teams after moving (t + dt), before events.
         seen_by_defenders: (B, N, M) bool, defender i saw attacker j at t.
         log: the per-attacker log, updated in place.
+        last_step: the run's last step: episodes still running time out.
     """
     a0, d0 = before.attackers, before.defenders
     d_pos, d_heading, a_pos, a_heading, active, time_s, done, outcome = resolve_events_batch(
-        params.dt, params.t_max, TIME_TOL_S, before.time_s, before.done, before.outcome,
+        params.dt, params.t_max, TIME_TOL_S, last_step, before.time_s, before.done,
+        before.outcome,
         a0.pos, a0.heading, a0.active, attackers.pos, attackers.heading,
         d0.pos, d0.heading, d0.active, defenders.pos, defenders.heading,
         seen_by_defenders, params.capture_radius, params.center, params.radius,

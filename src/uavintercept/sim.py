@@ -117,7 +117,8 @@ def rollout(
         if recorder is not None:
             recorder.record(state, det, tracks, knowledge, mem_d, mem_a)
         moved_d, moved_a = move_teams(params, state, wish_d, wish_a)  # both teams' move()
-        state = resolve_step(params, state, moved_d, moved_a, det.by_defenders, log)
+        last = step + 1 >= params.steps
+        state = resolve_step(params, state, moved_d, moved_a, det.by_defenders, log, last)
         step += 1
         if on_step is not None:
             on_step(step, state)

@@ -141,6 +141,7 @@ def resolve_events_batch(
     dt: float,
     t_max: float,
     time_tol: float,
+    last_step: bool,
     time_s: np.ndarray,
     done: np.ndarray,
     outcome: np.ndarray,
@@ -173,6 +174,8 @@ def resolve_events_batch(
 
     Args:
         dt, t_max, time_tol: time step, time limit and the timeout tolerance, s.
+        last_step: this is the run's last step (``ceil(t_max / dt)``): running episodes time
+            out whatever rounding the accumulated time carries.
         time_s, done, outcome: (B,) the episodes at t.
         att_pos0, att_heading0, att_active: attackers at t.
         att_pos1, att_heading1: attackers after moving, before events.
@@ -198,6 +201,9 @@ def resolve_events_batch(
     new_outcome = outcome.copy()
     events = np.empty((B, M))
     hits = np.empty((B, M), np.bool_)
+    caps = np.empty((B, M))
+    whos = np.empty((B, M), np.int64)
+    breaches = np.empty((B, M))
     for pb in prange(B):
         b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
         event = events[b]
@@ -206,18 +212,26 @@ def resolve_events_batch(
         t = time_s[b]
         episode_breach = False
         any_left = False  # an attacker still active or breached at t + dt
+        limit = math.inf  # an episode-ending breach: nothing after it happens
         for j in range(M):
-            cap = math.inf
-            who = -1
-            breach = math.inf
+            caps[b, j] = math.inf
+            whos[b, j] = -1
+            breaches[b, j] = math.inf
             if running and att_active[b, j]:
-                cap, who, breach = attacker_events(
+                caps[b, j], whos[b, j], breaches[b, j] = attacker_events(
                     b, j, att_pos0, att_pos1, def_pos0, def_pos1, def_active, capture_radius,
                     center, area_radius,
                 )  # fmt: skip
-            if breach < math.inf and math.isnan(log_breach_s[b, j]):
-                log_breach_s[b, j] = t + breach * dt
+            if ends_on_breach and breaches[b, j] < caps[b, j]:
+                limit = min(limit, breaches[b, j])
+        for j in range(M):
+            cap, who, breach = caps[b, j], whos[b, j], breaches[b, j]
+            first = breach < math.inf and breach <= cap and breach <= limit
+            if first and math.isnan(log_breach_s[b, j]):
+                log_breach_s[b, j] = t + breach * dt  # logged only if it happened first
             ev = min(cap, breach) if ends_on_breach else cap
+            if ev > limit:
+                ev = math.inf
             captured = cap < math.inf and cap <= ev  # a capture at the breach instant wins
             breached = not captured and ev < math.inf
             event[j] = ev
@@ -233,7 +247,10 @@ def resolve_events_batch(
             episode_breach = episode_breach or breached
             any_left = any_left or active[b, j] or breached
         all_captured = running and not any_left
-        timeout = running and not episode_breach and not all_captured and t + dt >= t_max - time_tol
+        timeout = (
+            running and not episode_breach and not all_captured
+            and (last_step or t + dt >= t_max - time_tol)
+        )  # fmt: skip
         ending = running and (episode_breach or all_captured or timeout)
         # the fraction of this step actually played: up to the event that ends the episode
         played = 1.0
@@ -247,11 +264,9 @@ def resolve_events_batch(
             in_fan = False  # tau_FOV: inside at least one defender fan at t
             for i in range(N):
                 in_fan = in_fan or seen_by_defenders[b, i, j]
+            s = event[j] if hit[j] else played  # j's part of the step
             if in_fan and att_active[b, j]:
-                log_in_fan_s[b, j] += played * dt
-            else:
-                log_in_fan_s[b, j] += 0.0
-            s = event[j] if hit[j] else 1.0
+                log_in_fan_s[b, j] += s * dt
             for k in range(2):
                 p0 = att_pos0[b, j, k]
                 a_pos[b, j, k] = p0 + s * (att_pos1[b, j, k] - p0) if running else p0
