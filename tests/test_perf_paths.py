@@ -21,10 +21,10 @@ from uavintercept import sensing, sim
 from uavintercept.events import TIME_TOL_S, EventLog, initial_clearance
 from uavintercept.initial import initial_state
 from uavintercept.kernels import capture
-from uavintercept.kernels import defense as kd
+from uavintercept.kernels import engagement as ke
 from uavintercept.kernels import velocity_obstacle as vo
 from uavintercept.kernels.capture import step_events_batch
-from uavintercept.kernels.defense import argsort_into
+from uavintercept.kernels.sort import argsort_into
 from uavintercept.kernels.vo_escape import FALLBACK_SAMPLES, FALLBACK_TIE_TOL_RAD, fallback_delta
 from uavintercept.kernels.vo_geometry import TABLE_COLS, clearance_row, defender_table
 from uavintercept.params import GameParams
@@ -218,7 +218,7 @@ def test_defence_bookkeeping_kernels_equal_numpy():
         done = rng.random(B) < 0.3
         was = rng.random(B) < 0.5
         was_done = done & (rng.random(B) < 0.5)
-        engaged, resume, searching, idle, frozen = kd.engagement_batch(tracked, done, was, was_done)
+        engaged, resume, searching, idle, frozen = ke.engagement_batch(tracked, done, was, was_done)
         want = tracked.any(axis=1) & ~done
         assert_identical(
             (engaged, resume, searching, idle, frozen),
@@ -230,7 +230,7 @@ def test_defence_bookkeeping_kernels_equal_numpy():
         prev = np.where(rng.random((B, M)) < 0.3, np.nan, area * rng.uniform(0.9, 1.1, (B, M)))
         steps, growth = rng.integers(0, 9, B), rng.integers(0, 9, B)
         steps0, growth0 = steps.copy(), growth.copy()
-        heading, recorded = kd.combine_batch(
+        heading, recorded = ke.combine_batch(
             engaged, tracked, desired, wish, area, prev, steps, growth
         )
         want_area = np.where(tracked & engaged[:, None], area, np.nan)

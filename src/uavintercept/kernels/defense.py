@@ -14,6 +14,7 @@ from numba import njit, prange
 
 from uavintercept.kernels.capture import PRANGE_ONLY
 from uavintercept.kernels.polygon import clip_segment_to_disk
+from uavintercept.kernels.sort import argsort_into
 
 # behaviours (options.Role)
 AR = 0
@@ -36,92 +37,6 @@ CODE_DR = 2
 CODE_PURSUIT = 3
 CODE_PURE_PURSUIT = 4
 CODE_OVERLAP_AR = 6
-
-
-SMALL_QUICKSORT = 15  # numba.misc.quicksort's cut-off to insertion sort
-SORT_STACK = 100  # numba.misc.quicksort.MAX_STACK
-
-
-@njit(cache=True)
-def _lt(a: float, b: float) -> bool:
-    """Numba's ``lt_floats`` (NaN sorts last)."""
-    return a < b or (math.isnan(b) and not math.isnan(a))
-
-
-@njit(cache=True)
-def _insertion_sort(A, R, low, high) -> None:
-    for i in range(low + 1, high + 1):
-        k = R[i]
-        v = A[k]
-        j = i
-        while j > low and _lt(v, A[R[j - 1]]):
-            R[j] = R[j - 1]
-            j -= 1
-        R[j] = k
-
-
-@njit(cache=True)
-def _partition(A, R, low, high) -> int:
-    mid = (low + high) >> 1
-    if _lt(A[R[mid]], A[R[low]]):  # median of three
-        R[low], R[mid] = R[mid], R[low]
-    if _lt(A[R[high]], A[R[mid]]):
-        R[high], R[mid] = R[mid], R[high]
-    if _lt(A[R[mid]], A[R[low]]):
-        R[low], R[mid] = R[mid], R[low]
-    pivot = A[R[mid]]
-    R[high], R[mid] = R[mid], R[high]
-    i = low
-    j = high - 1
-    while True:
-        while i < high and _lt(A[R[i]], pivot):
-            i += 1
-        while j >= low and _lt(pivot, A[R[j]]):
-            j -= 1
-        if i >= j:
-            break
-        R[i], R[j] = R[j], R[i]
-        i += 1
-        j -= 1
-    R[i], R[high] = R[high], R[i]
-    return i
-
-
-@njit(cache=True)
-def argsort_into(A: np.ndarray, R: np.ndarray) -> None:
-    """``R[:] = np.argsort(A)`` for a 1-D float64 ``A``, exactly as Numba sorts it.
-
-    A port of ``numba.misc.quicksort`` (argsort, NaN last): the same order for ties as
-    ``np.argsort`` inside a kernel, without compiling Numba's generic sort (seconds).
-    """
-    n = A.shape[0]
-    for k in range(n):
-        R[k] = k
-    if n < 2:
-        return
-    stack_lo = np.zeros(SORT_STACK, np.int64)
-    stack_hi = np.zeros(SORT_STACK, np.int64)
-    stack_hi[0] = n - 1
-    depth = 1
-    while depth > 0:
-        depth -= 1
-        low = stack_lo[depth]
-        high = stack_hi[depth]
-        while high - low >= SMALL_QUICKSORT:
-            i = _partition(A, R, low, high)
-            if high - i > i - low:  # push the larger part
-                if high > i:
-                    stack_lo[depth] = i + 1
-                    stack_hi[depth] = high
-                    depth += 1
-                high = i - 1
-            else:
-                if i > low:
-                    stack_lo[depth] = low
-                    stack_hi[depth] = i - 1
-                    depth += 1
-                low = i + 1
-        _insertion_sort(A, R, low, high)
 
 
 @njit(cache=True)
@@ -415,75 +330,3 @@ def defense_batch(
             if math.hypot(dx, dy) > 1e-9:  # SPEC 2.7: at the aim point, hold the heading
                 desired[b, i] = math.atan2(dy, dx)
     return desired, role, target
-
-
-@njit(cache=True)
-def engagement_batch(
-    tracked: np.ndarray, done: np.ndarray, was_engaged: np.ndarray, was_done: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Which episodes defend, search, or go back to searching (SPEC 2.6, 4.4).
-
-    Args:
-        tracked: (B, M) bool, the network tracks attacker j.
-        done: (B,) bool, finished episodes.
-        was_engaged, was_done: (B,) bool, the episode defended / had ended at the previous
-            step.
-
-    Returns:
-        engaged (some attacker tracked, not done), resume (a lost track: back to the
-        nearest waypoint), searching (not engaged, not done), idle (not engaged), frozen
-        (ended before the previous step: see ``defense_batch``), all (B,).
-    """
-    B, M = tracked.shape
-    engaged = np.zeros(B, np.bool_)
-    for b in range(B):
-        for j in range(M):
-            engaged[b] = engaged[b] or tracked[b, j]
-        engaged[b] = engaged[b] and not done[b]
-    resume = was_engaged & ~engaged
-    searching = ~engaged & ~done
-    return engaged, resume, searching, ~engaged, done & was_done
-
-
-@njit(cache=True)
-def combine_batch(
-    engaged: np.ndarray,
-    tracked: np.ndarray,
-    desired: np.ndarray,
-    wish: np.ndarray,
-    area: np.ndarray,
-    prev_area: np.ndarray,
-    area_steps: np.ndarray,
-    area_growth_steps: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Defence headings where engaged, search headings elsewhere; the cell-area record.
-
-    Args:
-        engaged: (B,) bool; tracked: (B, M) bool.
-        desired, wish: (B, N) the defence and the search headings, rad.
-        area: (B, M) cell areas on the tracks, km^2; prev_area: (B, M) last step's record.
-        area_steps, area_growth_steps: (B,) int64, in/out: steps with a recorded cell area
-            at both ends, and those in which some attacker's area grew (SPEC 2.2).
-
-    Returns:
-        headings (B, N) and the recorded areas (B, M) (nan where not tracked or not engaged).
-    """
-    B, M = tracked.shape
-    N = desired.shape[1]
-    heading = np.empty_like(desired)
-    recorded = np.empty_like(area)
-    for b in range(B):
-        both = False
-        grew = False
-        for j in range(M):
-            a = area[b, j] if tracked[b, j] and engaged[b] else np.nan
-            recorded[b, j] = a
-            prev = prev_area[b, j]
-            if not math.isnan(a) and not math.isnan(prev):
-                both = True
-                grew = grew or a > prev * (1 + 1e-9)
-        area_steps[b] += both
-        area_growth_steps[b] += grew
-        for i in range(N):
-            heading[b, i] = desired[b, i] if engaged[b] else wish[b, i]
-    return heading, recorded

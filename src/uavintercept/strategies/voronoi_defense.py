@@ -17,6 +17,7 @@ from typing import ClassVar
 import numpy as np
 
 from uavintercept.kernels import defense as kd
+from uavintercept.kernels import engagement as ke
 from uavintercept.kernels.search import search_batch
 from uavintercept.kernels.voronoi import attacker_cells_batch
 from uavintercept.options import DefenseOptions, GuardMode, GuardRule, Role, Roles
@@ -127,7 +128,7 @@ class VoronoiDefense(StrategyBase):
         """Search where no attacker is tracked; the Voronoi roles elsewhere."""
         own, o = view.own, self.options
         # engaged: some attacker tracked; resume: a lost track, back to the nearest waypoint
-        engaged, resume, searching, idle, frozen = kd.engagement_batch(
+        engaged, resume, searching, idle, frozen = ke.engagement_batch(
             view.tracked, view.done, memory["engaged"], memory["was_done"]
         )
         wish = search_batch(
@@ -179,7 +180,7 @@ class VoronoiDefense(StrategyBase):
             memory["target"],
         )
         # defence headings where engaged; the cell-area record (nan where not tracked)
-        heading, area = kd.combine_batch(
+        heading, area = ke.combine_batch(
             engaged,
             view.tracked,
             desired,
