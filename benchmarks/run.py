@@ -196,6 +196,7 @@ print(base, peak, traj / 2**20, r.wall_s)
 def memory(quick: bool) -> None:
     print("\n== 5. Memory ==")
     b = 1024 if quick else 4096
+    _python(MEMORY_CODE.format(episodes=2, batch=2, record=0))  # (re)compile, if needed, here
     _, out = _python(MEMORY_CODE.format(episodes=b, batch=b, record=0))
     base, peak, _, wall = (float(x) for x in out.split())
     print(
