@@ -48,8 +48,9 @@ def _python(code: str, env: dict | None = None, timeout: float = 300) -> tuple[f
         text=True,
         timeout=timeout,
         env={**os.environ, **(env or {})},
-        check=True,
     )
+    if out.returncode != 0:
+        raise RuntimeError(f"benchmark subprocess failed:\n{out.stderr[-3000:]}")
     return time.perf_counter() - t0, out.stdout
 
 
@@ -181,13 +182,18 @@ def scaling(quick: bool) -> None:
 
 
 MEMORY_CODE = """
-import resource, sys
 from uavintercept import load_scenario, simulate
+
+def peak_mb():  # VmHWM: this process's own high-water mark (ru_maxrss would also count the
+    for line in open("/proc/self/status"):  # parent's pages at fork)
+        if line.startswith("VmHWM:"):
+            return int(line.split()[1]) / 1024
+
 sc = load_scenario("seed-montecarlo")
 simulate(sc, episodes=2, record=0)
-base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+base = peak_mb()
 r = simulate(sc, episodes={episodes}, batch_size={batch}, record={record})
-peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+peak = peak_mb()
 traj = 0 if r.trajectories is None else sum(v.nbytes for v in r.trajectories.data.values())
 print(base, peak, traj / 2**20, r.wall_s)
 """

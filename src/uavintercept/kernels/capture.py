@@ -136,7 +136,7 @@ BREACHED = 2
 TIMEOUT = 3
 
 
-@njit(cache=True, parallel=PRANGE_ONLY)
+@njit(cache=True)  # serial: cheap per episode; a parallel region costs compile time
 def resolve_events_batch(
     dt: float,
     t_max: float,
@@ -204,8 +204,7 @@ def resolve_events_batch(
     caps = np.empty((B, M))
     whos = np.empty((B, M), np.int64)
     breaches = np.empty((B, M))
-    for pb in prange(B):
-        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
+    for b in range(B):
         event = events[b]
         hit = hits[b]
         running = not done[b]
