@@ -23,6 +23,7 @@ from uavintercept.initial import initial_state
 from uavintercept.kernels import capture
 from uavintercept.kernels import engagement as ke
 from uavintercept.kernels import velocity_obstacle as vo
+from uavintercept.kernels import vo_batch as vb
 from uavintercept.kernels.capture import step_events_batch
 from uavintercept.kernels.sort import argsort_into
 from uavintercept.kernels.vo_escape import FALLBACK_SAMPLES, FALLBACK_TIE_TOL_RAD, fallback_delta
@@ -252,7 +253,7 @@ def test_threat_counter_kernel_equals_numpy():
     for step in range(15):
         threats = rng.random((B, M, N)) < 0.15
         t = np.full(B, float(step))
-        vo.count_threats_batch(threats, t, *counters, first)
+        vb.count_threats_batch(threats, t, *counters, first)
         n = threats.sum(axis=2).max(axis=1)
         for k in range(3):
             want[k] += n >= k + 1

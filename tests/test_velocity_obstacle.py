@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from uavintercept.evasion import VOCase, vo_explain, vo_heading
 from uavintercept.kernels import velocity_obstacle as vo
+from uavintercept.kernels import vo_batch as vb
 from uavintercept.kernels.vo_geometry import fill_candidates
 from uavintercept.options import MultiThreat, ThreatTest
 
@@ -541,7 +542,7 @@ OPTION_SETS = [
 def test_batch_kernel_equals_scalar_path(options):
     c = _batch_case(np.random.default_rng(8), 40, 3, 5)
     test, horizon, multi, factor, margin, switch, look, avoid = options
-    out = vo.vo_decide_batch(
+    out = vb.vo_decide_batch(
         c["att_pos"], c["att_heading"], c["att_speed"], c["att_active"], c["def_pos"],
         c["def_heading"], c["def_speed"], c["known"], c["goal_xy"], D_KM,
         c["max_turn_step_rad"], test, horizon, multi, factor, margin, switch, look, avoid,

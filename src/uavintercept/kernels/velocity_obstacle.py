@@ -37,9 +37,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
-from uavintercept.kernels.capture import PRANGE_ONLY
 from uavintercept.kernels.geom import wrap_angle
 from uavintercept.kernels.vo_escape import (
     choose_side,
@@ -75,9 +74,7 @@ __all__ = [
     "UNION_MANY",
     "threat",
     "threat_mask",
-    "count_threats_batch",
     "vo_decide",
-    "vo_decide_batch",
 ]
 
 NO_THREAT = 0  # SPEC 1.6 |T| = 0: fly to the centre of E
@@ -261,105 +258,3 @@ def _decide(
         prev_side, prev_threats, out_threats, only,
     )  # fmt: skip
     return new_heading, case, dplus, dminus, side
-
-
-@njit(cache=True, parallel=PRANGE_ONLY)
-def vo_decide_batch(
-    att_pos: np.ndarray,
-    att_heading: np.ndarray,
-    att_speed: np.ndarray,
-    att_active: np.ndarray,
-    def_pos: np.ndarray,
-    def_heading: np.ndarray,
-    def_speed: np.ndarray,
-    known: np.ndarray,
-    goal_xy: np.ndarray,
-    threat_radius: float,
-    max_turn_step_rad: np.ndarray,
-    threat_test: int,
-    horizon_s: float,
-    multi_mode: int,
-    multi_factor: float,
-    clear_margin_rad: float,
-    side_switch_rad: float,
-    lookahead: bool,
-    avoid_all_known: bool,
-    prev_side: np.ndarray,
-    prev_threats: np.ndarray,
-    skip: np.ndarray,
-):
-    """:func:`vo_decide` for every attacker of every episode, ``prange`` over episodes.
-
-    Shapes: ``att_pos`` (B, M, 2), ``att_heading`` (B, M), ``att_speed`` (M,), ``att_active``
-    (B, M); attacker j's estimates of defender i: ``def_pos`` (B, M, N, 2), ``def_heading``
-    (B, M, N), ``known`` (B, M, N); ``def_speed`` (N,); ``goal_xy`` (2,);
-    ``max_turn_step_rad`` (M,); ``prev_side`` (B, M) int64; ``prev_threats`` (B, M, N) bool;
-    ``skip`` (B,) bool.
-
-    Returns:
-        (heading (B, M), case (B, M) int64, threats (B, M, N) bool, dplus (B, M),
-        dminus (B, M), side (B, M) int64). Skipped episodes and inactive attackers keep their
-        heading, case NOT_DECIDED (-1), no threats, NaN margins and their ``prev_side``.
-    """
-    n_batch, n_att = att_heading.shape
-    n_def = def_speed.shape[0]
-    heading = att_heading.copy()
-    case = np.full((n_batch, n_att), NOT_DECIDED, dtype=np.int64)
-    threats = np.zeros((n_batch, n_att, n_def), dtype=np.bool_)
-    dplus = np.full((n_batch, n_att), np.nan)
-    dminus = np.full((n_batch, n_att), np.nan)
-    side = prev_side.copy()
-    tables = np.empty((n_batch, n_att, n_def, TABLE_COLS))
-    for pb in prange(n_batch):
-        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
-        if skip[b]:
-            continue
-        for j in range(n_att):
-            if not att_active[b, j]:
-                continue
-            h, c, dp, dm, s = _decide(
-                tables[b, j], att_pos[b, j, 0], att_pos[b, j, 1], att_heading[b, j], att_speed[j],
-                def_pos[b, j], def_heading[b, j], def_speed, known[b, j], threat_radius,
-                goal_xy[0], goal_xy[1], max_turn_step_rad[j], threat_test, horizon_s,
-                multi_mode, multi_factor, clear_margin_rad, side_switch_rad, lookahead,
-                avoid_all_known, prev_side[b, j], prev_threats[b, j], threats[b, j],
-            )  # fmt: skip
-            heading[b, j] = h
-            case[b, j] = c
-            dplus[b, j] = dp
-            dminus[b, j] = dm
-            side[b, j] = s
-    return heading, case, threats, dplus, dminus, side
-
-
-@njit(cache=True)
-def count_threats_batch(
-    threats: np.ndarray,
-    time_s: np.ndarray,
-    steps_1: np.ndarray,
-    steps_2: np.ndarray,
-    steps_3: np.ndarray,
-    first_evasion_s: np.ndarray,
-) -> None:
-    """Per-episode threat counters (SPEC 6(c)-3), updated in place.
-
-    Args:
-        threats: (B, M, N) bool, this step's threat sets T.
-        time_s: (B,) the time of the step, s.
-        steps_1, steps_2, steps_3: (B,) int64, steps in which some attacker had at least
-            1, 2 and 3 threats.
-        first_evasion_s: (B,) first time some attacker had a threat (nan: not yet).
-    """
-    B, M, N = threats.shape
-    for b in range(B):
-        most = 0
-        for j in range(M):
-            n = 0
-            for i in range(N):
-                n += threats[b, j, i]
-            most = max(most, n)
-        steps_1[b] += most >= 1
-        steps_2[b] += most >= 2
-        steps_3[b] += most >= 3
-        if math.isnan(first_evasion_s[b]) and most >= 1:
-            first_evasion_s[b] = time_s[b]

@@ -1,7 +1,7 @@
 """Attacker ``vo-evasion``: head for the protected area; evade threatening defenders (SPEC §1).
 
 The intent (fly at O) and the avoidance (the velocity-obstacle correction of the known,
-threatening defenders) are both computed by ``kernels.velocity_obstacle.vo_decide_batch``;
+threatening defenders) are both computed by ``kernels.vo_batch.vo_decide_batch``;
 this module only resolves the options once and keeps the memory the rule needs (the previous
 side and threat set, for ties and the damping options) and the explanation of every step.
 """
@@ -16,6 +16,7 @@ import numpy as np
 
 from uavintercept.evasion import MULTI_THREAT_CODE, THREAT_TEST_CODE
 from uavintercept.kernels import velocity_obstacle as vo
+from uavintercept.kernels import vo_batch as vb
 from uavintercept.options import EvasionOptions
 from uavintercept.params import GameParams
 from uavintercept.scenario import Scenario
@@ -70,7 +71,7 @@ class VOEvasionAttacker(StrategyBase):
             memory["desired"] = heading
             return heading, memory
         o = self.options
-        heading, case, threats, dplus, dminus, side = vo.vo_decide_batch(
+        heading, case, threats, dplus, dminus, side = vb.vo_decide_batch(
             own.pos, own.heading, params.attackers.speed, own.active, view.threat_pos,
             view.threat_heading, params.defenders.speed, view.known, params.center,
             params.threat_radius, params.attackers.turn_step, THREAT_TEST_CODE[o.threat_test],
@@ -79,7 +80,7 @@ class VOEvasionAttacker(StrategyBase):
             0.0 if o.side_switch_deg is None else math.radians(o.side_switch_deg),
             o.lookahead, o.avoid_all_known, memory["side"], memory["threats"], view.done,
         )  # fmt: skip
-        vo.count_threats_batch(
+        vb.count_threats_batch(
             threats,
             view.time_s,
             memory["steps_threat_1"],
