@@ -1,7 +1,7 @@
 """The loop's fused and shortcut paths against the plain ones, bit for bit.
 
-- ``sim.rollout`` (fused sensing, fused move of both teams, event resolution in one kernel)
-  against a reference loop made of the unfused calls (``sensing.detect`` +
+- ``sim.rollout``'s Python loop (fused sensing, fused move of both teams, event resolution in
+  one kernel) against a reference loop made of the unfused calls (``sensing.detect`` +
   ``update_knowledge``, ``sim.move`` per team) and the NumPy event resolution below, on
   several scenarios: every table, log and final array must be identical.
 - The strategies' bookkeeping kernels against the NumPy expressions they replaced.
@@ -12,6 +12,7 @@
 from __future__ import annotations
 
 import math
+from functools import partial
 
 import numpy as np
 import pytest
@@ -179,12 +180,12 @@ def test_fused_rollout_equals_reference_loop(name):
     scenario = load_scenario(preset).replace(**changes) if changes else load_scenario(preset)
     params = GameParams.from_scenario(scenario)
     runs = []
-    for play in (sim.rollout, reference_rollout):
+    for play in (partial(sim.rollout, fuse=False), reference_rollout):
         d = build_strategy(scenario.defenders.strategy, "defenders", scenario)
         a = build_strategy(scenario.attackers.strategy, "attackers", scenario)
         state, rngs = initial_state(params, np.arange(episodes), episodes, scenario.seed)
         out = play(params, d, a, state, rngs)
-        if isinstance(out, sim.Rollout):
+        if isinstance(out, sim.Rollout):  # (the Python loop; tests/test_fused.py: the kernel)
             out = (
                 out.final, out.log, out.tracks, out.knowledge, out.defender_memory,
                 out.attacker_memory, out.steps,
@@ -347,7 +348,7 @@ def test_ended_episodes_defence_is_a_fixed_point(changes):
     d = build_strategy(scenario.defenders.strategy, "defenders", scenario)
     a = build_strategy(scenario.attackers.strategy, "attackers", scenario)
     state, rngs = initial_state(params, np.arange(12), 12, scenario.seed)
-    out = sim.rollout(params, d, a, state, rngs)
+    out = sim.rollout(params, d, a, state, rngs, fuse=False)
     assert out.final.done.all()
     N, M = scenario.defenders.count, scenario.attackers.count
     det = sensing.Detections(np.zeros((12, N, M), bool), np.zeros((12, M, N), bool))

@@ -43,6 +43,7 @@ def simulate(
     first_episode: int = 0,
     total_episodes: int | None = None,
     on_step: Callable[[int, int], None] | None = None,
+    fuse: bool = True,
 ) -> Results:
     """Run ``episodes`` episodes of ``scenario``.
 
@@ -59,6 +60,8 @@ def simulate(
         total_episodes: episode count of the whole design, for the bearing stratification
             (default ``first_episode + episodes``).
         on_step: progress callback (steps done, steps at most); changes no number.
+        fuse: use the fused kernel where the strategies have one (``uavintercept.fused``);
+            ``False`` plays the Python loop (the same numbers, slower).
 
     Returns:
         Results with ``.episodes`` (a DataFrame, one row per episode) and ``.trajectories``.
@@ -77,7 +80,7 @@ def simulate(
     wanted = _recorded(record, ids)
     started = time.perf_counter()
     parts, trajs, steps_done, agent_steps = [], [], 0, 0
-    chunks = [ids[k : k + batch_size] for k in range(0, episodes, batch_size)]
+    chunks = _batches(ids, wanted, batch_size)
     for chunk in chunks:
         state, rngs = initial_state(params, chunk, total, seed)
         state = strategy_headings(params, state, strat_d, strat_a)
@@ -91,7 +94,7 @@ def simulate(
             if on_step is not None:
                 on_step(base + step, params.steps * len(chunks))
 
-        out = rollout(params, strat_d, strat_a, state, rngs, recorder, report)
+        out = rollout(params, strat_d, strat_a, state, rngs, recorder, report, fuse)
         steps_done += params.steps
         parts.append(
             tables_from_rollout(params, out, state.attackers.pos, chunk, seed, strat_d, strat_a)
@@ -126,6 +129,21 @@ def strategy_headings(params: GameParams, state: GameState, strat_d, strat_a) ->
             team = team._replace(heading=np.ascontiguousarray(chooser(params, state), np.float64))
         teams[name] = team
     return state._replace(**teams)
+
+
+def _batches(ids: np.ndarray, wanted: np.ndarray, batch_size: int) -> list[np.ndarray]:
+    """Chunks of ``batch_size`` episodes, each split into its recorded and other episodes.
+
+    A recording needs the state of every step, which the fused kernel gives one step per
+    call (``fused.play``); the other episodes of the chunk run at full speed apart. Batch
+    composition changes no number.
+    """
+    out = []
+    for k in range(0, len(ids), batch_size):
+        chunk = ids[k : k + batch_size]
+        kept = np.isin(chunk, wanted)
+        out += [part for part in (chunk[kept], chunk[~kept]) if len(part)]
+    return out
 
 
 def _recorded(record: int | list[int] | None, ids: np.ndarray) -> np.ndarray:

@@ -156,8 +156,14 @@ class Results:
 
     @classmethod
     def combine(cls, parts, trajectories, scenario, seed, wall_s, agent_steps) -> Results:
-        """Join the tables of several batches."""
-        tables = {k: pd.concat([p[k] for p in parts], ignore_index=True) for k in parts[0]}
+        """Join the tables of several batches, in episode order whatever the batching (the
+        rows of one episode keep their order: defenders' sightings before attackers')."""
+        tables = {
+            k: pd.concat([p[k] for p in parts], ignore_index=True).sort_values(
+                "episode", kind="stable", ignore_index=True
+            )
+            for k in parts[0]
+        }
         return cls(
             tables["episodes"],
             tables["attackers"],

@@ -17,16 +17,16 @@ from uavintercept.options import AttackerMemory, DefenderTracks, VelocityKnowled
 from uavintercept.params import GameParams
 from uavintercept.state import GameState, TeamState
 
-_DEFENDER_MODES = {
+DEFENDER_MODES = {
     DefenderTracks.PERSISTENT: tk.MEMORY_PERSISTENT,
     DefenderTracks.TRACK_LOSS: tk.MEMORY_TRACK_LOSS,
 }
-_ATTACKER_MODES = {
+ATTACKER_MODES = {
     AttackerMemory.PERSISTENT: tk.MEMORY_PERSISTENT,
     AttackerMemory.LAST_SEEN: tk.MEMORY_LAST_SEEN,
     AttackerMemory.VISIBLE_ONLY: tk.MEMORY_VISIBLE_ONLY,
 }
-_VELOCITY = {
+VELOCITY_MODES = {
     VelocityKnowledge.EXACT: tk.VELOCITY_EXACT,
     VelocityKnowledge.FINITE_DIFFERENCE: tk.VELOCITY_FINITE_DIFFERENCE,
 }
@@ -176,7 +176,7 @@ def update_knowledge(
         d.pos,
         state.time_s,
         state.done,
-        _DEFENDER_MODES[s.tracking.defenders],
+        DEFENDER_MODES[s.tracking.defenders],
         s.tracking.coast_s,
         params.dt,
         *tracks,
@@ -189,8 +189,8 @@ def update_knowledge(
         a.pos,
         state.time_s,
         state.done,
-        _ATTACKER_MODES[s.tracking.attacker_memory],
-        _VELOCITY[s.tracking.velocity],
+        ATTACKER_MODES[s.tracking.attacker_memory],
+        VELOCITY_MODES[s.tracking.velocity],
         s.attackers.share_knowledge,
         *memory,
     )
@@ -213,9 +213,9 @@ def sense(
     by_d, by_a = tk.sense_batch(
         d.pos, d.heading, d.active, pd.sensor_range, pd.sensor_half_angle, pd.speed,
         a.pos, a.heading, a.active, pa.sensor_range, pa.sensor_half_angle, pa.speed,
-        state.time_s, state.done, _DEFENDER_MODES[s.tracking.defenders],
-        s.tracking.coast_s, params.dt, _ATTACKER_MODES[s.tracking.attacker_memory],
-        _VELOCITY[s.tracking.velocity], s.attackers.share_knowledge, *tracks, *memory,
+        state.time_s, state.done, DEFENDER_MODES[s.tracking.defenders],
+        s.tracking.coast_s, params.dt, ATTACKER_MODES[s.tracking.attacker_memory],
+        VELOCITY_MODES[s.tracking.velocity], s.attackers.share_knowledge, *tracks, *memory,
     )  # fmt: skip
     return Detections(by_d, by_a)
 

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from uavintercept import sensing
+from uavintercept import fused, sensing
 from uavintercept.events import EventLog, initial_clearance, resolve_step
 from uavintercept.kernels.motion import (
     BOUNDARY_CLAMP,
@@ -88,6 +88,7 @@ def rollout(
     rngs: list[np.random.Generator],
     recorder: Recorder | None = None,
     on_step: Callable[[int, GameState], None] | None = None,
+    fuse: bool = True,
 ) -> Rollout:
     """Play the episodes of ``state`` to the end.
 
@@ -99,6 +100,8 @@ def rollout(
         recorder: optional; records the states of its chosen episodes every step.
         on_step: optional callback (step index, state) for progress display; it must not
             change anything.
+        fuse: play the fused kernel where the strategies have one (``fused.supports``):
+            the same numbers, faster.
     """
     state = _own_arrays(state)
     B, N = state.defenders.active.shape
@@ -109,6 +112,14 @@ def rollout(
     initial_clearance(params, state, log)
     mem_d = defenders.init_memory(params, state, rngs)
     mem_a = attackers.init_memory(params, state, rngs)
+    if fuse and fused.supports(defenders, attackers):
+        step = fused.play(
+            params, defenders, attackers, state, tracks, knowledge, log, mem_d, mem_a,
+            recorder, on_step,
+        )  # fmt: skip
+        if recorder is not None:
+            recorder.finish(state)
+        return Rollout(state, log, tracks, knowledge, mem_d, mem_a, step)
     step = 0
     while step < params.steps and not state.done.all():
         det = sensing.sense(params, state, tracks, knowledge)  # detect + update_knowledge
@@ -128,14 +139,15 @@ def rollout(
 
 
 def _own_arrays(state: GameState) -> GameState:
-    """The state with C-contiguous, writeable arrays (copied where not).
+    """A copy of the state in C-contiguous, writeable arrays of its own.
 
-    A broadcast start (one episode) is a read-only view; a read-only argument is another
-    type to Numba, which would compile every kernel a second time for the first step.
+    The fused path updates the state in place: the caller's start is never touched. (A
+    broadcast start, one episode, is a read-only view; a read-only argument is another type
+    to Numba, which would compile every kernel a second time.)
     """
 
     def own(x: np.ndarray) -> np.ndarray:
-        return np.require(x, requirements=["C", "W"])
+        return np.array(x, order="C", copy=True)
 
     d, a = state.defenders, state.attackers
     return GameState(

@@ -244,89 +244,110 @@ def defense_batch(
             for i in range(N):
                 role[b, i] = prev_role[b, i]
                 target[b, i] = prev_target[b, i]
-            continue
-        engaged = False
-        for j in range(M):
-            engaged = engaged or tracked[b, j]
-        if not engaged:
-            continue
-        _start_tracks(
-            b, def_pos, def_active, tracked, first_detector, center, hunter_of, started, fixed_guard
-        )
-        behaviour = behaviours[b]
-        free = frees[b]
-        for i in range(N):
-            behaviour[i] = -1
-            free[i] = def_active[b, i]
-        for j in range(M):  # hunters: AR (by default) on their own attacker
-            h = hunter_of[b, j]
-            if tracked[b, j] and h >= 0 and def_active[b, h]:
-                behaviour[h], target[b, h], free[h] = roles[0], j, False
-        clearance = clearances[b]
-        for j in range(M):
-            clearance[j] = np.inf
-            if tracked[b, j]:
-                clearance[j] = _dist(critical[b, j, 0], critical[b, j, 1], center[0], center[1])
-        order = orders[b]
-        argsort_into(clearance, order)
-        for j in order:  # guards, most threatened attacker first
-            if not tracked[b, j]:
-                guard_of[b, j] = -1
-                continue
-            g = _pick_guard(
-                b,
-                j,
-                guard_rule,
-                free,
-                def_pos,
-                tgt_pos,
-                center,
-                critical,
-                edge_mid,
-                edge_len,
-                fixed_guard,
-                guard_of,
-                hysteresis_km,
-            )
-            guard_of[b, j] = g
-            if g >= 0:
-                behaviour[g], target[b, g], free[g] = roles[1], j, False
-        for i in range(N):  # everyone else: the nearest neighbouring attacker, else nearest
-            if not free[i]:
-                continue
-            best, best_nb, d_best, d_nb = -1, -1, np.inf, np.inf
-            for j in range(M):
-                if tracked[b, j]:
-                    d = _dist(
-                        def_pos[b, i, 0], def_pos[b, i, 1], tgt_pos[b, j, 0], tgt_pos[b, j, 1]
-                    )
-                    if d < d_best:
-                        best, d_best = j, d
-                    if edge_len[b, j, i] > 0.0 and d < d_nb:
-                        best_nb, d_nb = j, d
-            use_nb = best_nb >= 0 and roles[2] != PURE_PURSUIT
-            behaviour[i], target[b, i] = roles[2], best_nb if use_nb else best
-        for i in range(N):
-            j = target[b, i]
-            if j < 0:
-                continue
-            ax, ay, code = _aim(
-                b,
-                i,
-                j,
-                behaviour[i],
-                guard_mode,
-                band_km,
-                def_pos,
-                tgt_pos,
-                center,
-                radius,
-                critical,
-                edge_mid,
-                edge_len,
-            )
-            role[b, i] = code
-            dx, dy = ax - def_pos[b, i, 0], ay - def_pos[b, i, 1]
-            if math.hypot(dx, dy) > 1e-9:  # SPEC 2.7: at the aim point, hold the heading
-                desired[b, i] = math.atan2(dy, dx)
+        else:
+            defense_episode(
+                b, def_pos, def_heading, def_active, tgt_pos, tracked, first_detector,
+                edge_mid, edge_len, critical, center, radius, roles, guard_rule, guard_mode,
+                band_km, hysteresis_km, hunter_of, guard_of, started, fixed_guard, desired,
+                role, target, behaviours[b], frees[b], clearances[b], orders[b],
+            )  # fmt: skip
     return desired, role, target
+
+
+@njit(cache=True)
+def defense_episode(
+    b, def_pos, def_heading, def_active, tgt_pos, tracked, first_detector, edge_mid,
+    edge_len, critical, center, radius, roles, guard_rule, guard_mode, band_km,
+    hysteresis_km, hunter_of, guard_of, started, fixed_guard, desired, role, target,
+    behaviour, free, clearance, order,
+) -> None:  # fmt: skip
+    """Row ``b`` of :func:`defense_batch` (an episode not frozen), written in place.
+
+    ``desired[b]``, ``role[b]`` and ``target[b]`` are reset first (heading, CODE_SEARCH, -1).
+    Scratch: ``behaviour`` (N,) int64, ``free`` (N,) bool, ``clearance`` (M,), ``order``
+    (M,) int64.
+    """
+    N = def_heading.shape[1]
+    M = tracked.shape[1]
+    for i in range(N):
+        desired[b, i] = def_heading[b, i]
+        role[b, i] = CODE_SEARCH
+        target[b, i] = -1
+    engaged = False
+    for j in range(M):
+        engaged = engaged or tracked[b, j]
+    if not engaged:
+        return
+    _start_tracks(
+        b, def_pos, def_active, tracked, first_detector, center, hunter_of, started, fixed_guard
+    )
+    for i in range(N):
+        behaviour[i] = -1
+        free[i] = def_active[b, i]
+    for j in range(M):  # hunters: AR (by default) on their own attacker
+        h = hunter_of[b, j]
+        if tracked[b, j] and h >= 0 and def_active[b, h]:
+            behaviour[h], target[b, h], free[h] = roles[0], j, False
+    for j in range(M):
+        clearance[j] = np.inf
+        if tracked[b, j]:
+            clearance[j] = _dist(critical[b, j, 0], critical[b, j, 1], center[0], center[1])
+    argsort_into(clearance, order)
+    for j in order:  # guards, most threatened attacker first
+        if not tracked[b, j]:
+            guard_of[b, j] = -1
+            continue
+        g = _pick_guard(
+            b,
+            j,
+            guard_rule,
+            free,
+            def_pos,
+            tgt_pos,
+            center,
+            critical,
+            edge_mid,
+            edge_len,
+            fixed_guard,
+            guard_of,
+            hysteresis_km,
+        )
+        guard_of[b, j] = g
+        if g >= 0:
+            behaviour[g], target[b, g], free[g] = roles[1], j, False
+    for i in range(N):  # everyone else: the nearest neighbouring attacker, else nearest
+        if not free[i]:
+            continue
+        best, best_nb, d_best, d_nb = -1, -1, np.inf, np.inf
+        for j in range(M):
+            if tracked[b, j]:
+                d = _dist(def_pos[b, i, 0], def_pos[b, i, 1], tgt_pos[b, j, 0], tgt_pos[b, j, 1])
+                if d < d_best:
+                    best, d_best = j, d
+                if edge_len[b, j, i] > 0.0 and d < d_nb:
+                    best_nb, d_nb = j, d
+        use_nb = best_nb >= 0 and roles[2] != PURE_PURSUIT
+        behaviour[i], target[b, i] = roles[2], best_nb if use_nb else best
+    for i in range(N):
+        j = target[b, i]
+        if j < 0:
+            continue
+        ax, ay, code = _aim(
+            b,
+            i,
+            j,
+            behaviour[i],
+            guard_mode,
+            band_km,
+            def_pos,
+            tgt_pos,
+            center,
+            radius,
+            critical,
+            edge_mid,
+            edge_len,
+        )
+        role[b, i] = code
+        dx, dy = ax - def_pos[b, i, 0], ay - def_pos[b, i, 1]
+        if math.hypot(dx, dy) > 1e-9:  # SPEC 2.7: at the aim point, hold the heading
+            desired[b, i] = math.atan2(dy, dx)

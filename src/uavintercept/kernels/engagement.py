@@ -25,15 +25,21 @@ def engagement_batch(
         nearest waypoint), searching (not engaged, not done), idle (not engaged), frozen
         (ended before the previous step: see ``defense_batch``), all (B,).
     """
-    B, M = tracked.shape
-    engaged = np.zeros(B, np.bool_)
-    for b in range(B):
-        for j in range(M):
-            engaged[b] = engaged[b] or tracked[b, j]
-        engaged[b] = engaged[b] and not done[b]
+    engaged = np.zeros(tracked.shape[0], np.bool_)
+    for b in range(tracked.shape[0]):
+        engaged[b] = engaged_episode(b, tracked, done[b])
     resume = was_engaged & ~engaged
     searching = ~engaged & ~done
     return engaged, resume, searching, ~engaged, done & was_done
+
+
+@njit(cache=True)
+def engaged_episode(b: int, tracked: np.ndarray, done: bool) -> bool:
+    """Episode ``b`` defends: some attacker is tracked and the episode has not ended."""
+    engaged = False
+    for j in range(tracked.shape[1]):
+        engaged = engaged or tracked[b, j]
+    return engaged and not done
 
 
 @njit(cache=True)
@@ -59,22 +65,45 @@ def combine_batch(
     Returns:
         headings (B, N) and the recorded areas (B, M) (nan where not tracked or not engaged).
     """
-    B, M = tracked.shape
-    N = desired.shape[1]
     heading = np.empty_like(desired)
     recorded = np.empty_like(area)
-    for b in range(B):
-        both = False
-        grew = False
-        for j in range(M):
-            a = area[b, j] if tracked[b, j] and engaged[b] else np.nan
-            recorded[b, j] = a
-            prev = prev_area[b, j]
-            if not math.isnan(a) and not math.isnan(prev):
-                both = True
-                grew = grew or a > prev * (1 + 1e-9)
-        area_steps[b] += both
-        area_growth_steps[b] += grew
-        for i in range(N):
-            heading[b, i] = desired[b, i] if engaged[b] else wish[b, i]
+    for b in range(tracked.shape[0]):
+        combine_episode(
+            b, engaged[b], tracked, desired, wish, area, prev_area, area_steps,
+            area_growth_steps, heading, recorded,
+        )  # fmt: skip
     return heading, recorded
+
+
+@njit(cache=True)
+def combine_episode(
+    b: int,
+    engaged: bool,
+    tracked: np.ndarray,
+    desired: np.ndarray,
+    wish: np.ndarray,
+    area: np.ndarray,
+    prev_area: np.ndarray,
+    area_steps: np.ndarray,
+    area_growth_steps: np.ndarray,
+    heading: np.ndarray,
+    recorded: np.ndarray,
+) -> None:
+    """Row ``b`` of :func:`combine_batch`: ``heading[b]`` and ``recorded[b]`` written.
+
+    ``recorded`` may be ``prev_area`` itself (each entry is read before it is written).
+    """
+    M = tracked.shape[1]
+    both = False
+    grew = False
+    for j in range(M):
+        a = area[b, j] if tracked[b, j] and engaged else np.nan
+        prev = prev_area[b, j]
+        recorded[b, j] = a
+        if not math.isnan(a) and not math.isnan(prev):
+            both = True
+            grew = grew or a > prev * (1 + 1e-9)
+    area_steps[b] += both
+    area_growth_steps[b] += grew
+    for i in range(desired.shape[1]):
+        heading[b, i] = desired[b, i] if engaged else wish[b, i]

@@ -111,3 +111,17 @@ def project_to_convex(px: float, py: float, verts: np.ndarray) -> tuple[float, f
     if point_in_convex(px, py, verts, 0.0):
         return px, py
     return closest_point_on_boundary(px, py, verts)
+
+
+@njit(cache=True)
+def bearing_to_batch(pos: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Heading (rad) from every point of ``pos`` (B, P, 2) to the point ``target`` (2,), km.
+
+    The heading of the loop and of ``kernels.rollout`` alike (``math.atan2``).
+    """
+    B, P = pos.shape[0], pos.shape[1]
+    out = np.empty((B, P))
+    for b in range(B):
+        for p in range(P):
+            out[b, p] = math.atan2(target[1] - pos[b, p, 1], target[0] - pos[b, p, 0])
+    return out

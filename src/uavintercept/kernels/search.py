@@ -77,27 +77,50 @@ def search_batch(
     desired = heading.copy()
     for pb in prange(B):
         b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
-        if not searching[b]:
-            continue
-        for i in range(N):
-            if not active[b, i]:
-                continue
-            x = pos[b, i, 0]
-            y = pos[b, i, 1]
-            n_wp = counts[i]
-            if resume[b]:
-                index[b, i] = _nearest(x, y, waypoints[i], n_wp)
-            for _ in range(n_wp):
-                dx = waypoints[i, index[b, i], 0] - x
-                dy = waypoints[i, index[b, i], 1] - y
-                dist = math.hypot(dx, dy)
-                ahead = dx * math.cos(heading[b, i]) + dy * math.sin(heading[b, i])
-                if dist < switch_km[i] or (dist < pass_km[i] and ahead < 0.0):
-                    index[b, i], direction[b, i] = _advance(index[b, i], direction[b, i], n_wp)
-                else:
-                    break
-            wx = waypoints[i, index[b, i], 0]
-            wy = waypoints[i, index[b, i], 1]
-            if wx != x or wy != y:
-                desired[b, i] = math.atan2(wy - y, wx - x)
+        if searching[b]:
+            search_episode(
+                b, pos, heading, active, waypoints, counts, switch_km, pass_km, resume[b],
+                index, direction, desired,
+            )  # fmt: skip
     return desired
+
+
+@njit(cache=True)
+def search_episode(
+    b: int,
+    pos: np.ndarray,
+    heading: np.ndarray,
+    active: np.ndarray,
+    waypoints: np.ndarray,
+    counts: np.ndarray,
+    switch_km: np.ndarray,
+    pass_km: np.ndarray,
+    resume: bool,
+    index: np.ndarray,
+    direction: np.ndarray,
+    desired: np.ndarray,
+) -> None:
+    """Episode ``b`` of :func:`search_batch` (searching): ``desired[b]`` written in place.
+
+    Entries of inactive defenders are left as they are.
+    """
+    for i in range(heading.shape[1]):
+        if not active[b, i]:
+            continue
+        x = pos[b, i, 0]
+        y = pos[b, i, 1]
+        n_wp = counts[i]
+        if resume:
+            index[b, i] = _nearest(x, y, waypoints[i], n_wp)
+        for _ in range(n_wp):
+            dx = waypoints[i, index[b, i], 0] - x
+            dy = waypoints[i, index[b, i], 1] - y
+            dist = math.hypot(dx, dy)
+            ahead = dx * math.cos(heading[b, i]) + dy * math.sin(heading[b, i])
+            if dist < switch_km[i] or (dist < pass_km[i] and ahead < 0.0):
+                index[b, i], direction[b, i] = _advance(index[b, i], direction[b, i], n_wp)
+            else:
+                break
+        wx = waypoints[i, index[b, i], 0]
+        wy = waypoints[i, index[b, i], 1]
+        desired[b, i] = math.atan2(wy - y, wx - x) if (wx != x or wy != y) else heading[b, i]

@@ -62,24 +62,50 @@ def vo_decide_batch(
     tables = np.empty((n_batch, n_att, n_def, TABLE_COLS))
     for pb in prange(n_batch):
         b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
-        if skip[b]:
-            continue
-        for j in range(n_att):
-            if not att_active[b, j]:
-                continue
-            h, c, dp, dm, s = _decide(
-                tables[b, j], att_pos[b, j, 0], att_pos[b, j, 1], att_heading[b, j], att_speed[j],
-                def_pos[b, j], def_heading[b, j], def_speed, known[b, j], threat_radius,
-                goal_xy[0], goal_xy[1], max_turn_step_rad[j], threat_test, horizon_s,
-                multi_mode, multi_factor, clear_margin_rad, side_switch_rad, lookahead,
-                avoid_all_known, prev_side[b, j], prev_threats[b, j], threats[b, j],
+        if not skip[b]:
+            vo_episode(
+                b, att_pos, att_heading, att_speed, att_active, def_pos, def_heading,
+                def_speed, known, goal_xy, threat_radius, max_turn_step_rad, threat_test,
+                horizon_s, multi_mode, multi_factor, clear_margin_rad, side_switch_rad,
+                lookahead, avoid_all_known, prev_side, prev_threats, tables[b], heading, case,
+                threats, dplus, dminus, side,
             )  # fmt: skip
-            heading[b, j] = h
-            case[b, j] = c
-            dplus[b, j] = dp
-            dminus[b, j] = dm
-            side[b, j] = s
     return heading, case, threats, dplus, dminus, side
+
+
+@njit(cache=True)
+def vo_episode(
+    b, att_pos, att_heading, att_speed, att_active, def_pos, def_heading, def_speed, known,
+    goal_xy, threat_radius, max_turn_step_rad, threat_test, horizon_s, multi_mode,
+    multi_factor, clear_margin_rad, side_switch_rad, lookahead, avoid_all_known, prev_side,
+    prev_threats, table, heading, case, threats, dplus, dminus, side,
+) -> None:  # fmt: skip
+    """Row ``b`` of :func:`vo_decide_batch`, written into its outputs (reset first).
+
+    ``table`` is (M, N, TABLE_COLS) scratch; ``threats`` must not be ``prev_threats``.
+    """
+    for j in range(att_heading.shape[1]):
+        heading[b, j] = att_heading[b, j]
+        case[b, j] = NOT_DECIDED
+        dplus[b, j] = np.nan
+        dminus[b, j] = np.nan
+        side[b, j] = prev_side[b, j]
+        for i in range(def_speed.shape[0]):
+            threats[b, j, i] = False
+        if not att_active[b, j]:
+            continue
+        h, c, dp, dm, s = _decide(
+            table[j], att_pos[b, j, 0], att_pos[b, j, 1], att_heading[b, j], att_speed[j],
+            def_pos[b, j], def_heading[b, j], def_speed, known[b, j], threat_radius,
+            goal_xy[0], goal_xy[1], max_turn_step_rad[j], threat_test, horizon_s,
+            multi_mode, multi_factor, clear_margin_rad, side_switch_rad, lookahead,
+            avoid_all_known, prev_side[b, j], prev_threats[b, j], threats[b, j],
+        )  # fmt: skip
+        heading[b, j] = h
+        case[b, j] = c
+        dplus[b, j] = dp
+        dminus[b, j] = dm
+        side[b, j] = s
 
 
 @njit(cache=True)
@@ -100,16 +126,30 @@ def count_threats_batch(
             1, 2 and 3 threats.
         first_evasion_s: (B,) first time some attacker had a threat (nan: not yet).
     """
-    B, M, N = threats.shape
-    for b in range(B):
-        most = 0
-        for j in range(M):
-            n = 0
-            for i in range(N):
-                n += threats[b, j, i]
-            most = max(most, n)
-        steps_1[b] += most >= 1
-        steps_2[b] += most >= 2
-        steps_3[b] += most >= 3
-        if math.isnan(first_evasion_s[b]) and most >= 1:
-            first_evasion_s[b] = time_s[b]
+    for b in range(threats.shape[0]):
+        count_threats_episode(b, threats, time_s[b], steps_1, steps_2, steps_3, first_evasion_s)
+
+
+@njit(cache=True)
+def count_threats_episode(
+    b: int,
+    threats: np.ndarray,
+    time_s: float,
+    steps_1: np.ndarray,
+    steps_2: np.ndarray,
+    steps_3: np.ndarray,
+    first_evasion_s: np.ndarray,
+) -> None:
+    """Row ``b`` of :func:`count_threats_batch` (``time_s``: the episode's time, s)."""
+    M, N = threats.shape[1], threats.shape[2]
+    most = 0
+    for j in range(M):
+        n = 0
+        for i in range(N):
+            n += threats[b, j, i]
+        most = max(most, n)
+    steps_1[b] += most >= 1
+    steps_2[b] += most >= 2
+    steps_3[b] += most >= 3
+    if math.isnan(first_evasion_s[b]) and most >= 1:
+        first_evasion_s[b] = time_s

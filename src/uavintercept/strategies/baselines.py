@@ -7,6 +7,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from uavintercept.kernels.geom import bearing_to_batch
 from uavintercept.params import GameParams
 from uavintercept.scenario import Scenario
 from uavintercept.sensing import AttackerView, DefenderView
@@ -27,7 +28,7 @@ class DirectAttacker(StrategyBase):
 
     def act(self, params: GameParams, view: AttackerView, memory: Memory):
         """theta* = atan2(O - x_a) for every attacker."""
-        return bearing(view.own.pos, params.center), memory
+        return bearing_to_batch(view.own.pos, params.center), memory
 
 
 @dataclass(frozen=True)

@@ -10,19 +10,42 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 
 from uavintercept.evasion import MULTI_THREAT_CODE, THREAT_TEST_CODE
 from uavintercept.kernels import velocity_obstacle as vo
 from uavintercept.kernels import vo_batch as vb
+from uavintercept.kernels.geom import bearing_to_batch
 from uavintercept.options import EvasionOptions
 from uavintercept.params import GameParams
 from uavintercept.scenario import Scenario
 from uavintercept.sensing import AttackerView
 from uavintercept.state import GameState
-from uavintercept.strategies.base import Memory, StrategyBase, bearing
+from uavintercept.strategies.base import Memory, StrategyBase
+
+
+class EvasionKernelOptions(NamedTuple):
+    """``[evasion]`` as the kernels take it (``kernels.rollout`` ``aopt``)."""
+
+    enabled: bool
+    threat_radius_km: float
+    threat_test: int
+    horizon_s: float  # inf: no horizon
+    multi_mode: int
+    multi_factor: float
+    clear_margin_rad: float  # H1, 0: off
+    side_switch_rad: float  # H2, 0: off
+    lookahead: bool  # H3
+    avoid_all_known: bool
+
+
+# memory keys in the order of ``kernels.rollout.play_batch``'s ``amem``
+MEMORY_KEYS = (
+    "side", "threats", "case", "dplus", "dminus", "desired", "steps_threat_1",
+    "steps_threat_2", "steps_threat_3", "first_evasion_s",
+)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -46,6 +69,22 @@ class VOEvasionAttacker(StrategyBase):
         """Read ``[evasion]``."""
         return cls(options=scenario.evasion)
 
+    def kernel_options(self, params: GameParams) -> EvasionKernelOptions:
+        """The options resolved to the values and codes the kernels take."""
+        o = self.options
+        return EvasionKernelOptions(
+            o.enabled,
+            params.threat_radius,
+            THREAT_TEST_CODE[o.threat_test],
+            math.inf if o.horizon_s is None else o.horizon_s,
+            MULTI_THREAT_CODE[o.multi_threat],
+            o.multi_factor,
+            math.radians(o.clear_margin_deg),
+            0.0 if o.side_switch_deg is None else math.radians(o.side_switch_deg),
+            o.lookahead,
+            o.avoid_all_known,
+        )
+
     def init_memory(self, params: GameParams, state: GameState, rngs) -> Memory:
         """Previous side and threats, the last explanation, and per-episode counters."""
         B, M = state.attackers.active.shape
@@ -65,20 +104,17 @@ class VOEvasionAttacker(StrategyBase):
 
     def act(self, params: GameParams, view: AttackerView, memory: Memory):
         """theta* from the velocity-obstacle rule (or straight at O when disabled)."""
-        own = view.own
-        if not self.options.enabled:
-            heading = bearing(own.pos, params.center)
+        own, k = view.own, self.kernel_options(params)
+        if not k.enabled:
+            heading = bearing_to_batch(own.pos, params.center)
             memory["desired"] = heading
             return heading, memory
-        o = self.options
         heading, case, threats, dplus, dminus, side = vb.vo_decide_batch(
             own.pos, own.heading, params.attackers.speed, own.active, view.threat_pos,
             view.threat_heading, params.defenders.speed, view.known, params.center,
-            params.threat_radius, params.attackers.turn_step, THREAT_TEST_CODE[o.threat_test],
-            math.inf if o.horizon_s is None else o.horizon_s, MULTI_THREAT_CODE[o.multi_threat],
-            o.multi_factor, math.radians(o.clear_margin_deg),
-            0.0 if o.side_switch_deg is None else math.radians(o.side_switch_deg),
-            o.lookahead, o.avoid_all_known, memory["side"], memory["threats"], view.done,
+            k.threat_radius_km, params.attackers.turn_step, k.threat_test, k.horizon_s,
+            k.multi_mode, k.multi_factor, k.clear_margin_rad, k.side_switch_rad, k.lookahead,
+            k.avoid_all_known, memory["side"], memory["threats"], view.done,
         )  # fmt: skip
         vb.count_threats_batch(
             threats,

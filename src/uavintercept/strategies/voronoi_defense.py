@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import ClassVar
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 
@@ -45,6 +45,28 @@ _MODE = {
     GuardMode.DR_ONLY: kd.MODE_DR_ONLY,
     GuardMode.SWITCHING: kd.MODE_SWITCHING,
 }
+
+
+class DefenseKernelOptions(NamedTuple):
+    """The defence's constants as its kernels take them (``kernels.rollout`` ``dopt``)."""
+
+    waypoints: np.ndarray  # (N, W, 2) km, padded
+    counts: np.ndarray  # (N,) waypoints per defender
+    switch_km: np.ndarray  # (N,) reach radius, km
+    pass_km: np.ndarray  # (N,) passed-behind radius, km
+    min_edge_km: float
+    role_codes: np.ndarray  # (3,) behaviours of the hunter, the guard and the others
+    guard_rule: int
+    guard_mode: int
+    band_km: float
+    hysteresis_km: float
+
+
+# memory keys in the order of ``kernels.rollout.play_batch``'s ``dmem``
+MEMORY_KEYS = (
+    "wp_index", "wp_direction", "engaged", "was_done", "hunter_of", "guard_of", "started",
+    "fixed_guard", "role", "target", "cell_area", "area_steps", "area_growth_steps",
+)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -92,6 +114,22 @@ class VoronoiDefense(StrategyBase):
         """``roles()``, computed once per strategy object."""
         return self.roles()
 
+    def kernel_options(self, params: GameParams) -> DefenseKernelOptions:
+        """The options resolved to the values and codes the kernels take."""
+        o = self.options
+        return DefenseKernelOptions(
+            self.plan.waypoints,
+            self.plan.counts,
+            own_switch_km(params),
+            self.pass_km,
+            o.min_edge_km,
+            self.role_codes,
+            _RULE[o.guard_rule],
+            _MODE[o.guard_mode],
+            o.guard_band_km,
+            o.guard_hysteresis_km,
+        )
+
     def initial_headings(self, params: GameParams, state: GameState) -> np.ndarray:
         """Each defender starts heading at its first waypoint (SPEC 6(b))."""
         first = self.plan.waypoints[:, 0, :]
@@ -126,59 +164,26 @@ class VoronoiDefense(StrategyBase):
 
     def act(self, params: GameParams, view: DefenderView, memory: Memory):
         """Search where no attacker is tracked; the Voronoi roles elsewhere."""
-        own, o = view.own, self.options
+        own, k = view.own, self.kernel_options(params)
         # engaged: some attacker tracked; resume: a lost track, back to the nearest waypoint
         engaged, resume, searching, idle, frozen = ke.engagement_batch(
             view.tracked, view.done, memory["engaged"], memory["was_done"]
         )
         wish = search_batch(
-            own.pos,
-            own.heading,
-            own.active,
-            self.plan.waypoints,
-            self.plan.counts,
-            own_switch_km(params),
-            self.pass_km,
-            searching,
-            resume,
-            memory["wp_index"],
-            memory["wp_direction"],
-        )
+            own.pos, own.heading, own.active, k.waypoints, k.counts, k.switch_km, k.pass_km,
+            searching, resume, memory["wp_index"], memory["wp_direction"],
+        )  # fmt: skip
         _, _, mid, length, area, critical = attacker_cells_batch(
-            view.target_pos,
-            view.tracked,
-            own.pos,
-            own.active,
-            params.region,
-            params.center,
-            o.min_edge_km,
-            idle,
-        )
+            view.target_pos, view.tracked, own.pos, own.active, params.region, params.center,
+            k.min_edge_km, idle,
+        )  # fmt: skip
         desired, role, target = kd.defense_batch(
-            own.pos,
-            own.heading,
-            own.active,
-            view.target_pos,
-            view.tracked,
-            view.first_detector,
-            mid,
-            length,
-            critical,
-            params.center,
-            params.radius,
-            self.role_codes,
-            _RULE[o.guard_rule],
-            _MODE[o.guard_mode],
-            o.guard_band_km,
-            o.guard_hysteresis_km,
-            memory["hunter_of"],
-            memory["guard_of"],
-            memory["started"],
-            memory["fixed_guard"],
-            frozen,
-            memory["role"],
-            memory["target"],
-        )
+            own.pos, own.heading, own.active, view.target_pos, view.tracked,
+            view.first_detector, mid, length, critical, params.center, params.radius,
+            k.role_codes, k.guard_rule, k.guard_mode, k.band_km, k.hysteresis_km,
+            memory["hunter_of"], memory["guard_of"], memory["started"], memory["fixed_guard"],
+            frozen, memory["role"], memory["target"],
+        )  # fmt: skip
         # defence headings where engaged; the cell-area record (nan where not tracked)
         heading, area = ke.combine_batch(
             engaged,

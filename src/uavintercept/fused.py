@@ -1,0 +1,108 @@
+"""The fused path of ``sim.rollout``: the Voronoi defence against the VO attacker in one kernel.
+
+For the study's strategies (``voronoi-defense``, ``pierson``, ``area-reduction`` against
+``vo-evasion`` with evasion on or off) the step loop runs inside
+``kernels.rollout.play_batch`` (whole episodes per thread) instead of in Python; the numbers
+are the loop's, bit for bit (``tests/test_fused.py``). Every other pairing plays the Python
+loop; ``simulate(..., fused=False)`` forces the loop (for tests and benchmarks).
+
+A recorder needs the state of every step, so with one the kernel is called one step at a
+time; with a progress callback it is called for windows of ``PROGRESS_WINDOW`` steps;
+otherwise once for the whole batch.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from uavintercept import sensing
+from uavintercept.events import TIME_TOL_S, EventLog
+from uavintercept.kernels.motion import BOUNDARY_CLAMP, BOUNDARY_FORBID
+from uavintercept.kernels.rollout import play_batch
+from uavintercept.options import Boundary
+from uavintercept.params import GameParams
+from uavintercept.state import GameState
+from uavintercept.strategies import vo_evasion, voronoi_defense
+from uavintercept.strategies.base import Memory, Strategy
+from uavintercept.trajectory import Recorder
+
+PROGRESS_WINDOW = 64  # steps per kernel call when progress is reported
+_BOUNDARY = {Boundary.CLAMP: BOUNDARY_CLAMP, Boundary.FORBID: BOUNDARY_FORBID}
+
+
+def supports(defenders: Strategy, attackers: Strategy) -> bool:
+    """Whether this pairing of strategies has the fused path."""
+    return (
+        type(defenders).act is voronoi_defense.VoronoiDefense.act
+        and type(attackers).act is vo_evasion.VOEvasionAttacker.act
+    )
+
+
+def play(
+    params: GameParams,
+    defenders: voronoi_defense.VoronoiDefense,
+    attackers: vo_evasion.VOEvasionAttacker,
+    state: GameState,
+    tracks: sensing.TrackState,
+    knowledge: sensing.AttackerKnowledge,
+    log: EventLog,
+    mem_d: Memory,
+    mem_a: Memory,
+    recorder: Recorder | None,
+    on_step: Callable[[int, GameState], None] | None,
+) -> int:
+    """Play ``state``'s episodes to the end, updating every array in place.
+
+    Returns:
+        The number of steps played (the longest episode).
+    """
+    s = params.scenario
+    pd, pa = params.defenders, params.attackers
+    game = (
+        params.dt, params.t_max, TIME_TOL_S, params.steps, params.region, params.center,
+        params.radius, params.capture_radius, s.protected_area.ends_episode,
+        _BOUNDARY[s.motion.boundary], sensing.DEFENDER_MODES[s.tracking.defenders],
+        s.tracking.coast_s, sensing.ATTACKER_MODES[s.tracking.attacker_memory],
+        sensing.VELOCITY_MODES[s.tracking.velocity], s.attackers.share_knowledge,
+    )  # fmt: skip
+    teams = (
+        pd.speed, pd.turn_step, pd.sensor_range, pd.sensor_half_angle,
+        pa.speed, pa.turn_step, pa.sensor_range, pa.sensor_half_angle,
+    )  # fmt: skip
+    d, a = state.defenders, state.attackers
+    arrays = (d.pos, d.heading, d.active, a.pos, a.heading, a.active)
+    arrays += (state.time_s, state.done, state.outcome)
+    dmem = tuple(mem_d[k] for k in voronoi_defense.MEMORY_KEYS)
+    amem = tuple(mem_a[k] for k in vo_evasion.MEMORY_KEYS)
+    dopt = tuple(defenders.kernel_options(params))
+    aopt = tuple(attackers.kernel_options(params))
+    B, N = d.active.shape
+    M = a.active.shape[1]
+    det = sensing.Detections(np.zeros((B, N, M), np.bool_), np.zeros((B, M, N), np.bool_))
+    groups = (game, teams, arrays, tuple(tracks), tuple(knowledge), tuple(log), tuple(det))
+    groups += (dmem, amem, dopt, aopt)
+    window = 1 if recorder is not None else PROGRESS_WINDOW if on_step else params.steps
+    step = 0
+    while step < params.steps and not state.done.all():
+        stop = min(step + window, params.steps)
+        before = _copy(state) if recorder is not None else None
+        play_batch(step, stop, *groups)
+        if recorder is not None:  # the state at t, with what both sides sensed and decided
+            recorder.record(before, det, tracks, knowledge, mem_d, mem_a)
+        step = stop
+        if on_step is not None:
+            on_step(step, state)
+    return step
+
+
+def _copy(state: GameState) -> GameState:
+    d, a = state.defenders, state.attackers
+    return GameState(
+        d._replace(pos=d.pos.copy(), heading=d.heading.copy(), active=d.active.copy()),
+        a._replace(pos=a.pos.copy(), heading=a.heading.copy(), active=a.active.copy()),
+        state.time_s.copy(),
+        state.done.copy(),
+        state.outcome.copy(),
+    )

@@ -1,0 +1,226 @@
+"""The whole game step fused into one kernel: ``prange`` over episodes, steps inside.
+
+:func:`play_batch` plays every running episode of a batch for a window of steps with the
+Voronoi defence (search, cells, roles) against the velocity-obstacle attacker (or the same
+attacker with evasion off). Each step of episode ``b`` calls, in the order of
+``sim.rollout``, the very per-episode functions the loop's batch kernels call for row ``b``:
+fan sensing and knowledge (``kernels.tracking``), engagement, search, cells, roles and the
+merge of headings (``kernels.engagement``, ``search``, ``voronoi``, ``defense``), the VO
+decision and its counters (``kernels.vo_batch``), the moves (``kernels.motion``) and the
+events (``kernels.capture``). So the numbers are the loop's, bit for bit
+(``tests/test_fused.py``); what changes is that an episode runs to its end on one thread
+with its data in cache, no Python and no parallel region per step, and that threads take
+whole episodes as they finish (chunk size 1), so unequal episodes balance.
+
+All state lives in the caller's batch arrays (updated in place); per-step scratch is one
+row per episode of batch-shaped buffers allocated once per call. An ended episode is left
+as it ended (the loop goes on computing its strategies' records one more step; the
+records of an ended episode are not part of any result).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from uavintercept.kernels.capture import PRANGE_ONLY, resolve_episode
+from uavintercept.kernels.defense import defense_episode
+from uavintercept.kernels.engagement import combine_episode, engaged_episode
+from uavintercept.kernels.fan import fan_detect_episode
+from uavintercept.kernels.motion import move_episode
+from uavintercept.kernels.search import search_episode
+from uavintercept.kernels.tracking import attacker_memory_episode, defender_tracks_episode
+from uavintercept.kernels.vo_batch import count_threats_episode, vo_episode
+from uavintercept.kernels.vo_geometry import TABLE_COLS
+from uavintercept.kernels.voronoi import cells_episode
+
+
+@njit(cache=True, parallel=PRANGE_ONLY)
+def play_batch(
+    first_step, stop_step, game, teams, state, tracks, know, log, seen, dmem, amem, dopt, aopt
+):  # fmt: skip
+    """Play steps ``first_step`` .. ``stop_step - 1`` of every running episode, in place.
+
+    Argument groups (tuples, in this order; shapes as in ``state.GameState``, B episodes,
+    N defenders, M attackers):
+
+    - ``game``: (dt s, t_max s, timeout tolerance s, total steps, region (K, 2) km,
+      centre O (2,) km, R_E km, r_c km, a breach ends the episode, boundary code,
+      defender track mode, coast s, attacker memory mode, velocity mode, shared knowledge);
+    - ``teams``: defenders' (speed km/s, turn step rad, sensor range km, half angle rad),
+      then the attackers' (each (N,) / (M,));
+    - ``state``: (defender pos, heading, active, attacker pos, heading, active, time_s,
+      done, outcome);
+    - ``tracks``, ``know``, ``log``, ``seen``: ``sensing.TrackState``,
+      ``sensing.AttackerKnowledge``, ``events.EventLog`` and ``sensing.Detections`` as
+      tuples (``seen`` holds the last step's detections; an ended episode's are zeros);
+    - ``dmem``: the Voronoi defence memory (wp_index, wp_direction, engaged, was_done,
+      hunter_of, guard_of, started, fixed_guard, role, target, cell_area, area_steps,
+      area_growth_steps); ``amem``: the VO attacker's (side, threats, case, dplus, dminus,
+      desired, steps_threat_1, _2, _3, first_evasion_s);
+    - ``dopt``: (waypoints (N, W, 2), counts (N,), switch km (N,), pass km (N,), min edge
+      km, role codes (3,), guard rule, guard mode, band km, hysteresis km);
+      ``aopt``: (evasion enabled, threat radius km, threat test, horizon s, multi mode,
+      multi factor, H1 margin rad, H2 switch rad, H3 lookahead, avoid all known).
+
+    Returns:
+        (B,) int64: steps played in this call by each episode.
+    """
+    dt, t_max, time_tol, steps, region, center, radius, r_c, ends_on_breach = game[:9]
+    boundary, d_mode, coast_s, a_mode, velocity, share = game[9:]
+    d_speed, d_turn, d_range, d_half, a_speed, a_turn, a_range, a_half = teams
+    d_pos, d_heading, d_active, a_pos, a_heading, a_active, time_s, done, outcome = state
+    tracked, trk_pos = tracks[0], tracks[1]
+    waypoints, counts, switch_km, pass_km, min_edge_km = dopt[:5]
+    role_codes, guard_rule, guard_mode, band_km, hysteresis_km = dopt[5:]
+    evade, threat_radius, threat_test, horizon_s, multi_mode, multi_factor = aopt[:6]
+    clear_margin, side_switch, lookahead, avoid_all_known = aopt[6:]
+    wp_index, wp_direction, engaged_mem, was_done = dmem[0], dmem[1], dmem[2], dmem[3]
+    hunter_of, guard_of, started, fixed_guard = dmem[4], dmem[5], dmem[6], dmem[7]
+    role, target, cell_area, area_steps, area_growth = dmem[8:]
+    side, threats, case, dplus, dminus, desired_a = amem[:6]
+    steps_1, steps_2, steps_3, first_evasion_s = amem[6:]
+    by_d, by_a = seen
+    B, N = d_heading.shape
+    M = a_heading.shape[1]
+    K = region.shape[0]
+    # per-episode scratch rows
+    wish_d = np.empty((B, N))
+    desired_d = np.empty((B, N))
+    heading_d = np.empty((B, N))
+    cells = np.empty((B, M, K + N + M, 2))
+    cell_counts = np.empty((B, M), np.int64)
+    edge_mid = np.empty((B, M, N, 2))
+    edge_len = np.empty((B, M, N))
+    area = np.empty((B, M))
+    critical = np.empty((B, M, 2))
+    gens = np.empty((B, N + M, 2))
+    gen_active = np.empty((B, N + M), np.bool_)
+    bufs = np.empty((B, 2, K + N + M, 2))
+    dist = np.empty((B, N + M))
+    behaviour = np.empty((B, N), np.int64)
+    free = np.empty((B, N), np.bool_)
+    clearance = np.empty((B, M))
+    order = np.zeros((B, M), np.int64)
+    tables = np.empty((B, M, N, TABLE_COLS))
+    wish_a = np.empty((B, M))
+    new_threats = np.empty((B, M, N), np.bool_)
+    d_pos1 = np.empty_like(d_pos)
+    d_heading1 = np.empty_like(d_heading)
+    a_pos1 = np.empty_like(a_pos)
+    a_heading1 = np.empty_like(a_heading)
+    d_pos2 = np.empty_like(d_pos)
+    d_heading2 = np.empty_like(d_heading)
+    a_pos2 = np.empty_like(a_pos)
+    a_heading2 = np.empty_like(a_heading)
+    active2 = np.empty_like(a_active)
+    time2 = np.empty_like(time_s)
+    done2 = np.empty_like(done)
+    outcome2 = np.empty_like(outcome)
+    ev_scratch = np.empty((B, 3, M))
+    ev_hit = np.empty((B, M), np.bool_)
+    ev_who = np.empty((B, M), np.int64)
+    played = np.zeros(B, np.int64)
+    for pb in prange(B):
+        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
+        for step in range(first_step, stop_step):
+            by_d[b] = False  # an ended episode senses nothing (the loop's zeros)
+            by_a[b] = False
+            if done[b]:
+                break
+            # 1. sense (sensing.sense)
+            fan_detect_episode(
+                b, d_pos, d_heading, d_active, d_range, d_half, a_pos, a_active, by_d
+            )
+            fan_detect_episode(
+                b, a_pos, a_heading, a_active, a_range, a_half, d_pos, d_active, by_a
+            )
+            defender_tracks_episode(
+                b, by_d, a_pos, a_heading, a_active, a_speed, d_pos, time_s, d_mode, coast_s,
+                dt, *tracks,
+            )  # fmt: skip
+            attacker_memory_episode(
+                b, by_a, d_pos, d_heading, d_speed, a_pos, time_s, a_mode, velocity, share,
+                *know,
+            )  # fmt: skip
+            # 2. defenders (VoronoiDefense.act): search where no attacker is tracked
+            engaged = engaged_episode(b, tracked, False)
+            for i in range(N):
+                wish_d[b, i] = d_heading[b, i]
+            if not engaged:
+                search_episode(
+                    b, d_pos, d_heading, d_active, waypoints, counts, switch_km, pass_km,
+                    engaged_mem[b], wp_index, wp_direction, wish_d,
+                )  # fmt: skip
+            else:
+                cells_episode(
+                    b, trk_pos, tracked, d_pos, d_active, region, center, min_edge_km, cells,
+                    cell_counts, edge_mid, edge_len, area, critical, gens[b], gen_active[b],
+                    bufs[b], dist[b],
+                )  # fmt: skip
+            defense_episode(
+                b, d_pos, d_heading, d_active, trk_pos, tracked, tracks[5], edge_mid,
+                edge_len, critical, center, radius, role_codes, guard_rule, guard_mode,
+                band_km, hysteresis_km, hunter_of, guard_of, started, fixed_guard, desired_d,
+                role, target, behaviour[b], free[b], clearance[b], order[b],
+            )  # fmt: skip
+            combine_episode(
+                b, engaged, tracked, desired_d, wish_d, area, cell_area, area_steps,
+                area_growth, heading_d, cell_area,
+            )  # fmt: skip
+            engaged_mem[b] = engaged
+            was_done[b] = False
+            # 3. attackers (VOEvasionAttacker.act)
+            if evade:
+                vo_episode(
+                    b, a_pos, a_heading, a_speed, a_active, know[1], know[2], d_speed,
+                    know[0], center, threat_radius, a_turn, threat_test, horizon_s,
+                    multi_mode, multi_factor, clear_margin, side_switch, lookahead,
+                    avoid_all_known, side, threats, tables[b], wish_a, case, new_threats,
+                    dplus, dminus, side,
+                )  # fmt: skip
+                threats[b] = new_threats[b]
+                count_threats_episode(
+                    b, threats, time_s[b], steps_1, steps_2, steps_3, first_evasion_s
+                )
+            else:
+                for j in range(M):  # (kernels.geom.bearing_to_batch)
+                    dy, dx = center[1] - a_pos[b, j, 1], center[0] - a_pos[b, j, 0]
+                    wish_a[b, j] = math.atan2(dy, dx)
+            for j in range(M):
+                desired_a[b, j] = wish_a[b, j]
+            # 4. move (sim.move_teams)
+            d_pos1[b] = d_pos[b]
+            d_heading1[b] = d_heading[b]
+            a_pos1[b] = a_pos[b]
+            a_heading1[b] = a_heading[b]
+            move_episode(
+                b, d_pos, d_heading, d_active, heading_d, d_speed, d_turn, dt, region,
+                boundary, d_pos1, d_heading1,
+            )  # fmt: skip
+            move_episode(
+                b, a_pos, a_heading, a_active, wish_a, a_speed, a_turn, dt, region, boundary,
+                a_pos1, a_heading1,
+            )  # fmt: skip
+            # 5. events (events.resolve_step), then the state at t + dt
+            active2[b] = a_active[b]
+            outcome2[b] = outcome[b]
+            resolve_episode(
+                b, dt, t_max, time_tol, step + 1 >= steps, time_s, done, a_pos, a_heading,
+                a_active, a_pos1, a_heading1, d_pos, d_heading, d_active, d_pos1, d_heading1,
+                by_d, r_c, center, radius, ends_on_breach, *log, d_pos2, d_heading2, a_pos2,
+                a_heading2, active2, time2, done2, outcome2, ev_scratch[b], ev_hit[b],
+                ev_who[b],
+            )  # fmt: skip
+            d_pos[b] = d_pos2[b]
+            d_heading[b] = d_heading2[b]
+            a_pos[b] = a_pos2[b]
+            a_heading[b] = a_heading2[b]
+            a_active[b] = active2[b]
+            time_s[b] = time2[b]
+            done[b] = done2[b]
+            outcome[b] = outcome2[b]
+            played[b] += 1
+    return played

@@ -1,0 +1,127 @@
+"""The fused kernel (``kernels.rollout.play_batch``) against the Python loop, bit for bit.
+
+For each configuration the same episodes are simulated with ``fuse=True`` and ``fuse=False``:
+every table must be identical, and so must every recorded array over each episode's own
+steps (the loop goes on computing an ended episode's strategy records one more step; those
+rows are not part of any result). Run with progress windows and with recording, since each
+changes how the kernel is called.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from uavintercept import fused
+from uavintercept.api import simulate
+from uavintercept.scenario import load_scenario
+from uavintercept.strategies import build_strategy
+from uavintercept.trajectory import STATE_KEYS
+
+CONFIGS = {
+    "study": ("seed-montecarlo", {}),
+    "evasion off": ("seed-montecarlo", {"evasion.enabled": False}),
+    "pierson": ("seed-montecarlo", {"defenders.strategy": "pierson"}),
+    "area reduction, union rule": (
+        "seed-montecarlo",
+        {"defenders.strategy": "area-reduction", "evasion.multi_threat": "union"},
+    ),
+    "line test, H1-H3, horizon, avoid all": (
+        "seed-montecarlo",
+        {
+            "evasion.threat_test": "line",
+            "evasion.clear_margin_deg": 3.0,
+            "evasion.side_switch_deg": 10.0,
+            "evasion.lookahead": True,
+            "evasion.horizon_s": 300.0,
+            "evasion.avoid_all_known": True,
+        },
+    ),
+    "track loss, last seen, finite differences, forbid, random phase": (
+        "seed-montecarlo",
+        {
+            "tracking.defenders": "track_loss",
+            "tracking.attacker_memory": "last_seen",
+            "tracking.velocity": "finite_difference",
+            "motion.boundary": "forbid",
+            "search.randomize_phase": True,
+        },
+    ),
+    "three attackers, breaches do not end play, face owner, switching": (
+        "seed-montecarlo",
+        {
+            "attackers.count": 3,
+            "protected_area.ends_episode": False,
+            "defense.guard_rule": "critical_face_owner",
+            "defense.guard_mode": "switching",
+        },
+    ),
+    "fig8, short time limit": ("seed-fig8", {"t_max_s": 400.0}),
+}
+
+
+def _run(scenario, fuse: bool, progress: bool):
+    calls = []
+    return simulate(
+        scenario,
+        episodes=14,
+        record=[0, 6, 13],
+        batch_size=5,
+        fuse=fuse,
+        on_step=(lambda done, total: calls.append(done)) if progress else None,
+    )
+
+
+@pytest.mark.parametrize("name", list(CONFIGS))
+def test_fused_kernel_equals_the_loop(name):
+    preset, changes = CONFIGS[name]
+    scenario = load_scenario(preset).replace(**changes) if changes else load_scenario(preset)
+    d = build_strategy(scenario.defenders.strategy, "defenders", scenario)
+    a = build_strategy(scenario.attackers.strategy, "attackers", scenario)
+    assert fused.supports(d, a)
+    loop = _run(scenario, fuse=False, progress=False)
+    for progress in (False, True):
+        fast = _run(scenario, fuse=True, progress=progress)
+        for table in ("episodes", "attackers", "detections"):
+            pd.testing.assert_frame_equal(getattr(fast, table), getattr(loop, table))
+        _assert_same_recordings(fast.trajectories, loop.trajectories)
+
+
+def _assert_same_recordings(fast, loop) -> None:
+    assert fast.episodes.tolist() == loop.episodes.tolist()
+    assert fast.data.keys() == loop.data.keys()
+    for e, episode in enumerate(loop.episodes):
+        steps = loop.steps(episode)  # rows up to the first ended state
+        assert fast.steps(episode) == steps
+        for key, values in loop.data.items():
+            rows = steps if key in STATE_KEYS else steps - 1
+            np.testing.assert_array_equal(fast[key][:rows, e], values[:rows, e], err_msg=key)
+
+
+def test_pairings_without_a_fused_kernel_play_the_loop(montecarlo):
+    for defenders, attacker in (("pure-pursuit", "vo-evasion"), ("voronoi-defense", "direct")):
+        s = montecarlo.replace(**{"defenders.strategy": defenders, "attackers.strategy": attacker})
+        d = build_strategy(defenders, "defenders", s)
+        a = build_strategy(attacker, "attackers", s)
+        assert not fused.supports(d, a)
+        fast = simulate(s, episodes=3, record=0)
+        loop = simulate(s, episodes=3, record=0, fuse=False)
+        pd.testing.assert_frame_equal(fast.episodes, loop.episodes)
+
+
+def test_the_fused_path_leaves_the_start_state_alone(montecarlo):
+    """The kernel updates its state in place: on a copy, never on the caller's arrays."""
+    from uavintercept import sim
+    from uavintercept.initial import initial_state
+    from uavintercept.params import GameParams
+
+    params = GameParams.from_scenario(montecarlo)
+    d = build_strategy("voronoi-defense", "defenders", montecarlo)
+    a = build_strategy("vo-evasion", "attackers", montecarlo)
+    state, rngs = initial_state(params, np.arange(4), 4, montecarlo.seed)
+    before = [x.copy() for x in (state.defenders.pos, state.attackers.pos, state.time_s)]
+    out = sim.rollout(params, d, a, state, rngs)
+    assert out.final.done.all()
+    for x, y in zip(before, (state.defenders.pos, state.attackers.pos, state.time_s), strict=True):
+        np.testing.assert_array_equal(x, y)
