@@ -8,13 +8,16 @@ loop; ``simulate(..., fused=False)`` forces the loop (for tests and benchmarks).
 
 A recorder needs the state of every step, so with one the kernel is called one step at a
 time; with a progress callback it is called for windows of ``PROGRESS_WINDOW`` steps;
-otherwise once for the whole batch.
+otherwise once for the whole batch. Threads take one episode at a time (Numba's parallel
+chunk size 1), so that long and short episodes balance; for a single step, where each
+episode is a sliver of work, the default even split is kept.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 
+import numba
 import numpy as np
 
 from uavintercept import sensing
@@ -88,7 +91,8 @@ def play(
     while step < params.steps and not state.done.all():
         stop = min(step + window, params.steps)
         before = _copy(state) if recorder is not None else None
-        play_batch(step, stop, *groups)
+        with numba.parallel_chunksize(1 if window > 1 else 0):  # see module docstring
+            play_batch(step, stop, *groups)
         if recorder is not None:  # the state at t, with what both sides sensed and decided
             recorder.record(before, det, tracks, knowledge, mem_d, mem_a)
         step = stop

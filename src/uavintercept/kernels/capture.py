@@ -200,6 +200,7 @@ def resolve_events_batch(
     new_outcome = outcome.copy()
     scratch = np.empty((3, M))
     hit = np.empty(M, np.bool_)
+    was_active = np.empty(M, np.bool_)
     whos = np.empty(M, np.int64)
     for b in range(B):
         resolve_episode(
@@ -208,7 +209,7 @@ def resolve_events_batch(
             def_heading1, seen_by_defenders, capture_radius, center, area_radius,
             ends_on_breach, log_outcome, log_end_s, log_capturer, log_breach_s,
             log_min_clearance, log_in_fan_s, d_pos, d_heading, a_pos, a_heading, active,
-            new_time, new_done, new_outcome, scratch, hit, whos,
+            new_time, new_done, new_outcome, scratch, hit, was_active, whos,
         )  # fmt: skip
     return d_pos, d_heading, a_pos, a_heading, active, new_time, new_done, new_outcome
 
@@ -219,16 +220,20 @@ def resolve_episode(
     att_pos1, att_heading1, def_pos0, def_heading0, def_active, def_pos1, def_heading1,
     seen_by_defenders, capture_radius, center, area_radius, ends_on_breach, log_outcome,
     log_end_s, log_capturer, log_breach_s, log_min_clearance, log_in_fan_s, d_pos, d_heading,
-    a_pos, a_heading, active, new_time, new_done, new_outcome, scratch, hit, whos,
+    a_pos, a_heading, active, new_time, new_done, new_outcome, scratch, hit, was_active, whos,
 ) -> None:  # fmt: skip
     """Row ``b`` of :func:`resolve_events_batch`, written into the outputs ``d_pos`` ..
-    ``new_outcome`` (which must not be the inputs; ``active`` starts as a copy of
-    ``att_active[b]``, ``new_outcome[b]`` as ``outcome[b]``). Scratch: ``scratch`` (3, M)
-    float64, ``hit`` (M,) bool, ``whos`` (M,) int64.
+    ``new_outcome``, which may be the inputs themselves (``d_pos`` the array of
+    ``def_pos0``, ``active`` that of ``att_active`` ...: every input entry is read before its
+    output entry is written); separate outputs must hold the inputs' row ``b`` of
+    ``att_active`` and ``outcome`` on entry. Scratch: ``scratch`` (3, M) float64, ``hit`` and
+    ``was_active`` (M,) bool, ``whos`` (M,) int64.
     """
     M = att_active.shape[1]
     N = def_active.shape[1]
     event, caps, breaches = scratch[0], scratch[1], scratch[2]
+    for j in range(M):
+        was_active[j] = att_active[b, j]  # (att_active may be the output ``active``)
     running = not done[b]
     t = time_s[b]
     episode_breach = False
@@ -238,7 +243,7 @@ def resolve_episode(
         caps[j] = math.inf
         whos[j] = -1
         breaches[j] = math.inf
-        if running and att_active[b, j]:
+        if running and was_active[j]:
             caps[j], whos[j], breaches[j] = attacker_events(
                 b, j, att_pos0, att_pos1, def_pos0, def_pos1, def_active, capture_radius,
                 center, area_radius,
@@ -286,12 +291,12 @@ def resolve_episode(
         for i in range(N):
             in_fan = in_fan or seen_by_defenders[b, i, j]
         s = event[j] if hit[j] else played  # j's part of the step
-        if in_fan and att_active[b, j]:
+        if in_fan and was_active[j]:
             log_in_fan_s[b, j] += s * dt
         for k in range(2):
             p0 = att_pos0[b, j, k]
             a_pos[b, j, k] = p0 + s * (att_pos1[b, j, k] - p0) if running else p0
-        if att_active[b, j]:
+        if was_active[j]:
             dx = a_pos[b, j, 0] - center[0]
             dy = a_pos[b, j, 1] - center[1]
             c = math.sqrt(dx * dx + dy * dy) - area_radius

@@ -86,7 +86,7 @@ def play_batch(
     B, N = d_heading.shape
     M = a_heading.shape[1]
     K = region.shape[0]
-    # per-episode scratch rows
+    # per-step outputs, one row per episode (the functions take batch arrays and a row)
     wish_d = np.empty((B, N))
     desired_d = np.empty((B, N))
     heading_d = np.empty((B, N))
@@ -96,38 +96,34 @@ def play_batch(
     edge_len = np.empty((B, M, N))
     area = np.empty((B, M))
     critical = np.empty((B, M, 2))
-    gens = np.empty((B, N + M, 2))
-    gen_active = np.empty((B, N + M), np.bool_)
-    bufs = np.empty((B, 2, K + N + M, 2))
-    dist = np.empty((B, N + M))
-    behaviour = np.empty((B, N), np.int64)
-    free = np.empty((B, N), np.bool_)
-    clearance = np.empty((B, M))
-    order = np.zeros((B, M), np.int64)
-    tables = np.empty((B, M, N, TABLE_COLS))
     wish_a = np.empty((B, M))
     new_threats = np.empty((B, M, N), np.bool_)
     d_pos1 = np.empty_like(d_pos)
     d_heading1 = np.empty_like(d_heading)
     a_pos1 = np.empty_like(a_pos)
     a_heading1 = np.empty_like(a_heading)
-    d_pos2 = np.empty_like(d_pos)
-    d_heading2 = np.empty_like(d_heading)
-    a_pos2 = np.empty_like(a_pos)
-    a_heading2 = np.empty_like(a_heading)
-    active2 = np.empty_like(a_active)
-    time2 = np.empty_like(time_s)
-    done2 = np.empty_like(done)
-    outcome2 = np.empty_like(outcome)
-    ev_scratch = np.empty((B, 3, M))
-    ev_hit = np.empty((B, M), np.bool_)
-    ev_who = np.empty((B, M), np.int64)
     played = np.zeros(B, np.int64)
     for pb in prange(B):
         b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
+        # the episode's own scratch, allocated once
+        gens = np.empty((N + M, 2))
+        gen_active = np.empty(N + M, np.bool_)
+        bufs = np.empty((2, K + N + M, 2))
+        dist = np.empty(N + M)
+        behaviour = np.empty(N, np.int64)
+        free = np.empty(N, np.bool_)
+        clearance = np.empty(M)
+        order = np.zeros(M, np.int64)
+        table = np.empty((M, N, TABLE_COLS))
+        ev_scratch = np.empty((3, M))
+        ev_hit = np.empty(M, np.bool_)
+        ev_was_active = np.empty(M, np.bool_)
+        ev_who = np.empty(M, np.int64)
         for step in range(first_step, stop_step):
-            by_d[b] = False  # an ended episode senses nothing (the loop's zeros)
-            by_a[b] = False
+            for i in range(N):  # an ended episode senses nothing (the loop's zeros)
+                for j in range(M):
+                    by_d[b, i, j] = False
+                    by_a[b, j, i] = False
             if done[b]:
                 break
             # 1. sense (sensing.sense)
@@ -157,14 +153,14 @@ def play_batch(
             else:
                 cells_episode(
                     b, trk_pos, tracked, d_pos, d_active, region, center, min_edge_km, cells,
-                    cell_counts, edge_mid, edge_len, area, critical, gens[b], gen_active[b],
-                    bufs[b], dist[b],
+                    cell_counts, edge_mid, edge_len, area, critical, gens, gen_active, bufs,
+                    dist,
                 )  # fmt: skip
             defense_episode(
                 b, d_pos, d_heading, d_active, trk_pos, tracked, tracks[5], edge_mid,
                 edge_len, critical, center, radius, role_codes, guard_rule, guard_mode,
                 band_km, hysteresis_km, hunter_of, guard_of, started, fixed_guard, desired_d,
-                role, target, behaviour[b], free[b], clearance[b], order[b],
+                role, target, behaviour, free, clearance, order,
             )  # fmt: skip
             combine_episode(
                 b, engaged, tracked, desired_d, wish_d, area, cell_area, area_steps,
@@ -178,10 +174,12 @@ def play_batch(
                     b, a_pos, a_heading, a_speed, a_active, know[1], know[2], d_speed,
                     know[0], center, threat_radius, a_turn, threat_test, horizon_s,
                     multi_mode, multi_factor, clear_margin, side_switch, lookahead,
-                    avoid_all_known, side, threats, tables[b], wish_a, case, new_threats,
+                    avoid_all_known, side, threats, table, wish_a, case, new_threats,
                     dplus, dminus, side,
                 )  # fmt: skip
-                threats[b] = new_threats[b]
+                for j in range(M):
+                    for i in range(N):
+                        threats[b, j, i] = new_threats[b, j, i]
                 count_threats_episode(
                     b, threats, time_s[b], steps_1, steps_2, steps_3, first_evasion_s
                 )
@@ -191,11 +189,13 @@ def play_batch(
                     wish_a[b, j] = math.atan2(dy, dx)
             for j in range(M):
                 desired_a[b, j] = wish_a[b, j]
-            # 4. move (sim.move_teams)
-            d_pos1[b] = d_pos[b]
-            d_heading1[b] = d_heading[b]
-            a_pos1[b] = a_pos[b]
-            a_heading1[b] = a_heading[b]
+            # 4. move (sim.move_teams): inactive agents stay where they are
+            for i in range(N):
+                d_pos1[b, i, 0], d_pos1[b, i, 1] = d_pos[b, i, 0], d_pos[b, i, 1]
+                d_heading1[b, i] = d_heading[b, i]
+            for j in range(M):
+                a_pos1[b, j, 0], a_pos1[b, j, 1] = a_pos[b, j, 0], a_pos[b, j, 1]
+                a_heading1[b, j] = a_heading[b, j]
             move_episode(
                 b, d_pos, d_heading, d_active, heading_d, d_speed, d_turn, dt, region,
                 boundary, d_pos1, d_heading1,
@@ -204,23 +204,13 @@ def play_batch(
                 b, a_pos, a_heading, a_active, wish_a, a_speed, a_turn, dt, region, boundary,
                 a_pos1, a_heading1,
             )  # fmt: skip
-            # 5. events (events.resolve_step), then the state at t + dt
-            active2[b] = a_active[b]
-            outcome2[b] = outcome[b]
+            # 5. events (events.resolve_step): the state at t + dt, written in place
             resolve_episode(
                 b, dt, t_max, time_tol, step + 1 >= steps, time_s, done, a_pos, a_heading,
                 a_active, a_pos1, a_heading1, d_pos, d_heading, d_active, d_pos1, d_heading1,
-                by_d, r_c, center, radius, ends_on_breach, *log, d_pos2, d_heading2, a_pos2,
-                a_heading2, active2, time2, done2, outcome2, ev_scratch[b], ev_hit[b],
-                ev_who[b],
+                by_d, r_c, center, radius, ends_on_breach, *log, d_pos, d_heading, a_pos,
+                a_heading, a_active, time_s, done, outcome, ev_scratch, ev_hit, ev_was_active,
+                ev_who,
             )  # fmt: skip
-            d_pos[b] = d_pos2[b]
-            d_heading[b] = d_heading2[b]
-            a_pos[b] = a_pos2[b]
-            a_heading[b] = a_heading2[b]
-            a_active[b] = active2[b]
-            time_s[b] = time2[b]
-            done[b] = done2[b]
-            outcome[b] = outcome2[b]
             played[b] += 1
     return played

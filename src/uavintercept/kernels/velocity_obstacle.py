@@ -51,6 +51,7 @@ from uavintercept.kernels.vo_geometry import (
     THREAT_LINE,
     THREAT_RAY,
     defender_table,
+    fill_phi,
     threat,
 )
 from uavintercept.kernels.vo_threats import (
@@ -238,6 +239,7 @@ def _decide(
             prev_threats, goal_x, goal_y, max_turn_step_rad, lookahead,
         )  # fmt: skip
         return goal, NO_THREAT, np.nan, np.nan, prev_side
+    fill_phi(table, known)  # the escape needs the lines of sight
     case = ONE_THREAT if n_threats == 1 else TWO_THREATS
     only = -1
     if n_threats >= 3:

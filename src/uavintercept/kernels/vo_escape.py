@@ -256,11 +256,11 @@ def nearest_safe_extent(
     test's two cones, SPEC 1.4); with the known set K it is ``avoid_all_known`` (1(c)-13).
     ``table`` is the ``defender_table`` of the members.
     """
-    best = np.inf
     if start_rad <= math.pi and safe_for_all(
         table, heading + direction * start_rad, speed, members, only, threat_test, horizon_s
     ):
-        best = start_rad
+        return start_rad  # no candidate e can satisfy start <= e < start
+    best = np.inf
     for k in range(members.shape[0]):
         if not members[k] or (only >= 0 and k != only) or table[k, T_DIST] < EPS_D_KM:
             continue

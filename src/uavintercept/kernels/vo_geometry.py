@@ -146,21 +146,34 @@ def defender_table(
     """Fill rows ``members`` of ``table`` (N, TABLE_COLS) with the T_* terms (SPEC 1.1).
 
     The same operations as :func:`clearance_rad` and :func:`los_angles`, so a clearance from
-    the table (:func:`clearance_row`) is bit-identical to ``clearance_rad``.
+    the table (:func:`clearance_row`) is bit-identical to ``clearance_rad``. phi_i is only
+    needed for the escape (tangent candidates): it is left NaN here and filled by
+    :func:`fill_phi` for the rows that need it.
     """
     for i in range(def_heading.shape[0]):
         if not members[i]:
             continue
-        phi, gamma, dist_km = los_angles(ax, ay, def_xy[i, 0], def_xy[i, 1], threat_radius_km)
-        table[i, T_PX] = def_xy[i, 0] - ax
-        table[i, T_PY] = def_xy[i, 1] - ay
+        px = def_xy[i, 0] - ax
+        py = def_xy[i, 1] - ay
+        dist_km = math.hypot(px, py)  # los_angles without its atan2
+        gamma = HALF_PI if dist_km <= threat_radius_km else math.asin(threat_radius_km / dist_km)
+        table[i, T_PX] = px
+        table[i, T_PY] = py
         table[i, T_DVX] = def_speed[i] * math.cos(def_heading[i])
         table[i, T_DVY] = def_speed[i] * math.sin(def_heading[i])
-        table[i, T_PHI] = phi
+        table[i, T_PHI] = np.nan
         table[i, T_GAMMA] = gamma
         table[i, T_DIST] = dist_km
         table[i, T_RHO] = def_speed[i] / speed_km_s
         table[i, T_HEADING] = def_heading[i]
+
+
+@njit(cache=True)
+def fill_phi(table: np.ndarray, members: np.ndarray) -> None:
+    """phi_i = atan2(p_y, p_x) of rows ``members`` of a ``defender_table`` (as ``los_angles``)."""
+    for i in range(members.shape[0]):
+        if members[i]:
+            table[i, T_PHI] = math.atan2(table[i, T_PY], table[i, T_PX])
 
 
 @njit(cache=True)

@@ -12,7 +12,16 @@ import numpy as np
 from numba import njit
 
 from uavintercept.kernels.geom import wrap_angle
-from uavintercept.kernels.vo_geometry import TABLE_COLS, clearance_row, defender_table
+from uavintercept.kernels.vo_geometry import (
+    T_DVX,
+    T_DVY,
+    T_PX,
+    T_PY,
+    TABLE_COLS,
+    THREAT_RAY,
+    clearance_row,
+    defender_table,
+)
 
 DIST_TIE_TOL_KM = 1e-9  # nearest / farthest-pair ties: lowest index wins
 
@@ -60,12 +69,24 @@ def threat_mask_table(
     count = 0
     for i in range(known.shape[0]):
         extra = clear_margin_rad if prev_threats[i] else 0.0  # H1 hysteresis, 1(c)-6
-        out[i] = known[i] and clearance_row(
-            vx, vy, speed, table, i, threat_test, horizon_s
-        ) < extra  # fmt: skip
+        out[i] = False
+        if not known[i] or (
+            threat_test == THREAT_RAY and extra <= 0.0 and _opening(vx, vy, table, i)
+        ):
+            continue
+        out[i] = clearance_row(vx, vy, speed, table, i, threat_test, horizon_s) < extra
         if out[i]:
             count += 1
     return count
+
+
+@njit(cache=True)
+def _opening(vx: float, vy: float, table: np.ndarray, i: int) -> bool:
+    """u_r . p < 0: under the ray test the clearance is then >= 0 (alpha >= pi/2 >= gamma,
+    or one of the no-threat cases), so defender i is no threat; the full test is skipped."""
+    urx = vx - table[i, T_DVX]
+    ury = vy - table[i, T_DVY]
+    return urx * table[i, T_PX] + ury * table[i, T_PY] < 0.0
 
 
 @njit(cache=True)

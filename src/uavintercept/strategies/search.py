@@ -18,6 +18,9 @@ ANCHOR_SNAP_KM = 0.01  # an anchor this close to the search boundary counts as o
 AREA_RTOL = 1e-6  # given piece areas must add up to the search region's area to this
 MAX_TRACKS = 2000  # a swath this narrow is a configuration mistake, not a search plan
 PASS_TURN_DIAMETERS = 2.0  # a waypoint behind the defender within this many turn radii is passed
+PLAN_CACHE_SIZE = 8
+_NOT_IN_PLAN = {"name", "seed", "evasion", "experiment"}  # scenario parts a plan never reads
+_PLANS: dict[str, SearchPlan] = {}  # scenario JSON -> plan, least recently used first
 
 
 @dataclass(frozen=True)
@@ -44,13 +47,25 @@ class SearchPlan:
 
     @classmethod
     def from_scenario(cls, s: Scenario) -> SearchPlan:
-        """Divide the search region and lay the sweeps; raise ScenarioError naming the field."""
-        try:
-            return cls._build(s)
-        except ValueError as err:
-            if isinstance(err, ScenarioError):
-                raise
-            raise ScenarioError(f"{s.name}: search: {err}") from None
+        """Divide the search region and lay the sweeps; raise ScenarioError naming the field.
+
+        Plans are kept per scenario (the last ``PLAN_CACHE_SIZE``): a chunked experiment
+        builds the same plan for every chunk and both arms. The arrays are shared; nothing
+        writes to them.
+        """
+        key = s.model_dump_json(exclude=_NOT_IN_PLAN)
+        plan = _PLANS.pop(key, None)
+        if plan is None:
+            try:
+                plan = cls._build(s)
+            except ValueError as err:
+                if isinstance(err, ScenarioError):
+                    raise
+                raise ScenarioError(f"{s.name}: search: {err}") from None
+        _PLANS[key] = plan  # most recent last
+        while len(_PLANS) > PLAN_CACHE_SIZE:
+            _PLANS.pop(next(iter(_PLANS)))
+        return plan
 
     @classmethod
     def _build(cls, s: Scenario) -> SearchPlan:
