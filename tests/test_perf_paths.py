@@ -26,8 +26,13 @@ from uavintercept.kernels import engagement as ke
 from uavintercept.kernels import velocity_obstacle as vo
 from uavintercept.kernels import vo_batch as vb
 from uavintercept.kernels.capture import step_events_batch
-from uavintercept.kernels.sort import argsort_into
-from uavintercept.kernels.vo_escape import FALLBACK_SAMPLES, FALLBACK_TIE_TOL_RAD, fallback_delta
+from uavintercept.kernels.sort import SORT_STACK, argsort_into
+from uavintercept.kernels.vo_escape import (
+    FALLBACK_SAMPLES,
+    FALLBACK_TIE_TOL_RAD,
+    fallback_delta,
+    work_array,
+)
 from uavintercept.kernels.vo_geometry import TABLE_COLS, clearance_row, defender_table
 from uavintercept.params import GameParams
 from uavintercept.scenario import load_scenario
@@ -306,7 +311,9 @@ def test_fallback_shortcuts_are_exact(rho, threat_test):
         defender_table(ax, ay, speed, xy, dh, np.full(n, rho * speed), members, 5.0, table)
         for horizon in (np.inf, 40.0):
             only = -1 if trial % 4 else int(rng.integers(0, n))
-            got = fallback_delta(table, heading, speed, threat_test, horizon, members, only)
+            got = fallback_delta(
+                table, heading, speed, threat_test, horizon, members, only, work_array(n)
+            )
             want = plain_fallback(table, heading, speed, threat_test, horizon, members, only)
             assert got == want and math.copysign(1, got) == math.copysign(1, want)
 
@@ -326,7 +333,7 @@ def test_argsort_port_equals_numba_argsort():
         if trial % 7 == 0 and n:
             a[rng.integers(0, n, max(1, n // 4))] = np.inf
         order = np.empty(n, np.int64)
-        argsort_into(a, order)
+        argsort_into(a, order, np.full((2, SORT_STACK), -7, np.int64))
         assert np.array_equal(order, numba_argsort(a))
 
 

@@ -44,7 +44,7 @@ def first_contact(r0x: float, r0y: float, drx: float, dry: float, radius: float)
     return s if s <= 1.0 else math.inf
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def attacker_events(
     b: int,
     j: int,
@@ -214,7 +214,7 @@ def resolve_events_batch(
     return d_pos, d_heading, a_pos, a_heading, active, new_time, new_done, new_outcome
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def resolve_episode(
     b, dt, t_max, time_tol, last_step, time_s, done, att_pos0, att_heading0, att_active,
     att_pos1, att_heading1, def_pos0, def_heading0, def_active, def_pos1, def_heading1,

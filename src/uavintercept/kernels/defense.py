@@ -14,7 +14,7 @@ from numba import njit, prange
 
 from uavintercept.kernels.capture import PRANGE_ONLY
 from uavintercept.kernels.polygon import clip_segment_to_disk
-from uavintercept.kernels.sort import argsort_into
+from uavintercept.kernels.sort import SORT_STACK, argsort_into
 
 # behaviours (options.Role)
 AR = 0
@@ -238,6 +238,7 @@ def defense_batch(
     frees = np.empty((B, N), np.bool_)
     clearances = np.empty((B, M))
     orders = np.zeros((B, M), np.int64)
+    stacks = np.empty((B, 2, SORT_STACK), np.int64)
     for pb in prange(B):
         b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
         if frozen[b]:
@@ -249,23 +250,23 @@ def defense_batch(
                 b, def_pos, def_heading, def_active, tgt_pos, tracked, first_detector,
                 edge_mid, edge_len, critical, center, radius, roles, guard_rule, guard_mode,
                 band_km, hysteresis_km, hunter_of, guard_of, started, fixed_guard, desired,
-                role, target, behaviours[b], frees[b], clearances[b], orders[b],
+                role, target, behaviours[b], frees[b], clearances[b], orders[b], stacks[b],
             )  # fmt: skip
     return desired, role, target
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def defense_episode(
     b, def_pos, def_heading, def_active, tgt_pos, tracked, first_detector, edge_mid,
     edge_len, critical, center, radius, roles, guard_rule, guard_mode, band_km,
     hysteresis_km, hunter_of, guard_of, started, fixed_guard, desired, role, target,
-    behaviour, free, clearance, order,
+    behaviour, free, clearance, order, sort_stack,
 ) -> None:  # fmt: skip
     """Row ``b`` of :func:`defense_batch` (an episode not frozen), written in place.
 
     ``desired[b]``, ``role[b]`` and ``target[b]`` are reset first (heading, CODE_SEARCH, -1).
     Scratch: ``behaviour`` (N,) int64, ``free`` (N,) bool, ``clearance`` (M,), ``order``
-    (M,) int64.
+    (M,) int64, ``sort_stack`` (2, SORT_STACK) int64.
     """
     N = def_heading.shape[1]
     M = tracked.shape[1]
@@ -292,7 +293,7 @@ def defense_episode(
         clearance[j] = np.inf
         if tracked[b, j]:
             clearance[j] = _dist(critical[b, j, 0], critical[b, j, 1], center[0], center[1])
-    argsort_into(clearance, order)
+    argsort_into(clearance, order, sort_stack)
     for j in order:  # guards, most threatened attacker first
         if not tracked[b, j]:
             guard_of[b, j] = -1

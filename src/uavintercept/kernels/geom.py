@@ -42,7 +42,7 @@ def polygon_signed_area(verts: np.ndarray, n: int) -> float:
     """Signed area (km^2) of the first ``n`` vertices of ``verts`` (positive when CCW)."""
     s = 0.0
     for k in range(n):
-        j = (k + 1) % n
+        j = k + 1 if k + 1 < n else 0  # (k + 1) % n without a division
         s += verts[k, 0] * verts[j, 1] - verts[j, 0] * verts[k, 1]
     return 0.5 * s
 
@@ -55,7 +55,7 @@ def point_in_convex(px: float, py: float, verts: np.ndarray, tol: float) -> bool
     """
     n = verts.shape[0]
     for k in range(n):
-        j = (k + 1) % n
+        j = k + 1 if k + 1 < n else 0  # (k + 1) % n without a division
         ex = verts[j, 0] - verts[k, 0]
         ey = verts[j, 1] - verts[k, 1]
         length = math.hypot(ex, ey)
@@ -90,7 +90,7 @@ def closest_point_on_boundary(px: float, py: float, verts: np.ndarray) -> tuple[
     bx = verts[0, 0]
     by = verts[0, 1]
     for k in range(n):
-        j = (k + 1) % n
+        j = k + 1 if k + 1 < n else 0  # (k + 1) % n without a division
         qx, qy = closest_point_on_segment(
             px, py, verts[k, 0], verts[k, 1], verts[j, 0], verts[j, 1]
         )

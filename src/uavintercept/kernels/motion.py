@@ -96,7 +96,7 @@ def move_batch(
     return new_pos, new_heading
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def move_episode(
     b: int,
     pos: np.ndarray,

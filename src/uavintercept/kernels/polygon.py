@@ -29,7 +29,7 @@ def project_into(px: float, py: float, verts: np.ndarray) -> tuple[float, float]
     """
     n = verts.shape[0]
     for k in range(n):
-        j = (k + 1) % n
+        j = k + 1 if k + 1 < n else 0  # (k + 1) % n without a division
         ex = verts[j, 0] - verts[k, 0]
         ey = verts[j, 1] - verts[k, 1]
         if cross2(ex, ey, px - verts[k, 0], py - verts[k, 1]) < 0.0:
@@ -73,7 +73,7 @@ def clip_halfplane_norm(
     s0 = (ax * src[0, 0] + ay * src[0, 1] - c) / norm  # signed distance, > 0 outside
     sq = s0
     for k in range(n):
-        j = (k + 1) % n
+        j = k + 1 if k + 1 < n else 0  # (k + 1) % n without a division
         px, py = src[k, 0], src[k, 1]
         qx, qy = src[j, 0], src[j, 1]
         sp = sq  # each vertex's distance is computed once
@@ -109,7 +109,7 @@ def area_centroid(verts: np.ndarray, n: int) -> tuple[float, float, float]:
     sx = 0.0
     sy = 0.0
     for k in range(n):
-        j = (k + 1) % n
+        j = k + 1 if k + 1 < n else 0  # (k + 1) % n without a division
         x0, y0 = verts[k, 0] - ox, verts[k, 1] - oy
         x1, y1 = verts[j, 0] - ox, verts[j, 1] - oy
         w = x0 * y1 - x1 * y0

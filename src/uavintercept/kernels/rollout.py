@@ -31,8 +31,10 @@ from uavintercept.kernels.engagement import combine_episode, engaged_episode
 from uavintercept.kernels.fan import fan_detect_episode
 from uavintercept.kernels.motion import move_episode
 from uavintercept.kernels.search import search_episode
+from uavintercept.kernels.sort import SORT_STACK
 from uavintercept.kernels.tracking import attacker_memory_episode, defender_tracks_episode
 from uavintercept.kernels.vo_batch import count_threats_episode, vo_episode
+from uavintercept.kernels.vo_escape import WORK_ROWS
 from uavintercept.kernels.vo_geometry import TABLE_COLS
 from uavintercept.kernels.voronoi import cells_episode
 
@@ -114,7 +116,10 @@ def play_batch(
         free = np.empty(N, np.bool_)
         clearance = np.empty(M)
         order = np.zeros(M, np.int64)
+        sort_stack = np.empty((2, SORT_STACK), np.int64)
         table = np.empty((M, N, TABLE_COLS))
+        work = np.empty((WORK_ROWS, max(N, 2)))
+        flags = np.empty(N, np.bool_)
         ev_scratch = np.empty((3, M))
         ev_hit = np.empty(M, np.bool_)
         ev_was_active = np.empty(M, np.bool_)
@@ -160,7 +165,7 @@ def play_batch(
                 b, d_pos, d_heading, d_active, trk_pos, tracked, tracks[5], edge_mid,
                 edge_len, critical, center, radius, role_codes, guard_rule, guard_mode,
                 band_km, hysteresis_km, hunter_of, guard_of, started, fixed_guard, desired_d,
-                role, target, behaviour, free, clearance, order,
+                role, target, behaviour, free, clearance, order, sort_stack,
             )  # fmt: skip
             combine_episode(
                 b, engaged, tracked, desired_d, wish_d, area, cell_area, area_steps,
@@ -174,7 +179,7 @@ def play_batch(
                     b, a_pos, a_heading, a_speed, a_active, know[1], know[2], d_speed,
                     know[0], center, threat_radius, a_turn, threat_test, horizon_s,
                     multi_mode, multi_factor, clear_margin, side_switch, lookahead,
-                    avoid_all_known, side, threats, table, wish_a, case, new_threats,
+                    avoid_all_known, side, threats, table, work, flags, wish_a, case, new_threats,
                     dplus, dminus, side,
                 )  # fmt: skip
                 for j in range(M):

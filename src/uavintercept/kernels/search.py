@@ -85,7 +85,7 @@ def search_batch(
     return desired
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def search_episode(
     b: int,
     pos: np.ndarray,

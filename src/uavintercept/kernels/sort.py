@@ -57,20 +57,22 @@ def _partition(A, R, low, high) -> int:
     return i
 
 
-@njit(cache=True)
-def argsort_into(A: np.ndarray, R: np.ndarray) -> None:
+@njit(cache=True, _nrt=False)
+def argsort_into(A: np.ndarray, R: np.ndarray, stack: np.ndarray) -> None:
     """``R[:] = np.argsort(A)`` for a 1-D float64 ``A``, exactly as Numba sorts it.
 
     A port of ``numba.misc.quicksort`` (argsort, NaN last): the same order for ties as
     ``np.argsort`` inside a kernel, without compiling Numba's generic sort (seconds).
+    ``stack`` is (2, SORT_STACK) int64 scratch (nothing is allocated: see ``NO_NRT``).
     """
     n = A.shape[0]
     for k in range(n):
         R[k] = k
     if n < 2:
         return
-    stack_lo = np.zeros(SORT_STACK, np.int64)
-    stack_hi = np.zeros(SORT_STACK, np.int64)
+    stack_lo = stack[0]
+    stack_hi = stack[1]
+    stack_lo[0] = 0
     stack_hi[0] = n - 1
     depth = 1
     while depth > 0:

@@ -45,6 +45,7 @@ from uavintercept.kernels.vo_escape import (
     fallback_delta,
     nearest_safe_extent,
     union_extents,
+    work_array,
 )
 from uavintercept.kernels.vo_geometry import (
     TABLE_COLS,
@@ -108,6 +109,7 @@ def escape_heading(
     prev_threats: np.ndarray,
     threats: np.ndarray,
     only: int,
+    work: np.ndarray,
 ) -> tuple[float, float, float, int]:
     """theta* = theta_a + (Delta+ if Delta+ <= |Delta-| else Delta-) over the set (SPEC 1.6).
 
@@ -129,7 +131,7 @@ def escape_heading(
         if threats[i] and (only < 0 or i == only) and prev_threats[i]:
             hold = True
     if cost_ccw == np.inf and cost_cw == np.inf:  # 1(c)-4: every heading threatened
-        delta = fallback_delta(table, heading, speed, threat_test, horizon_s, threats, only)
+        delta = fallback_delta(table, heading, speed, threat_test, horizon_s, threats, only, work)
         if delta != 0.0:
             side = 1 if delta > 0.0 else -1
         else:
@@ -190,17 +192,21 @@ def vo_decide(
         when no side was chosen).
     """
     table = np.empty((def_heading.shape[0], TABLE_COLS))
+    work = work_array(def_heading.shape[0])
+    flags = np.empty(def_heading.shape[0], np.bool_)
     return _decide(
-        table, ax, ay, heading, speed, def_xy, def_heading, def_speed, known, threat_radius,
-        goal_x, goal_y, max_turn_step_rad, threat_test, horizon_s, multi_mode, multi_factor,
-        clear_margin_rad, side_switch_rad, lookahead, avoid_all_known, prev_side, prev_threats,
-        out_threats,
+        table, work, flags, ax, ay, heading, speed, def_xy, def_heading, def_speed, known,
+        threat_radius, goal_x, goal_y, max_turn_step_rad, threat_test, horizon_s, multi_mode,
+        multi_factor, clear_margin_rad, side_switch_rad, lookahead, avoid_all_known, prev_side,
+        prev_threats, out_threats,
     )  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _decide(
     table: np.ndarray,
+    work: np.ndarray,
+    flags: np.ndarray,
     ax: float,
     ay: float,
     heading: float,
@@ -225,7 +231,8 @@ def _decide(
     prev_threats: np.ndarray,
     out_threats: np.ndarray,
 ) -> tuple[float, int, float, float, int]:
-    """:func:`vo_decide` with a scratch ``table`` (N, TABLE_COLS) for ``defender_table``."""
+    """:func:`vo_decide` with scratch: ``table`` (N, TABLE_COLS) for ``defender_table``,
+    ``work`` (``vo_escape.work_array``) and ``flags`` (N,) bool; it allocates nothing."""
     if threat_test != THREAT_RAY and threat_test != THREAT_LINE:
         raise ValueError("threat_test must be THREAT_RAY (0) or THREAT_LINE (1)")
     defender_table(ax, ay, speed, def_xy, def_heading, def_speed, known, threat_radius, table)
@@ -236,10 +243,10 @@ def _decide(
     if n_threats == 0:
         goal = goal_heading(
             table, ax, ay, heading, speed, known, threat_test, horizon_s, clear_margin_rad,
-            prev_threats, goal_x, goal_y, max_turn_step_rad, lookahead,
+            prev_threats, goal_x, goal_y, max_turn_step_rad, lookahead, flags,
         )  # fmt: skip
         return goal, NO_THREAT, np.nan, np.nan, prev_side
-    fill_phi(table, known)  # the escape needs the lines of sight
+    fill_phi(table, known if avoid_all_known else out_threats)  # the escape's lines of sight
     case = ONE_THREAT if n_threats == 1 else TWO_THREATS
     only = -1
     if n_threats >= 3:
@@ -257,6 +264,6 @@ def _decide(
             raise ValueError("multi_mode must be MULTI_FOUR_D (0) or MULTI_UNION (1)")
     new_heading, dplus, dminus, side = escape_heading(
         table, heading, speed, known, threat_test, horizon_s, side_switch_rad, avoid_all_known,
-        prev_side, prev_threats, out_threats, only,
+        prev_side, prev_threats, out_threats, only, work,
     )  # fmt: skip
     return new_heading, case, dplus, dminus, side

@@ -10,6 +10,7 @@ from numba import njit, prange
 
 from uavintercept.kernels.capture import PRANGE_ONLY
 from uavintercept.kernels.velocity_obstacle import NOT_DECIDED, _decide
+from uavintercept.kernels.vo_escape import WORK_ROWS
 from uavintercept.kernels.vo_geometry import TABLE_COLS
 
 
@@ -60,6 +61,8 @@ def vo_decide_batch(
     dminus = np.full((n_batch, n_att), np.nan)
     side = prev_side.copy()
     tables = np.empty((n_batch, n_att, n_def, TABLE_COLS))
+    works = np.empty((n_batch, WORK_ROWS, max(n_def, 2)))
+    all_flags = np.empty((n_batch, n_def), np.bool_)
     for pb in prange(n_batch):
         b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
         if not skip[b]:
@@ -67,22 +70,23 @@ def vo_decide_batch(
                 b, att_pos, att_heading, att_speed, att_active, def_pos, def_heading,
                 def_speed, known, goal_xy, threat_radius, max_turn_step_rad, threat_test,
                 horizon_s, multi_mode, multi_factor, clear_margin_rad, side_switch_rad,
-                lookahead, avoid_all_known, prev_side, prev_threats, tables[b], heading, case,
-                threats, dplus, dminus, side,
+                lookahead, avoid_all_known, prev_side, prev_threats, tables[b], works[b],
+                all_flags[b], heading, case, threats, dplus, dminus, side,
             )  # fmt: skip
     return heading, case, threats, dplus, dminus, side
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def vo_episode(
     b, att_pos, att_heading, att_speed, att_active, def_pos, def_heading, def_speed, known,
     goal_xy, threat_radius, max_turn_step_rad, threat_test, horizon_s, multi_mode,
     multi_factor, clear_margin_rad, side_switch_rad, lookahead, avoid_all_known, prev_side,
-    prev_threats, table, heading, case, threats, dplus, dminus, side,
+    prev_threats, table, work, flags, heading, case, threats, dplus, dminus, side,
 ) -> None:  # fmt: skip
     """Row ``b`` of :func:`vo_decide_batch`, written into its outputs (reset first).
 
-    ``table`` is (M, N, TABLE_COLS) scratch; ``threats`` must not be ``prev_threats``.
+    Scratch: ``table`` (M, N, TABLE_COLS), ``work`` (``vo_escape.work_array``), ``flags``
+    (N,) bool; ``threats`` must not be ``prev_threats``.
     """
     for j in range(att_heading.shape[1]):
         heading[b, j] = att_heading[b, j]
@@ -95,8 +99,8 @@ def vo_episode(
         if not att_active[b, j]:
             continue
         h, c, dp, dm, s = _decide(
-            table[j], att_pos[b, j, 0], att_pos[b, j, 1], att_heading[b, j], att_speed[j],
-            def_pos[b, j], def_heading[b, j], def_speed, known[b, j], threat_radius,
+            table[j], work, flags, att_pos[b, j, 0], att_pos[b, j, 1], att_heading[b, j],
+            att_speed[j], def_pos[b, j], def_heading[b, j], def_speed, known[b, j], threat_radius,
             goal_xy[0], goal_xy[1], max_turn_step_rad[j], threat_test, horizon_s,
             multi_mode, multi_factor, clear_margin_rad, side_switch_rad, lookahead,
             avoid_all_known, prev_side[b, j], prev_threats[b, j], threats[b, j],
@@ -130,7 +134,7 @@ def count_threats_batch(
         count_threats_episode(b, threats, time_s[b], steps_1, steps_2, steps_3, first_evasion_s)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def count_threats_episode(
     b: int,
     threats: np.ndarray,

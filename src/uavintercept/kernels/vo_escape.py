@@ -35,6 +35,13 @@ FALLBACK_TIE_TOL_RAD = 1e-12  # clearances this close tie: the smaller |Delta| w
 SKIP_MARGIN_RAD = 1e-9
 SLOPE_RHO_GAP = 1e-3  # no slope bound for 0 < |1 - rho| <= this (|u_r| can get tiny)
 SINGULAR_RAD = 1e-3  # rho = 1: no bound across headings this close to theta_i (u_r = 0)
+WORK_ROWS = 8  # rows of the decision's float scratch (fallback_delta's bookkeeping)
+
+
+@njit(cache=True)
+def work_array(n_defenders: int) -> np.ndarray:
+    """Float scratch (WORK_ROWS, max(N, 2)) for one decision (``fallback_delta``)."""
+    return np.empty((WORK_ROWS, max(n_defenders, 2)))
 
 
 @njit(cache=True)
@@ -152,6 +159,7 @@ def fallback_delta(
     horizon_s: float,
     threats: np.ndarray,
     only: int,
+    work: np.ndarray,
 ) -> float:
     """Sampled Delta (rad) maximising min_i (alpha_i - gamma_i) over the set (1(c)-4, 1.8).
 
@@ -162,21 +170,31 @@ def fallback_delta(
     evaluated once one clearance shows it cannot beat the best so far; and, without a
     horizon, samples are skipped while the last clearance computed for some defender on the
     same side, plus ``clearance_slope`` times the heading gap and a ``SKIP_MARGIN_RAD``
-    margin far above rounding, still cannot beat the best (``_side_reach``).
+    margin far above rounding, still cannot beat the best (``_side_reach``). ``work`` is
+    (WORK_ROWS, max(N, 2)) float64 scratch (``work_array``).
     """
     n = threats.shape[0]
     step = TWO_PI / FALLBACK_SAMPLES
-    slope = np.full(n, np.inf)
+    slope = work[0]
+    for i in range(n):
+        slope[i] = np.inf
     if horizon_s == np.inf:  # a finite horizon makes the clearance jump: no bound
         for i in range(n):
             if threats[i] and (only < 0 or i == only) and table[i, T_DIST] >= EPS_D_KM:
                 slope[i] = clearance_slope(table[i, T_RHO])
     # per side (0: Delta <= 0, 1: Delta > 0), each defender's last evaluated sample: its
     # heading, |Delta| and clearance; samples with |Delta| <= reach[side] cannot win
-    ref_h = np.zeros((2, n))
-    ref_d = np.zeros((2, n))
-    ref_c = np.full((2, n), np.nan)
-    reach = np.full(2, -1.0)
+    ref_h = work[1:3]
+    ref_d = work[3:5]
+    ref_c = work[5:7]
+    for side in range(2):
+        for i in range(n):
+            ref_h[side, i] = 0.0
+            ref_d[side, i] = 0.0
+            ref_c[side, i] = np.nan
+    reach = work[7, :2]  # (needs n >= 2: WORK_ROWS x max(N, 2))
+    reach[0] = -1.0
+    reach[1] = -1.0
     best = -np.inf
     best_delta = 0.0
     for k in range(FALLBACK_SAMPLES):

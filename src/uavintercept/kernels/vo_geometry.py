@@ -291,6 +291,36 @@ def candidate_heading(
 
 
 @njit(cache=True)
+def ray_roots(
+    ray: int, phi_rad: float, gamma_rad: float, def_heading_rad: float, rho: float
+) -> tuple[float, bool, float, bool]:
+    """Candidate slots ``2 ray`` and ``2 ray + 1`` of :func:`candidate_heading` at once.
+
+    The same arithmetic as two :func:`tangent_root` calls on the ray's psi, sharing the
+    terms both roots use (sin, arcsin and cos of theta_i - psi), so the values are identical.
+    Returns (root 0, valid, root 1, valid).
+    """
+    psi = phi_rad + (gamma_rad if ray % 2 == 0 else -gamma_rad)
+    if ray >= 2:
+        psi += math.pi
+    if rho == 1.0:
+        theta = wrap_angle(2.0 * psi + math.pi - def_heading_rad)  # SPEC 1.3 equal speeds
+        return theta, math.cos(psi - def_heading_rad) < 0.0, def_heading_rad, False
+    k = rho * math.sin(def_heading_rad - psi)
+    if abs(k) > 1.0:
+        return def_heading_rad, False, def_heading_rad, False
+    asin_k = math.asin(k)
+    rc = rho * math.cos(def_heading_rad - psi)
+    beta = math.pi - asin_k
+    return (
+        wrap_angle(psi + asin_k),
+        math.cos(asin_k) - rc > 0.0,
+        wrap_angle(psi + beta),
+        math.cos(beta) - rc > 0.0,
+    )
+
+
+@njit(cache=True)
 def one_sided_extents(
     heading_rad: float,
     phi_rad: float,
@@ -303,15 +333,24 @@ def one_sided_extents(
 
     Returns (ccw in [0, 2 pi), cw in (-2 pi, 0]); (inf, -inf) when no candidate exists
     (rho > 1 with every heading threatened, SPEC 1.4). Clipping them to pi / -pi gives
-    exactly Delta+ / Delta- of SPEC 1.5 (:func:`margins`).
+    exactly Delta+ / Delta- of SPEC 1.5 (:func:`margins`). The candidates are those of
+    :func:`candidate_heading`, slot by slot, two roots per ray (:func:`ray_roots`).
     """
     ccw = np.inf
     cw = -np.inf
-    for slot in range(N_CANDIDATE_SLOTS):
-        c, ok = candidate_heading(slot, phi_rad, gamma_rad, def_heading_rad, rho, threat_test)
-        if not ok:
-            continue
-        w = wrap_angle(c - heading_rad)
+    n_rays = 4 if threat_test == THREAT_LINE else 2
+    for ray in range(n_rays):
+        c0, ok0, c1, ok1 = ray_roots(ray, phi_rad, gamma_rad, def_heading_rad, rho)
+        if ok0:
+            w = wrap_angle(c0 - heading_rad)
+            ccw = min(ccw, w if w >= 0.0 else w + TWO_PI)
+            cw = max(cw, w if w <= 0.0 else w - TWO_PI)
+        if ok1:
+            w = wrap_angle(c1 - heading_rad)
+            ccw = min(ccw, w if w >= 0.0 else w + TWO_PI)
+            cw = max(cw, w if w <= 0.0 else w - TWO_PI)
+    if rho == 1.0:  # slot 8: theta_i itself (u_r = 0, SPEC 1(c)-4)
+        w = wrap_angle(def_heading_rad - heading_rad)
         ccw = min(ccw, w if w >= 0.0 else w + TWO_PI)
         cw = max(cw, w if w <= 0.0 else w - TWO_PI)
     return ccw, cw

@@ -152,18 +152,18 @@ def goal_heading(
     goal_y: float,
     max_turn_step_rad: float,
     lookahead: bool,
+    flags: np.ndarray,
 ) -> float:
     """|T| = 0: theta* = atan2(O - x_a) (SPEC 1.6), or hold the heading under H3 (1(c)-6).
 
     H3: if the heading reached after one turn-limited step toward the goal (§0 turn with
     ``max_turn_step_rad``) would make a known defender a threat, keep the current heading.
-    ``table`` is the ``defender_table`` of the known defenders.
+    ``table`` is the ``defender_table`` of the known defenders; ``flags`` (N,) bool scratch.
     """
     goal = wrap_angle(math.atan2(goal_y - ay, goal_x - ax))  # (-pi, pi]
     if not lookahead:
         return goal
     turn = min(max(wrap_angle(goal - heading), -max_turn_step_rad), max_turn_step_rad)
-    scratch = np.empty(known.shape[0], dtype=np.bool_)
     n_next = threat_mask_table(
         table,
         heading + turn,
@@ -173,7 +173,7 @@ def goal_heading(
         horizon_s,
         clear_margin_rad,
         prev_threats,
-        scratch,
+        flags,
     )
     if n_next > 0:
         return wrap_angle(heading)  # H3: the next step would re-enter a cone

@@ -236,7 +236,7 @@ def attacker_cells_batch(
     return cells, counts, edge_mid, edge_len, area, critical
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def cells_episode(
     b: int,
     att_pos: np.ndarray,
