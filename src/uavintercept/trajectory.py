@@ -1,8 +1,9 @@
 """Recorded trajectories (T, E, ...) for plots, animation and replay.
 
-Only the chosen episodes E are recorded, so a large Monte Carlo never holds every trajectory.
-Arrays are time-major: index [t, e] is the state of recorded episode e at step t. The last
-row is the final state (each episode frozen at its own end time).
+Only the chosen episodes E are recorded. Arrays are time-major: index [t, e] is the state of
+recorded episode e at step t. The last row is the final state (each episode frozen at its own
+end time). ``Trajectories`` holds them in memory; ``trajectory_store`` streams them to disk by
+chunk so that a large Monte Carlo never holds every trajectory.
 """
 
 from __future__ import annotations
@@ -79,9 +80,30 @@ class Recorder:
                 frames.append(frames[-1] if frames else None)
 
     def result(self) -> Trajectories:
-        """The recorded arrays, stacked time-major."""
-        data = {k: np.stack(v) for k, v in self.frames.items() if v and v[0] is not None}
+        """The recorded arrays, stacked time-major; the recorder is emptied (each key's frames
+        are released as soon as they are stacked, so the chunk is not held twice)."""
+        data = {}
+        for key in list(self.frames):
+            frames = self.frames.pop(key)
+            if frames and frames[0] is not None:
+                data[key] = np.stack(frames)
+            del frames
         return Trajectories(data=data, episodes=self.episodes.copy())
+
+
+def describe_episodes(episodes: np.ndarray, limit: int = 12) -> str:
+    """A short list of episode numbers for messages: ``[0, 3, 7]``, or runs of consecutive
+    numbers when there are more than ``limit``: ``[0..1023, 2048..3071] (2048 episodes)``."""
+    eps = np.asarray(episodes, dtype=np.int64)
+    if len(eps) <= limit:
+        return str(eps.tolist())
+    breaks = np.flatnonzero(np.diff(eps) != 1) + 1
+    runs = [
+        f"{r[0]}..{r[-1]}" if len(r) > 1 else f"{r[0]}" for r in np.split(eps, breaks) if len(r)
+    ]
+    if len(runs) > limit:
+        runs = [*runs[: limit // 2], "...", *runs[-(limit // 2) :]]
+    return f"[{', '.join(runs)}] ({len(eps)} episodes)"
 
 
 @dataclass
@@ -108,16 +130,31 @@ class Trajectories:
         hits = np.flatnonzero(self.episodes == episode)
         if len(hits) == 0:
             raise KeyError(
-                f"episode {episode} was not recorded; recorded: {self.episodes.tolist()}"
+                f"episode {episode} was not recorded; recorded: {describe_episodes(self.episodes)}"
             )
         return int(hits[0])
 
     def steps(self, episode: int) -> int:
         """Number of recorded rows up to and including the episode's end."""
-        e = self.column(episode)
-        done = self.data["done"][:, e]
+        done = self.data["done"][:, self.column(episode)]
         ended = np.flatnonzero(done)
         return int(ended[0]) + 1 if len(ended) else len(done)
+
+    def all_steps(self) -> np.ndarray:
+        """(E,) the number of rows up to and including each recorded episode's end."""
+        done = self.data["done"]
+        return np.where(done.any(axis=0), done.argmax(axis=0) + 1, len(done)).astype(np.int64)
+
+    def episode(self, episode: int) -> Trajectories:
+        """One recorded episode alone (E = 1): its rows up to and including its end.
+
+        The arrays are copies of shape (steps, 1, ...); rows after the end (the frozen final
+        state repeated, or padding where chunks of different lengths were joined) are left
+        out, so the result does not depend on how the run was chunked or stored.
+        """
+        e, n = self.column(episode), self.steps(episode)
+        data = {k: v[:n, e : e + 1].copy() for k, v in self.data.items()}
+        return Trajectories(data=data, episodes=self.episodes[e : e + 1].copy())
 
     def save(self, path: Path) -> None:
         """Write a compressed ``.npz``."""
