@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
@@ -15,6 +16,7 @@ from uavintercept.sim import rollout
 from uavintercept.state import GameState
 from uavintercept.strategies import build_strategy
 from uavintercept.trajectory import Recorder, Trajectories
+from uavintercept.trajectory_store import ChunkWriter
 
 DEFAULT_BATCH = 1024
 
@@ -43,6 +45,7 @@ def simulate(
     first_episode: int = 0,
     total_episodes: int | None = None,
     on_step: Callable[[int, int], None] | None = None,
+    trajectories_to: Path | str | None = None,
 ) -> Results:
     """Run ``episodes`` episodes of ``scenario``.
 
@@ -54,14 +57,26 @@ def simulate(
         attacker, defenders: strategy names overriding the scenario's.
         record: episodes whose trajectories are kept: a count (the first ones) or a list of
             episode numbers; default all episodes up to 10, else the first one.
-        batch_size: episodes simulated together (changes speed, never results).
+        batch_size: episodes simulated together (changes speed, never results); with
+            ``trajectories_to``, also the most episodes whose recording is in memory at once.
         first_episode: number of the first episode (for chunked experiments).
         total_episodes: episode count of the whole design, for the bearing stratification
             (default ``first_episode + episodes``).
         on_step: progress callback (steps done, steps at most); changes no number.
+        trajectories_to: a new or empty directory to stream the recording into: each
+            chunk's recorded episodes are written there (``chunk-NNNNN.npz`` and
+            ``index.json``, see ``trajectory_store``) as soon as the chunk finishes, and
+            dropped from memory. Default: kept in memory and joined at the end.
 
     Returns:
-        Results with ``.episodes`` (a DataFrame, one row per episode) and ``.trajectories``.
+        Results with ``.episodes`` (a DataFrame, one row per episode) and ``.trajectories``:
+        a ``Trajectories`` in memory, or with ``trajectories_to`` a lazy ``TrajectoryStore``
+        over the directory (the same ``episodes``, ``column``, ``steps`` and ``episode``);
+        None when no episode was recorded.
+
+    Raises:
+        ScenarioError: a bad count, batch size or recorded episode.
+        FileExistsError: ``trajectories_to`` exists and is not an empty directory.
     """
     if episodes < 1:
         raise ScenarioError(f"episodes = {episodes}: must be at least 1")
@@ -75,6 +90,7 @@ def simulate(
     ids = np.arange(first_episode, first_episode + episodes)
     total = total_episodes or first_episode + episodes
     wanted = _recorded(record, ids)
+    writer = None if trajectories_to is None else ChunkWriter(trajectories_to)
     started = time.perf_counter()
     parts, trajs, steps_done, agent_steps = [], [], 0, 0
     chunks = [ids[k : k + batch_size] for k in range(0, episodes, batch_size)]
@@ -99,11 +115,14 @@ def simulate(
         agent_steps += int(np.round(out.final.time_s / params.dt).sum()) * (
             scenario.defenders.count + scenario.attackers.count
         )
-        if recorder is not None:
+        if recorder is not None and writer is not None:
+            writer.write(recorder.result())  # never bound here: freed before the next chunk
+        elif recorder is not None:
             trajs.append(recorder.result())
+        recorder = out = None
     res = Results.combine(
         parts,
-        Trajectories.concat(trajs),
+        Trajectories.concat(trajs) if writer is None else writer.close(),
         scenario,
         seed,
         wall_s=time.perf_counter() - started,

@@ -18,6 +18,7 @@ from uavintercept import __version__
 from uavintercept.scenario import Scenario
 from uavintercept.state import Outcome
 from uavintercept.trajectory import Trajectories
+from uavintercept.trajectory_store import TrajectoryStore
 
 if TYPE_CHECKING:
     from uavintercept.params import GameParams
@@ -136,7 +137,8 @@ class Results:
         episodes: one row per episode (see the module docstring for the columns).
         attackers: one row per (episode, attacker).
         detections: first sightings per (episode, observer, target).
-        trajectories: the recorded episodes, or None.
+        trajectories: the recorded episodes: in memory (``Trajectories``), or streamed to
+            disk (``TrajectoryStore``, read one episode at a time); None if none was recorded.
         scenario: the scenario that ran (with the strategy overrides applied).
         seed: the run's seed.
         wall_s: wall-clock time of the simulation, s.
@@ -147,7 +149,7 @@ class Results:
     episodes: pd.DataFrame
     attackers: pd.DataFrame
     detections: pd.DataFrame
-    trajectories: Trajectories | None
+    trajectories: Trajectories | TrajectoryStore | None
     scenario: Scenario
     seed: int
     wall_s: float = 0.0
