@@ -9,7 +9,7 @@ from uavintercept.animation import HOLD_S, MAX_FRAMES, animate, frame_steps
 from uavintercept.api import simulate
 from uavintercept.output import OutputError, write_run
 from uavintercept.scenario import load_scenario
-from uavintercept.trajectory import Trajectories
+from uavintercept.trajectory_store import open_trajectories
 
 SEARCH_BLUE = np.array([0x1F, 0x77, 0xB4])
 
@@ -24,7 +24,7 @@ def run_dir(tmp_path_factory):
 
 
 def last_step(run_dir) -> int:
-    return Trajectories.load(run_dir / "trajectories.npz").steps(0) - 1
+    return open_trajectories(run_dir).steps(0) - 1
 
 
 def test_gif_frames_follow_the_stride(run_dir, tmp_path):
@@ -108,6 +108,6 @@ def test_episode_error_lists_recorded(run_dir, tmp_path):
 
 
 def test_directory_without_trajectories(tmp_path):
-    with pytest.raises(OutputError, match="no trajectories.npz") as err:
+    with pytest.raises(OutputError, match="no trajectories/index.json nor trajectories.npz") as err:
         animate(tmp_path, 0, tmp_path / "a.gif")
     assert "uavintercept run --record" in str(err.value)

@@ -13,7 +13,7 @@ from typer.testing import CliRunner
 from uavintercept.cli import app
 
 runner = CliRunner()
-FILES = {"episodes.parquet", "summary.json", "trajectories.npz", "snapshot.png"}
+FILES = {"episodes.parquet", "summary.json", "trajectories", "snapshot.png"}
 
 
 def test_run_without_arguments(tmp_path, monkeypatch):

@@ -31,7 +31,8 @@ from uavintercept.overlays import (
 from uavintercept.plotting import ATTACKER_COLOR, ROLE_COLORS, draw_frame, legend, plt
 from uavintercept.scenario import Scenario
 from uavintercept.strategies.base import RoleCode
-from uavintercept.trajectory import Trajectories
+from uavintercept.trajectory import Trajectories, describe_episodes
+from uavintercept.trajectory_store import INDEX, LEGACY_FILE, TRAJECTORY_DIR, open_trajectories
 
 MAX_FRAMES = 300  # default frame budget: the smallest stride that fits the episode in it
 HOLD_S = 1.0  # the final frame (with the outcome) stays this long, s
@@ -56,7 +57,9 @@ def animate(
 
     Args:
         results_dir: a directory written by ``uavintercept run`` (``output.write_run``).
-        episode: the episode number (one of those kept in ``trajectories.npz``).
+        episode: the episode number (one of those recorded in ``trajectories/``, or in
+            ``trajectories.npz`` in a directory written before trajectories were streamed);
+            only the chunk file holding it is read.
         out: the file; its suffix picks the format. Written to a hidden temporary file beside
             it and renamed at the end: an interrupted render leaves nothing that looks done.
         fps: frames per second (a GIF: at most 50).
@@ -136,21 +139,29 @@ def _check_options(
 
 
 def _load(results_dir: Path, episode: int) -> tuple[Trajectories, Scenario]:
-    """The recorded trajectories and the scenario, checking that ``episode`` was recorded."""
-    traj_path, scen_path = results_dir / "trajectories.npz", results_dir / "scenario.toml"
-    if not traj_path.is_file():
+    """Episode ``episode`` alone (E = 1, read from the one chunk file that holds it) and the
+    scenario, checking that the episode was recorded."""
+    scen_path = results_dir / "scenario.toml"
+    try:
+        store = open_trajectories(results_dir) if results_dir.is_dir() else None
+    except FileNotFoundError:
+        store = None
+    except ValueError as err:  # an index of another format, or not JSON
+        raise OutputError(str(err)) from None
+    if store is None:
         raise OutputError(
-            f"{results_dir}: no trajectories.npz (not a results directory, or nothing was "
-            "recorded); `uavintercept run --record N` keeps the trajectories of N episodes"
+            f"{results_dir}: no {TRAJECTORY_DIR}/{INDEX} nor {LEGACY_FILE} (not a results "
+            "directory, or nothing was recorded); `uavintercept run --record N` keeps the "
+            "trajectories of N episodes"
         )
     if not scen_path.is_file():
-        raise OutputError(f"{results_dir}: no scenario.toml beside trajectories.npz")
-    traj = Trajectories.load(traj_path)
-    if episode not in traj.episodes:
+        raise OutputError(f"{results_dir}: no scenario.toml beside the trajectories")
+    if episode not in store.episodes:
         raise OutputError(
             f"--episode: episode {episode} was not recorded in {results_dir}; recorded: "
-            f"{traj.episodes.tolist()} (`uavintercept run --record N` keeps more)"
+            f"{describe_episodes(store.episodes)} (`uavintercept run --record N` keeps more)"
         )
+    traj = store.episode(episode)
     return traj, Scenario.from_toml(scen_path.read_text(), source=str(scen_path))
 
 

@@ -18,10 +18,11 @@ from rich.console import Console
 from rich.table import Table
 
 from uavintercept import __version__
-from uavintercept.api import simulate
+from uavintercept.api import DEFAULT_BATCH, simulate
 from uavintercept.cli_display import LazyProgress, err_console, paired_table, summary_table
-from uavintercept.output import OutputError, write_run
+from uavintercept.output import OutputError, listing, staged, write_files
 from uavintercept.scenario import Scenario, ScenarioError, load_scenario, preset_names
+from uavintercept.trajectory_store import TRAJECTORY_DIR
 
 app = typer.Typer(
     add_completion=False,
@@ -62,32 +63,43 @@ def run(
     seed: Annotated[int | None, typer.Option(help="run seed (default: the scenario's)")] = None,
     attacker: Annotated[str | None, typer.Option(help="attacker strategy name")] = None,
     defenders: Annotated[str | None, typer.Option(help="defender strategy name")] = None,
-    record: Annotated[int | None, typer.Option(help="episodes whose trajectories are kept")] = None,
+    record: Annotated[
+        int | None, typer.Option(help="episodes whose trajectories are kept (streamed to disk)")
+    ] = None,
+    batch_size: Annotated[
+        int, typer.Option(min=1, help="episodes simulated (and trajectories held) at once")
+    ] = DEFAULT_BATCH,
     out: Annotated[Path | None, typer.Option(help="output directory")] = None,
 ) -> None:
-    """Simulate a scenario and write its tables, summary, trajectories and snapshot."""
+    """Simulate a scenario and write its tables, summary, trajectories and snapshot.
+
+    The recorded trajectories are streamed into the output directory chunk by chunk
+    (``trajectories/``), so memory holds one chunk's recording at most. Everything is written
+    into a hidden sibling directory that replaces ``out`` only when the run has finished.
+    """
     sc = load_scenario(scenario)
     out = out or Path("results") / sc.name
-    from uavintercept.output import check_output_dir
-
-    check_output_dir(out)
-    progress = LazyProgress(f"{sc.name}")
-    try:
-        results = simulate(
-            sc,
-            episodes=episodes,
-            seed=seed,
-            attacker=attacker,
-            defenders=defenders,
-            record=record,
-            on_step=progress,
-        )
-    finally:
-        progress.close()
-    files = write_run(results, out)
+    with staged(out) as tmp:
+        progress = LazyProgress(f"{sc.name}")
+        try:
+            results = simulate(
+                sc,
+                episodes=episodes,
+                seed=seed,
+                attacker=attacker,
+                defenders=defenders,
+                record=record,
+                batch_size=batch_size,
+                on_step=progress,
+                trajectories_to=tmp / TRAJECTORY_DIR,
+            )
+        finally:
+            progress.close()
+        write_files(results, tmp)
+    files = listing(out)
     console.print(summary_table(results.summary()))
     console.print(
-        f"wrote {len(files)} files to [bold]{out}[/]: " + ", ".join(p.name for p in files),
+        f"wrote [bold]{out}[/]: " + ", ".join(p.name + "/" * p.is_dir() for p in files),
         highlight=False,
     )
 
