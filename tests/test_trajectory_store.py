@@ -202,3 +202,41 @@ def test_cli_streams_into_the_output_directory(tmp_path, monkeypatch):
                               "--step-stride", "100", "--dpi", "30"])  # fmt: skip
     assert res.exit_code == 0, res.output
     assert gif.stat().st_size > 1000
+
+
+def test_recorder_blocks_give_the_stacked_steps():
+    from types import SimpleNamespace as Ns
+
+    from uavintercept.trajectory import BLOCK_STEPS, Recorder
+
+    rng = np.random.default_rng(0)
+    B, N, M, T = 300, 3, 2, 2 * BLOCK_STEPS + 5  # blocks large enough to be memory maps
+    rows = np.arange(0, B, 2)
+    rec = Recorder(rows, rows + 1000, defender_keys=("role",))
+
+    def team(n):
+        return Ns(pos=rng.random((B, n, 2)), heading=rng.random((B, n)),
+                  active=rng.random((B, n)) < 0.5)  # fmt: skip
+
+    steps = []
+    for t in range(T + 1):
+        state = Ns(time_s=np.full(B, float(t)), done=np.full(B, t == T), defenders=team(N),
+                   attackers=team(M))  # fmt: skip
+        steps.append(state)
+        if t < T:
+            det = Ns(by_defenders=rng.random((B, N, M)) < 0.5,
+                     by_attackers=rng.random((B, M, N)) < 0.5)  # fmt: skip
+            role = rng.integers(0, 4, (B, N)).astype(np.int8)
+            rec.record(state, det, Ns(tracked=det.by_defenders[:, 0]),
+                       Ns(known=det.by_attackers), {"role": role}, {})  # fmt: skip
+            state.det, state.role = det, role
+        else:
+            rec.finish(state)
+    out = rec.result()
+    assert rec.blocks == {} and out.episodes.tolist() == (rows + 1000).tolist()
+    want_pos = np.stack([s.defenders.pos[rows].astype(np.float32) for s in steps])
+    np.testing.assert_array_equal(out["def_pos"], want_pos, strict=True)
+    np.testing.assert_array_equal(out["time_s"], np.stack([s.time_s[rows] for s in steps]))
+    roles = [s.role[rows] for s in steps[:-1]]
+    np.testing.assert_array_equal(out["defenders.role"], np.stack([*roles, roles[-1]]))
+    assert out["defenders.role"].dtype == np.int8 and len(out["seen_by_attackers"]) == T + 1

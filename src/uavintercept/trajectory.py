@@ -8,6 +8,8 @@ chunk so that a large Monte Carlo never holds every trajectory.
 
 from __future__ import annotations
 
+import math
+import mmap
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -25,8 +27,31 @@ STATE_KEYS = (
 )
 
 
+BLOCK_STEPS = 64  # rows per preallocated block of a recorded array
+MAPPED_BYTES = 1 << 16  # arrays at least this large get their own memory map (``_empty``)
+
+
+def _empty(shape: tuple[int, ...], dtype: np.dtype) -> np.ndarray:
+    """``np.empty(shape, dtype)``, backed by its own anonymous memory map when large.
+
+    Freed, a mapped array goes back to the system at once, whereas malloc keeps many freed
+    blocks of a few MB in its heap: without this, each chunk's recording stays resident
+    after it has been written out, and the next chunk's copies come on top of it.
+    """
+    dtype = np.dtype(dtype)
+    count = math.prod(shape)
+    if count * dtype.itemsize < MAPPED_BYTES:
+        return np.empty(shape, dtype)
+    return np.frombuffer(mmap.mmap(-1, count * dtype.itemsize), dtype, count).reshape(shape)
+
+
 class Recorder:
     """Collects the states of a subset of a batch's episodes, step by step.
+
+    Each array grows by blocks of ``BLOCK_STEPS`` preallocated rows rather than by one small
+    array per step; with many episodes recorded, the blocks are memory maps of their own that
+    go back to the system when freed (``_empty``), so a chunk's recording does not stay
+    resident after it has been written out.
 
     Args:
         rows: indices into the batch of the episodes to record.
@@ -38,10 +63,22 @@ class Recorder:
         self.rows = np.asarray(rows, dtype=np.int64)
         self.episodes = np.asarray(episodes, dtype=np.int64)
         self.keys = {"defenders": tuple(defender_keys), "attackers": tuple(attacker_keys)}
-        self.frames: dict[str, list[np.ndarray]] = {}
+        self.blocks: dict[str, list[np.ndarray]] = {}
+        self.count: dict[str, int] = {}  # rows recorded per key
+
+    def _append(self, key: str, row: np.ndarray) -> None:
+        blocks, n = self.blocks.setdefault(key, []), self.count.get(key, 0)
+        if n == len(blocks) * BLOCK_STEPS:
+            blocks.append(_empty((BLOCK_STEPS, *row.shape), row.dtype))
+        blocks[-1][n % BLOCK_STEPS] = row
+        self.count[key] = n + 1
 
     def _put(self, key: str, value: np.ndarray) -> None:
-        self.frames.setdefault(key, []).append(np.array(value[self.rows]))
+        self._append(key, value[self.rows])
+
+    def _last(self, key: str) -> np.ndarray:
+        n = self.count[key] - 1
+        return self.blocks[key][n // BLOCK_STEPS][n % BLOCK_STEPS]
 
     def _state(self, state) -> None:
         d, a = state.defenders, state.attackers
@@ -75,19 +112,22 @@ class Recorder:
     def finish(self, state) -> None:
         """Append the final state; sensing and strategy rows repeat their last values."""
         self._state(state)
-        for key, frames in self.frames.items():
+        for key in self.blocks:
             if key not in STATE_KEYS:
-                frames.append(frames[-1] if frames else None)
+                self._append(key, self._last(key).copy())
 
     def result(self) -> Trajectories:
-        """The recorded arrays, stacked time-major; the recorder is emptied (each key's frames
-        are released as soon as they are stacked, so the chunk is not held twice)."""
+        """The recorded arrays (rows, E, ...), time-major; the recorder is emptied, each key's
+        blocks released as soon as they are copied, so the chunk is not held twice."""
         data = {}
-        for key in list(self.frames):
-            frames = self.frames.pop(key)
-            if frames and frames[0] is not None:
-                data[key] = np.stack(frames)
-            del frames
+        for key in list(self.blocks):
+            blocks, n = self.blocks.pop(key), self.count.pop(key)
+            out = _empty((n, *blocks[0].shape[1:]), blocks[0].dtype)
+            for b in range(len(blocks)):
+                rows = slice(b * BLOCK_STEPS, min(n, (b + 1) * BLOCK_STEPS))
+                out[rows] = blocks[b][: rows.stop - rows.start]
+                blocks[b] = None
+            data[key] = out
         return Trajectories(data=data, episodes=self.episodes.copy())
 
 
