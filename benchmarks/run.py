@@ -216,7 +216,8 @@ def memory(quick: bool) -> None:
     print(
         f"660 episodes, every trajectory recorded: peak RSS {peak:.0f} MB, trajectories "
         f"{traj_mb:.0f} MB ({per_episode:.2f} MB per episode; held whole, 1e5 episodes "
-        f"would need {per_episode * 1e5 / 1024:.0f} GB: streaming by chunk is not in place)"
+        f"would need {per_episode * 1e5 / 1024:.0f} GB; streamed by chunk with "
+        "simulate(trajectories_to=DIR), one chunk: benchmarks/trajectory_memory.py)"
     )
 
 
