@@ -175,7 +175,7 @@ def fallback_delta(
     """
     n = threats.shape[0]
     step = TWO_PI / FALLBACK_SAMPLES
-    slope = work[0]
+    slope = work[0, :n]  # (work may be wider than n)
     for i in range(n):
         slope[i] = np.inf
     if horizon_s == np.inf:  # a finite horizon makes the clearance jump: no bound
@@ -184,9 +184,9 @@ def fallback_delta(
                 slope[i] = clearance_slope(table[i, T_RHO])
     # per side (0: Delta <= 0, 1: Delta > 0), each defender's last evaluated sample: its
     # heading, |Delta| and clearance; samples with |Delta| <= reach[side] cannot win
-    ref_h = work[1:3]
-    ref_d = work[3:5]
-    ref_c = work[5:7]
+    ref_h = work[1:3, :n]
+    ref_d = work[3:5, :n]
+    ref_c = work[5:7, :n]
     for side in range(2):
         for i in range(n):
             ref_h[side, i] = 0.0
