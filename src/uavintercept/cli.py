@@ -20,6 +20,7 @@ from rich.table import Table
 from uavintercept import __version__
 from uavintercept.api import DEFAULT_BATCH, simulate
 from uavintercept.cli_display import LazyProgress, err_console, paired_table, summary_table
+from uavintercept.experiment import DEFAULT_CHUNK
 from uavintercept.output import OutputError, listing, staged, write_files
 from uavintercept.scenario import Scenario, ScenarioError, load_scenario, preset_names
 from uavintercept.trajectory_store import TRAJECTORY_DIR
@@ -111,7 +112,7 @@ def experiment(
     paired: Annotated[str, typer.Option(help="paired design")] = "evasion",
     episodes: Annotated[int | None, typer.Option(min=1, help="pairs (default: scenario)")] = None,
     seed: Annotated[int | None, typer.Option(help="design seed (default: scenario)")] = None,
-    chunk_size: Annotated[int, typer.Option(min=1, help="episodes per chunk file")] = 66,
+    chunk_size: Annotated[int, typer.Option(min=1, help="episodes per chunk file")] = DEFAULT_CHUNK,
     out: Annotated[Path | None, typer.Option(help="experiment directory")] = None,
     force: Annotated[bool, typer.Option(help="start afresh over another experiment")] = False,
     attacker: Annotated[str | None, typer.Option(help="attacker strategy name")] = None,

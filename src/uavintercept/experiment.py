@@ -28,6 +28,7 @@ from uavintercept.stats import paired_statistics
 from uavintercept.strategies import build_strategy
 
 MANIFEST = "experiment.json"
+DEFAULT_CHUNK = 330  # episodes per chunk file: one batch per arm for the study's 330 pairs
 
 
 @dataclass(frozen=True)
@@ -117,7 +118,7 @@ def run_experiment(
     paired: str = "evasion",
     episodes: int | None = None,
     seed: int | None = None,
-    chunk_size: int = 66,
+    chunk_size: int = DEFAULT_CHUNK,
     force: bool = False,
     on_chunk: Callable[[int, int], None] | None = None,
 ) -> ExperimentResults:
