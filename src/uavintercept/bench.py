@@ -4,7 +4,9 @@ Rows, each the median of a few timed runs of the same batch:
 
 - the full stack (``seed-montecarlo`` as configured: fan sensing both ways, search, Voronoi
   defence with roles, velocity-obstacle evasion, segment capture, the detection log),
-  through ``simulate``;
+  through ``simulate`` (the fused kernel, ``kernels.rollout``);
+- the same full stack through the Python step loop (``simulate(..., fuse=False)``), the
+  architecture's readable path, with the same numbers;
 - the simple baseline through the same loop (``pure-pursuit`` defenders, ``direct``
   attacker);
 - the *limit proxy*: bare kinematics with pure pursuit, the whole rollout fused in one
@@ -193,10 +195,11 @@ def measure_simulate(
     repeats: int = 5,
     attacker: str | None = None,
     defenders: str | None = None,
+    fuse: bool = True,
 ) -> dict:
     """Median wall time, agent-steps and agent-steps/s of ``simulate`` (one batch)."""
     scenario = load_scenario(scenario_name)
-    kwargs = dict(attacker=attacker, defenders=defenders, record=0, batch_size=episodes)
+    kwargs = dict(attacker=attacker, defenders=defenders, record=0, batch_size=episodes, fuse=fuse)
     simulate(scenario, episodes=2, **kwargs)  # compile or load the cache
     walls, agent_steps = [], 0
     for _ in range(repeats):
@@ -259,6 +262,7 @@ def run_bench(
     n = repeats if repeats is not None else (1 if quick else 5)
     proxy = measure_proxy(scenario, episodes, n)
     full = measure_simulate(scenario, episodes, n)
+    loop = measure_simulate(scenario, episodes, n, fuse=False)
     base = measure_simulate(scenario, episodes, n, attacker="direct", defenders="pure-pursuit")
     layer = f"{numba.threading_layer()} x {numba.get_num_threads()} threads"
     note = f"B = {episodes}, median of {n}, {layer}"
@@ -275,7 +279,8 @@ def run_bench(
 
     rows = [
         row(f"full stack ({scenario})", full),
-        row("baseline: pure-pursuit + direct, same loop", base),
+        row("full stack, Python step loop", loop),
+        row("baseline: pure-pursuit + direct, Python loop", base),
         row("limit proxy: fused pure-pursuit kinematics", proxy),
     ]
     if include_vmas:

@@ -25,7 +25,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from uavintercept.kernels.capture import PRANGE_ONLY, resolve_episode
+from uavintercept.kernels.capture import PRANGE_ONLY, resolve_episodes
 from uavintercept.kernels.defense import defense_episode
 from uavintercept.kernels.engagement import combine_episode, engaged_episode
 from uavintercept.kernels.fan import fan_detect_episode
@@ -210,8 +210,8 @@ def play_batch(
                 a_pos1, a_heading1,
             )  # fmt: skip
             # 5. events (events.resolve_step): the state at t + dt, written in place
-            resolve_episode(
-                b, dt, t_max, time_tol, step + 1 >= steps, time_s, done, a_pos, a_heading,
+            resolve_episodes(
+                b, b + 1, dt, t_max, time_tol, step + 1 >= steps, time_s, done, a_pos, a_heading,
                 a_active, a_pos1, a_heading1, d_pos, d_heading, d_active, d_pos1, d_heading1,
                 by_d, r_c, center, radius, ends_on_breach, *log, d_pos, d_heading, a_pos,
                 a_heading, a_active, time_s, done, outcome, ev_scratch, ev_hit, ev_was_active,
