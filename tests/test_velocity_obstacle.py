@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from uavintercept.evasion import VOCase, vo_explain, vo_heading
 from uavintercept.kernels import velocity_obstacle as vo
 from uavintercept.kernels import vo_batch as vb
-from uavintercept.kernels.vo_geometry import fill_candidates
+from uavintercept.kernels.vo_tangents import fill_candidates
 from uavintercept.options import MultiThreat, ThreatTest
 
 from reference.vo_sampler import (

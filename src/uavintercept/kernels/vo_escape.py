@@ -22,10 +22,9 @@ from uavintercept.kernels.vo_geometry import (
     T_HEADING,
     T_PHI,
     T_RHO,
-    candidate_heading,
     clearance_row,
-    one_sided_extents,
 )
+from uavintercept.kernels.vo_tangents import candidate_heading, one_sided_extents
 
 TIE_TOL_RAD = 1e-12  # Delta+ vs |Delta-| tie (1(c)-9), immune to rounding drift
 SAFE_TOL_RAD = 1e-9  # a tangent heading (alpha = gamma) counts as safe
