@@ -92,16 +92,16 @@ def end_to_end(quick: bool) -> None:
                 "0",
                 "--out",
             ],  # fmt: skip
-            "uavintercept experiment seed-montecarlo (330 pairs, chunks of 66)": [
+            "uavintercept experiment seed-montecarlo (330 pairs, chunks of 330)": [
                 "experiment",
                 "seed-montecarlo",
                 "--out",
             ],  # fmt: skip
-            "uavintercept experiment seed-montecarlo --chunk-size 330": [
+            "uavintercept experiment seed-montecarlo --chunk-size 66": [
                 "experiment",
                 "seed-montecarlo",
                 "--chunk-size",
-                "330",
+                "66",
                 "--out",
             ],  # fmt: skip
         }
