@@ -1,6 +1,6 @@
 """Voronoi defence after detection: roles (SPEC 2.6, 10.1) and their headings (2.3-2.5).
 
-Inputs are the attackers' cells from ``kernels.voronoi.attacker_cells_batch`` (computed on the
+Inputs are the attackers' cells from ``kernels.cells.attacker_cells_batch`` (computed on the
 defenders' tracks). Role assignment keeps its state (hunters, guards) in arrays the strategy
 owns; every decision is recomputed each step from the state at time t.
 """

@@ -26,6 +26,7 @@ import numpy as np
 from numba import njit, prange
 
 from uavintercept.kernels.capture import PRANGE_ONLY, resolve_episodes
+from uavintercept.kernels.cells import cells_episode
 from uavintercept.kernels.defense import defense_episode
 from uavintercept.kernels.engagement import combine_episode, engaged_episode
 from uavintercept.kernels.fan import fan_detect_episode
@@ -36,7 +37,6 @@ from uavintercept.kernels.tracking import attacker_memory_episode, defender_trac
 from uavintercept.kernels.vo_batch import count_threats_episode, vo_episode
 from uavintercept.kernels.vo_escape import WORK_ROWS
 from uavintercept.kernels.vo_geometry import TABLE_COLS
-from uavintercept.kernels.voronoi import cells_episode
 
 
 @njit(cache=True, parallel=PRANGE_ONLY)

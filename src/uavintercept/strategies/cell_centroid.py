@@ -14,8 +14,8 @@ from typing import ClassVar
 import numpy as np
 from numba import njit, prange
 
+from uavintercept.kernels.cells import attacker_cells_batch
 from uavintercept.kernels.polygon import area_centroid
-from uavintercept.kernels.voronoi import attacker_cells_batch
 from uavintercept.params import GameParams
 from uavintercept.scenario import Scenario
 from uavintercept.sensing import AttackerView

@@ -18,8 +18,8 @@ import numpy as np
 
 from uavintercept.kernels import defense as kd
 from uavintercept.kernels import engagement as ke
+from uavintercept.kernels.cells import attacker_cells_batch
 from uavintercept.kernels.search import search_batch
-from uavintercept.kernels.voronoi import attacker_cells_batch
 from uavintercept.options import DefenseOptions, GuardMode, GuardRule, Role, Roles
 from uavintercept.params import GameParams
 from uavintercept.scenario import Scenario
