@@ -4,7 +4,7 @@ For the study's strategies (``voronoi-defense``, ``pierson``, ``area-reduction``
 ``vo-evasion`` with evasion on or off) the step loop runs inside
 ``kernels.rollout.play_batch`` (whole episodes per thread) instead of in Python; the numbers
 are the loop's, bit for bit (``tests/test_fused.py``). Every other pairing plays the Python
-loop; ``simulate(..., fused=False)`` forces the loop (for tests and benchmarks).
+loop; ``simulate(..., fuse=False)`` forces the loop (for tests and benchmarks).
 
 A recorder needs the state of every step, so with one the kernel is called one step at a
 time; with a progress callback it is called for windows of ``PROGRESS_WINDOW`` steps;
@@ -32,7 +32,7 @@ from uavintercept.strategies.base import Memory, Strategy
 from uavintercept.trajectory import Recorder
 
 PROGRESS_WINDOW = 64  # steps per kernel call when progress is reported
-_BOUNDARY = {Boundary.CLAMP: BOUNDARY_CLAMP, Boundary.FORBID: BOUNDARY_FORBID}
+BOUNDARY_CODE = {Boundary.CLAMP: BOUNDARY_CLAMP, Boundary.FORBID: BOUNDARY_FORBID}
 
 
 def supports(defenders: Strategy, attackers: Strategy) -> bool:
@@ -66,7 +66,7 @@ def play(
     game = (
         params.dt, params.t_max, TIME_TOL_S, params.steps, params.region, params.center,
         params.radius, params.capture_radius, s.protected_area.ends_episode,
-        _BOUNDARY[s.motion.boundary], sensing.DEFENDER_MODES[s.tracking.defenders],
+        BOUNDARY_CODE[s.motion.boundary], sensing.DEFENDER_MODES[s.tracking.defenders],
         s.tracking.coast_s, sensing.ATTACKER_MODES[s.tracking.attacker_memory],
         sensing.VELOCITY_MODES[s.tracking.velocity], s.attackers.share_knowledge,
     )  # fmt: skip

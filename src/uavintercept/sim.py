@@ -1,7 +1,9 @@
 """The game loop on one screen: sense -> decide -> move -> resolve events (SPEC §0).
 
 Every agent's command is computed from the state at time t, then everyone moves (decide, then
-integrate). The loop is plain Python; each line calls batch-wide kernels.
+integrate). The loop is plain Python; each line calls batch-wide kernels. For the study's
+strategies the same step runs inside one kernel instead (``uavintercept.fused``), with the
+same numbers; ``rollout(..., fuse=False)`` keeps this loop.
 """
 
 from __future__ import annotations
@@ -13,19 +15,13 @@ import numpy as np
 
 from uavintercept import fused, sensing
 from uavintercept.events import EventLog, initial_clearance, resolve_step
-from uavintercept.kernels.motion import (
-    BOUNDARY_CLAMP,
-    BOUNDARY_FORBID,
-    move_batch,
-    move_teams_batch,
-)
-from uavintercept.options import Boundary
+from uavintercept.kernels.motion import move_batch, move_teams_batch
 from uavintercept.params import GameParams, TeamParams
 from uavintercept.state import GameState, TeamState
 from uavintercept.strategies.base import Memory, Strategy
 from uavintercept.trajectory import Recorder
 
-_BOUNDARY = {Boundary.CLAMP: BOUNDARY_CLAMP, Boundary.FORBID: BOUNDARY_FORBID}
+_BOUNDARY = fused.BOUNDARY_CODE
 
 
 @dataclass
