@@ -5,17 +5,20 @@ Voronoi defence (search, cells, roles) against the velocity-obstacle attacker (o
 attacker with evasion off). Each step of episode ``b`` calls, in the order of
 ``sim.rollout``, the very per-episode functions the loop's batch kernels call for row ``b``:
 fan sensing and knowledge (``kernels.tracking``), engagement, search, cells, roles and the
-merge of headings (``kernels.engagement``, ``search``, ``voronoi``, ``defense``), the VO
+merge of headings (``kernels.engagement``, ``search``, ``cells``, ``defense``), the VO
 decision and its counters (``kernels.vo_batch``), the moves (``kernels.motion``) and the
 events (``kernels.capture``). So the numbers are the loop's, bit for bit
 (``tests/test_fused.py``); what changes is that an episode runs to its end on one thread
 with its data in cache, no Python and no parallel region per step, and that threads take
 whole episodes as they finish (chunk size 1), so unequal episodes balance.
 
-All state lives in the caller's batch arrays (updated in place); per-step scratch is one
-row per episode of batch-shaped buffers allocated once per call. An ended episode is left
-as it ended (the loop goes on computing its strategies' records one more step; the
-records of an ended episode are not part of any result).
+All state lives in the caller's batch arrays (updated in place); per-step outputs are one
+row per episode of batch-shaped buffers allocated once per call, and each episode's scratch
+is allocated once when it starts. The per-episode functions are compiled without reference
+counting (``_nrt=False``): a call passes its dozens of arrays without touching their
+reference counts, which measured as the largest cost of a step before; they allocate
+nothing. An ended episode is left as it ended (the loop goes on computing its strategies'
+records one more step; the records of an ended episode are not part of any result).
 """
 
 from __future__ import annotations
