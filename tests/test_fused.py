@@ -125,3 +125,20 @@ def test_the_fused_path_leaves_the_start_state_alone(montecarlo):
     assert out.final.done.all()
     for x, y in zip(before, (state.defenders.pos, state.attackers.pos, state.time_s), strict=True):
         np.testing.assert_array_equal(x, y)
+
+
+def test_steps_played_is_the_longest_episode_whatever_the_window(montecarlo):
+    from uavintercept import sim
+    from uavintercept.initial import initial_state
+    from uavintercept.params import GameParams
+
+    params = GameParams.from_scenario(montecarlo)
+    steps = []
+    for fuse, on_step in ((False, None), (True, None), (True, lambda step, state: None)):
+        d = build_strategy("voronoi-defense", "defenders", montecarlo)
+        a = build_strategy("vo-evasion", "attackers", montecarlo)
+        state, rngs = initial_state(params, np.arange(5), 5, montecarlo.seed)
+        out = sim.rollout(params, d, a, state, rngs, None, on_step, fuse)
+        steps.append(out.steps)
+        assert out.steps == int(np.max(np.ceil(out.final.time_s / params.dt - 1e-6)))
+    assert len(set(steps)) == 1

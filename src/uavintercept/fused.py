@@ -88,17 +88,18 @@ def play(
     groups += (dmem, amem, dopt, aopt)
     window = 1 if recorder is not None else PROGRESS_WINDOW if on_step else params.steps
     step = 0
+    played = np.zeros(B, np.int64)
     while step < params.steps and not state.done.all():
         stop = min(step + window, params.steps)
         before = _copy(state) if recorder is not None else None
         with numba.parallel_chunksize(1 if window > 1 else 0):  # see module docstring
-            play_batch(step, stop, *groups)
+            played += play_batch(step, stop, *groups)
         if recorder is not None:  # the state at t, with what both sides sensed and decided
             recorder.record(before, det, tracks, knowledge, mem_d, mem_a)
         step = stop
         if on_step is not None:
             on_step(step, state)
-    return step
+    return int(played.max())
 
 
 def _copy(state: GameState) -> GameState:
