@@ -21,13 +21,13 @@ from numba import njit
 from uavintercept import sensing, sim
 from uavintercept.events import TIME_TOL_S, EventLog, initial_clearance
 from uavintercept.initial import initial_state
-from uavintercept.kernels import capture
 from uavintercept.kernels import engagement as ke
+from uavintercept.kernels import resolve
 from uavintercept.kernels import velocity_obstacle as vo
 from uavintercept.kernels import vo_batch as vb
 from uavintercept.kernels.capture import step_events_batch
 from uavintercept.kernels.sort import SORT_STACK, argsort_into
-from uavintercept.kernels.vo_escape import (
+from uavintercept.kernels.vo_fallback import (
     FALLBACK_SAMPLES,
     FALLBACK_TIE_TOL_RAD,
     fallback_delta,
@@ -209,7 +209,7 @@ def test_fused_rollout_equals_reference_loop(name):
 
 
 def test_outcome_codes_of_the_event_kernel():
-    assert (capture.RUNNING, capture.CAPTURED, capture.BREACHED, capture.TIMEOUT) == (
+    assert (resolve.RUNNING, resolve.CAPTURED, resolve.BREACHED, resolve.TIMEOUT) == (
         Outcome.RUNNING,
         Outcome.CAPTURED,
         Outcome.BREACHED,

@@ -12,7 +12,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from uavintercept.kernels.capture import resolve_events_batch
+from uavintercept.kernels.resolve import resolve_events_batch
 from uavintercept.params import GameParams
 from uavintercept.state import GameState, Outcome, TeamState
 

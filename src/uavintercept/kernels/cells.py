@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from uavintercept.kernels.capture import PRANGE_ONLY
+from uavintercept.kernels.parallel import PRANGE_ONLY
 from uavintercept.kernels.polygon import area_centroid, closest_point_convex, project_into
 from uavintercept.kernels.voronoi import clip_cell_into, shared_edge_d
 

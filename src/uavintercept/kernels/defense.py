@@ -12,7 +12,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from uavintercept.kernels.capture import PRANGE_ONLY
+from uavintercept.kernels.parallel import PRANGE_ONLY
 from uavintercept.kernels.polygon import clip_segment_to_disk
 from uavintercept.kernels.sort import SORT_STACK, argsort_into
 

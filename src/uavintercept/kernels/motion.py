@@ -7,8 +7,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from uavintercept.kernels.capture import PRANGE_ONLY
 from uavintercept.kernels.geom import point_in_convex, wrap_angle
+from uavintercept.kernels.parallel import PRANGE_ONLY
 from uavintercept.kernels.polygon import project_into
 
 BOUNDARY_CLAMP = 0

@@ -7,7 +7,7 @@ attacker with evasion off). Each step of episode ``b`` calls, in the order of
 fan sensing and knowledge (``kernels.tracking``), engagement, search, cells, roles and the
 merge of headings (``kernels.engagement``, ``search``, ``cells``, ``defense``), the VO
 decision and its counters (``kernels.vo_batch``), the moves (``kernels.motion``) and the
-events (``kernels.capture``). So the numbers are the loop's, bit for bit
+events (``kernels.resolve``). So the numbers are the loop's, bit for bit
 (``tests/test_fused.py``); what changes is that an episode runs to its end on one thread
 with its data in cache, no Python and no parallel region per step, and that threads take
 whole episodes as they finish (chunk size 1), so unequal episodes balance.
@@ -28,17 +28,18 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from uavintercept.kernels.capture import PRANGE_ONLY, resolve_episodes
 from uavintercept.kernels.cells import cells_episode
 from uavintercept.kernels.defense import defense_episode
 from uavintercept.kernels.engagement import combine_episode, engaged_episode
 from uavintercept.kernels.fan import fan_detect_episode
 from uavintercept.kernels.motion import move_episode
+from uavintercept.kernels.parallel import PRANGE_ONLY
+from uavintercept.kernels.resolve import resolve_episodes
 from uavintercept.kernels.search import search_episode
 from uavintercept.kernels.sort import SORT_STACK
 from uavintercept.kernels.tracking import attacker_memory_episode, defender_tracks_episode
 from uavintercept.kernels.vo_batch import count_threats_episode, vo_episode
-from uavintercept.kernels.vo_escape import WORK_ROWS
+from uavintercept.kernels.vo_fallback import WORK_ROWS
 from uavintercept.kernels.vo_geometry import TABLE_COLS
 
 

@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from uavintercept.kernels.capture import PRANGE_ONLY
+from uavintercept.kernels.parallel import PRANGE_ONLY
 
 
 @njit(cache=True)

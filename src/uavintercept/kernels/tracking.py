@@ -11,8 +11,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from uavintercept.kernels.capture import PRANGE_ONLY
 from uavintercept.kernels.fan import fan_detect_episode
+from uavintercept.kernels.parallel import PRANGE_ONLY
 
 # attacker memory (options.AttackerMemory) / defender tracks (options.DefenderTracks)
 MEMORY_PERSISTENT = 0

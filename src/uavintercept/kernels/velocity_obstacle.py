@@ -28,8 +28,8 @@ end is then moved on to the nearest candidate heading that is safe from the whol
 maximising min(alpha - gamma) (1(c)-4, 1.8) and reports Delta+/- = +pi/-pi.
 
 Numba caches are keyed by each function's own file: after editing ``vo_geometry``,
-``vo_escape`` or ``vo_threats``, clear ``kernels/__pycache__/*.nb[ic]`` or callers here may
-run the stale code.
+``vo_escape``, ``vo_fallback``, ``vo_tangents`` or ``vo_threats``, clear
+``kernels/__pycache__/*.nb[ic]`` or callers here may run the stale code.
 """
 
 from __future__ import annotations
@@ -40,13 +40,8 @@ import numpy as np
 from numba import njit
 
 from uavintercept.kernels.geom import wrap_angle
-from uavintercept.kernels.vo_escape import (
-    choose_side,
-    fallback_delta,
-    nearest_safe_extent,
-    union_extents,
-    work_array,
-)
+from uavintercept.kernels.vo_escape import choose_side, nearest_safe_extent, union_extents
+from uavintercept.kernels.vo_fallback import fallback_delta, work_array
 from uavintercept.kernels.vo_geometry import (
     TABLE_COLS,
     THREAT_LINE,
@@ -232,7 +227,7 @@ def _decide(
     out_threats: np.ndarray,
 ) -> tuple[float, int, float, float, int]:
     """:func:`vo_decide` with scratch: ``table`` (N, TABLE_COLS) for ``defender_table``,
-    ``work`` (``vo_escape.work_array``) and ``flags`` (N,) bool; it allocates nothing."""
+    ``work`` (``vo_fallback.work_array``) and ``flags`` (N,) bool; it allocates nothing."""
     if threat_test != THREAT_RAY and threat_test != THREAT_LINE:
         raise ValueError("threat_test must be THREAT_RAY (0) or THREAT_LINE (1)")
     defender_table(ax, ay, speed, def_xy, def_heading, def_speed, known, threat_radius, table)

@@ -8,9 +8,9 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from uavintercept.kernels.capture import PRANGE_ONLY
+from uavintercept.kernels.parallel import PRANGE_ONLY
 from uavintercept.kernels.velocity_obstacle import NOT_DECIDED, _decide
-from uavintercept.kernels.vo_escape import WORK_ROWS
+from uavintercept.kernels.vo_fallback import WORK_ROWS
 from uavintercept.kernels.vo_geometry import TABLE_COLS
 
 
@@ -85,7 +85,7 @@ def vo_episode(
 ) -> None:  # fmt: skip
     """Row ``b`` of :func:`vo_decide_batch`, written into its outputs (reset first).
 
-    Scratch: ``table`` (M, N, TABLE_COLS), ``work`` (``vo_escape.work_array``), ``flags``
+    Scratch: ``table`` (M, N, TABLE_COLS), ``work`` (``vo_fallback.work_array``), ``flags``
     (N,) bool; ``threats`` must not be ``prev_threats``.
     """
     for j in range(att_heading.shape[1]):

@@ -1,9 +1,10 @@
 """Escape-side helpers of the velocity-obstacle decision (Numba, ``cache=True``).
 
 Given the threat set of SPEC 1.6: the union of the threatened arcs, the side choice (minimal
-|Delta|, ties of 1(c)-9, H2 of 1(c)-6), the sampled fallback of 1(c)-4 / 1.8, and the
-safe-from-every-known-defender search of ``avoid_all_known`` (1(c)-13). The set is T
-(``only < 0``) or the single defender ``only``. Units: km, km/s, rad.
+|Delta|, ties of 1(c)-9, H2 of 1(c)-6), and the safe-from-every-known-defender search of
+``avoid_all_known`` (1(c)-13); the sampled fallback of 1(c)-4 / 1.8 is in
+:mod:`uavintercept.kernels.vo_fallback`. The set is T (``only < 0``) or the single defender
+``only``. Units: km, km/s, rad.
 """
 
 from __future__ import annotations
@@ -28,19 +29,6 @@ from uavintercept.kernels.vo_tangents import candidate_heading, one_sided_extent
 
 TIE_TOL_RAD = 1e-12  # Delta+ vs |Delta-| tie (1(c)-9), immune to rounding drift
 SAFE_TOL_RAD = 1e-9  # a tangent heading (alpha = gamma) counts as safe
-FALLBACK_SAMPLES = 720  # sampler of 1(c)-4 / 1.8: 0.5 degree steps
-FALLBACK_TIE_TOL_RAD = 1e-12  # clearances this close tie: the smaller |Delta| wins
-# exact sample skipping in the fallback (see fallback_delta): bounds hold far beyond rounding
-SKIP_MARGIN_RAD = 1e-9
-SLOPE_RHO_GAP = 1e-3  # no slope bound for 0 < |1 - rho| <= this (|u_r| can get tiny)
-SINGULAR_RAD = 1e-3  # rho = 1: no bound across headings this close to theta_i (u_r = 0)
-WORK_ROWS = 8  # rows of the decision's float scratch (fallback_delta's bookkeeping)
-
-
-@njit(cache=True)
-def work_array(n_defenders: int) -> np.ndarray:
-    """Float scratch (WORK_ROWS, max(N, 2)) for one decision (``fallback_delta``)."""
-    return np.empty((WORK_ROWS, max(n_defenders, 2)))
 
 
 @njit(cache=True)
@@ -100,133 +88,6 @@ def choose_side(
     if abs(cost_ccw_rad - cost_cw_rad) <= TIE_TOL_RAD:  # 1(c)-9: previous side, first CCW
         return prev if prev != 0 else 1
     return 1 if cost_ccw_rad < cost_cw_rad else -1
-
-
-@njit(cache=True)
-def clearance_slope(rho: float) -> float:
-    """A bound on |d(alpha - gamma)/d theta_a| for a defender with speed ratio rho (rad/rad).
-
-    u_r = v_a e(theta) - v_i e(theta_i) turns at |d psi/d theta| = |1 - rho c| /
-    (1 + rho^2 - 2 rho c), c = cos(theta - theta_i), which is monotone in c: at most
-    1 / |1 - rho|, and exactly 1/2 for rho = 1 (away from theta = theta_i, where u_r = 0).
-    alpha is the angle between u_r and the fixed line of sight, so it changes no faster.
-    Returns inf where no useful bound holds (rho within 1e-3 of 1, but not 1).
-    """
-    if rho == 1.0:
-        return 0.5
-    if abs(1.0 - rho) > SLOPE_RHO_GAP:
-        return 1.0 / abs(1.0 - rho)
-    return np.inf
-
-
-@njit(cache=True)
-def _side_reach(table, slope, ref_h, ref_d, ref_c, side, best) -> float:
-    """Largest |Delta| on ``side`` up to which no sample can beat ``best`` (-1: none).
-
-    Defender i's clearance at a sample |Delta| further on the side than its last evaluated
-    one is at most ref_c + slope (|Delta| - ref_d); it cannot win while that plus the margin
-    stays <= best + tol. For rho = 1 the bound stops short of the headings within
-    ``SINGULAR_RAD`` of theta_i, where u_r vanishes.
-    """
-    out = -1.0
-    for i in range(slope.shape[0]):
-        c_ref = ref_c[side, i]
-        if slope[i] == np.inf or math.isnan(c_ref):
-            continue
-        room = best + FALLBACK_TIE_TOL_RAD - SKIP_MARGIN_RAD - c_ref
-        if room < 0.0:
-            continue
-        reach = ref_d[side, i] + room / slope[i]
-        if table[i, T_RHO] == 1.0:  # stop before the path comes near theta_i
-            gap = table[i, T_HEADING] - ref_h[side, i]
-            if side == 0:  # the side's headings decrease
-                gap = -gap
-            gap = gap % TWO_PI
-            if gap <= SINGULAR_RAD or gap >= TWO_PI - SINGULAR_RAD:
-                continue  # already near it
-            reach = min(reach, ref_d[side, i] + gap - SINGULAR_RAD)
-        out = max(out, reach)
-    return out
-
-
-@njit(cache=True)
-def fallback_delta(
-    table: np.ndarray,
-    heading: float,
-    speed: float,
-    threat_test: int,
-    horizon_s: float,
-    threats: np.ndarray,
-    only: int,
-    work: np.ndarray,
-) -> float:
-    """Sampled Delta (rad) maximising min_i (alpha_i - gamma_i) over the set (1(c)-4, 1.8).
-
-    Samples 0, +h, -h, +2h, ... +pi with h = 2 pi / FALLBACK_SAMPLES; the first best wins
-    (within ``FALLBACK_TIE_TOL_RAD``), so ties go to the smaller |Delta|, CCW first.
-
-    Exact shortcuts (the result is that of evaluating every sample): a sample stops being
-    evaluated once one clearance shows it cannot beat the best so far; and, without a
-    horizon, samples are skipped while the last clearance computed for some defender on the
-    same side, plus ``clearance_slope`` times the heading gap and a ``SKIP_MARGIN_RAD``
-    margin far above rounding, still cannot beat the best (``_side_reach``). ``work`` is
-    (WORK_ROWS, max(N, 2)) float64 scratch (``work_array``).
-    """
-    n = threats.shape[0]
-    step = TWO_PI / FALLBACK_SAMPLES
-    slope = work[0, :n]  # (work may be wider than n)
-    for i in range(n):
-        slope[i] = np.inf
-    if horizon_s == np.inf:  # a finite horizon makes the clearance jump: no bound
-        for i in range(n):
-            if threats[i] and (only < 0 or i == only) and table[i, T_DIST] >= EPS_D_KM:
-                slope[i] = clearance_slope(table[i, T_RHO])
-    # per side (0: Delta <= 0, 1: Delta > 0), each defender's last evaluated sample: its
-    # heading, |Delta| and clearance; samples with |Delta| <= reach[side] cannot win
-    ref_h = work[1:3, :n]
-    ref_d = work[3:5, :n]
-    ref_c = work[5:7, :n]
-    for side in range(2):
-        for i in range(n):
-            ref_h[side, i] = 0.0
-            ref_d[side, i] = 0.0
-            ref_c[side, i] = np.nan
-    reach = work[7, :2]  # (needs n >= 2: WORK_ROWS x max(N, 2))
-    reach[0] = -1.0
-    reach[1] = -1.0
-    best = -np.inf
-    best_delta = 0.0
-    for k in range(FALLBACK_SAMPLES):
-        m = (k + 1) // 2
-        delta = m * step if k % 2 == 1 else -m * step
-        side = k % 2
-        if abs(delta) <= reach[side]:
-            continue
-        h = heading + delta
-        vx = speed * math.cos(h)
-        vy = speed * math.sin(h)
-        worst = math.pi
-        for i in range(n):
-            if threats[i] and (only < 0 or i == only):
-                c = clearance_row(vx, vy, speed, table, i, threat_test, horizon_s)
-                ref_h[side, i] = h
-                ref_d[side, i] = abs(delta)
-                ref_c[side, i] = c
-                worst = min(worst, c)
-                if worst <= best + FALLBACK_TIE_TOL_RAD:
-                    break  # worst only falls further: this sample cannot win
-        if worst > best + FALLBACK_TIE_TOL_RAD:
-            best = worst
-            best_delta = delta
-            for other in range(2):  # a higher best reaches further on both sides
-                reach[other] = max(
-                    reach[other], _side_reach(table, slope, ref_h, ref_d, ref_c, other, best)
-                )
-        else:
-            reach[side] = max(
-                reach[side], _side_reach(table, slope, ref_h, ref_d, ref_c, side, best)
-            )
-    return best_delta
 
 
 @njit(cache=True)

@@ -1,0 +1,21 @@
+"""How the batch kernels are compiled (shared options).
+
+- ``parallel=PRANGE_ONLY``: only the ``prange`` loop over episodes runs in parallel; Numba
+  does not turn a kernel's array allocations into parallel loops of their own (each one
+  compiled apart).
+- The per-episode functions shared by the loop's batch kernels and the fused kernel
+  (``kernels.rollout``) are compiled with ``_nrt=False``: without reference counting, a call
+  passes its dozens of arrays without touching their counts. They, and everything they call,
+  must not allocate; their scratch arrays are passed in.
+"""
+
+PRANGE_ONLY = {
+    "comprehension": False,
+    "reduction": False,
+    "inplace_binop": False,
+    "setitem": False,
+    "numpy": False,
+    "stencil": False,
+    "fusion": False,
+    "prange": True,
+}
