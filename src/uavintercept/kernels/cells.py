@@ -7,12 +7,23 @@ over episodes) or one (``cells_episode``, the fused kernel's): built with
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit, prange
 
 from uavintercept.kernels.parallel import PRANGE_ONLY
 from uavintercept.kernels.polygon import area_centroid, closest_point_convex, project_into
 from uavintercept.kernels.voronoi import clip_cell_into, shared_edge_d
+
+
+@njit(cache=True)
+def edge_normal(b: int, i: int, j: int, def_pos: np.ndarray, tgt_pos: np.ndarray):
+    """(n_x, n_y, |n|), n = x_i - x_j: the normal of defender i's shared edge with attacker j
+    (the edge runs along the bisector, direction perp(n) / |n|), km."""
+    nx = def_pos[b, i, 0] - tgt_pos[b, j, 0]
+    ny = def_pos[b, i, 1] - tgt_pos[b, j, 1]
+    return nx, ny, math.hypot(nx, ny)
 
 
 @njit(cache=True, parallel=PRANGE_ONLY)

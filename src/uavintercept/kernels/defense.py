@@ -2,7 +2,8 @@
 
 Inputs are the attackers' cells from ``kernels.cells.attacker_cells_batch`` (computed on the
 defenders' tracks). Role assignment keeps its state (hunters, guards) in arrays the strategy
-owns; every decision is recomputed each step from the state at time t.
+owns; every decision is recomputed each step from the state at time t. Who guards (the
+guard rules, the hunter fixed at detection) is in :mod:`uavintercept.kernels.guards`.
 """
 
 from __future__ import annotations
@@ -12,6 +13,10 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from uavintercept.kernels.cells import edge_normal
+from uavintercept.kernels.engagement import engaged_episode
+from uavintercept.kernels.guards import distance as _dist
+from uavintercept.kernels.guards import pick_guard, start_tracks
 from uavintercept.kernels.parallel import PRANGE_ONLY
 from uavintercept.kernels.polygon import clip_segment_to_disk
 from uavintercept.kernels.sort import SORT_STACK, argsort_into
@@ -21,11 +26,6 @@ AR = 0
 DR = 1
 PIERSON = 2
 PURE_PURSUIT = 3
-# guard rules (options.GuardRule)
-GUARD_NEAREST_CRITICAL = 0
-GUARD_AT_DETECTION = 1
-GUARD_NEAREST_CENTER = 2
-GUARD_FACE_OWNER = 3
 # guard modes (options.GuardMode)
 MODE_DR_OVERLAP = 0
 MODE_DR_ONLY = 1
@@ -37,74 +37,6 @@ CODE_DR = 2
 CODE_PURSUIT = 3
 CODE_PURE_PURSUIT = 4
 CODE_OVERLAP_AR = 6
-
-
-@njit(cache=True)
-def _dist(ax: float, ay: float, bx: float, by: float) -> float:
-    return math.hypot(ax - bx, ay - by)
-
-
-@njit(cache=True)
-def _face_distance(b, i, j, def_pos, tgt_pos, edge_mid, edge_len, qx, qy) -> float:
-    """Distance from (qx, qy) to defender i's shared edge with attacker j (inf: none)."""
-    L = edge_len[b, j, i]
-    if L <= 0.0:
-        return np.inf
-    nx = def_pos[b, i, 0] - tgt_pos[b, j, 0]
-    ny = def_pos[b, i, 1] - tgt_pos[b, j, 1]
-    nn = math.hypot(nx, ny)
-    ux, uy = -ny / nn, nx / nn  # the bisector's direction
-    s = (qx - edge_mid[b, j, i, 0]) * ux + (qy - edge_mid[b, j, i, 1]) * uy
-    s = min(0.5 * L, max(-0.5 * L, s))
-    return _dist(qx, qy, edge_mid[b, j, i, 0] + s * ux, edge_mid[b, j, i, 1] + s * uy)
-
-
-@njit(cache=True)
-def _pick_guard(
-    b,
-    j,
-    rule,
-    free,
-    def_pos,
-    tgt_pos,
-    center,
-    critical,
-    edge_mid,
-    edge_len,
-    fixed,
-    previous,
-    hysteresis,
-) -> int:
-    """The guard of attacker j among the free defenders (SPEC 2.6, 2(c)-3), or -1."""
-    N = free.shape[0]
-    if rule == GUARD_AT_DETECTION:
-        g = fixed[b, j]
-        return g if g >= 0 and free[g] else -1
-    qx, qy = critical[b, j, 0], critical[b, j, 1]
-    if rule == GUARD_NEAREST_CENTER:
-        qx, qy = center[0], center[1]
-    best, best_d = -1, np.inf
-    for i in range(N):
-        if not free[i]:
-            continue
-        if rule == GUARD_FACE_OWNER:
-            d = _face_distance(b, i, j, def_pos, tgt_pos, edge_mid, edge_len, qx, qy)
-            if d < best_d:
-                best, best_d = i, d
-    if best >= 0 and best_d < 1e-6:
-        return best  # the owner of the face of V_j that holds I*
-    best, best_d = -1, np.inf
-    for i in range(N):
-        if free[i]:
-            d = _dist(def_pos[b, i, 0], def_pos[b, i, 1], qx, qy)
-            if d < best_d:
-                best, best_d = i, d
-    g = previous[b, j]
-    keep = g >= 0 and free[g] and rule != GUARD_FACE_OWNER
-    # hysteresis: keep the previous guard unless another is closer by more than the margin
-    if keep and _dist(def_pos[b, g, 0], def_pos[b, g, 1], qx, qy) <= best_d + hysteresis:
-        return g
-    return best
 
 
 @njit(cache=True)
@@ -135,9 +67,7 @@ def _aim(
         else:  # overlap mode: midpoint of B_g inside E (SPEC 2.4), else I*
             L = edge_len[b, j, i]
             if L > 0.0:
-                nx = def_pos[b, i, 0] - tgt_pos[b, j, 0]
-                ny = def_pos[b, i, 1] - tgt_pos[b, j, 1]
-                nn = math.hypot(nx, ny)
+                nx, ny, nn = edge_normal(b, i, j, def_pos, tgt_pos)
                 ux, uy = -0.5 * L * ny / nn, 0.5 * L * nx / nn
                 mx, my = edge_mid[b, j, i, 0], edge_mid[b, j, i, 1]
                 length, cx, cy = clip_segment_to_disk(
@@ -150,31 +80,6 @@ def _aim(
     if edge_len[b, j, i] > 0.0:  # SPEC 2.3: neighbour -> midpoint of the shared edge
         return edge_mid[b, j, i, 0], edge_mid[b, j, i, 1], code
     return tgt_pos[b, j, 0], tgt_pos[b, j, 1], code  # not a neighbour: head at the attacker
-
-
-@njit(cache=True)
-def _start_tracks(
-    b, def_pos, def_active, tracked, first_detector, center, hunter_of, started, fixed_guard
-) -> None:
-    """First step an attacker is tracked: fix its hunter and the 'at detection' guard."""
-    N = def_pos.shape[1]
-    M = tracked.shape[1]
-    for j in range(M):
-        if not tracked[b, j] or started[b, j]:
-            continue
-        started[b, j] = True
-        h = first_detector[b, j]
-        for k in range(M):  # a defender hunts at most one attacker (SPEC 10.1)
-            if k != j and hunter_of[b, k] == h:
-                h = -1
-        hunter_of[b, j] = h
-        best, best_d = -1, np.inf
-        for i in range(N):
-            if def_active[b, i] and i != hunter_of[b, j]:
-                d = _dist(def_pos[b, i, 0], def_pos[b, i, 1], center[0], center[1])
-                if d < best_d:
-                    best, best_d = i, d
-        fixed_guard[b, j] = best
 
 
 @njit(cache=True, parallel=PRANGE_ONLY)
@@ -274,12 +179,9 @@ def defense_episode(
         desired[b, i] = def_heading[b, i]
         role[b, i] = CODE_SEARCH
         target[b, i] = -1
-    engaged = False
-    for j in range(M):
-        engaged = engaged or tracked[b, j]
-    if not engaged:
+    if not engaged_episode(b, tracked, False):
         return
-    _start_tracks(
+    start_tracks(
         b, def_pos, def_active, tracked, first_detector, center, hunter_of, started, fixed_guard
     )
     for i in range(N):
@@ -298,7 +200,7 @@ def defense_episode(
         if not tracked[b, j]:
             guard_of[b, j] = -1
             continue
-        g = _pick_guard(
+        g = pick_guard(
             b,
             j,
             guard_rule,

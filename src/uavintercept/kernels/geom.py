@@ -114,14 +114,17 @@ def project_to_convex(px: float, py: float, verts: np.ndarray) -> tuple[float, f
 
 
 @njit(cache=True)
-def bearing_to_batch(pos: np.ndarray, target: np.ndarray) -> np.ndarray:
-    """Heading (rad) from every point of ``pos`` (B, P, 2) to the point ``target`` (2,), km.
+def bearing_to(px: float, py: float, tx: float, ty: float) -> float:
+    """Heading (rad) from (px, py) to (tx, ty), km (``math.atan2``)."""
+    return math.atan2(ty - py, tx - px)
 
-    The heading of the loop and of ``kernels.rollout`` alike (``math.atan2``).
-    """
+
+@njit(cache=True)
+def bearing_to_batch(pos: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """:func:`bearing_to` from every point of ``pos`` (B, P, 2) to ``target`` (2,), km."""
     B, P = pos.shape[0], pos.shape[1]
     out = np.empty((B, P))
     for b in range(B):
         for p in range(P):
-            out[b, p] = math.atan2(target[1] - pos[b, p, 1], target[0] - pos[b, p, 0])
+            out[b, p] = bearing_to(pos[b, p, 0], pos[b, p, 1], target[0], target[1])
     return out

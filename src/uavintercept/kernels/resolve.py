@@ -140,8 +140,8 @@ def resolve_episodes(
                 limit = min(limit, breaches[j])
         for j in range(M):
             cap, who, breach = caps[j], whos[j], breaches[j]
-            first = breach < math.inf and breach <= cap and breach <= limit
-            if first and math.isnan(log_breach_s[b, j]):
+            breach_first = breach < math.inf and breach <= cap and breach <= limit
+            if breach_first and math.isnan(log_breach_s[b, j]):
                 log_breach_s[b, j] = t + breach * dt  # logged only if it happened first
             ev = min(cap, breach) if ends_on_breach else cap
             if ev > limit:

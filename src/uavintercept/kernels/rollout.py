@@ -23,8 +23,6 @@ records one more step; the records of an ended episode are not part of any resul
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit, prange
 
@@ -32,6 +30,7 @@ from uavintercept.kernels.cells import cells_episode
 from uavintercept.kernels.defense import defense_episode
 from uavintercept.kernels.engagement import combine_episode, engaged_episode
 from uavintercept.kernels.fan import fan_detect_episode
+from uavintercept.kernels.geom import bearing_to
 from uavintercept.kernels.motion import move_episode
 from uavintercept.kernels.parallel import PRANGE_ONLY
 from uavintercept.kernels.resolve import resolve_episodes
@@ -39,7 +38,7 @@ from uavintercept.kernels.search import search_episode
 from uavintercept.kernels.sort import SORT_STACK
 from uavintercept.kernels.tracking import attacker_memory_episode, defender_tracks_episode
 from uavintercept.kernels.vo_batch import count_threats_episode, vo_episode
-from uavintercept.kernels.vo_fallback import WORK_ROWS
+from uavintercept.kernels.vo_fallback import work_array
 from uavintercept.kernels.vo_geometry import TABLE_COLS
 
 
@@ -121,8 +120,8 @@ def play_batch(
         clearance = np.empty(M)
         order = np.zeros(M, np.int64)
         sort_stack = np.empty((2, SORT_STACK), np.int64)
-        table = np.empty((M, N, TABLE_COLS))
-        work = np.empty((WORK_ROWS, max(N, 2)))
+        table = np.empty((N, TABLE_COLS))
+        work = work_array(N)
         flags = np.empty(N, np.bool_)
         ev_scratch = np.empty((3, M))
         ev_hit = np.empty(M, np.bool_)
@@ -193,9 +192,8 @@ def play_batch(
                     b, threats, time_s[b], steps_1, steps_2, steps_3, first_evasion_s
                 )
             else:
-                for j in range(M):  # (kernels.geom.bearing_to_batch)
-                    dy, dx = center[1] - a_pos[b, j, 1], center[0] - a_pos[b, j, 0]
-                    wish_a[b, j] = math.atan2(dy, dx)
+                for j in range(M):  # straight at O (strategies' bearing_to_batch)
+                    wish_a[b, j] = bearing_to(a_pos[b, j, 0], a_pos[b, j, 1], center[0], center[1])
             for j in range(M):
                 desired_a[b, j] = wish_a[b, j]
             # 4. move (sim.move_teams): inactive agents stay where they are

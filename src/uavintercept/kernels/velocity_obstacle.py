@@ -48,12 +48,10 @@ from uavintercept.kernels.vo_geometry import (
     THREAT_RAY,
     defender_table,
     fill_phi,
-    threat,
 )
 from uavintercept.kernels.vo_threats import (
     goal_heading,
     multi_threat_rule,
-    threat_mask,
     threat_mask_table,
 )
 
@@ -69,8 +67,6 @@ __all__ = [
     "THREAT_RAY",
     "TWO_THREATS",
     "UNION_MANY",
-    "threat",
-    "threat_mask",
     "vo_decide",
 ]
 
@@ -105,6 +101,7 @@ def escape_heading(
     threats: np.ndarray,
     only: int,
     work: np.ndarray,
+    clear_margin_rad: float,
 ) -> tuple[float, float, float, int]:
     """theta* = theta_a + (Delta+ if Delta+ <= |Delta-| else Delta-) over the set (SPEC 1.6).
 
@@ -112,7 +109,10 @@ def escape_heading(
     ``defender_table`` of the known defenders. Returns (heading, Delta+, Delta-, side) with
     Delta+/- the combined margins used (clipped to +-pi).
     """
-    ccw, cw = union_extents(table, heading, speed, threat_test, horizon_s, threats, only)
+    ccw, cw = union_extents(
+        table, heading, speed, threat_test, horizon_s, threats, only, prev_threats,
+        clear_margin_rad,
+    )  # fmt: skip
     # nearest headings beyond the union's ends that are safe from the whole set (SPEC 1.4:
     # for rho <= 1 and the ray test these are the ends themselves)
     cost_ccw = nearest_safe_extent(
@@ -230,6 +230,8 @@ def _decide(
     ``work`` (``vo_fallback.work_array``) and ``flags`` (N,) bool; it allocates nothing."""
     if threat_test != THREAT_RAY and threat_test != THREAT_LINE:
         raise ValueError("threat_test must be THREAT_RAY (0) or THREAT_LINE (1)")
+    if multi_mode != MULTI_FOUR_D and multi_mode != MULTI_UNION:
+        raise ValueError("multi_mode must be MULTI_FOUR_D (0) or MULTI_UNION (1)")
     defender_table(ax, ay, speed, def_xy, def_heading, def_speed, known, threat_radius, table)
     n_threats = threat_mask_table(
         table, heading, speed, known, threat_test, horizon_s, clear_margin_rad, prev_threats,
@@ -247,7 +249,7 @@ def _decide(
     if n_threats >= 3:
         if multi_mode == MULTI_UNION:
             case = UNION_MANY
-        elif multi_mode == MULTI_FOUR_D:
+        else:  # MULTI_FOUR_D
             spread, nearest, mid = multi_threat_rule(
                 ax, ay, heading, def_xy, out_threats, threat_radius, multi_factor
             )
@@ -255,10 +257,8 @@ def _decide(
                 return mid, MIDPOINT, np.nan, np.nan, prev_side
             case = NEAREST_OF_MANY
             only = nearest
-        else:
-            raise ValueError("multi_mode must be MULTI_FOUR_D (0) or MULTI_UNION (1)")
     new_heading, dplus, dminus, side = escape_heading(
         table, heading, speed, known, threat_test, horizon_s, side_switch_rad, avoid_all_known,
-        prev_side, prev_threats, out_threats, only, work,
+        prev_side, prev_threats, out_threats, only, work, clear_margin_rad,
     )  # fmt: skip
     return new_heading, case, dplus, dminus, side

@@ -60,7 +60,7 @@ def vo_decide_batch(
     dplus = np.full((n_batch, n_att), np.nan)
     dminus = np.full((n_batch, n_att), np.nan)
     side = prev_side.copy()
-    tables = np.empty((n_batch, n_att, n_def, TABLE_COLS))
+    tables = np.empty((n_batch, n_def, TABLE_COLS))
     works = np.empty((n_batch, WORK_ROWS, max(n_def, 2)))
     all_flags = np.empty((n_batch, n_def), np.bool_)
     for pb in prange(n_batch):
@@ -85,7 +85,8 @@ def vo_episode(
 ) -> None:  # fmt: skip
     """Row ``b`` of :func:`vo_decide_batch`, written into its outputs (reset first).
 
-    Scratch: ``table`` (M, N, TABLE_COLS), ``work`` (``vo_fallback.work_array``), ``flags``
+    Scratch (shared by the attackers, decided one after the other): ``table`` (N,
+    TABLE_COLS), ``work`` (``vo_fallback.work_array``), ``flags``
     (N,) bool; ``threats`` must not be ``prev_threats``.
     """
     for j in range(att_heading.shape[1]):
@@ -99,7 +100,7 @@ def vo_episode(
         if not att_active[b, j]:
             continue
         h, c, dp, dm, s = _decide(
-            table[j], work, flags, att_pos[b, j, 0], att_pos[b, j, 1], att_heading[b, j],
+            table, work, flags, att_pos[b, j, 0], att_pos[b, j, 1], att_heading[b, j],
             att_speed[j], def_pos[b, j], def_heading[b, j], def_speed, known[b, j], threat_radius,
             goal_xy[0], goal_xy[1], max_turn_step_rad[j], threat_test, horizon_s,
             multi_mode, multi_factor, clear_margin_rad, side_switch_rad, lookahead,

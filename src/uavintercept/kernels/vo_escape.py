@@ -40,13 +40,16 @@ def union_extents(
     horizon_s: float,
     threats: np.ndarray,
     only: int,
+    prev_threats: np.ndarray,
+    clear_margin_rad: float,
 ) -> tuple[float, float]:
     """Ends (ccw >= 0, cw <= 0, unwrapped rad) of the union of the threatened arcs (SPEC 1.6).
 
     The set is T (``only < 0``) or the single defender ``only``; ``table`` is the
     ``defender_table`` of its members. All true threats' arcs contain the heading, so the
-    union is one arc; an arc kept only by the H1 margin has zero width; (inf, -inf) when a
-    threat has no candidate at all (rho > 1, everything threatened).
+    union is one arc; an arc kept only by the H1 margin (a previous threat, ``prev_threats``,
+    with ``clear_margin_rad > 0``) has zero width; (inf, -inf) when a threat has no candidate
+    at all (rho > 1, everything threatened).
     """
     vx = speed * math.cos(heading)
     vy = speed * math.sin(heading)
@@ -55,7 +58,8 @@ def union_extents(
     for i in range(threats.shape[0]):
         if not threats[i] or (only >= 0 and i != only):
             continue
-        if not clearance_row(vx, vy, speed, table, i, threat_test, horizon_s) < 0.0:
+        kept = prev_threats[i] and clear_margin_rad > 0.0  # else T has c < 0 already
+        if kept and not clearance_row(vx, vy, speed, table, i, threat_test, horizon_s) < 0.0:
             continue  # kept by the H1 margin only: zero-width arc
         up, down = one_sided_extents(
             heading,

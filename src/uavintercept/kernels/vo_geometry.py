@@ -34,16 +34,6 @@ HALF_PI = 0.5 * math.pi
 
 
 @njit(cache=True)
-def relative_velocity(
-    heading_rad: float, speed_km_s: float, def_heading_rad: float, def_speed_km_s: float
-) -> tuple[float, float]:
-    """u_r = u_a - u_i in km/s (SPEC 1.1)."""
-    urx = speed_km_s * math.cos(heading_rad) - def_speed_km_s * math.cos(def_heading_rad)
-    ury = speed_km_s * math.sin(heading_rad) - def_speed_km_s * math.sin(def_heading_rad)
-    return urx, ury
-
-
-@njit(cache=True)
 def los_angles(
     ax: float, ay: float, dx: float, dy: float, threat_radius_km: float
 ) -> tuple[float, float, float]:
@@ -73,8 +63,12 @@ def clearance_core(
 ) -> float:
     """alpha - gamma (rad) from the relative velocity u_r and the line of sight p = x_i - x_a.
 
-    The heading-dependent half of :func:`clearance_rad` (SPEC 1.2), for callers that hold
-    the defender's heading-independent terms (``defender_table``).
+    The heading-dependent half of the threat test (SPEC 1.2), for callers that hold the
+    defender's heading-independent terms (``defender_table``). Ray test: alpha =
+    angle(u_r, p) in [0, pi]. Line test: min(alpha, pi - alpha), so "clearance < 0" is
+    exactly d_min < d on the whole line (SPEC 1(c)-1). Returns +pi when the defender
+    cannot be a threat: ``|u_r| <= eps_v``, or closest approach t* = (u_r . p) / |u_r|^2
+    later than ``horizon_s`` (``np.inf`` = no horizon).
     """
     ur2 = urx * urx + ury * ury
     if math.sqrt(ur2) <= EPS_V_REL * speed_km_s:
@@ -86,36 +80,6 @@ def clearance_core(
     if threat_test == THREAT_LINE:
         alpha = min(alpha, math.pi - alpha)  # both halves of line l
     return alpha - gamma_rad
-
-
-@njit(cache=True)
-def clearance_rad(
-    ax: float,
-    ay: float,
-    heading_rad: float,
-    speed_km_s: float,
-    dx: float,
-    dy: float,
-    def_heading_rad: float,
-    def_speed_km_s: float,
-    threat_radius_km: float,
-    threat_test: int,
-    horizon_s: float,
-) -> float:
-    """Signed angular clearance alpha - gamma (rad) of one defender; negative means threat.
-
-    Ray test: alpha = angle(u_r, p) in [0, pi] (SPEC 1.2). Line test: min(alpha, pi - alpha),
-    so "clearance < 0" is exactly d_min < d on the whole line (SPEC 1(c)-1). Returns +pi when
-    the defender cannot be a threat: coincident, ``|u_r| <= eps_v``, or closest approach
-    t* = (u_r . p) / |u_r|^2 later than ``horizon_s`` (``np.inf`` = no horizon).
-    """
-    px = dx - ax
-    py = dy - ay
-    if math.hypot(px, py) < EPS_D_KM:
-        return math.pi  # coincident: documented as no threat
-    urx, ury = relative_velocity(heading_rad, speed_km_s, def_heading_rad, def_speed_km_s)
-    _, gamma, _ = los_angles(ax, ay, dx, dy, threat_radius_km)
-    return clearance_core(urx, ury, px, py, gamma, speed_km_s, threat_test, horizon_s)
 
 
 # Columns of a defender table (``defender_table``): the heading-independent terms of one
@@ -146,8 +110,8 @@ def defender_table(
 ) -> None:
     """Fill rows ``members`` of ``table`` (N, TABLE_COLS) with the T_* terms (SPEC 1.1).
 
-    The same operations as :func:`clearance_rad` and :func:`los_angles`, so a clearance from
-    the table (:func:`clearance_row`) is bit-identical to ``clearance_rad``. phi_i is only
+    The same operations as :func:`los_angles`, so every consumer of the table sees one set
+    of values per decision. phi_i is only
     needed for the escape (tangent candidates): it is left NaN here and filled by
     :func:`fill_phi` for the rows that need it.
     """
@@ -187,7 +151,8 @@ def clearance_row(
     threat_test: int,
     horizon_s: float,
 ) -> float:
-    """:func:`clearance_rad` of defender row ``i`` for the attacker velocity (vx, vy), km/s.
+    """Signed clearance alpha - gamma (rad; negative: a threat) of defender row ``i`` for the
+    attacker velocity (vx, vy), km/s (+pi for a coincident defender).
 
     (vx, vy) = v_a e(theta) is shared by every defender at one heading theta.
     """
@@ -203,39 +168,3 @@ def clearance_row(
         threat_test,
         horizon_s,
     )
-
-
-@njit(cache=True)
-def threat(
-    ax: float,
-    ay: float,
-    heading_rad: float,
-    speed_km_s: float,
-    dx: float,
-    dy: float,
-    def_heading_rad: float,
-    def_speed_km_s: float,
-    threat_radius_km: float,
-    threat_test: int,
-    horizon_s: float,
-    extra_rad: float,
-) -> bool:
-    """Threat test of SPEC 1.2: |u_r| > eps_v and alpha < gamma + ``extra_rad``.
-
-    ``extra_rad`` is 0 for the plain test, the H1 margin for a defender that was a threat at
-    the previous step (SPEC 1(c)-6), or a small negative tolerance for safety checks.
-    """
-    c = clearance_rad(
-        ax,
-        ay,
-        heading_rad,
-        speed_km_s,
-        dx,
-        dy,
-        def_heading_rad,
-        def_speed_km_s,
-        threat_radius_km,
-        threat_test,
-        horizon_s,
-    )
-    return c < extra_rad

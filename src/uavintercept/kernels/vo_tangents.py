@@ -115,7 +115,7 @@ def one_sided_extents(
 
     Returns (ccw in [0, 2 pi), cw in (-2 pi, 0]); (inf, -inf) when no candidate exists
     (rho > 1 with every heading threatened, SPEC 1.4). Clipping them to pi / -pi gives
-    exactly Delta+ / Delta- of SPEC 1.5 (:func:`margins`). The candidates are those of
+    exactly Delta+ / Delta- of SPEC 1.5. The candidates are those of
     :func:`candidate_heading`, slot by slot, two roots per ray (:func:`ray_roots`).
     """
     ccw = np.inf
@@ -136,20 +136,6 @@ def one_sided_extents(
         ccw = min(ccw, w if w >= 0.0 else w + TWO_PI)
         cw = max(cw, w if w <= 0.0 else w - TWO_PI)
     return ccw, cw
-
-
-@njit(cache=True)
-def margins(
-    heading_rad: float,
-    phi_rad: float,
-    gamma_rad: float,
-    def_heading_rad: float,
-    rho: float,
-    threat_test: int,
-) -> tuple[float, float]:
-    """Delta+ = min{wrap(c - theta_a) >= 0} (+pi if none), Delta- likewise (SPEC 1.5)."""
-    ccw, cw = one_sided_extents(heading_rad, phi_rad, gamma_rad, def_heading_rad, rho, threat_test)
-    return min(ccw, math.pi), max(cw, -math.pi)
 
 
 @njit(cache=True)

@@ -17,38 +17,11 @@ from uavintercept.kernels.vo_geometry import (
     T_DVY,
     T_PX,
     T_PY,
-    TABLE_COLS,
     THREAT_RAY,
     clearance_row,
-    defender_table,
 )
 
 DIST_TIE_TOL_KM = 1e-9  # nearest / farthest-pair ties: lowest index wins
-
-
-@njit(cache=True)
-def threat_mask(
-    ax: float,
-    ay: float,
-    heading: float,
-    speed: float,
-    def_xy: np.ndarray,
-    def_heading: np.ndarray,
-    def_speed: np.ndarray,
-    known: np.ndarray,
-    threat_radius: float,
-    threat_test: int,
-    horizon_s: float,
-    clear_margin_rad: float,
-    prev_threats: np.ndarray,
-    out: np.ndarray,
-) -> int:
-    """Fill ``out`` (N,) with T of SPEC 1.6 over the known defenders; return |T|."""
-    table = np.empty((def_heading.shape[0], TABLE_COLS))
-    defender_table(ax, ay, speed, def_xy, def_heading, def_speed, known, threat_radius, table)
-    return threat_mask_table(
-        table, heading, speed, known, threat_test, horizon_s, clear_margin_rad, prev_threats, out
-    )
 
 
 @njit(cache=True)
@@ -63,7 +36,8 @@ def threat_mask_table(
     prev_threats: np.ndarray,
     out: np.ndarray,
 ) -> int:
-    """:func:`threat_mask` from a ``defender_table`` of the known defenders."""
+    """Fill ``out`` (N,) with T of SPEC 1.6 over the known defenders (H1 hysteresis of
+    1(c)-6 for the previous threats); return |T|. ``table``: their ``defender_table``."""
     vx = speed * math.cos(heading)
     vy = speed * math.sin(heading)
     count = 0

@@ -18,6 +18,7 @@ import numpy as np
 
 from uavintercept.kernels import defense as kd
 from uavintercept.kernels import engagement as ke
+from uavintercept.kernels import guards as kg
 from uavintercept.kernels.cells import attacker_cells_batch
 from uavintercept.kernels.search import search_batch
 from uavintercept.options import DefenseOptions, GuardMode, GuardRule, Role, Roles
@@ -35,10 +36,10 @@ _ROLE = {
     Role.PURE_PURSUIT: kd.PURE_PURSUIT,
 }
 _RULE = {
-    GuardRule.NEAREST_CRITICAL_POINT: kd.GUARD_NEAREST_CRITICAL,
-    GuardRule.NEAREST_CENTER_AT_DETECTION: kd.GUARD_AT_DETECTION,
-    GuardRule.NEAREST_CENTER: kd.GUARD_NEAREST_CENTER,
-    GuardRule.CRITICAL_FACE_OWNER: kd.GUARD_FACE_OWNER,
+    GuardRule.NEAREST_CRITICAL_POINT: kg.GUARD_NEAREST_CRITICAL,
+    GuardRule.NEAREST_CENTER_AT_DETECTION: kg.GUARD_AT_DETECTION,
+    GuardRule.NEAREST_CENTER: kg.GUARD_NEAREST_CENTER,
+    GuardRule.CRITICAL_FACE_OWNER: kg.GUARD_FACE_OWNER,
 }
 _MODE = {
     GuardMode.DR_OVERLAP: kd.MODE_DR_OVERLAP,
@@ -104,15 +105,11 @@ class VoronoiDefense(StrategyBase):
             "coverage_per_cycle": self.plan.coverage.tolist(),
         }
 
-    def roles(self) -> np.ndarray:
-        """(3,) behaviours of the hunter, the guard and the others."""
-        r = self.options.roles
-        return np.array([_ROLE[r.hunter], _ROLE[r.guard], _ROLE[r.others]], np.int64)
-
     @cached_property
     def role_codes(self) -> np.ndarray:
-        """``roles()``, computed once per strategy object."""
-        return self.roles()
+        """(3,) behaviour codes of the hunter, the guard and the others."""
+        r = self.options.roles
+        return np.array([_ROLE[r.hunter], _ROLE[r.guard], _ROLE[r.others]], np.int64)
 
     def kernel_options(self, params: GameParams) -> DefenseKernelOptions:
         """The options resolved to the values and codes the kernels take."""
@@ -209,11 +206,6 @@ class VoronoiDefense(StrategyBase):
 def own_switch_km(params: GameParams) -> np.ndarray:
     """SPEC 4.4: a waypoint is reached within 1.5 v dt."""
     return 1.5 * params.defenders.speed * params.dt
-
-
-def uniform_roles(role: Role) -> DefenseOptions:
-    """Defense options giving every defender the same behaviour."""
-    return DefenseOptions(roles=Roles(hunter=role, guard=role, others=role))
 
 
 @dataclass(frozen=True)
