@@ -1,6 +1,6 @@
 """The limit proxy alone: bare kinematics with pure pursuit, the rollout fused in one kernel.
 
-The kernel is ``uavintercept.bench.pursuit_rollout`` (shipped with the package so that
+The kernel is ``uavintercept.kernels.limit_proxy.pursuit_rollout`` (shipped with the package so that
 ``uavintercept bench`` can measure it on the user's machine).
 
 Usage:

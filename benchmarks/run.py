@@ -33,6 +33,8 @@ from pathlib import Path
 
 import numpy as np
 
+from uavintercept.bench import met
+
 HERE = Path(__file__).resolve().parent
 E2E_TARGET_S = 2.0
 COMPILE_TARGET_S = 30.0
@@ -65,10 +67,6 @@ def _cli(args: list[str], timeout: float = 300) -> float:
         check=True,
     )
     return time.perf_counter() - t0
-
-
-def _met(ok: bool) -> str:
-    return "met" if ok else "NOT met"
 
 
 def throughput(quick: bool) -> None:
@@ -110,7 +108,7 @@ def end_to_end(quick: bool) -> None:
             # a fresh directory each time: an experiment would resume (skip) finished chunks
             wall = statistics.median(_cli(args + [f"{tmp}/{k}-{r}"]) for r in range(repeats))
             ok = wall < E2E_TARGET_S
-            print(f"{label:66s} {wall:6.2f} s  (target < {E2E_TARGET_S} s: {_met(ok)})")
+            print(f"{label:66s} {wall:6.2f} s  (target < {E2E_TARGET_S} s: {met(ok)})")
     t, _ = _python("import uavintercept.cli")
     print(f"{'(of which: python start + import uavintercept.cli)':66s} {t:6.2f} s")
 
@@ -141,7 +139,7 @@ def compilation() -> None:
             )
             if label.startswith("first"):
                 ok = mc + fig8 < COMPILE_TARGET_S
-                line += f"  (target < {COMPILE_TARGET_S:.0f} s: {_met(ok)})"
+                line += f"  (target < {COMPILE_TARGET_S:.0f} s: {met(ok)})"
             print(line)
 
 
@@ -177,7 +175,7 @@ def scaling(quick: bool) -> None:
         ok = tail <= 1.2  # N log N over this range has a local exponent of about 1.1-1.2
         print(
             f"  fitted exponent: {slope:.2f} over all points, {tail:.2f} over the last three "
-            f"(target: no worse than N log N, exponent <= ~1.2: {_met(ok)})"
+            f"(target: no worse than N log N, exponent <= ~1.2: {met(ok)})"
         )
 
 
@@ -208,7 +206,7 @@ def memory(quick: bool) -> None:
     print(
         f"B = {b} episodes in one batch, no trajectories: peak RSS {peak:.0f} MB "
         f"(after warm-up {base:.0f} MB; {wall:.1f} s)  (target < {RSS_TARGET_MB:.0f} MB: "
-        f"{_met(peak < RSS_TARGET_MB)})"
+        f"{met(peak < RSS_TARGET_MB)})"
     )
     _, out = _python(MEMORY_CODE.format(episodes=660, batch=660, record=660))
     base, peak, traj_mb, _ = (float(x) for x in out.split())

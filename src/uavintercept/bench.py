@@ -21,7 +21,6 @@ An agent-step is one agent advanced by one time step (finished episodes do not c
 
 from __future__ import annotations
 
-import math
 import statistics
 import time
 import warnings
@@ -29,13 +28,10 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
-from numba import njit, prange
 
 from uavintercept.api import simulate
 from uavintercept.initial import initial_state
-from uavintercept.kernels.capture import first_contact
-from uavintercept.kernels.motion import turn_toward
-from uavintercept.kernels.polygon import project_into
+from uavintercept.kernels.limit_proxy import pursuit_rollout
 from uavintercept.params import GameParams
 from uavintercept.scenario import load_scenario
 
@@ -53,7 +49,7 @@ class BenchRow:
         episodes_per_s: episodes per second (median run).
         wall_s: median wall time of one run, s.
         ratio: agent-steps/s over the limit proxy's, measured in the same call.
-        note: batch, repeats and anything else worth knowing.
+        note: batch, repeats and threading layer (the same for every row of one call).
     """
 
     name: str
@@ -62,100 +58,6 @@ class BenchRow:
     wall_s: float
     ratio: float
     note: str = ""
-
-
-@njit(cache=True, parallel=True)
-def pursuit_rollout(
-    def_pos: np.ndarray,
-    def_heading: np.ndarray,
-    att_pos: np.ndarray,
-    att_heading: np.ndarray,
-    def_speed: np.ndarray,
-    def_turn: np.ndarray,
-    att_speed: np.ndarray,
-    att_turn: np.ndarray,
-    dt: float,
-    steps: int,
-    region: np.ndarray,
-    center: np.ndarray,
-    area_radius: float,
-    capture_radius: float,
-) -> np.ndarray:
-    """The limit proxy: every episode played to its end in one fused loop.
-
-    Defenders fly at the nearest active attacker, attackers at O, with the game's turn limit,
-    region clamp and segment capture / breach tests; an episode ends when every attacker is
-    captured, on a breach, or after ``steps``. Positions and headings are updated in place.
-
-    Returns:
-        (B,) steps played per episode.
-    """
-    B, N = def_heading.shape
-    M = att_heading.shape[1]
-    played = np.zeros(B, np.int64)
-    for b in prange(B):
-        active = np.ones(M, np.bool_)
-        old_d = np.empty((N, 2))
-        old_a = np.empty((M, 2))
-        for step in range(steps):
-            for i in range(N):  # pure pursuit of the nearest active attacker
-                best, target = np.inf, -1
-                for j in range(M):
-                    if active[j]:
-                        gx = att_pos[b, j, 0] - def_pos[b, i, 0]
-                        gy = att_pos[b, j, 1] - def_pos[b, i, 1]
-                        d = math.hypot(gx, gy)
-                        if d < best:
-                            best, target = d, j
-                want = def_heading[b, i]
-                if target >= 0:
-                    want = math.atan2(
-                        att_pos[b, target, 1] - def_pos[b, i, 1],
-                        att_pos[b, target, 0] - def_pos[b, i, 0],
-                    )
-                th = turn_toward(def_heading[b, i], want, def_turn[i])
-                old_d[i, 0], old_d[i, 1] = def_pos[b, i, 0], def_pos[b, i, 1]
-                x = def_pos[b, i, 0] + def_speed[i] * dt * math.cos(th)
-                y = def_pos[b, i, 1] + def_speed[i] * dt * math.sin(th)
-                def_pos[b, i, 0], def_pos[b, i, 1] = project_into(x, y, region)
-                def_heading[b, i] = th
-            for j in range(M):  # straight at O
-                old_a[j, 0], old_a[j, 1] = att_pos[b, j, 0], att_pos[b, j, 1]
-                if not active[j]:
-                    continue
-                want = math.atan2(center[1] - att_pos[b, j, 1], center[0] - att_pos[b, j, 0])
-                th = turn_toward(att_heading[b, j], want, att_turn[j])
-                x = att_pos[b, j, 0] + att_speed[j] * dt * math.cos(th)
-                y = att_pos[b, j, 1] + att_speed[j] * dt * math.sin(th)
-                att_pos[b, j, 0], att_pos[b, j, 1] = project_into(x, y, region)
-                att_heading[b, j] = th
-            breached = False
-            left = 0
-            for j in range(M):  # events on the segment of the step
-                if not active[j]:
-                    continue
-                dax = att_pos[b, j, 0] - old_a[j, 0]
-                day = att_pos[b, j, 1] - old_a[j, 1]
-                for i in range(N):
-                    s = first_contact(
-                        old_d[i, 0] - old_a[j, 0],
-                        old_d[i, 1] - old_a[j, 1],
-                        def_pos[b, i, 0] - old_d[i, 0] - dax,
-                        def_pos[b, i, 1] - old_d[i, 1] - day,
-                        capture_radius,
-                    )
-                    if s < math.inf:
-                        active[j] = False
-                if active[j]:
-                    s = first_contact(
-                        old_a[j, 0] - center[0], old_a[j, 1] - center[1], dax, day, area_radius
-                    )
-                    breached = breached or s < math.inf
-                    left += 1
-            played[b] = step + 1
-            if breached or left == 0:
-                break
-    return played
 
 
 def _proxy_args(scenario_name: str, episodes: int) -> tuple:
@@ -267,14 +169,14 @@ def run_bench(
     layer = f"{numba.threading_layer()} x {numba.get_num_threads()} threads"
     note = f"B = {episodes}, median of {n}, {layer}"
 
-    def row(name: str, m: dict, extra: str = "") -> BenchRow:
+    def row(name: str, m: dict) -> BenchRow:
         return BenchRow(
             name=name,
             agent_steps_per_s=m["agent_steps_per_s"],
             episodes_per_s=episodes / m["wall_s"],
             wall_s=m["wall_s"],
             ratio=m["agent_steps_per_s"] / proxy["agent_steps_per_s"],
-            note=note + extra,
+            note=note,
         )
 
     rows = [
@@ -290,7 +192,7 @@ def run_bench(
             warnings.warn(f"VMAS simple_tag could not be measured: {err}", stacklevel=2)
             vm = None
         if vm is not None:
-            rows.append(row("VMAS simple_tag 4 v 1, CPU (reference)", vm, ", random actions"))
+            rows.append(row("VMAS simple_tag 4v1, CPU, random actions (ref.)", vm))
     return rows
 
 
@@ -307,13 +209,14 @@ def format_table(rows: list[BenchRow]) -> str:
     full = rows[0]
     lines.append(
         f"full stack / limit proxy = {full.ratio:.3f} (target >= {RATIO_TARGET}: "
-        f"{_met(full.ratio >= RATIO_TARGET)}); full stack {full.agent_steps_per_s:.3e} "
+        f"{met(full.ratio >= RATIO_TARGET)}); full stack {full.agent_steps_per_s:.3e} "
         f"agent-steps/s (target >= {THROUGHPUT_TARGET:.0e}: "
-        f"{_met(full.agent_steps_per_s >= THROUGHPUT_TARGET)})"
+        f"{met(full.agent_steps_per_s >= THROUGHPUT_TARGET)})"
     )
     lines.append(f"({full.note})")
     return "\n".join(lines)
 
 
-def _met(ok: bool) -> str:
+def met(ok: bool) -> str:
+    """How a target reads in the tables: "met" or "NOT met"."""
     return "met" if ok else "NOT met"

@@ -1,0 +1,27 @@
+"""``uavintercept bench``'s measurements and table (figures are not asserted: only what they
+count and how they are reported)."""
+
+from __future__ import annotations
+
+from uavintercept.bench import format_table, measure_simulate, run_bench
+
+
+def test_fused_and_loop_rows_count_the_same_agent_steps():
+    fused = measure_simulate("seed-montecarlo", episodes=4, repeats=1)
+    loop = measure_simulate("seed-montecarlo", episodes=4, repeats=1, fuse=False)
+    assert fused["agent_steps"] == loop["agent_steps"] > 0
+
+
+def test_table_has_every_row_and_the_targets():
+    rows = run_bench(episodes=4, repeats=1, include_vmas=False)
+    names = [r.name for r in rows]
+    assert names[0] == "full stack (seed-montecarlo)"
+    assert "full stack, Python step loop" in names
+    proxy = next(r for r in rows if r.name.startswith("limit proxy"))
+    assert proxy.ratio == 1.0
+    for r in rows:
+        assert r.agent_steps_per_s > 0 and r.wall_s > 0
+        assert abs(r.ratio - r.agent_steps_per_s / proxy.agent_steps_per_s) < 1e-12
+    table = format_table(rows)
+    assert "target >= 0.2" in table and "target >= 1e+07" in table
+    assert "B = 4, median of 1" in table
