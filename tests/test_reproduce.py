@@ -86,3 +86,19 @@ def test_calibrated_preset_is_the_reported_closest_variant():
     variant = {v.name: v for v in VARIANTS}[facts["closest"]]
     expected = load_scenario("seed-montecarlo").replace(name="seed-calibrated", **variant.changes)
     assert load_scenario("seed-calibrated") == expected
+
+
+def test_force_redoes_experiments_run_with_other_settings(tmp_path):
+    def run(episodes: int, *extra: str):
+        args = ["reproduce", "--episodes", str(episodes), "--out", str(tmp_path / "docs")]
+        args += ["--work", str(tmp_path / "work"), "--variants", "base", *extra]
+        return CliRunner().invoke(app, args)
+
+    first = run(2)
+    assert first.exit_code == 0, first.output
+    refused = run(3)
+    assert refused.exit_code == 2 and "--force" in refused.output
+    forced = run(3, "--force")
+    assert forced.exit_code == 0, forced.output
+    pairs = pd.read_parquet(tmp_path / "work" / "montecarlo" / "pairs.parquet")
+    assert len(pairs) == 3

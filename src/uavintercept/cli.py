@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import sys
+import time
 import warnings
 from functools import wraps
 from pathlib import Path
@@ -158,15 +159,18 @@ def reproduce(
     from uavintercept.reproduce import reproduce as run_reproduction
 
     names = [v.strip() for v in variants.split(",")] if variants else None
+    started = time.perf_counter()
     report = run_reproduction(
         episodes=episodes,
         out=out,
         work=work,
         variants=names,
         calibration_episodes=calibration_episodes,
+        force=force,
         on_progress=lambda msg: err_console.print(f"[dim]{msg}[/]"),
     )
-    console.print(f"wrote [bold]{report}[/] and its figures", highlight=False)
+    wall = time.perf_counter() - started
+    console.print(f"wrote [bold]{report}[/] and its figures in {wall:.1f} s", highlight=False)
 
 
 @app.command()
