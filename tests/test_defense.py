@@ -72,7 +72,7 @@ def test_area_reduction_always_captures_with_simple_motion(attacker):
         out, _ = run_random_starts(scenario, rng, 20)
         captured += int((out.log.outcome == 1).sum())
         total += 20
-    assert total >= 500
+    assert total == 500
     assert captured == total
 
 

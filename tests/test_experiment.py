@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from uavintercept import run_experiment, simulate
+from uavintercept import experiment, run_experiment, simulate
 from uavintercept.output import OutputError
 from uavintercept.stats import paired_statistics, wilson_interval
 
@@ -38,7 +38,7 @@ def test_pairs_share_initial_states(quick, tmp_path):
     assert json.loads((tmp_path / "x" / "statistics.json").read_text())["n_pairs"] == 6
 
 
-def test_interrupted_run_resumes_to_the_same_table(quick, tmp_path):
+def test_interrupted_run_resumes_to_the_same_table(quick, tmp_path, monkeypatch):
     whole = run_experiment(quick, out=tmp_path / "whole", episodes=6, chunk_size=2)
 
     def stop_after_two(done, total):
@@ -52,7 +52,12 @@ def test_interrupted_run_resumes_to_the_same_table(quick, tmp_path):
     chunks = sorted(p.name for p in (tmp_path / "part" / "chunks").iterdir())
     assert chunks == ["evasion-000000.parquet", "evasion-000002.parquet"]
     assert not (tmp_path / "part" / "episodes.parquet").exists()
-    calls = []
+    kept = {p: p.stat().st_mtime_ns for p in (tmp_path / "part" / "chunks").iterdir()}
+    calls, simulated = [], []
+    real_simulate = experiment.simulate
+    monkeypatch.setattr(
+        experiment, "simulate", lambda *a, **k: simulated.append(1) or real_simulate(*a, **k)
+    )
     resumed = run_experiment(
         quick,
         out=tmp_path / "part",
@@ -62,6 +67,8 @@ def test_interrupted_run_resumes_to_the_same_table(quick, tmp_path):
     )
     pd.testing.assert_frame_equal(whole.episodes, resumed.episodes)
     assert calls == [1, 2, 3, 4, 5, 6]
+    assert len(simulated) == 4  # only the four missing chunks ran again
+    assert {p: p.stat().st_mtime_ns for p in kept} == kept  # the finished ones untouched
 
 
 def test_refuses_other_experiment_unless_forced(quick, tmp_path):

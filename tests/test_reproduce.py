@@ -57,10 +57,10 @@ def test_numbers_come_from_the_tables(report):
     both = (pairs.outcome_evasion == "captured") & (pairs.outcome_no_evasion == "captured")
     delta = (pairs.end_time_s_evasion - pairs.end_time_s_no_evasion)[both].to_numpy()
     assert f"| pairs captured in both arms | — | {both.sum()} |" in text
-    if len(delta):
-        assert f"{100 * (delta > 0).mean():.1f}%" in text
-        assert f"{delta.max():.2f} s" in text
-        assert f"{np.median(delta):.2f} s" in text
+    assert len(delta) > 0  # (6 pairs of seed-montecarlo: some are captured in both arms)
+    assert f"{100 * (delta > 0).mean():.1f}%" in text
+    assert f"{delta.max():.2f} s" in text
+    assert f"{np.median(delta):.2f} s" in text
     breach = (pairs.outcome_evasion == "breached").mean()
     assert f"{100 * breach:.1f}%" in text
     facts = json.loads((report / "docs" / "reproduction.json").read_text())

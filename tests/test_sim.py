@@ -13,19 +13,18 @@ from uavintercept.scenario import Scenario
 def test_fig8_baseline_runs_to_an_end(fig8):
     r = simulate(fig8)
     row = r.episodes.iloc[0]
-    assert row["outcome"] in {"captured", "breached"}
+    assert row["outcome"] == "captured"  # (deterministic: the study's Fig. 8 case)
     assert row["first_detection_by_defenders_s"] > 0
     assert row["engagement_time_s"] == pytest.approx(
         row["end_time_s"] - row["first_detection_by_defenders_s"]
     )
     assert 0 < row["in_fan_time_s"] <= row["engagement_time_s"] + 1e-9
     assert r.trajectories is not None and r.trajectories.episodes.tolist() == [0]
-    if row["outcome"] == "captured":
-        traj = r.trajectories
-        k = traj.steps(0) - 1
-        gap = np.linalg.norm(traj["def_pos"][k, 0] - traj["att_pos"][k, 0, 0], axis=1)
-        assert gap.min() == pytest.approx(fig8.capture_radius_km, abs=1e-3)
-        assert int(gap.argmin()) == row["capturing_defender"]
+    traj = r.trajectories
+    k = traj.steps(0) - 1
+    gap = np.linalg.norm(traj["def_pos"][k, 0] - traj["att_pos"][k, 0, 0], axis=1)
+    assert gap.min() == pytest.approx(fig8.capture_radius_km, abs=1e-3)
+    assert int(gap.argmin()) == row["capturing_defender"]
 
 
 def test_same_seed_same_table(montecarlo):
@@ -98,19 +97,26 @@ def test_breach_not_ending_play(fig8):
     )
 
 
-def test_several_attackers(fig8):
-    s = fig8.replace(
-        **{"attackers.count": 3, "attackers.start_km": [[180, 80], [150, 150], [60, 180]]}
-    )
+@pytest.mark.parametrize(
+    ("starts", "outcome"),
+    [
+        ([[180, 80], [182, 82], [184, 84]], "captured"),  # a tight group: all three caught
+        ([[180, 80], [150, 150], [60, 180]], "breached"),  # spread: one gets through
+    ],
+)
+def test_several_attackers(fig8, starts, outcome):
+    s = fig8.replace(**{"attackers.count": 3, "attackers.start_km": starts})
     r = simulate(s)
     assert len(r.attackers) == 3
     ep = r.episodes.iloc[0]
     att = r.attackers
-    if ep["outcome"] == "captured":
+    assert ep["outcome"] == outcome  # (deterministic)
+    if outcome == "captured":
         assert (att["outcome"] == "captured").all()
         assert ep["end_time_s"] == pytest.approx(att["end_time_s"].max())
-    elif ep["outcome"] == "breached":
-        assert (att["outcome"] == "breached").any()
+    else:  # the first breach ends the episode; the others are still running
+        assert (att["outcome"] == "breached").sum() == 1
+        assert set(att["outcome"]) == {"breached", "running"}
 
 
 def test_outcome_codes():
