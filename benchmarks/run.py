@@ -139,7 +139,7 @@ def compilation() -> None:
             )
             if label.startswith("first"):
                 ok = mc + fig8 < COMPILE_TARGET_S
-                line += f"  (target < {COMPILE_TARGET_S:.0f} s: {met(ok)})"
+                line += f"; both {mc + fig8:5.2f} s  (target < {COMPILE_TARGET_S:.0f} s: {met(ok)})"
             print(line)
 
 
