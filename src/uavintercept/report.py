@@ -1,7 +1,7 @@
 """Markdown of the reproduction report, rendered from the ``facts`` of ``reproduce()``.
 
 Every number below is formatted from ``facts``; the only typed figures are the study's own,
-which come from ``reproduce.STUDY``.
+which come from ``stats.STUDY`` (passed in ``facts["study"]``).
 """
 
 from __future__ import annotations
@@ -32,7 +32,8 @@ def _fig8_section(f: dict) -> list[str]:
         "| quantity | study | ours |",
         "| --- | --- | --- |",
         f"| outcome | captured | {g['outcome']} |",
-        f"| total time (start to end) | {_s(st['total_s'])} (derived: 42 s / 22.5%) | "
+        f"| total time (start to end) | {_s(st['total_s'])} (derived: "
+        f"{st['engagement_s']:.0f} s / {_pct(st['engagement_share'])}) | "
         f"{_s(g['end_time_s'])} |",
         f"| first detection by the defenders | {_s(st['total_s'] - st['engagement_s'])} "
         f"(derived) | {_s(g['first_detection_by_defenders_s'])} |",
@@ -63,14 +64,14 @@ def _mc_section(f: dict) -> list[str]:
         lo, hi = mc["p_positive_wilson95"]
         pc = mc["percentiles"]
         lines += [
-            f"| P(ΔT > 0) | {_pct(st['p_positive'])} (305/330, reading R1) | "
+            f"| P(ΔT > 0) | {_pct(st['p_positive'])} ({round(st['p_positive'] * st['pairs'])}/"
+            f"{st['pairs']}, reading R1) | "
             f"{_pct(mc['p_positive'])} (95% Wilson {_pct(lo)} to {_pct(hi)}) |",
             f"| max ΔT | {_s(st['max_gain_s'], 2)} | {_s(mc['max'], 2)} |",
             f"| median / mean ΔT | — | {_s(mc['median'], 2)} / {_s(mc['mean'], 2)} |",
-            "| ΔT percentiles 5 / 50 / 92.4 / 95 | 92.4th ≈ 5.84 s (reading R2) | "
-            + " / ".join(_s(pc[k], 2) for k in ("5", "50", "92.4", "95"))
-            + " |",
-            f"| P(ΔT ≤ 5.84 s) | — | {_pct(mc['p_le_5_84'])} |",
+            f"| ΔT percentiles 5 / 50 / 92.4 / 95 | 92.4th ≈ {_s(st['max_gain_s'], 2)} "
+            "(reading R2) | " + " / ".join(_s(pc[k], 2) for k in ("5", "50", "92.4", "95")) + " |",
+            f"| P(ΔT ≤ {_s(st['max_gain_s'], 2)}) | — | {_pct(mc['p_le_5_84'])} |",
         ]
     lines += [
         f"| capture rate, evasion / none | — | {_pct(mc['capture_rate']['evasion'])} / "
@@ -90,7 +91,7 @@ def _mc_section(f: dict) -> list[str]:
 
 
 def _calibration_section(f: dict) -> list[str]:
-    rows = f["variants"]
+    rows, st = f["variants"], f["study"]
     if not rows:
         return []
     lines = [
@@ -99,8 +100,9 @@ def _calibration_section(f: dict) -> list[str]:
         "Distance = sum of the relative gaps to the study's three figures (engagement share, "
         "P(ΔT > 0), max ΔT); smaller is closer.",
         "",
-        "| variant | what changes | engagement share (study 22.5%) | P(ΔT > 0) (study 92.4%) "
-        "| max ΔT (study 5.84 s) | breach rate, evasion / none | distance |",
+        f"| variant | what changes | engagement share (study {_pct(st['engagement_share'])}) "
+        f"| P(ΔT > 0) (study {_pct(st['p_positive'])}) | max ΔT (study "
+        f"{_s(st['max_gain_s'], 2)}) | breach rate, evasion / none | distance |",
         "| --- | --- | --- | --- | --- | --- | --- |",
     ]
     for r in rows:
@@ -115,7 +117,7 @@ def _calibration_section(f: dict) -> list[str]:
 
 
 def _verdict(f: dict) -> list[str]:
-    rows = {r["name"]: r for r in f["variants"]}
+    rows, st = {r["name"]: r for r in f["variants"]}, f["study"]
     best = rows[f["closest"]]
     mc = best["mc"]
     close = best["distance"] < MATCH_DISTANCE
@@ -126,9 +128,10 @@ def _verdict(f: dict) -> list[str]:
     )
     return [
         f"**Verdict.** Variant `{best['name']}` ({best['description']}) {head}: engagement "
-        f"share {_pct(best['fig8']['engagement_share'])} (study 22.5%), "
-        f"P(ΔT > 0) {_pct(mc.get('p_positive', math.nan))} (study 92.4%), max ΔT "
-        f"{_s(mc.get('max', math.nan), 2)} (study 5.84 s), with breach rates "
+        f"share {_pct(best['fig8']['engagement_share'])} (study {_pct(st['engagement_share'])}), "
+        f"P(ΔT > 0) {_pct(mc.get('p_positive', math.nan))} (study {_pct(st['p_positive'])}), "
+        f"max ΔT {_s(mc.get('max', math.nan), 2)} (study {_s(st['max_gain_s'], 2)}), with "
+        "breach rates "
         f"{_pct(mc['breach_rate']['evasion'])} (evasion) and "
         f"{_pct(mc['breach_rate']['no_evasion'])} (none).",
     ]

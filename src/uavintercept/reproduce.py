@@ -19,17 +19,7 @@ from uavintercept.api import simulate
 from uavintercept.experiment import run_experiment
 from uavintercept.results import to_json
 from uavintercept.scenario import Scenario, ScenarioError, load_scenario
-
-# the study's figures (SPEC 6(a)): engagement 42 s = 22.5% of the total; 305/330 pairs with
-# Delta T > 0; largest gain 5.84 s
-STUDY = {
-    "engagement_s": 42.0,
-    "engagement_share": 0.225,
-    "total_s": 42.0 / 0.225,
-    "p_positive": 305 / 330,
-    "max_gain_s": 5.84,
-    "pairs": 330,
-}
+from uavintercept.stats import STUDY
 
 
 @dataclass(frozen=True)

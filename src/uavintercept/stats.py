@@ -8,7 +8,17 @@ import numpy as np
 import pandas as pd
 
 PERCENTILES = (5.0, 50.0, 92.4, 95.0)
-SEED_MAX_GAIN_S = 5.84  # the study's "maximum 5.84 s" (SPEC 6(a))
+# the study's figures (SPEC 6(a)): engagement 42 s = 22.5% of the total; 305/330 pairs with
+# Delta T > 0; largest gain 5.84 s
+STUDY = {
+    "engagement_s": 42.0,
+    "engagement_share": 0.225,
+    "total_s": 42.0 / 0.225,
+    "p_positive": 305 / 330,
+    "max_gain_s": 5.84,
+    "pairs": 330,
+}
+SEED_MAX_GAIN_S = STUDY["max_gain_s"]  # the study's "maximum 5.84 s"
 OUTCOMES = ("captured", "breached", "timeout")
 
 
