@@ -21,7 +21,7 @@ import pandas as pd
 
 from uavintercept import __version__
 from uavintercept.api import simulate
-from uavintercept.output import MARKER, OutputError
+from uavintercept.output import MARKER, OutputError, check_output_dir
 from uavintercept.results import to_json
 from uavintercept.scenario import Scenario, ScenarioError
 from uavintercept.stats import paired_statistics
@@ -83,14 +83,8 @@ def _manifest(scenario: Scenario, paired: str, episodes: int, seed: int, chunk: 
 def _prepare(out: Path, manifest: dict, force: bool) -> None:
     """Create ``out`` or check that it holds the same experiment (else refuse or wipe)."""
     path = out / MANIFEST
-    if out.exists() and not out.is_dir():
-        raise OutputError(f"--out {out}: exists and is not a directory")
+    check_output_dir(out)  # a file, or a non-empty directory that is not ours: refused
     if out.is_dir() and any(out.iterdir()):
-        if not (out / MARKER).exists():
-            raise OutputError(
-                f"--out {out}: the directory exists and was not written by "
-                f"uavintercept; choose another directory or empty it"
-            )
         old = json.loads(path.read_text()) if path.exists() else {}
         if old != manifest and not force:
             diff = [k for k in manifest if old.get(k) != manifest[k]]
