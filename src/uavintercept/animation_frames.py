@@ -17,9 +17,8 @@ from uavintercept.overlays import (
     evasion_moments,
     first_tracked_step,
 )
-from uavintercept.plotting import draw_frame, legend
+from uavintercept.plotting import draw_frame, legend, roles_used
 from uavintercept.scenario import Scenario
-from uavintercept.strategies.base import RoleCode
 from uavintercept.trajectory import Trajectories
 
 FIGSIZE_IN = (10.4, 8.0)  # the map on the left; legend, time and outcome on the right
@@ -90,9 +89,7 @@ def _side_legend(ax, traj: Trajectories, scenario: Scenario, episode: int) -> No
     k = first_tracked_step(traj, episode)
     if k is not None:
         draw_attacker_cell(ax, traj, scenario, e, k)
-    roles = traj.data.get("defenders.role")
-    used = [] if roles is None else sorted({RoleCode(int(r)) for r in np.unique(roles[:, e])})
-    legend(ax, used)
+    legend(ax, roles_used(traj, episode))
     snap = ax.get_legend()
     handles = list(snap.legend_handles)
     labels = [t.get_text() for t in snap.get_texts()]

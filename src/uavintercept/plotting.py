@@ -179,6 +179,14 @@ def _mark_detections(ax, traj: Trajectories, e: int, k: int) -> None:
             )
 
 
+def roles_used(traj: Trajectories, episode: int) -> list[RoleCode]:
+    """The roles the defenders of ``episode`` executed at some step, in code order."""
+    roles = traj.data.get("defenders.role")
+    if roles is None:
+        return []
+    return sorted({RoleCode(int(r)) for r in np.unique(roles[:, traj.column(episode)])})
+
+
 def legend(ax, roles: list[RoleCode]) -> None:
     """Legend with the role colours that appear, the attacker and the marks."""
     handles = [Line2D([], [], color=ROLE_COLORS[r], lw=2, label=ROLE_LABELS[r]) for r in roles]
@@ -228,19 +236,13 @@ def snapshot(
     ax = axes[0, 0]
     draw_division(ax, scenario)
     draw_frame(ax, traj, scenario, episode)
+    e = traj.column(episode)
     k_det = first_tracked_step(traj, episode)
     if k_det is not None:
-        draw_attacker_cell(ax, traj, scenario, traj.column(episode), k_det)
-    roles = traj.data.get("defenders.role")
-    used = (
-        sorted({RoleCode(int(r)) for r in np.unique(roles[:, traj.column(episode)])})
-        if (roles is not None)
-        else []
-    )
-    e = traj.column(episode)
+        draw_attacker_cell(ax, traj, scenario, e, k_det)
     for n, k in enumerate(moments):
         draw_evasion(ax, traj, scenario, e, k, tag=f"E{n + 1}: {traj['time_s'][k, e]:.0f} s")
-    legend(ax, used)
+    legend(ax, roles_used(traj, episode))
     if title:
         ax.set_title(title, fontsize=10)
     if moments:

@@ -13,9 +13,8 @@ from uavintercept.overlays import (
     evasion_moments,
     first_tracked_step,
 )
-from uavintercept.plotting import draw_frame, legend, plt
+from uavintercept.plotting import draw_frame, legend, plt, roles_used
 from uavintercept.scenario import Scenario
-from uavintercept.strategies.base import RoleCode
 from uavintercept.trajectory import Trajectories
 
 PANEL_TITLES = (
@@ -52,8 +51,7 @@ def fig8_panels(traj: Trajectories, scenario: Scenario, path: Path, episode: int
     fig, axes = plt.subplots(2, 2, figsize=(12, 12), dpi=100)
     e = traj.column(episode)
     evading = traj.data.get("attackers.threats")
-    roles = traj.data.get("defenders.role")
-    used = sorted({RoleCode(int(r)) for r in np.unique(roles[:, e])}) if roles is not None else []
+    used = roles_used(traj, episode)
     for ax, (title, k) in zip(axes.ravel(), moments, strict=False):
         draw_division(ax, scenario)
         draw_frame(ax, traj, scenario, episode, step=k)
