@@ -54,7 +54,6 @@ def tables_from_rollout(
     """
     log, final, tracks, know = out.log, out.final, out.tracks, out.knowledge
     B, M = log.outcome.shape
-    N = tracks.pair_first_s.shape[1]
     end = final.time_s
     t_det_d = _first_time(tracks.first_s, axis=1)
     t_det_a = _first_time(know.pair_first_s.reshape(B, -1), axis=1)
@@ -97,36 +96,31 @@ def tables_from_rollout(
             "min_clearance_km": log.min_clearance_km.ravel(),
         }
     )
-    det = _detections(episodes, tracks.pair_first_s, know.pair_first_s, N, M)
+    det = _detections(episodes, tracks.pair_first_s, know.pair_first_s)
     return {"episodes": ep, "attackers": att, "detections": det}
 
 
-def _detections(episodes, by_d: np.ndarray, by_a: np.ndarray, N: int, M: int) -> pd.DataFrame:
-    """Long table of first sightings, one row per (episode, observer, target) pair."""
+def _detections(episodes, by_d: np.ndarray, by_a: np.ndarray) -> pd.DataFrame:
+    """Long table of first sightings, one row per (episode, observer, target) pair.
+
+    ``by_d`` (B, N, M) and ``by_a`` (B, M, N): first times (s, nan: never) of each side.
+    """
     B = len(episodes)
-    d_obs, d_tgt = np.meshgrid(np.arange(N), np.arange(M), indexing="ij")
-    a_obs, a_tgt = np.meshgrid(np.arange(M), np.arange(N), indexing="ij")
-    rows = [
-        pd.DataFrame(
+
+    def rows(team: str, first: np.ndarray) -> pd.DataFrame:
+        P, Q = first.shape[1:]
+        obs, tgt = np.meshgrid(np.arange(P), np.arange(Q), indexing="ij")
+        return pd.DataFrame(
             {
-                "episode": np.repeat(episodes, N * M),
-                "observer_team": "defenders",
-                "observer": np.tile(d_obs.ravel(), B),
-                "target": np.tile(d_tgt.ravel(), B),
-                "first_seen_s": by_d.reshape(B, -1).ravel(),
+                "episode": np.repeat(episodes, P * Q),
+                "observer_team": team,
+                "observer": np.tile(obs.ravel(), B),
+                "target": np.tile(tgt.ravel(), B),
+                "first_seen_s": first.reshape(B, -1).ravel(),
             }
-        ),
-        pd.DataFrame(
-            {
-                "episode": np.repeat(episodes, N * M),
-                "observer_team": "attackers",
-                "observer": np.tile(a_obs.ravel(), B),
-                "target": np.tile(a_tgt.ravel(), B),
-                "first_seen_s": by_a.reshape(B, -1).ravel(),
-            }
-        ),
-    ]
-    return pd.concat(rows, ignore_index=True)
+        )
+
+    return pd.concat([rows("defenders", by_d), rows("attackers", by_a)], ignore_index=True)
 
 
 @dataclass
