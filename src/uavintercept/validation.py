@@ -84,6 +84,16 @@ def check_geometry(s: Scenario) -> None:
         )
 
 
+def search_swaths(s: Scenario) -> np.ndarray:
+    """(N,) swath W per defender, km: ``search.swath_km``, or 2 R_s sin(min(psi_s, 90 deg))
+    (SPEC 4.4, 10.3)."""
+    d = s.defenders
+    if s.search.swath_km is not None:
+        return np.full(d.count, s.search.swath_km)
+    half = math.radians(min(d.sensor.half_angle_deg, 90.0))
+    return np.full(d.count, 2.0 * d.sensor.range_km * math.sin(half))
+
+
 def warn_on_kinematics(s: Scenario) -> None:
     """SPEC 10.2 warnings: slower defenders void the Voronoi guarantee; a turn radius of at
     least half the swath makes the lawnmower search miss strips."""
@@ -99,8 +109,7 @@ def warn_on_kinematics(s: Scenario) -> None:
         )
     rate = s.defenders.per_agent("max_turn_rate_deg_s")
     turn_radius = np.where(np.isfinite(rate) & (rate > 0), v_d / rate, 0.0)
-    half = math.radians(min(s.defenders.sensor.half_angle_deg, 90.0))
-    swath = s.search.swath_km or 2.0 * s.defenders.sensor.range_km * math.sin(half)
+    swath = float(search_swaths(s).min())
     if turn_radius.max() >= swath / 2:
         warnings.warn(
             f"defenders: a turn radius of {turn_radius.max():.2f} km is at least half the search "

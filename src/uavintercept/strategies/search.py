@@ -13,6 +13,7 @@ import numpy as np
 from uavintercept import partition, sweep
 from uavintercept.options import AnchorSource, SearchRegion
 from uavintercept.scenario import Scenario, ScenarioError
+from uavintercept.validation import search_swaths
 
 ANCHOR_SNAP_KM = 0.01  # an anchor this close to the search boundary counts as on it (snapped)
 AREA_RTOL = 1e-6  # given piece areas must add up to the search region's area to this
@@ -72,7 +73,7 @@ class SearchPlan:
         opt = s.search
         region = search_polygon(s)
         anchors = _anchors(s, region)
-        swath = _swaths(s)
+        swath = search_swaths(s)
         span = float(np.max(np.linalg.norm(region[:, None] - region[None], axis=-1)))
         if span / swath.min() > MAX_TRACKS:
             raise ScenarioError(
@@ -162,15 +163,6 @@ def _on_boundary(region: np.ndarray, anchors: np.ndarray, what: str, s: Scenario
             f"the defenders' starts onto it"
         )
     return snapped
-
-
-def _swaths(s: Scenario) -> np.ndarray:
-    """W per defender: given, or 2 R_s sin(min(psi_s, 90 deg)) (SPEC 4.4, 10.3)."""
-    d = s.defenders
-    if s.search.swath_km is not None:
-        return np.full(d.count, s.search.swath_km)
-    half = math.radians(min(d.sensor.half_angle_deg, 90.0))
-    return np.full(d.count, 2.0 * d.sensor.range_km * math.sin(half))
 
 
 def pass_radius_km(s: Scenario) -> np.ndarray:
