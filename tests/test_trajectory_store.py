@@ -119,7 +119,8 @@ def test_stream_target_must_be_new_or_empty(montecarlo, tmp_path):
     assert res.trajectories is None and not (tmp_path / "t").exists()
 
 
-def test_interrupted_stream_leaves_an_incomplete_index(montecarlo, tmp_path, monkeypatch):
+def _interrupt_after_first_chunk(monkeypatch) -> None:
+    """Ctrl-C while the second chunk's recording is being written."""
     real_write = ChunkWriter.write
 
     def stop_after_one(self, traj):
@@ -128,6 +129,10 @@ def test_interrupted_stream_leaves_an_incomplete_index(montecarlo, tmp_path, mon
         return real_write(self, traj)
 
     monkeypatch.setattr(ChunkWriter, "write", stop_after_one)
+
+
+def test_interrupted_stream_leaves_an_incomplete_index(montecarlo, tmp_path, monkeypatch):
+    _interrupt_after_first_chunk(monkeypatch)
     with pytest.raises(KeyboardInterrupt):
         simulate(montecarlo, episodes=5, batch_size=2, record=5, trajectories_to=tmp_path / "t",
                  **FAST)  # fmt: skip
@@ -179,14 +184,7 @@ def test_cli_streams_into_the_output_directory(tmp_path, monkeypatch):
     assert (out / "snapshot.png").is_file() and "trajectories/" in res.output
     before = {p.name: p.stat().st_mtime_ns for p in (out / "trajectories").iterdir()}
 
-    real_write = ChunkWriter.write
-
-    def stop_after_one(self, traj):
-        if self.chunks:
-            raise KeyboardInterrupt
-        return real_write(self, traj)
-
-    monkeypatch.setattr(ChunkWriter, "write", stop_after_one)
+    _interrupt_after_first_chunk(monkeypatch)
     res = runner.invoke(app, args, catch_exceptions=False)
     assert res.exit_code == 130  # Ctrl-C: typer exits 128 + SIGINT
     # the interrupted rerun left the finished run as it was, and no hidden directory
