@@ -55,8 +55,8 @@ def _cycles(typingctx):
 def instrumented_source() -> str:
     """``kernels/rollout.py`` with a counter after each stage, summed into ``cyc`` (B, 7)."""
     src = Path(rollout.__file__).read_text().replace("cache=True, ", "")
-    head = r"def play_batch\(\n(.*?)aopt\n\):"
-    src = re.sub(head, r"def play_batch(\n\1aopt, cyc\n):", src, count=1, flags=re.S)
+    head = r"def play_batch\(\n(.*?)aopt,?\n\):"
+    src = re.sub(head, r"def play_batch(\n\1aopt, cyc,\n):", src, count=1, flags=re.S)
     marks = {"defense_episode(": 1, "combine_episode(": 2}  # within stage 2
     out = []
     for line in src.split("\n"):
@@ -75,7 +75,7 @@ def instrumented_source() -> str:
             out.append("            _t0 = _t1")
         out.append(line)
     return "\n".join(out).replace(
-        "from numba import njit, prange\n", "from numba import njit, prange\n" + COUNTER, 1
+        "from numba import njit\n", "from numba import njit\n" + COUNTER, 1
     )
 
 
@@ -94,10 +94,9 @@ def main() -> None:
         total = np.zeros(len(STAGES), np.int64)
 
         def counted(*groups):
-            cyc = np.zeros((groups[4][0].shape[0], len(STAGES)), np.int64)
-            played = module.play_batch(*groups, cyc)
+            cyc = np.zeros((groups[5].shape[0], len(STAGES)), np.int64)  # (played is (B,))
+            module.play_batch(*groups, cyc)
             total[:] += cyc.sum(axis=0)
-            return played
 
         fused.play_batch = counted
         scenario = load_scenario(args.scenario)

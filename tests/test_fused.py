@@ -142,3 +142,17 @@ def test_steps_played_is_the_longest_episode_whatever_the_window(montecarlo):
         steps.append(out.steps)
         assert out.steps == int(np.max(np.ceil(out.final.time_s / params.dt - 1e-6)))
     assert len(set(steps)) == 1
+
+
+@pytest.mark.parametrize("threads", [1, 3, 8])
+def test_any_number_of_threads_plays_the_same_episodes(montecarlo, monkeypatch, threads):
+    """Threads share the batch out in segments and help each other: the tables never change.
+
+    More threads than the machine's cores are asked for here: 3 threads split 7 episodes
+    into uneven segments, 8 are cut to one thread per episode.
+    """
+    reference = simulate(montecarlo, episodes=7, record=0)
+    monkeypatch.setattr(fused.numba, "get_num_threads", lambda: threads)
+    again = simulate(montecarlo, episodes=7, record=0)
+    for table in ("episodes", "attackers", "detections"):
+        pd.testing.assert_frame_equal(getattr(again, table), getattr(reference, table))

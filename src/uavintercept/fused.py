@@ -8,14 +8,17 @@ loop; ``simulate(..., fuse=False)`` forces the loop (for tests and benchmarks).
 
 A recorder needs the state of every step, so with one the kernel is called one step at a
 time; with a progress callback it is called for windows of ``PROGRESS_WINDOW`` steps;
-otherwise once for the whole batch. Threads take one episode at a time (Numba's parallel
-chunk size 1), so that long and short episodes balance; for a single step, where each
-episode is a sliver of work, the default even split is kept.
+otherwise once for the whole batch. The kernel is serial and releases the GIL; each window
+is played by ``numba.get_num_threads()`` Python threads calling it, each on its own
+contiguous segment of the batch first, one episode at a time, then on what is left of the
+others (so long and short episodes balance). A single step, where each episode is a
+sliver of work, is played on the calling thread.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 
 import numba
 import numpy as np
@@ -87,19 +90,36 @@ def play(
     groups = (game, teams, arrays, tuple(tracks), tuple(knowledge), tuple(log), tuple(det))
     groups += (dmem, amem, dopt, aopt)
     window = 1 if recorder is not None else PROGRESS_WINDOW if on_step else params.steps
+    threads = min(numba.get_num_threads(), B) if window > 1 else 1
     step = 0
     played = np.zeros(B, np.int64)
-    while step < params.steps and not state.done.all():
-        stop = min(step + window, params.steps)
-        before = _copy(state) if recorder is not None else None
-        with numba.parallel_chunksize(1 if window > 1 else 0):  # see module docstring
-            played += play_batch(step, stop, *groups)
-        if recorder is not None:  # the state at t, with what both sides sensed and decided
-            recorder.record(before, det, tracks, knowledge, mem_d, mem_a)
-        step = stop
-        if on_step is not None:
-            on_step(step, state)
+    with ThreadPoolExecutor(threads) as pool:
+        while step < params.steps and not state.done.all():
+            stop = min(step + window, params.steps)
+            before = _copy(state) if recorder is not None else None
+            _window(pool, threads, step, stop, played, groups)
+            if recorder is not None:  # the state at t, with what both sides sensed and decided
+                recorder.record(before, det, tracks, knowledge, mem_d, mem_a)
+            step = stop
+            if on_step is not None:
+                on_step(step, state)
     return int(played.max())
+
+
+def _window(pool: ThreadPoolExecutor, threads: int, step: int, stop: int, played, groups) -> None:
+    """Play steps ``step`` .. ``stop - 1`` of every running episode on ``threads`` threads."""
+    bounds = np.linspace(0, played.shape[0], threads + 1).astype(np.int64)
+    cursors = bounds[:-1].copy()
+    if threads == 1:
+        play_batch(step, stop, 0, bounds, cursors, played, *groups)
+        return
+    # (a first call compiles under Numba's compiler lock; the others then find it compiled)
+    calls = [
+        pool.submit(play_batch, step, stop, t, bounds, cursors, played, *groups)
+        for t in range(threads)
+    ]
+    for call in calls:
+        call.result()
 
 
 def _copy(state: GameState) -> GameState:

@@ -31,7 +31,7 @@ def first_contact(r0x: float, r0y: float, drx: float, dry: float, radius: float)
     return s if s <= 1.0 else math.inf
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, forceinline=True)
 def attacker_events(
     b: int,
     j: int,

@@ -82,7 +82,7 @@ def attacker_cells_batch(
     return cells, counts, edge_mid, edge_len, area, critical
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, forceinline=True)
 def cells_episode(
     b: int,
     att_pos: np.ndarray,

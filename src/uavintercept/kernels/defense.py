@@ -160,7 +160,7 @@ def defense_batch(
     return desired, role, target
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, forceinline=True)
 def defense_episode(
     b, def_pos, def_heading, def_active, tgt_pos, tracked, first_detector, edge_mid,
     edge_len, critical, center, radius, roles, guard_rule, guard_mode, band_km,

@@ -33,7 +33,7 @@ def engagement_batch(
     return engaged, resume, searching, ~engaged, done & was_done
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, forceinline=True)
 def engaged_episode(b: int, tracked: np.ndarray, done: bool) -> bool:
     """Episode ``b`` defends: some attacker is tracked and the episode has not ended."""
     engaged = False
@@ -75,7 +75,7 @@ def combine_batch(
     return heading, recorded
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, forceinline=True)
 def combine_episode(
     b: int,
     engaged: bool,

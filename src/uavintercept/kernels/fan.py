@@ -63,7 +63,7 @@ def fan_detect_batch(
     return seen
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, forceinline=True)
 def fan_detect_episode(
     b: int,
     obs_pos: np.ndarray,

@@ -96,7 +96,7 @@ def move_batch(
     return new_pos, new_heading
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, forceinline=True)
 def move_episode(
     b: int,
     pos: np.ndarray,

@@ -6,7 +6,10 @@
 - The per-episode functions shared by the loop's batch kernels and the fused kernel
   (``kernels.rollout``) are compiled with ``_nrt=False``: without reference counting, a call
   passes its dozens of arrays without touching their counts. They, and everything they call,
-  must not allocate; their scratch arrays are passed in.
+  must not allocate; their scratch arrays are passed in. They are also compiled with
+  ``forceinline=True`` (LLVM's ``alwaysinline``, inherited by what they call): each array
+  is passed as some ten scalars, so a call with dozens of arrays would spend hundreds of
+  cycles on its arguments, and inlined, the caller's arrays are used in place.
 """
 
 PRANGE_ONLY = {

@@ -99,7 +99,7 @@ def resolve_events_batch(
     return d_pos, d_heading, a_pos, a_heading, active, new_time, new_done, new_outcome
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, forceinline=True)
 def resolve_episodes(
     first, stop, dt, t_max, time_tol, last_step, time_s, done, att_pos0, att_heading0,
     att_active, att_pos1, att_heading1, def_pos0, def_heading0, def_active, def_pos1,

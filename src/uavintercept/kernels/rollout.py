@@ -1,6 +1,6 @@
-"""The whole game step fused into one kernel: ``prange`` over episodes, steps inside.
+"""The whole game step fused into one kernel: threads take whole episodes, steps inside.
 
-:func:`play_batch` plays every running episode of a batch for a window of steps with the
+:func:`play_batch` plays running episodes of a batch for a window of steps with the
 Voronoi defence (search, cells, roles) against the velocity-obstacle attacker (or the same
 attacker with evasion off). Each step of episode ``b`` calls, in the order of
 ``sim.rollout``, the very per-episode functions the loop's batch kernels call for row ``b``:
@@ -9,30 +9,36 @@ merge of headings (``kernels.engagement``, ``search``, ``cells``, ``defense``), 
 decision and its counters (``kernels.vo_batch``), the moves (``kernels.motion``) and the
 events (``kernels.resolve``). So the numbers are the loop's, bit for bit
 (``tests/test_fused.py``); what changes is that an episode runs to its end on one thread
-with its data in cache, no Python and no parallel region per step, and that threads take
-whole episodes as they finish (chunk size 1), so unequal episodes balance.
+with its data in cache, with no Python and no parallel region per step.
 
-All state lives in the caller's batch arrays (updated in place); per-step outputs are one
-row per episode of batch-shaped buffers allocated once per call, and each episode's scratch
-is allocated once when it starts. The per-episode functions are compiled without reference
-counting (``_nrt=False``): a call passes its dozens of arrays without touching their
-reference counts, which measured as the largest cost of a step before; they allocate
-nothing. An ended episode is left as it ended (the loop goes on computing its strategies'
-records one more step; the records of an ended episode are not part of any result).
+The kernel is serial and releases the GIL (``nogil``): ``fused.play`` calls it from as many
+Python threads as Numba is set to use, on one shared counter, and each call takes the next
+unplayed episode (:func:`kernels.atomic.fetch_add`) until none is left, so long and short
+episodes balance. Compiled serially, it builds several times faster than the same loop
+under ``parallel=True``, which compiles the ``prange`` body a second time as a gufunc.
+
+All state lives in the caller's batch arrays (updated in place; each episode's rows belong
+to the thread that took it); per-step outputs are one row per episode of batch-shaped
+buffers allocated once per call, and each episode's scratch is allocated once when it
+starts. The per-episode functions are compiled without reference counting
+(``_nrt=False``): a call passes its dozens of arrays without touching their reference
+counts, which measured as the largest cost of a step before; they allocate nothing. An
+ended episode is left as it ended (the loop goes on computing its strategies' records one
+more step; the records of an ended episode are not part of any result).
 """
 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
+from uavintercept.kernels.atomic import fetch_add
 from uavintercept.kernels.cells import cells_episode
 from uavintercept.kernels.defense import defense_episode
 from uavintercept.kernels.engagement import combine_episode, engaged_episode
 from uavintercept.kernels.fan import fan_detect_episode
 from uavintercept.kernels.geom import bearing_to
 from uavintercept.kernels.motion import move_episode
-from uavintercept.kernels.parallel import PRANGE_ONLY
 from uavintercept.kernels.resolve import resolve_episodes
 from uavintercept.kernels.search import search_episode
 from uavintercept.kernels.sort import SORT_STACK
@@ -42,11 +48,21 @@ from uavintercept.kernels.vo_fallback import work_array
 from uavintercept.kernels.vo_geometry import TABLE_COLS
 
 
-@njit(cache=True, parallel=PRANGE_ONLY)
+@njit(cache=True, nogil=True)
 def play_batch(
-    first_step, stop_step, game, teams, state, tracks, know, log, seen, dmem, amem, dopt, aopt
+    first_step, stop_step, segment, bounds, cursors, played, game, teams, state, tracks, know,
+    log, seen, dmem, amem, dopt, aopt,
 ):  # fmt: skip
-    """Play steps ``first_step`` .. ``stop_step - 1`` of every running episode, in place.
+    """Play steps ``first_step`` .. ``stop_step - 1`` of the episodes this call takes, in place.
+
+    Episodes are shared out between concurrent calls in T contiguous segments, episodes
+    ``bounds[s]`` .. ``bounds[s + 1] - 1`` for segment ``s`` ((T + 1,) int64), each with a
+    counter ``cursors[s]`` ((T,) int64, ``bounds[s]`` at the start) shared by the calls. A
+    call takes the next episode of segment ``segment`` (``fetch_add(cursors, s, 1)``) until
+    that segment is used up, then helps with the following segments in turn. So threads
+    work on episodes far apart in the batch arrays and do not write into the same cache
+    lines, except at the end. ``played`` (B,) int64 is incremented by the steps each taken
+    episode plays.
 
     Argument groups (tuples, in this order; shapes as in ``state.GameState``, B episodes,
     N defenders, M attackers):
@@ -70,14 +86,16 @@ def play_batch(
       ``aopt``: (evasion enabled, threat radius km, threat test, horizon s, multi mode,
       multi factor, H1 margin rad, H2 switch rad, H3 lookahead, avoid all known).
 
-    Returns:
-        (B,) int64: steps played in this call by each episode.
     """
     dt, t_max, time_tol, steps, region, center, radius, r_c, ends_on_breach = game[:9]
     boundary, d_mode, coast_s, a_mode, velocity, share = game[9:]
     d_speed, d_turn, d_range, d_half, a_speed, a_turn, a_range, a_half = teams
     d_pos, d_heading, d_active, a_pos, a_heading, a_active, time_s, done, outcome = state
-    tracked, trk_pos = tracks[0], tracks[1]
+    # (every tuple is unpacked here, once: a tuple element taken inside the loop would
+    # cost a reference-count update per step)
+    tracked, trk_pos, trk_heading, trk_last_s, trk_first_s, trk_detector, trk_pair_s = tracks
+    known, kn_pos, kn_heading, kn_seen_pos, kn_seen_heading, kn_seen_s, kn_pair_s = know
+    ev_outcome, ev_end_s, ev_capturer, ev_breach_s, ev_clearance, ev_in_fan_s = log
     waypoints, counts, switch_km, pass_km, min_edge_km = dopt[:5]
     role_codes, guard_rule, guard_mode, band_km, hysteresis_km = dopt[5:]
     evade, threat_radius, threat_test, horizon_s, multi_mode, multi_factor = aopt[:6]
@@ -107,9 +125,15 @@ def play_batch(
     d_heading1 = np.empty_like(d_heading)
     a_pos1 = np.empty_like(a_pos)
     a_heading1 = np.empty_like(a_heading)
-    played = np.zeros(B, np.int64)
-    for pb in prange(B):
-        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
+    T = cursors.shape[0]
+    s = segment
+    while True:
+        b = fetch_add(cursors, s, 1)
+        if b >= bounds[s + 1]:  # this segment is used up: go on with the next one
+            s = (s + 1) % T
+            if s == segment:
+                break
+            continue
         # the episode's own scratch, allocated once
         gens = np.empty((N + M, 2))
         gen_active = np.empty(N + M, np.bool_)
@@ -143,11 +167,12 @@ def play_batch(
             )
             defender_tracks_episode(
                 b, by_d, a_pos, a_heading, a_active, a_speed, d_pos, time_s, d_mode, coast_s,
-                dt, *tracks,
+                dt, tracked, trk_pos, trk_heading, trk_last_s, trk_first_s, trk_detector,
+                trk_pair_s,
             )  # fmt: skip
             attacker_memory_episode(
                 b, by_a, d_pos, d_heading, d_speed, a_pos, time_s, a_mode, velocity, share,
-                *know,
+                known, kn_pos, kn_heading, kn_seen_pos, kn_seen_heading, kn_seen_s, kn_pair_s,
             )  # fmt: skip
             # 2. defenders (VoronoiDefense.act): search where no attacker is tracked
             engaged = engaged_episode(b, tracked, False)
@@ -165,7 +190,7 @@ def play_batch(
                     dist,
                 )  # fmt: skip
             defense_episode(
-                b, d_pos, d_heading, d_active, trk_pos, tracked, tracks[5], edge_mid,
+                b, d_pos, d_heading, d_active, trk_pos, tracked, trk_detector, edge_mid,
                 edge_len, critical, center, radius, role_codes, guard_rule, guard_mode,
                 band_km, hysteresis_km, hunter_of, guard_of, started, fixed_guard, desired_d,
                 role, target, behaviour, free, clearance, order, sort_stack,
@@ -179,8 +204,8 @@ def play_batch(
             # 3. attackers (VOEvasionAttacker.act)
             if evade:
                 vo_episode(
-                    b, a_pos, a_heading, a_speed, a_active, know[1], know[2], d_speed,
-                    know[0], center, threat_radius, a_turn, threat_test, horizon_s,
+                    b, a_pos, a_heading, a_speed, a_active, kn_pos, kn_heading, d_speed,
+                    known, center, threat_radius, a_turn, threat_test, horizon_s,
                     multi_mode, multi_factor, clear_margin, side_switch, lookahead,
                     avoid_all_known, side, threats, table, work, flags, wish_a, case, new_threats,
                     dplus, dminus, side,
@@ -215,9 +240,9 @@ def play_batch(
             resolve_episodes(
                 b, b + 1, dt, t_max, time_tol, step + 1 >= steps, time_s, done, a_pos, a_heading,
                 a_active, a_pos1, a_heading1, d_pos, d_heading, d_active, d_pos1, d_heading1,
-                by_d, r_c, center, radius, ends_on_breach, *log, d_pos, d_heading, a_pos,
+                by_d, r_c, center, radius, ends_on_breach, ev_outcome, ev_end_s, ev_capturer,
+                ev_breach_s, ev_clearance, ev_in_fan_s, d_pos, d_heading, a_pos,
                 a_heading, a_active, time_s, done, outcome, ev_scratch, ev_hit, ev_was_active,
                 ev_who,
             )  # fmt: skip
             played[b] += 1
-    return played

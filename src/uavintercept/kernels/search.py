@@ -85,7 +85,7 @@ def search_batch(
     return desired
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, forceinline=True)
 def search_episode(
     b: int,
     pos: np.ndarray,

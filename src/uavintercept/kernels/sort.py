@@ -57,7 +57,7 @@ def _partition(A, R, low, high) -> int:
     return i
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, forceinline=True)
 def argsort_into(A: np.ndarray, R: np.ndarray, stack: np.ndarray) -> None:
     """``R[:] = np.argsort(A)`` for a 1-D float64 ``A``, exactly as Numba sorts it.
 

@@ -79,7 +79,7 @@ def update_defender_tracks(
             )  # fmt: skip
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, forceinline=True)
 def defender_tracks_episode(
     b, seen, att_pos, att_heading, att_active, att_speed, def_pos, time_s, mode, coast_s, dt,
     tracked, est_pos, est_heading, last_seen_s, first_s, first_detector, pair_first_s,
@@ -173,7 +173,7 @@ def update_attacker_memory(
             )  # fmt: skip
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, forceinline=True)
 def attacker_memory_episode(
     b, seen, def_pos, def_heading, def_speed, att_pos, time_s, mode, velocity, share, known,
     est_pos, est_heading, seen_pos, seen_heading, seen_s, pair_first_s,

@@ -197,7 +197,7 @@ def vo_decide(
     )  # fmt: skip
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, forceinline=True)
 def _decide(
     table: np.ndarray,
     work: np.ndarray,

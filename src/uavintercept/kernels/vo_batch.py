@@ -76,7 +76,7 @@ def vo_decide_batch(
     return heading, case, threats, dplus, dminus, side
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, forceinline=True)
 def vo_episode(
     b, att_pos, att_heading, att_speed, att_active, def_pos, def_heading, def_speed, known,
     goal_xy, threat_radius, max_turn_step_rad, threat_test, horizon_s, multi_mode,
@@ -135,7 +135,7 @@ def count_threats_batch(
         count_threats_episode(b, threats, time_s[b], steps_1, steps_2, steps_3, first_evasion_s)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, forceinline=True)
 def count_threats_episode(
     b: int,
     threats: np.ndarray,
