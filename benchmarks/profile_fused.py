@@ -55,29 +55,25 @@ def _cycles(typingctx):
 def instrumented_source() -> str:
     """``kernels/rollout.py`` with a counter after each stage, summed into ``cyc`` (B, 7)."""
     src = Path(rollout.__file__).read_text().replace("cache=True, ", "")
-    for head in (r"def play_batch\(\n(.*?)aopt,\n\):", r"def play_episode\(\n(.*?)scratch,\n\):"):
-        src, n = re.subn(head, lambda m: m.group(0)[:-3] + " cyc,\n):", src, count=1, flags=re.S)
-        assert n == 1, head
-    src, n = re.subn(
-        r"(play_episode\(\n.*?outputs, scratch,)\n", r"\1 cyc,\n", src, count=1, flags=re.S
-    )
+    head = r"def play_batch\(\n(.*?)scratch,\n\):"
+    src, n = re.subn(head, lambda m: m.group(0)[:-3] + " cyc,\n):", src, count=1, flags=re.S)
     assert n == 1
     marks = {"defense_episode(": 1, "combine_episode(": 2}  # within stage 2
     out = []
     for line in src.split("\n"):
-        stage = re.match(r"^        # (\d)\. ", line)
+        stage = re.match(r"^            # (\d)\. ", line)
         slot = None
         if stage:
             slot = {1: -1, 2: 0, 3: 3, 4: 4, 5: 5}[int(stage.group(1))]
         elif line.strip() in marks:
             slot = marks[line.strip()]
-        elif line.strip() == "played += 1":
+        elif line.strip() == "played[b] += 1":
             slot = 6
         if slot is not None:
-            out.append("        _t1 = _cycles()")
+            out.append("            _t1 = _cycles()")
             if slot >= 0:
-                out.append(f"        cyc[b, {slot}] += _t1 - _t0")
-            out.append("        _t0 = _t1")
+                out.append(f"            cyc[b, {slot}] += _t1 - _t0")
+            out.append("            _t0 = _t1")
         out.append(line)
     return "\n".join(out).replace(
         "from numba import njit\n", "from numba import njit\n" + COUNTER, 1

@@ -26,7 +26,7 @@ import numpy as np
 from uavintercept import sensing
 from uavintercept.events import TIME_TOL_S, EventLog
 from uavintercept.kernels.motion import BOUNDARY_CLAMP, BOUNDARY_FORBID
-from uavintercept.kernels.rollout import play_batch
+from uavintercept.kernels.rollout import episode_scratch, play_batch, step_outputs
 from uavintercept.options import Boundary
 from uavintercept.params import GameParams
 from uavintercept.state import GameState
@@ -91,13 +91,15 @@ def play(
     groups += (dmem, amem, dopt, aopt)
     window = 1 if recorder is not None else PROGRESS_WINDOW if on_step else params.steps
     threads = min(numba.get_num_threads(), B) if window > 1 else 1
+    K = params.region.shape[0]
+    buffers = (step_outputs(B, N, M, K), [episode_scratch(N, M, K) for _ in range(threads)])
     step = 0
     played = np.zeros(B, np.int64)
     with ThreadPoolExecutor(threads) as pool:
         while step < params.steps and not state.done.all():
             stop = min(step + window, params.steps)
             before = _copy(state) if recorder is not None else None
-            _window(pool, threads, step, stop, played, groups)
+            _window(pool, threads, step, stop, played, groups, buffers)
             if recorder is not None:  # the state at t, with what both sides sensed and decided
                 recorder.record(before, det, tracks, knowledge, mem_d, mem_a)
             step = stop
@@ -106,16 +108,21 @@ def play(
     return int(played.max())
 
 
-def _window(pool: ThreadPoolExecutor, threads: int, step: int, stop: int, played, groups) -> None:
-    """Play steps ``step`` .. ``stop - 1`` of every running episode on ``threads`` threads."""
+def _window(pool: ThreadPoolExecutor, threads, step, stop, played, groups, buffers) -> None:
+    """Play steps ``step`` .. ``stop - 1`` of every running episode on ``threads`` threads.
+
+    ``buffers``: the kernel's per-step outputs and one scratch tuple per thread.
+    """
+    outputs, scratch = buffers
     bounds = np.linspace(0, played.shape[0], threads + 1).astype(np.int64)
     cursors = bounds[:-1].copy()
+    args = (step, stop)
     if threads == 1:
-        play_batch(step, stop, 0, bounds, cursors, played, *groups)
+        play_batch(*args, 0, bounds, cursors, played, *groups, outputs, scratch[0])
         return
     # (a first call compiles under Numba's compiler lock; the others then find it compiled)
     calls = [
-        pool.submit(play_batch, step, stop, t, bounds, cursors, played, *groups)
+        pool.submit(play_batch, *args, t, bounds, cursors, played, *groups, outputs, scratch[t])
         for t in range(threads)
     ]
     for call in calls:

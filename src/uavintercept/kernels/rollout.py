@@ -19,15 +19,15 @@ short episodes balance. Compiled serially, it builds several times faster than t
 under ``parallel=True``, which compiles the ``prange`` body a second time as a gufunc.
 
 All state lives in the caller's batch arrays (updated in place; each episode's rows belong
-to the thread that took it); per-step outputs are one row per episode of batch-shaped
-buffers allocated once per call, and each episode's scratch is allocated once when it
-starts (:func:`play_batch`). The step loop itself, :func:`play_episode`, and the
-per-episode functions it calls are compiled without reference counting (``_nrt=False``):
-with it, every array passed in the loop cost an atomic increment and decrement of its
-count per step, a third of the step's time (``perf`` showed ``NRT_incref``/``NRT_decref``
-on top), and the two threads' atomics on the same counts slowed each other. They allocate
-nothing. An ended episode is left as it ended (the loop goes on computing its strategies'
-records one more step; the records of an ended episode are not part of any result).
+to the thread that took it). The per-step outputs (:func:`step_outputs`, one row per
+episode) and each thread's scratch (:func:`episode_scratch`) are allocated by the caller,
+so the kernel, like the per-episode functions it calls, allocates nothing and is compiled
+without reference counting (``_nrt=False``). With reference counting, every array passed
+in the step loop cost an atomic increment and decrement of its count per step: a third of
+the step's time (``perf`` showed ``NRT_incref``/``NRT_decref`` on top), and the threads'
+atomics on the same counts slowed each other down. An ended episode is left as it ended
+(the loop goes on computing its strategies' records one more step; the records of an
+ended episode are not part of any result).
 """
 
 from __future__ import annotations
@@ -51,10 +51,53 @@ from uavintercept.kernels.vo_fallback import work_array
 from uavintercept.kernels.vo_geometry import TABLE_COLS
 
 
-@njit(cache=True, nogil=True)
+def step_outputs(B: int, N: int, M: int, K: int) -> tuple[np.ndarray, ...]:
+    """The per-step outputs of the functions a step calls, one row per episode.
+
+    Args:
+        B, N, M: episodes, defenders, attackers.
+        K: vertices of the region.
+
+    Returns:
+        (wish_d, desired_d, heading_d (B, N); cells (B, M, K + N + M, 2), cell_counts
+        (B, M) int64, edge_mid (B, M, N, 2), edge_len (B, M, N), area (B, M), critical
+        (B, M, 2); wish_a (B, M), new_threats (B, M, N) bool; the moved d_pos1 (B, N, 2),
+        d_heading1 (B, N), a_pos1 (B, M, 2), a_heading1 (B, M)), uninitialised.
+    """
+    return (
+        np.empty((B, N)), np.empty((B, N)), np.empty((B, N)),
+        np.empty((B, M, K + N + M, 2)), np.empty((B, M), np.int64), np.empty((B, M, N, 2)),
+        np.empty((B, M, N)), np.empty((B, M)), np.empty((B, M, 2)),
+        np.empty((B, M)), np.empty((B, M, N), np.bool_),
+        np.empty((B, N, 2)), np.empty((B, N)), np.empty((B, M, 2)), np.empty((B, M)),
+    )  # fmt: skip
+
+
+def episode_scratch(N: int, M: int, K: int) -> tuple[np.ndarray, ...]:
+    """One thread's scratch for the episodes it plays (every step writes before it reads).
+
+    Returns:
+        (gens (N + M, 2), gen_active (N + M,) bool, bufs (2, K + N + M, 2), dist (N + M,)
+        for the cells; behaviour (N,) int64, free (N,) bool, clearance (M,), order (M,)
+        int64, sort_stack (2, SORT_STACK) int64 for the roles; table (N, TABLE_COLS), work
+        (``vo_fallback.work_array``), flags (N,) bool for the VO decision; ev_scratch
+        (3, M), ev_hit (M,) bool, ev_was_active (M,) bool, ev_who (M,) int64 for the
+        events).
+    """
+    return (
+        np.empty((N + M, 2)), np.empty(N + M, np.bool_), np.empty((2, K + N + M, 2)),
+        np.empty(N + M),
+        np.empty(N, np.int64), np.empty(N, np.bool_), np.empty(M), np.zeros(M, np.int64),
+        np.empty((2, SORT_STACK), np.int64),
+        np.empty((N, TABLE_COLS)), work_array(N), np.empty(N, np.bool_),
+        np.empty((3, M)), np.empty(M, np.bool_), np.empty(M, np.bool_), np.empty(M, np.int64),
+    )  # fmt: skip
+
+
+@njit(cache=True, nogil=True, _nrt=False)
 def play_batch(
     first_step, stop_step, segment, bounds, cursors, played, game, teams, state, tracks, know,
-    log, seen, dmem, amem, dopt, aopt,
+    log, seen, dmem, amem, dopt, aopt, outputs, scratch,
 ):  # fmt: skip
     """Play steps ``first_step`` .. ``stop_step - 1`` of the episodes this call takes, in place.
 
@@ -65,7 +108,9 @@ def play_batch(
     that segment is used up, then helps with the following segments in turn. So threads
     work on episodes far apart in the batch arrays and do not write into the same cache
     lines, except at the end. ``played`` (B,) int64 is incremented by the steps each taken
-    episode plays.
+    episode plays. ``outputs`` are the batch-shaped per-step buffers of
+    :func:`step_outputs` (shared by the calls: each writes its episodes' rows) and
+    ``scratch`` the call's own :func:`episode_scratch`, reused by the episodes it takes.
 
     Argument groups (tuples, in this order; shapes as in ``state.GameState``, B episodes,
     N defenders, M attackers):
@@ -88,77 +133,6 @@ def play_batch(
       km, role codes (3,), guard rule, guard mode, band km, hysteresis km);
       ``aopt``: (evasion enabled, threat radius km, threat test, horizon s, multi mode,
       multi factor, H1 margin rad, H2 switch rad, H3 lookahead, avoid all known).
-
-    """
-    d_pos, d_heading, a_pos, a_heading = state[0], state[1], state[3], state[4]
-    B, N = d_heading.shape
-    M = a_heading.shape[1]
-    K = game[4].shape[0]
-    # per-step outputs, one row per episode (the functions take batch arrays and a row)
-    outputs = (
-        np.empty((B, N)),  # wish_d
-        np.empty((B, N)),  # desired_d
-        np.empty((B, N)),  # heading_d
-        np.empty((B, M, K + N + M, 2)),  # cells
-        np.empty((B, M), np.int64),  # cell_counts
-        np.empty((B, M, N, 2)),  # edge_mid
-        np.empty((B, M, N)),  # edge_len
-        np.empty((B, M)),  # area
-        np.empty((B, M, 2)),  # critical
-        np.empty((B, M)),  # wish_a
-        np.empty((B, M, N), np.bool_),  # new_threats
-        np.empty_like(d_pos),  # d_pos1
-        np.empty_like(d_heading),  # d_heading1
-        np.empty_like(a_pos),  # a_pos1
-        np.empty_like(a_heading),  # a_heading1
-    )
-    T = cursors.shape[0]
-    s = segment
-    while True:
-        b = fetch_add(cursors, s, 1)
-        if b >= bounds[s + 1]:  # this segment is used up: go on with the next one
-            s = (s + 1) % T
-            if s == segment:
-                break
-            continue
-        scratch = (  # the episode's own, allocated once
-            np.empty((N + M, 2)),  # gens
-            np.empty(N + M, np.bool_),  # gen_active
-            np.empty((2, K + N + M, 2)),  # bufs
-            np.empty(N + M),  # dist
-            np.empty(N, np.int64),  # behaviour
-            np.empty(N, np.bool_),  # free
-            np.empty(M),  # clearance
-            np.zeros(M, np.int64),  # order
-            np.empty((2, SORT_STACK), np.int64),  # sort_stack
-            np.empty((N, TABLE_COLS)),  # table
-            work_array(N),  # work
-            np.empty(N, np.bool_),  # flags
-            np.empty((3, M)),  # ev_scratch
-            np.empty(M, np.bool_),  # ev_hit
-            np.empty(M, np.bool_),  # ev_was_active
-            np.empty(M, np.int64),  # ev_who
-        )
-        played[b] += play_episode(
-            b, first_step, stop_step, game, teams, state, tracks, know, log, seen, dmem, amem,
-            dopt, aopt, outputs, scratch,
-        )  # fmt: skip
-
-
-@njit(cache=True, _nrt=False)
-def play_episode(
-    b, first_step, stop_step, game, teams, state, tracks, know, log, seen, dmem, amem, dopt,
-    aopt, outputs, scratch,
-):  # fmt: skip
-    """Steps ``first_step`` .. ``stop_step - 1`` of episode ``b`` (until it ends), in place.
-
-    The argument groups of :func:`play_batch`, then its batch-shaped per-step ``outputs``
-    and the episode's ``scratch`` (both tuples). Compiled without reference counting, like
-    the functions it calls: with it, every array passed in the step loop cost an atomic
-    increment and decrement per step, a third of the step's time.
-
-    Returns:
-        The number of steps played.
     """
     dt, t_max, time_tol, steps, region, center, radius, r_c, ends_on_breach = game[:9]
     boundary, d_mode, coast_s, a_mode, velocity, share = game[9:]
@@ -184,94 +158,107 @@ def play_episode(
     sort_stack, table, work, flags, ev_scratch, ev_hit, ev_was_active, ev_who = scratch[8:]
     N = d_heading.shape[1]
     M = a_heading.shape[1]
-    played = 0
-    for step in range(first_step, stop_step):
-        for i in range(N):  # an ended episode senses nothing (the loop's zeros)
+    T = cursors.shape[0]
+    s = segment
+    while True:
+        b = fetch_add(cursors, s, 1)
+        if b >= bounds[s + 1]:  # this segment is used up: go on with the next one
+            s = (s + 1) % T
+            if s == segment:
+                break
+            continue
+        for step in range(first_step, stop_step):
+            for i in range(N):  # an ended episode senses nothing (the loop's zeros)
+                for j in range(M):
+                    by_d[b, i, j] = False
+                    by_a[b, j, i] = False
+            if done[b]:
+                break
+            # 1. sense (sensing.sense)
+            fan_detect_episode(
+                b, d_pos, d_heading, d_active, d_range, d_half, a_pos, a_active, by_d
+            )
+            fan_detect_episode(
+                b, a_pos, a_heading, a_active, a_range, a_half, d_pos, d_active, by_a
+            )
+            defender_tracks_episode(
+                b, by_d, a_pos, a_heading, a_active, a_speed, d_pos, time_s, d_mode, coast_s,
+                dt, tracked, trk_pos, trk_heading, trk_last_s, trk_first_s, trk_detector,
+                trk_pair_s,
+            )  # fmt: skip
+            attacker_memory_episode(
+                b, by_a, d_pos, d_heading, d_speed, a_pos, time_s, a_mode, velocity, share,
+                known, kn_pos, kn_heading, kn_seen_pos, kn_seen_heading, kn_seen_s, kn_pair_s,
+            )  # fmt: skip
+            # 2. defenders (VoronoiDefense.act): search where no attacker is tracked
+            engaged = engaged_episode(b, tracked, False)
+            for i in range(N):
+                wish_d[b, i] = d_heading[b, i]
+            if not engaged:
+                search_episode(
+                    b, d_pos, d_heading, d_active, waypoints, counts, switch_km, pass_km,
+                    engaged_mem[b], wp_index, wp_direction, wish_d,
+                )  # fmt: skip
+            else:
+                cells_episode(
+                    b, trk_pos, tracked, d_pos, d_active, region, center, min_edge_km, cells,
+                    cell_counts, edge_mid, edge_len, area, critical, gens, gen_active, bufs,
+                    dist,
+                )  # fmt: skip
+            defense_episode(
+                b, d_pos, d_heading, d_active, trk_pos, tracked, trk_detector, edge_mid,
+                edge_len, critical, center, radius, role_codes, guard_rule, guard_mode,
+                band_km, hysteresis_km, hunter_of, guard_of, started, fixed_guard, desired_d,
+                role, target, behaviour, free, clearance, order, sort_stack,
+            )  # fmt: skip
+            combine_episode(
+                b, engaged, tracked, desired_d, wish_d, area, cell_area, area_steps,
+                area_growth, heading_d, cell_area,
+            )  # fmt: skip
+            engaged_mem[b] = engaged
+            was_done[b] = False
+            # 3. attackers (VOEvasionAttacker.act)
+            if evade:
+                vo_episode(
+                    b, a_pos, a_heading, a_speed, a_active, kn_pos, kn_heading, d_speed,
+                    known, center, threat_radius, a_turn, threat_test, horizon_s,
+                    multi_mode, multi_factor, clear_margin, side_switch, lookahead,
+                    avoid_all_known, side, threats, table, work, flags, wish_a, case, new_threats,
+                    dplus, dminus, side,
+                )  # fmt: skip
+                for j in range(M):
+                    for i in range(N):
+                        threats[b, j, i] = new_threats[b, j, i]
+                count_threats_episode(
+                    b, threats, time_s[b], steps_1, steps_2, steps_3, first_evasion_s
+                )
+            else:
+                for j in range(M):  # straight at O (strategies' bearing_to_batch)
+                    wish_a[b, j] = bearing_to(a_pos[b, j, 0], a_pos[b, j, 1], center[0], center[1])
             for j in range(M):
-                by_d[b, i, j] = False
-                by_a[b, j, i] = False
-        if done[b]:
-            break
-        # 1. sense (sensing.sense)
-        fan_detect_episode(b, d_pos, d_heading, d_active, d_range, d_half, a_pos, a_active, by_d)
-        fan_detect_episode(b, a_pos, a_heading, a_active, a_range, a_half, d_pos, d_active, by_a)
-        defender_tracks_episode(
-            b, by_d, a_pos, a_heading, a_active, a_speed, d_pos, time_s, d_mode, coast_s,
-            dt, tracked, trk_pos, trk_heading, trk_last_s, trk_first_s, trk_detector,
-            trk_pair_s,
-        )  # fmt: skip
-        attacker_memory_episode(
-            b, by_a, d_pos, d_heading, d_speed, a_pos, time_s, a_mode, velocity, share,
-            known, kn_pos, kn_heading, kn_seen_pos, kn_seen_heading, kn_seen_s, kn_pair_s,
-        )  # fmt: skip
-        # 2. defenders (VoronoiDefense.act): search where no attacker is tracked
-        engaged = engaged_episode(b, tracked, False)
-        for i in range(N):
-            wish_d[b, i] = d_heading[b, i]
-        if not engaged:
-            search_episode(
-                b, d_pos, d_heading, d_active, waypoints, counts, switch_km, pass_km,
-                engaged_mem[b], wp_index, wp_direction, wish_d,
-            )  # fmt: skip
-        else:
-            cells_episode(
-                b, trk_pos, tracked, d_pos, d_active, region, center, min_edge_km, cells,
-                cell_counts, edge_mid, edge_len, area, critical, gens, gen_active, bufs,
-                dist,
-            )  # fmt: skip
-        defense_episode(
-            b, d_pos, d_heading, d_active, trk_pos, tracked, trk_detector, edge_mid,
-            edge_len, critical, center, radius, role_codes, guard_rule, guard_mode,
-            band_km, hysteresis_km, hunter_of, guard_of, started, fixed_guard, desired_d,
-            role, target, behaviour, free, clearance, order, sort_stack,
-        )  # fmt: skip
-        combine_episode(
-            b, engaged, tracked, desired_d, wish_d, area, cell_area, area_steps,
-            area_growth, heading_d, cell_area,
-        )  # fmt: skip
-        engaged_mem[b] = engaged
-        was_done[b] = False
-        # 3. attackers (VOEvasionAttacker.act)
-        if evade:
-            vo_episode(
-                b, a_pos, a_heading, a_speed, a_active, kn_pos, kn_heading, d_speed,
-                known, center, threat_radius, a_turn, threat_test, horizon_s,
-                multi_mode, multi_factor, clear_margin, side_switch, lookahead,
-                avoid_all_known, side, threats, table, work, flags, wish_a, case, new_threats,
-                dplus, dminus, side,
-            )  # fmt: skip
+                desired_a[b, j] = wish_a[b, j]
+            # 4. move (sim.move_teams): inactive agents stay where they are
+            for i in range(N):
+                d_pos1[b, i, 0], d_pos1[b, i, 1] = d_pos[b, i, 0], d_pos[b, i, 1]
+                d_heading1[b, i] = d_heading[b, i]
             for j in range(M):
-                for i in range(N):
-                    threats[b, j, i] = new_threats[b, j, i]
-            count_threats_episode(b, threats, time_s[b], steps_1, steps_2, steps_3, first_evasion_s)
-        else:
-            for j in range(M):  # straight at O (strategies' bearing_to_batch)
-                wish_a[b, j] = bearing_to(a_pos[b, j, 0], a_pos[b, j, 1], center[0], center[1])
-        for j in range(M):
-            desired_a[b, j] = wish_a[b, j]
-        # 4. move (sim.move_teams): inactive agents stay where they are
-        for i in range(N):
-            d_pos1[b, i, 0], d_pos1[b, i, 1] = d_pos[b, i, 0], d_pos[b, i, 1]
-            d_heading1[b, i] = d_heading[b, i]
-        for j in range(M):
-            a_pos1[b, j, 0], a_pos1[b, j, 1] = a_pos[b, j, 0], a_pos[b, j, 1]
-            a_heading1[b, j] = a_heading[b, j]
-        move_episode(
-            b, d_pos, d_heading, d_active, heading_d, d_speed, d_turn, dt, region,
-            boundary, d_pos1, d_heading1,
-        )  # fmt: skip
-        move_episode(
-            b, a_pos, a_heading, a_active, wish_a, a_speed, a_turn, dt, region, boundary,
-            a_pos1, a_heading1,
-        )  # fmt: skip
-        # 5. events (events.resolve_step): the state at t + dt, written in place
-        resolve_episodes(
-            b, b + 1, dt, t_max, time_tol, step + 1 >= steps, time_s, done, a_pos, a_heading,
-            a_active, a_pos1, a_heading1, d_pos, d_heading, d_active, d_pos1, d_heading1,
-            by_d, r_c, center, radius, ends_on_breach, ev_outcome, ev_end_s, ev_capturer,
-            ev_breach_s, ev_clearance, ev_in_fan_s, d_pos, d_heading, a_pos,
-            a_heading, a_active, time_s, done, outcome, ev_scratch, ev_hit, ev_was_active,
-            ev_who,
-        )  # fmt: skip
-        played += 1
-    return played
+                a_pos1[b, j, 0], a_pos1[b, j, 1] = a_pos[b, j, 0], a_pos[b, j, 1]
+                a_heading1[b, j] = a_heading[b, j]
+            move_episode(
+                b, d_pos, d_heading, d_active, heading_d, d_speed, d_turn, dt, region,
+                boundary, d_pos1, d_heading1,
+            )  # fmt: skip
+            move_episode(
+                b, a_pos, a_heading, a_active, wish_a, a_speed, a_turn, dt, region, boundary,
+                a_pos1, a_heading1,
+            )  # fmt: skip
+            # 5. events (events.resolve_step): the state at t + dt, written in place
+            resolve_episodes(
+                b, b + 1, dt, t_max, time_tol, step + 1 >= steps, time_s, done, a_pos, a_heading,
+                a_active, a_pos1, a_heading1, d_pos, d_heading, d_active, d_pos1, d_heading1,
+                by_d, r_c, center, radius, ends_on_breach, ev_outcome, ev_end_s, ev_capturer,
+                ev_breach_s, ev_clearance, ev_in_fan_s, d_pos, d_heading, a_pos,
+                a_heading, a_active, time_s, done, outcome, ev_scratch, ev_hit, ev_was_active,
+                ev_who,
+            )  # fmt: skip
+            played[b] += 1
