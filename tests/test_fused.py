@@ -156,3 +156,17 @@ def test_any_number_of_threads_plays_the_same_episodes(montecarlo, monkeypatch, 
     again = simulate(montecarlo, episodes=7, record=0)
     for table in ("episodes", "attackers", "detections"):
         pd.testing.assert_frame_equal(getattr(again, table), getattr(reference, table))
+
+
+def test_each_scratch_array_has_cache_lines_of_its_own():
+    from uavintercept.kernels.rollout import CACHE_LINE, episode_scratch
+
+    arrays = episode_scratch(4, 3, 6)
+    spans = sorted((a.ctypes.data, a.ctypes.data + a.nbytes) for a in arrays)
+    assert all(a.flags.c_contiguous and a.flags.writeable and not a.any() for a in arrays)
+    assert all(start % CACHE_LINE == 0 for start, _ in spans)
+    for (_, end), (start, _) in zip(spans, spans[1:], strict=False):
+        assert start >= -(-end // CACHE_LINE) * CACHE_LINE  # no line shared with the next
+    block = arrays[0].base
+    assert spans[0][0] - block.ctypes.data >= CACHE_LINE  # a free line before the first ...
+    assert block.ctypes.data + block.nbytes - spans[-1][1] >= CACHE_LINE  # ... after the last

@@ -92,7 +92,9 @@ def play(
     window = 1 if recorder is not None else PROGRESS_WINDOW if on_step else params.steps
     threads = min(numba.get_num_threads(), B) if window > 1 else 1
     K = params.region.shape[0]
-    buffers = (step_outputs(B, N, M, K), [episode_scratch(N, M, K) for _ in range(threads)])
+    # each thread's own outputs and scratch: rows that threads write at every step must not
+    # share cache lines (one shared set of outputs cost some 10% on two threads)
+    buffers = [(step_outputs(B, N, M, K), episode_scratch(N, M, K)) for _ in range(threads)]
     step = 0
     played = np.zeros(B, np.int64)
     with ThreadPoolExecutor(threads) as pool:
@@ -111,18 +113,17 @@ def play(
 def _window(pool: ThreadPoolExecutor, threads, step, stop, played, groups, buffers) -> None:
     """Play steps ``step`` .. ``stop - 1`` of every running episode on ``threads`` threads.
 
-    ``buffers``: the kernel's per-step outputs and one scratch tuple per thread.
+    ``buffers``: for each thread, the kernel's per-step outputs and scratch.
     """
-    outputs, scratch = buffers
     bounds = np.linspace(0, played.shape[0], threads + 1).astype(np.int64)
     cursors = bounds[:-1].copy()
     args = (step, stop)
     if threads == 1:
-        play_batch(*args, 0, bounds, cursors, played, *groups, outputs, scratch[0])
+        play_batch(*args, 0, bounds, cursors, played, *groups, *buffers[0])
         return
     # (a first call compiles under Numba's compiler lock; the others then find it compiled)
     calls = [
-        pool.submit(play_batch, *args, t, bounds, cursors, played, *groups, outputs, scratch[t])
+        pool.submit(play_batch, *args, t, bounds, cursors, played, *groups, *buffers[t])
         for t in range(threads)
     ]
     for call in calls:

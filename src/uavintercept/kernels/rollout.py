@@ -19,8 +19,8 @@ short episodes balance. Compiled serially, it builds several times faster than t
 under ``parallel=True``, which compiles the ``prange`` body a second time as a gufunc.
 
 All state lives in the caller's batch arrays (updated in place; each episode's rows belong
-to the thread that took it). The per-step outputs (:func:`step_outputs`, one row per
-episode) and each thread's scratch (:func:`episode_scratch`) are allocated by the caller,
+to the thread that took it). Each thread's per-step outputs (:func:`step_outputs`, one row
+per episode) and scratch (:func:`episode_scratch`) are allocated by the caller,
 so the kernel, like the per-episode functions it calls, allocates nothing and is compiled
 without reference counting (``_nrt=False``). With reference counting, every array passed
 in the step loop cost an atomic increment and decrement of its count per step: a third of
@@ -31,6 +31,8 @@ ended episode are not part of any result).
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from numba import njit
@@ -76,6 +78,10 @@ def step_outputs(B: int, N: int, M: int, K: int) -> tuple[np.ndarray, ...]:
 def episode_scratch(N: int, M: int, K: int) -> tuple[np.ndarray, ...]:
     """One thread's scratch for the episodes it plays (every step writes before it reads).
 
+    The arrays are carved from one zeroed buffer, each starting on a cache line of its own,
+    with a free line before the first and after the last: scratch written at every step by
+    one thread must not share a line with another thread's data, or both threads stall.
+
     Returns:
         (gens (N + M, 2), gen_active (N + M,) bool, bufs (2, K + N + M, 2), dist (N + M,)
         for the cells; behaviour (N,) int64, free (N,) bool, clearance (M,), order (M,)
@@ -84,14 +90,31 @@ def episode_scratch(N: int, M: int, K: int) -> tuple[np.ndarray, ...]:
         (3, M), ev_hit (M,) bool, ev_was_active (M,) bool, ev_who (M,) int64 for the
         events).
     """
-    return (
-        np.empty((N + M, 2)), np.empty(N + M, np.bool_), np.empty((2, K + N + M, 2)),
-        np.empty(N + M),
-        np.empty(N, np.int64), np.empty(N, np.bool_), np.empty(M), np.zeros(M, np.int64),
-        np.empty((2, SORT_STACK), np.int64),
-        np.empty((N, TABLE_COLS)), work_array(N), np.empty(N, np.bool_),
-        np.empty((3, M)), np.empty(M, np.bool_), np.empty(M, np.bool_), np.empty(M, np.int64),
+    f, b, i = np.float64, np.bool_, np.int64
+    specs = (
+        ((N + M, 2), f), ((N + M,), b), ((2, K + N + M, 2), f), ((N + M,), f),
+        ((N,), i), ((N,), b), ((M,), f), ((M,), i), ((2, SORT_STACK), i),
+        ((N, TABLE_COLS), f), (work_array(N).shape, f), ((N,), b),
+        ((3, M), f), ((M,), b), ((M,), b), ((M,), i),
     )  # fmt: skip
+    return _on_own_lines(specs)
+
+
+CACHE_LINE = 64  # bytes
+
+
+def _on_own_lines(specs) -> tuple[np.ndarray, ...]:
+    """Zeroed C-contiguous arrays of the given (shape, dtype), none sharing a cache line."""
+    spans = [-(-math.prod(shape) * np.dtype(dtype).itemsize // CACHE_LINE) * CACHE_LINE
+             for shape, dtype in specs]  # fmt: skip
+    buffer = np.zeros(sum(spans) + 3 * CACHE_LINE, np.uint8)
+    start = CACHE_LINE + (-buffer.ctypes.data) % CACHE_LINE
+    arrays = []
+    for (shape, dtype), span in zip(specs, spans, strict=True):
+        size = math.prod(shape) * np.dtype(dtype).itemsize
+        arrays.append(buffer[start : start + size].view(dtype).reshape(shape))
+        start += span
+    return tuple(arrays)
 
 
 @njit(cache=True, nogil=True, _nrt=False)
@@ -108,9 +131,9 @@ def play_batch(
     that segment is used up, then helps with the following segments in turn. So threads
     work on episodes far apart in the batch arrays and do not write into the same cache
     lines, except at the end. ``played`` (B,) int64 is incremented by the steps each taken
-    episode plays. ``outputs`` are the batch-shaped per-step buffers of
-    :func:`step_outputs` (shared by the calls: each writes its episodes' rows) and
-    ``scratch`` the call's own :func:`episode_scratch`, reused by the episodes it takes.
+    episode plays. ``outputs`` are the call's own batch-shaped per-step buffers
+    (:func:`step_outputs`; it writes the rows of the episodes it takes) and ``scratch`` its
+    own :func:`episode_scratch`, reused by those episodes.
 
     Argument groups (tuples, in this order; shapes as in ``state.GameState``, B episodes,
     N defenders, M attackers):
