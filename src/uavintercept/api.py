@@ -107,10 +107,11 @@ def simulate(
         done_before = steps_done
 
         def report(step: int, _state, base=done_before) -> None:
-            if on_step is not None:
-                on_step(base + step, params.steps * len(chunks))
+            on_step(base + step, params.steps * len(chunks))
 
-        out = rollout(params, strat_d, strat_a, state, rngs, recorder, report, fuse)
+        # (without a callback the fused kernel plays the batch in one call, not in windows)
+        progress = report if on_step is not None else None
+        out = rollout(params, strat_d, strat_a, state, rngs, recorder, progress, fuse)
         steps_done += params.steps
         parts.append(
             tables_from_rollout(params, out, state.attackers.pos, chunk, seed, strat_d, strat_a)
