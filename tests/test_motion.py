@@ -80,3 +80,24 @@ def test_inactive_and_skipped_do_not_move():
     )
     assert new_pos[0, 0, 0] == 6.0
     assert (new_pos[0, 1] == 5.0).all() and (new_pos[1] == 5.0).all()
+
+
+def _wrap_by_modulo(a: float) -> float:
+    """SPEC §0 wrap written with Python's float modulo (the definition)."""
+    if -math.pi < a <= math.pi:
+        return a
+    x = (a + math.pi) % (2.0 * math.pi)
+    return math.pi if x == 0.0 else x - math.pi
+
+
+def test_wrap_angle_is_the_modulo_definition_bit_for_bit():
+    """The kernel subtracts or adds 2 pi where that is exactly the modulo: check edges too."""
+    rng = np.random.default_rng(7)
+    two_pi = 2.0 * math.pi
+    edges = np.array([math.pi, 3 * math.pi, two_pi - math.pi, 2 * two_pi - math.pi, -two_pi])
+    edges = np.concatenate([edges, -edges])
+    near = np.concatenate([np.nextafter(edges, np.inf), np.nextafter(edges, -np.inf), edges])
+    values = np.concatenate([rng.uniform(-30.0, 30.0, 20_000), near, [0.0, -0.0, 1e300, -1e300]])
+    for a in values:
+        assert wrap_angle(a) == _wrap_by_modulo(a), a
+    assert math.isnan(wrap_angle(math.nan)) and math.isnan(wrap_angle(math.inf))

@@ -2,12 +2,15 @@
 
 Numba has no atomic operations on the CPU; :func:`fetch_add` is LLVM's ``atomicrmw add``
 on one element of an int64 array. Threads that call the same nogil kernel on the same
-counter each take the next unclaimed index, so every index is taken exactly once.
+counter each take the next unclaimed index, so every index is taken exactly once. With
+``NUMBA_DISABLE_JIT=1`` (kernels run as Python, for debugging) it is a function under a lock.
 """
 
 from __future__ import annotations
 
-from numba import types
+import threading
+
+from numba import config, types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
@@ -42,3 +45,14 @@ def fetch_add(typingctx, counters, index, value):
         return builder.atomic_rmw("add", ptr, step, "seq_cst")
 
     return types.int64(counters, index, value), codegen
+
+
+if config.DISABLE_JIT:
+    _lock = threading.Lock()
+
+    def fetch_add(counters, index, value):  # noqa: F811 - the pure-Python stand-in
+        """``fetch_add`` for kernels run as Python (``NUMBA_DISABLE_JIT=1``)."""
+        with _lock:
+            old = int(counters[index])
+            counters[index] = old + value
+            return old

@@ -25,10 +25,16 @@ def wrap_angle(a: float) -> float:
     """
     if -math.pi < a <= math.pi:
         return a
-    a = (a + math.pi) % TWO_PI  # Python-style modulo: result in [0, 2 pi)
-    if a == 0.0:
+    x = a + math.pi
+    if TWO_PI <= x < 2.0 * TWO_PI:
+        x -= TWO_PI  # = x % TWO_PI: exact by Sterbenz's lemma, as fmod is
+    elif -TWO_PI < x < 0.0:
+        x += TWO_PI  # = x % TWO_PI (Python's modulo adds the divisor to fmod's x)
+    else:
+        x = x % TWO_PI  # Python-style modulo: result in [0, 2 pi)
+    if x == 0.0:
         return math.pi
-    return a - math.pi
+    return x - math.pi
 
 
 @njit(cache=True)

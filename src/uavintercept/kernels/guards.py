@@ -70,16 +70,18 @@ def pick_guard(
                     best, best_d = i, d
         if best >= 0 and best_d < 1e-6:
             return best  # the owner of the face of V_j that holds I*
-    best, best_d = -1, np.inf
+    g = previous[b, j]
+    best, best_d, g_d = -1, np.inf, np.inf
     for i in range(N):
         if free[i]:
             d = distance(def_pos[b, i, 0], def_pos[b, i, 1], qx, qy)
+            if i == g:
+                g_d = d
             if d < best_d:
                 best, best_d = i, d
-    g = previous[b, j]
     keep = g >= 0 and free[g] and rule != GUARD_FACE_OWNER
     # hysteresis: keep the previous guard unless another is closer by more than the margin
-    if keep and distance(def_pos[b, g, 0], def_pos[b, g, 1], qx, qy) <= best_d + hysteresis:
+    if keep and g_d <= best_d + hysteresis:
         return g
     return best
 

@@ -12,7 +12,12 @@ import math
 import numpy as np
 from numba import njit
 
-from uavintercept.kernels.geom import closest_point_on_segment, cross2, project_to_convex
+from uavintercept.kernels.geom import (
+    closest_point_on_boundary,
+    closest_point_on_segment,
+    cross2,
+    project_to_convex,
+)
 
 # A vertex closer than this (km) to a clip line counts as lying on it: it is kept and no
 # intersection is created next to it, so the output has no near-duplicate vertices.
@@ -24,15 +29,21 @@ def project_into(px: float, py: float, verts: np.ndarray) -> tuple[float, float]
     """``geom.project_to_convex``, with a cheap exact test for the common inside case first.
 
     A point with every edge cross product >= 0 is one ``point_in_convex`` accepts (the same
-    products, before its division by the edge length), so it is returned as is; any other
-    point goes through ``project_to_convex`` unchanged.
+    products, before its division by the edge length), so it is returned as is. A point
+    outside edge k by ``point_in_convex``'s own test of that edge (the product divided by
+    the edge length, below zero) is one it rejects, so it goes straight to the nearest
+    boundary point; any other point goes through ``project_to_convex`` unchanged.
     """
     n = verts.shape[0]
     for k in range(n):
         j = k + 1 if k + 1 < n else 0  # (k + 1) % n without a division
         ex = verts[j, 0] - verts[k, 0]
         ey = verts[j, 1] - verts[k, 1]
-        if cross2(ex, ey, px - verts[k, 0], py - verts[k, 1]) < 0.0:
+        c = cross2(ex, ey, px - verts[k, 0], py - verts[k, 1])
+        if c < 0.0:
+            length = math.hypot(ex, ey)
+            if length != 0.0 and c / length < 0.0:
+                return closest_point_on_boundary(px, py, verts)
             return project_to_convex(px, py, verts)
     return px, py
 
