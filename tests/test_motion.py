@@ -101,3 +101,15 @@ def test_wrap_angle_is_the_modulo_definition_bit_for_bit():
     for a in values:
         assert wrap_angle(a) == _wrap_by_modulo(a), a
     assert math.isnan(wrap_angle(math.nan)) and math.isnan(wrap_angle(math.inf))
+
+
+def test_farther_than_is_the_hypot_comparison():
+    from uavintercept.kernels.geom import farther_than
+
+    rng = np.random.default_rng(3)
+    for limit in (1e-9, 0.5, 2.0, 17.3, 0.0, 1e-200):
+        d = rng.normal(size=(4000, 2)) * limit * rng.uniform(0.0, 5.0, size=(4000, 1))
+        on = np.array([[limit, 0.0], [0.0, -limit], [limit * 0.6, limit * 0.8]])
+        for dx, dy in np.concatenate([d, on, np.nextafter(on, np.inf), np.nextafter(on, 0)]):
+            assert farther_than(dx, dy, limit) == (math.hypot(dx, dy) > limit)
+    assert farther_than(math.inf, 0.0, 1.0) and not farther_than(math.nan, 0.0, 1.0)

@@ -15,6 +15,7 @@ from numba import njit, prange
 
 from uavintercept.kernels.cells import edge_normal
 from uavintercept.kernels.engagement import engaged_episode
+from uavintercept.kernels.geom import farther_than
 from uavintercept.kernels.guards import distance as _dist
 from uavintercept.kernels.guards import pick_guard, start_tracks
 from uavintercept.kernels.parallel import PRANGE_ONLY
@@ -252,5 +253,5 @@ def defense_episode(
         )
         role[b, i] = code
         dx, dy = ax - def_pos[b, i, 0], ay - def_pos[b, i, 1]
-        if math.hypot(dx, dy) > 1e-9:  # SPEC 2.7: at the aim point, hold the heading
+        if farther_than(dx, dy, 1e-9):  # SPEC 2.7: at the aim point, hold the heading
             desired[b, i] = math.atan2(dy, dx)

@@ -38,6 +38,24 @@ def wrap_angle(a: float) -> float:
 
 
 @njit(cache=True)
+def farther_than(dx: float, dy: float, limit_km: float) -> bool:
+    """``math.hypot(dx, dy) > limit_km``, exactly, without the hypot where squares decide.
+
+    Where |d|^2 is above 4 limit^2 or below limit^2 / 4 the answer cannot depend on
+    rounding (a factor 4 against errors of a few ulps; limits under 1e-150 km, where the
+    squares could underflow, always take the hypot).
+    """
+    d2 = dx * dx + dy * dy
+    if limit_km > 1e-150:
+        l2 = limit_km * limit_km
+        if d2 > 4.0 * l2:
+            return True
+        if d2 < 0.25 * l2:
+            return False
+    return math.hypot(dx, dy) > limit_km
+
+
+@njit(cache=True)
 def cross2(ax: float, ay: float, bx: float, by: float) -> float:
     """2-D cross product a_x b_y - a_y b_x."""
     return ax * by - ay * bx

@@ -14,6 +14,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from uavintercept.kernels.geom import farther_than
 from uavintercept.kernels.parallel import PRANGE_ONLY
 
 
@@ -112,15 +113,19 @@ def search_episode(
         n_wp = counts[i]
         if resume:
             index[b, i] = _nearest(x, y, waypoints[i], n_wp)
+        reach = max(switch_km[i], pass_km[i])
         for _ in range(n_wp):
             dx = waypoints[i, index[b, i], 0] - x
             dy = waypoints[i, index[b, i], 1] - y
+            if farther_than(dx, dy, reach):
+                break  # (then neither rule below holds: the hypot is not needed)
             dist = math.hypot(dx, dy)
-            ahead = dx * math.cos(heading[b, i]) + dy * math.sin(heading[b, i])
-            if dist < switch_km[i] or (dist < pass_km[i] and ahead < 0.0):
-                index[b, i], direction[b, i] = _advance(index[b, i], direction[b, i], n_wp)
-            else:
+            advance = dist < switch_km[i]
+            if not advance and dist < pass_km[i]:  # passed behind: the waypoint is astern
+                advance = dx * math.cos(heading[b, i]) + dy * math.sin(heading[b, i]) < 0.0
+            if not advance:
                 break
+            index[b, i], direction[b, i] = _advance(index[b, i], direction[b, i], n_wp)
         wx = waypoints[i, index[b, i], 0]
         wy = waypoints[i, index[b, i], 1]
         desired[b, i] = math.atan2(wy - y, wx - x) if (wx != x or wy != y) else heading[b, i]
