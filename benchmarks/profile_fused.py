@@ -95,7 +95,7 @@ def main() -> None:
         total = np.zeros(len(STAGES), np.int64)
 
         def counted(*groups):
-            cyc = np.zeros((groups[5].shape[0], len(STAGES)), np.int64)  # (played is (B,))
+            cyc = np.zeros((groups[4].shape[0], len(STAGES)), np.int64)  # (played is (B,))
             module.play_batch(*groups, cyc)
             total[:] += cyc.sum(axis=0)
 

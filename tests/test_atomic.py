@@ -9,7 +9,7 @@ import pytest
 from numba import njit
 from numba.core.errors import TypingError
 
-from uavintercept.kernels.atomic import fetch_add
+from uavintercept.kernels.atomic import claim_back, claim_front, fetch_add
 
 
 @njit(nogil=True)
@@ -55,3 +55,40 @@ def test_fetch_add_refuses_counters_that_are_not_int64():
 
     with pytest.raises(TypingError):
         take(np.zeros(2, np.int32))
+
+
+@njit(nogil=True)
+def _claim_range(ranges, s, front, taken):
+    while True:
+        k = claim_front(ranges, s) if front else claim_back(ranges, s)
+        if k < 0:
+            return
+        taken[k] += 1
+
+
+def test_claims_from_both_ends_take_every_index_once():
+    from uavintercept.kernels.atomic import pack_ranges
+
+    n = 300_000
+    ranges = pack_ranges(np.array([0, 5, n]))
+    taken = np.zeros(n, np.int64)
+    _claim_range(pack_ranges(np.array([0, 1])), 0, True, np.zeros(1, np.int64))  # compile
+    _claim_range(pack_ranges(np.array([0, 1])), 0, False, np.zeros(1, np.int64))
+    threads = [
+        threading.Thread(target=_claim_range, args=(ranges, 1, front, taken))
+        for front in (True, False, True, False)
+    ]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert (taken[5:] == 1).all() and (taken[:5] == 0).all()  # range 0 is left alone
+
+
+def test_claims_meet_in_the_middle():
+    from uavintercept.kernels.atomic import pack_ranges
+
+    ranges = pack_ranges(np.array([3, 7]))
+    order = [claim_front(ranges, 0), claim_back(ranges, 0), claim_back(ranges, 0)]
+    order += [claim_front(ranges, 0), claim_front(ranges, 0), claim_back(ranges, 0)]
+    assert order == [3, 6, 5, 4, -1, -1]

@@ -10,9 +10,9 @@ A recorder needs the state of every step, so with one the kernel is called one s
 time; with a progress callback it is called for windows of ``PROGRESS_WINDOW`` steps;
 otherwise once for the whole batch. The kernel is serial and releases the GIL; each window
 is played by ``numba.get_num_threads()`` Python threads calling it, each on its own
-contiguous segment of the batch first, one episode at a time, then on what is left of the
-others (so long and short episodes balance). A single step, where each episode is a
-sliver of work, is played on the calling thread.
+contiguous segment of the batch first, one episode at a time from the front, then on what
+is left of the others, from their backs (so long and short episodes balance). A single
+step, where each episode is a sliver of work, is played on the calling thread.
 """
 
 from __future__ import annotations
@@ -25,6 +25,7 @@ import numpy as np
 
 from uavintercept import sensing
 from uavintercept.events import TIME_TOL_S, EventLog
+from uavintercept.kernels.atomic import pack_ranges
 from uavintercept.kernels.motion import BOUNDARY_CLAMP, BOUNDARY_FORBID
 from uavintercept.kernels.rollout import episode_scratch, play_batch, step_outputs
 from uavintercept.options import Boundary
@@ -115,15 +116,14 @@ def _window(pool: ThreadPoolExecutor, threads, step, stop, played, groups, buffe
 
     ``buffers``: for each thread, the kernel's per-step outputs and scratch.
     """
-    bounds = np.linspace(0, played.shape[0], threads + 1).astype(np.int64)
-    cursors = bounds[:-1].copy()
+    ranges = pack_ranges(np.linspace(0, played.shape[0], threads + 1).astype(np.int64))
     args = (step, stop)
     if threads == 1:
-        play_batch(*args, 0, bounds, cursors, played, *groups, *buffers[0])
+        play_batch(*args, 0, ranges, played, *groups, *buffers[0])
         return
     # (a first call compiles under Numba's compiler lock; the others then find it compiled)
     calls = [
-        pool.submit(play_batch, *args, t, bounds, cursors, played, *groups, *buffers[t])
+        pool.submit(play_batch, *args, t, ranges, played, *groups, *buffers[t])
         for t in range(threads)
     ]
     for call in calls:

@@ -1,16 +1,21 @@
-"""An atomic counter for kernels that share out work between threads.
+"""Atomic work sharing for kernels that threads call at once.
 
 Numba has no atomic operations on the CPU; :func:`fetch_add` is LLVM's ``atomicrmw add``
-on one element of an int64 array. Threads that call the same nogil kernel on the same
-counter each take the next unclaimed index, so every index is taken exactly once. With
-``NUMBA_DISABLE_JIT=1`` (kernels run as Python, for debugging) it is a function under a lock.
+on one element of an int64 array. On it, :func:`claim_front` and :func:`claim_back` take
+indices from either end of a range [lo, hi) packed in one int64 (``hi << 32 | lo``, see
+:func:`pack_ranges`): a claim is one atomic addition, valid when the range it saw was not
+empty, so every index is taken exactly once, whoever takes it. An owner takes its range
+from the front while helpers take it from the back, so they work far apart. With
+``NUMBA_DISABLE_JIT=1`` (kernels run as Python, for debugging) ``fetch_add`` is a function
+under a lock.
 """
 
 from __future__ import annotations
 
 import threading
 
-from numba import config, types
+import numpy as np
+from numba import config, njit, types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
@@ -45,6 +50,32 @@ def fetch_add(typingctx, counters, index, value):
         return builder.atomic_rmw("add", ptr, step, "seq_cst")
 
     return types.int64(counters, index, value), codegen
+
+
+LOW_BITS = (1 << 32) - 1
+
+
+def pack_ranges(bounds: np.ndarray) -> np.ndarray:
+    """(T,) int64 words of the ranges ``bounds[s]`` .. ``bounds[s + 1] - 1`` ((T + 1,), < 2^31)."""
+    bounds = np.asarray(bounds, np.int64)
+    return (bounds[1:] << 32) | bounds[:-1]
+
+
+@njit(cache=True)
+def claim_front(ranges: np.ndarray, s: int) -> int:
+    """Take the lowest unclaimed index of range ``s`` (-1: the range is used up)."""
+    word = fetch_add(ranges, s, 1)
+    lo = word & LOW_BITS
+    return lo if lo < (word - lo) >> 32 else -1
+
+
+@njit(cache=True)
+def claim_back(ranges: np.ndarray, s: int) -> int:
+    """Take the highest unclaimed index of range ``s`` (-1: the range is used up)."""
+    word = fetch_add(ranges, s, -(1 << 32))
+    lo = word & LOW_BITS
+    hi = (word - lo) >> 32
+    return hi - 1 if lo < hi else -1
 
 
 if config.DISABLE_JIT:

@@ -13,8 +13,8 @@ with its data in cache, with no Python and no parallel region per step.
 
 The kernel is serial and releases the GIL (``nogil``): ``fused.play`` calls it from as many
 Python threads as Numba is set to use, the batch cut into one contiguous segment per
-thread; each call takes the next unplayed episode of its own segment
-(:func:`kernels.atomic.fetch_add`), then of the others, until none is left, so long and
+thread; each call takes the next unplayed episode from the front of its own segment, then
+from the back of the others (:mod:`kernels.atomic`), until none is left, so long and
 short episodes balance. Compiled serially, it builds several times faster than the same loop
 under ``parallel=True``, which compiles the ``prange`` body a second time as a gufunc.
 
@@ -37,7 +37,7 @@ import math
 import numpy as np
 from numba import njit
 
-from uavintercept.kernels.atomic import fetch_add
+from uavintercept.kernels.atomic import claim_back, claim_front
 from uavintercept.kernels.cells import cells_episode
 from uavintercept.kernels.defense import defense_episode
 from uavintercept.kernels.engagement import combine_episode, engaged_episode
@@ -119,19 +119,18 @@ def _on_own_lines(specs) -> tuple[np.ndarray, ...]:
 
 @njit(cache=True, nogil=True, _nrt=False)
 def play_batch(
-    first_step, stop_step, segment, bounds, cursors, played, game, teams, state, tracks, know,
-    log, seen, dmem, amem, dopt, aopt, outputs, scratch,
+    first_step, stop_step, segment, ranges, played, game, teams, state, tracks, know, log,
+    seen, dmem, amem, dopt, aopt, outputs, scratch,
 ):  # fmt: skip
     """Play steps ``first_step`` .. ``stop_step - 1`` of the episodes this call takes, in place.
 
-    Episodes are shared out between concurrent calls in T contiguous segments, episodes
-    ``bounds[s]`` .. ``bounds[s + 1] - 1`` for segment ``s`` ((T + 1,) int64), each with a
-    counter ``cursors[s]`` ((T,) int64, ``bounds[s]`` at the start) shared by the calls. A
-    call takes the next episode of segment ``segment`` (``fetch_add(cursors, s, 1)``) until
-    that segment is used up, then helps with the following segments in turn. So threads
-    work on episodes far apart in the batch arrays and do not write into the same cache
-    lines, except at the end. ``played`` (B,) int64 is incremented by the steps each taken
-    episode plays. ``outputs`` are the call's own batch-shaped per-step buffers
+    Episodes are shared out between concurrent calls in T contiguous segments, packed in
+    ``ranges`` ((T,) int64, ``kernels.atomic.pack_ranges``) and shared by the calls. A call
+    takes the episodes of segment ``segment`` from the front, one at a time
+    (``claim_front``), then helps with each other segment in turn from its back
+    (``claim_back``). So threads work on episodes far apart in the batch arrays and do not
+    write into the same cache lines. ``played`` (B,) int64 is incremented by the steps each
+    taken episode plays. ``outputs`` are the call's own batch-shaped per-step buffers
     (:func:`step_outputs`; it writes the rows of the episodes it takes) and ``scratch`` its
     own :func:`episode_scratch`, reused by those episodes.
 
@@ -181,11 +180,11 @@ def play_batch(
     sort_stack, table, work, flags, ev_scratch, ev_hit, ev_was_active, ev_who = scratch[8:]
     N = d_heading.shape[1]
     M = a_heading.shape[1]
-    T = cursors.shape[0]
+    T = ranges.shape[0]
     s = segment
     while True:
-        b = fetch_add(cursors, s, 1)
-        if b >= bounds[s + 1]:  # this segment is used up: go on with the next one
+        b = claim_front(ranges, s) if s == segment else claim_back(ranges, s)
+        if b < 0:  # this segment is used up: go on with the next one
             s = (s + 1) % T
             if s == segment:
                 break
