@@ -674,3 +674,53 @@ def test_vo_heading_accepts_per_defender_speeds_and_no_defenders():
     empty = {**GOOD, "threats_xy": np.zeros((0, 2)), "threats_heading_rad": np.zeros(0)}
     heading, case = vo_heading(**empty)
     assert case == VOCase.NO_THREAT and heading == pytest.approx(math.pi / 4)
+
+
+def test_clearance_below_is_the_clearance_comparison_bit_for_bit():
+    """The sin-form shortcut never disagrees with alpha - gamma < limit, tangents included."""
+    from uavintercept.kernels import vo_geometry as vg
+
+    rng = np.random.default_rng(11)
+    checked = 0
+    for _ in range(300):
+        n = 4
+        def_xy = rng.uniform(-30.0, 30.0, (n, 2))
+        def_heading = rng.uniform(-math.pi, math.pi, n)
+        def_speed = rng.uniform(0.05, 0.4, n)
+        members = np.ones(n, np.bool_)
+        speed, radius = 0.2, rng.uniform(1.0, 12.0)
+        table = np.empty((n, vg.TABLE_COLS))
+        vg.defender_table(0.0, 0.0, speed, def_xy, def_heading, def_speed, members, radius, table)
+        vg.fill_phi(table, members)
+        headings = list(rng.uniform(-math.pi, math.pi, 20))
+        for i in range(n):  # the tangent candidates, where alpha = gamma
+            for slot in range(vg.N_CANDIDATE_SLOTS):
+                c, ok = _tangent_heading(table, i, slot)
+                if ok:
+                    headings += [c, np.nextafter(c, 10.0), np.nextafter(c, -10.0)]
+        for h in headings:
+            vx, vy = speed * math.cos(h), speed * math.sin(h)
+            for i in range(n):
+                for test in (vg.THREAT_RAY, vg.THREAT_LINE):
+                    for horizon in (np.inf, 60.0):
+                        exact = vg.clearance_row(vx, vy, speed, table, i, test, horizon)
+                        for limit in (0.0, -1e-9, 0.02):
+                            got = vg.clearance_below(vx, vy, speed, table, i, test, horizon, limit)
+                            assert got == (exact < limit)
+                            checked += 1
+    assert checked > 100_000
+
+
+def _tangent_heading(table, i, slot):
+    """Candidate heading ``slot`` of row ``i`` (a tangent ray's root, or theta_i), and if any."""
+    from uavintercept.kernels import vo_geometry as vg
+    from uavintercept.kernels.vo_tangents import candidate_heading
+
+    return candidate_heading(
+        slot,
+        table[i, vg.T_PHI],
+        vg.gamma_of(table, i),
+        table[i, vg.T_HEADING],
+        table[i, vg.T_RHO],
+        vg.THREAT_RAY,
+    )

@@ -19,11 +19,11 @@ from uavintercept.kernels.vo_geometry import (
     EPS_D_KM,
     N_CANDIDATE_SLOTS,
     T_DIST,
-    T_GAMMA,
     T_HEADING,
     T_PHI,
     T_RHO,
-    clearance_row,
+    clearance_below,
+    gamma_of,
 )
 from uavintercept.kernels.vo_tangents import candidate_heading, one_sided_extents
 
@@ -59,12 +59,12 @@ def union_extents(
         if not threats[i] or (only >= 0 and i != only):
             continue
         kept = prev_threats[i] and clear_margin_rad > 0.0  # else T has c < 0 already
-        if kept and not clearance_row(vx, vy, speed, table, i, threat_test, horizon_s) < 0.0:
+        if kept and not clearance_below(vx, vy, speed, table, i, threat_test, horizon_s, 0.0):
             continue  # kept by the H1 margin only: zero-width arc
         up, down = one_sided_extents(
             heading,
             table[i, T_PHI],
-            table[i, T_GAMMA],
+            gamma_of(table, i),
             table[i, T_HEADING],
             table[i, T_RHO],
             threat_test,
@@ -111,7 +111,7 @@ def safe_for_all(
         if (
             members[k]
             and (only < 0 or k == only)
-            and clearance_row(vx, vy, speed, table, k, threat_test, horizon_s) < -SAFE_TOL_RAD
+            and clearance_below(vx, vy, speed, table, k, threat_test, horizon_s, -SAFE_TOL_RAD)
         ):
             return False
     return True
@@ -150,7 +150,7 @@ def nearest_safe_extent(
             c, ok = candidate_heading(
                 slot,
                 table[k, T_PHI],
-                table[k, T_GAMMA],
+                gamma_of(table, k),
                 table[k, T_HEADING],
                 table[k, T_RHO],
                 threat_test,

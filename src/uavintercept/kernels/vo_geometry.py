@@ -89,11 +89,12 @@ T_PY = 1
 T_DVX = 2  # defender velocity v_i e(theta_i), km/s
 T_DVY = 3
 T_PHI = 4  # phi_i, rad (SPEC 1.1)
-T_GAMMA = 5  # gamma_i, rad
+T_GAMMA = 5  # gamma_i, rad (NaN until first needed: read it with gamma_of)
 T_DIST = 6  # D_i, km
 T_RHO = 7  # rho = v_i / v_a
 T_HEADING = 8  # theta_i, rad
-TABLE_COLS = 9
+T_SIN_GAMMA = 9  # sin(gamma_i) = d / D_i (1 inside the threat circle)
+TABLE_COLS = 10
 
 
 @njit(cache=True)
@@ -111,9 +112,10 @@ def defender_table(
     """Fill rows ``members`` of ``table`` (N, TABLE_COLS) with the T_* terms (SPEC 1.1).
 
     The same operations as :func:`los_angles`, so every consumer of the table sees one set
-    of values per decision. phi_i is only
-    needed for the escape (tangent candidates): it is left NaN here and filled by
-    :func:`fill_phi` for the rows that need it.
+    of values per decision. phi_i is only needed for the escape (tangent candidates): it is
+    left NaN here and filled by :func:`fill_phi` for the rows that need it. gamma_i =
+    arcsin(d / D_i) is computed on first use (:func:`gamma_of`): the threat test usually
+    decides from sin(gamma_i) alone (:func:`clearance_below`).
     """
     for i in range(def_heading.shape[0]):
         if not members[i]:
@@ -121,13 +123,14 @@ def defender_table(
         px = def_xy[i, 0] - ax
         py = def_xy[i, 1] - ay
         dist_km = math.hypot(px, py)  # los_angles without its atan2
-        gamma = HALF_PI if dist_km <= threat_radius_km else math.asin(threat_radius_km / dist_km)
+        inside = dist_km <= threat_radius_km
         table[i, T_PX] = px
         table[i, T_PY] = py
         table[i, T_DVX] = def_speed[i] * math.cos(def_heading[i])
         table[i, T_DVY] = def_speed[i] * math.sin(def_heading[i])
         table[i, T_PHI] = np.nan
-        table[i, T_GAMMA] = gamma
+        table[i, T_GAMMA] = HALF_PI if inside else np.nan
+        table[i, T_SIN_GAMMA] = 1.0 if inside else threat_radius_km / dist_km
         table[i, T_DIST] = dist_km
         table[i, T_RHO] = def_speed[i] / speed_km_s
         table[i, T_HEADING] = def_heading[i]
@@ -163,8 +166,64 @@ def clearance_row(
         vy - table[i, T_DVY],
         table[i, T_PX],
         table[i, T_PY],
-        table[i, T_GAMMA],
+        gamma_of(table, i),
         speed_km_s,
         threat_test,
         horizon_s,
     )
+
+
+@njit(cache=True)
+def gamma_of(table: np.ndarray, i: int) -> float:
+    """gamma_i of row ``i`` (rad): arcsin(d / D_i), computed once per decision, then kept."""
+    gamma = table[i, T_GAMMA]
+    if math.isnan(gamma):
+        gamma = math.asin(table[i, T_SIN_GAMMA])  # (d / D_i exactly as los_angles divides)
+        table[i, T_GAMMA] = gamma
+    return gamma
+
+
+SURE_GAP = 1e-9  # relative gap in sin(alpha) - sin(gamma) that rounding cannot close
+
+
+@njit(cache=True)
+def clearance_below(
+    vx: float,
+    vy: float,
+    speed_km_s: float,
+    table: np.ndarray,
+    i: int,
+    threat_test: int,
+    horizon_s: float,
+    limit_rad: float,
+) -> bool:
+    """``clearance_row(...) < limit_rad``, exactly, mostly without its atan2 and arcsin.
+
+    Where alpha and gamma both lie in [0, pi/2] (the line test, or the ray test with
+    u_r . p >= 0), alpha < gamma exactly when sin(alpha) < sin(gamma), that is
+    |u_r x p| < |u_r| D sin(gamma). When the two sides differ by more than ``SURE_GAP``
+    |u_r| D (some 1e6 times what rounding can move them), alpha - gamma is at least 1e-9
+    rad from zero, so its computed value has that sign too, and so the comparison with a
+    limit of at most 0 is known (below 0 only for a limit of exactly 0). Every other case
+    goes through :func:`clearance_row`.
+    """
+    if limit_rad <= 0.0 and table[i, T_DIST] >= EPS_D_KM:
+        urx = vx - table[i, T_DVX]
+        ury = vy - table[i, T_DVY]
+        ur2 = urx * urx + ury * ury
+        ur = math.sqrt(ur2)
+        px = table[i, T_PX]
+        py = table[i, T_PY]
+        dot = urx * px + ury * py
+        if (
+            ur > EPS_V_REL * speed_km_s
+            and not dot > horizon_s * ur2
+            and (dot >= 0.0 or threat_test == THREAT_LINE)
+        ):
+            scale = ur * table[i, T_DIST]
+            gap = abs(cross2(urx, ury, px, py)) - scale * table[i, T_SIN_GAMMA]
+            if gap > SURE_GAP * scale:
+                return False  # alpha - gamma > 0 >= limit
+            if gap < -SURE_GAP * scale and limit_rad == 0.0:
+                return True  # alpha - gamma < 0
+    return clearance_row(vx, vy, speed_km_s, table, i, threat_test, horizon_s) < limit_rad

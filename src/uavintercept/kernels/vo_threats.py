@@ -18,7 +18,7 @@ from uavintercept.kernels.vo_geometry import (
     T_PX,
     T_PY,
     THREAT_RAY,
-    clearance_row,
+    clearance_below,
 )
 
 DIST_TIE_TOL_KM = 1e-9  # nearest / farthest-pair ties: lowest index wins
@@ -48,7 +48,7 @@ def threat_mask_table(
             threat_test == THREAT_RAY and extra <= 0.0 and _opening(vx, vy, table, i)
         ):
             continue
-        out[i] = clearance_row(vx, vy, speed, table, i, threat_test, horizon_s) < extra
+        out[i] = clearance_below(vx, vy, speed, table, i, threat_test, horizon_s, extra)
         if out[i]:
             count += 1
     return count
