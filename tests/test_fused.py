@@ -170,3 +170,19 @@ def test_each_scratch_array_has_cache_lines_of_its_own():
     block = arrays[0].base
     assert spans[0][0] - block.ctypes.data >= CACHE_LINE  # a free line before the first ...
     assert block.ctypes.data + block.nbytes - spans[-1][1] >= CACHE_LINE  # ... after the last
+
+
+@pytest.mark.skipif(not hasattr(__import__("os"), "fork"), reason="needs fork")
+def test_a_forked_child_plays_on_threads_of_its_own(montecarlo):
+    """The worker threads are kept per process: a child forked after a run starts its own."""
+    import multiprocessing
+
+    before = simulate(montecarlo, episodes=4, record=0)  # the parent's pool exists now
+    ctx = multiprocessing.get_context("fork")
+    with ctx.Pool(1) as pool:
+        child = pool.apply_async(_four_episodes, (montecarlo,)).get(timeout=60)
+    pd.testing.assert_frame_equal(child, before.episodes)
+
+
+def _four_episodes(scenario):
+    return simulate(scenario, episodes=4, record=0).episodes

@@ -17,6 +17,8 @@ step, where each episode is a sliver of work, is played on the calling thread.
 
 from __future__ import annotations
 
+import os
+import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 
@@ -98,17 +100,32 @@ def play(
     buffers = [(step_outputs(B, N, M, K), episode_scratch(N, M, K)) for _ in range(threads)]
     step = 0
     played = np.zeros(B, np.int64)
-    with ThreadPoolExecutor(threads) as pool:
-        while step < params.steps and not state.done.all():
-            stop = min(step + window, params.steps)
-            before = _copy(state) if recorder is not None else None
-            _window(pool, threads, step, stop, played, groups, buffers)
-            if recorder is not None:  # the state at t, with what both sides sensed and decided
-                recorder.record(before, det, tracks, knowledge, mem_d, mem_a)
-            step = stop
-            if on_step is not None:
-                on_step(step, state)
+    pool = _pool(threads)
+    while step < params.steps and not state.done.all():
+        stop = min(step + window, params.steps)
+        before = _copy(state) if recorder is not None else None
+        _window(pool, threads, step, stop, played, groups, buffers)
+        if recorder is not None:  # the state at t, with what both sides sensed and decided
+            recorder.record(before, det, tracks, knowledge, mem_d, mem_a)
+        step = stop
+        if on_step is not None:
+            on_step(step, state)
     return int(played.max())
+
+
+_POOLS: dict[int, ThreadPoolExecutor] = {}
+_POOLS_LOCK = threading.Lock()
+os.register_at_fork(after_in_child=_POOLS.clear)  # a forked child has none of the threads
+
+
+def _pool(threads: int) -> ThreadPoolExecutor:
+    """The process's pool of ``threads`` worker threads, started on first use and kept
+    (starting threads for every batch measured as some 2 ms). Calls from several threads at
+    once may share it: every task plays its own episodes to the end of its window."""
+    with _POOLS_LOCK:
+        if threads not in _POOLS:
+            _POOLS[threads] = ThreadPoolExecutor(threads, thread_name_prefix="uavintercept")
+        return _POOLS[threads]
 
 
 def _window(pool: ThreadPoolExecutor, threads, step, stop, played, groups, buffers) -> None:
