@@ -308,7 +308,8 @@ def test_fallback_shortcuts_are_exact(rho, threat_test):
         members = rng.random(n) < 0.8
         members[0] = True
         table = np.zeros((n, TABLE_COLS))
-        defender_table(ax, ay, speed, xy, dh, np.full(n, rho * speed), members, 5.0, table)
+        no_memo = np.full((n, 3), np.nan)
+        defender_table(ax, ay, speed, xy, dh, np.full(n, rho * speed), members, 5.0, table, no_memo)
         for horizon in (np.inf, 40.0):
             only = -1 if trial % 4 else int(rng.integers(0, n))
             got = fallback_delta(

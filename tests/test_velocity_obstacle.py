@@ -690,7 +690,10 @@ def test_clearance_below_is_the_clearance_comparison_bit_for_bit():
         members = np.ones(n, np.bool_)
         speed, radius = 0.2, rng.uniform(1.0, 12.0)
         table = np.empty((n, vg.TABLE_COLS))
-        vg.defender_table(0.0, 0.0, speed, def_xy, def_heading, def_speed, members, radius, table)
+        memo = np.full((n, 3), np.nan)
+        vg.defender_table(
+            0.0, 0.0, speed, def_xy, def_heading, def_speed, members, radius, table, memo
+        )
         vg.fill_phi(table, members)
         headings = list(rng.uniform(-math.pi, math.pi, 20))
         for i in range(n):  # the tangent candidates, where alpha = gamma

@@ -38,6 +38,19 @@ def wrap_angle(a: float) -> float:
 
 
 @njit(cache=True)
+def cos_sin(angle: float, memo: np.ndarray) -> tuple[float, float]:
+    """(cos, sin) of ``angle`` (rad), read from ``memo`` (3,) when it holds that very angle.
+
+    ``memo`` is (angle, cos, sin) of some angle, as ``kernels.motion.move_episode`` leaves
+    for each agent's new heading, or NaN (never matches): the values returned are always
+    ``math.cos(angle), math.sin(angle)``, bit for bit.
+    """
+    if memo[0] == angle:
+        return memo[1], memo[2]
+    return math.cos(angle), math.sin(angle)
+
+
+@njit(cache=True)
 def farther_than(dx: float, dy: float, limit_km: float) -> bool:
     """``math.hypot(dx, dy) > limit_km``, exactly, without the hypot where squares decide.
 

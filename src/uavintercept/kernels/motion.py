@@ -86,12 +86,13 @@ def move_batch(
     """
     new_pos = pos.copy()
     new_heading = heading.copy()
+    trig = np.empty((heading.shape[0], heading.shape[1], 3))  # (not kept by the loop)
     for pb in prange(heading.shape[0]):
         b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
         if not skip[b]:
             move_episode(
                 b, pos, heading, active, desired, speed, turn_step, dt, region, boundary,
-                new_pos, new_heading,
+                new_pos, new_heading, trig,
             )  # fmt: skip
     return new_pos, new_heading
 
@@ -110,8 +111,13 @@ def move_episode(
     boundary: int,
     new_pos: np.ndarray,
     new_heading: np.ndarray,
+    trig: np.ndarray,
 ) -> None:
-    """Episode ``b`` of :func:`move_batch`, written into ``new_pos`` and ``new_heading``."""
+    """Episode ``b`` of :func:`move_batch`, written into ``new_pos`` and ``new_heading``.
+
+    ``trig`` (B, P, 3), out: (new heading, its cosine, its sine) of each agent that moved,
+    for ``geom.cos_sin`` next step.
+    """
     for i in range(heading.shape[1]):
         if not active[b, i]:
             continue
@@ -121,10 +127,12 @@ def move_episode(
         y = pos[b, i, 1]
         if boundary == BOUNDARY_FORBID:
             th = _forbid_heading(x, y, heading[b, i], th, turn_step[i], step_km, region)
-        nx, ny = project_into(x + step_km * math.cos(th), y + step_km * math.sin(th), region)
+        c, s = math.cos(th), math.sin(th)
+        nx, ny = project_into(x + step_km * c, y + step_km * s, region)
         new_pos[b, i, 0] = nx
         new_pos[b, i, 1] = ny
         new_heading[b, i] = th
+        trig[b, i, 0], trig[b, i, 1], trig[b, i, 2] = th, c, s
 
 
 @njit(cache=True, parallel=PRANGE_ONLY)
@@ -143,16 +151,18 @@ def move_teams_batch(
     a_pos = att_pos.copy()
     a_heading = att_heading.copy()
     B = def_heading.shape[0]
+    d_trig = np.empty((B, def_heading.shape[1], 3))  # (not kept by the loop)
+    a_trig = np.empty((B, att_heading.shape[1], 3))
     for pb in prange(B):
         b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
         if skip[b]:
             continue
         move_episode(
             b, def_pos, def_heading, def_active, def_desired, def_speed, def_turn_step, dt,
-            region, boundary, d_pos, d_heading,
+            region, boundary, d_pos, d_heading, d_trig,
         )  # fmt: skip
         move_episode(
             b, att_pos, att_heading, att_active, att_desired, att_speed, att_turn_step, dt,
-            region, boundary, a_pos, a_heading,
+            region, boundary, a_pos, a_heading, a_trig,
         )  # fmt: skip
     return d_pos, d_heading, a_pos, a_heading

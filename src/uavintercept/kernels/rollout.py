@@ -64,7 +64,9 @@ def step_outputs(B: int, N: int, M: int, K: int) -> tuple[np.ndarray, ...]:
         (wish_d, desired_d, heading_d (B, N); cells (B, M, K + N + M, 2), cell_counts
         (B, M) int64, edge_mid (B, M, N, 2), edge_len (B, M, N), area (B, M), critical
         (B, M, 2); wish_a (B, M), new_threats (B, M, N) bool; the moved d_pos1 (B, N, 2),
-        d_heading1 (B, N), a_pos1 (B, M, 2), a_heading1 (B, M)), uninitialised.
+        d_heading1 (B, N), a_pos1 (B, M, 2), a_heading1 (B, M)), uninitialised; then the
+        ``geom.cos_sin`` memos of the new headings, d_trig (B, N, 3) and a_trig (B, M, 3),
+        NaN (every row they ever hold is a true (angle, cos, sin) of that episode).
     """
     return (
         np.empty((B, N)), np.empty((B, N)), np.empty((B, N)),
@@ -72,6 +74,7 @@ def step_outputs(B: int, N: int, M: int, K: int) -> tuple[np.ndarray, ...]:
         np.empty((B, M, N)), np.empty((B, M)), np.empty((B, M, 2)),
         np.empty((B, M)), np.empty((B, M, N), np.bool_),
         np.empty((B, N, 2)), np.empty((B, N)), np.empty((B, M, 2)), np.empty((B, M)),
+        np.full((B, N, 3), np.nan), np.full((B, M, 3), np.nan),
     )  # fmt: skip
 
 
@@ -175,7 +178,7 @@ def play_batch(
     by_d, by_a = seen
     wish_d, desired_d, heading_d, cells, cell_counts = outputs[:5]
     edge_mid, edge_len, area, critical, wish_a, new_threats = outputs[5:11]
-    d_pos1, d_heading1, a_pos1, a_heading1 = outputs[11:]
+    d_pos1, d_heading1, a_pos1, a_heading1, d_trig, a_trig = outputs[11:]
     gens, gen_active, bufs, dist, behaviour, free, clearance, order = scratch[:8]
     sort_stack, table, work, flags, ev_scratch, ev_hit, ev_was_active, ev_who = scratch[8:]
     N = d_heading.shape[1]
@@ -246,7 +249,7 @@ def play_batch(
                     known, center, threat_radius, a_turn, threat_test, horizon_s,
                     multi_mode, multi_factor, clear_margin, side_switch, lookahead,
                     avoid_all_known, side, threats, table, work, flags, wish_a, case, new_threats,
-                    dplus, dminus, side,
+                    dplus, dminus, side, a_trig, d_trig,
                 )  # fmt: skip
                 for j in range(M):
                     for i in range(N):
@@ -268,11 +271,11 @@ def play_batch(
                 a_heading1[b, j] = a_heading[b, j]
             move_episode(
                 b, d_pos, d_heading, d_active, heading_d, d_speed, d_turn, dt, region,
-                boundary, d_pos1, d_heading1,
+                boundary, d_pos1, d_heading1, d_trig,
             )  # fmt: skip
             move_episode(
                 b, a_pos, a_heading, a_active, wish_a, a_speed, a_turn, dt, region, boundary,
-                a_pos1, a_heading1,
+                a_pos1, a_heading1, a_trig,
             )  # fmt: skip
             # 5. events (events.resolve_step): the state at t + dt, written in place
             resolve_episodes(

@@ -189,11 +189,12 @@ def vo_decide(
     table = np.empty((def_heading.shape[0], TABLE_COLS))
     work = work_array(def_heading.shape[0])
     flags = np.empty(def_heading.shape[0], np.bool_)
+    no_memo = np.full((def_heading.shape[0] + 1, 3), np.nan)
     return _decide(
         table, work, flags, ax, ay, heading, speed, def_xy, def_heading, def_speed, known,
         threat_radius, goal_x, goal_y, max_turn_step_rad, threat_test, horizon_s, multi_mode,
         multi_factor, clear_margin_rad, side_switch_rad, lookahead, avoid_all_known, prev_side,
-        prev_threats, out_threats,
+        prev_threats, out_threats, no_memo[0], no_memo[1:],
     )  # fmt: skip
 
 
@@ -225,22 +226,28 @@ def _decide(
     prev_side: int,
     prev_threats: np.ndarray,
     out_threats: np.ndarray,
+    att_trig: np.ndarray,
+    def_trig: np.ndarray,
 ) -> tuple[float, int, float, float, int]:
     """:func:`vo_decide` with scratch: ``table`` (N, TABLE_COLS) for ``defender_table``,
-    ``work`` (``vo_fallback.work_array``) and ``flags`` (N,) bool; it allocates nothing."""
+    ``work`` (``vo_fallback.work_array``) and ``flags`` (N,) bool; it allocates nothing.
+    ``att_trig`` (3,) and ``def_trig`` (N, 3) are ``geom.cos_sin`` memos of the attacker's
+    and the defenders' headings (NaN: none; they change no value, only save the work)."""
     if threat_test != THREAT_RAY and threat_test != THREAT_LINE:
         raise ValueError("threat_test must be THREAT_RAY (0) or THREAT_LINE (1)")
     if multi_mode != MULTI_FOUR_D and multi_mode != MULTI_UNION:
         raise ValueError("multi_mode must be MULTI_FOUR_D (0) or MULTI_UNION (1)")
-    defender_table(ax, ay, speed, def_xy, def_heading, def_speed, known, threat_radius, table)
+    defender_table(
+        ax, ay, speed, def_xy, def_heading, def_speed, known, threat_radius, table, def_trig
+    )
     n_threats = threat_mask_table(
         table, heading, speed, known, threat_test, horizon_s, clear_margin_rad, prev_threats,
-        out_threats,
+        out_threats, att_trig,
     )  # fmt: skip
     if n_threats == 0:
         goal = goal_heading(
             table, ax, ay, heading, speed, known, threat_test, horizon_s, clear_margin_rad,
-            prev_threats, goal_x, goal_y, max_turn_step_rad, lookahead, flags,
+            prev_threats, goal_x, goal_y, max_turn_step_rad, lookahead, flags, att_trig,
         )  # fmt: skip
         return goal, NO_THREAT, np.nan, np.nan, prev_side
     fill_phi(table, known if avoid_all_known else out_threats)  # the escape's lines of sight

@@ -63,6 +63,8 @@ def vo_decide_batch(
     tables = np.empty((n_batch, n_def, TABLE_COLS))
     works = np.empty((n_batch, WORK_ROWS, max(n_def, 2)))
     all_flags = np.empty((n_batch, n_def), np.bool_)
+    att_trig = np.full((n_batch, n_att, 3), np.nan)  # (the loop keeps no memo)
+    def_trig = np.full((n_batch, n_def, 3), np.nan)
     for pb in prange(n_batch):
         b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
         if not skip[b]:
@@ -71,7 +73,7 @@ def vo_decide_batch(
                 def_speed, known, goal_xy, threat_radius, max_turn_step_rad, threat_test,
                 horizon_s, multi_mode, multi_factor, clear_margin_rad, side_switch_rad,
                 lookahead, avoid_all_known, prev_side, prev_threats, tables[b], works[b],
-                all_flags[b], heading, case, threats, dplus, dminus, side,
+                all_flags[b], heading, case, threats, dplus, dminus, side, att_trig, def_trig,
             )  # fmt: skip
     return heading, case, threats, dplus, dminus, side
 
@@ -81,13 +83,15 @@ def vo_episode(
     b, att_pos, att_heading, att_speed, att_active, def_pos, def_heading, def_speed, known,
     goal_xy, threat_radius, max_turn_step_rad, threat_test, horizon_s, multi_mode,
     multi_factor, clear_margin_rad, side_switch_rad, lookahead, avoid_all_known, prev_side,
-    prev_threats, table, work, flags, heading, case, threats, dplus, dminus, side,
+    prev_threats, table, work, flags, heading, case, threats, dplus, dminus, side, att_trig,
+    def_trig,
 ) -> None:  # fmt: skip
     """Row ``b`` of :func:`vo_decide_batch`, written into its outputs (reset first).
 
     Scratch (shared by the attackers, decided one after the other): ``table`` (N,
     TABLE_COLS), ``work`` (``vo_fallback.work_array``), ``flags``
-    (N,) bool; ``threats`` must not be ``prev_threats``.
+    (N,) bool; ``threats`` must not be ``prev_threats``. ``att_trig`` (B, M, 3) and
+    ``def_trig`` (B, N, 3): ``geom.cos_sin`` memos of the headings (NaN: none).
     """
     for j in range(att_heading.shape[1]):
         heading[b, j] = att_heading[b, j]
@@ -104,7 +108,8 @@ def vo_episode(
             att_speed[j], def_pos[b, j], def_heading[b, j], def_speed, known[b, j], threat_radius,
             goal_xy[0], goal_xy[1], max_turn_step_rad[j], threat_test, horizon_s,
             multi_mode, multi_factor, clear_margin_rad, side_switch_rad, lookahead,
-            avoid_all_known, prev_side[b, j], prev_threats[b, j], threats[b, j],
+            avoid_all_known, prev_side[b, j], prev_threats[b, j], threats[b, j], att_trig[b, j],
+            def_trig[b],
         )  # fmt: skip
         heading[b, j] = h
         case[b, j] = c

@@ -23,7 +23,7 @@ import math
 import numpy as np
 from numba import njit
 
-from uavintercept.kernels.geom import cross2
+from uavintercept.kernels.geom import cos_sin, cross2
 
 THREAT_RAY = 0  # forward-cone test, SPEC 1.2 (default)
 THREAT_LINE = 1  # the seed literally: d_min < d on the whole line, SPEC 1(c)-1
@@ -108,8 +108,11 @@ def defender_table(
     members: np.ndarray,
     threat_radius_km: float,
     table: np.ndarray,
+    def_trig: np.ndarray,
 ) -> None:
     """Fill rows ``members`` of ``table`` (N, TABLE_COLS) with the T_* terms (SPEC 1.1).
+
+    ``def_trig`` (N, 3): each defender's ``geom.cos_sin`` memo (NaN rows: none).
 
     The same operations as :func:`los_angles`, so every consumer of the table sees one set
     of values per decision. phi_i is only needed for the escape (tangent candidates): it is
@@ -126,8 +129,9 @@ def defender_table(
         inside = dist_km <= threat_radius_km
         table[i, T_PX] = px
         table[i, T_PY] = py
-        table[i, T_DVX] = def_speed[i] * math.cos(def_heading[i])
-        table[i, T_DVY] = def_speed[i] * math.sin(def_heading[i])
+        c, s = cos_sin(def_heading[i], def_trig[i])
+        table[i, T_DVX] = def_speed[i] * c
+        table[i, T_DVY] = def_speed[i] * s
         table[i, T_PHI] = np.nan
         table[i, T_GAMMA] = HALF_PI if inside else np.nan
         table[i, T_SIN_GAMMA] = 1.0 if inside else threat_radius_km / dist_km

@@ -11,7 +11,7 @@ import math
 import numpy as np
 from numba import njit
 
-from uavintercept.kernels.geom import wrap_angle
+from uavintercept.kernels.geom import cos_sin, wrap_angle
 from uavintercept.kernels.vo_geometry import (
     T_DVX,
     T_DVY,
@@ -35,11 +35,14 @@ def threat_mask_table(
     clear_margin_rad: float,
     prev_threats: np.ndarray,
     out: np.ndarray,
+    trig: np.ndarray,
 ) -> int:
     """Fill ``out`` (N,) with T of SPEC 1.6 over the known defenders (H1 hysteresis of
-    1(c)-6 for the previous threats); return |T|. ``table``: their ``defender_table``."""
-    vx = speed * math.cos(heading)
-    vy = speed * math.sin(heading)
+    1(c)-6 for the previous threats); return |T|. ``table``: their ``defender_table``;
+    ``trig`` (3,): a ``geom.cos_sin`` memo (the attacker's, or NaN)."""
+    c, s = cos_sin(heading, trig)
+    vx = speed * c
+    vy = speed * s
     count = 0
     for i in range(known.shape[0]):
         extra = clear_margin_rad if prev_threats[i] else 0.0  # H1 hysteresis, 1(c)-6
@@ -127,12 +130,14 @@ def goal_heading(
     max_turn_step_rad: float,
     lookahead: bool,
     flags: np.ndarray,
+    trig: np.ndarray,
 ) -> float:
     """|T| = 0: theta* = atan2(O - x_a) (SPEC 1.6), or hold the heading under H3 (1(c)-6).
 
     H3: if the heading reached after one turn-limited step toward the goal (§0 turn with
     ``max_turn_step_rad``) would make a known defender a threat, keep the current heading.
-    ``table`` is the ``defender_table`` of the known defenders; ``flags`` (N,) bool scratch.
+    ``table`` is the ``defender_table`` of the known defenders; ``flags`` (N,) bool scratch;
+    ``trig``: the attacker's ``geom.cos_sin`` memo.
     """
     goal = wrap_angle(math.atan2(goal_y - ay, goal_x - ax))  # (-pi, pi]
     if not lookahead:
@@ -148,6 +153,7 @@ def goal_heading(
         clear_margin_rad,
         prev_threats,
         flags,
+        trig,
     )
     if n_next > 0:
         return wrap_angle(heading)  # H3: the next step would re-enter a cone
