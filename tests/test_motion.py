@@ -119,6 +119,6 @@ def test_cos_sin_memo_returns_the_libm_values_whatever_it_holds():
     from uavintercept.kernels.geom import cos_sin
 
     a = 0.7
-    for memo in ([np.nan] * 3, [a, math.cos(a), math.sin(a)], [a + 1e-16, 5.0, 5.0]):
+    for memo in ([np.nan] * 3, [a, math.cos(a), math.sin(a)], [np.nextafter(a, 1.0), 5.0, 5.0]):
         assert cos_sin(a, np.array(memo)) == (math.cos(a), math.sin(a))
     assert cos_sin(a, np.array([a, 2.0, 3.0])) == (2.0, 3.0)  # (it trusts a matching angle)
