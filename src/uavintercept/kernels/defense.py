@@ -192,10 +192,17 @@ def defense_episode(
         h = hunter_of[b, j]
         if tracked[b, j] and h >= 0 and def_active[b, h]:
             behaviour[h], target[b, h], free[h] = roles[0], j, False
+    n_tracked = 0
+    for j in range(M):
+        n_tracked += tracked[b, j]
     for j in range(M):
         clearance[j] = np.inf
-        if tracked[b, j]:
-            clearance[j] = _dist(critical[b, j, 0], critical[b, j, 1], center[0], center[1])
+        if tracked[b, j]:  # (a single tracked attacker comes first whatever its distance)
+            clearance[j] = (
+                _dist(critical[b, j, 0], critical[b, j, 1], center[0], center[1])
+                if n_tracked > 1
+                else 0.0
+            )
     argsort_into(clearance, order, sort_stack)
     for j in order:  # guards, most threatened attacker first
         if not tracked[b, j]:
@@ -224,8 +231,12 @@ def defense_episode(
             continue
         best, best_nb, d_best, d_nb = -1, -1, np.inf, np.inf
         for j in range(M):
-            if tracked[b, j]:
-                d = _dist(def_pos[b, i, 0], def_pos[b, i, 1], tgt_pos[b, j, 0], tgt_pos[b, j, 1])
+            if tracked[b, j]:  # (distances only choose between several tracked attackers)
+                d = 0.0
+                if n_tracked > 1:
+                    d = _dist(
+                        def_pos[b, i, 0], def_pos[b, i, 1], tgt_pos[b, j, 0], tgt_pos[b, j, 1]
+                    )
                 if d < d_best:
                     best, d_best = j, d
                 if edge_len[b, j, i] > 0.0 and d < d_nb:
