@@ -74,3 +74,26 @@ def test_fan_boundary_counts_and_masks():
         np.zeros(1, bool),
     )
     assert not masked.any()
+
+
+def test_the_memo_fan_test_is_the_atan2_test_bit_for_bit():
+    """The dot-product shortcut never disagrees with the atan2 test, fan edges included."""
+    from uavintercept.kernels.fan import cos_half_angles, in_fan, in_fan_memo
+
+    rng = np.random.default_rng(5)
+    checked = 0
+    for _ in range(2000):
+        ox, oy = rng.uniform(-50, 50, 2)
+        heading = rng.uniform(-math.pi, math.pi)
+        half = rng.choice([math.radians(60.0), rng.uniform(0.0, math.pi), math.pi])
+        memo = np.array([heading, math.cos(heading), math.sin(heading)])
+        cos_half = cos_half_angles(np.array([half]))[0]
+        bearings = list(rng.uniform(-math.pi, math.pi, 8)) + [heading + half, heading - half]
+        bearings += [np.nextafter(heading + half, s * 10.0) for s in (1, -1)]
+        for bearing in bearings:
+            r = rng.uniform(0.0, 25.0)
+            tx, ty = ox + r * math.cos(bearing), oy + r * math.sin(bearing)
+            plain = in_fan(ox, oy, heading, 20.0, half, tx, ty)
+            assert in_fan_memo(ox, oy, heading, 20.0, half, tx, ty, memo, cos_half) == plain
+            checked += 1
+    assert checked > 20_000

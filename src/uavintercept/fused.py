@@ -28,6 +28,7 @@ import numpy as np
 from uavintercept import sensing
 from uavintercept.events import TIME_TOL_S, EventLog
 from uavintercept.kernels.atomic import pack_ranges
+from uavintercept.kernels.fan import cos_half_angles
 from uavintercept.kernels.motion import BOUNDARY_CLAMP, BOUNDARY_FORBID
 from uavintercept.kernels.rollout import episode_scratch, play_batch, step_outputs
 from uavintercept.options import Boundary
@@ -79,6 +80,7 @@ def play(
     teams = (
         pd.speed, pd.turn_step, pd.sensor_range, pd.sensor_half_angle,
         pa.speed, pa.turn_step, pa.sensor_range, pa.sensor_half_angle,
+        cos_half_angles(pd.sensor_half_angle), cos_half_angles(pa.sensor_half_angle),
     )  # fmt: skip
     d, a = state.defenders, state.attackers
     arrays = (d.pos, d.heading, d.active, a.pos, a.heading, a.active)

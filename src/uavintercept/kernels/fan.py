@@ -9,6 +9,8 @@ from numba import njit, prange
 
 from uavintercept.kernels.geom import wrap_angle
 
+SURE_COS = 1e-9  # a cosine gap that rounding cannot close (see in_fan_memo)
+
 
 @njit(cache=True)
 def in_fan(
@@ -22,6 +24,49 @@ def in_fan(
     if dx == 0.0 and dy == 0.0:
         return True
     return abs(wrap_angle(math.atan2(dy, dx) - heading)) <= half_angle
+
+
+@njit(cache=True)
+def in_fan_memo(
+    ox: float,
+    oy: float,
+    heading: float,
+    range_km: float,
+    half_angle: float,
+    tx: float,
+    ty: float,
+    memo: np.ndarray,
+    cos_half: float,
+) -> bool:
+    """:func:`in_fan`, exactly, mostly without its atan2.
+
+    With ``memo`` = (heading, cos, sin) of the observer's heading (``geom.cos_sin``) and
+    ``cos_half`` = cos(half_angle) (NaN for a half-angle of pi or more), the cosine of the
+    angle between the heading and the target, computed from a dot product, decides where
+    it is more than ``SURE_COS`` from ``cos_half``: the angle is then more than 1e-9 rad
+    from the half-angle (a cosine moves no faster than its angle), far beyond the rounding
+    of the atan2 test, which decides every other case.
+    """
+    dx = tx - ox
+    dy = ty - oy
+    d2 = dx * dx + dy * dy
+    if d2 > range_km * range_km:
+        return False
+    if dx == 0.0 and dy == 0.0:
+        return True
+    if memo[0] == heading:
+        cos_t = (dx * memo[1] + dy * memo[2]) / math.sqrt(d2)
+        if cos_t > cos_half + SURE_COS:
+            return True
+        if cos_t < cos_half - SURE_COS:
+            return False
+    return abs(wrap_angle(math.atan2(dy, dx) - heading)) <= half_angle
+
+
+def cos_half_angles(half_angle: np.ndarray) -> np.ndarray:
+    """cos(half_angle) for :func:`in_fan_memo`: NaN where the half-angle is pi or more."""
+    half_angle = np.asarray(half_angle, np.float64)
+    return np.where(half_angle < math.pi, np.cos(half_angle), np.nan)
 
 
 @njit(cache=True, parallel=True)
@@ -53,12 +98,14 @@ def fan_detect_batch(
     B, P = obs_heading.shape
     Q = tgt_pos.shape[1]
     seen = np.zeros((B, P, Q), dtype=np.bool_)
+    no_memo = np.full((B, P, 3), np.nan)  # (the loop keeps no memo: the plain test)
+    no_cos = np.full(P, np.nan)
     for pb in prange(B):
         b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
         if not skip[b]:
             fan_detect_episode(
                 b, obs_pos, obs_heading, obs_active, obs_range, obs_half_angle, tgt_pos,
-                tgt_active, seen,
+                tgt_active, seen, no_memo, no_cos,
             )  # fmt: skip
     return seen
 
@@ -74,8 +121,14 @@ def fan_detect_episode(
     tgt_pos: np.ndarray,
     tgt_active: np.ndarray,
     seen: np.ndarray,
+    memo: np.ndarray,
+    cos_half: np.ndarray,
 ) -> None:
-    """Row ``b`` of :func:`fan_detect_batch`, written into ``seen`` (B, P, Q) (zeros in)."""
+    """Row ``b`` of :func:`fan_detect_batch`, written into ``seen`` (B, P, Q) (zeros in).
+
+    ``memo`` (B, P, 3) and ``cos_half`` (P,) feed :func:`in_fan_memo` (a NaN memo: the
+    plain test).
+    """
     P = obs_heading.shape[1]
     Q = tgt_pos.shape[1]
     for p in range(P):
@@ -83,7 +136,7 @@ def fan_detect_episode(
             continue
         for q in range(Q):
             if tgt_active[b, q]:
-                seen[b, p, q] = in_fan(
+                seen[b, p, q] = in_fan_memo(
                     obs_pos[b, p, 0],
                     obs_pos[b, p, 1],
                     obs_heading[b, p],
@@ -91,4 +144,6 @@ def fan_detect_episode(
                     obs_half_angle[p],
                     tgt_pos[b, q, 0],
                     tgt_pos[b, q, 1],
+                    memo[b, p],
+                    cos_half[p],
                 )

@@ -144,7 +144,8 @@ def play_batch(
       centre O (2,) km, R_E km, r_c km, a breach ends the episode, boundary code,
       defender track mode, coast s, attacker memory mode, velocity mode, shared knowledge);
     - ``teams``: defenders' (speed km/s, turn step rad, sensor range km, half angle rad),
-      then the attackers' (each (N,) / (M,));
+      then the attackers' (each (N,) / (M,)), then the defenders' and the attackers'
+      ``kernels.fan.cos_half_angles``;
     - ``state``: (defender pos, heading, active, attacker pos, heading, active, time_s,
       done, outcome);
     - ``tracks``, ``know``, ``log``, ``seen``: ``sensing.TrackState``,
@@ -161,7 +162,8 @@ def play_batch(
     """
     dt, t_max, time_tol, steps, region, center, radius, r_c, ends_on_breach = game[:9]
     boundary, d_mode, coast_s, a_mode, velocity, share = game[9:]
-    d_speed, d_turn, d_range, d_half, a_speed, a_turn, a_range, a_half = teams
+    d_speed, d_turn, d_range, d_half, a_speed, a_turn, a_range, a_half = teams[:8]
+    d_cos_half, a_cos_half = teams[8:]
     d_pos, d_heading, d_active, a_pos, a_heading, a_active, time_s, done, outcome = state
     tracked, trk_pos, trk_heading, trk_last_s, trk_first_s, trk_detector, trk_pair_s = tracks
     known, kn_pos, kn_heading, kn_seen_pos, kn_seen_heading, kn_seen_s, kn_pair_s = know
@@ -201,11 +203,13 @@ def play_batch(
                 break
             # 1. sense (sensing.sense)
             fan_detect_episode(
-                b, d_pos, d_heading, d_active, d_range, d_half, a_pos, a_active, by_d
-            )
+                b, d_pos, d_heading, d_active, d_range, d_half, a_pos, a_active, by_d, d_trig,
+                d_cos_half,
+            )  # fmt: skip
             fan_detect_episode(
-                b, a_pos, a_heading, a_active, a_range, a_half, d_pos, d_active, by_a
-            )
+                b, a_pos, a_heading, a_active, a_range, a_half, d_pos, d_active, by_a, a_trig,
+                a_cos_half,
+            )  # fmt: skip
             defender_tracks_episode(
                 b, by_d, a_pos, a_heading, a_active, a_speed, d_pos, time_s, d_mode, coast_s,
                 dt, tracked, trk_pos, trk_heading, trk_last_s, trk_first_s, trk_detector,

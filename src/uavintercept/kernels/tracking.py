@@ -255,17 +255,20 @@ def sense_batch(
     M = att_heading.shape[1]
     by_d = np.zeros((B, N, M), dtype=np.bool_)
     by_a = np.zeros((B, M, N), dtype=np.bool_)
+    no_memo_d = np.full((B, N, 3), np.nan)  # (the loop keeps no memo: the plain fan test)
+    no_memo_a = np.full((B, M, 3), np.nan)
+    no_cos = np.full(max(N, M), np.nan)
     for pb in prange(B):
         b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
         if skip[b]:
             continue
         fan_detect_episode(
             b, def_pos, def_heading, def_active, def_range, def_half_angle, att_pos,
-            att_active, by_d,
+            att_active, by_d, no_memo_d, no_cos,
         )  # fmt: skip
         fan_detect_episode(
             b, att_pos, att_heading, att_active, att_range, att_half_angle, def_pos,
-            def_active, by_a,
+            def_active, by_a, no_memo_a, no_cos,
         )  # fmt: skip
         defender_tracks_episode(
             b, by_d, att_pos, att_heading, att_active, att_speed, def_pos, time_s,
