@@ -161,7 +161,7 @@ def run_bench(
         scenario: preset name or TOML file of the full stack.
         include_vmas: add the VMAS row when ``vmas`` is importable.
     """
-    n = repeats if repeats is not None else (1 if quick else 5)
+    n = repeats if repeats is not None else (1 if quick else 9)
     proxy = measure_proxy(scenario, episodes, n)
     full = measure_simulate(scenario, episodes, n)
     loop = measure_simulate(scenario, episodes, n, fuse=False)
