@@ -9,7 +9,10 @@ merge of headings (``kernels.engagement``, ``search``, ``cells``, ``defense``), 
 decision and its counters (``kernels.vo_batch``), the moves (``kernels.motion``) and the
 events (``kernels.resolve``). So the numbers are the loop's, bit for bit
 (``tests/test_fused.py``); what changes is that an episode runs to its end on one thread
-with its data in cache, with no Python and no parallel region per step.
+with its data in cache, with no Python and no parallel region per step. The fused step
+also keeps each agent's (heading, cos, sin) from its move (the ``geom.cos_sin`` memos of
+:func:`step_outputs`) for the next step's fan test and VO table; the loop keeps none, and
+the values are the same either way.
 
 The kernel is serial and releases the GIL (``nogil``): ``fused.play`` calls it from as many
 Python threads as Numba is set to use, the batch cut into one contiguous segment per
