@@ -186,3 +186,22 @@ def test_a_forked_child_plays_on_threads_of_its_own(montecarlo):
 
 def _four_episodes(scenario):
     return simulate(scenario, episodes=4, record=0).episodes
+
+
+def test_simulations_from_several_threads_at_once_share_the_workers(montecarlo):
+    """Two callers' tasks queue on the same worker threads and neither changes the other."""
+    import threading
+
+    reference = simulate(montecarlo, episodes=6, record=0).episodes
+    results = [None, None]
+
+    def run(k: int) -> None:
+        results[k] = simulate(montecarlo, episodes=6, record=0).episodes
+
+    callers = [threading.Thread(target=run, args=(k,)) for k in range(2)]
+    for t in callers:
+        t.start()
+    for t in callers:
+        t.join(timeout=120)
+    for got in results:
+        pd.testing.assert_frame_equal(got, reference)
