@@ -166,7 +166,10 @@ def run_bench(
     full = measure_simulate(scenario, episodes, n)
     loop = measure_simulate(scenario, episodes, n, fuse=False)
     base = measure_simulate(scenario, episodes, n, attacker="direct", defenders="pure-pursuit")
-    layer = f"{numba.threading_layer()} x {numba.get_num_threads()} threads"
+    layer = (
+        f"{numba.get_num_threads()} threads: Python threads for the fused kernel, Numba's "
+        f"{numba.threading_layer()} layer for the loops"
+    )
     note = f"B = {episodes}, median of {n}, {layer}"
 
     def row(name: str, m: dict) -> BenchRow:
