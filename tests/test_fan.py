@@ -78,9 +78,10 @@ def test_fan_boundary_counts_and_masks():
 
 def test_the_memo_fan_test_is_the_atan2_test_bit_for_bit():
     """The dot-product shortcut never disagrees with the atan2 test, fan edges included."""
-    from uavintercept.kernels.fan import cos_half_angles, in_fan, in_fan_memo
+    from uavintercept.kernels.fan import cos_half_angles, in_fan
 
     rng = np.random.default_rng(5)
+    no_memo = np.full(3, np.nan)  # the plain atan2 test
     checked = 0
     for _ in range(2000):
         ox, oy = rng.uniform(-50, 50, 2)
@@ -93,7 +94,7 @@ def test_the_memo_fan_test_is_the_atan2_test_bit_for_bit():
         for bearing in bearings:
             r = rng.uniform(0.0, 25.0)
             tx, ty = ox + r * math.cos(bearing), oy + r * math.sin(bearing)
-            plain = in_fan(ox, oy, heading, 20.0, half, tx, ty)
-            assert in_fan_memo(ox, oy, heading, 20.0, half, tx, ty, memo, cos_half) == plain
+            plain = in_fan(ox, oy, heading, 20.0, half, tx, ty, no_memo, math.nan)
+            assert in_fan(ox, oy, heading, 20.0, half, tx, ty, memo, cos_half) == plain
             checked += 1
     assert checked > 20_000

@@ -9,25 +9,11 @@ from numba import njit, prange
 
 from uavintercept.kernels.geom import wrap_angle
 
-SURE_COS = 1e-9  # a cosine gap that rounding cannot close (see in_fan_memo)
+SURE_COS = 1e-9  # a cosine gap that rounding cannot close (see in_fan)
 
 
 @njit(cache=True)
 def in_fan(
-    ox: float, oy: float, heading: float, range_km: float, half_angle: float, tx: float, ty: float
-) -> bool:
-    """True when target (tx, ty) is inside the observer's fan; the boundary counts as inside."""
-    dx = tx - ox
-    dy = ty - oy
-    if dx * dx + dy * dy > range_km * range_km:
-        return False
-    if dx == 0.0 and dy == 0.0:
-        return True
-    return abs(wrap_angle(math.atan2(dy, dx) - heading)) <= half_angle
-
-
-@njit(cache=True)
-def in_fan_memo(
     ox: float,
     oy: float,
     heading: float,
@@ -38,14 +24,15 @@ def in_fan_memo(
     memo: np.ndarray,
     cos_half: float,
 ) -> bool:
-    """:func:`in_fan`, exactly, mostly without its atan2.
+    """True when target (tx, ty) is inside the observer's fan; the boundary counts as inside.
 
-    With ``memo`` = (heading, cos, sin) of the observer's heading (``geom.cos_sin``) and
+    The test is |wrap(atan2(t - o) - heading)| <= half_angle within range. With ``memo`` =
+    (heading, cos, sin) of the observer's heading (``geom.cos_sin``; NaN: none) and
     ``cos_half`` = cos(half_angle) (NaN for a half-angle of pi or more), the cosine of the
     angle between the heading and the target, computed from a dot product, decides where
     it is more than ``SURE_COS`` from ``cos_half``: the angle is then more than 1e-9 rad
     from the half-angle (a cosine moves no faster than its angle), far beyond the rounding
-    of the atan2 test, which decides every other case.
+    of the atan2 test, which decides every other case, so the answer is the same.
     """
     dx = tx - ox
     dy = ty - oy
@@ -64,7 +51,7 @@ def in_fan_memo(
 
 
 def cos_half_angles(half_angle: np.ndarray) -> np.ndarray:
-    """cos(half_angle) for :func:`in_fan_memo`: NaN where the half-angle is pi or more."""
+    """cos(half_angle) for :func:`in_fan`: NaN where the half-angle is pi or more."""
     half_angle = np.asarray(half_angle, np.float64)
     return np.where(half_angle < math.pi, np.cos(half_angle), np.nan)
 
@@ -126,7 +113,7 @@ def fan_detect_episode(
 ) -> None:
     """Row ``b`` of :func:`fan_detect_batch`, written into ``seen`` (B, P, Q) (zeros in).
 
-    ``memo`` (B, P, 3) and ``cos_half`` (P,) feed :func:`in_fan_memo` (a NaN memo: the
+    ``memo`` (B, P, 3) and ``cos_half`` (P,) feed :func:`in_fan` (a NaN memo: the
     plain test).
     """
     P = obs_heading.shape[1]
@@ -136,7 +123,7 @@ def fan_detect_episode(
             continue
         for q in range(Q):
             if tgt_active[b, q]:
-                seen[b, p, q] = in_fan_memo(
+                seen[b, p, q] = in_fan(
                     obs_pos[b, p, 0],
                     obs_pos[b, p, 1],
                     obs_heading[b, p],
