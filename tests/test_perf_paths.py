@@ -30,6 +30,8 @@ from uavintercept.kernels.sort import SORT_STACK, argsort_into
 from uavintercept.kernels.vo_fallback import (
     FALLBACK_SAMPLES,
     FALLBACK_TIE_TOL_RAD,
+    REPLAY_BAND_RAD,
+    _wrap_sample,
     fallback_delta,
     work_array,
 )
@@ -317,6 +319,84 @@ def test_fallback_shortcuts_are_exact(rho, threat_test):
             )
             want = plain_fallback(table, heading, speed, threat_test, horizon, members, only)
             assert got == want and math.copysign(1, got) == math.copysign(1, want)
+
+
+@pytest.mark.parametrize("rho", [1.0, 0.8])
+def test_fallback_shortcuts_are_exact_on_mirrored_threats(rho):
+    """Defenders mirrored about the attacker's heading: values at +Delta and -Delta tie."""
+    rng = np.random.default_rng(17)
+    speed = 0.3063
+    for _ in range(120):
+        heading = float(rng.uniform(-math.pi, math.pi))
+        n = 2 * int(rng.integers(1, 3))
+        dist = np.repeat(rng.uniform(0.5, 9.0, n // 2), 2)
+        off = np.repeat(rng.uniform(0.0, math.pi, n // 2), 2) * np.tile([1.0, -1.0], n // 2)
+        xy = np.stack([dist * np.cos(heading + off), dist * np.sin(heading + off)], axis=1)
+        turn = np.repeat(rng.uniform(-math.pi, math.pi, n // 2), 2) * np.tile([1.0, -1.0], n // 2)
+        dh = heading + turn
+        members = np.ones(n, bool)
+        table = np.zeros((n, TABLE_COLS))
+        no_memo = np.full((n, 3), np.nan)
+        defender_table(
+            0.0, 0.0, speed, xy, dh, np.full(n, rho * speed), members, 5.0, table, no_memo
+        )
+        for threat_test in (vo.THREAT_RAY, vo.THREAT_LINE):
+            got = fallback_delta(
+                table, heading, speed, threat_test, np.inf, members, -1, work_array(n)
+            )
+            want = plain_fallback(table, heading, speed, threat_test, np.inf, members, -1)
+            assert got == want and math.copysign(1, got) == math.copysign(1, want)
+
+
+def record_pick(values):
+    """The fallback's rule over sample values in order: the index of the last record."""
+    best, pick = -np.inf, -1
+    for k, v in enumerate(values):
+        if v > best + FALLBACK_TIE_TOL_RAD:
+            best, pick = v, k
+    return pick
+
+
+def zigzag(top, n, start):
+    """Values climbing 0.55 tolerances a sample to ``top``, after one sample ``start``.
+
+    Without the first sample, the records fall on the other samples of the climb: the rule
+    over all samples and over all but the first disagree to the end, if the climb is long.
+    """
+    climb = top - 0.55 * FALLBACK_TIE_TOL_RAD * np.arange(n - 2, -1, -1)
+    return np.concatenate([[start], climb])
+
+
+def test_samples_below_the_band_never_change_the_pick():
+    """Leaving out samples below (best value) - REPLAY_BAND_RAD keeps the pick (vo_fallback)."""
+    top = 0.3
+    # the longest possible climb, after a sample just below the band: the same pick
+    values = zigzag(top, FALLBACK_SAMPLES, top - REPLAY_BAND_RAD - 0.5 * FALLBACK_TIE_TOL_RAD)
+    assert values[0] < values.max() - REPLAY_BAND_RAD
+    assert record_pick(values[1:]) + 1 == record_pick(values)
+    # the same climb with a band a quarter as wide: the picks differ (the band is needed)
+    narrow = REPLAY_BAND_RAD / 4
+    values = zigzag(top, FALLBACK_SAMPLES, top - narrow - 0.5 * FALLBACK_TIE_TOL_RAD)
+    assert values[0] < values.max() - narrow
+    assert record_pick(values[1:]) + 1 != record_pick(values)
+    # random near-ties: any samples below the band may be left out
+    rng = np.random.default_rng(5)
+    for _ in range(300):
+        steps = rng.uniform(-1.2, 1.6, FALLBACK_SAMPLES) * FALLBACK_TIE_TOL_RAD
+        values = top + np.cumsum(steps) - np.sum(steps)
+        low = rng.random(FALLBACK_SAMPLES) < 0.3
+        values[low] -= rng.uniform(0.0, 3.0, low.sum()) * REPLAY_BAND_RAD
+        below = values < values.max() - REPLAY_BAND_RAD
+        left_out = below & (rng.random(FALLBACK_SAMPLES) < 0.7)
+        kept = np.flatnonzero(~left_out)
+        assert kept[record_pick(values[kept])] == record_pick(values)
+
+
+def test_probe_sample_numbers_wrap_onto_the_samples():
+    half = FALLBACK_SAMPLES // 2
+    for m in range(-3 * FALLBACK_SAMPLES, 3 * FALLBACK_SAMPLES):
+        w = _wrap_sample(m)
+        assert -half < w <= half and (w - m) % FALLBACK_SAMPLES == 0
 
 
 @njit(cache=False)
