@@ -115,6 +115,35 @@ def test_real_process_exit_code(tmp_path, field):
     assert not (tmp_path / "results").exists()
 
 
+def test_console_entry_point_freezes_the_imports_and_runs(tmp_path):
+    """The ``uavintercept`` script's entry (``__main__.main``): the same command, with the
+    imported objects frozen out of the garbage collector and collection still on."""
+    code = (
+        "import gc, sys; from uavintercept.__main__ import main\n"
+        "sys.argv = ['uavintercept', 'scenario', 'list']\n"
+        "try:\n    main()\nexcept SystemExit as e:\n    assert not e.code, e.code\n"
+        "print(gc.isenabled(), gc.get_freeze_count() > 100000)"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert "seed-fig8" in proc.stdout and proc.stdout.split()[-2:] == ["True", "True"]
+
+
+def test_package_names_load_on_first_use():
+    code = (
+        "import sys, uavintercept as u\n"
+        "light = 'uavintercept.api' not in sys.modules and 'numba' not in sys.modules\n"
+        "names = [getattr(u, n) for n in u.__all__]\n"
+        "from uavintercept import simulate, load_scenario\n"
+        "listed = set(u.__all__) <= set(dir(u))\n"
+        "print(light, simulate is u.simulate, listed)\n"
+        "try:\n    u.no_such_name\nexcept AttributeError as e:\n    print('no_such_name' in str(e))"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.split() == ["True", "True", "True", "True"]
+
+
 def test_strategies_and_schema():
     res = runner.invoke(app, ["strategies"])
     assert res.exit_code == 0 and "direct" in res.output and "pure-pursuit" in res.output

@@ -2,18 +2,34 @@
 
 The public surface: load a scenario, simulate it, run paired experiments, and the
 one-geometry functions of the study's algorithms for use in other simulators.
+
+The names below are imported on first use (PEP 562), so ``import uavintercept`` and the
+command line's start stay light until a name is needed.
 """
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING
 
 __version__ = "0.1.0"
 
-from uavintercept.api import simulate
-from uavintercept.evasion import VOCase, vo_explain, vo_heading
-from uavintercept.experiment import run_experiment
-from uavintercept.geometry import anchored_partition, sweep_path, voronoi_cell
-from uavintercept.results import Results
-from uavintercept.scenario import Scenario, ScenarioError, load_scenario, preset_names
-from uavintercept.state import Outcome
-
+_HOME = {
+    "Outcome": "uavintercept.state",
+    "Results": "uavintercept.results",
+    "Scenario": "uavintercept.scenario",
+    "ScenarioError": "uavintercept.scenario",
+    "VOCase": "uavintercept.evasion",
+    "anchored_partition": "uavintercept.geometry",
+    "load_scenario": "uavintercept.scenario",
+    "preset_names": "uavintercept.scenario",
+    "run_experiment": "uavintercept.experiment",
+    "simulate": "uavintercept.api",
+    "sweep_path": "uavintercept.geometry",
+    "voronoi_cell": "uavintercept.geometry",
+    "vo_explain": "uavintercept.evasion",
+    "vo_heading": "uavintercept.evasion",
+}
 __all__ = [
     "Outcome",
     "Results",
@@ -30,3 +46,25 @@ __all__ = [
     "vo_explain",
     "vo_heading",
 ]
+
+if TYPE_CHECKING:
+    from uavintercept.api import simulate
+    from uavintercept.evasion import VOCase, vo_explain, vo_heading
+    from uavintercept.experiment import run_experiment
+    from uavintercept.geometry import anchored_partition, sweep_path, voronoi_cell
+    from uavintercept.results import Results
+    from uavintercept.scenario import Scenario, ScenarioError, load_scenario, preset_names
+    from uavintercept.state import Outcome
+
+
+def __getattr__(name: str):
+    home = _HOME.get(name)
+    if home is None:
+        raise AttributeError(f"module 'uavintercept' has no attribute {name!r}")
+    value = getattr(importlib.import_module(home), name)
+    globals()[name] = value  # the next lookup does not come here
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_HOME))

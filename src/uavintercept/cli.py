@@ -269,7 +269,3 @@ def scenario_list() -> None:
     """List the built-in presets."""
     for name in preset_names():
         console.print(name)
-
-
-def main() -> None:  # pragma: no cover - console entry point
-    app()
