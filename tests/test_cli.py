@@ -76,6 +76,8 @@ def bad_cases(tmp_path):
     malformed.write_text("name = [")
     unknown_key = tmp_path / "key.toml"
     unknown_key.write_text("colour = 1")
+    negative_seed = tmp_path / "seed.toml"
+    negative_seed.write_text("seed = -3")
     return [
         (["run", str(malformed)], "not valid TOML"),
         (["run", str(unknown_key)], "unknown key 'colour'"),
@@ -85,6 +87,9 @@ def bad_cases(tmp_path):
         (["run", "--out", str(foreign)], "was not written by uavintercept"),
         (["scenario", "validate", str(malformed)], "not valid TOML"),
         (["scenario", "show", "nope"], "unknown scenario"),
+        (["run", "--seed", "-1"], "seed = -1: must be a non-negative integer"),
+        (["experiment", "seed-fig8", "--seed", "-2"], "seed = -2: must be a non-negative integer"),
+        (["run", str(negative_seed)], "seed: Input should be greater than or equal to 0"),
     ]
 
 

@@ -78,7 +78,7 @@ def simulate(
         None when no episode was recorded.
 
     Raises:
-        ScenarioError: a bad count, batch size or recorded episode.
+        ScenarioError: a bad count, batch size, seed or recorded episode.
         FileExistsError: ``trajectories_to`` exists and is not an empty directory.
     """
     if episodes < 1:
@@ -87,6 +87,8 @@ def simulate(
         raise ScenarioError(f"batch_size = {batch_size}: must be at least 1")
     scenario = with_strategies(scenario, attacker, defenders)
     seed = scenario.seed if seed is None else int(seed)
+    if seed < 0:
+        raise ScenarioError(f"seed = {seed}: must be a non-negative integer")
     params = GameParams.from_scenario(scenario)
     strat_d = build_strategy(scenario.defenders.strategy, "defenders", scenario)
     strat_a = build_strategy(scenario.attackers.strategy, "attackers", scenario)

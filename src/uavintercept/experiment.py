@@ -137,6 +137,8 @@ def run_experiment(
     seed = scenario.experiment.seed if seed is None else seed
     if n < 1 or chunk_size < 1:
         raise ScenarioError(f"episodes = {n}, chunk_size = {chunk_size}: both must be >= 1")
+    if seed < 0:
+        raise ScenarioError(f"seed = {seed}: must be a non-negative integer")
     if scenario.attackers.strategy not in DESIGN_ATTACKERS[paired]:
         raise ScenarioError(
             f"--paired {paired}: the attacker strategy '{scenario.attackers.strategy}' ignores "

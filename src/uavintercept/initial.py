@@ -2,30 +2,56 @@
 
 Every episode k draws from its own generator ``default_rng(SeedSequence([seed, k]))``, so an
 episode's start does not depend on the batch size, the chunking or the number of workers.
+The start's draws are computed for the whole batch at once (``kernels.seeding``); the
+generators themselves are made only for a strategy that draws more (``EpisodeRngs``).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
+from uavintercept.kernels.seeding import first_uniforms, int_words
 from uavintercept.params import GameParams
 from uavintercept.partition import chord_anchors
 from uavintercept.state import GameState, Outcome, TeamState
 
 
-def episode_rngs(seed: int, episodes: np.ndarray) -> list[np.random.Generator]:
-    """One independent generator per episode index."""
-    return [np.random.default_rng(np.random.SeedSequence([seed, int(k)])) for k in episodes]
+def episode_rng(seed: int, k: int) -> np.random.Generator:
+    """Episode k's generator, ``default_rng(SeedSequence([seed, k]))``."""
+    return np.random.default_rng(np.random.SeedSequence([seed, int(k)]))
 
 
-def attacker_bearings(
-    params: GameParams, episodes: np.ndarray, total: int, rngs: list[np.random.Generator]
-) -> np.ndarray:
+class EpisodeRngs(Sequence):
+    """Each episode's generator, made on first use, past the ``drawn`` doubles that the
+    initial state took from it: the same stream as one generator used throughout."""
+
+    def __init__(self, seed: int, episodes: np.ndarray, drawn: int) -> None:
+        self.seed, self.episodes, self.drawn = seed, episodes, drawn
+        self._made: dict[int, np.random.Generator] = {}
+
+    def __len__(self) -> int:
+        return len(self.episodes)
+
+    def __getitem__(self, b):
+        if isinstance(b, slice):
+            return [self[i] for i in range(*b.indices(len(self)))]
+        b = range(len(self))[b]  # (an IndexError for a bad b, as a list gives)
+        if b not in self._made:
+            rng = episode_rng(self.seed, self.episodes[b])
+            if self.drawn:
+                rng.random(self.drawn)
+            self._made[b] = rng
+        return self._made[b]
+
+
+def attacker_bearings(params: GameParams, episodes: np.ndarray, total: int, u: np.ndarray):
     """Start bearings (B, M), rad: attacker 0 stratified and jittered (SPEC 6(c)-1),
-    beta_k = lo + (hi - lo)(k + U_k)/total; further attackers uniform on [lo, hi]."""
+    beta_k = lo + (hi - lo)(k + U_k)/total; further attackers uniform on [lo, hi].
+
+    ``u``: (B, M) each episode's first M uniform draws."""
     lo, hi = np.radians(params.scenario.attackers.approach_bearing_deg)
-    M = params.scenario.attackers.count
-    u = np.stack([rng.random(M) for rng in rngs]) if rngs else np.zeros((0, M))
     beta = lo + (hi - lo) * u
     beta[:, 0] = lo + (hi - lo) * (episodes + u[:, 0]) / total
     return beta
@@ -33,7 +59,7 @@ def attacker_bearings(
 
 def initial_state(
     params: GameParams, episodes: np.ndarray, total: int, seed: int
-) -> tuple[GameState, list[np.random.Generator]]:
+) -> tuple[GameState, EpisodeRngs]:
     """The state at t = 0 for the given episode indices, and each episode's generator.
 
     Args:
@@ -44,11 +70,14 @@ def initial_state(
     """
     s = params.scenario
     B = len(episodes)
-    rngs = episode_rngs(seed, episodes)
+    M = s.attackers.count
+    drawn = 0
     if s.attackers.start_km is not None:
-        a_pos = np.broadcast_to(np.asarray(s.attackers.start_km, float), (B, s.attackers.count, 2))
+        a_pos = np.broadcast_to(np.asarray(s.attackers.start_km, float), (B, M, 2))
     else:
-        beta = attacker_bearings(params, episodes, total, rngs)
+        drawn = M
+        u = first_uniforms(int_words(seed), np.asarray(episodes, np.int64), M)
+        beta = attacker_bearings(params, episodes, total, u)
         r0 = s.attackers.start_radius_km
         a_pos = params.center + r0 * np.stack([np.cos(beta), np.sin(beta)], axis=-1)
     a_pos = np.ascontiguousarray(a_pos, dtype=np.float64)
@@ -68,7 +97,7 @@ def initial_state(
         done=np.zeros(B, np.bool_),
         outcome=np.full(B, Outcome.RUNNING, np.int8),
     )
-    return state, rngs
+    return state, EpisodeRngs(seed, episodes, drawn)
 
 
 def _headings(given_deg, pos: np.ndarray, center: np.ndarray, toward: bool) -> np.ndarray:

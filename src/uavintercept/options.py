@@ -182,4 +182,4 @@ class ExperimentOptions(_Options):
     """Protocol P1 (SPEC 6(c))."""
 
     pairs: Annotated[int, Field(ge=1)] = 330
-    seed: int = 2023
+    seed: Annotated[int, Field(ge=0)] = 2023

@@ -158,7 +158,7 @@ class Scenario(Frozen):
     """A whole engagement: geometry, teams, radii, time step and the strategy options."""
 
     name: str = "custom"
-    seed: int = 0
+    seed: Annotated[int, Field(ge=0)] = 0
     dt_s: PositiveFloat = 1.0
     t_max_s: PositiveFloat = 3000.0
     threat_radius_km: PositiveFloat = 5.0

@@ -8,7 +8,7 @@ same numbers; ``rollout(..., fuse=False)`` keeps this loop.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -81,7 +81,7 @@ def rollout(
     defenders: Strategy,
     attackers: Strategy,
     state: GameState,
-    rngs: list[np.random.Generator],
+    rngs: Sequence[np.random.Generator],
     recorder: Recorder | None = None,
     on_step: Callable[[int, GameState], None] | None = None,
     fuse: bool = True,

@@ -8,6 +8,7 @@ Python calling kernels; none is passed into Numba.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from enum import IntEnum
 from typing import ClassVar, Protocol, runtime_checkable
 
@@ -46,7 +47,7 @@ class Strategy(Protocol):
     record: ClassVar[tuple[str, ...]]
 
     def init_memory(
-        self, params: GameParams, state: GameState, rngs: list[np.random.Generator]
+        self, params: GameParams, state: GameState, rngs: Sequence[np.random.Generator]
     ) -> Memory:
         """Batched memory for the episodes of ``state`` (one generator per episode)."""
         ...
@@ -68,7 +69,7 @@ class StrategyBase:
     record: ClassVar[tuple[str, ...]] = ()
 
     def init_memory(
-        self, params: GameParams, state: GameState, rngs: list[np.random.Generator]
+        self, params: GameParams, state: GameState, rngs: Sequence[np.random.Generator]
     ) -> Memory:
         """No memory."""
         return {}
