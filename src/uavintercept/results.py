@@ -62,27 +62,23 @@ def tables_from_rollout(
     capturer = np.where(final.outcome == Outcome.CAPTURED, log.capturer[np.arange(B), last], -1)
     rel = start_pos[:, 0, :] - params.center
     start = np.degrees(np.arctan2(rel[:, 1], rel[:, 0]))
-    ep = pd.DataFrame(
-        {
-            "episode": episodes.astype(np.int64),
-            "seed": np.full(B, seed, np.int64),
-            "outcome": LABELS[final.outcome],
-            "end_time_s": end,
-            "first_detection_by_defenders_s": t_det_d,
-            "first_detection_by_attacker_s": t_det_a,
-            "engagement_time_s": end - t_det_d,
-            "in_fan_time_s": log.in_fan_s.sum(axis=1),
-            "capturing_defender": capturer.astype(np.int64),
-            "first_detector": tracks.first_detector[:, 0].astype(np.int64),
-            "min_clearance_km": log.min_clearance_km.min(axis=1),
-            "attacker_start_bearing_deg": start,
-        }
-    )
-    for strat in (strat_d, strat_a):
-        for name, col in strat.episode_columns(
-            out.defender_memory if strat is strat_d else out.attacker_memory
-        ).items():
-            ep[name] = col
+    columns = {
+        "episode": episodes.astype(np.int64),
+        "seed": np.full(B, seed, np.int64),
+        "outcome": LABELS[final.outcome],
+        "end_time_s": end,
+        "first_detection_by_defenders_s": t_det_d,
+        "first_detection_by_attacker_s": t_det_a,
+        "engagement_time_s": end - t_det_d,
+        "in_fan_time_s": log.in_fan_s.sum(axis=1),
+        "capturing_defender": capturer.astype(np.int64),
+        "first_detector": tracks.first_detector[:, 0].astype(np.int64),
+        "min_clearance_km": log.min_clearance_km.min(axis=1),
+        "attacker_start_bearing_deg": start,
+    }
+    for strat, memory in ((strat_d, out.defender_memory), (strat_a, out.attacker_memory)):
+        columns.update(strat.episode_columns(memory))
+    ep = pd.DataFrame(columns)  # (at once: adding columns one by one copies the frame)
     att = pd.DataFrame(
         {
             "episode": np.repeat(episodes, M).astype(np.int64),
@@ -103,24 +99,33 @@ def tables_from_rollout(
 def _detections(episodes, by_d: np.ndarray, by_a: np.ndarray) -> pd.DataFrame:
     """Long table of first sightings, one row per (episode, observer, target) pair.
 
-    ``by_d`` (B, N, M) and ``by_a`` (B, M, N): first times (s, nan: never) of each side.
+    ``by_d`` (B, N, M) and ``by_a`` (B, M, N): first times (s, nan: never) of each side;
+    the defenders' rows first, then the attackers'.
     """
     B = len(episodes)
-
-    def rows(team: str, first: np.ndarray) -> pd.DataFrame:
+    parts = []
+    for first in (by_d, by_a):
         P, Q = first.shape[1:]
         obs, tgt = np.meshgrid(np.arange(P), np.arange(Q), indexing="ij")
-        return pd.DataFrame(
-            {
-                "episode": np.repeat(episodes, P * Q),
-                "observer_team": team,
-                "observer": np.tile(obs.ravel(), B),
-                "target": np.tile(tgt.ravel(), B),
-                "first_seen_s": first.reshape(B, -1).ravel(),
-            }
+        parts.append(
+            (
+                np.repeat(episodes, P * Q),
+                np.tile(obs.ravel(), B),
+                np.tile(tgt.ravel(), B),
+                first.reshape(B, -1).ravel(),
+            )
         )
-
-    return pd.concat([rows("defenders", by_d), rows("attackers", by_a)], ignore_index=True)
+    (e_d, o_d, t_d, f_d), (e_a, o_a, t_a, f_a) = parts
+    team = np.repeat(np.array(["defenders", "attackers"], object), [len(e_d), len(e_a)])
+    return pd.DataFrame(
+        {
+            "episode": np.concatenate([e_d, e_a]),
+            "observer_team": team,
+            "observer": np.concatenate([o_d, o_a]),
+            "target": np.concatenate([t_d, t_a]),
+            "first_seen_s": np.concatenate([f_d, f_a]),
+        }
+    )
 
 
 @dataclass
@@ -154,12 +159,16 @@ class Results:
     def combine(cls, parts, trajectories, scenario, seed, wall_s, agent_steps) -> Results:
         """Join the tables of several batches, in episode order whatever the batching (the
         rows of one episode keep their order: defenders' sightings before attackers')."""
-        tables = {
-            k: pd.concat([p[k] for p in parts], ignore_index=True).sort_values(
-                "episode", kind="stable", ignore_index=True
+        tables = {}
+        for k in parts[0]:
+            t = (
+                parts[0][k]
+                if len(parts) == 1
+                else pd.concat([p[k] for p in parts], ignore_index=True)
             )
-            for k in parts[0]
-        }
+            if not t["episode"].is_monotonic_increasing:
+                t = t.sort_values("episode", kind="stable", ignore_index=True)
+            tables[k] = t
         return cls(
             tables["episodes"],
             tables["attackers"],
