@@ -1,4 +1,4 @@
-"""Each episode's draws: the batch kernel and the lazy generators against NumPy's own."""
+"""Each episode's draws: the batch computation and the lazy generators against NumPy's own."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ import pytest
 
 from uavintercept import load_scenario, simulate
 from uavintercept.initial import EpisodeRngs, episode_rng, initial_state
-from uavintercept.kernels.seeding import first_uniforms, int_words
 from uavintercept.params import GameParams
+from uavintercept.seeding import first_uniforms, int_words
 
 SEEDS = [0, 1, 2023, 2**31 - 1, 2**32, 2**32 + 5, 2**40 + 3, 2**64 - 1, 2**64, 2**130 + 17]
 EPISODES = [0, 1, 2, 659, 10**6, 2**32 - 1, 2**32, 2**32 + 7, 2**40, 2**63 - 1]
@@ -17,7 +17,7 @@ EPISODES = [0, 1, 2, 659, 10**6, 2**32 - 1, 2**32, 2**32 + 7, 2**40, 2**63 - 1]
 @pytest.mark.parametrize("seed", SEEDS)
 def test_first_uniforms_equal_numpys_generators(seed):
     ks = np.array(EPISODES, np.int64)
-    got = first_uniforms(int_words(seed), ks, 5)
+    got = first_uniforms(seed, ks, 5)
     want = np.stack(
         [np.random.default_rng(np.random.SeedSequence([seed, int(k)])).random(5) for k in ks]
     )
@@ -26,18 +26,16 @@ def test_first_uniforms_equal_numpys_generators(seed):
 
 def test_first_uniforms_on_many_episodes_and_no_episode():
     ks = np.arange(3000, dtype=np.int64)
-    got = first_uniforms(int_words(77), ks, 2)
+    got = first_uniforms(77, ks, 2)
     want = np.stack([episode_rng(77, k).random(2) for k in ks])
     assert np.array_equal(got, want)
-    assert first_uniforms(int_words(77), ks[:0], 3).shape == (0, 3)
+    assert first_uniforms(77, ks[:0], 3).shape == (0, 3)
 
 
 def test_int_words_match_numpys_entropy_and_refuse_negatives():
     for seed in SEEDS:
         ss = np.random.SeedSequence([seed])
-        assert np.array_equal(
-            np.random.SeedSequence(list(int_words(seed).astype(int))).pool, ss.pool
-        )
+        assert np.array_equal(np.random.SeedSequence(int_words(seed)).pool, ss.pool)
     with pytest.raises(ValueError, match="non-negative"):
         int_words(-1)
 

@@ -2,7 +2,7 @@
 
 Every episode k draws from its own generator ``default_rng(SeedSequence([seed, k]))``, so an
 episode's start does not depend on the batch size, the chunking or the number of workers.
-The start's draws are computed for the whole batch at once (``kernels.seeding``); the
+The start's draws are computed for the whole batch at once (``seeding``); the
 generators themselves are made only for a strategy that draws more (``EpisodeRngs``).
 """
 
@@ -12,9 +12,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from uavintercept.kernels.seeding import first_uniforms, int_words
 from uavintercept.params import GameParams
 from uavintercept.partition import chord_anchors
+from uavintercept.seeding import first_uniforms
 from uavintercept.state import GameState, Outcome, TeamState
 
 
@@ -76,7 +76,7 @@ def initial_state(
         a_pos = np.broadcast_to(np.asarray(s.attackers.start_km, float), (B, M, 2))
     else:
         drawn = M
-        u = first_uniforms(int_words(seed), np.asarray(episodes, np.int64), M)
+        u = first_uniforms(seed, episodes, M)
         beta = attacker_bearings(params, episodes, total, u)
         r0 = s.attackers.start_radius_km
         a_pos = params.center + r0 * np.stack([np.cos(beta), np.sin(beta)], axis=-1)
