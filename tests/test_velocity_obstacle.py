@@ -701,13 +701,15 @@ def test_clearance_below_is_the_clearance_comparison_bit_for_bit():
                 c, ok = _tangent_heading(table, i, slot)
                 if ok:
                     headings += [c, np.nextafter(c, 10.0), np.nextafter(c, -10.0)]
+                    # about where alpha - gamma crosses the tangent check's -1e-9
+                    headings += [c + k * 1e-10 for k in (-40, -20, -12, -10, -9, 9, 10, 12, 20)]
         for h in headings:
             vx, vy = speed * math.cos(h), speed * math.sin(h)
             for i in range(n):
                 for test in (vg.THREAT_RAY, vg.THREAT_LINE):
                     for horizon in (np.inf, 60.0):
                         exact = vg.clearance_row(vx, vy, speed, table, i, test, horizon)
-                        for limit in (0.0, -1e-9, 0.02):
+                        for limit in (0.0, -1e-9, -1e-10, -1e-3, 0.02):
                             got = vg.clearance_below(vx, vy, speed, table, i, test, horizon, limit)
                             assert got == (exact < limit)
                             checked += 1

@@ -102,16 +102,18 @@ def escape_heading(
     only: int,
     work: np.ndarray,
     clear_margin_rad: float,
+    att_trig: np.ndarray,
 ) -> tuple[float, float, float, int]:
     """theta* = theta_a + (Delta+ if Delta+ <= |Delta-| else Delta-) over the set (SPEC 1.6).
 
     The set is T (``only < 0``) or the single defender ``only``; ``table`` is the
-    ``defender_table`` of the known defenders. Returns (heading, Delta+, Delta-, side) with
-    Delta+/- the combined margins used (clipped to +-pi).
+    ``defender_table`` of the known defenders; ``att_trig`` the attacker's ``geom.cos_sin``
+    memo. Returns (heading, Delta+, Delta-, side) with Delta+/- the combined margins used
+    (clipped to +-pi).
     """
     ccw, cw = union_extents(
         table, heading, speed, threat_test, horizon_s, threats, only, prev_threats,
-        clear_margin_rad,
+        clear_margin_rad, att_trig,
     )  # fmt: skip
     # nearest headings beyond the union's ends that are safe from the whole set (SPEC 1.4:
     # for rho <= 1 and the ray test these are the ends themselves)
@@ -266,6 +268,6 @@ def _decide(
             only = nearest
     new_heading, dplus, dminus, side = escape_heading(
         table, heading, speed, known, threat_test, horizon_s, side_switch_rad, avoid_all_known,
-        prev_side, prev_threats, out_threats, only, work, clear_margin_rad,
+        prev_side, prev_threats, out_threats, only, work, clear_margin_rad, att_trig,
     )  # fmt: skip
     return new_heading, case, dplus, dminus, side

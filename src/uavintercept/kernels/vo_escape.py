@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-from uavintercept.kernels.geom import TWO_PI, wrap_angle
+from uavintercept.kernels.geom import TWO_PI, cos_sin, wrap_angle
 from uavintercept.kernels.vo_geometry import (
     EPS_D_KM,
     N_CANDIDATE_SLOTS,
@@ -42,6 +42,7 @@ def union_extents(
     only: int,
     prev_threats: np.ndarray,
     clear_margin_rad: float,
+    trig: np.ndarray,
 ) -> tuple[float, float]:
     """Ends (ccw >= 0, cw <= 0, unwrapped rad) of the union of the threatened arcs (SPEC 1.6).
 
@@ -49,10 +50,12 @@ def union_extents(
     ``defender_table`` of its members. All true threats' arcs contain the heading, so the
     union is one arc; an arc kept only by the H1 margin (a previous threat, ``prev_threats``,
     with ``clear_margin_rad > 0``) has zero width; (inf, -inf) when a threat has no candidate
-    at all (rho > 1, everything threatened).
+    at all (rho > 1, everything threatened). ``trig`` (3,): the attacker's ``geom.cos_sin``
+    memo (NaN: none).
     """
-    vx = speed * math.cos(heading)
-    vy = speed * math.sin(heading)
+    c, s = cos_sin(heading, trig)
+    vx = speed * c
+    vy = speed * s
     ccw = 0.0
     cw = 0.0
     for i in range(threats.shape[0]):

@@ -188,6 +188,9 @@ def gamma_of(table: np.ndarray, i: int) -> float:
 
 
 SURE_GAP = 1e-9  # relative gap in sin(alpha) - sin(gamma) that rounding cannot close
+NEAR_GAP = 1e-12  # sin(alpha) at least this close below sin(gamma) (relative) ...
+NEAR_COS2 = 1e-4  # ... with cos(gamma)^2 at least this: alpha - gamma > -1.1e-10 rad
+NEAR_LIMIT_RAD = -1e-9  # limits at or below this are decided by the two above
 
 
 @njit(cache=True)
@@ -208,8 +211,11 @@ def clearance_below(
     |u_r x p| < |u_r| D sin(gamma). When the two sides differ by more than ``SURE_GAP``
     |u_r| D (some 1e6 times what rounding can move them), alpha - gamma is at least 1e-9
     rad from zero, so its computed value has that sign too, and so the comparison with a
-    limit of at most 0 is known (below 0 only for a limit of exactly 0). Every other case
-    goes through :func:`clearance_row`.
+    limit of at most 0 is known (below 0 only for a limit of exactly 0). For a limit of at
+    most ``NEAR_LIMIT_RAD`` (the escape's tangent check, -1e-9), a sine at most ``NEAR_GAP``
+    below sin(gamma) with cos(gamma) >= 0.01 puts alpha above gamma - 1.1e-10 rad (the
+    sine's slope is cos(gamma) or more on [alpha, gamma]), so alpha - gamma is not below
+    the limit either. Every other case goes through :func:`clearance_row`.
     """
     if limit_rad <= 0.0 and table[i, T_DIST] >= EPS_D_KM:
         urx = vx - table[i, T_DVX]
@@ -225,9 +231,16 @@ def clearance_below(
             and (dot >= 0.0 or threat_test == THREAT_LINE)
         ):
             scale = ur * table[i, T_DIST]
-            gap = abs(cross2(urx, ury, px, py)) - scale * table[i, T_SIN_GAMMA]
+            sin_g = table[i, T_SIN_GAMMA]
+            gap = abs(cross2(urx, ury, px, py)) - scale * sin_g
             if gap > SURE_GAP * scale:
                 return False  # alpha - gamma > 0 >= limit
             if gap < -SURE_GAP * scale and limit_rad == 0.0:
                 return True  # alpha - gamma < 0
+            if (
+                limit_rad <= NEAR_LIMIT_RAD
+                and gap >= -NEAR_GAP * scale
+                and 1.0 - sin_g * sin_g >= NEAR_COS2
+            ):
+                return False  # alpha - gamma > -1.1e-10 > limit
     return clearance_row(vx, vy, speed_km_s, table, i, threat_test, horizon_s) < limit_rad
