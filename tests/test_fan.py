@@ -86,11 +86,15 @@ def test_the_memo_fan_test_is_the_atan2_test_bit_for_bit():
     for _ in range(2000):
         ox, oy = rng.uniform(-50, 50, 2)
         heading = rng.uniform(-math.pi, math.pi)
-        half = rng.choice([math.radians(60.0), rng.uniform(0.0, math.pi), math.pi])
+        half = rng.choice(
+            [math.radians(60.0), rng.uniform(0.0, math.pi), math.pi, math.pi / 2, 2.0, 3.1]
+        )
         memo = np.array([heading, math.cos(heading), math.sin(heading)])
         cos_half = cos_half_angles(np.array([half]))[0]
         bearings = list(rng.uniform(-math.pi, math.pi, 8)) + [heading + half, heading - half]
         bearings += [np.nextafter(heading + half, s * 10.0) for s in (1, -1)]
+        # about where the cosine crosses the shortcut's margin, SURE_COS from cos(half)
+        bearings += [heading + sign * (half + k * 1e-9) for sign in (1, -1) for k in (-2, -1, 1, 2)]
         for bearing in bearings:
             r = rng.uniform(0.0, 25.0)
             tx, ty = ox + r * math.cos(bearing), oy + r * math.sin(bearing)
