@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -269,3 +271,48 @@ def test_projected_starts_and_given_areas_work(fig8):
     shares = [0.4 * total, 0.2 * total, 0.2 * total, 0.2 * total]
     pieces = SearchPlan.from_scenario(fig8.replace(**{"search.area_shares": shares})).pieces
     np.testing.assert_allclose([polygon_area(p) for p in pieces], shares, rtol=1e-9)
+
+
+def plain_nearest_guard(free, pos, qx, qy, previous, hysteresis):
+    """pick_guard's nearest-point rule with a hypot for every free defender."""
+    best, best_d, g_d = -1, np.inf, np.inf
+    for i in range(len(free)):
+        if free[i]:
+            d = math.hypot(pos[i, 0] - qx, pos[i, 1] - qy)
+            if i == previous:
+                g_d = d
+            if d < best_d:
+                best, best_d = i, d
+    if previous >= 0 and free[previous] and g_d <= best_d + hysteresis:
+        return previous
+    return best
+
+
+def test_pick_guard_is_the_plain_nearest_rule_with_hysteresis():
+    from uavintercept.kernels import guards
+
+    rng = np.random.default_rng(3)
+    checked = 0
+    for trial in range(3000):
+        n = int(rng.integers(1, 7))
+        q = rng.uniform(-50, 50, 2)
+        if trial % 3 == 0:  # exact and near ties: the same distance along other directions
+            r = rng.uniform(0.1, 30.0)
+            ang = rng.uniform(-math.pi, math.pi, n)
+            pos = q + r * np.stack([np.cos(ang), np.sin(ang)], axis=1)
+            pos[rng.random(n) < 0.3] = q + [3.0, 4.0]  # hypot exactly 5 ...
+            pos[rng.random(n) < 0.3] = q + [5.0, 0.0]  # ... along another axis
+        else:
+            pos = rng.uniform(-60, 60, (n, 2))
+        free = rng.random(n) < 0.8
+        previous = int(rng.integers(-1, n))
+        hysteresis = float(rng.choice([0.0, 1e-15, 0.5]))
+        critical = np.array([[q]])
+        got = guards.pick_guard(
+            0, 0, guards.GUARD_NEAREST_CRITICAL, free, pos[None], np.zeros((1, 1, 2)),
+            np.zeros(2), critical, np.zeros((1, 1, n, 2)), np.zeros((1, 1, n)),
+            np.full((1, 1), -1), np.full((1, 1), previous), hysteresis,
+        )  # fmt: skip
+        assert got == plain_nearest_guard(free, pos, q[0], q[1], previous, hysteresis)
+        checked += 1
+    assert checked == 3000
