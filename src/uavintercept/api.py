@@ -11,7 +11,7 @@ import numpy as np
 from uavintercept.initial import initial_state
 from uavintercept.params import GameParams
 from uavintercept.results import Results, tables_from_rollout
-from uavintercept.scenario import Scenario, ScenarioError
+from uavintercept.scenario import Scenario, ScenarioError, checked_seed
 from uavintercept.sim import rollout
 from uavintercept.state import GameState
 from uavintercept.strategies import build_strategy
@@ -86,9 +86,7 @@ def simulate(
     if batch_size < 1:
         raise ScenarioError(f"batch_size = {batch_size}: must be at least 1")
     scenario = with_strategies(scenario, attacker, defenders)
-    seed = scenario.seed if seed is None else int(seed)
-    if seed < 0:
-        raise ScenarioError(f"seed = {seed}: must be a non-negative integer")
+    seed = scenario.seed if seed is None else checked_seed(int(seed))
     params = GameParams.from_scenario(scenario)
     strat_d = build_strategy(scenario.defenders.strategy, "defenders", scenario)
     strat_a = build_strategy(scenario.attackers.strategy, "attackers", scenario)

@@ -23,7 +23,7 @@ from uavintercept import __version__
 from uavintercept.api import simulate
 from uavintercept.output import MARKER, OutputError, check_output_dir
 from uavintercept.results import to_json
-from uavintercept.scenario import Scenario, ScenarioError
+from uavintercept.scenario import Scenario, ScenarioError, checked_seed
 from uavintercept.stats import paired_statistics
 from uavintercept.strategies import build_strategy
 
@@ -134,11 +134,9 @@ def run_experiment(
     """
     arms = _design(paired)
     n = episodes if episodes is not None else scenario.experiment.pairs
-    seed = scenario.experiment.seed if seed is None else seed
+    seed = scenario.experiment.seed if seed is None else checked_seed(seed)
     if n < 1 or chunk_size < 1:
         raise ScenarioError(f"episodes = {n}, chunk_size = {chunk_size}: both must be >= 1")
-    if seed < 0:
-        raise ScenarioError(f"seed = {seed}: must be a non-negative integer")
     if scenario.attackers.strategy not in DESIGN_ATTACKERS[paired]:
         raise ScenarioError(
             f"--paired {paired}: the attacker strategy '{scenario.attackers.strategy}' ignores "

@@ -36,6 +36,13 @@ class ScenarioError(ValueError):
     """A scenario that cannot be loaded or run; the message names the field and the value."""
 
 
+def checked_seed(seed: int) -> int:
+    """A run's seed given apart from the scenario, held to the scenario fields' rule (>= 0)."""
+    if seed < 0:
+        raise ScenarioError(f"seed = {seed}: must be a non-negative integer")
+    return seed
+
+
 class Frozen(BaseModel):
     """Base for every configuration model: immutable, unknown keys rejected."""
 

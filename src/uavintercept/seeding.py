@@ -35,7 +35,7 @@ TO_UNIT = 1.0 / 9007199254740992.0  # 2^-53
 def int_words(n: int) -> list[int]:
     """A non-negative int as SeedSequence's entropy words: 32-bit, least significant first."""
     if n < 0:
-        raise ValueError(f"seed = {n}: must be a non-negative integer")
+        raise ValueError(f"expected a non-negative integer, got {n}")  # (as SeedSequence)
     out = [n & 0xFFFFFFFF]
     n >>= 32
     while n:
