@@ -30,31 +30,16 @@ _HOME = {
     "vo_explain": "uavintercept.evasion",
     "vo_heading": "uavintercept.evasion",
 }
-__all__ = [
-    "Outcome",
-    "Results",
-    "Scenario",
-    "ScenarioError",
-    "VOCase",
-    "anchored_partition",
-    "load_scenario",
-    "preset_names",
-    "run_experiment",
-    "simulate",
-    "sweep_path",
-    "voronoi_cell",
-    "vo_explain",
-    "vo_heading",
-]
+__all__ = list(_HOME)
 
-if TYPE_CHECKING:
-    from uavintercept.api import simulate
-    from uavintercept.evasion import VOCase, vo_explain, vo_heading
-    from uavintercept.experiment import run_experiment
-    from uavintercept.geometry import anchored_partition, sweep_path, voronoi_cell
-    from uavintercept.results import Results
-    from uavintercept.scenario import Scenario, ScenarioError, load_scenario, preset_names
-    from uavintercept.state import Outcome
+if TYPE_CHECKING:  # (for type checkers: the names of __all__, as they resolve)
+    from uavintercept.api import simulate  # noqa: F401
+    from uavintercept.evasion import VOCase, vo_explain, vo_heading  # noqa: F401
+    from uavintercept.experiment import run_experiment  # noqa: F401
+    from uavintercept.geometry import anchored_partition, sweep_path, voronoi_cell  # noqa: F401
+    from uavintercept.results import Results  # noqa: F401
+    from uavintercept.scenario import Scenario, ScenarioError, load_scenario, preset_names  # noqa: F401
+    from uavintercept.state import Outcome  # noqa: F401
 
 
 def __getattr__(name: str):
