@@ -120,7 +120,14 @@ def test_real_process_exit_code(tmp_path, field):
     assert not (tmp_path / "results").exists()
 
 
-def test_console_entry_point_freezes_the_imports_and_runs(tmp_path):
+def fresh_python(code: str) -> list[str]:
+    """The words ``code`` prints in a new interpreter (which must exit with status 0)."""
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    return proc.stdout.split()
+
+
+def test_console_entry_point_freezes_the_imports_and_runs():
     """The ``uavintercept`` script's entry (``__main__.main``): the same command, with the
     imported objects frozen out of the garbage collector and collection still on."""
     code = (
@@ -129,9 +136,8 @@ def test_console_entry_point_freezes_the_imports_and_runs(tmp_path):
         "try:\n    main()\nexcept SystemExit as e:\n    assert not e.code, e.code\n"
         "print(gc.isenabled(), gc.get_freeze_count() > 100000)"
     )
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert proc.returncode == 0, proc.stderr
-    assert "seed-fig8" in proc.stdout and proc.stdout.split()[-2:] == ["True", "True"]
+    words = fresh_python(code)
+    assert "seed-fig8" in words and words[-2:] == ["True", "True"]
 
 
 def test_package_names_load_on_first_use():
@@ -144,9 +150,7 @@ def test_package_names_load_on_first_use():
         "print(light, simulate is u.simulate, listed)\n"
         "try:\n    u.no_such_name\nexcept AttributeError as e:\n    print('no_such_name' in str(e))"
     )
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.split() == ["True", "True", "True", "True"]
+    assert fresh_python(code) == ["True", "True", "True", "True"]
 
 
 def test_strategies_and_schema():
