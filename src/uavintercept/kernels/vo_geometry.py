@@ -76,6 +76,13 @@ def clearance_core(
     dot = urx * px + ury * py
     if dot > horizon_s * ur2:
         return math.pi  # SPEC 1.2 option: t* > tau_max
+    return _angle_clearance(urx, ury, px, py, dot, gamma_rad, threat_test)
+
+
+@njit(cache=True)
+def _angle_clearance(urx, ury, px, py, dot, gamma_rad, threat_test) -> float:
+    """alpha - gamma (rad) of :func:`clearance_core` once it is known to be a finite test
+    (``dot`` = u_r . p)."""
     alpha = math.atan2(abs(cross2(urx, ury, px, py)), dot)  # angle(u_r, p) in [0, pi]
     if threat_test == THREAT_LINE:
         alpha = min(alpha, math.pi - alpha)  # both halves of line l
@@ -215,7 +222,7 @@ def clearance_below(
     most ``NEAR_LIMIT_RAD`` (the escape's tangent check, -1e-9), a sine at most ``NEAR_GAP``
     below sin(gamma) with cos(gamma) >= 0.01 puts alpha above gamma - 1.1e-10 rad (the
     sine's slope is cos(gamma) or more on [alpha, gamma]), so alpha - gamma is not below
-    the limit either. Every other case goes through :func:`clearance_row`.
+    the limit either. Every other case is computed as :func:`clearance_row` computes it.
     """
     if limit_rad <= 0.0 and table[i, T_DIST] >= EPS_D_KM:
         urx = vx - table[i, T_DVX]
@@ -243,4 +250,7 @@ def clearance_below(
                 and 1.0 - sin_g * sin_g >= NEAR_COS2
             ):
                 return False  # alpha - gamma > -1.1e-10 > limit
+            # clearance_core's checks have passed (the same expressions): its last part
+            c = _angle_clearance(urx, ury, px, py, dot, gamma_of(table, i), threat_test)
+            return c < limit_rad
     return clearance_row(vx, vy, speed_km_s, table, i, threat_test, horizon_s) < limit_rad
