@@ -1,7 +1,6 @@
 """The limit proxy alone: bare kinematics with pure pursuit, the rollout fused in one kernel.
 
-The kernel is ``uavintercept.kernels.limit_proxy.pursuit_rollout`` (shipped with the package so that
-``uavintercept bench`` can measure it on the user's machine).
+The kernel is ``limit_proxy_kernel.pursuit_rollout`` beside this script.
 
 Usage:
     python benchmarks/limit_proxy.py [--episodes 660] [--repeats 5]
@@ -11,7 +10,7 @@ from __future__ import annotations
 
 import argparse
 
-from uavintercept.bench import measure_proxy
+from throughput import measure_proxy
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -27,10 +27,10 @@ os.environ["NUMBA_NUM_THREADS"] = "1"
 
 import numpy as np  # noqa: E402
 
-import uavintercept.fused as fused  # noqa: E402
-from uavintercept.api import simulate  # noqa: E402
+import uavintercept.game.fused as fused  # noqa: E402
+from uavintercept.config.scenario import load_scenario  # noqa: E402
+from uavintercept.game.simulate import simulate  # noqa: E402
 from uavintercept.kernels import rollout  # noqa: E402
-from uavintercept.scenario import load_scenario  # noqa: E402
 
 STAGES = ("sense", "defenders: search or cells", "defenders: roles", "defenders: merge")
 STAGES += ("attacker: VO decision", "move", "events")

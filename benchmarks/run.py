@@ -32,8 +32,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-
-from uavintercept.bench import met
+from throughput import met
 
 HERE = Path(__file__).resolve().parent
 E2E_TARGET_S = 2.0
@@ -70,7 +69,7 @@ def _cli(args: list[str], timeout: float = 300) -> float:
 
 
 def throughput(quick: bool) -> None:
-    from uavintercept.bench import format_table, run_bench
+    from throughput import format_table, run_bench
 
     print("== 1. Throughput (seed-montecarlo, B = 660) ==")
     print(format_table(run_bench(quick=quick)))
@@ -109,8 +108,8 @@ def end_to_end(quick: bool) -> None:
             wall = statistics.median(_cli(args + [f"{tmp}/{k}-{r}"]) for r in range(repeats))
             ok = wall < E2E_TARGET_S
             print(f"{label:66s} {wall:6.2f} s  (target < {E2E_TARGET_S} s: {met(ok)})")
-    t, _ = _python("import uavintercept.cli")
-    print(f"{'(of which: python start + import uavintercept.cli)':66s} {t:6.2f} s")
+    t, _ = _python("import uavintercept.cli.app")
+    print(f"{'(of which: python start + import uavintercept.cli.app)':66s} {t:6.2f} s")
 
 
 COMPILE_CODE = """

@@ -20,10 +20,10 @@ import json
 import math
 import sys
 
-from uavintercept import sweep
-from uavintercept.api import simulate
-from uavintercept.partition import chord_anchors
-from uavintercept.scenario import load_scenario
+from uavintercept.config.scenario import load_scenario
+from uavintercept.game.simulate import simulate
+from uavintercept.rules.search import sweep
+from uavintercept.rules.search.partition import chord_anchors
 
 _coverage = sweep.coverage
 

@@ -76,7 +76,7 @@ def recorded_sizes(directory: str) -> tuple[int, int, int]:
 
     import numpy as np
 
-    from uavintercept.trajectory_store import INDEX
+    from uavintercept.records.store import INDEX
 
     directory = Path(directory)
     chunks = json.loads((directory / INDEX).read_text())["chunks"]

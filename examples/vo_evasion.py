@@ -4,7 +4,7 @@ One threat; two threats whose minimal escapes turn the same way; two that turn o
 three threats within 4d of each other; three spread wider than 4d (SPEC §1.6). Each panel
 shows the threat circles (radius d), the velocity-obstacle cone of each threat (relative-
 velocity directions from the attacker tangent to its circle), the defenders' velocities, the
-attacker's current heading and the heading chosen by :func:`uavintercept.evasion.vo_heading`.
+attacker's current heading and the heading chosen by :func:`uavintercept.vo_heading`.
 
 Run:  python examples/vo_evasion.py --out vo_evasion_cases.png
 """
@@ -23,7 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 
-from uavintercept.evasion import VOCase, VOExplanation, vo_explain  # noqa: E402
+from uavintercept.rules.evasion.vo import VOCase, VOExplanation, vo_explain  # noqa: E402
 
 SPEED_KM_S = 0.3063  # both teams, SPEC §0.5
 THREAT_RADIUS_KM = 5.0

@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from uavintercept.animation import HOLD_S, MAX_FRAMES, animate, frame_steps
-from uavintercept.api import simulate
-from uavintercept.output import OutputError, write_run
-from uavintercept.scenario import load_scenario
-from uavintercept.trajectory_store import open_trajectories
+from uavintercept.config.scenario import load_scenario
+from uavintercept.game.simulate import simulate
+from uavintercept.records.output import OutputError, write_run
+from uavintercept.records.store import open_trajectories
+from uavintercept.viz.animation import HOLD_S, MAX_FRAMES, animate, frame_steps
 
 SEARCH_BLUE = np.array([0x1F, 0x77, 0xB4])
 

@@ -9,7 +9,7 @@ import pytest
 from numba import njit
 from numba.core.errors import TypingError
 
-from uavintercept.kernels.atomic import claim_back, claim_front, fetch_add
+from uavintercept.game.atomic import claim_back, claim_front, fetch_add
 
 
 @njit(nogil=True)
@@ -67,7 +67,7 @@ def _claim_range(ranges, s, front, taken):
 
 
 def test_claims_from_both_ends_take_every_index_once():
-    from uavintercept.kernels.atomic import pack_ranges
+    from uavintercept.game.atomic import pack_ranges
 
     n = 300_000
     ranges = pack_ranges(np.array([0, 5, n]))
@@ -86,7 +86,7 @@ def test_claims_from_both_ends_take_every_index_once():
 
 
 def test_claims_meet_in_the_middle():
-    from uavintercept.kernels.atomic import pack_ranges
+    from uavintercept.game.atomic import pack_ranges
 
     ranges = pack_ranges(np.array([3, 7]))
     order = [claim_front(ranges, 0), claim_back(ranges, 0), claim_back(ranges, 0)]

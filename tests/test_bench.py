@@ -1,9 +1,14 @@
-"""``uavintercept bench``'s measurements and table (figures are not asserted: only what they
+"""``benchmarks/throughput.py``'s measurements and table (figures are not asserted: only what they
 count and how they are reported)."""
 
 from __future__ import annotations
 
-from uavintercept.bench import format_table, measure_simulate, run_bench
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parents[1] / "benchmarks"))
+
+from throughput import format_table, measure_simulate, run_bench  # noqa: E402
 
 
 def test_fused_and_loop_rows_count_the_same_agent_steps():

@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from uavintercept.kernels.capture import first_contact, step_events_batch
+from uavintercept.rules.capture.segment import first_contact, step_events_batch
 
 SUB = 1000
 

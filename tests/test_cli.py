@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-from uavintercept.cli import app
+from uavintercept.cli.app import app
 
 runner = CliRunner()
 FILES = {"episodes.parquet", "summary.json", "trajectories", "snapshot.png"}
@@ -143,7 +143,7 @@ def test_console_entry_point_freezes_the_imports_and_runs():
 def test_package_names_load_on_first_use():
     code = (
         "import sys, uavintercept as u\n"
-        "light = 'uavintercept.api' not in sys.modules and 'numba' not in sys.modules\n"
+        "light = 'uavintercept.game.simulate' not in sys.modules and 'numba' not in sys.modules\n"
         "names = [getattr(u, n) for n in u.__all__]\n"
         "from uavintercept import simulate, load_scenario\n"
         "listed = set(u.__all__) <= set(dir(u))\n"

@@ -8,14 +8,14 @@ import numpy as np
 import pytest
 
 from uavintercept import simulate
-from uavintercept.initial import initial_state
-from uavintercept.kernels.voronoi import MIN_EDGE_KM, area_rate, site_cell
-from uavintercept.params import GameParams
-from uavintercept.scenario import Scenario, ScenarioError
-from uavintercept.sim import rollout
+from uavintercept.config.params import GameParams
+from uavintercept.config.scenario import Scenario, ScenarioError
+from uavintercept.game.initial import initial_state
+from uavintercept.game.loop import rollout
+from uavintercept.records.trajectory import Recorder
+from uavintercept.rules.voronoi.cell import MIN_EDGE_KM, area_rate, site_cell
 from uavintercept.strategies import build_strategy
 from uavintercept.strategies.base import RoleCode
-from uavintercept.trajectory import Recorder
 
 from reference.voronoi_oracle import random_convex_region, random_interior_points
 
@@ -196,7 +196,7 @@ def test_several_attackers_get_hunters_and_guards(fig8):
 
 def test_search_covers_each_piece(fig8):
     """With no attacker in sight, the fans sweep >= 99% of every piece in one cycle."""
-    from uavintercept.strategies.search import SearchPlan
+    from uavintercept.rules.search.plan import SearchPlan
 
     plan = SearchPlan.from_scenario(fig8)
     assert (plan.coverage >= 0.99).all()
@@ -260,8 +260,8 @@ def test_bad_search_settings_name_the_field(fig8, changes, expected):
 
 
 def test_projected_starts_and_given_areas_work(fig8):
-    from uavintercept.partition import polygon_area
-    from uavintercept.strategies.search import SearchPlan
+    from uavintercept.rules.search.partition import polygon_area
+    from uavintercept.rules.search.plan import SearchPlan
 
     starts = [[70, 60], [57.5, 53.1], [53.1, 57.5], [48.7, 61.9]]
     s = fig8.replace(**{"search.anchors": "start_projected", "defenders.start_km": starts})
@@ -289,7 +289,7 @@ def plain_nearest_guard(free, pos, qx, qy, previous, hysteresis):
 
 
 def test_pick_guard_is_the_plain_nearest_rule_with_hysteresis():
-    from uavintercept.kernels import guards
+    from uavintercept.rules.defense import guards
 
     rng = np.random.default_rng(3)
     checked = 0

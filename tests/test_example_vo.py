@@ -8,7 +8,7 @@ from pathlib import Path
 import matplotlib.image as mpimg
 import numpy as np
 
-from uavintercept.evasion import VOCase
+from uavintercept.rules.evasion.vo import VOCase
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "vo_evasion.py"
 

@@ -8,9 +8,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from uavintercept import experiment, run_experiment, simulate
-from uavintercept.output import OutputError
-from uavintercept.stats import paired_statistics, wilson_interval
+from uavintercept import run_experiment, simulate
+from uavintercept.experiments import paired as experiment
+from uavintercept.experiments.stats import paired_statistics, wilson_interval
+from uavintercept.records.output import OutputError
 
 
 @pytest.fixture

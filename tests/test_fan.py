@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from uavintercept.kernels.fan import fan_detect_batch
+from uavintercept.rules.sensing.fan import fan_detect_batch
 
 
 def oracle(obs_pos, obs_heading, rng_km, half, tgt_pos):
@@ -78,7 +78,7 @@ def test_fan_boundary_counts_and_masks():
 
 def test_the_memo_fan_test_is_the_atan2_test_bit_for_bit():
     """The dot-product shortcut never disagrees with the atan2 test, fan edges included."""
-    from uavintercept.kernels.fan import cos_half_angles, in_fan
+    from uavintercept.rules.sensing.fan import cos_half_angles, in_fan
 
     rng = np.random.default_rng(5)
     no_memo = np.full(3, np.nan)  # the plain atan2 test

@@ -13,11 +13,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from uavintercept import fused
-from uavintercept.api import simulate
-from uavintercept.scenario import load_scenario
+from uavintercept.config.scenario import load_scenario
+from uavintercept.game import fused
+from uavintercept.game.simulate import simulate
+from uavintercept.records.trajectory import STATE_KEYS
 from uavintercept.strategies import build_strategy
-from uavintercept.trajectory import STATE_KEYS
 
 CONFIGS = {
     "study": ("seed-montecarlo", {}),
@@ -112,9 +112,9 @@ def test_pairings_without_a_fused_kernel_play_the_loop(montecarlo):
 
 def test_the_fused_path_leaves_the_start_state_alone(montecarlo):
     """The kernel updates its state in place: on a copy, never on the caller's arrays."""
-    from uavintercept import sim
-    from uavintercept.initial import initial_state
-    from uavintercept.params import GameParams
+    from uavintercept.config.params import GameParams
+    from uavintercept.game import loop as sim
+    from uavintercept.game.initial import initial_state
 
     params = GameParams.from_scenario(montecarlo)
     d = build_strategy("voronoi-defense", "defenders", montecarlo)
@@ -128,9 +128,9 @@ def test_the_fused_path_leaves_the_start_state_alone(montecarlo):
 
 
 def test_steps_played_is_the_longest_episode_whatever_the_window(montecarlo):
-    from uavintercept import sim
-    from uavintercept.initial import initial_state
-    from uavintercept.params import GameParams
+    from uavintercept.config.params import GameParams
+    from uavintercept.game import loop as sim
+    from uavintercept.game.initial import initial_state
 
     params = GameParams.from_scenario(montecarlo)
     steps = []
@@ -159,7 +159,7 @@ def test_any_number_of_threads_plays_the_same_episodes(montecarlo, monkeypatch, 
 
 
 def test_each_scratch_array_has_cache_lines_of_its_own():
-    from uavintercept.kernels.rollout import CACHE_LINE, episode_scratch
+    from uavintercept.game.fused_kernel import CACHE_LINE, episode_scratch
 
     arrays = episode_scratch(4, 3, 6)
     spans = sorted((a.ctypes.data, a.ctypes.data + a.nbytes) for a in arrays)

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from uavintercept import load_scenario, simulate
-from uavintercept.initial import EpisodeRngs, episode_rng, initial_state
-from uavintercept.params import GameParams
-from uavintercept.seeding import first_uniforms, int_words
+from uavintercept.config.params import GameParams
+from uavintercept.game.initial import EpisodeRngs, episode_rng, initial_state
+from uavintercept.game.seeding import first_uniforms, int_words
 
 SEEDS = [0, 1, 2023, 2**31 - 1, 2**32, 2**32 + 5, 2**40 + 3, 2**64 - 1, 2**64, 2**130 + 17]
 EPISODES = [0, 1, 2, 659, 10**6, 2**32 - 1, 2**32, 2**32 + 7, 2**40, 2**63 - 1]

@@ -8,8 +8,8 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from uavintercept.kernels.geom import point_in_convex, wrap_angle
-from uavintercept.kernels.motion import BOUNDARY_CLAMP, BOUNDARY_FORBID, move_batch, turn_toward
+from uavintercept.rules.geom import point_in_convex, wrap_angle
+from uavintercept.rules.motion import BOUNDARY_CLAMP, BOUNDARY_FORBID, move_batch, turn_toward
 
 from reference.voronoi_oracle import random_convex_region
 
@@ -104,7 +104,7 @@ def test_wrap_angle_is_the_modulo_definition_bit_for_bit():
 
 
 def test_farther_than_is_the_hypot_comparison():
-    from uavintercept.kernels.geom import farther_than
+    from uavintercept.rules.geom import farther_than
 
     rng = np.random.default_rng(3)
     for limit in (1e-9, 0.5, 2.0, 17.3, 0.0, 1e-200):
@@ -116,7 +116,7 @@ def test_farther_than_is_the_hypot_comparison():
 
 
 def test_cos_sin_memo_returns_the_libm_values_whatever_it_holds():
-    from uavintercept.kernels.geom import cos_sin
+    from uavintercept.rules.geom import cos_sin
 
     a = 0.7
     for memo in ([np.nan] * 3, [a, math.cos(a), math.sin(a)], [np.nextafter(a, 1.0), 5.0, 5.0]):

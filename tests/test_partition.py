@@ -9,7 +9,8 @@ import pytest
 import shapely
 from shapely.geometry import Point, Polygon
 
-from uavintercept.geometry import (
+from uavintercept.rules.geom import point_in_convex
+from uavintercept.rules.geometry import (
     anchored_partition,
     chord_anchors,
     coverage,
@@ -17,8 +18,7 @@ from uavintercept.geometry import (
     search_region,
     sweep_path,
 )
-from uavintercept.kernels.geom import point_in_convex
-from uavintercept.partition import check_convex_polygon
+from uavintercept.rules.search.partition import check_convex_polygon
 
 from reference.voronoi_oracle import random_convex_region
 

@@ -18,16 +18,19 @@ import numpy as np
 import pytest
 from numba import njit
 
-from uavintercept import sensing, sim
-from uavintercept.events import TIME_TOL_S, EventLog, initial_clearance
-from uavintercept.initial import initial_state
-from uavintercept.kernels import engagement as ke
-from uavintercept.kernels import resolve
-from uavintercept.kernels import velocity_obstacle as vo
-from uavintercept.kernels import vo_batch as vb
-from uavintercept.kernels.capture import step_events_batch
-from uavintercept.kernels.sort import SORT_STACK, argsort_into
-from uavintercept.kernels.vo_fallback import (
+from uavintercept.config.params import GameParams
+from uavintercept.config.scenario import load_scenario
+from uavintercept.game import loop as sim
+from uavintercept.game.initial import initial_state
+from uavintercept.game.state import GameState, Outcome, TeamState
+from uavintercept.rules.capture import resolve
+from uavintercept.rules.capture.events import TIME_TOL_S, EventLog, initial_clearance
+from uavintercept.rules.capture.segment import step_events_batch
+from uavintercept.rules.defense import engagement as ke
+from uavintercept.rules.defense.sort import SORT_STACK, argsort_into
+from uavintercept.rules.evasion import batch as vb
+from uavintercept.rules.evasion import decide as vo
+from uavintercept.rules.evasion.fallback import (
     FALLBACK_SAMPLES,
     FALLBACK_TIE_TOL_RAD,
     REPLAY_BAND_RAD,
@@ -35,10 +38,8 @@ from uavintercept.kernels.vo_fallback import (
     fallback_delta,
     work_array,
 )
-from uavintercept.kernels.vo_geometry import TABLE_COLS, clearance_row, defender_table
-from uavintercept.params import GameParams
-from uavintercept.scenario import load_scenario
-from uavintercept.state import GameState, Outcome, TeamState
+from uavintercept.rules.evasion.geometry import TABLE_COLS, clearance_row, defender_table
+from uavintercept.rules.sensing import views as sensing
 from uavintercept.strategies import build_strategy
 
 

@@ -10,8 +10,8 @@ from hypothesis import strategies as st
 from shapely.geometry import LineString, Point, Polygon
 from shapely.ops import nearest_points
 
-from uavintercept.kernels.geom import point_in_convex
-from uavintercept.kernels.polygon import (
+from uavintercept.rules.geom import point_in_convex
+from uavintercept.rules.voronoi.polygon import (
     area_centroid,
     clip_halfplane,
     clip_segment_to_disk,

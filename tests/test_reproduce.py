@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-from uavintercept.cli import app
+from uavintercept.cli.app import app
 
 
 @pytest.fixture(scope="module")
@@ -79,8 +79,8 @@ def test_unknown_variant_is_one_clear_line(tmp_path):
 def test_calibrated_preset_is_the_reported_closest_variant():
     from pathlib import Path
 
-    from uavintercept.reproduce import VARIANTS
-    from uavintercept.scenario import load_scenario
+    from uavintercept.config.scenario import load_scenario
+    from uavintercept.experiments.reproduce import VARIANTS
 
     facts = json.loads((Path(__file__).parents[1] / "docs" / "reproduction.json").read_text())
     variant = {v.name: v for v in VARIANTS}[facts["closest"]]

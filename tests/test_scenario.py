@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from uavintercept.scenario import Scenario, ScenarioError, load_scenario, preset_names
+from uavintercept.config.scenario import Scenario, ScenarioError, load_scenario, preset_names
 
 ISSUE_TOML = """
 name = "seed-fig8"

@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 
 from uavintercept import Outcome, simulate
-from uavintercept.scenario import Scenario
+from uavintercept.config.scenario import Scenario
 
 
 def test_fig8_baseline_runs_to_an_end(fig8):

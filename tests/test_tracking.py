@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 
-from uavintercept.kernels import tracking as tk
-from uavintercept.sensing import AttackerKnowledge, TrackState
+from uavintercept.rules.sensing import tracks as tk
+from uavintercept.rules.sensing.views import AttackerKnowledge, TrackState
 
 
 def defender_step(tracks, seen, att_pos, t, mode, coast=30.0):

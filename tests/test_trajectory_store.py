@@ -12,12 +12,12 @@ import pytest
 from matplotlib.image import imread
 from typer.testing import CliRunner
 
-from uavintercept.animation import animate
-from uavintercept.api import simulate
-from uavintercept.cli import app
-from uavintercept.output import OutputError, write_run
-from uavintercept.trajectory import Trajectories, describe_episodes
-from uavintercept.trajectory_store import ChunkWriter, TrajectoryStore, open_trajectories
+from uavintercept.cli.app import app
+from uavintercept.game.simulate import simulate
+from uavintercept.records.output import OutputError, write_run
+from uavintercept.records.store import ChunkWriter, TrajectoryStore, open_trajectories
+from uavintercept.records.trajectory import Trajectories, describe_episodes
+from uavintercept.viz.animation import animate
 
 FAST = dict(defenders="pure-pursuit", attacker="direct", seed=11)
 RECORD = [0, 1, 3, 5, 6]  # chunks of 3: [0, 1 | 3, 5 | 6], every chunk recorded
@@ -26,7 +26,7 @@ RECORD = [0, 1, 3, 5, 6]  # chunks of 3: [0, 1 | 3, 5 | 6], every chunk recorded
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     """The same 7 episodes (3 chunks of 3), recorded in memory and streamed."""
-    from uavintercept.scenario import load_scenario
+    from uavintercept.config.scenario import load_scenario
 
     sc = load_scenario("seed-montecarlo")
     where = tmp_path_factory.mktemp("stream") / "traj"
@@ -205,7 +205,7 @@ def test_cli_streams_into_the_output_directory(tmp_path, monkeypatch):
 def test_recorder_blocks_give_the_stacked_steps():
     from types import SimpleNamespace as Ns
 
-    from uavintercept.trajectory import BLOCK_STEPS, Recorder
+    from uavintercept.records.trajectory import BLOCK_STEPS, Recorder
 
     rng = np.random.default_rng(0)
     B, N, M, T = 300, 3, 2, 2 * BLOCK_STEPS + 5  # blocks large enough to be memory maps

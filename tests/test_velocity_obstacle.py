@@ -9,11 +9,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from uavintercept.evasion import VOCase, vo_explain, vo_heading
-from uavintercept.kernels import velocity_obstacle as vo
-from uavintercept.kernels import vo_batch as vb
-from uavintercept.kernels.vo_tangents import fill_candidates
-from uavintercept.options import MultiThreat, ThreatTest
+from uavintercept.config.options import MultiThreat, ThreatTest
+from uavintercept.rules.evasion import batch as vb
+from uavintercept.rules.evasion import decide as vo
+from uavintercept.rules.evasion.tangents import fill_candidates
+from uavintercept.rules.evasion.vo import VOCase, vo_explain, vo_heading
 
 from reference.vo_sampler import (
     angular_distance,
@@ -678,7 +678,7 @@ def test_vo_heading_accepts_per_defender_speeds_and_no_defenders():
 
 def test_clearance_below_is_the_clearance_comparison_bit_for_bit():
     """The sin-form shortcut never disagrees with alpha - gamma < limit, tangents included."""
-    from uavintercept.kernels import vo_geometry as vg
+    from uavintercept.rules.evasion import geometry as vg
 
     rng = np.random.default_rng(11)
     checked = 0
@@ -718,8 +718,8 @@ def test_clearance_below_is_the_clearance_comparison_bit_for_bit():
 
 def _tangent_heading(table, i, slot):
     """Candidate heading ``slot`` of row ``i`` (a tangent ray's root, or theta_i), and if any."""
-    from uavintercept.kernels import vo_geometry as vg
-    from uavintercept.kernels.vo_tangents import candidate_heading
+    from uavintercept.rules.evasion import geometry as vg
+    from uavintercept.rules.evasion.tangents import candidate_heading
 
     return candidate_heading(
         slot,

@@ -10,11 +10,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
-from uavintercept.geometry import voronoi_cell
-from uavintercept.kernels.cells import attacker_cells_batch
-from uavintercept.kernels.geom import point_in_convex, project_to_convex
-from uavintercept.kernels.polygon import area_centroid, closest_point_convex
-from uavintercept.kernels.voronoi import MIN_EDGE_KM, area_gradients, area_rate, site_cell
+from uavintercept.rules.geom import point_in_convex, project_to_convex
+from uavintercept.rules.geometry import voronoi_cell
+from uavintercept.rules.voronoi.cell import MIN_EDGE_KM, area_gradients, area_rate, site_cell
+from uavintercept.rules.voronoi.cells import attacker_cells_batch
+from uavintercept.rules.voronoi.polygon import area_centroid, closest_point_convex
 
 from reference.voronoi_oracle import (
     random_convex_region,

@@ -15,31 +15,31 @@ from typing import TYPE_CHECKING
 __version__ = "0.1.0"
 
 _HOME = {
-    "Outcome": "uavintercept.state",
-    "Results": "uavintercept.results",
-    "Scenario": "uavintercept.scenario",
-    "ScenarioError": "uavintercept.scenario",
-    "VOCase": "uavintercept.evasion",
-    "anchored_partition": "uavintercept.geometry",
-    "load_scenario": "uavintercept.scenario",
-    "preset_names": "uavintercept.scenario",
-    "run_experiment": "uavintercept.experiment",
-    "simulate": "uavintercept.api",
-    "sweep_path": "uavintercept.geometry",
-    "voronoi_cell": "uavintercept.geometry",
-    "vo_explain": "uavintercept.evasion",
-    "vo_heading": "uavintercept.evasion",
+    "Outcome": "uavintercept.game.state",
+    "Results": "uavintercept.records.results",
+    "Scenario": "uavintercept.config.scenario",
+    "ScenarioError": "uavintercept.config.scenario",
+    "VOCase": "uavintercept.rules.evasion.vo",
+    "anchored_partition": "uavintercept.rules.geometry",
+    "load_scenario": "uavintercept.config.scenario",
+    "preset_names": "uavintercept.config.scenario",
+    "run_experiment": "uavintercept.experiments.paired",
+    "simulate": "uavintercept.game.simulate",
+    "sweep_path": "uavintercept.rules.geometry",
+    "voronoi_cell": "uavintercept.rules.geometry",
+    "vo_explain": "uavintercept.rules.evasion.vo",
+    "vo_heading": "uavintercept.rules.evasion.vo",
 }
 __all__ = list(_HOME)
 
 if TYPE_CHECKING:  # (for type checkers: the names of __all__, as they resolve)
-    from uavintercept.api import simulate  # noqa: F401
-    from uavintercept.evasion import VOCase, vo_explain, vo_heading  # noqa: F401
-    from uavintercept.experiment import run_experiment  # noqa: F401
-    from uavintercept.geometry import anchored_partition, sweep_path, voronoi_cell  # noqa: F401
-    from uavintercept.results import Results  # noqa: F401
-    from uavintercept.scenario import Scenario, ScenarioError, load_scenario, preset_names  # noqa: F401
-    from uavintercept.state import Outcome  # noqa: F401
+    from uavintercept.config.scenario import Scenario, ScenarioError, load_scenario, preset_names  # noqa: F401
+    from uavintercept.experiments.paired import run_experiment  # noqa: F401
+    from uavintercept.game.simulate import simulate  # noqa: F401
+    from uavintercept.game.state import Outcome  # noqa: F401
+    from uavintercept.records.results import Results  # noqa: F401
+    from uavintercept.rules.evasion.vo import VOCase, vo_explain, vo_heading  # noqa: F401
+    from uavintercept.rules.geometry import anchored_partition, sweep_path, voronoi_cell  # noqa: F401
 
 
 def __getattr__(name: str):

@@ -4,7 +4,7 @@ import gc
 
 
 def main() -> None:
-    """Run the command line (``uavintercept.cli``)."""
+    """Run the command line (``uavintercept.cli.app``)."""
     # The command imports NumPy, Numba and pandas: about a million objects that live as long
     # as the process. The garbage collector would scan them again and again while they are
     # imported and while the command runs, about a tenth of a short command's time. So it
@@ -12,7 +12,7 @@ def main() -> None:
     # collection (gc.freeze); what the command itself allocates is collected as usual.
     gc.disable()
     try:
-        from uavintercept.cli import app
+        from uavintercept.cli.app import app
     finally:
         gc.freeze()
         gc.enable()

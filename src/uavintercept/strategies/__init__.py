@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from uavintercept.scenario import Scenario, ScenarioError
+from uavintercept.config.scenario import Scenario, ScenarioError
 from uavintercept.strategies.baselines import DirectAttacker, PurePursuitDefenders
 from uavintercept.strategies.cell_centroid import CellCentroidAttacker
 from uavintercept.strategies.vo_evasion import VOEvasionAttacker

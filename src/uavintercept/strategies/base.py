@@ -14,9 +14,9 @@ from typing import ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
-from uavintercept.params import GameParams
-from uavintercept.sensing import AttackerView, DefenderView
-from uavintercept.state import GameState
+from uavintercept.config.params import GameParams
+from uavintercept.game.state import GameState
+from uavintercept.rules.sensing.views import AttackerView, DefenderView
 
 Memory = dict[str, np.ndarray]
 

@@ -7,11 +7,11 @@ from typing import ClassVar
 
 import numpy as np
 
-from uavintercept.kernels.geom import bearing_to_batch
-from uavintercept.params import GameParams
-from uavintercept.scenario import Scenario
-from uavintercept.sensing import AttackerView, DefenderView
-from uavintercept.state import GameState
+from uavintercept.config.params import GameParams
+from uavintercept.config.scenario import Scenario
+from uavintercept.game.state import GameState
+from uavintercept.rules.geom import bearing_to_batch
+from uavintercept.rules.sensing.views import AttackerView, DefenderView
 from uavintercept.strategies.base import Memory, RoleCode, StrategyBase, bearing, nearest_tracked
 
 

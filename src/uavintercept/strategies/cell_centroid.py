@@ -14,11 +14,11 @@ from typing import ClassVar
 import numpy as np
 from numba import njit, prange
 
-from uavintercept.kernels.cells import attacker_cells_batch
-from uavintercept.kernels.polygon import area_centroid
-from uavintercept.params import GameParams
-from uavintercept.scenario import Scenario
-from uavintercept.sensing import AttackerView
+from uavintercept.config.params import GameParams
+from uavintercept.config.scenario import Scenario
+from uavintercept.rules.sensing.views import AttackerView
+from uavintercept.rules.voronoi.cells import attacker_cells_batch
+from uavintercept.rules.voronoi.polygon import area_centroid
 from uavintercept.strategies.base import Memory, StrategyBase, bearing
 
 

@@ -14,15 +14,15 @@ from typing import ClassVar, NamedTuple
 
 import numpy as np
 
-from uavintercept.evasion import MULTI_THREAT_CODE, THREAT_TEST_CODE
-from uavintercept.kernels import velocity_obstacle as vo
-from uavintercept.kernels import vo_batch as vb
-from uavintercept.kernels.geom import bearing_to_batch
-from uavintercept.options import EvasionOptions
-from uavintercept.params import GameParams
-from uavintercept.scenario import Scenario
-from uavintercept.sensing import AttackerView
-from uavintercept.state import GameState
+from uavintercept.config.options import EvasionOptions
+from uavintercept.config.params import GameParams
+from uavintercept.config.scenario import Scenario
+from uavintercept.game.state import GameState
+from uavintercept.rules.evasion import batch as vb
+from uavintercept.rules.evasion import decide as vo
+from uavintercept.rules.evasion.vo import MULTI_THREAT_CODE, THREAT_TEST_CODE
+from uavintercept.rules.geom import bearing_to_batch
+from uavintercept.rules.sensing.views import AttackerView
 from uavintercept.strategies.base import Memory, StrategyBase
 
 

@@ -16,18 +16,18 @@ from typing import ClassVar, NamedTuple
 
 import numpy as np
 
-from uavintercept.kernels import defense as kd
-from uavintercept.kernels import engagement as ke
-from uavintercept.kernels import guards as kg
-from uavintercept.kernels.cells import attacker_cells_batch
-from uavintercept.kernels.search import search_batch
-from uavintercept.options import DefenseOptions, GuardMode, GuardRule, Role, Roles
-from uavintercept.params import GameParams
-from uavintercept.scenario import Scenario
-from uavintercept.sensing import DefenderView
-from uavintercept.state import GameState
+from uavintercept.config.options import DefenseOptions, GuardMode, GuardRule, Role, Roles
+from uavintercept.config.params import GameParams
+from uavintercept.config.scenario import Scenario
+from uavintercept.game.state import GameState
+from uavintercept.rules.defense import engagement as ke
+from uavintercept.rules.defense import guards as kg
+from uavintercept.rules.defense import roles as kd
+from uavintercept.rules.search.follow import search_batch
+from uavintercept.rules.search.plan import SearchPlan, pass_radius_km
+from uavintercept.rules.sensing.views import DefenderView
+from uavintercept.rules.voronoi.cells import attacker_cells_batch
 from uavintercept.strategies.base import Memory, StrategyBase
-from uavintercept.strategies.search import SearchPlan, pass_radius_km
 
 _ROLE = {
     Role.AR: kd.AR,
@@ -95,7 +95,7 @@ class VoronoiDefense(StrategyBase):
 
     def describe(self) -> dict:
         """The search plan: piece areas (km^2), swaths (km), waypoints and grid coverage."""
-        from uavintercept.partition import polygon_area
+        from uavintercept.rules.search.partition import polygon_area
 
         return {
             "search_region_km2": polygon_area(self.plan.region),

@@ -1,0 +1,276 @@
+"""Frozen, validated scenario configuration (SPEC §0.5), loaded from and written to TOML.
+
+Every value at this boundary carries its unit in its name (km, s, degrees). Unknown keys
+are rejected. Semantic checks (a convex CCW region, the protected area inside it, agents
+starting inside, per-agent lists of the right length) run when the model is built, so a
+``Scenario`` that exists is one the simulator can run.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from importlib import resources
+from pathlib import Path
+from typing import Annotated, Literal
+
+import numpy as np
+import tomli_w
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from uavintercept.config.options import (
+    DefenseOptions,
+    EvasionOptions,
+    ExperimentOptions,
+    MotionOptions,
+    SearchOptions,
+    TrackingOptions,
+)
+
+PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+Point = tuple[Finite, Finite]
+
+
+class ScenarioError(ValueError):
+    """A scenario that cannot be loaded or run; the message names the field and the value."""
+
+
+def checked_seed(seed: int) -> int:
+    """A run's seed given apart from the scenario, held to the scenario fields' rule (>= 0)."""
+    if seed < 0:
+        raise ScenarioError(f"seed = {seed}: must be a non-negative integer")
+    return seed
+
+
+class Frozen(BaseModel):
+    """Base for every configuration model: immutable, unknown keys rejected."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+class Region(Frozen):
+    """The convex polygon D (SPEC §0), vertices in km, counter-clockwise."""
+
+    vertices_km: list[Point] = [(0.0, 0.0), (200.0, 0.0), (200.0, 200.0), (0.0, 200.0)]
+
+    @field_validator("vertices_km")
+    @classmethod
+    def _convex_ccw(cls, v: list[Point]) -> list[Point]:
+        from uavintercept.rules.search.partition import check_convex_polygon
+
+        check_convex_polygon(v, "the region")
+        return v
+
+    def as_array(self) -> np.ndarray:
+        """Vertices as a (K, 2) float64 array, km."""
+        return np.asarray(self.vertices_km, dtype=np.float64)
+
+
+class ProtectedArea(Frozen):
+    """The circular protected area E (SPEC §0)."""
+
+    center_km: Point = (40.0, 40.0)
+    radius_km: PositiveFloat = 25.0
+    ends_episode: bool = True  # false: a breach is logged but play goes on (capture studies)
+
+
+class Sensor(Frozen):
+    """A fan sensor: range and half-angle about the heading (SPEC §5)."""
+
+    range_km: PositiveFloat = 20.0
+    half_angle_deg: Annotated[float, Field(gt=0, le=180)] = 60.0
+
+
+PerAgent = float | list[float]
+TurnRate = PositiveFloat | Literal["inf"] | list[PositiveFloat]
+
+
+class Team(Frozen):
+    """One side's agents: count, kinematics, sensor, start and strategy (SPEC §0.5, §10.2)."""
+
+    count: Annotated[int, Field(ge=1, le=100_000)]
+    speed_km_s: PerAgent = 0.3063
+    max_turn_rate_deg_s: float | str | list[float] = 5.0
+    sensor: Sensor = Sensor()
+    start_km: list[Point] | None = None
+    start_heading_deg: list[Finite] | None = None
+    strategy: str
+
+    @field_validator("speed_km_s")
+    @classmethod
+    def _positive_speed(cls, v: PerAgent) -> PerAgent:
+        for s in v if isinstance(v, list) else [v]:
+            if not (math.isfinite(s) and s > 0):
+                raise ValueError(f"must be a positive finite speed in km/s, got {s}")
+        return v
+
+    @field_validator("max_turn_rate_deg_s")
+    @classmethod
+    def _turn_rate(cls, v: float | str | list[float]) -> float | str | list[float]:
+        if isinstance(v, str):
+            if v != "inf":
+                raise ValueError(f'must be a positive number of deg/s or "inf", got "{v}"')
+            return v
+        for r in v if isinstance(v, list) else [v]:
+            if not r > 0:
+                raise ValueError(f'must be a positive number of deg/s or "inf", got {r}')
+        return v
+
+    @model_validator(mode="after")
+    def _per_agent_lengths(self) -> Team:
+        for name in ("speed_km_s", "max_turn_rate_deg_s", "start_km", "start_heading_deg"):
+            value = getattr(self, name)
+            if isinstance(value, list) and len(value) != self.count:
+                raise ValueError(
+                    f"{name} lists {len(value)} values but count = {self.count}; "
+                    f"give one value per agent or a single value"
+                )
+        return self
+
+    def per_agent(self, name: str) -> np.ndarray:
+        """A per-team-or-per-agent field as an (count,) float64 array (turn rates in rad/s)."""
+        value = getattr(self, name)
+        if name == "max_turn_rate_deg_s":
+            value = math.inf if value == "inf" else value
+            return np.radians(np.broadcast_to(np.asarray(value, dtype=float), (self.count,)))
+        return np.broadcast_to(np.asarray(value, dtype=float), (self.count,)).copy()
+
+
+class Defenders(Team):
+    """The defending team."""
+
+    count: Annotated[int, Field(ge=1, le=100_000)] = 4
+    strategy: str = "pure-pursuit"
+
+
+class Attackers(Team):
+    """The attacking team; starts fixed (``start_km``) or sampled on a bearing arc (SPEC §6(c))."""
+
+    count: Annotated[int, Field(ge=1, le=100_000)] = 1
+    strategy: str = "direct"
+    approach_bearing_deg: tuple[float, float] = (15.0, 75.0)
+    start_radius_km: PositiveFloat = 145.60
+    share_knowledge: bool = True  # attackers pool what they know (SPEC 10.1)
+
+    @field_validator("approach_bearing_deg")
+    @classmethod
+    def _bearing_order(cls, v: tuple[float, float]) -> tuple[float, float]:
+        if not v[0] <= v[1]:
+            raise ValueError(f"must be [low, high] with low <= high, got {list(v)}")
+        return v
+
+
+class Scenario(Frozen):
+    """A whole engagement: geometry, teams, radii, time step and the strategy options."""
+
+    name: str = "custom"
+    seed: Annotated[int, Field(ge=0)] = 0
+    dt_s: PositiveFloat = 1.0
+    t_max_s: PositiveFloat = 3000.0
+    threat_radius_km: PositiveFloat = 5.0
+    capture_radius_km: PositiveFloat = 1.0
+    region: Region = Region()
+    protected_area: ProtectedArea = ProtectedArea()
+    defenders: Defenders = Defenders()
+    attackers: Attackers = Attackers()
+    evasion: EvasionOptions = EvasionOptions()
+    defense: DefenseOptions = DefenseOptions()
+    search: SearchOptions = SearchOptions()
+    tracking: TrackingOptions = TrackingOptions()
+    motion: MotionOptions = MotionOptions()
+    experiment: ExperimentOptions = ExperimentOptions()
+
+    @model_validator(mode="after")
+    def _geometry(self) -> Scenario:
+        from uavintercept.config.validation import check_geometry
+
+        check_geometry(self)
+        return self
+
+    @property
+    def steps(self) -> int:
+        """Number of time steps until ``t_max_s``."""
+        return int(math.ceil(self.t_max_s / self.dt_s - 1e-9))
+
+    def to_toml(self) -> str:
+        """The scenario as TOML text; ``Scenario.from_toml(s.to_toml()) == s``."""
+        data = self.model_dump(mode="json", exclude_none=True)
+        return tomli_w.dumps(data)
+
+    @classmethod
+    def from_toml(cls, text: str, source: str = "<string>") -> Scenario:
+        """Parse and validate TOML text, raising ``ScenarioError`` with one readable line."""
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as err:
+            raise ScenarioError(f"{source}: not valid TOML: {err}") from None
+        return cls.from_dict(data, source)
+
+    @classmethod
+    def from_dict(cls, data: dict, source: str = "<dict>") -> Scenario:
+        """Validate a plain dict, raising ``ScenarioError`` naming the first bad field."""
+        try:
+            return cls.model_validate(data)
+        except ValidationError as err:
+            raise ScenarioError(f"{source}: {describe_error(err)}") from None
+
+    def replace(self, **changes: object) -> Scenario:
+        """A validated copy with dotted-path changes.
+
+        Example: ``s.replace(dt_s=0.1, **{"attackers.strategy": "vo-evasion"})``.
+        """
+        data = self.model_dump(mode="python")
+        for path, value in changes.items():
+            node = data
+            *parents, leaf = path.split(".")
+            for key in parents:
+                node = node[key]
+            node[leaf] = value
+        return Scenario.from_dict(data, source=self.name)
+
+
+def describe_error(err: ValidationError) -> str:
+    """One line naming the field, the value and what is allowed, from pydantic's first error."""
+    first = err.errors()[0]
+    loc = ".".join(str(p) for p in first["loc"] if not str(p).startswith("function-after"))
+    msg = first["msg"].removeprefix("Value error, ")
+    if first["type"] == "extra_forbidden":
+        return f"unknown key '{loc}' (check the spelling; see `uavintercept scenario schema`)"
+    value = first.get("input")
+    shown = "" if isinstance(value, dict) else f" (got {value!r})"
+    if first["type"] == "value_error":
+        shown = ""
+    return f"{loc}: {msg}{shown}" if loc else f"{msg}{shown}"
+
+
+PRESETS_PACKAGE = "uavintercept.config.presets"
+
+
+def preset_names() -> list[str]:
+    """Names of the built-in scenarios shipped with the package."""
+    files = resources.files(PRESETS_PACKAGE).iterdir()
+    return sorted(f.name.removesuffix(".toml") for f in files if f.name.endswith(".toml"))
+
+
+def load_scenario(name_or_path: str | Path) -> Scenario:
+    """Load a built-in preset by name (e.g. ``"seed-fig8"``) or a TOML file by path.
+
+    Raises:
+        ScenarioError: unknown preset, missing file, malformed TOML or an invalid field.
+    """
+    path = Path(name_or_path)
+    if path.suffix == ".toml" or path.exists():
+        if not path.is_file():
+            raise ScenarioError(f"scenario file '{path}' does not exist")
+        try:
+            text = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError as err:
+            raise ScenarioError(f"{path}: not a UTF-8 text file ({err.reason})") from None
+        return Scenario.from_toml(text, source=str(path))
+    name = str(name_or_path)
+    if name not in preset_names():
+        choices = ", ".join(preset_names())
+        raise ScenarioError(f"unknown scenario '{name}': not a file, and the presets are {choices}")
+    text = resources.files(PRESETS_PACKAGE).joinpath(f"{name}.toml").read_text()
+    return Scenario.from_toml(text, source=f"preset {name}")

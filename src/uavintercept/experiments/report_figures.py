@@ -1,0 +1,96 @@
+"""Figures of the reproduction report: the Fig. 8 panels and the Delta T distribution."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from uavintercept.config.scenario import Scenario
+from uavintercept.records.trajectory import Trajectories
+from uavintercept.viz.overlays import (
+    draw_attacker_cell,
+    draw_division,
+    draw_evasion,
+    evasion_moments,
+    first_tracked_step,
+)
+from uavintercept.viz.snapshot import draw_frame, legend, plt, roles_used
+
+PANEL_TITLES = (
+    "(a) start",
+    "(b) first detection and first evasion",
+    "(c) second evasion",
+    "(d) end",
+)
+
+
+def fig8_moments(traj: Trajectories, episode: int = 0) -> list[tuple[str, int]]:
+    """The study's four moments: start; first detection (or first evasion); second evasion;
+    the end. A moment that did not happen is left out."""
+    last = traj.steps(episode) - 1
+    moments = [(PANEL_TITLES[0], 0)]
+    det = first_tracked_step(traj, episode)
+    evasions = evasion_moments(traj, episode, count=3, gap_s=20.0)
+    first = min(
+        [k for k in (det, evasions[0] if evasions else None) if k is not None], default=None
+    )
+    if first is not None:
+        moments.append((PANEL_TITLES[1], first))
+    later = [k for k in evasions if first is None or k > first]
+    if later:
+        moments.append((PANEL_TITLES[2], later[0]))
+    moments.append((PANEL_TITLES[3], last))
+    return moments
+
+
+def fig8_panels(traj: Trajectories, scenario: Scenario, path: Path, episode: int = 0) -> Path:
+    """The four-panel snapshot figure (fans, trajectories coloured by strategy, division lines,
+    protected area; threat cones where the attacker evades)."""
+    moments = fig8_moments(traj, episode)
+    fig, axes = plt.subplots(2, 2, figsize=(12, 12), dpi=100)
+    e = traj.column(episode)
+    evading = traj.data.get("attackers.threats")
+    used = roles_used(traj, episode)
+    for ax, (title, k) in zip(axes.ravel(), moments, strict=False):
+        draw_division(ax, scenario)
+        draw_frame(ax, traj, scenario, episode, step=k)
+        if traj["tracked"][k, e, 0]:
+            draw_attacker_cell(ax, traj, scenario, e, k)
+        if evading is not None and evading[k, e, 0].any():
+            draw_evasion(ax, traj, scenario, e, k)
+        ax.set_title(f"{title}: t = {traj['time_s'][k, e]:.1f} s", fontsize=10)
+    for ax in axes.ravel()[len(moments) :]:
+        ax.axis("off")
+    legend(axes[0, 0], used)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+def delta_t_plot(delta_s: np.ndarray, path: Path, study_max_s: float, study_p: float) -> Path:
+    """Empirical CDF and histogram of Delta T = T(evasion) - T(no evasion), s."""
+    fig, (cdf, hist) = plt.subplots(1, 2, figsize=(11, 4.2), dpi=100)
+    d = np.sort(np.asarray(delta_s, float))
+    if len(d):
+        cdf.step(d, np.arange(1, len(d) + 1) / len(d), where="post", color="#1f77b4", label="ours")
+        hist.hist(d, bins=min(40, max(5, len(d) // 5)), color="#1f77b4", alpha=0.8)
+    for ax in (cdf, hist):
+        ax.axvline(0.0, color="#555555", lw=0.8)
+        ax.axvline(
+            study_max_s, color="#d62728", ls="--", lw=1.0, label=f"study: max {study_max_s} s"
+        )
+        ax.set_xlabel("ΔT = T(evasion) − T(no evasion) (s)")
+    cdf.axhline(
+        1 - study_p, color="#ff7f0e", ls=":", lw=1.0, label=f"study: P(ΔT > 0) = {study_p:.1%}"
+    )
+    cdf.set_ylabel("fraction of pairs captured in both")
+    hist.set_ylabel("pairs")
+    cdf.legend(fontsize=8)
+    cdf.set_title("empirical CDF", fontsize=10)
+    hist.set_title("histogram", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path

@@ -1,0 +1,216 @@
+"""Reproduce the reference study's Section 4: the Fig. 8 run, protocol P1, and a calibration.
+
+``reproduce()`` runs everything and writes ``reproduction.md`` with its figures; every number
+in the report is computed here from the run's tables (the ``facts`` dict, also saved as
+``reproduction.json``), never typed. The study's own figures are in ``STUDY``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from uavintercept import __version__
+from uavintercept.config.scenario import Scenario, ScenarioError, load_scenario
+from uavintercept.experiments.paired import run_experiment
+from uavintercept.experiments.stats import STUDY
+from uavintercept.game.simulate import simulate
+from uavintercept.records.results import to_json
+
+
+@dataclass(frozen=True)
+class Variant:
+    """A calibration variant: a name, what it changes, and the scenario changes."""
+
+    name: str
+    description: str
+    changes: dict = field(default_factory=dict)
+
+
+AGILE = {"defenders.max_turn_rate_deg_s": 25.0, "attackers.max_turn_rate_deg_s": 25.0}
+VARIANTS = (  # SPEC 6(c)-5 and the issue's grid
+    Variant("base", "seed-montecarlo as shipped: 5 deg/s, dt 1 s, r_c 1 km, study roles"),
+    Variant("dt-0.1", "time step 0.1 s at the same 5 deg/s (0.5 deg per step)", {"dt_s": 0.1}),
+    Variant("agile-25", "turn rate 25 deg/s for both teams (5 deg per 0.2 s)", AGILE),
+    Variant("rc-3", "capture radius 3 km", {"capture_radius_km": 3.0}),
+    Variant(
+        "simple-guard",
+        "guard = defender nearest O at detection, always DR",
+        {"defense.guard_rule": "nearest_center_at_detection", "defense.guard_mode": "dr_only"},
+    ),
+    Variant(
+        "switching-guard",
+        "guard switches AR / DR / overlap by clearance (Pan-style)",
+        {"defense.guard_mode": "switching"},
+    ),
+    Variant(
+        "hunter-pp",
+        "hunter flies straight at the attacker (pure pursuit)",
+        {"defense.roles.hunter": "PURE_PURSUIT"},
+    ),
+    Variant(
+        "hunter-pp-agile",
+        "pure-pursuit hunter at 25 deg/s",
+        {"defense.roles.hunter": "PURE_PURSUIT", **AGILE},
+    ),
+    Variant(
+        "cross-tracks",
+        "search tracks across the threat axis",
+        {"search.track_direction": "cross_threat_axis"},
+    ),
+    Variant(
+        "visible-only",
+        "the attacker counts only defenders it sees now",
+        {"tracking.attacker_memory": "visible_only"},
+    ),
+    Variant(
+        "track-loss",
+        "defenders keep the track only while a fan holds it (+30 s)",
+        {"tracking.defenders": "track_loss"},
+    ),
+)
+
+
+def variant_by_name(names: list[str] | None) -> list[Variant]:
+    """The named variants (all when None); unknown names raise ScenarioError."""
+    if names is None:
+        return list(VARIANTS)
+    known = {v.name: v for v in VARIANTS}
+    bad = [n for n in names if n not in known]
+    if bad:
+        raise ScenarioError(f"--variants: unknown {bad}; choose from {', '.join(known)}")
+    return [known[n] for n in names]
+
+
+def fig8_facts(scenario: Scenario) -> tuple[dict, object]:
+    """Engagement figures of the Fig. 8 case (one episode, trajectory recorded)."""
+    res = simulate(scenario, record=1)
+    row = res.episodes.iloc[0]
+    total = float(row["end_time_s"])
+    engagement = float(row["engagement_time_s"])
+    return {
+        "outcome": str(row["outcome"]),
+        "end_time_s": total,
+        "first_detection_by_defenders_s": float(row["first_detection_by_defenders_s"]),
+        "first_detection_by_attacker_s": float(row["first_detection_by_attacker_s"]),
+        "engagement_time_s": engagement,
+        "engagement_share": engagement / total if total > 0 else math.nan,
+        "in_fan_time_s": float(row["in_fan_time_s"]),
+        "in_fan_share": float(row["in_fan_time_s"]) / total if total > 0 else math.nan,
+        "capturing_defender": int(row["capturing_defender"]),
+        "first_evasion_s": float(row.get("first_evasion_s", math.nan)),
+    }, res
+
+
+def monte_carlo_facts(scenario: Scenario, out: Path, episodes: int, force: bool = False) -> dict:
+    """Protocol P1 statistics (paired evasion on/off) and the per-arm breach rates."""
+    res = run_experiment(scenario, out=out, episodes=episodes, force=force)
+    st = dict(res.statistics)
+    ep = res.episodes
+    for arm in ("evasion", "no_evasion"):
+        rows = ep[ep.arm == arm]
+        st[f"median_engagement_s_{arm}"] = float(rows["engagement_time_s"].median())
+        st[f"median_end_time_s_{arm}"] = float(rows["end_time_s"].median())
+    return st
+
+
+def distance_to_study(fig8: dict, mc: dict) -> float:
+    """Sum of relative gaps to the study's three figures (engagement share, P, max Delta T)."""
+    p = mc.get("p_positive", math.nan)
+    mx = mc.get("max", math.nan)
+    gaps = [
+        abs(fig8["engagement_share"] - STUDY["engagement_share"]) / STUDY["engagement_share"],
+        abs(p - STUDY["p_positive"]) / STUDY["p_positive"],
+        abs(mx - STUDY["max_gain_s"]) / STUDY["max_gain_s"],
+    ]
+    return float(sum(g if np.isfinite(g) else 10.0 for g in gaps))
+
+
+def reproduce(
+    *,
+    episodes: int = 330,
+    out: Path = Path("docs"),
+    work: Path = Path("results/reproduce"),
+    variants: list[str] | None = None,
+    calibration_episodes: int | None = None,
+    force: bool = False,
+    on_progress: Callable[[str], None] | None = None,
+) -> Path:
+    """Run the Fig. 8 case, protocol P1 and the calibration grid; write the report.
+
+    Args:
+        episodes: pairs of the main Monte Carlo.
+        out: directory of ``reproduction.md``, ``reproduction.json`` and ``figures/``.
+        work: directory for the experiments' tables (resumable).
+        variants: calibration variant names (default: all of ``VARIANTS``).
+        calibration_episodes: pairs per calibration variant (default ``episodes``).
+        force: start afresh experiments in ``work`` that were run with other settings.
+        on_progress: callback with a line describing the stage being run.
+
+    Returns:
+        The path of the report.
+    """
+    from uavintercept.experiments.report import write_report
+    from uavintercept.experiments.report_figures import delta_t_plot, fig8_panels
+
+    say = on_progress or (lambda msg: None)
+    chosen = variant_by_name(variants)
+    n_cal = calibration_episodes or episodes
+    fig8, mc_base = load_scenario("seed-fig8"), load_scenario("seed-montecarlo")
+    figures = out / "figures"
+    figures.mkdir(parents=True, exist_ok=True)
+    say("Fig. 8 case")
+    f8, f8_res = fig8_facts(fig8)
+    fig8_panels(f8_res.trajectories, fig8, figures / "fig8-panels.png")
+    say(f"protocol P1, {episodes} pairs")
+    mc = monte_carlo_facts(mc_base, work / "montecarlo", episodes, force)
+    delta_t_plot(
+        np.asarray(mc["delta_t_s"]),
+        figures / "delta-t.png",
+        STUDY["max_gain_s"],
+        STUDY["p_positive"],
+    )
+    rows = []
+    for v in chosen:
+        say(f"calibration variant {v.name}, {n_cal} pairs")
+        vf8, _ = fig8_facts(fig8.replace(**v.changes))
+        vmc = monte_carlo_facts(
+            mc_base.replace(**v.changes), work / f"variant-{v.name}", n_cal, force
+        )
+        rows.append(
+            {
+                "name": v.name,
+                "description": v.description,
+                "changes": v.changes,
+                "fig8": vf8,
+                "mc": {k: x for k, x in vmc.items() if k != "delta_t_s"},
+                "distance": distance_to_study(vf8, vmc),
+            }
+        )
+    closest = min(rows, key=lambda r: r["distance"]) if rows else None
+    facts = {
+        "version": __version__,
+        "episodes": episodes,
+        "calibration_episodes": n_cal,
+        "study": STUDY,
+        "fig8": f8,
+        "montecarlo": mc,
+        "variants": rows,
+        "closest": closest["name"] if closest else None,
+        "command": _command(episodes, variants, calibration_episodes),
+    }
+    (out / "reproduction.json").write_text(to_json(facts))
+    return write_report(facts, out / "reproduction.md")
+
+
+def _command(episodes: int, variants: list[str] | None, cal: int | None) -> str:
+    parts = ["uavintercept reproduce", f"--episodes {episodes}"]
+    if variants is not None:
+        parts.append(f"--variants {','.join(variants)}")
+    if cal is not None:
+        parts.append(f"--calibration-episodes {cal}")
+    return " ".join(parts)

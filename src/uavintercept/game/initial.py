@@ -1,0 +1,110 @@
+"""Initial states: fixed starts, or the stratified, jittered bearing sampler of protocol P1.
+
+Every episode k draws from its own generator ``default_rng(SeedSequence([seed, k]))``, so an
+episode's start does not depend on the batch size, the chunking or the number of workers.
+The start's draws are computed for the whole batch at once (``seeding``); the
+generators themselves are made only for a strategy that draws more (``EpisodeRngs``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from uavintercept.config.params import GameParams
+from uavintercept.game.seeding import first_uniforms
+from uavintercept.game.state import GameState, Outcome, TeamState
+from uavintercept.rules.search.partition import chord_anchors
+
+
+def episode_rng(seed: int, k: int) -> np.random.Generator:
+    """Episode k's generator, ``default_rng(SeedSequence([seed, k]))``."""
+    return np.random.default_rng(np.random.SeedSequence([seed, int(k)]))
+
+
+class EpisodeRngs(Sequence):
+    """Each episode's generator, made on first use, past the ``drawn`` doubles that the
+    initial state took from it: the same stream as one generator used throughout."""
+
+    def __init__(self, seed: int, episodes: np.ndarray, drawn: int) -> None:
+        self.seed, self.episodes, self.drawn = seed, episodes, drawn
+        self._made: dict[int, np.random.Generator] = {}
+
+    def __len__(self) -> int:
+        return len(self.episodes)
+
+    def __getitem__(self, b):
+        if isinstance(b, slice):
+            return [self[i] for i in range(*b.indices(len(self)))]
+        b = range(len(self))[b]  # (an IndexError for a bad b, as a list gives)
+        if b not in self._made:
+            rng = episode_rng(self.seed, self.episodes[b])
+            if self.drawn:
+                rng.random(self.drawn)
+            self._made[b] = rng
+        return self._made[b]
+
+
+def attacker_bearings(params: GameParams, episodes: np.ndarray, total: int, u: np.ndarray):
+    """Start bearings (B, M), rad: attacker 0 stratified and jittered (SPEC 6(c)-1),
+    beta_k = lo + (hi - lo)(k + U_k)/total; further attackers uniform on [lo, hi].
+
+    ``u``: (B, M) each episode's first M uniform draws."""
+    lo, hi = np.radians(params.scenario.attackers.approach_bearing_deg)
+    beta = lo + (hi - lo) * u
+    beta[:, 0] = lo + (hi - lo) * (episodes + u[:, 0]) / total
+    return beta
+
+
+def initial_state(
+    params: GameParams, episodes: np.ndarray, total: int, seed: int
+) -> tuple[GameState, EpisodeRngs]:
+    """The state at t = 0 for the given episode indices, and each episode's generator.
+
+    Args:
+        params: the compiled scenario.
+        episodes: (B,) episode indices k.
+        total: the number of episodes of the whole run (for the stratification).
+        seed: the run's seed.
+    """
+    s = params.scenario
+    B = len(episodes)
+    M = s.attackers.count
+    drawn = 0
+    if s.attackers.start_km is not None:
+        a_pos = np.broadcast_to(np.asarray(s.attackers.start_km, float), (B, M, 2))
+    else:
+        drawn = M
+        u = first_uniforms(seed, episodes, M)
+        beta = attacker_bearings(params, episodes, total, u)
+        r0 = s.attackers.start_radius_km
+        a_pos = params.center + r0 * np.stack([np.cos(beta), np.sin(beta)], axis=-1)
+    a_pos = np.ascontiguousarray(a_pos, dtype=np.float64)
+    d_start = s.defenders.start_km
+    if d_start is not None:
+        d_xy = np.asarray(d_start, float)
+    else:  # SPEC 4.2: evenly spaced on the protected area's chord
+        lo, hi = s.attackers.approach_bearing_deg
+        d_xy = chord_anchors(params.center, params.radius, lo, hi, s.defenders.count)
+    d_pos = np.ascontiguousarray(np.broadcast_to(d_xy, (B, s.defenders.count, 2)), np.float64)
+    a_heading = _headings(s.attackers.start_heading_deg, a_pos, params.center, toward=True)
+    d_heading = _headings(s.defenders.start_heading_deg, d_pos, params.center, toward=False)
+    state = GameState(
+        defenders=TeamState(d_pos, d_heading, np.ones(d_pos.shape[:2], np.bool_)),
+        attackers=TeamState(a_pos, a_heading, np.ones(a_pos.shape[:2], np.bool_)),
+        time_s=np.zeros(B),
+        done=np.zeros(B, np.bool_),
+        outcome=np.full(B, Outcome.RUNNING, np.int8),
+    )
+    return state, EpisodeRngs(seed, episodes, drawn)
+
+
+def _headings(given_deg, pos: np.ndarray, center: np.ndarray, toward: bool) -> np.ndarray:
+    """Configured headings, else toward O (attackers, SPEC 6(b)) or away from O (defenders)."""
+    if given_deg is not None:
+        h = np.radians(np.asarray(given_deg, float))
+        h = np.arctan2(np.sin(h), np.cos(h))  # into (-pi, pi]
+        return np.ascontiguousarray(np.broadcast_to(h, pos.shape[:2]), np.float64)
+    d = (center - pos) if toward else (pos - center)
+    return np.arctan2(d[..., 1], d[..., 0])

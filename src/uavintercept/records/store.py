@@ -1,0 +1,228 @@
+"""Trajectories streamed to disk by chunk, and a lazy view that reads one chunk at a time.
+
+``simulate(..., trajectories_to=DIR)`` hands each finished chunk's recording to a
+``ChunkWriter``, which writes it at once and forgets it, so memory holds at most one chunk's
+recording whatever the number of episodes. The directory's layout (``uavintercept run`` writes
+it as ``<out>/trajectories/``)::
+
+    index.json          which episodes each file holds, and their lengths:
+                        {"format": "uavintercept-trajectories", "version": 1,
+                         "complete": true, "keys": ["att_active", ...],
+                         "chunks": [{"file": "chunk-00000.npz", "rows": 395,
+                                     "episodes": [0, 1, ...], "steps": [212, 395, ...]}, ...]}
+    chunk-00000.npz     one simulated chunk's recorded episodes, as ``Trajectories.save``
+    chunk-00001.npz     writes them: the arrays (rows, E_chunk, ...) and ``episodes`` (E_chunk,)
+    ...
+
+Each chunk file is written under a hidden name and renamed, and ``index.json`` is rewritten
+(atomically) after each one, with ``complete`` false until the run has finished. Chunks with no
+recorded episode write no file. A file holds its chunk's own number of rows: chunks end at
+different steps and are not padded to a common length. Each chunk file can also be read alone
+with ``Trajectories.load``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+from uavintercept.records.trajectory import Trajectories, describe_episodes
+
+TRAJECTORY_DIR = "trajectories"  # the directory's name inside a results directory
+LEGACY_FILE = "trajectories.npz"  # one file, written by uavintercept before streaming
+INDEX = "index.json"
+FORMAT = "uavintercept-trajectories"
+FORMAT_VERSION = 1
+
+
+class ChunkWriter:
+    """Writes each chunk's recording into ``directory`` as soon as it is handed over.
+
+    Args:
+        directory: where the files go; it must not exist or be empty. It is created with the
+            first chunk, so a run that records nothing leaves no directory.
+
+    Raises:
+        FileExistsError: ``directory`` is a file or a non-empty directory.
+    """
+
+    def __init__(self, directory: Path | str):
+        self.directory = Path(directory)
+        if self.directory.exists() and (
+            not self.directory.is_dir() or any(self.directory.iterdir())
+        ):
+            raise FileExistsError(
+                f"{self.directory}: exists and is not an empty directory; trajectories are "
+                "streamed into a new or empty one"
+            )
+        self.chunks: list[dict] = []
+        self.keys: list[str] | None = None
+
+    def write(self, traj: Trajectories) -> Path:
+        """Write one chunk's recording (T, E_chunk, ...) and update the index; returns the file."""
+        keys = sorted(traj.data)
+        if self.keys is None:
+            self.keys = keys
+        elif keys != self.keys:
+            raise ValueError(f"chunk records {keys}, earlier chunks {self.keys}")
+        self.directory.mkdir(parents=True, exist_ok=True)
+        name = f"chunk-{len(self.chunks):05d}.npz"
+        tmp = self.directory / f".{name}.tmp"
+        with open(tmp, "wb") as f:
+            np.savez_compressed(f, episodes=traj.episodes, **traj.data)
+        os.replace(tmp, self.directory / name)
+        self.chunks.append(
+            {
+                "file": name,
+                "rows": int(len(traj.data["time_s"])),
+                "episodes": traj.episodes.astype(np.int64).tolist(),
+                "steps": traj.all_steps().tolist(),
+            }
+        )
+        self._write_index(complete=False)
+        return self.directory / name
+
+    def close(self) -> TrajectoryStore | None:
+        """Mark the index complete; the view over the directory, or None if nothing was
+        recorded."""
+        if not self.chunks:
+            return None
+        self._write_index(complete=True)
+        return TrajectoryStore.open(self.directory)
+
+    def _write_index(self, complete: bool) -> None:
+        index = {
+            "format": FORMAT,
+            "version": FORMAT_VERSION,
+            "complete": complete,
+            "keys": self.keys,
+            "chunks": self.chunks,
+        }
+        tmp = self.directory / f".{INDEX}.tmp"
+        tmp.write_text(json.dumps(index))
+        os.replace(tmp, self.directory / INDEX)
+
+
+class TrajectoryStore:
+    """A lazy view of a trajectory directory: the reading API of ``Trajectories``.
+
+    Nothing but ``index.json`` is read on opening. ``episodes``, ``column`` and ``steps``
+    come from the index; ``episode(k)`` opens the one chunk file that holds episode k and
+    returns it alone, in memory. Nothing is cached: at most one chunk's arrays are read at a
+    time, one array at a time.
+
+    Attributes:
+        directory: the trajectory directory.
+        complete: False when the run that wrote it did not finish (the chunks listed are
+            readable; later ones are missing).
+        keys: the recorded array names (see ``Trajectories``).
+    """
+
+    def __init__(self, directory: Path, index: dict):
+        self.directory = Path(directory)
+        self.complete = bool(index["complete"])
+        self.keys: tuple[str, ...] = tuple(index["keys"])
+        self._chunks = index["chunks"]
+        sizes = [len(c["episodes"]) for c in self._chunks]
+        self._episodes = np.asarray(
+            [e for c in self._chunks for e in c["episodes"]], dtype=np.int64
+        )
+        self._steps = np.asarray([s for c in self._chunks for s in c["steps"]], dtype=np.int64)
+        self._chunk = np.repeat(np.arange(len(sizes)), sizes)
+        self._offset = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
+
+    @classmethod
+    def open(cls, directory: Path | str) -> TrajectoryStore:
+        """Read ``directory/index.json`` (written by ``ChunkWriter``).
+
+        Raises:
+            FileNotFoundError: no index.
+            ValueError: the index is not one of this format and version.
+        """
+        directory = Path(directory)
+        path = directory / INDEX
+        if not path.is_file():
+            raise FileNotFoundError(f"{directory}: no {INDEX}; not a trajectory directory")
+        index = json.loads(path.read_text())
+        if index.get("format") != FORMAT or index.get("version") != FORMAT_VERSION:
+            raise ValueError(
+                f"{path}: not a trajectory index of format {FORMAT} version {FORMAT_VERSION}"
+            )
+        return cls(directory, index)
+
+    @property
+    def episodes(self) -> np.ndarray:
+        """(E,) the recorded episode numbers, in the order of the chunks."""
+        return self._episodes
+
+    def __len__(self) -> int:
+        return len(self._episodes)
+
+    def column(self, episode: int) -> int:
+        """Index of ``episode`` among the recorded episodes (as ``Trajectories.column``).
+
+        Raises:
+            KeyError: the episode was not recorded; the message lists those that were.
+        """
+        hits = np.flatnonzero(self._episodes == episode)
+        if len(hits) == 0:
+            recorded = describe_episodes(self._episodes)
+            raise KeyError(f"episode {episode} was not recorded; recorded: {recorded}")
+        return int(hits[0])
+
+    def steps(self, episode: int) -> int:
+        """Number of recorded rows up to and including the episode's end (from the index)."""
+        return int(self._steps[self.column(episode)])
+
+    def file_of(self, episode: int) -> Path:
+        """The chunk file holding ``episode``."""
+        return self.directory / self._chunks[self._chunk[self.column(episode)]]["file"]
+
+    def episode(self, episode: int) -> Trajectories:
+        """Episode ``episode`` alone (E = 1), read from its chunk file: as
+        ``Trajectories.episode``, arrays (steps, 1, ...)."""
+        pos = self.column(episode)
+        col, n = int(pos - self._offset[self._chunk[pos]]), int(self._steps[pos])
+        path = self.file_of(episode)
+        with np.load(path) as f:
+            if int(f["episodes"][col]) != episode:
+                raise ValueError(f"{path}: does not hold episode {episode} where {INDEX} says")
+            data = {k: f[k][:n, col : col + 1].copy() for k in f.files if k != "episodes"}
+        return Trajectories(data=data, episodes=np.array([episode], dtype=np.int64))
+
+    def to_memory(self) -> Trajectories:
+        """Every chunk read and joined into one ``Trajectories`` (as an in-memory recording of
+        the same run): memory for all of them, so for small stores only."""
+        parts = [Trajectories.load(self.directory / c["file"]) for c in self._chunks]
+        return Trajectories.concat(parts)
+
+    def copy_to(self, directory: Path) -> TrajectoryStore:
+        """Copy the index and the chunk files (file by file) into a new ``directory``."""
+        directory = Path(directory)
+        directory.mkdir(parents=True, exist_ok=False)
+        for c in self._chunks:
+            shutil.copyfile(self.directory / c["file"], directory / c["file"])
+        shutil.copyfile(self.directory / INDEX, directory / INDEX)
+        return TrajectoryStore.open(directory)
+
+
+def open_trajectories(path: Path | str) -> Trajectories | TrajectoryStore:
+    """The trajectories at ``path``: a results directory (its ``trajectories/`` or, written
+    before streaming, its ``trajectories.npz``), a trajectory directory, or one ``.npz`` file.
+
+    Raises:
+        FileNotFoundError: none of these is there.
+    """
+    path = Path(path)
+    if path.is_file():
+        return Trajectories.load(path)
+    for directory in (path, path / TRAJECTORY_DIR):
+        if (directory / INDEX).is_file():
+            return TrajectoryStore.open(directory)
+    if (path / LEGACY_FILE).is_file():
+        return Trajectories.load(path / LEGACY_FILE)
+    raise FileNotFoundError(f"{path}: no {TRAJECTORY_DIR}/{INDEX} nor {LEGACY_FILE}")
