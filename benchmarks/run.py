@@ -108,8 +108,8 @@ def end_to_end(quick: bool) -> None:
             wall = statistics.median(_cli(args + [f"{tmp}/{k}-{r}"]) for r in range(repeats))
             ok = wall < E2E_TARGET_S
             print(f"{label:66s} {wall:6.2f} s  (target < {E2E_TARGET_S} s: {met(ok)})")
-    t, _ = _python("import uavintercept.cli.app")
-    print(f"{'(of which: python start + import uavintercept.cli.app)':66s} {t:6.2f} s")
+    t, _ = _python("import uavintercept.cli")
+    print(f"{'(of which: python start + import uavintercept.cli)':66s} {t:6.2f} s")
 
 
 COMPILE_CODE = """

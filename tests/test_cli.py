@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-from uavintercept.cli.app import app
+from uavintercept.cli import app
 
 runner = CliRunner()
 FILES = {"episodes.parquet", "summary.json", "trajectories", "snapshot.png"}
@@ -127,14 +127,14 @@ def fresh_python(code: str) -> list[str]:
     return proc.stdout.split()
 
 
-def test_console_entry_point_freezes_the_imports_and_runs():
+def test_console_entry_point_runs_with_rare_collections():
     """The ``uavintercept`` script's entry (``__main__.main``): the same command, with the
-    imported objects frozen out of the garbage collector and collection still on."""
+    garbage collector still on but collecting its youngest generation rarely."""
     code = (
-        "import gc, sys; from uavintercept.__main__ import main\n"
+        "import gc, sys; from uavintercept.__main__ import main, GC_THRESHOLDS\n"
         "sys.argv = ['uavintercept', 'scenario', 'list']\n"
         "try:\n    main()\nexcept SystemExit as e:\n    assert not e.code, e.code\n"
-        "print(gc.isenabled(), gc.get_freeze_count() > 100000)"
+        "print(gc.isenabled(), gc.get_threshold() == GC_THRESHOLDS)"
     )
     words = fresh_python(code)
     assert "seed-fig8" in words and words[-2:] == ["True", "True"]

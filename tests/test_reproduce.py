@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 from typer.testing import CliRunner
 
-from uavintercept.cli.app import app
+from uavintercept.cli import app
 
 
 @pytest.fixture(scope="module")

@@ -12,7 +12,7 @@ import pytest
 from matplotlib.image import imread
 from typer.testing import CliRunner
 
-from uavintercept.cli.app import app
+from uavintercept.cli import app
 from uavintercept.game.simulate import simulate
 from uavintercept.records.output import OutputError, write_run
 from uavintercept.records.store import ChunkWriter, TrajectoryStore, open_trajectories

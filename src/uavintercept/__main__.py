@@ -2,20 +2,19 @@
 
 import gc
 
+# A command imports NumPy, Numba and pandas: about a million objects that live as long as
+# the process. With the default thresholds the garbage collector would scan them again and
+# again while they are imported (some 0.2 s of a short command). The command line's process
+# collects its youngest generation every 50,000 allocations instead of every 700, so that
+# long-lived imports are rarely rescanned; what a command allocates is still collected.
+GC_THRESHOLDS = (50_000, 20, 100)
+
 
 def main() -> None:
-    """Run the command line (``uavintercept.cli.app``)."""
-    # The command imports NumPy, Numba and pandas: about a million objects that live as long
-    # as the process. The garbage collector would scan them again and again while they are
-    # imported and while the command runs, about a tenth of a short command's time. So it
-    # collects nothing during the imports, and what they made is frozen out of every later
-    # collection (gc.freeze); what the command itself allocates is collected as usual.
-    gc.disable()
-    try:
-        from uavintercept.cli.app import app
-    finally:
-        gc.freeze()
-        gc.enable()
+    """Run the command line (``uavintercept.cli``)."""
+    gc.set_threshold(*GC_THRESHOLDS)
+    from uavintercept.cli import app
+
     app(prog_name="uavintercept")
 
 

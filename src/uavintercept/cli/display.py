@@ -9,6 +9,7 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
 err_console = Console(stderr=True)
+console = Console()
 
 
 class LazyProgress:

@@ -21,6 +21,7 @@ import pandas as pd
 
 from uavintercept import __version__
 from uavintercept.config.scenario import Scenario, ScenarioError, checked_seed
+from uavintercept.defaults import DEFAULT_CHUNK
 from uavintercept.experiments.stats import paired_statistics
 from uavintercept.game.simulate import simulate
 from uavintercept.records.output import MARKER, OutputError, check_output_dir
@@ -28,7 +29,6 @@ from uavintercept.records.results import to_json
 from uavintercept.strategies import build_strategy
 
 MANIFEST = "experiment.json"
-DEFAULT_CHUNK = 330  # episodes per chunk file: one batch per arm for the study's 330 pairs
 
 
 @dataclass(frozen=True)

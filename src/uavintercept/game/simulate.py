@@ -10,6 +10,7 @@ import numpy as np
 
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario, ScenarioError, checked_seed
+from uavintercept.defaults import DEFAULT_BATCH
 from uavintercept.game.initial import initial_state
 from uavintercept.game.loop import rollout
 from uavintercept.game.state import GameState
@@ -17,8 +18,6 @@ from uavintercept.records.results import Results, tables_from_rollout
 from uavintercept.records.store import ChunkWriter
 from uavintercept.records.trajectory import Recorder, Trajectories
 from uavintercept.strategies import build_strategy
-
-DEFAULT_BATCH = 1024
 
 
 def with_strategies(

@@ -1,0 +1,29 @@
+"""``uavintercept strategies`` and ``uavintercept version``."""
+
+from __future__ import annotations
+
+from uavintercept.cli import app
+
+
+@app.command()
+def strategies() -> None:
+    """List the registered strategies, one line each."""
+    from rich.table import Table
+
+    from uavintercept.cli.display import console
+    from uavintercept.strategies import REGISTRY
+
+    t = Table(show_header=True, header_style="bold")
+    for col in ("name", "team", "what it does"):
+        t.add_column(col)
+    for name, info in sorted(REGISTRY.items(), key=lambda kv: (kv[1].team, kv[0])):
+        t.add_row(name, info.team, info.summary)
+    console.print(t)
+
+
+@app.command()
+def version() -> None:
+    """Print the package version."""
+    from uavintercept import __version__
+
+    print(f"uavintercept {__version__}")
