@@ -146,7 +146,8 @@ def resolve_episodes(
             ev = min(cap, breach) if ends_on_breach else cap
             if ev > limit:
                 ev = math.inf
-            captured = cap < math.inf and cap <= ev  # a capture at the breach instant wins
+            # a capture at the breach instant wins; none after an episode-ending breach
+            captured = cap <= ev < math.inf
             breached = not captured and ev < math.inf
             event[j] = ev
             hit[j] = captured or breached
