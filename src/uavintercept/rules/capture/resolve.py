@@ -124,6 +124,11 @@ def resolve_episodes(
             was_active[j] = att_active[b, j]  # (att_active may be the output ``active``)
         running = not done[b]
         t = time_s[b]
+        # the part of the step inside the time limit (SPEC 0.5 t_max): when a step overshoots
+        # t_max, events after t_max do not happen and a running episode stops at t_max
+        horizon = 1.0
+        if t + dt > t_max + time_tol:
+            horizon = max(0.0, (t_max - t) / dt)
         episode_breach = False
         any_left = False  # an attacker still active or breached at t + dt
         limit = math.inf  # an episode-ending breach: nothing after it happens
@@ -136,6 +141,10 @@ def resolve_episodes(
                     b, j, att_pos0, att_pos1, def_pos0, def_pos1, def_active, capture_radius,
                     center, area_radius,
                 )  # fmt: skip
+                if caps[j] > horizon:
+                    caps[j], whos[j] = math.inf, -1
+                if breaches[j] > horizon:
+                    breaches[j] = math.inf
             if ends_on_breach and breaches[j] < caps[j]:
                 limit = min(limit, breaches[j])
         for j in range(M):
@@ -168,7 +177,7 @@ def resolve_episodes(
         )  # fmt: skip
         ending = running and (episode_breach or all_captured or timeout)
         # the fraction of this step actually played: up to the event that ends the episode
-        played = 1.0
+        played = horizon
         if ending and not timeout:
             played = -math.inf
             for j in range(M):
@@ -208,5 +217,5 @@ def resolve_episodes(
                 if active[b, j]:
                     log_outcome[b, j] = TIMEOUT
         if running:
-            new_time[b] = t + played * dt
+            new_time[b] = t_max if timeout and horizon < 1.0 else t + played * dt
         new_done[b] = done[b] or ending
