@@ -8,12 +8,14 @@ from pathlib import Path
 
 import numpy as np
 
+from uavintercept.config import limits
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario, ScenarioError, checked_seed
 from uavintercept.defaults import DEFAULT_BATCH
 from uavintercept.game.initial import initial_state
 from uavintercept.game.loop import rollout
 from uavintercept.game.state import GameState
+from uavintercept.records.integrity import scenario_digest
 from uavintercept.records.results import Results, tables_from_rollout
 from uavintercept.records.store import ChunkWriter
 from uavintercept.records.trajectory import Recorder, Trajectories
@@ -77,22 +79,26 @@ def simulate(
         None when no episode was recorded.
 
     Raises:
-        ScenarioError: a bad count, batch size, seed or recorded episode.
+        ScenarioError: a bad count, batch size, seed or recorded episode (the limits of
+            ``config.limits``: checked before any work starts).
         FileExistsError: ``trajectories_to`` exists and is not an empty directory.
     """
-    if episodes < 1:
-        raise ScenarioError(f"episodes = {episodes}: must be at least 1")
-    if batch_size < 1:
-        raise ScenarioError(f"batch_size = {batch_size}: must be at least 1")
+    limits.check_run(episodes=episodes, batch_size=batch_size, first_episode=first_episode)
+    limits.check_record(record, episodes)
     scenario = with_strategies(scenario, attacker, defenders)
-    seed = scenario.seed if seed is None else checked_seed(int(seed))
+    seed = scenario.seed if seed is None else checked_seed(seed)
+    if total_episodes is not None:
+        limits.check_int(total_episodes, "total_episodes", first_episode + episodes, 2**63 - 1)
+    agents = scenario.defenders.count + scenario.attackers.count
+    limits.warn_if_large(episodes=episodes, steps=scenario.steps, agents=agents)
     params = GameParams.from_scenario(scenario)
     strat_d = build_strategy(scenario.defenders.strategy, "defenders", scenario)
     strat_a = build_strategy(scenario.attackers.strategy, "attackers", scenario)
     ids = np.arange(first_episode, first_episode + episodes)
     total = total_episodes or first_episode + episodes
     wanted = _recorded(record, ids)
-    writer = None if trajectories_to is None else ChunkWriter(trajectories_to)
+    identity = {"scenario_sha256": scenario_digest(scenario), "seed": seed}
+    writer = None if trajectories_to is None else ChunkWriter(trajectories_to, identity=identity)
     started = time.perf_counter()
     parts, trajs, steps_done, agent_steps = [], [], 0, 0
     chunks = _batches(ids, wanted, batch_size)
