@@ -2,8 +2,8 @@
 
 Each command group lives in a module of its own and imports the heavy libraries (NumPy,
 Numba, pandas, matplotlib) only inside the commands that need them, so ``--help`` answers
-at once. A user's mistake prints one line ``error: ...`` and exits with status 2
-(:mod:`uavintercept.cli.errors`).
+at once. A user's mistake prints one line ``error: ...`` and exits with status 2; a problem of
+the environment exits with status 1, a bug with status 3 (:mod:`uavintercept.cli.errors`).
 """
 
 from __future__ import annotations
@@ -12,7 +12,11 @@ import warnings
 
 import typer
 
+from uavintercept.cli.errors import OneLineErrors
+
 app = typer.Typer(
+    cls=OneLineErrors,
+    pretty_exceptions_enable=False,
     add_completion=False,
     no_args_is_help=False,
     help="UAV swarm active interception: simulate, run experiments, reproduce the study.",

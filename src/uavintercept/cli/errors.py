@@ -1,31 +1,130 @@
-"""The command line's error boundary: a user's mistake is one line and exit status 2."""
+"""The command line's one error boundary (see :mod:`uavintercept.errors` for the kinds).
+
+Every command is wrapped in :func:`user_errors`; the application's group is
+:class:`OneLineErrors`, which prints click's own usage errors (an unknown option, a value that
+is not an integer, a count out of range) on one line too. What reaches the user:
+
+- a mistake in the input: ``error: <where>: <field or file>: <what is wrong> (got <value>)``
+  on standard error, exit status 2;
+- a problem of the environment (permissions, a full disk, a path that cannot be created, out
+  of memory): one line naming the path and the cause, exit status 1;
+- Ctrl-C: ``error: interrupted``, exit status 130;
+- a bug: a line saying so and how to report it, then the traceback, exit status 3.
+"""
 
 from __future__ import annotations
 
 import sys
+import traceback
 from functools import wraps
 
 import typer
+from typer.core import TyperGroup
+
+from uavintercept.errors import EXIT_BUG, EXIT_ENVIRONMENT, EXIT_USER
+
+TRACEBACK_FRAMES = 40  # a bug's traceback shows at most this many innermost frames
+# click's exception base, whether typer vendors click (typer >= 0.26) or uses it
+ClickException = next(c for c in typer.BadParameter.__mro__ if c.__name__ == "ClickException")
+PASSED_ON = (typer.Exit, typer.Abort, ClickException)  # typer's own signals and usage errors
+
+
+def printable(text: str) -> str:
+    """``text`` on one line, with what the terminal cannot show (undecodable bytes of the
+    command line, control characters) escaped."""
+    one_line = " ".join(str(text).split())
+    return one_line.encode("utf-8", "backslashreplace").decode("utf-8")
+
+
+def report(message: str) -> None:
+    """Write ``error: <message>`` as one line on standard error (no markup, no wrapping)."""
+    sys.stderr.write(f"error: {printable(message)}\n")
+    sys.stderr.flush()
+
+
+def _command_name(ctx: typer.Context | None) -> str:
+    """The command as typed after the program's name (``run``, ``scenario validate``)."""
+    if ctx is None:
+        return "uavintercept"
+    words = ctx.command_path.split()
+    return " ".join(words[1:]) or words[0]
+
+
+def _where(command: str, message: str) -> str:
+    """An option's error names the command it belongs to: ``run: --seed: ...``."""
+    return f"{command}: {message}" if message.startswith("--") else message
 
 
 def user_errors(func):
-    """Turn a user's mistake (a bad scenario, an unknown name, an unusable output directory)
-    into one line ``error: ...`` on standard error and exit status 2."""
+    """Run a command inside the error boundary (see the module docstring)."""
+
+    command = func.__name__.replace("_", " ")  # scenario_show: the command `scenario show`
 
     @wraps(func)
     def wrapper(*args, **kwargs):
-        from uavintercept.config.scenario import ScenarioError
-        from uavintercept.records.output import OutputError
+        from uavintercept.errors import UserError, describe_os_error
 
         try:
             return func(*args, **kwargs)
-        except (ScenarioError, OutputError) as err:
-            from uavintercept.cli.display import err_console
-
-            err_console.print(f"[bold red]error:[/] {err}", highlight=False, soft_wrap=True)
-            raise typer.Exit(2) from None
+        except PASSED_ON:
+            raise
+        except UserError as err:
+            report(_where(command, str(err)))
+            raise typer.Exit(EXIT_USER) from None
+        except MemoryError:
+            report(
+                "out of memory: use a smaller --batch-size, fewer --episodes or a smaller "
+                "--record (the limits are in docs/model.md)"
+            )
+            raise typer.Exit(EXIT_ENVIRONMENT) from None
+        except OSError as err:
+            report(describe_os_error(err))
+            raise typer.Exit(EXIT_ENVIRONMENT) from None
+        except KeyboardInterrupt:
+            report("interrupted")
+            raise typer.Exit(130) from None
+        except Exception as err:
+            bug(err)
+            raise typer.Exit(EXIT_BUG) from None
 
     return wrapper
+
+
+def bug(err: BaseException) -> None:
+    """Say that ``err`` is a bug of uavintercept, how to report it, and show its traceback."""
+    from uavintercept import __version__
+
+    report(
+        f"internal error in uavintercept {__version__}, a bug rather than a mistake in your "
+        f"input ({type(err).__name__}: {err}); please report it to the maintainers with the "
+        "command line, the scenario file and the traceback below"
+    )
+    lines = traceback.format_exception(err, limit=-TRACEBACK_FRAMES)
+    sys.stderr.write(printable_lines("".join(lines)))
+
+
+def printable_lines(text: str) -> str:
+    """``text`` with undecodable characters escaped, line breaks kept."""
+    return text.encode("utf-8", "backslashreplace").decode("utf-8")
+
+
+class OneLineErrors(TyperGroup):
+    """The application's group: click's usage errors as one ``error:`` line, exit status 2."""
+
+    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
+        if not standalone_mode:
+            return super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        try:
+            code = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        except ClickException as err:
+            ctx = getattr(err, "ctx", None)
+            hint = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
+            report(f"{_command_name(ctx)}: {err.format_message().rstrip('.')}{hint}")
+            sys.exit(err.exit_code)
+        except typer.Abort:
+            report("aborted")
+            sys.exit(EXIT_ENVIRONMENT)
+        sys.exit(code if isinstance(code, int) else 0)
 
 
 def out(text: str) -> None:

@@ -8,8 +8,10 @@ starting inside, per-agent lists of the right length) run when the model is buil
 
 from __future__ import annotations
 
+import errno
+import json
 import math
-import tomllib
+import os
 from importlib import resources
 from pathlib import Path
 from typing import Annotated, Literal
@@ -18,6 +20,7 @@ import numpy as np
 import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from uavintercept.config import limits
 from uavintercept.config.options import (
     DefenseOptions,
     EvasionOptions,
@@ -26,27 +29,31 @@ from uavintercept.config.options import (
     SearchOptions,
     TrackingOptions,
 )
+from uavintercept.config.reading import parse_toml, plain_config, read_config_text
+from uavintercept.errors import ScenarioError, shown, shown_path
+
+__all__ = ["Scenario", "ScenarioError", "checked_seed", "load_scenario", "preset_names"]
 
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 Point = tuple[Finite, Finite]
 
 
-class ScenarioError(ValueError):
-    """A scenario that cannot be loaded or run; the message names the field and the value."""
-
-
-def checked_seed(seed: int) -> int:
-    """A run's seed given apart from the scenario, held to the scenario fields' rule (>= 0)."""
-    if seed < 0:
-        raise ScenarioError(f"seed = {seed}: must be a non-negative integer")
-    return seed
+def checked_seed(seed: object, name: str = "seed") -> int:
+    """A run's seed given apart from the scenario: an integer in [0, 2**63) (``limits``)."""
+    return limits.check_seed(seed, name)
 
 
 class Frozen(BaseModel):
-    """Base for every configuration model: immutable, unknown keys rejected."""
+    """Base for every configuration model: immutable, unknown keys rejected, strict types (a
+    string or a boolean is never read as a number, nor a number as a boolean), finite floats.
 
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    Strict here means: TOML's and JSON's types as they are. A scenario is validated in
+    pydantic's JSON mode (``Scenario.from_dict``), where a list is a tuple and a string names
+    an enum member, as in a TOML file.
+    """
+
+    model_config = ConfigDict(frozen=True, extra="forbid", strict=True, allow_inf_nan=False)
 
 
 class Region(Frozen):
@@ -89,7 +96,7 @@ TurnRate = PositiveFloat | Literal["inf"] | list[PositiveFloat]
 class Team(Frozen):
     """One side's agents: count, kinematics, sensor, start and strategy (SPEC §0.5, §10.2)."""
 
-    count: Annotated[int, Field(ge=1, le=100_000)]
+    count: Annotated[int, Field(ge=1, le=limits.MAX_AGENTS)]
     speed_km_s: PerAgent = 0.3063
     max_turn_rate_deg_s: float | str | list[float] = 5.0
     sensor: Sensor = Sensor()
@@ -140,14 +147,14 @@ class Team(Frozen):
 class Defenders(Team):
     """The defending team."""
 
-    count: Annotated[int, Field(ge=1, le=100_000)] = 4
+    count: Annotated[int, Field(ge=1, le=limits.MAX_AGENTS)] = 4
     strategy: str = "pure-pursuit"
 
 
 class Attackers(Team):
     """The attacking team; starts fixed (``start_km``) or sampled on a bearing arc (SPEC §6(c))."""
 
-    count: Annotated[int, Field(ge=1, le=100_000)] = 1
+    count: Annotated[int, Field(ge=1, le=limits.MAX_AGENTS)] = 1
     strategy: str = "direct"
     approach_bearing_deg: tuple[float, float] = (15.0, 75.0)
     start_radius_km: PositiveFloat = 145.60
@@ -165,7 +172,7 @@ class Scenario(Frozen):
     """A whole engagement: geometry, teams, radii, time step and the strategy options."""
 
     name: str = "custom"
-    seed: Annotated[int, Field(ge=0)] = 0
+    seed: Annotated[int, Field(ge=0, lt=limits.SEED_BOUND)] = 0
     dt_s: PositiveFloat = 1.0
     t_max_s: PositiveFloat = 3000.0
     threat_radius_km: PositiveFloat = 5.0
@@ -180,6 +187,13 @@ class Scenario(Frozen):
     tracking: TrackingOptions = TrackingOptions()
     motion: MotionOptions = MotionOptions()
     experiment: ExperimentOptions = ExperimentOptions()
+
+    @model_validator(mode="after")
+    def _limits(self) -> Scenario:
+        limits.check_steps(self.t_max_s, self.dt_s)
+        limits.check_seed(self.experiment.seed, "experiment.seed")
+        limits.check_int(self.experiment.pairs, "experiment.pairs", 1, limits.MAX_EPISODES)
+        return self
 
     @model_validator(mode="after")
     def _geometry(self) -> Scenario:
@@ -201,50 +215,106 @@ class Scenario(Frozen):
     @classmethod
     def from_toml(cls, text: str, source: str = "<string>") -> Scenario:
         """Parse and validate TOML text, raising ``ScenarioError`` with one readable line."""
-        try:
-            data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as err:
-            raise ScenarioError(f"{source}: not valid TOML: {err}") from None
-        return cls.from_dict(data, source)
+        return cls.from_dict(parse_toml(text, source), source)
 
     @classmethod
     def from_dict(cls, data: dict, source: str = "<dict>") -> Scenario:
-        """Validate a plain dict, raising ``ScenarioError`` naming the first bad field."""
+        """Validate a dict of plain values, raising ``ScenarioError`` naming the first bad field.
+
+        The values are held to the limits first (``reading.plain_config``: depth, 64-bit
+        integers, finite floats of bounded magnitude), then validated strictly in pydantic's
+        JSON mode: the types of a TOML file, a string never read as a number or a boolean.
+        """
+        if not isinstance(data, dict):
+            raise ScenarioError(f"{source}: a scenario is a table of settings (got {shown(data)})")
+        plain = plain_config(data, source)
         try:
-            return cls.model_validate(data)
+            return cls.model_validate_json(json.dumps(plain))
         except ValidationError as err:
-            raise ScenarioError(f"{source}: {describe_error(err)}") from None
+            raise ScenarioError(f"{source}: {describe_error(err, plain)}") from None
 
     def replace(self, **changes: object) -> Scenario:
         """A validated copy with dotted-path changes.
 
         Example: ``s.replace(dt_s=0.1, **{"attackers.strategy": "vo-evasion"})``.
         """
-        data = self.model_dump(mode="python")
+        data = self.model_dump(mode="json")
         for path, value in changes.items():
             node = data
             *parents, leaf = path.split(".")
             for key in parents:
+                if not isinstance(node.get(key), dict):
+                    raise ScenarioError(f"{self.name}: {path}: no such table '{key}'")
                 node = node[key]
             node[leaf] = value
         return Scenario.from_dict(data, source=self.name)
 
 
-def describe_error(err: ValidationError) -> str:
-    """One line naming the field, the value and what is allowed, from pydantic's first error."""
-    first = err.errors()[0]
-    loc = ".".join(str(p) for p in first["loc"] if not str(p).startswith("function-after"))
-    msg = first["msg"].removeprefix("Value error, ")
+UNION_MEMBERS = {
+    "float": "a number",
+    "int": "an integer",
+    "str": "a string",
+    "bool": "true or false",
+}
+
+
+def _data_loc(loc: tuple, data: object) -> list[str]:
+    """The parts of pydantic's error location that are keys or indices of ``data`` (the tags
+    of union members and validators, like ``float`` or ``function-after[...]``, left out)."""
+    parts, node = [], data
+    for p in loc:
+        if isinstance(node, dict) and p in node:
+            parts.append(str(p))
+            node = node[p]
+        elif isinstance(node, list) and isinstance(p, int) and 0 <= p < len(node):
+            parts.append(f"[{p}]")
+            node = node[p]
+    return parts
+
+
+def describe_error(err: ValidationError, data: object = None) -> str:
+    """One line naming the field, the value and what is allowed, from pydantic's first error
+    (for a value that fits none of a union's members: what each member takes)."""
+    errors = err.errors()
+    first = errors[0]
+    parts = _data_loc(first["loc"], data) if data is not None else [str(p) for p in first["loc"]]
+    loc = ".".join(parts).replace(".[", "[")
     if first["type"] == "extra_forbidden":
         return f"unknown key '{loc}' (check the spelling; see `uavintercept scenario schema`)"
+    msg = first["msg"].removeprefix("Value error, ")
+    same = [
+        e
+        for e in errors
+        if e.get("input") is first.get("input") and len(e["loc"]) == len(first["loc"])
+    ]
+    if len(same) > 1 and first["type"] != "finite_number":  # a union: say what it takes
+        kinds = [UNION_MEMBERS.get(str(e["loc"][-1]), "a list" if "list" in str(e["loc"][-1])
+                                   else str(e["loc"][-1])) for e in same]  # fmt: skip
+        msg = "must be " + " or ".join(dict.fromkeys(kinds))
     value = first.get("input")
-    shown = "" if isinstance(value, dict) else f" (got {value!r})"
-    if first["type"] == "value_error":
-        shown = ""
-    return f"{loc}: {msg}{shown}" if loc else f"{msg}{shown}"
+    got = (
+        ""
+        if isinstance(value, dict) or first["type"] == "value_error"
+        else f" (got {shown(value)})"
+    )
+    return f"{loc}: {msg}{got}" if loc else f"{msg}{got}"
 
 
 PRESETS_PACKAGE = "uavintercept.config.presets"
+
+
+def _names_a_file(text: str) -> bool:
+    """``text`` is read as a path (not a preset name): it ends in .toml, has a directory part,
+    or something is there (a path too long to look at counts, and is then refused)."""
+    if text.endswith(".toml") or os.sep in text:
+        return True
+    try:
+        os.stat(text)
+    except OSError as err:
+        return err.errno not in (errno.ENOENT, errno.ENOTDIR, errno.EINVAL)
+    except ValueError:  # (a NUL byte)
+        return False
+    return True
 
 
 def preset_names() -> list[str]:
@@ -259,15 +329,16 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
     Raises:
         ScenarioError: unknown preset, missing file, malformed TOML or an invalid field.
     """
-    path = Path(name_or_path)
-    if path.suffix == ".toml" or path.exists():
-        if not path.is_file():
-            raise ScenarioError(f"scenario file '{path}' does not exist")
-        try:
-            text = path.read_text(encoding="utf-8")
-        except UnicodeDecodeError as err:
-            raise ScenarioError(f"{path}: not a UTF-8 text file ({err.reason})") from None
-        return Scenario.from_toml(text, source=str(path))
+    text = str(name_or_path)
+    if _names_a_file(text):
+        data = parse_toml(read_config_text(text), shown_path(text))
+        if not data:
+            raise ScenarioError(
+                f"{shown_path(text)}: holds no settings (empty, or only comments); write at "
+                'least one, such as name = "mine" (`uavintercept scenario show seed-fig8` prints '
+                "every field)"
+            )
+        return Scenario.from_dict(data, source=shown_path(text))
     name = str(name_or_path)
     if name not in preset_names():
         choices = ", ".join(preset_names())
