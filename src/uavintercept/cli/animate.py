@@ -21,6 +21,9 @@ def animate(
     duration: Annotated[float | None, typer.Option(help="length of the clip, s")] = None,
     step_stride: Annotated[int | None, typer.Option(help="simulation steps per frame")] = None,
     dpi: Annotated[int, typer.Option(help="resolution")] = 100,
+    force: Annotated[
+        bool, typer.Option(help="overwrite --out even if uavintercept did not write it")
+    ] = False,
 ) -> None:
     """Render one recorded episode to a GIF or MP4, without a display."""
     from uavintercept.cli.display import LazyProgress, console
@@ -37,6 +40,7 @@ def animate(
             step_stride=step_stride,
             dpi=dpi,
             on_frame=progress,
+            force=force,
         )
     finally:
         progress.close()

@@ -10,6 +10,7 @@ import typer
 
 from uavintercept.cli import app
 from uavintercept.cli.errors import user_errors
+from uavintercept.config.limits import MAX_EPISODES, SEED_BOUND
 from uavintercept.defaults import DEFAULT_CHUNK
 
 
@@ -18,22 +19,44 @@ from uavintercept.defaults import DEFAULT_CHUNK
 def experiment(
     scenario: Annotated[str, typer.Argument(help="preset name or TOML file")],
     paired: Annotated[str, typer.Option(help="paired design")] = "evasion",
-    episodes: Annotated[int | None, typer.Option(min=1, help="pairs (default: scenario)")] = None,
-    seed: Annotated[int | None, typer.Option(help="design seed (default: scenario)")] = None,
-    chunk_size: Annotated[int, typer.Option(min=1, help="episodes per chunk file")] = DEFAULT_CHUNK,
+    episodes: Annotated[
+        int | None,
+        typer.Option(
+            min=1, max=MAX_EPISODES, help="pairs (default: the scenario's experiment.pairs)"
+        ),
+    ] = None,
+    seed: Annotated[
+        int | None,
+        typer.Option(
+            min=0,
+            max=SEED_BOUND - 1,
+            help="design seed (default: the scenario's experiment.seed; its `seed` is run's)",
+        ),
+    ] = None,
+    chunk_size: Annotated[
+        int, typer.Option(min=1, max=MAX_EPISODES, help="episodes per chunk file")
+    ] = DEFAULT_CHUNK,
     out: Annotated[Path | None, typer.Option(help="experiment directory")] = None,
-    force: Annotated[bool, typer.Option(help="start afresh over another experiment")] = False,
+    force: Annotated[
+        bool,
+        typer.Option(help="start afresh over another experiment; recompute damaged chunks"),
+    ] = False,
     attacker: Annotated[str | None, typer.Option(help="attacker strategy name")] = None,
     defenders: Annotated[str | None, typer.Option(help="defender strategy name")] = None,
 ) -> None:
     """Run (or resume) a paired Monte Carlo experiment, e.g. evasion on versus off."""
-    from uavintercept.cli.display import LazyProgress, console, paired_table
+    from uavintercept.cli.display import LazyProgress, console, err_console, paired_table
     from uavintercept.config.scenario import load_scenario
     from uavintercept.experiments.paired import run_experiment
     from uavintercept.game.simulate import with_strategies
+    from uavintercept.records.output import default_out
 
     sc = with_strategies(load_scenario(scenario), attacker, defenders)
-    out = out or Path("results") / f"{sc.name}-{paired}"
+    out = out or default_out(sc.name, paired)
+    used = seed if seed is not None else sc.experiment.seed
+    source = "--seed" if seed is not None else "the scenario's experiment.seed"
+    note = f"; the scenario's seed = {sc.seed} is that of `run`" if sc.seed != used else ""
+    err_console.print(f"design seed {used} ({source}{note})", highlight=False, markup=False)
     progress = LazyProgress(f"{sc.name} {paired}", delay_s=0.0)
     try:
         res = run_experiment(
@@ -57,12 +80,20 @@ def experiment(
 @app.command()
 @user_errors
 def reproduce(
-    episodes: Annotated[int, typer.Option(min=1, help="pairs of the Monte Carlo")] = 330,
+    episodes: Annotated[
+        int, typer.Option(min=1, max=MAX_EPISODES, help="pairs of the Monte Carlo")
+    ] = 330,
     out: Annotated[Path, typer.Option(help="report directory")] = Path("docs"),
     work: Annotated[Path, typer.Option(help="experiment tables")] = Path("results/reproduce"),
     variants: Annotated[str | None, typer.Option(help="comma-separated variant names")] = None,
-    calibration_episodes: Annotated[int | None, typer.Option(min=1)] = None,
-    force: Annotated[bool, typer.Option(help="redo experiments run with other settings")] = False,
+    calibration_episodes: Annotated[int | None, typer.Option(min=1, max=MAX_EPISODES)] = None,
+    force: Annotated[
+        bool,
+        typer.Option(
+            help="redo experiments run with other settings; overwrite report files "
+            "uavintercept did not write"
+        ),
+    ] = False,
 ) -> None:
     """Reproduce the study: Fig. 8, the paired Monte Carlo, the calibration grid."""
     from uavintercept.cli.display import console, err_console

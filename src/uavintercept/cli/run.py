@@ -9,6 +9,7 @@ import typer
 
 from uavintercept.cli import app
 from uavintercept.cli.errors import user_errors
+from uavintercept.config.limits import MAX_BATCH_SIZE, MAX_EPISODES, MAX_RECORD, SEED_BOUND
 from uavintercept.defaults import DEFAULT_BATCH, DEFAULT_SCENARIO
 
 
@@ -16,15 +17,24 @@ from uavintercept.defaults import DEFAULT_BATCH, DEFAULT_SCENARIO
 @user_errors
 def run(
     scenario: Annotated[str, typer.Argument(help="preset name or TOML file")] = DEFAULT_SCENARIO,
-    episodes: Annotated[int, typer.Option(min=1, help="number of episodes")] = 1,
-    seed: Annotated[int | None, typer.Option(help="run seed (default: the scenario's)")] = None,
+    episodes: Annotated[int, typer.Option(min=1, max=MAX_EPISODES, help="number of episodes")] = 1,
+    seed: Annotated[
+        int | None,
+        typer.Option(min=0, max=SEED_BOUND - 1, help="run seed (default: the scenario's)"),
+    ] = None,
     attacker: Annotated[str | None, typer.Option(help="attacker strategy name")] = None,
     defenders: Annotated[str | None, typer.Option(help="defender strategy name")] = None,
     record: Annotated[
-        int | None, typer.Option(help="episodes whose trajectories are kept (streamed to disk)")
+        int | None,
+        typer.Option(
+            min=0, max=MAX_RECORD, help="episodes whose trajectories are kept (streamed to disk)"
+        ),
     ] = None,
     batch_size: Annotated[
-        int, typer.Option(min=1, help="episodes simulated (and trajectories held) at once")
+        int,
+        typer.Option(
+            min=1, max=MAX_BATCH_SIZE, help="episodes simulated (and trajectories held) at once"
+        ),
     ] = DEFAULT_BATCH,
     out: Annotated[Path | None, typer.Option(help="output directory")] = None,
 ) -> None:
@@ -35,13 +45,15 @@ def run(
     into a hidden sibling directory that replaces ``out`` only when the run has finished.
     """
     from uavintercept.cli.display import LazyProgress, console, summary_table
-    from uavintercept.config.scenario import load_scenario
+    from uavintercept.config.scenario import ScenarioError, load_scenario
     from uavintercept.game.simulate import simulate
-    from uavintercept.records.output import listing, staged, write_files
+    from uavintercept.records.output import default_out, listing, staged, write_files
     from uavintercept.records.store import TRAJECTORY_DIR
 
     sc = load_scenario(scenario)
-    out = out or Path("results") / sc.name
+    if record is not None and record > episodes:
+        raise ScenarioError(f"--record: at most the {episodes} episode(s) run (got {record})")
+    out = out or default_out(sc.name)
     with staged(out) as tmp:
         progress = LazyProgress(f"{sc.name}")
         try:

@@ -2,14 +2,21 @@
 
 A paired design runs every episode k twice, once per arm, from the same initial state and the
 same random stream ``SeedSequence([seed, k])`` (common random numbers). Each finished chunk of
-each arm is written atomically as ``chunks/<arm>-<first>.parquet``; a rerun into the same
-directory skips the chunks already there and gives the same final table. A directory holding
-an experiment of another scenario, design or package version is refused unless ``force``.
+each arm is written atomically as ``chunks/<arm>-<first>.parquet``, carrying its identity
+(scenario hash, design, arm, seed, episode range, version) and a checksum of its rows
+(``records.integrity``); a rerun into the same directory verifies the chunks already there,
+skips them and gives the same final table. A chunk that is foreign (of another experiment),
+truncated or altered, an unexpected file in ``chunks/``, or a damaged ``experiment.json`` is
+refused by name; ``force`` recomputes a damaged chunk and starts afresh a directory that holds
+another experiment. The directory is an ``experiment`` (``records.output``): a ``run`` never
+overwrites it, and it never overwrites a run or a file it did not write.
+
+The design's seed is the scenario's ``experiment.seed`` (or ``seed=``), not its ``seed``,
+which is the seed of ``simulate`` and ``uavintercept run``.
 """
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import shutil
@@ -20,15 +27,29 @@ from pathlib import Path
 import pandas as pd
 
 from uavintercept import __version__
+from uavintercept.config import limits
 from uavintercept.config.scenario import Scenario, ScenarioError, checked_seed
 from uavintercept.defaults import DEFAULT_CHUNK
+from uavintercept.errors import DamagedFileError
 from uavintercept.experiments.stats import paired_statistics
 from uavintercept.game.simulate import simulate
-from uavintercept.records.output import MARKER, OutputError, check_output_dir
+from uavintercept.records.integrity import identity_of, read_table, scenario_digest, write_table
+from uavintercept.records.output import (
+    OutputError,
+    check_output_dir,
+    make_dirs,
+    mark_directory,
+)
 from uavintercept.records.results import to_json
 from uavintercept.strategies import build_strategy
 
 MANIFEST = "experiment.json"
+CHUNKS = "chunks"
+KIND = "experiment"
+EXPERIMENT_FILES = frozenset(
+    {MANIFEST, CHUNKS, "episodes.parquet", "pairs.parquet", "statistics.json"}
+)
+CHUNK_FORMAT = "uavintercept-experiment-chunk"
 
 
 @dataclass(frozen=True)
@@ -67,12 +88,11 @@ def _design(paired: str) -> tuple[Arm, Arm]:
 
 
 def _manifest(scenario: Scenario, paired: str, episodes: int, seed: int, chunk: int) -> dict:
-    toml = scenario.to_toml()
     return {
         "package": "uavintercept",
         "version": __version__,
         "scenario_name": scenario.name,
-        "scenario_sha256": hashlib.sha256(toml.encode()).hexdigest(),
+        "scenario_sha256": scenario_digest(scenario),
         "paired": paired,
         "episodes": episodes,
         "seed": seed,
@@ -80,29 +100,125 @@ def _manifest(scenario: Scenario, paired: str, episodes: int, seed: int, chunk: 
     }
 
 
-def _prepare(out: Path, manifest: dict, force: bool) -> None:
-    """Create ``out`` or check that it holds the same experiment (else refuse or wipe)."""
+def _read_manifest(out: Path) -> dict | None:
+    """The stored manifest (None if there is none).
+
+    Raises:
+        DamagedFileError: it is a directory, not JSON, or not an object.
+    """
     path = out / MANIFEST
-    check_output_dir(out)  # a file, or a non-empty directory that is not ours: refused
+    if not os.path.lexists(path):
+        return None
+    what = "delete the directory or rerun with --force (which starts it afresh)"
+    if not path.is_file():
+        raise DamagedFileError(f"{path}: not a file, so not this experiment's manifest; {what}")
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, ValueError):
+        raise DamagedFileError(f"{path}: not valid JSON (damaged or truncated); {what}") from None
+    if not isinstance(data, dict):
+        raise DamagedFileError(f"{path}: not an experiment manifest; {what}")
+    return data
+
+
+def _clear(out: Path) -> None:
+    """Remove what ``experiment`` writes in ``out`` (never anything else)."""
+    for name in EXPERIMENT_FILES:
+        path = out / name
+        if path.is_dir() and not path.is_symlink():
+            shutil.rmtree(path)
+        elif os.path.lexists(path):
+            path.unlink()
+
+
+def _prepare(out: Path, manifest: dict, force: bool) -> None:
+    """Create ``out`` or check that it holds the same experiment (else refuse or start afresh).
+
+    Raises:
+        OutputError: ``out`` holds something else (a file, a run, a foreign file, or without
+            ``force`` another experiment).
+        DamagedFileError: a damaged manifest or ``chunks`` (without ``force``).
+    """
+    check_output_dir(out, KIND, EXPERIMENT_FILES)  # a file, another kind, a foreign file
     if out.is_dir() and any(out.iterdir()):
-        old = json.loads(path.read_text()) if path.exists() else {}
+        try:
+            old = _read_manifest(out) or {}
+        except DamagedFileError:
+            if not force:
+                raise
+            old = {}
+        chunks = out / CHUNKS
+        if os.path.lexists(chunks) and not chunks.is_dir() and old == manifest and not force:
+            raise DamagedFileError(
+                f"{chunks}: not a directory, so not this experiment's chunks; delete it or "
+                "rerun with --force (which starts it afresh)"
+            )
         if old != manifest and not force:
             diff = [k for k in manifest if old.get(k) != manifest[k]]
             raise OutputError(
                 f"--out {out}: holds results of a different experiment (differs in "
                 f"{', '.join(diff)}); refusing to resume. Use --force to start it afresh"
             )
-        if old != manifest:
-            shutil.rmtree(out)
-    (out / "chunks").mkdir(parents=True, exist_ok=True)
-    (out / MARKER).write_text(f"uavintercept {__version__}\n")
-    path.write_text(json.dumps(manifest, indent=2))
+        if old != manifest or (os.path.lexists(chunks) and not chunks.is_dir()):
+            _clear(out)
+    make_dirs(out / CHUNKS, "the experiment's directory")
+    mark_directory(out, KIND)
+    tmp = out / f".{MANIFEST}.tmp"
+    tmp.write_text(json.dumps(manifest, indent=2))
+    tmp.replace(out / MANIFEST)
 
 
-def _write_atomic(df: pd.DataFrame, path: Path) -> None:
-    tmp = path.with_name(f".{path.name}.tmp")
-    df.to_parquet(tmp, index=False)
-    os.replace(tmp, path)
+def _chunk_identity(manifest: dict, arm: str, first: int, count: int) -> dict:
+    return identity_of(
+        format=CHUNK_FORMAT,
+        version=manifest["version"],
+        scenario_sha256=manifest["scenario_sha256"],
+        paired=manifest["paired"],
+        arm=arm,
+        seed=manifest["seed"],
+        first_episode=first,
+        episodes=count,
+        total_episodes=manifest["episodes"],
+    )
+
+
+def _stored_chunk(path: Path, identity: dict, force: bool) -> pd.DataFrame | None:
+    """The verified chunk at ``path``, or None when there is none (or, with ``force``, when
+    it was damaged and has been deleted to be computed again)."""
+    if not os.path.lexists(path):
+        return None
+    try:
+        df = read_table(path, identity, force_means="which computes it again")
+        first, count = identity["first_episode"], identity["episodes"]
+        rows = df["episode"].tolist() if "episode" in df else None
+        if rows != list(range(first, first + count)) or set(df.get("arm", [])) != {identity["arm"]}:
+            raise DamagedFileError(
+                f"{path}: does not hold episodes {first}..{first + count - 1} of arm "
+                f"{identity['arm']}; delete it (it is computed again) or rerun with --force"
+            )
+        return df
+    except DamagedFileError:
+        if not force:
+            raise
+        if path.is_dir() and not path.is_symlink():
+            shutil.rmtree(path)
+        else:
+            path.unlink()
+        return None
+
+
+def _check_chunk_names(chunks: Path, expected: set[str], force: bool) -> None:
+    """Refuse (or with ``force`` delete) anything in ``chunks/`` that is not one of this
+    experiment's chunk files (a file copied in, a chunk of another chunk size)."""
+    for entry in sorted(chunks.iterdir()):
+        if entry.name in expected or (entry.name.startswith(".") and entry.name.endswith(".tmp")):
+            continue
+        if not force:
+            raise DamagedFileError(
+                f"{entry}: not a chunk of this experiment (its chunks are "
+                f"<arm>-<first episode>.parquet); delete it or rerun with --force"
+            )
+        shutil.rmtree(entry) if entry.is_dir() and not entry.is_symlink() else entry.unlink()
 
 
 def run_experiment(
@@ -123,9 +239,11 @@ def run_experiment(
         out: the experiment directory.
         paired: the design name (``"evasion"``: evasion on versus off).
         episodes: pairs to run (default ``scenario.experiment.pairs``).
-        seed: design seed (default ``scenario.experiment.seed``).
+        seed: design seed (default ``scenario.experiment.seed``; the scenario's ``seed`` is
+            that of ``simulate`` and is not used here).
         chunk_size: episodes per chunk file.
-        force: start afresh in a directory that holds a different experiment.
+        force: start afresh in a directory that holds a different experiment, and compute
+            again a chunk that is damaged or foreign (without it, both are refused).
         on_chunk: progress callback (chunks done, chunks in all).
 
     Returns:
@@ -134,9 +252,9 @@ def run_experiment(
     """
     arms = _design(paired)
     n = episodes if episodes is not None else scenario.experiment.pairs
+    limits.check_int(n, "episodes", 1, limits.MAX_EPISODES)
+    limits.check_int(chunk_size, "chunk_size", 1, limits.MAX_EPISODES)
     seed = scenario.experiment.seed if seed is None else checked_seed(seed)
-    if n < 1 or chunk_size < 1:
-        raise ScenarioError(f"episodes = {n}, chunk_size = {chunk_size}: both must be >= 1")
     if scenario.attackers.strategy not in DESIGN_ATTACKERS[paired]:
         raise ScenarioError(
             f"--paired {paired}: the attacker strategy '{scenario.attackers.strategy}' ignores "
@@ -148,32 +266,63 @@ def run_experiment(
     for sc in arm_scenarios:  # fail on a bad strategy name or setting before writing anything
         build_strategy(sc.defenders.strategy, "defenders", sc)
         build_strategy(sc.attackers.strategy, "attackers", sc)
-    _prepare(out, _manifest(scenario, paired, n, seed, chunk_size), force)
+    agents = scenario.defenders.count + scenario.attackers.count
+    limits.warn_if_large(
+        episodes=2 * n, steps=scenario.steps, agents=agents, what="this experiment"
+    )
+    manifest = _manifest(scenario, paired, n, seed, chunk_size)
+    _prepare(out, manifest, force)
     starts = list(range(0, n, chunk_size))
-    total, done = len(starts) * len(arms), 0
+    names = {f"{arm.name}-{first:06d}.parquet" for arm in arms for first in starts}
+    _check_chunk_names(out / CHUNKS, names, force)
+    total, done, parts = len(starts) * len(arms), 0, []
     for arm, arm_scenario in zip(arms, arm_scenarios, strict=True):
         for first in starts:
-            path = out / "chunks" / f"{arm.name}-{first:06d}.parquet"
-            if not path.exists():
+            count = min(chunk_size, n - first)
+            path = out / CHUNKS / f"{arm.name}-{first:06d}.parquet"
+            identity = _chunk_identity(manifest, arm.name, first, count)
+            table = _stored_chunk(path, identity, force)
+            if table is None:
                 res = simulate(
                     arm_scenario,
-                    episodes=min(chunk_size, n - first),
+                    episodes=count,
                     seed=seed,
                     first_episode=first,
                     total_episodes=n,
                     record=0,
                 )
-                _write_atomic(res.episodes.assign(arm=arm.name), path)
+                table = res.episodes.assign(arm=arm.name)
+                write_table(table, path, identity)
+            parts.append(table)
             done += 1
             if on_chunk is not None:
                 on_chunk(done, total)
-    return collect(out, arms)
+    return collect(out, arms, parts)
 
 
-def collect(out: Path, arms: tuple[Arm, Arm]) -> ExperimentResults:
-    """Join the chunks of a finished experiment and compute its statistics."""
-    parts = sorted((out / "chunks").glob("*.parquet"))
-    table = pd.concat([pd.read_parquet(p) for p in parts], ignore_index=True)
+def collect(
+    out: Path, arms: tuple[Arm, Arm], parts: list[pd.DataFrame] | None = None
+) -> ExperimentResults:
+    """Join the chunks of a finished experiment (``parts``, or those in ``out/chunks``, each
+    verified against the manifest) and compute and write its tables and statistics."""
+    out = Path(out)
+    if parts is None:
+        manifest = _read_manifest(out)
+        if manifest is None:
+            raise DamagedFileError(f"{out / MANIFEST}: missing; not a finished experiment")
+        n, size = manifest["episodes"], manifest["chunk_size"]
+        parts = []
+        for arm in arms:
+            for first in range(0, n, size):
+                count = min(size, n - first)
+                path = out / CHUNKS / f"{arm.name}-{first:06d}.parquet"
+                table = _stored_chunk(
+                    path, _chunk_identity(manifest, arm.name, first, count), False
+                )
+                if table is None:
+                    raise DamagedFileError(f"{path}: missing; resume the experiment to compute it")
+                parts.append(table)
+    table = pd.concat(parts, ignore_index=True)
     table = table.sort_values(["arm", "episode"], kind="stable").reset_index(drop=True)
     a, b = arms[0].name, arms[1].name
     wide = table.pivot(index="episode", columns="arm")
@@ -188,7 +337,10 @@ def collect(out: Path, arms: tuple[Arm, Arm]) -> ExperimentResults:
         }
     )
     stats = paired_statistics(pairs, a, b)
-    _write_atomic(table, out / "episodes.parquet")
-    _write_atomic(pairs, out / "pairs.parquet")
-    (out / "statistics.json").write_text(to_json(stats))
+    identity = identity_of(format="uavintercept-experiment-table", experiment=str(out.name))
+    write_table(table, out / "episodes.parquet", identity)
+    write_table(pairs, out / "pairs.parquet", identity)
+    tmp = out / ".statistics.json.tmp"
+    tmp.write_text(to_json(stats))
+    tmp.replace(out / "statistics.json")
     return ExperimentResults(table, pairs, stats, out)

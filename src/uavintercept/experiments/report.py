@@ -7,8 +7,9 @@ which come from ``stats.STUDY`` (passed in ``facts["study"]``).
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
+
+from uavintercept.records.output import replacing, signature
 
 MATCH_DISTANCE = 0.3  # sum of relative gaps under which a variant "comes close" to the study
 
@@ -137,9 +138,11 @@ def _verdict(f: dict) -> list[str]:
     ]
 
 
-def write_report(facts: dict, path: Path) -> Path:
-    """Render the report and write it atomically."""
+def write_report(facts: dict, path: Path, force: bool = False) -> Path:
+    """Render the report and write it atomically (``records.output.replacing``: a file
+    ``reproduce`` did not write is refused unless ``force``)."""
     lines = [
+        f"<!-- {signature('reproduce')}: rerun the command below to regenerate it -->",
         "# Reproducing the reference study",
         "",
         "J. Li, J. Zhu, Y. Liu, X. Fu, *Dynamic Evasive Strategy of UAV Swarm Active "
@@ -155,7 +158,6 @@ def write_report(facts: dict, path: Path) -> Path:
         *_mc_section(facts),
         *_calibration_section(facts),
     ]
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text("\n".join(lines))
-    os.replace(tmp, path)
+    with replacing(path, "reproduce", force) as tmp:
+        tmp.write_text("\n".join(lines))
     return path

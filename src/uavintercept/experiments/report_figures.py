@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from uavintercept.config.scenario import Scenario
+from uavintercept.records.output import signature
 from uavintercept.records.trajectory import Trajectories
 from uavintercept.viz.overlays import (
     draw_attacker_cell,
@@ -23,6 +24,9 @@ PANEL_TITLES = (
     "(c) second evasion",
     "(d) end",
 )
+
+# the words that mark the file as written by `uavintercept reproduce` (records.output)
+PNG_METADATA = {"Software": signature("reproduce")}
 
 
 def fig8_moments(traj: Trajectories, episode: int = 0) -> list[tuple[str, int]]:
@@ -64,7 +68,7 @@ def fig8_panels(traj: Trajectories, scenario: Scenario, path: Path, episode: int
         ax.axis("off")
     legend(axes[0, 0], used)
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, metadata=PNG_METADATA)
     plt.close(fig)
     return path
 
@@ -91,6 +95,6 @@ def delta_t_plot(delta_s: np.ndarray, path: Path, study_max_s: float, study_p: f
     cdf.set_title("empirical CDF", fontsize=10)
     hist.set_title("histogram", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, metadata=PNG_METADATA)
     plt.close(fig)
     return path

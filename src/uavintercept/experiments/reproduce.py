@@ -19,7 +19,12 @@ from uavintercept.config.scenario import Scenario, ScenarioError, load_scenario
 from uavintercept.experiments.paired import run_experiment
 from uavintercept.experiments.stats import STUDY
 from uavintercept.game.simulate import simulate
+from uavintercept.records.output import check_replaceable, replacing, signature
 from uavintercept.records.results import to_json
+
+COMMAND = "reproduce"  # what the report's files are signed with (``records.output``)
+REPORT, FACTS = "reproduction.md", "reproduction.json"
+FIG8, DELTA_T = "fig8-panels.png", "delta-t.png"  # in ``figures/``
 
 
 @dataclass(frozen=True)
@@ -148,11 +153,16 @@ def reproduce(
         work: directory for the experiments' tables (resumable).
         variants: calibration variant names (default: all of ``VARIANTS``).
         calibration_episodes: pairs per calibration variant (default ``episodes``).
-        force: start afresh experiments in ``work`` that were run with other settings.
+        force: start afresh experiments in ``work`` that were run with other settings, and
+            overwrite report files in ``out`` that ``reproduce`` did not write (without it,
+            such a file is refused before anything runs: ``records.output``).
         on_progress: callback with a line describing the stage being run.
 
     Returns:
         The path of the report.
+
+    Raises:
+        OutputError: a file of the report exists and was not written by ``reproduce``.
     """
     from uavintercept.experiments.report import write_report
     from uavintercept.experiments.report_figures import delta_t_plot, fig8_panels
@@ -161,19 +171,19 @@ def reproduce(
     chosen = variant_by_name(variants)
     n_cal = calibration_episodes or episodes
     fig8, mc_base = load_scenario("seed-fig8"), load_scenario("seed-montecarlo")
+    out = Path(out)
     figures = out / "figures"
-    figures.mkdir(parents=True, exist_ok=True)
+    written = [out / REPORT, out / FACTS, figures / FIG8, figures / DELTA_T]
+    for path in written:  # refuse a user's file before anything runs
+        check_replaceable(path, COMMAND, force)
     say("Fig. 8 case")
     f8, f8_res = fig8_facts(fig8)
-    fig8_panels(f8_res.trajectories, fig8, figures / "fig8-panels.png")
+    with replacing(figures / FIG8, COMMAND, force) as tmp:
+        fig8_panels(f8_res.trajectories, fig8, tmp)
     say(f"protocol P1, {episodes} pairs")
     mc = monte_carlo_facts(mc_base, work / "montecarlo", episodes, force)
-    delta_t_plot(
-        np.asarray(mc["delta_t_s"]),
-        figures / "delta-t.png",
-        STUDY["max_gain_s"],
-        STUDY["p_positive"],
-    )
+    with replacing(figures / DELTA_T, COMMAND, force) as tmp:
+        delta_t_plot(np.asarray(mc["delta_t_s"]), tmp, STUDY["max_gain_s"], STUDY["p_positive"])
     rows = []
     for v in chosen:
         say(f"calibration variant {v.name}, {n_cal} pairs")
@@ -193,6 +203,7 @@ def reproduce(
         )
     closest = min(rows, key=lambda r: r["distance"]) if rows else None
     facts = {
+        "written_by": signature(COMMAND),
         "version": __version__,
         "episodes": episodes,
         "calibration_episodes": n_cal,
@@ -203,8 +214,9 @@ def reproduce(
         "closest": closest["name"] if closest else None,
         "command": _command(episodes, variants, calibration_episodes),
     }
-    (out / "reproduction.json").write_text(to_json(facts))
-    return write_report(facts, out / "reproduction.md")
+    with replacing(out / FACTS, COMMAND, force) as tmp:
+        tmp.write_text(to_json(facts))
+    return write_report(facts, out / REPORT, force)
 
 
 def _command(episodes: int, variants: list[str] | None, cal: int | None) -> str:

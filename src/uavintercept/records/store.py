@@ -5,11 +5,14 @@
 recording whatever the number of episodes. The directory's layout (``uavintercept run`` writes
 it as ``<out>/trajectories/``)::
 
-    index.json          which episodes each file holds, and their lengths:
-                        {"format": "uavintercept-trajectories", "version": 1,
+    index.json          which episodes each file holds, their lengths, and what identifies
+                        the run and each file:
+                        {"format": "uavintercept-trajectories", "version": 2,
                          "complete": true, "keys": ["att_active", ...],
+                         "identity": {"scenario_sha256": "...", "seed": 0, "version": ...},
                          "chunks": [{"file": "chunk-00000.npz", "rows": 395,
-                                     "episodes": [0, 1, ...], "steps": [212, 395, ...]}, ...]}
+                                     "episodes": [0, 1, ...], "steps": [212, 395, ...],
+                                     "sha256": "<the file's SHA-256>"}, ...]}
     chunk-00000.npz     one simulated chunk's recorded episodes, as ``Trajectories.save``
     chunk-00001.npz     writes them: the arrays (rows, E_chunk, ...) and ``episodes`` (E_chunk,)
     ...
@@ -18,25 +21,37 @@ Each chunk file is written under a hidden name and renamed, and ``index.json`` i
 (atomically) after each one, with ``complete`` false until the run has finished. Chunks with no
 recorded episode write no file. A file holds its chunk's own number of rows: chunks end at
 different steps and are not padded to a common length. Each chunk file can also be read alone
-with ``Trajectories.load``.
+with ``Trajectories.load``; it holds its identity too (``meta``: the run's identity, its
+episodes and a checksum of its arrays).
+
+Reading verifies: an index that is not JSON or not of this format, a chunk file that is
+missing, truncated, of another run (its SHA-256 is not the index's) or that holds Python
+objects is refused by name with ``DamagedFileError`` (a ``UserError``: one line on the command
+line). Directories of version 1 (no checksums) still read.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 from pathlib import Path
 
 import numpy as np
 
-from uavintercept.records.trajectory import Trajectories, describe_episodes
+from uavintercept import __version__
+from uavintercept.errors import DamagedFileError
+from uavintercept.records.integrity import file_digest
+from uavintercept.records.trajectory import Trajectories, describe_episodes, load_arrays
 
 TRAJECTORY_DIR = "trajectories"  # the directory's name inside a results directory
 LEGACY_FILE = "trajectories.npz"  # one file, written by uavintercept before streaming
 INDEX = "index.json"
 FORMAT = "uavintercept-trajectories"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+READABLE_VERSIONS = (1, 2)
+CHUNK_NAME = re.compile(r"chunk-\d{5,}\.npz")  # (a file name only: nothing outside the directory)
 
 
 class ChunkWriter:
@@ -45,12 +60,15 @@ class ChunkWriter:
     Args:
         directory: where the files go; it must not exist or be empty. It is created with the
             first chunk, so a run that records nothing leaves no directory.
+        identity: what identifies the run (``simulate`` gives the scenario's hash and the
+            seed), written into the index and every chunk file.
 
     Raises:
         FileExistsError: ``directory`` is a file or a non-empty directory.
     """
 
-    def __init__(self, directory: Path | str):
+    def __init__(self, directory: Path | str, identity: dict | None = None):
+        self.identity = {**(identity or {}), "version": __version__}
         self.directory = Path(directory)
         if self.directory.exists() and (
             not self.directory.is_dir() or any(self.directory.iterdir())
@@ -73,7 +91,7 @@ class ChunkWriter:
         name = f"chunk-{len(self.chunks):05d}.npz"
         tmp = self.directory / f".{name}.tmp"
         with open(tmp, "wb") as f:
-            np.savez_compressed(f, episodes=traj.episodes, **traj.data)
+            traj.save(f, identity={**self.identity, "chunk": len(self.chunks)})
         os.replace(tmp, self.directory / name)
         self.chunks.append(
             {
@@ -81,6 +99,7 @@ class ChunkWriter:
                 "rows": int(len(traj.data["time_s"])),
                 "episodes": traj.episodes.astype(np.int64).tolist(),
                 "steps": traj.all_steps().tolist(),
+                "sha256": file_digest(self.directory / name),
             }
         )
         self._write_index(complete=False)
@@ -100,6 +119,7 @@ class ChunkWriter:
             "version": FORMAT_VERSION,
             "complete": complete,
             "keys": self.keys,
+            "identity": self.identity,
             "chunks": self.chunks,
         }
         tmp = self.directory / f".{INDEX}.tmp"
@@ -124,6 +144,7 @@ class TrajectoryStore:
 
     def __init__(self, directory: Path, index: dict):
         self.directory = Path(directory)
+        self.identity: dict = index.get("identity") or {}
         self.complete = bool(index["complete"])
         self.keys: tuple[str, ...] = tuple(index["keys"])
         self._chunks = index["chunks"]
@@ -141,17 +162,23 @@ class TrajectoryStore:
 
         Raises:
             FileNotFoundError: no index.
-            ValueError: the index is not one of this format and version.
+            DamagedFileError: the index is not JSON, or not one of this format (a
+                ``ValueError``).
         """
         directory = Path(directory)
         path = directory / INDEX
         if not path.is_file():
             raise FileNotFoundError(f"{directory}: no {INDEX}; not a trajectory directory")
-        index = json.loads(path.read_text())
-        if index.get("format") != FORMAT or index.get("version") != FORMAT_VERSION:
-            raise ValueError(
-                f"{path}: not a trajectory index of format {FORMAT} version {FORMAT_VERSION}"
-            )
+        try:
+            index = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError, ValueError):
+            raise DamagedFileError(
+                f"{path}: not valid JSON, so not a trajectory index (damaged or truncated); "
+                "rerun the command that wrote the directory"
+            ) from None
+        problem = index_problem(index)
+        if problem:
+            raise DamagedFileError(f"{path}: {problem}; rerun the command that wrote it")
         return cls(directory, index)
 
     @property
@@ -187,17 +214,44 @@ class TrajectoryStore:
         ``Trajectories.episode``, arrays (steps, 1, ...)."""
         pos = self.column(episode)
         col, n = int(pos - self._offset[self._chunk[pos]]), int(self._steps[pos])
-        path = self.file_of(episode)
-        with np.load(path) as f:
-            if int(f["episodes"][col]) != episode:
-                raise ValueError(f"{path}: does not hold episode {episode} where {INDEX} says")
-            data = {k: f[k][:n, col : col + 1].copy() for k in f.files if k != "episodes"}
+        chunk = self._chunks[self._chunk[pos]]
+        arrays = self._read(chunk)
+        path = self.directory / chunk["file"]
+        if len(arrays["episodes"]) <= col or int(arrays["episodes"][col]) != episode:
+            raise DamagedFileError(f"{path}: does not hold episode {episode} where {INDEX} says")
+        data = {k: v[:n, col : col + 1].copy() for k, v in arrays.items() if k != "episodes"}
         return Trajectories(data=data, episodes=np.array([episode], dtype=np.int64))
+
+    def _read(self, chunk: dict) -> dict[str, np.ndarray]:
+        """The arrays of one chunk file, verified against the index (its SHA-256 and keys).
+
+        Raises:
+            DamagedFileError: missing, truncated, altered, of another run, or holding objects.
+        """
+        path = self.directory / chunk["file"]
+        if not path.is_file():
+            raise DamagedFileError(
+                f"{path}: listed in {INDEX} but missing; rerun the command that wrote it"
+            )
+        if "sha256" in chunk and file_digest(path) != chunk["sha256"]:
+            raise DamagedFileError(
+                f"{path}: its SHA-256 is not the one in {INDEX} (truncated, altered, or copied "
+                "from another run); rerun the command that wrote it"
+            )
+        arrays = load_arrays(path)
+        missing = sorted(set(self.keys) - set(arrays))
+        if missing or "episodes" not in arrays:
+            raise DamagedFileError(f"{path}: lacks the arrays {missing or ['episodes']}")
+        return arrays
 
     def to_memory(self) -> Trajectories:
         """Every chunk read and joined into one ``Trajectories`` (as an in-memory recording of
         the same run): memory for all of them, so for small stores only."""
-        parts = [Trajectories.load(self.directory / c["file"]) for c in self._chunks]
+        parts = []
+        for c in self._chunks:
+            arrays = self._read(c)
+            episodes = arrays.pop("episodes")
+            parts.append(Trajectories(data=arrays, episodes=episodes))
         return Trajectories.concat(parts)
 
     def copy_to(self, directory: Path) -> TrajectoryStore:
@@ -208,6 +262,32 @@ class TrajectoryStore:
             shutil.copyfile(self.directory / c["file"], directory / c["file"])
         shutil.copyfile(self.directory / INDEX, directory / INDEX)
         return TrajectoryStore.open(directory)
+
+
+def index_problem(index: object) -> str | None:
+    """What is wrong with a parsed ``index.json`` (None if nothing)."""
+    if not isinstance(index, dict) or index.get("format") != FORMAT:
+        return f"not a trajectory index of format {FORMAT}"
+    if index.get("version") not in READABLE_VERSIONS:
+        return f"version {index.get('version')!r}; this uavintercept reads {READABLE_VERSIONS}"
+    keys, chunks = index.get("keys"), index.get("chunks")
+    if not isinstance(keys, list) or not all(isinstance(k, str) for k in keys):
+        return "its 'keys' are not a list of names"
+    if not isinstance(chunks, list) or not isinstance(index.get("complete"), bool):
+        return "its 'chunks' or 'complete' are missing"
+    for n, c in enumerate(chunks):
+        ints = ("episodes", "steps")
+        if (
+            not isinstance(c, dict)
+            or not isinstance(c.get("file"), str)
+            or not CHUNK_NAME.fullmatch(c["file"])
+            or not all(isinstance(c.get(k), list) for k in ints)
+            or not all(type(x) is int for k in ints for x in c[k])
+            or len(c["episodes"]) != len(c["steps"])
+            or type(c.get("rows")) is not int
+        ):
+            return f"chunk entry {n} is not of the format (file, rows, episodes, steps)"
+    return None
 
 
 def open_trajectories(path: Path | str) -> Trajectories | TrajectoryStore:

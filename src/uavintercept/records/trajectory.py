@@ -4,16 +4,29 @@ Only the chosen episodes E are recorded. Arrays are time-major: index [t, e] is 
 recorded episode e at step t. The last row is the final state (each episode frozen at its own
 end time). ``Trajectories`` holds them in memory; ``trajectory_store`` streams them to disk by
 chunk so that a large Monte Carlo never holds every trajectory.
+
+Positions and headings are recorded as float32 (half the memory and disk of float64): a
+recorded value is the simulated float64 one rounded to 24 significant bits, so a position of
+magnitude below 512 km is within 1.5e-5 km (1.5 cm) of the simulated one and a heading within
+1.2e-7 rad (6.8e-6 deg). A check of an invariant against a recording (the turn limit, staying
+inside the region) must allow these errors (docs/model.md, "Recorded precision"); the
+per-episode tables are computed from the float64 state and are exact.
 """
 
 from __future__ import annotations
 
+import json
 import math
 import mmap
+import zipfile
+import zlib
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from uavintercept.errors import DamagedFileError
+from uavintercept.records.integrity import arrays_digest
 
 STATE_KEYS = (
     "time_s",
@@ -196,16 +209,33 @@ class Trajectories:
         data = {k: v[:n, e : e + 1].copy() for k, v in self.data.items()}
         return Trajectories(data=data, episodes=self.episodes[e : e + 1].copy())
 
-    def save(self, path: Path) -> None:
-        """Write a compressed ``.npz``."""
-        np.savez_compressed(path, episodes=self.episodes, **self.data)
+    def save(self, path, identity: dict | None = None) -> None:
+        """Write a compressed ``.npz`` (a path or an open binary file), with ``meta``: a JSON
+        text of ``identity``, the episodes and the SHA-256 of the arrays (``load`` checks it)."""
+        arrays = {"episodes": self.episodes, **self.data}
+        eps = np.asarray(self.episodes, dtype=np.int64)
+        meta = {
+            **(identity or {}),
+            "format": "uavintercept-trajectory-chunk",
+            "episodes": [int(eps.min()), int(eps.max()), len(eps)] if len(eps) else [],
+            "arrays_sha256": arrays_digest(arrays),
+        }
+        np.savez_compressed(path, meta=np.array(json.dumps(meta)), **arrays)
 
     @classmethod
     def load(cls, path: Path) -> Trajectories:
-        """Read a file written by ``save``."""
-        with np.load(path) as f:
-            data = {k: f[k] for k in f.files if k != "episodes"}
-            return cls(data=data, episodes=f["episodes"])
+        """Read a file written by ``save`` (``load_arrays``: damaged files refused).
+
+        Raises:
+            DamagedFileError: not a trajectory file of uavintercept, truncated, altered, or
+                holding Python objects.
+        """
+        arrays = load_arrays(path)
+        for key in ("episodes", "time_s"):
+            if key not in arrays:
+                raise DamagedFileError(f"{path}: no '{key}' array; not a trajectory file")
+        episodes = arrays.pop("episodes")
+        return cls(data=arrays, episodes=episodes)
 
     @classmethod
     def concat(cls, parts: list[Trajectories]) -> Trajectories | None:
@@ -222,3 +252,47 @@ class Trajectories:
             ]
             data[key] = np.concatenate(padded, axis=1)
         return cls(data=data, episodes=np.concatenate([p.episodes for p in parts]))
+
+
+ZIP_MAGIC = b"PK\x03\x04"
+
+
+def load_arrays(path: Path) -> dict[str, np.ndarray]:
+    """Every array of an ``.npz`` file written by ``Trajectories.save``, checked: never a
+    pickle (``allow_pickle=False``), and the arrays' SHA-256 equal to the one in ``meta``
+    (files written before ``meta`` existed have none to check).
+
+    Raises:
+        DamagedFileError: not an .npz file, truncated or damaged, holding Python objects, or
+            arrays that no longer match their checksum.
+    """
+    path = Path(path)
+    try:
+        with open(path, "rb") as f:
+            magic = f.read(4)
+    except OSError as err:
+        raise DamagedFileError(f"{path}: cannot be read ({err.strerror})") from None
+    if magic != ZIP_MAGIC:
+        raise DamagedFileError(f"{path}: not an .npz file (empty, truncated or of another kind)")
+    try:
+        with np.load(path, allow_pickle=False) as f:
+            arrays = {k: f[k] for k in f.files}
+    except ValueError as err:
+        if "pickle" in str(err) or "Object arrays" in str(err):
+            raise DamagedFileError(
+                f"{path}: holds Python objects (pickles), which uavintercept never writes and "
+                "will not load (loading a pickle can run code); not a trajectory file of "
+                "uavintercept"
+            ) from None
+        raise DamagedFileError(f"{path}: not a readable .npz file ({err})") from None
+    except (zipfile.BadZipFile, zlib.error, EOFError, OSError, KeyError) as err:
+        raise DamagedFileError(f"{path}: truncated or damaged ({type(err).__name__})") from None
+    meta = arrays.pop("meta", None)
+    if meta is not None:
+        try:
+            stored = json.loads(str(meta))["arrays_sha256"]
+        except (ValueError, KeyError, TypeError):
+            raise DamagedFileError(f"{path}: its 'meta' is not uavintercept's") from None
+        if stored != arrays_digest(arrays):
+            raise DamagedFileError(f"{path}: its arrays differ from their checksum (altered)")
+    return arrays

@@ -9,8 +9,6 @@ recorded steps 0, s, 2s, ... and the last row, which states the outcome and is h
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from importlib.util import find_spec
@@ -18,8 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-from uavintercept.config.scenario import Scenario
-from uavintercept.records.output import OutputError
+from uavintercept.config.scenario import Scenario, load_scenario
+from uavintercept.errors import DamagedFileError
+from uavintercept.records.integrity import scenario_digest
+from uavintercept.records.output import OutputError, check_replaceable, replacing, signature
 from uavintercept.records.store import INDEX, LEGACY_FILE, TRAJECTORY_DIR, open_trajectories
 from uavintercept.records.trajectory import Trajectories, describe_episodes
 from uavintercept.viz.frames import FIGSIZE_IN, frame_renderer
@@ -33,6 +33,7 @@ MAX_FRAMES = 300  # default frame budget: the smallest stride that fits the epis
 HOLD_S = 1.0  # the final frame (with the outcome) stays this long, s
 GIF_MAX_FPS = 50  # GIF delays count in 1/100 s and viewers slow down shorter ones
 FORMATS = (".gif", ".mp4")
+COMMAND = "animate"  # the command whose signature the files carry (``records.output``)
 
 
 def animate(
@@ -45,6 +46,7 @@ def animate(
     step_stride: int | None = None,
     dpi: int = 100,
     on_frame: Callable[[int, int], None] | None = None,
+    force: bool = False,
 ) -> Path:
     """Render recorded episode ``episode`` of ``results_dir`` to ``out`` (.gif or .mp4).
 
@@ -62,13 +64,18 @@ def animate(
             stride giving at most ``MAX_FRAMES`` frames.
         dpi: pixels per inch of the 10.4 x 8 in frame (1040 x 800 pixels at 100 dpi).
         on_frame: called as ``on_frame(done, total)`` after each rendered frame.
+        force: overwrite ``out`` even if it is not a file ``uavintercept animate`` wrote (the
+            file carries the words ``written by uavintercept animate`` in its metadata).
 
     Raises:
-        OutputError: no trajectories, an episode not recorded, an unknown suffix or an option
-            out of range; one line naming the option, the value and what is allowed.
+        OutputError: no trajectories, an episode not recorded, an unknown suffix, an option
+            out of range, or ``out`` a file of someone else; one line naming the option, the
+            value and what is allowed.
+        DamagedFileError: damaged or foreign trajectories.
     """
     out, results_dir = Path(out), Path(results_dir)
     _check_options(out, fps, duration_s, step_stride, dpi)
+    check_replaceable(out, COMMAND, force)
     gif = out.suffix.lower() == ".gif"
     traj, scenario = _load(results_dir, episode)
     if find_spec("imageio") is None or (not gif and find_spec("imageio_ffmpeg") is None):
@@ -81,7 +88,7 @@ def animate(
     try:
         render = frame_renderer(fig, traj, scenario, episode)
         palette = _gif_palette(traj, episode, render, caption) if gif else None
-        with _replacing(out) as tmp, _writer(tmp, fps, palette) as write:
+        with replacing(out, COMMAND, force) as tmp, _writer(tmp, fps, palette) as write:
             for n, k in enumerate(steps):
                 frame = render(k, caption if k == last else "")
                 for _ in range(max(1, round(HOLD_S * fps)) if k == last else 1):
@@ -135,12 +142,13 @@ def _load(results_dir: Path, episode: int) -> tuple[Trajectories, Scenario]:
     """Episode ``episode`` alone (E = 1, read from the one chunk file that holds it) and the
     scenario, checking that the episode was recorded."""
     scen_path = results_dir / "scenario.toml"
+    if not results_dir.is_dir():
+        what = "does not exist" if not results_dir.exists() else "is not a directory"
+        raise OutputError(f"{results_dir}: {what}; give a directory written by `uavintercept run`")
     try:
-        store = open_trajectories(results_dir) if results_dir.is_dir() else None
+        store = open_trajectories(results_dir)
     except FileNotFoundError:
         store = None
-    except ValueError as err:  # an index of another format, or not JSON
-        raise OutputError(str(err)) from None
     if store is None:
         raise OutputError(
             f"{results_dir}: no {TRAJECTORY_DIR}/{INDEX} nor {LEGACY_FILE} (not a results "
@@ -154,8 +162,15 @@ def _load(results_dir: Path, episode: int) -> tuple[Trajectories, Scenario]:
             f"--episode: episode {episode} was not recorded in {results_dir}; recorded: "
             f"{describe_episodes(store.episodes)} (`uavintercept run --record N` keeps more)"
         )
+    scenario = load_scenario(scen_path)
+    recorded_for = getattr(store, "identity", {}).get("scenario_sha256")
+    if recorded_for is not None and recorded_for != scenario_digest(scenario):
+        raise DamagedFileError(
+            f"{results_dir}: its trajectories were recorded for another scenario than its "
+            "scenario.toml (copied from another run?); rerun `uavintercept run`"
+        )
     traj = store.episode(episode)
-    return traj, Scenario.from_toml(scen_path.read_text(), source=str(scen_path))
+    return traj, scenario
 
 
 def _outcome_caption(results_dir: Path, episode: int, traj: Trajectories) -> str:
@@ -196,22 +211,6 @@ def _gif_palette(traj: Trajectories, episode: int, render: Callable, caption: st
 
 
 @contextmanager
-def _replacing(out: Path) -> Iterator[Path]:
-    """A hidden temporary path beside ``out``, renamed to ``out`` if the block succeeds."""
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fd, name = tempfile.mkstemp(prefix=f".{out.name}.", suffix=out.suffix, dir=out.parent)
-    os.close(fd)
-    tmp = Path(name)
-    try:
-        yield tmp
-        tmp.chmod(0o644)  # mkstemp makes it private; a rendered video is not
-        tmp.replace(out)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-
-
-@contextmanager
 def _writer(path: Path, fps: float, palette=None) -> Iterator[Callable[[np.ndarray], None]]:
     """A frame sink: GIF through imageio's pillow plugin (frames mapped to ``palette``, a
     PIL "P" image), MP4 (H.264) through imageio-ffmpeg."""
@@ -226,7 +225,13 @@ def _writer(path: Path, fps: float, palette=None) -> Iterator[Callable[[np.ndarr
         def write_gif(frame: np.ndarray) -> None:
             index = Image.fromarray(frame).quantize(palette=palette, dither=Image.Dither.NONE)
             # palette indices (1 byte a pixel) and one global palette (pillow's GIF option)
-            f.write(np.asarray(index), duration=1000.0 / fps, loop=0, palette=colours)
+            f.write(
+                np.asarray(index),
+                duration=1000.0 / fps,
+                loop=0,
+                palette=colours,
+                comment=signature(COMMAND),
+            )
 
         with iio.imopen(path, "w", plugin="pillow", extension=".gif") as f:
             yield write_gif
@@ -234,6 +239,7 @@ def _writer(path: Path, fps: float, palette=None) -> Iterator[Callable[[np.ndarr
         w = iio2.get_writer(
             path, format="FFMPEG", mode="I", fps=fps, codec="libx264",
             pixelformat="yuv420p", macro_block_size=1, quality=7,
+            output_params=["-metadata", f"comment={signature(COMMAND)}"],
         )  # fmt: skip
         try:
             yield w.append_data
