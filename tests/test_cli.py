@@ -87,8 +87,8 @@ def bad_cases(tmp_path):
         (["run", "--out", str(foreign)], "was not written by uavintercept"),
         (["scenario", "validate", str(malformed)], "not valid TOML"),
         (["scenario", "show", "nope"], "unknown scenario"),
-        (["run", "--seed", "-1"], "seed = -1: must be a non-negative integer"),
-        (["experiment", "seed-fig8", "--seed", "-2"], "seed = -2: must be a non-negative integer"),
+        (["run", "--seed", "-1"], "Invalid value for '--seed'"),
+        (["experiment", "seed-fig8", "--seed", "-2"], "Invalid value for '--seed'"),
         (["run", str(negative_seed)], "seed: Input should be greater than or equal to 0"),
     ]
 
