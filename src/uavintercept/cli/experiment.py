@@ -53,10 +53,12 @@ def experiment(
 
     sc = with_strategies(load_scenario(scenario), attacker, defenders)
     out = out or default_out(sc.name, paired)
-    used = seed if seed is not None else sc.experiment.seed
-    source = "--seed" if seed is not None else "the scenario's experiment.seed"
-    note = f"; the scenario's seed = {sc.seed} is that of `run`" if sc.seed != used else ""
-    err_console.print(f"design seed {used} ({source}{note})", highlight=False, markup=False)
+    if seed is not None:
+        said = f"design seed {seed} (--seed)"
+    else:
+        said = f"design seed {sc.experiment.seed} (the scenario's experiment.seed"
+        said += f"; its seed = {sc.seed} is for `run`)" if sc.seed != sc.experiment.seed else ")"
+    err_console.print(said, highlight=False, markup=False, soft_wrap=True)
     progress = LazyProgress(f"{sc.name} {paired}", delay_s=0.0)
     try:
         res = run_experiment(

@@ -79,7 +79,11 @@ def check_record(record: object, episodes: int, name: str = "record") -> None:
     if record is None:
         return
     if _is_int(record):
-        check_int(record, name, 0, min(int(episodes), MAX_RECORD))
+        check_int(record, name, 0, MAX_RECORD)
+        if record > episodes:
+            raise LimitError(
+                f"{name}: at most the {episodes:,} episode(s) of the run (got {record})"
+            )
         return
     if not isinstance(record, list | tuple) or not all(_is_int(k) for k in record):
         raise LimitError(

@@ -182,13 +182,17 @@ def _chunk_identity(manifest: dict, arm: str, first: int, count: int) -> dict:
     )
 
 
+def _chunk_path(out: Path, arm: Arm, first: int) -> Path:
+    return out / CHUNKS / f"{arm.name}-{first:06d}.parquet"
+
+
 def _stored_chunk(path: Path, identity: dict, force: bool) -> pd.DataFrame | None:
     """The verified chunk at ``path``, or None when there is none (or, with ``force``, when
     it was damaged and has been deleted to be computed again)."""
     if not os.path.lexists(path):
         return None
     try:
-        df = read_table(path, identity, force_means="which computes it again")
+        df = read_table(path, identity)
         first, count = identity["first_episode"], identity["episodes"]
         rows = df["episode"].tolist() if "episode" in df else None
         if rows != list(range(first, first + count)) or set(df.get("arm", [])) != {identity["arm"]}:
@@ -275,28 +279,39 @@ def run_experiment(
     starts = list(range(0, n, chunk_size))
     names = {f"{arm.name}-{first:06d}.parquet" for arm in arms for first in starts}
     _check_chunk_names(out / CHUNKS, names, force)
-    total, done, parts = len(starts) * len(arms), 0, []
-    for arm, arm_scenario in zip(arms, arm_scenarios, strict=True):
-        for first in starts:
-            count = min(chunk_size, n - first)
-            path = out / CHUNKS / f"{arm.name}-{first:06d}.parquet"
-            identity = _chunk_identity(manifest, arm.name, first, count)
-            table = _stored_chunk(path, identity, force)
-            if table is None:
-                res = simulate(
-                    arm_scenario,
-                    episodes=count,
-                    seed=seed,
-                    first_episode=first,
-                    total_episodes=n,
-                    record=0,
-                )
-                table = res.episodes.assign(arm=arm.name)
-                write_table(table, path, identity)
-            parts.append(table)
-            done += 1
-            if on_chunk is not None:
-                on_chunk(done, total)
+    plan = [  # every chunk, with the verified table of those already there (None: missing)
+        (arm, sc, first, min(chunk_size, n - first))
+        for arm, sc in zip(arms, arm_scenarios, strict=True)
+        for first in starts
+    ]
+    stored = [  # all verified before any is computed: a damaged one is refused at once
+        _stored_chunk(
+            _chunk_path(out, arm, first), _chunk_identity(manifest, arm.name, first, count), force
+        )
+        for arm, _, first, count in plan
+    ]
+    parts = []
+    for done, ((arm, arm_scenario, first, count), table) in enumerate(
+        zip(plan, stored, strict=True), 1
+    ):
+        if table is None:
+            res = simulate(
+                arm_scenario,
+                episodes=count,
+                seed=seed,
+                first_episode=first,
+                total_episodes=n,
+                record=0,
+            )
+            table = res.episodes.assign(arm=arm.name)
+            write_table(
+                table,
+                _chunk_path(out, arm, first),
+                _chunk_identity(manifest, arm.name, first, count),
+            )
+        parts.append(table)
+        if on_chunk is not None:
+            on_chunk(done, len(plan))
     return collect(out, arms, parts)
 
 
@@ -315,7 +330,7 @@ def collect(
         for arm in arms:
             for first in range(0, n, size):
                 count = min(size, n - first)
-                path = out / CHUNKS / f"{arm.name}-{first:06d}.parquet"
+                path = _chunk_path(out, arm, first)
                 table = _stored_chunk(
                     path, _chunk_identity(manifest, arm.name, first, count), False
                 )

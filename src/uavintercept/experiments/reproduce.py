@@ -19,7 +19,7 @@ from uavintercept.config.scenario import Scenario, ScenarioError, load_scenario
 from uavintercept.experiments.paired import run_experiment
 from uavintercept.experiments.stats import STUDY
 from uavintercept.game.simulate import simulate
-from uavintercept.records.output import check_replaceable, replacing, signature
+from uavintercept.records.output import check_replaceable, make_dirs, replacing, signature
 from uavintercept.records.results import to_json
 
 COMMAND = "reproduce"  # what the report's files are signed with (``records.output``)
@@ -174,8 +174,10 @@ def reproduce(
     out = Path(out)
     figures = out / "figures"
     written = [out / REPORT, out / FACTS, figures / FIG8, figures / DELTA_T]
-    for path in written:  # refuse a user's file before anything runs
+    for path in written:  # refuse a user's file, or a place that cannot be made, up front
         check_replaceable(path, COMMAND, force)
+    make_dirs(figures, "the report's directory")
+    make_dirs(work, "the work directory")
     say("Fig. 8 case")
     f8, f8_res = fig8_facts(fig8)
     with replacing(figures / FIG8, COMMAND, force) as tmp:

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from uavintercept import __version__
-from uavintercept.errors import DamagedFileError
+from uavintercept.errors import DamagedFileError, shown
 
 META_KEY = b"uavintercept"
 HASH_BLOCK = 1 << 20  # bytes read at a time when hashing a file
@@ -66,9 +66,10 @@ def table_digest(df) -> str:
     return h.hexdigest()
 
 
-def hint(force_means: str = "start afresh") -> str:
+def hint(force_means: str = "") -> str:
     """What a user can do about a damaged result file."""
-    return f"delete it (it is computed again) or rerun with --force ({force_means})"
+    means = f" ({force_means})" if force_means else ""
+    return f"delete it (it is computed again) or rerun with --force{means}"
 
 
 def write_table(df, path: Path, identity: dict) -> None:
@@ -86,7 +87,7 @@ def write_table(df, path: Path, identity: dict) -> None:
     tmp.replace(path)
 
 
-def read_table(path: Path, identity: dict, force_means: str = "start afresh"):
+def read_table(path: Path, identity: dict, force_means: str = ""):
     """The table at ``path`` if it is readable, carries ``identity`` and matches its checksum.
 
     Raises:
@@ -104,7 +105,7 @@ def read_table(path: Path, identity: dict, force_means: str = "start afresh"):
         table = pq.read_table(path)
         df = table.to_pandas()
     except (pa.ArrowException, OSError, ValueError) as err:
-        reason = " ".join(str(err).split())[:120]
+        reason = " ".join(str(err).split()).split(": ")[-1].split(". ")[0][:80]
         raise DamagedFileError(f"{path}: not a readable Parquet file ({reason}); {what}") from None
     try:
         stored = json.loads((table.schema.metadata or {}).get(META_KEY, b"null"))
@@ -116,7 +117,8 @@ def read_table(path: Path, identity: dict, force_means: str = "start afresh"):
     if differs:
         k = differs[0]
         raise DamagedFileError(
-            f"{path}: belongs to another result ({k} is {stored.get(k)!r}, here {identity[k]!r}); {what}"
+            f"{path}: belongs to another result ({k} is {shown(stored.get(k), 24)}, here "
+            f"{shown(identity[k], 24)}); {what}"
         )
     if stored.get("rows_sha256") != table_digest(df):
         raise DamagedFileError(f"{path}: its contents differ from its checksum (altered); {what}")

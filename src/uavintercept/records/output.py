@@ -24,6 +24,7 @@ cause (exit status 1 on the command line).
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 import re
@@ -168,6 +169,11 @@ def make_dirs(path: Path, what: str = "the output directory") -> list[Path]:
     """
     path = Path(path)
     made = [p for p in [path, *path.absolute().parents] if not p.exists()]
+    blocker = next((p for p in [path, *path.parents] if p.exists() and not p.is_dir()), None)
+    if blocker is not None:
+        raise PlaceError(
+            errno.ENOTDIR, f"cannot create {what}: {blocker} is a file, not a directory", str(path)
+        )
     try:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as err:

@@ -282,7 +282,7 @@ def load_arrays(path: Path) -> dict[str, np.ndarray]:
             raise DamagedFileError(
                 f"{path}: holds Python objects (pickles), which uavintercept never writes and "
                 "will not load (loading a pickle can run code); not a trajectory file of "
-                "uavintercept"
+                "uavintercept: rerun `uavintercept run` to record the episodes again"
             ) from None
         raise DamagedFileError(f"{path}: not a readable .npz file ({err})") from None
     except (zipfile.BadZipFile, zlib.error, EOFError, OSError, KeyError) as err:
