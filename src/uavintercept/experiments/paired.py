@@ -17,9 +17,6 @@ which is the seed of ``simulate`` and ``uavintercept run``.
 
 from __future__ import annotations
 
-import json
-import os
-import shutil
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,25 +28,12 @@ from uavintercept.config import limits
 from uavintercept.config.scenario import Scenario, ScenarioError, checked_seed
 from uavintercept.defaults import DEFAULT_CHUNK
 from uavintercept.errors import DamagedFileError
+from uavintercept.experiments import directory
 from uavintercept.experiments.stats import paired_statistics
 from uavintercept.game.simulate import simulate
-from uavintercept.records.integrity import identity_of, read_table, scenario_digest, write_table
-from uavintercept.records.output import (
-    OutputError,
-    check_output_dir,
-    make_dirs,
-    mark_directory,
-)
+from uavintercept.records.integrity import identity_of, scenario_digest, write_table
 from uavintercept.records.results import to_json
 from uavintercept.strategies import build_strategy
-
-MANIFEST = "experiment.json"
-CHUNKS = "chunks"
-KIND = "experiment"
-EXPERIMENT_FILES = frozenset(
-    {MANIFEST, CHUNKS, "episodes.parquet", "pairs.parquet", "statistics.json"}
-)
-CHUNK_FORMAT = "uavintercept-experiment-chunk"
 
 
 @dataclass(frozen=True)
@@ -98,131 +82,6 @@ def _manifest(scenario: Scenario, paired: str, episodes: int, seed: int, chunk: 
         "seed": seed,
         "chunk_size": chunk,
     }
-
-
-def _read_manifest(out: Path) -> dict | None:
-    """The stored manifest (None if there is none).
-
-    Raises:
-        DamagedFileError: it is a directory, not JSON, or not an object.
-    """
-    path = out / MANIFEST
-    if not os.path.lexists(path):
-        return None
-    what = "delete the directory or rerun with --force (which starts it afresh)"
-    if not path.is_file():
-        raise DamagedFileError(f"{path}: not a file, so not this experiment's manifest; {what}")
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (UnicodeDecodeError, ValueError):
-        raise DamagedFileError(f"{path}: not valid JSON (damaged or truncated); {what}") from None
-    if not isinstance(data, dict):
-        raise DamagedFileError(f"{path}: not an experiment manifest; {what}")
-    return data
-
-
-def _clear(out: Path) -> None:
-    """Remove what ``experiment`` writes in ``out`` (never anything else)."""
-    for name in EXPERIMENT_FILES:
-        path = out / name
-        if path.is_dir() and not path.is_symlink():
-            shutil.rmtree(path)
-        elif os.path.lexists(path):
-            path.unlink()
-
-
-def _prepare(out: Path, manifest: dict, force: bool) -> None:
-    """Create ``out`` or check that it holds the same experiment (else refuse or start afresh).
-
-    Raises:
-        OutputError: ``out`` holds something else (a file, a run, a foreign file, or without
-            ``force`` another experiment).
-        DamagedFileError: a damaged manifest or ``chunks`` (without ``force``).
-    """
-    check_output_dir(out, KIND, EXPERIMENT_FILES)  # a file, another kind, a foreign file
-    if out.is_dir() and any(out.iterdir()):
-        try:
-            old = _read_manifest(out) or {}
-        except DamagedFileError:
-            if not force:
-                raise
-            old = {}
-        chunks = out / CHUNKS
-        if os.path.lexists(chunks) and not chunks.is_dir() and old == manifest and not force:
-            raise DamagedFileError(
-                f"{chunks}: not a directory, so not this experiment's chunks; delete it or "
-                "rerun with --force (which starts it afresh)"
-            )
-        if old != manifest and not force:
-            diff = [k for k in manifest if old.get(k) != manifest[k]]
-            raise OutputError(
-                f"--out {out}: holds results of a different experiment (differs in "
-                f"{', '.join(diff)}); refusing to resume. Use --force to start it afresh"
-            )
-        if old != manifest or (os.path.lexists(chunks) and not chunks.is_dir()):
-            _clear(out)
-    make_dirs(out / CHUNKS, "the experiment's directory")
-    mark_directory(out, KIND)
-    tmp = out / f".{MANIFEST}.tmp"
-    tmp.write_text(json.dumps(manifest, indent=2))
-    tmp.replace(out / MANIFEST)
-
-
-def _chunk_identity(manifest: dict, arm: str, first: int, count: int) -> dict:
-    return identity_of(
-        format=CHUNK_FORMAT,
-        version=manifest["version"],
-        scenario_sha256=manifest["scenario_sha256"],
-        paired=manifest["paired"],
-        arm=arm,
-        seed=manifest["seed"],
-        first_episode=first,
-        episodes=count,
-        total_episodes=manifest["episodes"],
-    )
-
-
-def _chunk_path(out: Path, arm: Arm, first: int) -> Path:
-    return out / CHUNKS / f"{arm.name}-{first:06d}.parquet"
-
-
-def _stored_chunk(path: Path, identity: dict, force: bool) -> pd.DataFrame | None:
-    """The verified chunk at ``path``, or None when there is none (or, with ``force``, when
-    it was damaged and has been deleted to be computed again)."""
-    if not os.path.lexists(path):
-        return None
-    try:
-        df = read_table(path, identity)
-        first, count = identity["first_episode"], identity["episodes"]
-        rows = df["episode"].tolist() if "episode" in df else None
-        if rows != list(range(first, first + count)) or set(df.get("arm", [])) != {identity["arm"]}:
-            raise DamagedFileError(
-                f"{path}: does not hold episodes {first}..{first + count - 1} of arm "
-                f"{identity['arm']}; delete it (it is computed again) or rerun with --force"
-            )
-        return df
-    except DamagedFileError:
-        if not force:
-            raise
-        if path.is_dir() and not path.is_symlink():
-            shutil.rmtree(path)
-        else:
-            path.unlink()
-        return None
-
-
-def _check_chunk_names(chunks: Path, expected: set[str], force: bool) -> None:
-    """Refuse (or with ``force`` delete) anything in ``chunks/`` that is not one of this
-    experiment's chunk files (a file copied in, a chunk of another chunk size)."""
-    for entry in sorted(chunks.iterdir()):
-        if entry.name in expected or (entry.name.startswith(".") and entry.name.endswith(".tmp")):
-            continue
-        if not force:
-            raise DamagedFileError(
-                f"{entry}: not a chunk of this experiment (its chunks are "
-                f"<arm>-<first episode>.parquet); delete it or rerun with --force"
-            )
-        shutil.rmtree(entry) if entry.is_dir() and not entry.is_symlink() else entry.unlink()
 
 
 def run_experiment(
@@ -275,18 +134,20 @@ def run_experiment(
         episodes=2 * n, steps=scenario.steps, agents=agents, what="this experiment"
     )
     manifest = _manifest(scenario, paired, n, seed, chunk_size)
-    _prepare(out, manifest, force)
+    directory.prepare(out, manifest, force)
     starts = list(range(0, n, chunk_size))
     names = {f"{arm.name}-{first:06d}.parquet" for arm in arms for first in starts}
-    _check_chunk_names(out / CHUNKS, names, force)
+    directory.check_chunk_names(out / directory.CHUNKS, names, force)
     plan = [  # every chunk, with the verified table of those already there (None: missing)
         (arm, sc, first, min(chunk_size, n - first))
         for arm, sc in zip(arms, arm_scenarios, strict=True)
         for first in starts
     ]
     stored = [  # all verified before any is computed: a damaged one is refused at once
-        _stored_chunk(
-            _chunk_path(out, arm, first), _chunk_identity(manifest, arm.name, first, count), force
+        directory.stored_chunk(
+            directory.chunk_path(out, arm, first),
+            directory.chunk_identity(manifest, arm.name, first, count),
+            force,
         )
         for arm, _, first, count in plan
     ]
@@ -306,8 +167,8 @@ def run_experiment(
             table = res.episodes.assign(arm=arm.name)
             write_table(
                 table,
-                _chunk_path(out, arm, first),
-                _chunk_identity(manifest, arm.name, first, count),
+                directory.chunk_path(out, arm, first),
+                directory.chunk_identity(manifest, arm.name, first, count),
             )
         parts.append(table)
         if on_chunk is not None:
@@ -322,17 +183,19 @@ def collect(
     verified against the manifest) and compute and write its tables and statistics."""
     out = Path(out)
     if parts is None:
-        manifest = _read_manifest(out)
+        manifest = directory.read_manifest(out)
         if manifest is None:
-            raise DamagedFileError(f"{out / MANIFEST}: missing; not a finished experiment")
+            raise DamagedFileError(
+                f"{out / directory.MANIFEST}: missing; not a finished experiment"
+            )
         n, size = manifest["episodes"], manifest["chunk_size"]
         parts = []
         for arm in arms:
             for first in range(0, n, size):
                 count = min(size, n - first)
-                path = _chunk_path(out, arm, first)
-                table = _stored_chunk(
-                    path, _chunk_identity(manifest, arm.name, first, count), False
+                path = directory.chunk_path(out, arm, first)
+                table = directory.stored_chunk(
+                    path, directory.chunk_identity(manifest, arm.name, first, count), False
                 )
                 if table is None:
                     raise DamagedFileError(f"{path}: missing; resume the experiment to compute it")

@@ -88,7 +88,9 @@ def directory_kind(out: Path) -> str | None:
         OutputError: more than one marker, or one that is not uavintercept's.
     """
     out = Path(out)
-    markers = sorted(p for p in out.iterdir() if p.name.startswith(MARKER_PREFIX))
+    markers = sorted(
+        p for p in out.iterdir() if p.name.startswith(MARKER_PREFIX) and not _ours_temporary(p.name)
+    )
     if len(markers) > 1:
         names = ", ".join(p.name for p in markers)
         raise OutputError(f"{out}: holds the markers of several kinds ({names}); refusing it")
@@ -157,7 +159,9 @@ def mark_directory(directory: Path, kind: str) -> None:
     """Write the marker of ``kind`` into ``directory`` (and drop a legacy marker)."""
     directory = Path(directory)
     data = {"format": "uavintercept-output", "kind": kind, "version": __version__}
-    (directory / marker_name(kind)).write_text(json.dumps(data) + "\n")
+    tmp = directory / f".{kind}-marker.tmp"  # (atomic: a killed command leaves no half marker)
+    tmp.write_text(json.dumps(data) + "\n")
+    tmp.replace(directory / marker_name(kind))
     (directory / LEGACY_MARKER).unlink(missing_ok=True)
 
 

@@ -1,0 +1,164 @@
+"""An experiment's directory (``experiments.paired``): its manifest, its chunks, and the checks
+that refuse what does not belong to it.
+
+The directory is of kind ``experiment`` (``records.output``): it holds ``experiment.json`` (the
+manifest: what was asked), ``chunks/<arm>-<first episode>.parquet`` (one per finished chunk,
+each carrying its identity and a checksum, ``records.integrity``) and the final tables. A
+manifest that is not JSON, a ``chunks`` that is a file, a chunk that is truncated, altered or
+of another experiment, and any other file in ``chunks/`` are refused by name, with what to
+do; with ``force`` a damaged chunk is computed again and a directory of another experiment is
+started afresh (only the files an experiment writes are ever removed).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+from pathlib import Path
+
+import pandas as pd
+
+from uavintercept.errors import DamagedFileError
+from uavintercept.records.integrity import identity_of, read_table
+from uavintercept.records.output import OutputError, check_output_dir, make_dirs, mark_directory
+
+MANIFEST = "experiment.json"
+CHUNKS = "chunks"
+KIND = "experiment"
+EXPERIMENT_FILES = frozenset(
+    {MANIFEST, CHUNKS, "episodes.parquet", "pairs.parquet", "statistics.json"}
+)
+CHUNK_FORMAT = "uavintercept-experiment-chunk"
+
+
+def read_manifest(out: Path) -> dict | None:
+    """The stored manifest (None if there is none).
+
+    Raises:
+        DamagedFileError: it is a directory, not JSON, or not an object.
+    """
+    path = out / MANIFEST
+    if not os.path.lexists(path):
+        return None
+    what = "delete the directory or rerun with --force (which starts it afresh)"
+    if not path.is_file():
+        raise DamagedFileError(f"{path}: not a file, so not this experiment's manifest; {what}")
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, ValueError):
+        raise DamagedFileError(f"{path}: not valid JSON (damaged or truncated); {what}") from None
+    if not isinstance(data, dict):
+        raise DamagedFileError(f"{path}: not an experiment manifest; {what}")
+    return data
+
+
+def clear(out: Path) -> None:
+    """Remove what ``experiment`` writes in ``out`` (never anything else)."""
+    for name in EXPERIMENT_FILES:
+        path = out / name
+        if path.is_dir() and not path.is_symlink():
+            shutil.rmtree(path)
+        elif os.path.lexists(path):
+            path.unlink()
+
+
+def prepare(out: Path, manifest: dict, force: bool) -> None:
+    """Create ``out`` or check that it holds the same experiment (else refuse or start afresh).
+
+    Raises:
+        OutputError: ``out`` holds something else (a file, a run, a foreign file, or without
+            ``force`` another experiment).
+        DamagedFileError: a damaged manifest or ``chunks`` (without ``force``).
+    """
+    check_output_dir(out, KIND, EXPERIMENT_FILES)  # a file, another kind, a foreign file
+    if out.is_dir() and any(out.iterdir()):
+        try:
+            old = read_manifest(out)
+        except DamagedFileError:
+            if not force:
+                raise
+            old = {}
+        chunks = out / CHUNKS
+        if old is None and not (chunks.is_dir() and any(chunks.iterdir())):
+            old = manifest  # (killed before its manifest was written: nothing was computed)
+        old = old or {}
+        if os.path.lexists(chunks) and not chunks.is_dir() and old == manifest and not force:
+            raise DamagedFileError(
+                f"{chunks}: not a directory, so not this experiment's chunks; delete it or "
+                "rerun with --force (which starts it afresh)"
+            )
+        if old != manifest and not force:
+            diff = [k for k in manifest if old.get(k) != manifest[k]]
+            raise OutputError(
+                f"--out {out}: holds results of a different experiment (differs in "
+                f"{', '.join(diff)}); refusing to resume. Use --force to start it afresh"
+            )
+        if old != manifest or (os.path.lexists(chunks) and not chunks.is_dir()):
+            clear(out)
+    # in this order, so that a command killed at any moment leaves a directory it resumes:
+    # the marker, the manifest, then the chunks
+    make_dirs(out, "the experiment's directory")
+    mark_directory(out, KIND)
+    tmp = out / f".{MANIFEST}.tmp"
+    tmp.write_text(json.dumps(manifest, indent=2))
+    tmp.replace(out / MANIFEST)
+    make_dirs(out / CHUNKS, "the experiment's directory")
+
+
+def chunk_identity(manifest: dict, arm: str, first: int, count: int) -> dict:
+    return identity_of(
+        format=CHUNK_FORMAT,
+        version=manifest["version"],
+        scenario_sha256=manifest["scenario_sha256"],
+        paired=manifest["paired"],
+        arm=arm,
+        seed=manifest["seed"],
+        first_episode=first,
+        episodes=count,
+        total_episodes=manifest["episodes"],
+    )
+
+
+def chunk_path(out: Path, arm, first: int) -> Path:
+    """The file of the chunk of ``arm`` (an ``Arm``) starting at episode ``first``."""
+    return out / CHUNKS / f"{arm.name}-{first:06d}.parquet"
+
+
+def stored_chunk(path: Path, identity: dict, force: bool) -> pd.DataFrame | None:
+    """The verified chunk at ``path``, or None when there is none (or, with ``force``, when
+    it was damaged and has been deleted to be computed again)."""
+    if not os.path.lexists(path):
+        return None
+    try:
+        df = read_table(path, identity)
+        first, count = identity["first_episode"], identity["episodes"]
+        rows = df["episode"].tolist() if "episode" in df else None
+        if rows != list(range(first, first + count)) or set(df.get("arm", [])) != {identity["arm"]}:
+            raise DamagedFileError(
+                f"{path}: does not hold episodes {first}..{first + count - 1} of arm "
+                f"{identity['arm']}; delete it (it is computed again) or rerun with --force"
+            )
+        return df
+    except DamagedFileError:
+        if not force:
+            raise
+        if path.is_dir() and not path.is_symlink():
+            shutil.rmtree(path)
+        else:
+            path.unlink()
+        return None
+
+
+def check_chunk_names(chunks: Path, expected: set[str], force: bool) -> None:
+    """Refuse (or with ``force`` delete) anything in ``chunks/`` that is not one of this
+    experiment's chunk files (a file copied in, a chunk of another chunk size)."""
+    for entry in sorted(chunks.iterdir()):
+        if entry.name in expected or (entry.name.startswith(".") and entry.name.endswith(".tmp")):
+            continue
+        if not force:
+            raise DamagedFileError(
+                f"{entry}: not a chunk of this experiment (its chunks are "
+                f"<arm>-<first episode>.parquet); delete it or rerun with --force"
+            )
+        shutil.rmtree(entry) if entry.is_dir() and not entry.is_symlink() else entry.unlink()
