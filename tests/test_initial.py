@@ -78,5 +78,7 @@ def test_randomized_search_phase_draws_after_the_start():
 def test_negative_seed_is_refused():
     from uavintercept import ScenarioError
 
-    with pytest.raises(ScenarioError, match="seed = -4"):
+    with pytest.raises(
+        ScenarioError, match=r"seed: must be an integer in \[0, 2\*\*63\) \(got -4\)"
+    ):
         simulate(load_scenario("seed-fig8"), seed=-4)

@@ -33,7 +33,7 @@ def printable(text: str) -> str:
     """``text`` on one line, with what the terminal cannot show (undecodable bytes of the
     command line, control characters) escaped."""
     one_line = " ".join(str(text).split())
-    return one_line.encode("utf-8", "backslashreplace").decode("utf-8")
+    return "".join(c if c.isprintable() else ascii(c)[1:-1] for c in one_line)
 
 
 def report(message: str) -> None:

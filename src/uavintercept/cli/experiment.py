@@ -45,13 +45,12 @@ def experiment(
     defenders: Annotated[str | None, typer.Option(help="defender strategy name")] = None,
 ) -> None:
     """Run (or resume) a paired Monte Carlo experiment, e.g. evasion on versus off."""
+    from uavintercept.cli.common import load_checked
     from uavintercept.cli.display import LazyProgress, console, err_console, paired_table
-    from uavintercept.config.scenario import load_scenario
     from uavintercept.experiments.paired import run_experiment
-    from uavintercept.game.simulate import with_strategies
     from uavintercept.records.output import default_out
 
-    sc = with_strategies(load_scenario(scenario), attacker, defenders)
+    sc = load_checked(scenario, attacker, defenders)
     out = out or default_out(sc.name, paired)
     if seed is not None:
         said = f"design seed {seed} (--seed)"

@@ -44,13 +44,14 @@ def run(
     (``trajectories/``), so memory holds one chunk's recording at most. Everything is written
     into a hidden sibling directory that replaces ``out`` only when the run has finished.
     """
+    from uavintercept.cli.common import load_checked
     from uavintercept.cli.display import LazyProgress, console, summary_table
-    from uavintercept.config.scenario import ScenarioError, load_scenario
+    from uavintercept.config.scenario import ScenarioError
     from uavintercept.game.simulate import simulate
     from uavintercept.records.output import default_out, listing, staged, write_files
     from uavintercept.records.store import TRAJECTORY_DIR
 
-    sc = load_scenario(scenario)
+    sc = load_checked(scenario, attacker, defenders)
     if record is not None and record > episodes:
         raise ScenarioError(f"--record: at most the {episodes} episode(s) run (got {record})")
     out = out or default_out(sc.name)
@@ -61,8 +62,6 @@ def run(
                 sc,
                 episodes=episodes,
                 seed=seed,
-                attacker=attacker,
-                defenders=defenders,
                 record=record,
                 batch_size=batch_size,
                 on_step=progress,

@@ -28,12 +28,9 @@ def scenario_show(name: Annotated[str, typer.Argument(help="preset name or TOML 
 @user_errors
 def scenario_validate(name: Annotated[str, typer.Argument(help="preset or TOML file")]) -> None:
     """Check a scenario; print 'ok' or the first problem."""
-    from uavintercept.config.scenario import load_scenario
-    from uavintercept.strategies import build_strategy
+    from uavintercept.cli.common import load_checked
 
-    sc = load_scenario(name)
-    build_strategy(sc.defenders.strategy, "defenders", sc)
-    build_strategy(sc.attackers.strategy, "attackers", sc)
+    sc = load_checked(name)
     print(f"ok: {sc.name} ({name})")
 
 

@@ -192,8 +192,14 @@ def plain_config(data: object, source: str) -> object:
             return [walk(v, f"{key}[{n}]", depth + 1) for n, v in enumerate(value)]
         if isinstance(value, Enum):
             return walk(value.value, key, depth)
-        if value is None or isinstance(value, bool | str):
-            return bool(value) if isinstance(value, bool) else value
+        if isinstance(value, str):
+            try:
+                value.encode("utf-8")
+            except UnicodeEncodeError:  # (undecodable bytes of a command line)
+                raise ScenarioError(f"{where}: not UTF-8 text (got {shown(value)})") from None
+            return value
+        if value is None or isinstance(value, bool):
+            return value
         if isinstance(value, numbers.Integral):
             if not -SEED_BOUND <= int(value) < SEED_BOUND:
                 raise ScenarioError(f"{where}: an integer beyond 64 bits (got {shown(value)})")

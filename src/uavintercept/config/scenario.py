@@ -109,7 +109,7 @@ class Team(Frozen):
     def _positive_speed(cls, v: PerAgent) -> PerAgent:
         for s in v if isinstance(v, list) else [v]:
             if not (math.isfinite(s) and s > 0):
-                raise ValueError(f"must be a positive finite speed in km/s, got {s}")
+                raise ValueError(f"must be a positive finite speed in km/s (got {shown(s)})")
         return v
 
     @field_validator("max_turn_rate_deg_s")
@@ -117,11 +117,11 @@ class Team(Frozen):
     def _turn_rate(cls, v: float | str | list[float]) -> float | str | list[float]:
         if isinstance(v, str):
             if v != "inf":
-                raise ValueError(f'must be a positive number of deg/s or "inf", got "{v}"')
+                raise ValueError(f'must be a positive number of deg/s or "inf" (got {shown(v)})')
             return v
         for r in v if isinstance(v, list) else [v]:
             if not r > 0:
-                raise ValueError(f'must be a positive number of deg/s or "inf", got {r}')
+                raise ValueError(f'must be a positive number of deg/s or "inf" (got {shown(r)})')
         return v
 
     @model_validator(mode="after")
@@ -164,7 +164,7 @@ class Attackers(Team):
     @classmethod
     def _bearing_order(cls, v: tuple[float, float]) -> tuple[float, float]:
         if not v[0] <= v[1]:
-            raise ValueError(f"must be [low, high] with low <= high, got {list(v)}")
+            raise ValueError(f"must be [low, high] with low <= high (got {list(v)})")
         return v
 
 
@@ -321,6 +321,12 @@ def preset_names() -> list[str]:
     """Names of the built-in scenarios shipped with the package."""
     files = resources.files(PRESETS_PACKAGE).iterdir()
     return sorted(f.name.removesuffix(".toml") for f in files if f.name.endswith(".toml"))
+
+
+def scenario_source(name_or_path: str | Path) -> str:
+    """How messages name the scenario ``name_or_path``: the file's path, or ``preset NAME``."""
+    text = str(name_or_path)
+    return shown_path(text) if _names_a_file(text) else f"preset {text}"
 
 
 def load_scenario(name_or_path: str | Path) -> Scenario:

@@ -118,17 +118,17 @@ def run_experiment(
     limits.check_int(n, "episodes", 1, limits.MAX_EPISODES)
     limits.check_int(chunk_size, "chunk_size", 1, limits.MAX_EPISODES)
     seed = scenario.experiment.seed if seed is None else checked_seed(seed)
+    out = Path(out)
+    arm_scenarios = [scenario.replace(**arm.changes) for arm in arms]
+    for sc in arm_scenarios:  # fail on a bad strategy name or setting before writing anything
+        build_strategy(sc.defenders.strategy, "defenders", sc)
+        build_strategy(sc.attackers.strategy, "attackers", sc)
     if scenario.attackers.strategy not in DESIGN_ATTACKERS[paired]:
         raise ScenarioError(
             f"--paired {paired}: the attacker strategy '{scenario.attackers.strategy}' ignores "
             f"the design's switch, so both arms would be identical; use "
             + " or ".join(DESIGN_ATTACKERS[paired])
         )
-    out = Path(out)
-    arm_scenarios = [scenario.replace(**arm.changes) for arm in arms]
-    for sc in arm_scenarios:  # fail on a bad strategy name or setting before writing anything
-        build_strategy(sc.defenders.strategy, "defenders", sc)
-        build_strategy(sc.attackers.strategy, "attackers", sc)
     agents = scenario.defenders.count + scenario.attackers.count
     limits.warn_if_large(
         episodes=2 * n, steps=scenario.steps, agents=agents, what="this experiment"
