@@ -46,14 +46,11 @@ def run(
     """
     from uavintercept.cli.common import load_checked
     from uavintercept.cli.display import LazyProgress, console, summary_table
-    from uavintercept.config.scenario import ScenarioError
     from uavintercept.game.simulate import simulate
     from uavintercept.records.output import default_out, listing, staged, write_files
     from uavintercept.records.store import TRAJECTORY_DIR
 
     sc = load_checked(scenario, attacker, defenders)
-    if record is not None and record > episodes:
-        raise ScenarioError(f"--record: at most the {episodes} episode(s) run (got {record})")
     out = out or default_out(sc.name)
     with staged(out) as tmp:
         progress = LazyProgress(f"{sc.name}")

@@ -74,16 +74,13 @@ def check_run(*, episodes: object, batch_size: object, first_episode: object = 0
 
 
 def check_record(record: object, episodes: int, name: str = "record") -> None:
-    """``record``: None, a count in [0, min(episodes, MAX_RECORD)] or a list of at most
-    MAX_RECORD distinct integers (which ``simulate`` checks against the run's episodes)."""
+    """``record``: None, a count in [0, MAX_RECORD] (the first ones; all of the run's when it
+    has fewer) or a list of at most MAX_RECORD distinct integers (which ``simulate`` checks
+    against the run's episodes)."""
     if record is None:
         return
     if _is_int(record):
-        check_int(record, name, 0, MAX_RECORD)
-        if record > episodes:
-            raise LimitError(
-                f"{name}: at most the {episodes:,} episode(s) of the run (got {record})"
-            )
+        check_int(record, name, 0, MAX_RECORD)  # (more than the run's episodes: all of them)
         return
     if not isinstance(record, list | tuple) or not all(_is_int(k) for k in record):
         raise LimitError(

@@ -179,8 +179,16 @@ def _outcome_caption(results_dir: Path, episode: int, traj: Trajectories) -> str
     path = results_dir / "episodes.parquet"
     if path.is_file():
         import pandas as pd
+        import pyarrow as pa
 
-        rows = pd.read_parquet(path).set_index("episode")
+        try:
+            rows = pd.read_parquet(path).set_index("episode")
+            rows[["outcome", "end_time_s"]]
+        except (pa.ArrowException, OSError, ValueError, KeyError) as err:
+            raise DamagedFileError(
+                f"{path}: not a readable episode table ({type(err).__name__}); rerun "
+                "`uavintercept run`"
+            ) from None
         if episode in rows.index:
             row = rows.loc[episode]
             who = int(row.get("capturing_defender", -1))
