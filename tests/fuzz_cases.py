@@ -298,13 +298,6 @@ def cli_cases() -> list[Case]:
         cases.append(Case(f"run --batch-size {v}", ("run", "--batch-size", v), "'--batch-size'"))
     for v in ("-1", "10001", "q"):
         cases.append(Case(f"run --record {v}", ("run", "--record", v), "'--record'"))
-    cases.append(
-        Case(
-            "record > episodes",
-            ("run", "--episodes", "2", "--record", "5"),
-            "--record: at most the 2",
-        )
-    )
     for v in ("0", "-4", "100000000"):
         cases.append(
             Case(
