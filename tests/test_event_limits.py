@@ -1,0 +1,120 @@
+"""Event resolution at its edges (issue 14): several attackers ending in one step, and steps
+that overshoot ``t_max_s``."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from uavintercept import Scenario, load_scenario, simulate
+from uavintercept.rules.capture.events import EventLog
+from uavintercept.rules.capture.resolve import BREACHED, CAPTURED, RUNNING, TIMEOUT
+from uavintercept.rules.capture.resolve import resolve_events_batch as resolve
+
+CENTER, AREA_R, CAPTURE_R = np.array([0.0, 0.0]), 10.0, 1.0
+
+
+def one_step(att0, att1, def0, def1, *, t=0.0, dt=1.0, t_max=100.0, ends=True, last=False):
+    """Resolve one step of one episode: attackers (M, 2) and defenders (N, 2) before and
+    after moving. Returns (state at t + dt, log)."""
+    att0, att1 = np.asarray([att0], float), np.asarray([att1], float)
+    def0, def1 = np.asarray([def0], float), np.asarray([def1], float)
+    M, N = att0.shape[1], def0.shape[1]
+    log = EventLog.empty(1, M)
+    out = resolve(
+        dt, t_max, 1e-9, last, np.array([t]), np.zeros(1, bool), np.zeros(1, np.int8),
+        att0, np.zeros((1, M)), np.ones((1, M), bool), att1, np.zeros((1, M)),
+        def0, np.zeros((1, N)), np.ones((1, N), bool), def1, np.zeros((1, N)),
+        np.zeros((1, N, M), bool), CAPTURE_R, CENTER, AREA_R, ends, *log,
+    )  # fmt: skip
+    return out, log
+
+
+# attacker 0 enters the protected area at s = 0.3; attacker 1 meets the defender at s ~ 1;
+# attacker 2 is far from everything
+ATT0 = [[13.0, 0.0], [100.0, 50.0], [200.0, 200.0]]
+ATT1 = [[3.0, 0.0], [100.0, 40.0], [200.0, 201.0]]
+DEF0, DEF1 = [[100.0, 60.0]], [[100.0, 41.0]]
+
+
+def test_no_capture_after_the_breach_that_ends_the_episode():
+    """The crash of issue 14: attacker 1's capture comes after attacker 0's breach in the same
+    step; it was logged 'captured' at t = inf and the state became inf/NaN."""
+    (d_pos, _, a_pos, _, active, time_s, done, outcome), log = one_step(ATT0, ATT1, DEF0, DEF1)
+    assert np.isfinite(a_pos).all() and np.isfinite(d_pos).all()
+    assert time_s[0] == pytest.approx(0.3) and done[0] and outcome[0] == BREACHED
+    assert log.outcome[0].tolist() == [BREACHED, RUNNING, RUNNING]
+    assert log.end_s[0, 0] == pytest.approx(0.3) and np.isnan(log.end_s[0, 1:]).all()
+    assert active[0].tolist() == [False, True, True]
+    # everyone is interpolated to the breach: attacker 1 30% of its way
+    np.testing.assert_allclose(a_pos[0, 1], [100.0, 47.0])
+
+
+def test_breach_that_does_not_end_play_lets_the_capture_happen():
+    (_, _, a_pos, _, active, time_s, done, _), log = one_step(ATT0, ATT1, DEF0, DEF1, ends=False)
+    assert np.isfinite(a_pos).all() and not done[0] and time_s[0] == 1.0
+    assert log.outcome[0, 1] == CAPTURED and math.isfinite(log.end_s[0, 1])
+    assert log.breach_s[0, 0] == pytest.approx(0.3)  # logged, not ending
+    assert active[0].tolist() == [True, False, True]
+
+
+def test_nothing_happens_after_t_max():
+    """A step from 99.5 s with t_max = 100 s: the breach at 99.8 s does not count; the
+    episode times out at 100 s, everyone halfway along the step."""
+    att0, att1 = [[13.0, 0.0]], [[3.0, 0.0]]  # breach at s = 0.3 of a step of 1 s
+    (_, _, a_pos, _, _, time_s, done, outcome), log = one_step(
+        att0, att1, [[50.0, 50.0]], [[50.0, 50.0]], t=99.75, t_max=100.0
+    )
+    assert outcome[0] == TIMEOUT and done[0] and time_s[0] == 100.0
+    assert log.outcome[0, 0] == TIMEOUT and np.isnan(log.breach_s[0, 0])
+    np.testing.assert_allclose(a_pos[0, 0], [10.5, 0.0])  # 25% of the step played
+    (_, _, _, _, _, time_s, _, outcome), log = one_step(
+        att0, att1, [[50.0, 50.0]], [[50.0, 50.0]], t=99.6, t_max=100.0
+    )
+    assert outcome[0] == BREACHED and time_s[0] == pytest.approx(99.9)  # before t_max: counts
+
+
+@pytest.mark.parametrize("fuse", [True, False])
+def test_a_time_step_longer_than_t_max(fuse):
+    """dt_s = 5000 with t_max_s = 3000 ended 'breached at 3289.65 s': now nothing after
+    t_max counts."""
+    sc = load_scenario("seed-montecarlo").replace(dt_s=5000.0, t_max_s=3000.0)
+    ep = simulate(sc, episodes=3, record=0, fuse=fuse).episodes
+    assert (ep.end_time_s <= 3000.0).all()
+    assert set(ep.outcome) == {"timeout"} and (ep.end_time_s == 3000.0).all()
+
+
+@pytest.mark.parametrize("fuse", [True, False])
+def test_t_max_not_a_multiple_of_dt(fuse):
+    sc = load_scenario("seed-montecarlo").replace(t_max_s=300.5)
+    ep = simulate(sc, episodes=2, record=0, fuse=fuse).episodes
+    assert (ep.end_time_s <= 300.5).all()
+    assert ((ep.outcome != "timeout") | (ep.end_time_s == 300.5)).all()
+
+
+THREE = {
+    "attackers.count": 3,
+    "attackers.start_radius_km": 60.0,
+    "defenders.count": 3,
+    "defenders.start_km": None,
+    "t_max_s": 900.0,
+}
+
+
+@pytest.mark.parametrize(
+    "defenders,attacker", [("area-reduction", "cell-centroid"), ("pierson", "direct")]
+)
+def test_three_attackers_end_to_end(defenders, attacker):
+    """Several attackers ending in the same steps: finite tables on both paths, equal."""
+    sc: Scenario = load_scenario("seed-montecarlo").replace(
+        **THREE, **{"defenders.strategy": defenders, "attackers.strategy": attacker}
+    )
+    runs = [simulate(sc, episodes=24, seed=7, record=0, fuse=f) for f in (True, False)]
+    for res in runs:
+        att = res.attackers
+        assert np.isfinite(res.episodes.end_time_s).all()
+        assert not np.isinf(att.end_time_s).any()
+        assert (att.end_time_s.dropna() <= 900.0).all()
+    assert runs[0].attackers.equals(runs[1].attackers)
