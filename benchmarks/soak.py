@@ -77,7 +77,9 @@ def random_scenario(rng: np.random.Generator, pairing: tuple[str, str]):
             changes[f"{team}.sensor.range_km"] = float(rng.uniform(3, 50))
             changes[f"{team}.sensor.half_angle_deg"] = float(rng.uniform(5, 180))
         try:
-            return base.replace(**changes)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # (SPEC 10.2 kinematics warnings)
+                return base.replace(**changes)
         except ScenarioError:
             continue
 

@@ -425,6 +425,31 @@ def output_cases() -> list[Case]:
         Case("animate no trajectories", ("animate", "{tmp}"), "nor trajectories.npz"),
         Case("animate --fps 0", ("animate", "{tmp}", "--fps", "0"), "--fps"),
         Case("animate --fps 99 gif", ("animate", "{tmp}", "--fps", "99"), "--fps: at most 50"),
+        Case(
+            "animate --dpi huge",
+            ("animate", "{tmp}", "--dpi", "100000"),
+            "--dpi: must be an integer from 10 to 400",
+        ),
+        Case(
+            "animate --fps huge",
+            ("animate", "{tmp}", "--fps", "100000", "--out", "{tmp}/a.mp4"),
+            "--fps: must be",
+        ),
+        Case(
+            "animate --duration 1e308",
+            ("animate", "{tmp}", "--duration", "1e308"),
+            "--duration: must be",
+        ),
+        Case(
+            "animate --duration inf",
+            ("animate", "{tmp}", "--duration", "inf"),
+            "--duration: must be",
+        ),
+        Case(
+            "animate --episode 2**70",
+            ("animate", "{tmp}", "--episode", str(2**70)),
+            "nor trajectories.npz",
+        ),
         Case("animate --dpi 1", ("animate", "{tmp}", "--dpi", "1"), "--dpi"),
         Case(
             "animate --step-stride 0", ("animate", "{tmp}", "--step-stride", "0"), "--step-stride"

@@ -70,4 +70,7 @@ def test_sigkill_at_random_moments_then_resume(tmp_path, seed):
         "pairs.parquet",
         "statistics.json",
     ]
-    assert len([p for p in (out / "chunks").iterdir() if not p.name.startswith(".")]) == 2 * PAIRS // CHUNK
+    assert (
+        len([p for p in (out / "chunks").iterdir() if not p.name.startswith(".")])
+        == 2 * PAIRS // CHUNK
+    )

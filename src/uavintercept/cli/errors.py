@@ -73,8 +73,8 @@ def user_errors(func):
             raise typer.Exit(EXIT_USER) from None
         except MemoryError:
             report(
-                "out of memory: use a smaller --batch-size, fewer --episodes or a smaller "
-                "--record (the limits are in docs/model.md)"
+                "out of memory: ask for less at once (fewer --episodes, a smaller --batch-size "
+                "or --record; the limits are in docs/model.md)"
             )
             raise typer.Exit(EXIT_ENVIRONMENT) from None
         except OSError as err:

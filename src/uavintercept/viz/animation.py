@@ -32,6 +32,9 @@ from uavintercept.viz.snapshot import ATTACKER_COLOR, ROLE_COLORS, plt
 MAX_FRAMES = 300  # default frame budget: the smallest stride that fits the episode in it
 HOLD_S = 1.0  # the final frame (with the outcome) stays this long, s
 GIF_MAX_FPS = 50  # GIF delays count in 1/100 s and viewers slow down shorter ones
+MAX_FPS = 240  # (an MP4; H.264 levels refuse far more)
+MAX_DURATION_S = 3600.0  # the longest clip, s
+MAX_DPI = 400  # 4160 x 3200 pixels a frame
 FORMATS = (".gif", ".mp4")
 COMMAND = "animate"  # the command whose signature the files carry (``records.output``)
 
@@ -123,15 +126,17 @@ def _check_options(
         (out.suffix.lower() not in FORMATS, f"--out {out}: unknown format '{out.suffix}'; "
          "use .gif or .mp4"),
         (out.is_dir(), f"--out {out}: is a directory; give a file name ending in .gif or .mp4"),
-        (not fps > 0, f"--fps: must be a positive number of frames per second (got {fps})"),
+        (not 0 < fps <= MAX_FPS, f"--fps: must be a number of frames per second in (0, "
+         f"{MAX_FPS}] (got {fps})"),
         (out.suffix.lower() == ".gif" and fps > GIF_MAX_FPS, f"--fps: at most {GIF_MAX_FPS} "
          f"for a GIF, whose delays count in 1/100 s (got {fps}); write an .mp4 for more"),
-        (duration_s is not None and not (duration_s > 0 and math.isfinite(duration_s)),
-         f"--duration: must be a positive number of seconds (got {duration_s})"),
+        (duration_s is not None and not 0 < duration_s <= MAX_DURATION_S,
+         f"--duration: must be a number of seconds in (0, {MAX_DURATION_S}] (got {duration_s})"),
         (bad_stride, f"--step-stride: must be a positive integer (got {step_stride})"),
         (duration_s is not None and step_stride is not None, f"--duration {duration_s} and "
          f"--step-stride {step_stride}: give one, not both"),
-        (not (isinstance(dpi, int) and dpi >= 10), f"--dpi: must be an integer >= 10 (got {dpi})"),
+        (not (isinstance(dpi, int) and 10 <= dpi <= MAX_DPI),
+         f"--dpi: must be an integer from 10 to {MAX_DPI} (got {dpi})"),
     )  # fmt: skip
     for bad, message in problems:
         if bad:
