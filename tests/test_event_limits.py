@@ -118,3 +118,34 @@ def test_three_attackers_end_to_end(defenders, attacker):
         assert not np.isinf(att.end_time_s).any()
         assert (att.end_time_s.dropna() <= 900.0).all()
     assert runs[0].attackers.equals(runs[1].attackers)
+
+
+FOUND = {  # a random scenario on which 0.1.0 failed with OverflowError (episodes 2 and 8)
+    "attackers.count": 3,
+    "defenders.count": 4,
+    "defenders.strategy": "pierson",
+    "attackers.strategy": "direct",
+    "defenders.start_km": None,
+    "t_max_s": 1500.0,
+    "dt_s": 5.0,
+    "attackers.start_radius_km": 112.74364242708276,
+    "protected_area.radius_km": 8.546330195085693,
+    "capture_radius_km": 2.582768785532526,
+}
+
+
+@pytest.mark.parametrize("fuse", [True, False])
+def test_the_scenario_that_crashed(fuse):
+    """Issue 14's crash as found: with seed 819, in episodes 2 and 8 an attacker's capture
+    came after another's breach in the same 5 s step; 0.1.0 logged it captured at t = inf and
+    simulate failed with 'OverflowError: cannot convert float infinity to integer'."""
+    sc = load_scenario("seed-montecarlo").replace(**FOUND)
+    res = simulate(sc, episodes=24, seed=819, record=0, fuse=fuse)
+    att = res.attackers
+    assert not np.isinf(att.end_time_s).any() and np.isfinite(res.episodes.end_time_s).all()
+    ep = res.episodes.set_index("episode")
+    for k in (2, 8):
+        assert ep.loc[k, "outcome"] == "breached"
+        mine = att[att.episode == k]
+        assert "running" in set(mine.outcome)  # the one whose capture came too late
+        assert (mine.end_time_s.dropna() <= ep.loc[k, "end_time_s"]).all()
