@@ -385,7 +385,7 @@ def output_cases() -> list[Case]:
         Case(
             "experiment --out run",
             ("experiment", "seed-montecarlo", "--episodes", "2", "--out", "{tmp}/run"),
-            "holds a uavintercept run, not a experiment",
+            "holds a uavintercept run, not an experiment",
             setup="run_marker",
         ),
         Case(

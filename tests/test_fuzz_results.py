@@ -319,7 +319,7 @@ def test_run_refuses_an_experiment_and_experiment_a_run(made, tmp_path):
     shutil.copytree(root / "run", r)
     before = _snapshot(r)
     res = runner.invoke(app, experiment_args(scen, r))
-    assert res.exit_code == 2 and "holds a uavintercept run, not a experiment" in res.output
+    assert res.exit_code == 2 and "holds a uavintercept run, not an experiment" in res.output
     assert _snapshot(r) == before
 
 

@@ -118,9 +118,22 @@ def _ours_temporary(name: str) -> bool:
     return name.startswith(".") and (name.endswith(".tmp") or ".tmp-" in name)
 
 
-def check_output_dir(out: Path, kind: str = "run", names: Collection[str] = RUN_FILES) -> None:
+def _a(kind: str) -> str:
+    return f"an {kind}" if kind[:1] in "aeiou" else f"a {kind}"
+
+
+def check_output_dir(
+    out: Path, kind: str | None = None, names: Collection[str] | None = None
+) -> None:
     """Refuse ``out`` unless it is absent, empty, or a directory of ``kind`` holding only
     ``names`` (besides its marker and hidden temporary files).
+
+    Args:
+        out: the directory.
+        kind: the kind of result directory (``run``, ``experiment``, ...); None accepts any
+            directory with a uavintercept marker, as 0.1.0 did (for callers not yet given a
+            kind of their own).
+        names: the names ``kind`` writes at the top of its directory; None: not checked.
 
     Raises:
         OutputError: one line naming what is there and what to do.
@@ -135,15 +148,20 @@ def check_output_dir(out: Path, kind: str = "run", names: Collection[str] = RUN_
         return
     found = directory_kind(out)
     if found is None:
+        marker = marker_name(kind or "<kind>")
         raise OutputError(
             f"--out {out}: the directory exists and was not written by uavintercept (no "
-            f"{marker_name(kind)} file); choose another directory or empty it"
+            f"{marker} file); choose another directory or empty it"
         )
+    if kind is None:
+        return
     if found != kind:
         raise OutputError(
-            f"--out {out}: holds a uavintercept {found}, not a {kind}; `{kind}` does not "
+            f"--out {out}: holds a uavintercept {found}, not {_a(kind)}; `{kind}` does not "
             "overwrite it: choose another --out"
         )
+    if names is None:
+        return
     marks = {marker_name(kind), LEGACY_MARKER}
     foreign = sorted(
         n for n in entries if n not in names and n not in marks and not _ours_temporary(n)
