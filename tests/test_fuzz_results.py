@@ -301,7 +301,8 @@ def test_damaged_run_is_refused_by_animate(made, tmp_path, name):
 
 def test_an_undamaged_run_animates(made, tmp_path):
     res = runner.invoke(
-        app, ["animate", str(made[0] / "run"), "--out", str(tmp_path / "a.gif"), "--dpi", "20"]
+        app,
+        ["animate", str(made[0] / "run"), "--out", str(tmp_path / "a.gif"), "--step-stride", "50"],
     )
     assert res.exit_code == 0, res.output
 
