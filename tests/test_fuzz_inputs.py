@@ -23,6 +23,12 @@ from fuzz_cases import Case, all_cases, issue_examples
 
 runner = CliRunner()
 CASES = all_cases()
+QUICK_EVERY = 4  # the default suite runs the issue's examples and every 4th other case
+
+
+def _param(k: int, case: Case):
+    quick = case.name.startswith("issue:") or k % QUICK_EVERY == 0
+    return pytest.param(case, id=case.name, marks=() if quick else pytest.mark.slow)
 
 
 def _marker(directory: Path, kind: str) -> None:
@@ -94,7 +100,7 @@ def test_the_corpus_is_large_and_named():
     assert len({c.name for c in CASES}) == len(CASES)
 
 
-@pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
+@pytest.mark.parametrize("case", [_param(k, c) for k, c in enumerate(CASES)])
 def test_malformed_input_gets_one_clear_line(case, tmp_path, monkeypatch):
     if case.setup == "fifo" or "/dev/null" in case.args:
         pytest.skip("in a real process below (a FIFO must never be opened in this one)")
@@ -108,7 +114,13 @@ REAL_PROCESS = [c for c in issue_examples() if c.setup == "fifo" or "/dev/null" 
 ]
 
 
-@pytest.mark.parametrize("case", REAL_PROCESS, ids=[c.name for c in REAL_PROCESS])
+@pytest.mark.parametrize(
+    "case",
+    [
+        pytest.param(c, id=c.name, marks=() if c.setup == "fifo" else pytest.mark.slow)
+        for c in REAL_PROCESS
+    ],
+)
 def test_real_process(case, tmp_path):
     """The same through ``python -m uavintercept``: the exit status a shell sees, stderr only."""
     f = tmp_path / "case.toml"

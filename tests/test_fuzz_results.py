@@ -198,7 +198,10 @@ def test_damaged_experiment_is_refused_by_name(made, tmp_path, name):
     assert _snapshot(d) == before  # nothing counted, nothing changed
 
 
-@pytest.mark.parametrize("name", REPAIRABLE)
+@pytest.mark.parametrize(
+    "name",
+    [pytest.param(n, marks=() if k < 2 else pytest.mark.slow) for k, n in enumerate(REPAIRABLE)],
+)
 def test_force_computes_a_damaged_chunk_again(made, tmp_path, name):
     d = _damaged(made, tmp_path, name)
     res = runner.invoke(app, experiment_args(made[1], d, "--force"))
