@@ -1,21 +1,20 @@
-"""Where the fused kernel spends its time: CPU cycles per stage of the step.
+"""Where the fused driver spends its time: CPU cycles per stage of the step.
 
 Usage:
     python benchmarks/profile_fused.py [--scenario seed-montecarlo] [--episodes 660]
 
-Python profilers see one call into ``kernels.rollout.play_batch``; this script copies that
-kernel's source into a temporary module with a cycle counter (LLVM ``readcyclecounter``)
-read at each numbered stage comment of the step, plays the batch serially
+Python profilers see one call into the composed ``play_batch``; this script composes the
+driver of the scenario's strategies from ``game/fused_template.py`` with a cycle counter
+(LLVM ``readcyclecounter``) read after each stage of the step, plays the batch serially
 (``NUMBA_NUM_THREADS=1`` is set here) and prints each stage's share and cycles per
-episode-step. The stages are the loop's: sensing, the defenders' search or cells, their
-roles, the merge of headings, the attacker's decision, the moves and the events. The
-counters cost a little themselves; compare shares, not absolute times, between runs.
+episode-step. The stages are the loop's: sensing, the defenders' kernel, the attackers'
+kernel, the moves and the events. The counters cost a little themselves; compare shares, not
+absolute times, between runs.
 """
 
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import os
 import re
 import sys
@@ -27,13 +26,12 @@ os.environ["NUMBA_NUM_THREADS"] = "1"
 
 import numpy as np  # noqa: E402
 
-import uavintercept.game.fused as fused  # noqa: E402
+from uavintercept.config.params import GameParams  # noqa: E402
 from uavintercept.config.scenario import load_scenario  # noqa: E402
-from uavintercept.game.simulate import simulate  # noqa: E402
-from uavintercept.kernels import rollout  # noqa: E402
+from uavintercept.game import compose, fused  # noqa: E402
+from uavintercept.game.simulate import simulate, with_strategies  # noqa: E402
 
-STAGES = ("sense", "defenders: search or cells", "defenders: roles", "defenders: merge")
-STAGES += ("attacker: VO decision", "move", "events")
+STAGES = ("sense", "defenders' kernel", "attackers' kernel", "moves", "events")
 COUNTER = """
 from llvmlite import ir as _ir
 from numba.core import cgutils as _cg
@@ -52,32 +50,34 @@ def _cycles(typingctx):
 """
 
 
-def instrumented_source() -> str:
-    """``kernels/rollout.py`` with a counter after each stage, summed into ``cyc`` (B, 7)."""
-    src = Path(rollout.__file__).read_text().replace("cache=True, ", "")
-    head = r"def play_batch\(\n(.*?)scratch,\n\):"
-    src, n = re.subn(head, lambda m: m.group(0)[:-3] + " cyc,\n):", src, count=1, flags=re.S)
-    assert n == 1
-    marks = {"defense_episode(": 1, "combine_episode(": 2}  # within stage 2
+def instrumented_template(directory: Path) -> Path:
+    """``game/fused_template.py`` with a counter after each stage, summed into ``cyc``
+    (B, 5), written into ``directory``."""
+    src = (compose.HERE / "fused_template.py").read_text()
+    src = src.replace("    d_side, a_side, bufs,\n):", "    d_side, a_side, bufs, cyc,\n):", 1)
+    src = src.replace("from numba import njit\n", "from numba import njit\n" + COUNTER, 1)
+    after = {
+        "sense_episode(b, game, state": 0,
+        "decide_defenders(b, game": 1,
+        "decide_attackers(b, game": 2,
+        "move_episode(b, game, a, game.attackers": 3,
+        "played[b] += 1": 4,
+    }
     out = []
     for line in src.split("\n"):
-        stage = re.match(r"^            # (\d)\. ", line)
-        slot = None
-        if stage:
-            slot = {1: -1, 2: 0, 3: 3, 4: 4, 5: 5}[int(stage.group(1))]
-        elif line.strip() in marks:
-            slot = marks[line.strip()]
-        elif line.strip() == "played[b] += 1":
-            slot = 6
-        if slot is not None:
-            out.append("            _t1 = _cycles()")
-            if slot >= 0:
-                out.append(f"            cyc[b, {slot}] += _t1 - _t0")
-            out.append("            _t0 = _t1")
+        if re.match(r"^            # 1\. sense", line):
+            out.append("            _t0 = _cycles()")
         out.append(line)
-    return "\n".join(out).replace(
-        "from numba import njit\n", "from numba import njit\n" + COUNTER, 1
-    )
+        for start, slot in after.items():
+            if line.strip().startswith(start):
+                out += [
+                    "            _t1 = _cycles()",
+                    f"            cyc[b, {slot}] += _t1 - _t0",
+                    "            _t0 = _t1",
+                ]
+    path = directory / "profiled_template.py"
+    path.write_text("\n".join(out))
+    return path
 
 
 def main() -> None:
@@ -85,27 +85,26 @@ def main() -> None:
     ap.add_argument("--scenario", default="seed-montecarlo")
     ap.add_argument("--episodes", type=int, default=660)
     args = ap.parse_args()
+    scenario = load_scenario(args.scenario)
+    game = GameParams.from_scenario(scenario)
+    _, d, a = with_strategies(scenario)
+    pair = fused.kernels(d, a, game)
     with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "rollout_profiled.py"
-        path.write_text(instrumented_source())
-        spec = importlib.util.spec_from_file_location("rollout_profiled", path)
-        module = importlib.util.module_from_spec(spec)
-        sys.modules["rollout_profiled"] = module
-        spec.loader.exec_module(module)
-        total = np.zeros(len(STAGES), np.int64)
+        slots = {"decide_defenders": pair[0].decide, "decide_attackers": pair[1].decide}
+        module = compose._compose(instrumented_template(Path(tmp)), slots)
+    total = np.zeros(len(STAGES), np.int64)
 
-        def counted(*groups):
-            cyc = np.zeros((groups[4].shape[0], len(STAGES)), np.int64)  # (played is (B,))
-            module.play_batch(*groups, cyc)
-            total[:] += cyc.sum(axis=0)
+    def counted(*groups):
+        cyc = np.zeros((groups[4].shape[0], len(STAGES)), np.int64)  # (played is (B,))
+        module.play_batch(*groups, cyc)
+        total[:] += cyc.sum(axis=0)
 
-        fused.play_batch = counted
-        scenario = load_scenario(args.scenario)
-        simulate(scenario, episodes=2, record=0)  # compile
-        total[:] = 0
-        t0 = time.process_time()
-        res = simulate(scenario, episodes=args.episodes, record=0, batch_size=args.episodes)
-        cpu = time.process_time() - t0
+    fused.fused_driver = lambda *kernels: counted
+    simulate(scenario, episodes=2, record=0)  # compile
+    total[:] = 0
+    t0 = time.process_time()
+    res = simulate(scenario, episodes=args.episodes, record=0, batch_size=args.episodes)
+    cpu = time.process_time() - t0
     episode_steps = res.agent_steps // (scenario.defenders.count + scenario.attackers.count)
     print(f"{args.scenario}, {args.episodes} episodes, serial: {cpu:.3f} s CPU, "
           f"{episode_steps} episode-steps, {cpu / episode_steps * 1e9:.0f} ns each")  # fmt: skip
@@ -114,4 +113,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -61,8 +61,9 @@ class BenchRow:
 
 
 def _proxy_args(scenario_name: str, episodes: int) -> tuple:
-    params = GameParams.from_scenario(load_scenario(scenario_name))
-    state, _ = initial_state(params, np.arange(episodes), episodes, params.scenario.seed)
+    scenario = load_scenario(scenario_name)
+    params = GameParams.from_scenario(scenario)
+    state, _ = initial_state(scenario, params, np.arange(episodes), episodes, scenario.seed)
     d, a = state.defenders, state.attackers
     return (
         np.array(d.pos), np.array(d.heading), np.array(a.pos), np.array(a.heading),

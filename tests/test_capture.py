@@ -6,7 +6,9 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from uavintercept.rules.capture.segment import first_contact, step_events_batch
+from uavintercept.rules.capture.segment import first_contact
+
+from reference.step_events import step_events_batch
 
 SUB = 1000
 

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from uavintercept import simulate
+from uavintercept.config.options import GuardRule, RoleCode
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario, ScenarioError
 from uavintercept.game.initial import initial_state
@@ -15,7 +16,6 @@ from uavintercept.game.loop import rollout
 from uavintercept.records.trajectory import Recorder
 from uavintercept.rules.voronoi.cell import MIN_EDGE_KM, area_rate, site_cell
 from uavintercept.strategies import build_strategy
-from uavintercept.strategies.base import RoleCode
 
 from reference.voronoi_oracle import random_convex_region, random_interior_points
 
@@ -50,7 +50,7 @@ def capture_study(region: np.ndarray, attacker: str, dt: float = 1.0, t_max: flo
 
 def run_random_starts(scenario: Scenario, rng, episodes: int, record: bool = False):
     params = GameParams.from_scenario(scenario)
-    state, rngs = initial_state(params, np.arange(episodes), episodes, 0)
+    state, rngs = initial_state(scenario, params, np.arange(episodes), episodes, 0)
     region = scenario.region.as_array()
     pts = np.stack([random_interior_points(rng, region, 5) for _ in range(episodes)])
     heading = rng.uniform(-np.pi, np.pi, (episodes, 5))
@@ -309,7 +309,7 @@ def test_pick_guard_is_the_plain_nearest_rule_with_hysteresis():
         hysteresis = float(rng.choice([0.0, 1e-15, 0.5]))
         critical = np.array([[q]])
         got = guards.pick_guard(
-            0, 0, guards.GUARD_NEAREST_CRITICAL, free, pos[None], np.zeros((1, 1, 2)),
+            0, 0, int(GuardRule.NEAREST_CRITICAL_POINT), free, pos[None], np.zeros((1, 1, 2)),
             np.zeros(2), critical, np.zeros((1, 1, n, 2)), np.zeros((1, 1, n)),
             np.full((1, 1), -1), np.full((1, 1), previous), hysteresis,
         )  # fmt: skip

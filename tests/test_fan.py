@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from uavintercept.rules.sensing.fan import fan_detect_batch
+from reference.batches import fan_detect_batch
 
 
 def oracle(obs_pos, obs_heading, rng_km, half, tgt_pos):
@@ -78,7 +78,7 @@ def test_fan_boundary_counts_and_masks():
 
 def test_the_memo_fan_test_is_the_atan2_test_bit_for_bit():
     """The dot-product shortcut never disagrees with the atan2 test, fan edges included."""
-    from uavintercept.rules.sensing.fan import cos_half_angles, in_fan
+    from uavintercept.rules.sensing.fan import in_fan
 
     rng = np.random.default_rng(5)
     no_memo = np.full(3, np.nan)  # the plain atan2 test
@@ -90,7 +90,7 @@ def test_the_memo_fan_test_is_the_atan2_test_bit_for_bit():
             [math.radians(60.0), rng.uniform(0.0, math.pi), math.pi, math.pi / 2, 2.0, 3.1]
         )
         memo = np.array([heading, math.cos(heading), math.sin(heading)])
-        cos_half = cos_half_angles(np.array([half]))[0]
+        cos_half = math.cos(half) if half < math.pi else math.nan  # (TeamParams.sensor_cos_half)
         bearings = list(rng.uniform(-math.pi, math.pi, 8)) + [heading + half, heading - half]
         bearings += [np.nextafter(heading + half, s * 10.0) for s in (1, -1)]
         # about where the cosine crosses the shortcut's margin, SURE_COS from cos(half)

@@ -1,4 +1,4 @@
-"""The fused kernel (``kernels.rollout.play_batch``) against the Python loop, bit for bit.
+"""The fused driver (``game.fused``, composed per pairing) against the Python loop, bit for bit.
 
 For each configuration the same episodes are simulated with ``fuse=True`` and ``fuse=False``:
 every table must be identical, and so must every recorded array over each episode's own
@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import load_scenario
 from uavintercept.game import fused
 from uavintercept.game.simulate import simulate
@@ -58,6 +59,21 @@ CONFIGS = {
         },
     ),
     "fig8, short time limit": ("seed-fig8", {"t_max_s": 400.0}),
+    "pure pursuit against direct": (
+        "seed-montecarlo",
+        {"defenders.strategy": "pure-pursuit", "attackers.strategy": "direct"},
+    ),
+    "pure pursuit against evasion": ("seed-montecarlo", {"defenders.strategy": "pure-pursuit"}),
+    "Voronoi defence against direct": ("seed-montecarlo", {"attackers.strategy": "direct"}),
+    "pierson against the centroid evader, two attackers, not shared": (
+        "seed-montecarlo",
+        {
+            "defenders.strategy": "pierson",
+            "attackers.strategy": "cell-centroid",
+            "attackers.count": 2,
+            "attackers.share_knowledge": False,
+        },
+    ),
 }
 
 
@@ -79,7 +95,7 @@ def test_fused_kernel_equals_the_loop(name):
     scenario = load_scenario(preset).replace(**changes) if changes else load_scenario(preset)
     d = build_strategy(scenario.defenders.strategy, "defenders", scenario)
     a = build_strategy(scenario.attackers.strategy, "attackers", scenario)
-    assert fused.supports(d, a)
+    assert fused.kernels(d, a, GameParams.from_scenario(scenario)) is not None
     loop = _run(scenario, fuse=False, progress=False)
     for progress in (False, True):
         fast = _run(scenario, fuse=True, progress=progress)
@@ -99,27 +115,30 @@ def _assert_same_recordings(fast, loop) -> None:
             np.testing.assert_array_equal(fast[key][:rows, e], values[:rows, e], err_msg=key)
 
 
-def test_pairings_without_a_fused_kernel_play_the_loop(montecarlo):
-    for defenders, attacker in (("pure-pursuit", "vo-evasion"), ("voronoi-defense", "direct")):
-        s = montecarlo.replace(**{"defenders.strategy": defenders, "attackers.strategy": attacker})
-        d = build_strategy(defenders, "defenders", s)
-        a = build_strategy(attacker, "attackers", s)
-        assert not fused.supports(d, a)
-        fast = simulate(s, episodes=3, record=0)
-        loop = simulate(s, episodes=3, record=0, fuse=False)
-        pd.testing.assert_frame_equal(fast.episodes, loop.episodes)
+def test_a_strategy_without_a_kernel_plays_the_loop(montecarlo):
+    """Only pairings where both strategies provide a kernel are fused; the rest play the loop
+    (the NumPy strategy here is pure pursuit written with NumPy, tests/reference)."""
+    from reference.numpy_strategies import NumpyPurePursuit
+
+    d = NumpyPurePursuit.from_scenario(montecarlo)
+    a = build_strategy("vo-evasion", "attackers", montecarlo)
+    game = GameParams.from_scenario(montecarlo)
+    assert fused.kernels(d, a, game) is None
+    res = simulate(montecarlo, episodes=3, record=0, defenders=d)
+    assert res.scenario.defenders.strategy.endswith(":NumpyPurePursuit")
+    kernel = simulate(montecarlo.replace(**{"defenders.strategy": "pure-pursuit"}), episodes=3)
+    pd.testing.assert_frame_equal(res.episodes, kernel.episodes, check_exact=False, atol=1e-9)
 
 
 def test_the_fused_path_leaves_the_start_state_alone(montecarlo):
     """The kernel updates its state in place: on a copy, never on the caller's arrays."""
-    from uavintercept.config.params import GameParams
     from uavintercept.game import loop as sim
     from uavintercept.game.initial import initial_state
 
     params = GameParams.from_scenario(montecarlo)
     d = build_strategy("voronoi-defense", "defenders", montecarlo)
     a = build_strategy("vo-evasion", "attackers", montecarlo)
-    state, rngs = initial_state(params, np.arange(4), 4, montecarlo.seed)
+    state, rngs = initial_state(montecarlo, params, np.arange(4), 4, montecarlo.seed)
     before = [x.copy() for x in (state.defenders.pos, state.attackers.pos, state.time_s)]
     out = sim.rollout(params, d, a, state, rngs)
     assert out.final.done.all()
@@ -128,7 +147,6 @@ def test_the_fused_path_leaves_the_start_state_alone(montecarlo):
 
 
 def test_steps_played_is_the_longest_episode_whatever_the_window(montecarlo):
-    from uavintercept.config.params import GameParams
     from uavintercept.game import loop as sim
     from uavintercept.game.initial import initial_state
 
@@ -137,7 +155,7 @@ def test_steps_played_is_the_longest_episode_whatever_the_window(montecarlo):
     for fuse, on_step in ((False, None), (True, None), (True, lambda step, state: None)):
         d = build_strategy("voronoi-defense", "defenders", montecarlo)
         a = build_strategy("vo-evasion", "attackers", montecarlo)
-        state, rngs = initial_state(params, np.arange(5), 5, montecarlo.seed)
+        state, rngs = initial_state(montecarlo, params, np.arange(5), 5, montecarlo.seed)
         out = sim.rollout(params, d, a, state, rngs, None, on_step, fuse)
         steps.append(out.steps)
         assert out.steps == int(np.max(np.ceil(out.final.time_s / params.dt - 1e-6)))
@@ -158,18 +176,26 @@ def test_any_number_of_threads_plays_the_same_episodes(montecarlo, monkeypatch, 
         pd.testing.assert_frame_equal(getattr(again, table), getattr(reference, table))
 
 
-def test_each_scratch_array_has_cache_lines_of_its_own():
-    from uavintercept.game.fused_kernel import CACHE_LINE, episode_scratch
+def test_each_scratch_array_has_cache_lines_of_its_own(montecarlo):
+    """A thread's scratch (here the Voronoi defence's, nested tuples of arrays) is copied onto
+    cache lines of its own, with a free line on either side, values kept."""
+    from uavintercept.game.fused import CACHE_LINE, on_own_lines
+    from uavintercept.strategies.voronoi_defense import voronoi_scratch
 
-    arrays = episode_scratch(4, 3, 6)
-    spans = sorted((a.ctypes.data, a.ctypes.data + a.nbytes) for a in arrays)
-    assert all(a.flags.c_contiguous and a.flags.writeable and not a.any() for a in arrays)
-    assert all(start % CACHE_LINE == 0 for start, _ in spans)
-    for (_, end), (start, _) in zip(spans, spans[1:], strict=False):
-        assert start >= -(-end // CACHE_LINE) * CACHE_LINE  # no line shared with the next
-    block = arrays[0].base
-    assert spans[0][0] - block.ctypes.data >= CACHE_LINE  # a free line before the first ...
-    assert block.ctypes.data + block.nbytes - spans[-1][1] >= CACHE_LINE  # ... after the last
+    scratch = voronoi_scratch(GameParams.from_scenario(montecarlo), 5)
+    moved = on_own_lines(scratch)
+    assert type(moved) is type(scratch) and type(moved.cells) is type(scratch.cells)
+
+    def leaves(x):
+        return [y for v in x for y in leaves(v)] if isinstance(x, tuple) else [x]
+
+    for a, b in zip(leaves(scratch), leaves(moved), strict=True):
+        assert b.dtype == a.dtype and b.shape == a.shape and b.flags.c_contiguous
+        np.testing.assert_array_equal(np.nan_to_num(b), np.nan_to_num(a))
+        assert b.ctypes.data % CACHE_LINE == 0
+        block = b.base
+        assert b.ctypes.data - block.ctypes.data >= CACHE_LINE
+        assert block.ctypes.data + block.nbytes - (b.ctypes.data + b.nbytes) >= CACHE_LINE
 
 
 @pytest.mark.skipif(not hasattr(__import__("os"), "fork"), reason="needs fork")

@@ -56,7 +56,7 @@ def test_initial_state_draws_what_one_generator_per_episode_draws():
     s = load_scenario("seed-montecarlo").replace(**{"attackers.count": 3})
     params = GameParams.from_scenario(s)
     ks = np.arange(5, 12)
-    state, rngs = initial_state(params, ks, 40, 11)
+    state, rngs = initial_state(s, params, ks, 40, 11)
     lo, hi = np.radians(s.attackers.approach_bearing_deg)
     u = np.stack([episode_rng(11, k).random(3) for k in ks])
     beta = lo + (hi - lo) * u

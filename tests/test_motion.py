@@ -8,10 +8,14 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from uavintercept.config.options import Boundary
 from uavintercept.rules.geom import point_in_convex, wrap_angle
-from uavintercept.rules.motion import BOUNDARY_CLAMP, BOUNDARY_FORBID, move_batch, turn_toward
+from uavintercept.rules.motion import turn_toward
 
+from reference.batches import move_batch
 from reference.voronoi_oracle import random_convex_region
+
+BOUNDARY_CLAMP, BOUNDARY_FORBID = int(Boundary.CLAMP), int(Boundary.FORBID)
 
 
 @settings(max_examples=60, deadline=None)

@@ -1,8 +1,9 @@
 """The loop's fused and shortcut paths against the plain ones, bit for bit.
 
-- ``sim.rollout``'s Python loop (fused sensing, fused move of both teams, event resolution in
-  one kernel) against a reference loop made of the unfused calls (``sensing.detect`` +
-  ``update_knowledge``, ``sim.move`` per team) and the NumPy event resolution below, on
+- ``game.loop.rollout``'s Python loop (sensing in one kernel with the heading memos, the
+  move of both teams in one kernel, event resolution in one kernel) against a reference
+  loop made of unfused calls without memos (the fan test of each side, the track and
+  knowledge updates, one team's move at a time) and the NumPy event resolution below, on
   several scenarios: every table, log and final array must be identical.
 - The strategies' bookkeeping kernels against the NumPy expressions they replaced.
 - The fallback sampler's exact shortcuts against the plain 720-sample loop.
@@ -22,10 +23,9 @@ from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import load_scenario
 from uavintercept.game import loop as sim
 from uavintercept.game.initial import initial_state
-from uavintercept.game.state import GameState, Outcome, TeamState
+from uavintercept.game.state import GameState, HeadingMemos, Outcome, TeamState
 from uavintercept.rules.capture import resolve
-from uavintercept.rules.capture.events import TIME_TOL_S, EventLog, initial_clearance
-from uavintercept.rules.capture.segment import step_events_batch
+from uavintercept.rules.capture.log import EventLog
 from uavintercept.rules.defense import engagement as ke
 from uavintercept.rules.defense.sort import SORT_STACK, argsort_into
 from uavintercept.rules.evasion import batch as vb
@@ -39,8 +39,13 @@ from uavintercept.rules.evasion.fallback import (
     work_array,
 )
 from uavintercept.rules.evasion.geometry import TABLE_COLS, clearance_row, defender_table
-from uavintercept.rules.sensing import views as sensing
+from uavintercept.rules.sensing import tracks
+from uavintercept.rules.sensing.knowledge import AttackerKnowledge, Detections, TrackState
+from uavintercept.rules.sensing.views import attacker_view, defender_view
 from uavintercept.strategies import build_strategy
+
+from reference.batches import fan_detect_batch, move_team
+from reference.step_events import step_events_batch
 
 
 def numpy_resolve_step(params, before, defenders, attackers, in_fan, log, last) -> GameState:
@@ -52,7 +57,7 @@ def numpy_resolve_step(params, before, defenders, attackers, in_fan, log, last) 
         a0.pos, attackers.pos, a0.active, d0.pos, defenders.pos, d0.active,
         params.capture_radius, params.center, params.radius, before.done,
     )  # fmt: skip
-    ends_on_breach = params.scenario.protected_area.ends_episode
+    ends_on_breach = params.ends_on_breach
     # an episode-ending breach (before any capture of that attacker): nothing after it happens
     ending_breach = (
         np.where(breach_s < cap_s, breach_s, np.inf)
@@ -77,7 +82,10 @@ def numpy_resolve_step(params, before, defenders, attackers, in_fan, log, last) 
     episode_breach = breached.any(axis=1)
     all_captured = ~(active | breached).any(axis=1) & running
     timeout = (
-        running & ~episode_breach & ~all_captured & (last | (t + dt >= params.t_max - TIME_TOL_S))
+        running
+        & ~episode_breach
+        & ~all_captured
+        & (last | (t + dt >= params.t_max - params.time_tol))
     )
     ending = running & (episode_breach | all_captured | timeout)
     played = np.ones_like(t)
@@ -107,29 +115,48 @@ def numpy_resolve_step(params, before, defenders, attackers, in_fan, log, last) 
     )
 
 
+@njit(cache=True)
+def _knowledge(game, state, seen, memo, tracks_, know):
+    for b in range(state.done.shape[0]):
+        if not state.done[b]:
+            tracks.defender_tracks_episode(b, game, state, seen.by_defenders, tracks_)
+            tracks.attacker_memory_episode(b, game, state, seen.by_attackers, memo, know)
+
+
+def detect(params, state) -> Detections:
+    """Both sides' fan tests, one after the other, without heading memos."""
+    d, a = state.defenders, state.attackers
+    pd_, pa = params.defenders, params.attackers
+    by_d = fan_detect_batch(d.pos, d.heading, d.active, pd_.sensor_range, pd_.sensor_half_angle,
+                            a.pos, a.active, state.done)  # fmt: skip
+    by_a = fan_detect_batch(a.pos, a.heading, a.active, pa.sensor_range, pa.sensor_half_angle,
+                            d.pos, d.active, state.done)  # fmt: skip
+    return Detections(by_d, by_a)
+
+
 def reference_rollout(params, defenders, attackers, state, rngs):
-    """``sim.rollout`` written with the unfused calls, step by step."""
+    """``game.loop.rollout`` written with unfused calls and no heading memos, step by step."""
     B, N = state.defenders.active.shape
     M = state.attackers.active.shape[1]
-    tracks = sensing.TrackState.empty(B, N, M)
-    knowledge = sensing.AttackerKnowledge.empty(B, M, N)
-    log = EventLog.empty(B, M)
-    initial_clearance(params, state, log)
+    tracks_ = TrackState.empty(B, N, M)
+    know = AttackerKnowledge.empty(B, M, N)
+    log = EventLog.start(state.attackers.pos, params.center, params.radius)
+    no_memos = HeadingMemos.empty(B, N, M)  # (NaN: every cos and sin computed afresh)
     mem_d = defenders.init_memory(params, state, rngs)
     mem_a = attackers.init_memory(params, state, rngs)
     step = 0
     while step < params.steps and not state.done.all():
-        det = sensing.detect(params, state)
-        sensing.update_knowledge(params, state, det, tracks, knowledge)
-        wish_d, mem_d = defenders.act(params, sensing.defender_view(state, tracks, det), mem_d)
-        wish_a, mem_a = attackers.act(params, sensing.attacker_view(state, knowledge), mem_a)
-        moved_d = sim.move(params, state.defenders, params.defenders, wish_d, state.done)
-        moved_a = sim.move(params, state.attackers, params.attackers, wish_a, state.done)
+        det = detect(params, state)
+        _knowledge(params, state, det, no_memos.defenders, tracks_, know)
+        wish_d, mem_d = defenders.act(params, defender_view(state, no_memos, tracks_, det), mem_d)
+        wish_a, mem_a = attackers.act(params, attacker_view(state, no_memos, know, det), mem_a)
+        moved_d = move_team(params, state.defenders, params.defenders, wish_d, state.done)
+        moved_a = move_team(params, state.attackers, params.attackers, wish_a, state.done)
         in_fan = det.by_defenders.any(axis=1)
         last = step + 1 >= params.steps
         state = numpy_resolve_step(params, state, moved_d, moved_a, in_fan, log, last)
         step += 1
-    return state, log, tracks, knowledge, mem_d, mem_a, step
+    return state, log, tracks_, know._replace(memo=None), mem_d, mem_a, step
 
 
 def assert_identical(a, b, where: str) -> None:
@@ -191,12 +218,12 @@ def test_fused_rollout_equals_reference_loop(name):
     for play in (partial(sim.rollout, fuse=False), reference_rollout):
         d = build_strategy(scenario.defenders.strategy, "defenders", scenario)
         a = build_strategy(scenario.attackers.strategy, "attackers", scenario)
-        state, rngs = initial_state(params, np.arange(episodes), episodes, scenario.seed)
+        state, rngs = initial_state(scenario, params, np.arange(episodes), episodes, scenario.seed)
         out = play(params, d, a, state, rngs)
         if isinstance(out, sim.Rollout):  # (the Python loop; tests/test_fused.py: the kernel)
             out = (
-                out.final, out.log, out.tracks, out.knowledge, out.defender_memory,
-                out.attacker_memory, out.steps,
+                out.final, out.log, out.tracks, out.knowledge._replace(memo=None),
+                out.defender_memory, out.attacker_memory, out.steps,
             )  # fmt: skip
         runs.append(out)
     fused, ref = runs
@@ -212,12 +239,25 @@ def test_fused_rollout_equals_reference_loop(name):
 
 
 def test_outcome_codes_of_the_event_kernel():
-    assert (resolve.RUNNING, resolve.CAPTURED, resolve.BREACHED, resolve.TIMEOUT) == (
-        Outcome.RUNNING,
+    assert (resolve.CAPTURED, resolve.BREACHED, resolve.TIMEOUT) == (
         Outcome.CAPTURED,
         Outcome.BREACHED,
         Outcome.TIMEOUT,
     )
+
+
+@njit(cache=True)
+def _engaged_and_combined(tracked, done, desired, wish, area, prev, steps, growth):
+    B = tracked.shape[0]
+    engaged = np.zeros(B, np.bool_)
+    heading = np.empty_like(desired)
+    recorded = np.empty_like(area)
+    for b in range(B):
+        engaged[b] = ke.engaged_episode(b, tracked, done[b])
+        ke.combine_episode(
+            b, engaged[b], tracked, desired, wish, area, prev, steps, growth, heading, recorded
+        )
+    return engaged, heading, recorded
 
 
 def test_defence_bookkeeping_kernels_equal_numpy():
@@ -226,23 +266,15 @@ def test_defence_bookkeeping_kernels_equal_numpy():
     for _ in range(20):
         tracked = rng.random((B, M)) < 0.4
         done = rng.random(B) < 0.3
-        was = rng.random(B) < 0.5
-        was_done = done & (rng.random(B) < 0.5)
-        engaged, resume, searching, idle, frozen = ke.engagement_batch(tracked, done, was, was_done)
-        want = tracked.any(axis=1) & ~done
-        assert_identical(
-            (engaged, resume, searching, idle, frozen),
-            (want, was & ~want, ~want & ~done, ~want, done & was_done),
-            "engagement",
-        )
         desired, wish = rng.random((B, N)), rng.random((B, N))
         area = rng.random((B, M)) * 100
         prev = np.where(rng.random((B, M)) < 0.3, np.nan, area * rng.uniform(0.9, 1.1, (B, M)))
         steps, growth = rng.integers(0, 9, B), rng.integers(0, 9, B)
         steps0, growth0 = steps.copy(), growth.copy()
-        heading, recorded = ke.combine_batch(
-            engaged, tracked, desired, wish, area, prev, steps, growth
+        engaged, heading, recorded = _engaged_and_combined(
+            tracked, done, desired, wish, area, prev, steps, growth
         )
+        assert_identical(engaged, tracked.any(axis=1) & ~done, "engagement")
         want_area = np.where(tracked & engaged[:, None], area, np.nan)
         both = ~np.isnan(want_area) & ~np.isnan(prev)
         assert_identical(recorded, want_area, "area")
@@ -250,6 +282,12 @@ def test_defence_bookkeeping_kernels_equal_numpy():
         assert_identical(steps, steps0 + both.any(axis=1), "area steps")
         grew = (both & (want_area > prev * (1 + 1e-9))).any(axis=1)
         assert_identical(growth, growth0 + grew, "growth steps")
+
+
+@njit(cache=True)
+def _count(threats, t, steps_1, steps_2, steps_3, first):
+    for b in range(threats.shape[0]):
+        vb.count_threats_episode(b, threats, t[b], steps_1, steps_2, steps_3, first)
 
 
 def test_threat_counter_kernel_equals_numpy():
@@ -262,7 +300,7 @@ def test_threat_counter_kernel_equals_numpy():
     for step in range(15):
         threats = rng.random((B, M, N)) < 0.15
         t = np.full(B, float(step))
-        vb.count_threats_batch(threats, t, *counters, first)
+        _count(threats, t, *counters, first)
         n = threats.sum(axis=2).max(axis=1)
         for k in range(3):
             want[k] += n >= k + 1
@@ -417,38 +455,3 @@ def test_argsort_port_equals_numba_argsort():
         order = np.empty(n, np.int64)
         argsort_into(a, order, np.full((2, SORT_STACK), -7, np.int64))
         assert np.array_equal(order, numba_argsort(a))
-
-
-@pytest.mark.parametrize(
-    "changes",
-    [
-        {},
-        {"attackers.count": 3, "defense.guard_rule": "nearest_center"},
-        {"attackers.count": 2, "defense.guard_rule": "critical_face_owner"},
-        {"defense.guard_rule": "nearest_center_at_detection", "defense.guard_mode": "switching"},
-    ],
-)
-def test_ended_episodes_defence_is_a_fixed_point(changes):
-    """What ``defense_batch`` copies for episodes ended before the previous step (``frozen``)
-    is what recomputing gives: from an ended state, a second decision repeats the first and
-    changes no memory."""
-    scenario = load_scenario("seed-montecarlo").replace(**changes)
-    params = GameParams.from_scenario(scenario)
-    d = build_strategy(scenario.defenders.strategy, "defenders", scenario)
-    a = build_strategy(scenario.attackers.strategy, "attackers", scenario)
-    state, rngs = initial_state(params, np.arange(12), 12, scenario.seed)
-    out = sim.rollout(params, d, a, state, rngs, fuse=False)
-    assert out.final.done.all()
-    N, M = scenario.defenders.count, scenario.attackers.count
-    det = sensing.Detections(np.zeros((12, N, M), bool), np.zeros((12, M, N), bool))
-    view = sensing.defender_view(out.final, out.tracks, det)
-    keys = ("role", "target", "hunter_of", "guard_of", "started", "fixed_guard")
-    mem = out.defender_memory
-    runs = []
-    for was_done in (False, False, True):  # recompute, recompute, then the frozen copy
-        mem["was_done"] = np.full(12, was_done)
-        heading, mem = d.act(params, view, mem)
-        runs.append({k: mem[k].copy() for k in keys} | {"heading": heading})
-    for later in runs[1:]:
-        for key in runs[0]:
-            assert_identical(later[key], runs[0][key], key)

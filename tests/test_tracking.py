@@ -5,31 +5,61 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
+from uavintercept.config.options import AttackerMemory, DefenderTracks, VelocityKnowledge
+from uavintercept.config.params import TeamParams
+from uavintercept.game.state import GameState, TeamState
 from uavintercept.rules.sensing import tracks as tk
-from uavintercept.rules.sensing.views import AttackerKnowledge, TrackState
+from uavintercept.rules.sensing.knowledge import AttackerKnowledge, TrackState
+
+from reference.batches import minimal_game
+
+PERSISTENT, TRACK_LOSS = int(DefenderTracks.PERSISTENT), int(DefenderTracks.TRACK_LOSS)
+LAST_SEEN, VISIBLE_ONLY = int(AttackerMemory.LAST_SEEN), int(AttackerMemory.VISIBLE_ONLY)
+EXACT, FINITE_DIFFERENCE = int(VelocityKnowledge.EXACT), int(VelocityKnowledge.FINITE_DIFFERENCE)
+
+
+def teams(N, M, speed=1.0):
+    z = np.zeros(0)
+    return TeamParams(np.full(N, speed), z, z, z, z), TeamParams(np.full(M, speed), z, z, z, z)
+
+
+def state(def_pos, def_heading, att_pos, t):
+    B, N = def_heading.shape
+    M = att_pos.shape[1]
+    return GameState(
+        TeamState(def_pos, def_heading, np.ones((B, N), bool)),
+        TeamState(att_pos, np.zeros((B, M)), np.ones((B, M), bool)),
+        np.array([t]),
+        np.zeros(B, bool),
+        np.zeros(B, np.int8),
+    )
+
+
+@njit(cache=True)
+def _defenders(game, st, seen, tracks):
+    for b in range(seen.shape[0]):
+        tk.defender_tracks_episode(b, game, st, seen, tracks)
+
+
+@njit(cache=True)
+def _attackers(game, st, seen, memo, know):
+    for b in range(seen.shape[0]):
+        tk.attacker_memory_episode(b, game, st, seen, memo, know)
 
 
 def defender_step(tracks, seen, att_pos, t, mode, coast=30.0):
     B, N, M = seen.shape
-    tk.update_defender_tracks(
-        seen,
-        att_pos,
-        np.zeros((B, M)),
-        np.ones((B, M), bool),
-        np.ones(M),
-        np.zeros((B, N, 2)),
-        np.array([t]),
-        np.zeros(B, bool),
-        mode,
-        coast,
-        1.0,
-        *tracks,
+    d, a = teams(N, M)
+    game = minimal_game(np.zeros((3, 2)))._replace(
+        defender_tracks=mode, coast_s=coast, defenders=d, attackers=a
     )
+    _defenders(game, state(np.zeros((B, N, 2)), np.zeros((B, N)), att_pos, t), seen, tracks)
 
 
 def test_defender_tracks_persistent_and_loss():
-    for mode, alive_after in ((tk.MEMORY_PERSISTENT, True), (tk.MEMORY_TRACK_LOSS, False)):
+    for mode, alive_after in ((PERSISTENT, True), (TRACK_LOSS, False)):
         tr = TrackState.empty(1, 2, 1)
         pos = np.array([[[5.0, 0.0]]])
         defender_step(tr, np.array([[[False], [True]]]), pos, 10.0, mode)
@@ -44,40 +74,31 @@ def test_defender_tracks_persistent_and_loss():
 
 def test_coasting_extrapolates_at_constant_velocity():
     tr = TrackState.empty(1, 1, 1)
-    defender_step(tr, np.ones((1, 1, 1), bool), np.array([[[0.0, 0.0]]]), 0.0, tk.MEMORY_TRACK_LOSS)
+    defender_step(tr, np.ones((1, 1, 1), bool), np.array([[[0.0, 0.0]]]), 0.0, TRACK_LOSS)
     for t in (1.0, 2.0, 3.0):
-        defender_step(
-            tr, np.zeros((1, 1, 1), bool), np.array([[[50.0, 50.0]]]), t, tk.MEMORY_TRACK_LOSS
-        )
+        defender_step(tr, np.zeros((1, 1, 1), bool), np.array([[[50.0, 50.0]]]), t, TRACK_LOSS)
     np.testing.assert_allclose(tr.pos[0, 0], [3.0, 0.0])  # heading 0, speed 1 km/s
 
 
-def attacker_step(mem, seen, def_pos, t, mode, share=True, velocity=tk.VELOCITY_EXACT):
+def attacker_step(mem, seen, def_pos, t, mode, share=True, velocity=EXACT):
     B, M, N = seen.shape
-    tk.update_attacker_memory(
-        seen,
-        def_pos,
-        np.full((B, N), 0.5),
-        np.ones(N),
-        np.zeros((B, M, 2)),
-        np.array([t]),
-        np.zeros(B, bool),
-        mode,
-        velocity,
-        share,
-        *mem,
+    d, a = teams(N, M)
+    game = minimal_game(np.zeros((3, 2)))._replace(
+        attacker_memory=mode, velocity=velocity, share_knowledge=share, defenders=d, attackers=a
     )
+    st = state(def_pos, np.full((B, N), 0.5), np.zeros((B, M, 2)), t)
+    _attackers(game, st, seen, np.full((B, N, 3), np.nan), mem)
 
 
 def test_attacker_memory_modes():
     pos0 = np.array([[[10.0, 0.0]]])
-    for mode in (tk.MEMORY_PERSISTENT, tk.MEMORY_LAST_SEEN, tk.MEMORY_VISIBLE_ONLY):
+    for mode in (PERSISTENT, LAST_SEEN, VISIBLE_ONLY):
         mem = AttackerKnowledge.empty(1, 1, 1)
         attacker_step(mem, np.ones((1, 1, 1), bool), pos0, 0.0, mode)
         attacker_step(mem, np.zeros((1, 1, 1), bool), pos0 + 7.0, 2.0, mode)
-        if mode == tk.MEMORY_VISIBLE_ONLY:
+        if mode == VISIBLE_ONLY:
             assert not mem.known[0, 0, 0]
-        elif mode == tk.MEMORY_PERSISTENT:
+        elif mode == PERSISTENT:
             assert mem.known[0, 0, 0]
             np.testing.assert_allclose(mem.pos[0, 0, 0], [17.0, 7.0])
         else:  # last seen, extrapolated 2 s at 1 km/s along heading 0.5 rad
@@ -95,7 +116,7 @@ def test_sharing_between_attackers():
             np.array([[[True], [False]]]),
             np.array([[[1.0, 1.0]]]),
             0.0,
-            tk.MEMORY_PERSISTENT,
+            PERSISTENT,
             share=share,
         )
         assert mem.known[0, 0, 0]
@@ -110,8 +131,8 @@ def test_finite_difference_heading():
         np.ones((1, 1, 1), bool),
         np.array([[[3.0, 4.0]]]),
         0.0,
-        tk.MEMORY_PERSISTENT,
-        velocity=tk.VELOCITY_FINITE_DIFFERENCE,
+        PERSISTENT,
+        velocity=FINITE_DIFFERENCE,
     )
     # one observation: assumed to fly straight at the attacker at the origin
     assert math.isclose(mem.heading[0, 0, 0], math.atan2(-4, -3))
@@ -120,7 +141,7 @@ def test_finite_difference_heading():
         np.ones((1, 1, 1), bool),
         np.array([[[4.0, 5.0]]]),
         1.0,
-        tk.MEMORY_PERSISTENT,
-        velocity=tk.VELOCITY_FINITE_DIFFERENCE,
+        PERSISTENT,
+        velocity=FINITE_DIFFERENCE,
     )
     assert math.isclose(mem.heading[0, 0, 0], math.pi / 4)

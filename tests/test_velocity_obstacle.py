@@ -10,11 +10,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from uavintercept.config.options import MultiThreat, ThreatTest
-from uavintercept.rules.evasion import batch as vb
 from uavintercept.rules.evasion import decide as vo
 from uavintercept.rules.evasion.tangents import fill_candidates
 from uavintercept.rules.evasion.vo import VOCase, vo_explain, vo_heading
 
+from reference.batches import vo_decide_batch
 from reference.vo_sampler import (
     angular_distance,
     minimal_safe_delta,
@@ -542,7 +542,7 @@ OPTION_SETS = [
 def test_batch_kernel_equals_scalar_path(options):
     c = _batch_case(np.random.default_rng(8), 40, 3, 5)
     test, horizon, multi, factor, margin, switch, look, avoid = options
-    out = vb.vo_decide_batch(
+    out = vo_decide_batch(
         c["att_pos"], c["att_heading"], c["att_speed"], c["att_active"], c["def_pos"],
         c["def_heading"], c["def_speed"], c["known"], c["goal_xy"], D_KM,
         c["max_turn_step_rad"], test, horizon, multi, factor, margin, switch, look, avoid,

@@ -10,6 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
+from uavintercept.game.state import TeamState
 from uavintercept.rules.geom import point_in_convex, project_to_convex
 from uavintercept.rules.geometry import voronoi_cell
 from uavintercept.rules.voronoi.cell import MIN_EDGE_KM, area_gradients, area_rate, site_cell
@@ -21,6 +22,12 @@ from reference.voronoi_oracle import (
     random_interior_points,
     voronoi_cells_oracle,
 )
+
+
+def team(pos, active) -> TeamState:
+    """Defenders as generators: positions and which are active (headings do not matter)."""
+    pos = np.asarray(pos, float)
+    return TeamState(pos, np.zeros(pos.shape[:2]), np.asarray(active, bool))
 
 
 def _cell(site, others, region, active=None):
@@ -107,7 +114,7 @@ def test_batch_kernel_equals_per_site_calls():
     for _ in range(5):
         att, aa, dfn, da, region, center, skip = _batch_case(rng)
         cells, counts, mid, length, area, crit = attacker_cells_batch(
-            att, aa, dfn, da, region, center, MIN_EDGE_KM, skip
+            att, aa, team(dfn, da), region, center, MIN_EDGE_KM, skip
         )
         B, M, N = len(att), att.shape[1], dfn.shape[1]
         assert cells.shape == (B, M, len(region) + N + M, 2) and counts.dtype == np.int64
@@ -138,11 +145,11 @@ def test_critical_point_is_center_when_inside():
     dfn = np.array([[[150.0, 150.0]]])
     t = np.ones((1, 1), np.bool_)
     out = attacker_cells_batch(
-        att, t, dfn, t, region, np.array([40.0, 40.0]), 1e-6, np.zeros(1, bool)
+        att, t, team(dfn, t), region, np.array([40.0, 40.0]), 1e-6, np.zeros(1, bool)
     )
     np.testing.assert_array_equal(out[5][0, 0], [40.0, 40.0])
     out = attacker_cells_batch(
-        att, t, dfn, t, region, np.array([180.0, 180.0]), 1e-6, np.zeros(1, bool)
+        att, t, team(dfn, t), region, np.array([180.0, 180.0]), 1e-6, np.zeros(1, bool)
     )
     np.testing.assert_allclose(out[5][0, 0], [100.0, 100.0])  # nearest point of V_a
 

@@ -1,7 +1,9 @@
 """uavintercept: UAV swarm active interception in 2D.
 
-The public surface: load a scenario, simulate it, run paired experiments, and the
-one-geometry functions of the study's algorithms for use in other simulators.
+The public surface: load a scenario, simulate it, run paired experiments; the strategy
+interface (``Strategy``, ``StrategyBase``, ``StrategyKernel``, the views, ``kernel``,
+``register_strategy``) for strategies of one's own; and the one-geometry functions of the
+study's algorithms for use in other simulators.
 
 The names below are imported on first use (PEP 562), so ``import uavintercept`` and the
 command line's start stay light until a name is needed.
@@ -15,31 +17,53 @@ from typing import TYPE_CHECKING
 __version__ = "0.1.0"
 
 _HOME = {
+    "anchored_partition": "uavintercept.rules.geometry",
+    "AttackerView": "uavintercept.rules.sensing.views",
+    "DefenderView": "uavintercept.rules.sensing.views",
+    "GameParams": "uavintercept.config.params",
+    "GameState": "uavintercept.game.state",
+    "HeadingMemos": "uavintercept.game.state",
+    "kernel": "uavintercept.jit",
+    "load_scenario": "uavintercept.config.scenario",
     "Outcome": "uavintercept.game.state",
+    "preset_names": "uavintercept.config.scenario",
+    "register_strategy": "uavintercept.strategies.registry",
     "Results": "uavintercept.records.results",
+    "RoleCode": "uavintercept.config.options",
+    "run_experiment": "uavintercept.experiments.paired",
     "Scenario": "uavintercept.config.scenario",
     "ScenarioError": "uavintercept.config.scenario",
-    "VOCase": "uavintercept.rules.evasion.vo",
-    "anchored_partition": "uavintercept.rules.geometry",
-    "load_scenario": "uavintercept.config.scenario",
-    "preset_names": "uavintercept.config.scenario",
-    "run_experiment": "uavintercept.experiments.paired",
     "simulate": "uavintercept.game.simulate",
+    "Strategy": "uavintercept.strategies.base",
+    "StrategyBase": "uavintercept.strategies.base",
+    "StrategyKernel": "uavintercept.strategies.base",
     "sweep_path": "uavintercept.rules.geometry",
-    "voronoi_cell": "uavintercept.rules.geometry",
+    "TeamParams": "uavintercept.config.params",
+    "TeamState": "uavintercept.game.state",
     "vo_explain": "uavintercept.rules.evasion.vo",
     "vo_heading": "uavintercept.rules.evasion.vo",
+    "VOCase": "uavintercept.rules.evasion.cases",
+    "voronoi_cell": "uavintercept.rules.geometry",
+    "write_run": "uavintercept.records.output",
 }
 __all__ = list(_HOME)
 
 if TYPE_CHECKING:  # (for type checkers: the names of __all__, as they resolve)
+    from uavintercept.config.options import RoleCode  # noqa: F401
+    from uavintercept.config.params import GameParams, TeamParams  # noqa: F401
     from uavintercept.config.scenario import Scenario, ScenarioError, load_scenario, preset_names  # noqa: F401
     from uavintercept.experiments.paired import run_experiment  # noqa: F401
     from uavintercept.game.simulate import simulate  # noqa: F401
-    from uavintercept.game.state import Outcome  # noqa: F401
+    from uavintercept.game.state import GameState, HeadingMemos, Outcome, TeamState  # noqa: F401
+    from uavintercept.jit import kernel  # noqa: F401
+    from uavintercept.records.output import write_run  # noqa: F401
     from uavintercept.records.results import Results  # noqa: F401
-    from uavintercept.rules.evasion.vo import VOCase, vo_explain, vo_heading  # noqa: F401
+    from uavintercept.rules.evasion.cases import VOCase  # noqa: F401
+    from uavintercept.rules.evasion.vo import vo_explain, vo_heading  # noqa: F401
     from uavintercept.rules.geometry import anchored_partition, sweep_path, voronoi_cell  # noqa: F401
+    from uavintercept.rules.sensing.views import AttackerView, DefenderView  # noqa: F401
+    from uavintercept.strategies.base import Strategy, StrategyBase, StrategyKernel  # noqa: F401
+    from uavintercept.strategies.registry import register_strategy  # noqa: F401
 
 
 def __getattr__(name: str):

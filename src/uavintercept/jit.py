@@ -1,24 +1,166 @@
-"""How the batch kernels are compiled (shared options).
+"""How uavintercept compiles its kernels, and where the compiled code is kept.
 
-- ``parallel=PRANGE_ONLY``: only the ``prange`` loop over episodes runs in parallel; Numba
-  does not turn a kernel's array allocations into parallel loops of their own (each one
-  compiled apart).
-- The per-episode functions shared by the loop's batch kernels and the fused kernel
-  (``kernels.rollout``) are compiled with ``_nrt=False``: without reference counting, a call
-  passes its dozens of arrays without touching their counts. They, and everything they call,
-  must not allocate; their scratch arrays are passed in. They are also compiled with
-  ``forceinline=True`` (LLVM's ``alwaysinline``, inherited by what they call): each array
-  is passed as some ten scalars, so a call with dozens of arrays would spend hundreds of
-  cycles on its arguments, and inlined, the caller's arrays are used in place.
+Two flavours of ``numba.njit``, one per role:
+
+- :data:`kernel`: a per-episode function that a driver plays inside its loop (the strategy
+  kernel contract of ``docs/writing-a-strategy.md``, and every per-episode rule function).
+  Compiled without reference counting (``_nrt=False``: a call passes its arrays without
+  touching their counts, so it must not allocate; scratch arrays are passed in), without the
+  GIL, and marked ``forceinline`` (LLVM ``alwaysinline``): each array is passed as some ten
+  scalars, so an out-of-line call with dozens of arrays would spend hundreds of cycles on its
+  arguments.
+- :data:`helper`: a scalar building block called from kernels (LLVM inlines it where that
+  pays).
+
+Loops over the episodes of a batch are serial kernels: the fused driver runs one per core on
+threads of its own (``game.fused``), and a Numba parallel region could not take the
+NamedTuples of arrays the rules take anyway.
+
+Compiled code is cached on disk (``cache=True``) under :func:`cache_dir`, keyed by the
+sources it was compiled from: Numba keys a cache entry by its own file only, so after an edit
+of a module that others import, the importers would run stale code. Here the key of every
+function in the package's kernel sources (and in a generated driver) is a hash of all those
+sources (:func:`source_stamp`): no edit can run stale compiled code.
+``uavintercept cache clear`` removes it all.
+
+Importing this module also loads Intel TBB from the environment's ``lib/`` where the ``tbb``
+wheel puts it, so that Numba's ``tbb`` threading layer loads in a plain virtual environment
+for a user's kernels that use ``prange`` (Numba looks only on the system's library path, and
+silently falls back to OpenMP, which stalls for milliseconds per parallel region when the
+other core is busy).
 """
 
-PRANGE_ONLY = {
-    "comprehension": False,
-    "reduction": False,
-    "inplace_binop": False,
-    "setitem": False,
-    "numpy": False,
-    "stencil": False,
-    "fusion": False,
-    "prange": True,
-}
+from __future__ import annotations
+
+import ctypes
+import functools
+import hashlib
+import os
+import sys
+from pathlib import Path
+
+import numba
+from numba.core import caching
+
+PACKAGE_DIR = Path(__file__).resolve().parent
+
+kernel = numba.njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+helper = numba.njit(cache=True)
+
+
+def cache_dir() -> Path:
+    """Where uavintercept keeps compiled code and generated drivers.
+
+    ``UAVINTERCEPT_CACHE_DIR`` if set; else ``<NUMBA_CACHE_DIR>/uavintercept`` if Numba's own
+    cache directory is set; else ``$XDG_CACHE_HOME/uavintercept`` (``~/.cache/uavintercept``).
+    """
+    if os.environ.get("UAVINTERCEPT_CACHE_DIR"):
+        return Path(os.environ["UAVINTERCEPT_CACHE_DIR"])
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return Path(os.environ["NUMBA_CACHE_DIR"]) / "uavintercept"
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "uavintercept"
+
+
+def checkout_key() -> str:
+    """A short key of this installation's source directory: two checkouts of the project
+    (with different sources) keep their compiled code apart instead of overwriting it."""
+    return hashlib.sha1(str(PACKAGE_DIR).encode()).hexdigest()[:10]
+
+
+def compiled_dir() -> Path:
+    """The directory of this installation's compiled code."""
+    return cache_dir() / "compiled" / checkout_key()
+
+
+KERNEL_SOURCES = ("jit.py", "defaults.py", "config", "game", "rules", "strategies")
+
+
+@functools.cache
+def package_stamp() -> str:
+    """A hash of every source file that kernels can be compiled from (:data:`KERNEL_SOURCES`),
+    with the versions of Python and Numba: an edit of any of them starts the cache afresh."""
+    digest = hashlib.sha256(f"{sys.version}|{numba.__version__}".encode())
+    for name in KERNEL_SOURCES:
+        top = PACKAGE_DIR / name
+        files = [top] if top.is_file() else sorted(top.rglob("*.py"))
+        for path in files:
+            digest.update(str(path.relative_to(PACKAGE_DIR)).encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def source_stamp(py_file: str) -> str:
+    """The cache key of a function in ``py_file``: :func:`package_stamp` for the package's
+    files, and for a generated driver also its own text (which names the hashes of the
+    strategy kernels it calls, see ``game.compose``)."""
+    stamp = package_stamp()
+    if not os.path.realpath(py_file).startswith(str(PACKAGE_DIR) + os.sep):
+        with open(py_file, "rb") as f:
+            stamp += hashlib.sha256(f.read()).hexdigest()
+    return stamp
+
+
+class SourceTreeLocator(caching._CacheLocator):
+    """Numba cache locator for the package's own files and for generated drivers: the cache
+    lives in :func:`compiled_dir`, and its stamp is :func:`source_stamp`."""
+
+    def __init__(self, py_func, py_file: str) -> None:
+        self._py_file = py_file
+        self._lineno = py_func.__code__.co_firstlineno
+        path = Path(py_file).resolve()
+        if path.is_relative_to(PACKAGE_DIR):
+            sub = Path("package") / path.parent.relative_to(PACKAGE_DIR)
+        else:
+            sub = Path("generated")
+        self._cache_path = compiled_dir() / sub
+
+    def get_cache_path(self) -> str:
+        return str(self._cache_path)
+
+    def get_source_stamp(self) -> str:
+        return source_stamp(self._py_file)
+
+    def get_disambiguator(self) -> str:
+        return str(self._lineno)
+
+    @classmethod
+    def from_function(cls, py_func, py_file: str):
+        path = Path(py_file).resolve()
+        if not (path.is_relative_to(PACKAGE_DIR) or path.is_relative_to(generated_dir())):
+            return None
+        locator = cls(py_func, py_file)
+        try:
+            locator.ensure_cache_path()
+        except OSError:
+            return None  # not writable: Numba's own locators take over
+        return locator
+
+
+def generated_dir() -> Path:
+    """Where generated drivers are written (``game.compose``)."""
+    return compiled_dir() / "modules"
+
+
+def _install_locator() -> None:
+    classes = caching.CacheImpl._locator_classes
+    if SourceTreeLocator not in classes:
+        classes.insert(0, SourceTreeLocator)
+
+
+def _preload_tbb() -> None:
+    """Load ``libtbb.so.12`` from the environment where the ``tbb`` wheel installs it."""
+    if not sys.platform.startswith("linux"):
+        return
+    for prefix in dict.fromkeys((sys.prefix, sys.exec_prefix, sys.base_prefix)):
+        lib = Path(prefix) / "lib" / "libtbb.so.12"
+        if lib.exists():
+            try:
+                ctypes.CDLL(str(lib), mode=ctypes.RTLD_GLOBAL)
+                return
+            except OSError:
+                continue
+
+
+_install_locator()
+_preload_tbb()

@@ -25,9 +25,10 @@ def _setup() -> None:
     warnings.formatwarning = lambda message, *args, **kwargs: f"warning: {message}\n"
 
 
-# each module adds its commands to ``app`` (order: the order of ``--help``)
+# each module adds its commands to ``app``
 from uavintercept.cli import (  # noqa: E402, F401
     animate,
+    cache,
     experiment,
     info,
     run,

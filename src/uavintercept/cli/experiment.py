@@ -32,7 +32,7 @@ def experiment(
     from uavintercept.experiments.paired import run_experiment
     from uavintercept.game.simulate import with_strategies
 
-    sc = with_strategies(load_scenario(scenario), attacker, defenders)
+    sc, _, _ = with_strategies(load_scenario(scenario), attacker, defenders)
     out = out or Path("results") / f"{sc.name}-{paired}"
     progress = LazyProgress(f"{sc.name} {paired}", delay_s=0.0)
     try:

@@ -7,17 +7,18 @@ from uavintercept.cli import app
 
 @app.command()
 def strategies() -> None:
-    """List the registered strategies, one line each."""
+    """List the strategies: built in, and from installed plug-ins, one line each."""
     from rich.table import Table
 
     from uavintercept.cli.display import console
-    from uavintercept.strategies import REGISTRY
+    from uavintercept.strategies import known_strategies
 
     t = Table(show_header=True, header_style="bold")
-    for col in ("name", "team", "what it does"):
+    for col in ("name", "team", "from", "what it does"):
         t.add_column(col)
-    for name, info in sorted(REGISTRY.items(), key=lambda kv: (kv[1].team, kv[0])):
-        t.add_row(name, info.team, info.summary)
+    table = known_strategies()
+    for name, info in sorted(table.items(), key=lambda kv: (kv[1].team, kv[0])):
+        t.add_row(name, info.team, info.origin, info.summary)
     console.print(t)
 
 

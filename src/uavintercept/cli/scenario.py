@@ -29,11 +29,10 @@ def scenario_show(name: Annotated[str, typer.Argument(help="preset name or TOML 
 def scenario_validate(name: Annotated[str, typer.Argument(help="preset or TOML file")]) -> None:
     """Check a scenario; print 'ok' or the first problem."""
     from uavintercept.config.scenario import load_scenario
-    from uavintercept.strategies import build_strategy
+    from uavintercept.game.simulate import with_strategies
 
     sc = load_scenario(name)
-    build_strategy(sc.defenders.strategy, "defenders", sc)
-    build_strategy(sc.attackers.strategy, "attackers", sc)
+    with_strategies(sc)  # every strategy name (and its options) resolves
     print(f"ok: {sc.name} ({name})")
 
 

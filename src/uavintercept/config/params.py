@@ -1,46 +1,64 @@
-"""A scenario compiled to the plain arrays and scalars the kernels take (radians, km, s)."""
+"""A scenario compiled once to the plain arrays, scalars and codes every kernel takes.
+
+``GameParams`` is a NamedTuple, so the very same value is read by Python code
+(``game.dt``) and passed into Numba kernels, which read it by field name. It holds every
+switch of the rules of the game as its :class:`~uavintercept.config.options.Choice` integer
+code and every derived quantity (turn step per time step, the fans' cosines), and nothing
+that points back to the scenario: a strategy reads its own options from the scenario when
+it is built (``from_scenario``), not from here. Units: km, s, rad.
+"""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 from uavintercept.config.scenario import Scenario, Team
 
+TIME_TOL_S = 1e-9  # a time within this of t_max counts as reaching it
 
-@dataclass(frozen=True)
-class TeamParams:
-    """Per-agent kinematic and sensor parameters of one team, all (count,) float64.
+
+class TeamParams(NamedTuple):
+    """Per-agent kinematic and sensor parameters of one team, each (count,) float64.
 
     Attributes:
         speed: km/s.
         turn_step: largest heading change per step, rad (``max_turn_rate * dt``; inf allowed).
         sensor_range: fan range, km.
         sensor_half_angle: fan half-angle, rad.
+        sensor_cos_half: cos(half-angle), NaN for a half-angle of pi or more (the fan test's
+            shortcut, ``rules.sensing.fan.in_fan``).
     """
 
     speed: np.ndarray
     turn_step: np.ndarray
     sensor_range: np.ndarray
     sensor_half_angle: np.ndarray
+    sensor_cos_half: np.ndarray
 
     @classmethod
     def from_team(cls, team: Team, dt_s: float) -> TeamParams:
         """Compile a team's configuration for a time step ``dt_s`` (s)."""
         n = team.count
+        half = np.full(n, math.radians(team.sensor.half_angle_deg))
         return cls(
-            speed=team.per_agent("speed_km_s"),
-            turn_step=team.per_agent("max_turn_rate_deg_s") * dt_s,
-            sensor_range=np.full(n, team.sensor.range_km),
-            sensor_half_angle=np.full(n, math.radians(team.sensor.half_angle_deg)),
+            speed=np.ascontiguousarray(team.per_agent("speed_km_s"), np.float64),
+            turn_step=np.ascontiguousarray(team.per_agent("max_turn_rate_deg_s") * dt_s),
+            sensor_range=np.full(n, float(team.sensor.range_km)),
+            sensor_half_angle=half,
+            sensor_cos_half=np.where(half < math.pi, np.cos(half), np.nan),
         )
 
+    @property
+    def count(self) -> int:
+        """Number of agents."""
+        return self.speed.shape[0]
 
-@dataclass(frozen=True)
-class GameParams:
-    """Everything numeric a step needs.
+
+class GameParams(NamedTuple):
+    """Everything numeric the rules of a step need.
 
     Attributes:
         region: (K, 2) region vertices, km, CCW.
@@ -48,20 +66,35 @@ class GameParams:
         radius: protected-area radius R_E, km.
         dt: time step, s.
         steps: number of steps until t_max.
+        t_max: time limit, s.
+        time_tol: a time within this of ``t_max`` has reached it, s.
         capture_radius: r_c, km.
-        threat_radius: d, km.
+        threat_radius: the VO threat radius d, km.
+        ends_on_breach: a breach ends the episode (else the breached attacker leaves and
+            the others play on, SPEC 10.1).
+        boundary: ``Boundary`` code of the region's edge rule.
+        defender_tracks: ``DefenderTracks`` code; coast_s: coasting time of track loss, s.
+        attacker_memory: ``AttackerMemory`` code; velocity: ``VelocityKnowledge`` code.
+        share_knowledge: attackers pool what they see (SPEC 10.1).
         defenders, attackers: TeamParams.
     """
 
-    scenario: Scenario
     region: np.ndarray
     center: np.ndarray
     radius: float
     dt: float
     steps: int
     t_max: float
+    time_tol: float
     capture_radius: float
     threat_radius: float
+    ends_on_breach: bool
+    boundary: int
+    defender_tracks: int
+    coast_s: float
+    attacker_memory: int
+    velocity: int
+    share_knowledge: bool
     defenders: TeamParams
     attackers: TeamParams
 
@@ -69,15 +102,30 @@ class GameParams:
     def from_scenario(cls, s: Scenario) -> GameParams:
         """Compile a validated scenario."""
         return cls(
-            scenario=s,
-            region=s.region.as_array(),
+            region=np.ascontiguousarray(s.region.as_array(), np.float64),
             center=np.asarray(s.protected_area.center_km, dtype=np.float64),
             radius=float(s.protected_area.radius_km),
             dt=float(s.dt_s),
-            steps=s.steps,
+            steps=int(s.steps),
             t_max=float(s.t_max_s),
+            time_tol=TIME_TOL_S,
             capture_radius=float(s.capture_radius_km),
             threat_radius=float(s.threat_radius_km),
+            ends_on_breach=bool(s.protected_area.ends_episode),
+            boundary=int(s.motion.boundary),
+            defender_tracks=int(s.tracking.defenders),
+            coast_s=float(s.tracking.coast_s),
+            attacker_memory=int(s.tracking.attacker_memory),
+            velocity=int(s.tracking.velocity),
+            share_knowledge=bool(s.attackers.share_knowledge),
             defenders=TeamParams.from_team(s.defenders, s.dt_s),
             attackers=TeamParams.from_team(s.attackers, s.dt_s),
         )
+
+    def team(self, name: str) -> TeamParams:
+        """The TeamParams of ``"defenders"`` or ``"attackers"``."""
+        if name == "defenders":
+            return self.defenders
+        if name == "attackers":
+            return self.attackers
+        raise ValueError(f"team must be 'defenders' or 'attackers', got {name!r}")

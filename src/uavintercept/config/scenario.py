@@ -12,7 +12,7 @@ import math
 import tomllib
 from importlib import resources
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
 import tomli_w
@@ -96,6 +96,7 @@ class Team(Frozen):
     start_km: list[Point] | None = None
     start_heading_deg: list[Finite] | None = None
     strategy: str
+    strategy_options: dict[str, Any] | None = None  # passed to a plug-in strategy's factory
 
     @field_validator("speed_km_s")
     @classmethod

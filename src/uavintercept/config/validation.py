@@ -12,6 +12,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from uavintercept.config.options import SearchRegion
+
 if TYPE_CHECKING:
     from uavintercept.config.scenario import Scenario
 
@@ -71,9 +73,9 @@ def check_geometry(s: Scenario) -> None:
                 f"approach_bearing_deg = {list(s.attackers.approach_bearing_deg)} puts starts "
                 f"outside the region (e.g. at {np.round(arc[bad][0], 3).tolist()} km)"
             )
-    if s.search.polygon_km is not None and s.search.region != "polygon":
+    if s.search.polygon_km is not None and s.search.region != SearchRegion.POLYGON:
         raise ValueError('search.polygon_km is given but search.region is not "polygon"')
-    if s.search.region == "polygon" and s.search.polygon_km is None:
+    if s.search.region == SearchRegion.POLYGON and s.search.polygon_km is None:
         raise ValueError('search.region = "polygon" needs search.polygon_km')
     warn_on_kinematics(s)
     shares = s.search.area_shares

@@ -23,10 +23,9 @@ from uavintercept import __version__
 from uavintercept.config.scenario import Scenario, ScenarioError, checked_seed
 from uavintercept.defaults import DEFAULT_CHUNK
 from uavintercept.experiments.stats import paired_statistics
-from uavintercept.game.simulate import simulate
+from uavintercept.game.simulate import simulate, with_strategies
 from uavintercept.records.output import MARKER, OutputError, check_output_dir
 from uavintercept.records.results import to_json
-from uavintercept.strategies import build_strategy
 
 MANIFEST = "experiment.json"
 
@@ -146,8 +145,7 @@ def run_experiment(
     out = Path(out)
     arm_scenarios = [scenario.replace(**arm.changes) for arm in arms]
     for sc in arm_scenarios:  # fail on a bad strategy name or setting before writing anything
-        build_strategy(sc.defenders.strategy, "defenders", sc)
-        build_strategy(sc.attackers.strategy, "attackers", sc)
+        with_strategies(sc)
     _prepare(out, _manifest(scenario, paired, n, seed, chunk_size), force)
     starts = list(range(0, n, chunk_size))
     total, done = len(starts) * len(arms), 0

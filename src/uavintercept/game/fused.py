@@ -1,10 +1,10 @@
-"""The fused path of ``sim.rollout``: the Voronoi defence against the VO attacker in one kernel.
+"""The fused path of ``game.loop.rollout``: the whole step in one kernel, for any pairing of
+strategies that both provide a per-episode kernel (``Strategy.kernel``).
 
-For the study's strategies (``voronoi-defense``, ``pierson``, ``area-reduction`` against
-``vo-evasion`` with evasion on or off) the step loop runs inside
-``kernels.rollout.play_batch`` (whole episodes per thread) instead of in Python; the numbers
-are the loop's, bit for bit (``tests/test_fused.py``). Every other pairing plays the Python
-loop; ``simulate(..., fuse=False)`` forces the loop (for tests and benchmarks).
+The driver is composed for the pairing (``game.compose.fused_driver``, the template
+``game/fused_template.py``); the numbers are the loop's, bit for bit (``tests/test_fused.py``).
+A pairing where either strategy has no kernel plays the Python loop; ``simulate(...,
+fuse=False)`` forces the loop.
 
 A recorder needs the state of every step, so with one the kernel is called one step at a
 time; with a progress callback it is called for windows of ``PROGRESS_WINDOW`` steps;
@@ -17,6 +17,7 @@ step, where each episode is a sliver of work, is played on the calling thread.
 
 from __future__ import annotations
 
+import functools
 import os
 import threading
 from collections.abc import Callable
@@ -25,38 +26,34 @@ from concurrent.futures import ThreadPoolExecutor
 import numba
 import numpy as np
 
-from uavintercept.config.options import Boundary
 from uavintercept.config.params import GameParams
 from uavintercept.game.atomic import pack_ranges
-from uavintercept.game.fused_kernel import episode_scratch, play_batch, step_outputs
-from uavintercept.game.state import GameState
+from uavintercept.game.compose import compiled, fused_driver
+from uavintercept.game.state import GameState, HeadingMemos, TeamState
 from uavintercept.records.trajectory import Recorder
-from uavintercept.rules.capture.events import TIME_TOL_S, EventLog
-from uavintercept.rules.motion import BOUNDARY_CLAMP, BOUNDARY_FORBID
-from uavintercept.rules.sensing import views as sensing
-from uavintercept.rules.sensing.fan import cos_half_angles
-from uavintercept.strategies import vo_evasion, voronoi_defense
-from uavintercept.strategies.base import Memory, Strategy
+from uavintercept.rules.capture.log import EventLog, ResolveScratch
+from uavintercept.rules.sensing.knowledge import AttackerKnowledge, Detections, TrackState
+from uavintercept.rules.sensing.views import attacker_view, defender_view
+from uavintercept.strategies.base import Memory, Strategy, StrategyKernel
 
 PROGRESS_WINDOW = 64  # steps per kernel call when progress is reported
-BOUNDARY_CODE = {Boundary.CLAMP: BOUNDARY_CLAMP, Boundary.FORBID: BOUNDARY_FORBID}
+CACHE_LINE = 64  # bytes
 
 
-def supports(defenders: Strategy, attackers: Strategy) -> bool:
-    """Whether this pairing of strategies has the fused path."""
-    return (
-        type(defenders).act is voronoi_defense.VoronoiDefense.act
-        and type(attackers).act is vo_evasion.VOEvasionAttacker.act
-    )
+def kernels(defenders: Strategy, attackers: Strategy, game: GameParams):
+    """Both strategies' kernels, or None when either has none (the pairing plays the loop)."""
+    k_d, k_a = (s.kernel(game) if callable(getattr(s, "kernel", None)) else None
+                for s in (defenders, attackers))  # fmt: skip
+    return (k_d, k_a) if k_d is not None and k_a is not None else None
 
 
 def play(
-    params: GameParams,
-    defenders: voronoi_defense.VoronoiDefense,
-    attackers: vo_evasion.VOEvasionAttacker,
+    game: GameParams,
+    pair: tuple[StrategyKernel, StrategyKernel],
     state: GameState,
-    tracks: sensing.TrackState,
-    knowledge: sensing.AttackerKnowledge,
+    memos: HeadingMemos,
+    tracks: TrackState,
+    know: AttackerKnowledge,
     log: EventLog,
     mem_d: Memory,
     mem_a: Memory,
@@ -68,51 +65,78 @@ def play(
     Returns:
         The number of steps played (the longest episode).
     """
-    s = params.scenario
-    pd, pa = params.defenders, params.attackers
-    game = (
-        params.dt, params.t_max, TIME_TOL_S, params.steps, params.region, params.center,
-        params.radius, params.capture_radius, s.protected_area.ends_episode,
-        BOUNDARY_CODE[s.motion.boundary], sensing.DEFENDER_MODES[s.tracking.defenders],
-        s.tracking.coast_s, sensing.ATTACKER_MODES[s.tracking.attacker_memory],
-        sensing.VELOCITY_MODES[s.tracking.velocity], s.attackers.share_knowledge,
-    )  # fmt: skip
-    teams = (
-        pd.speed, pd.turn_step, pd.sensor_range, pd.sensor_half_angle,
-        pa.speed, pa.turn_step, pa.sensor_range, pa.sensor_half_angle,
-        cos_half_angles(pd.sensor_half_angle), cos_half_angles(pa.sensor_half_angle),
-    )  # fmt: skip
-    d, a = state.defenders, state.attackers
-    arrays = (d.pos, d.heading, d.active, a.pos, a.heading, a.active)
-    arrays += (state.time_s, state.done, state.outcome)
-    dmem = tuple(mem_d[k] for k in voronoi_defense.MEMORY_KEYS)
-    amem = tuple(mem_a[k] for k in vo_evasion.MEMORY_KEYS)
-    dopt = tuple(defenders.kernel_options(params))
-    aopt = tuple(attackers.kernel_options(params))
-    B, N = d.active.shape
-    M = a.active.shape[1]
-    det = sensing.Detections(np.zeros((B, N, M), np.bool_), np.zeros((B, M, N), np.bool_))
-    groups = (game, teams, arrays, tuple(tracks), tuple(knowledge), tuple(log), tuple(det))
-    groups += (dmem, amem, dopt, aopt)
-    window = 1 if recorder is not None else PROGRESS_WINDOW if on_step else params.steps
+    k_d, k_a = pair
+    play_batch = fused_driver(k_d.decide, k_a.decide)
+    B, N = state.defenders.active.shape
+    M = state.attackers.active.shape[1]
+    seen = Detections.empty(B, N, M)
+    window = 1 if recorder is not None else PROGRESS_WINDOW if on_step else game.steps
     threads = min(numba.get_num_threads(), B) if window > 1 else 1
-    K = params.region.shape[0]
-    # each thread's own outputs and scratch: rows that threads write at every step must not
-    # share cache lines (one shared set of outputs cost some 10% on two threads)
-    buffers = [(step_outputs(B, N, M, K), episode_scratch(N, M, K)) for _ in range(threads)]
+    # each thread's own wishes, moves, memos and scratch: rows that threads write at every
+    # step must not share cache lines (one shared set of outputs cost some 10% on 2 threads)
+    calls = []
+    for t in range(threads):
+        own = memos if t == 0 else HeadingMemos(memos.defenders.copy(), memos.attackers.copy())
+        d_side = (defender_view(state, own, tracks, seen), mem_d, k_d.options,
+                  on_own_lines(k_d.make_scratch(game, B)))  # fmt: skip
+        a_side = (attacker_view(state, own, know, seen), mem_a, k_a.options,
+                  on_own_lines(k_a.make_scratch(game, B)))  # fmt: skip
+        bufs = (
+            np.empty((B, N)),
+            np.empty((B, M)),
+            TeamState(np.empty((B, N, 2)), np.empty((B, N)), state.defenders.active),
+            TeamState(np.empty((B, M, 2)), np.empty((B, M)), state.attackers.active),
+            own,
+            on_own_lines(ResolveScratch.empty(M)),
+        )
+        calls.append((game, state, tracks, know, log, seen, d_side, a_side, bufs))
+    what = (
+        f"the pairing {k_d.decide.py_func.__qualname__} (defenders) and "
+        f"{k_a.decide.py_func.__qualname__} (attackers)"
+    )
     step = 0
     played = np.zeros(B, np.int64)
     pool = _pool(threads)
-    while step < params.steps and not state.done.all():
-        stop = min(step + window, params.steps)
+    while step < game.steps and not state.done.all():
+        stop = min(step + window, game.steps)
         before = _copy(state) if recorder is not None else None
-        _window(pool, threads, step, stop, played, groups, buffers)
+        ranges = pack_ranges(np.linspace(0, B, threads + 1).astype(np.int64))
+        args = (step, stop, 0, ranges, played)
+        if threads == 1:
+            compiled(functools.partial(play_batch, *args, *calls[0]), what)
+        else:
+            # (a first call compiles under Numba's compiler lock; the others then find it)
+            futures = [
+                pool.submit(play_batch, step, stop, t, ranges, played, *calls[t])
+                for t in range(threads)
+            ]
+            for f in futures:
+                compiled(f.result, what)
         if recorder is not None:  # the state at t, with what both sides sensed and decided
-            recorder.record(before, det, tracks, knowledge, mem_d, mem_a)
+            recorder.record(before, seen, tracks, know, mem_d, mem_a)
         step = stop
         if on_step is not None:
             on_step(step, state)
     return int(played.max())
+
+
+def on_own_lines(value):
+    """``value`` (an array, or a tuple or NamedTuple of them, nested) with every array copied
+    into memory of its own, starting on a cache line and followed by a free one: scratch
+    that one thread writes at every step must not share a line with another thread's data,
+    or both threads stall."""
+    if isinstance(value, np.ndarray):
+        size = value.nbytes
+        span = -(-max(size, 1) // CACHE_LINE) * CACHE_LINE
+        buffer = np.zeros(span + 3 * CACHE_LINE, np.uint8)
+        start = CACHE_LINE + (-buffer.ctypes.data) % CACHE_LINE
+        out = buffer[start : start + size].view(value.dtype).reshape(value.shape)
+        out[...] = value
+        return out
+    if isinstance(value, tuple):
+        items = [on_own_lines(v) for v in value]
+        return type(value)(*items) if hasattr(value, "_fields") else tuple(items)
+    return value
 
 
 _POOLS: dict[int, ThreadPoolExecutor] = {}
@@ -130,30 +154,11 @@ def _pool(threads: int) -> ThreadPoolExecutor:
         return _POOLS[threads]
 
 
-def _window(pool: ThreadPoolExecutor, threads, step, stop, played, groups, buffers) -> None:
-    """Play steps ``step`` .. ``stop - 1`` of every running episode on ``threads`` threads.
-
-    ``buffers``: for each thread, the kernel's per-step outputs and scratch.
-    """
-    ranges = pack_ranges(np.linspace(0, played.shape[0], threads + 1).astype(np.int64))
-    args = (step, stop)
-    if threads == 1:
-        play_batch(*args, 0, ranges, played, *groups, *buffers[0])
-        return
-    # (a first call compiles under Numba's compiler lock; the others then find it compiled)
-    calls = [
-        pool.submit(play_batch, *args, t, ranges, played, *groups, *buffers[t])
-        for t in range(threads)
-    ]
-    for call in calls:
-        call.result()
-
-
 def _copy(state: GameState) -> GameState:
     d, a = state.defenders, state.attackers
     return GameState(
-        d._replace(pos=d.pos.copy(), heading=d.heading.copy(), active=d.active.copy()),
-        a._replace(pos=a.pos.copy(), heading=a.heading.copy(), active=a.active.copy()),
+        TeamState(d.pos.copy(), d.heading.copy(), d.active.copy()),
+        TeamState(a.pos.copy(), a.heading.copy(), a.active.copy()),
         state.time_s.copy(),
         state.done.copy(),
         state.outcome.copy(),

@@ -13,6 +13,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from uavintercept.config.params import GameParams
+from uavintercept.config.scenario import Scenario
 from uavintercept.game.seeding import first_uniforms
 from uavintercept.game.state import GameState, Outcome, TeamState
 from uavintercept.rules.search.partition import chord_anchors
@@ -46,29 +47,29 @@ class EpisodeRngs(Sequence):
         return self._made[b]
 
 
-def attacker_bearings(params: GameParams, episodes: np.ndarray, total: int, u: np.ndarray):
+def attacker_bearings(scenario: Scenario, episodes: np.ndarray, total: int, u: np.ndarray):
     """Start bearings (B, M), rad: attacker 0 stratified and jittered (SPEC 6(c)-1),
     beta_k = lo + (hi - lo)(k + U_k)/total; further attackers uniform on [lo, hi].
 
     ``u``: (B, M) each episode's first M uniform draws."""
-    lo, hi = np.radians(params.scenario.attackers.approach_bearing_deg)
+    lo, hi = np.radians(scenario.attackers.approach_bearing_deg)
     beta = lo + (hi - lo) * u
     beta[:, 0] = lo + (hi - lo) * (episodes + u[:, 0]) / total
     return beta
 
 
 def initial_state(
-    params: GameParams, episodes: np.ndarray, total: int, seed: int
+    s: Scenario, game: GameParams, episodes: np.ndarray, total: int, seed: int
 ) -> tuple[GameState, EpisodeRngs]:
     """The state at t = 0 for the given episode indices, and each episode's generator.
 
     Args:
-        params: the compiled scenario.
+        s: the scenario.
+        game: the same scenario compiled.
         episodes: (B,) episode indices k.
         total: the number of episodes of the whole run (for the stratification).
         seed: the run's seed.
     """
-    s = params.scenario
     B = len(episodes)
     M = s.attackers.count
     drawn = 0
@@ -77,19 +78,19 @@ def initial_state(
     else:
         drawn = M
         u = first_uniforms(seed, episodes, M)
-        beta = attacker_bearings(params, episodes, total, u)
+        beta = attacker_bearings(s, episodes, total, u)
         r0 = s.attackers.start_radius_km
-        a_pos = params.center + r0 * np.stack([np.cos(beta), np.sin(beta)], axis=-1)
+        a_pos = game.center + r0 * np.stack([np.cos(beta), np.sin(beta)], axis=-1)
     a_pos = np.ascontiguousarray(a_pos, dtype=np.float64)
     d_start = s.defenders.start_km
     if d_start is not None:
         d_xy = np.asarray(d_start, float)
     else:  # SPEC 4.2: evenly spaced on the protected area's chord
         lo, hi = s.attackers.approach_bearing_deg
-        d_xy = chord_anchors(params.center, params.radius, lo, hi, s.defenders.count)
+        d_xy = chord_anchors(game.center, game.radius, lo, hi, s.defenders.count)
     d_pos = np.ascontiguousarray(np.broadcast_to(d_xy, (B, s.defenders.count, 2)), np.float64)
-    a_heading = _headings(s.attackers.start_heading_deg, a_pos, params.center, toward=True)
-    d_heading = _headings(s.defenders.start_heading_deg, d_pos, params.center, toward=False)
+    a_heading = _headings(s.attackers.start_heading_deg, a_pos, game.center, toward=True)
+    d_heading = _headings(s.defenders.start_heading_deg, d_pos, game.center, toward=False)
     state = GameState(
         defenders=TeamState(d_pos, d_heading, np.ones(d_pos.shape[:2], np.bool_)),
         attackers=TeamState(a_pos, a_heading, np.ones(a_pos.shape[:2], np.bool_)),

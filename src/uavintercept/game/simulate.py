@@ -17,19 +17,52 @@ from uavintercept.game.state import GameState
 from uavintercept.records.results import Results, tables_from_rollout
 from uavintercept.records.store import ChunkWriter
 from uavintercept.records.trajectory import Recorder, Trajectories
-from uavintercept.strategies import build_strategy
+from uavintercept.strategies import build_strategy, name_of
+from uavintercept.strategies.base import Strategy
+
+StrategyArg = str | Strategy | None
 
 
 def with_strategies(
-    scenario: Scenario, attacker: str | None = None, defenders: str | None = None
-) -> Scenario:
-    """The scenario with its strategy names replaced (validated)."""
+    scenario: Scenario, attacker: StrategyArg = None, defenders: StrategyArg = None
+) -> tuple[Scenario, Strategy, Strategy]:
+    """The scenario with its strategies replaced, and the two strategies.
+
+    Args:
+        scenario: the scenario.
+        attacker, defenders: a strategy name (built in, registered or a plug-in), a strategy
+            object, or None for the scenario's own.
+
+    Returns:
+        The scenario naming the strategies that play (a strategy object is named by its
+        registered name, else by a ``"module:Class"`` reference), then the defenders' and
+        the attackers' strategy.
+
+    Raises:
+        ScenarioError: an unknown name, a strategy of the other team, or bad options.
+    """
+    built = {}
     changes = {}
-    if attacker is not None:
-        changes["attackers.strategy"] = attacker
-    if defenders is not None:
-        changes["defenders.strategy"] = defenders
-    return scenario.replace(**changes) if changes else scenario
+    for team, given in (("defenders", defenders), ("attackers", attacker)):
+        if given is None or isinstance(given, str):
+            if given is not None:
+                changes[f"{team}.strategy"] = given
+            continue
+        if getattr(given, "team", None) != team:
+            raise ScenarioError(
+                f"{team}: {type(given).__name__} is not a strategy for the {team} "
+                f"(its team is {getattr(given, 'team', None)!r})"
+            )
+        built[team] = given
+        changes[f"{team}.strategy"] = name_of(given)
+        changes[f"{team}.strategy_options"] = None
+    if changes:
+        scenario = scenario.replace(**changes)
+    for team in ("defenders", "attackers"):
+        if team not in built:
+            cfg = getattr(scenario, team)
+            built[team] = build_strategy(cfg.strategy, team, scenario, cfg.strategy_options)
+    return scenario, built["defenders"], built["attackers"]
 
 
 def simulate(
@@ -37,8 +70,8 @@ def simulate(
     *,
     episodes: int = 1,
     seed: int | None = None,
-    attacker: str | None = None,
-    defenders: str | None = None,
+    attacker: StrategyArg = None,
+    defenders: StrategyArg = None,
     record: int | list[int] | None = None,
     batch_size: int = DEFAULT_BATCH,
     first_episode: int = 0,
@@ -54,7 +87,9 @@ def simulate(
         episodes: number of episodes.
         seed: the run's seed (default ``scenario.seed``); episode k draws from
             ``SeedSequence([seed, k])`` whatever the batch size.
-        attacker, defenders: strategy names overriding the scenario's.
+        attacker, defenders: strategies overriding the scenario's: a name (built in,
+            registered with ``register_strategy``, or an installed plug-in) or a strategy
+            object (see ``docs/writing-a-strategy.md``).
         record: episodes whose trajectories are kept: a count (the first ones) or a list of
             episode numbers; default all episodes up to 10, else the first one.
         batch_size: episodes simulated together (changes speed, never results); with
@@ -65,30 +100,28 @@ def simulate(
         on_step: progress callback (steps done, steps at most); changes no number.
         trajectories_to: a new or empty directory to stream the recording into: each
             chunk's recorded episodes are written there (``chunk-NNNNN.npz`` and
-            ``index.json``, see ``trajectory_store``) as soon as the chunk finishes, and
+            ``index.json``, see ``records.store``) as soon as the chunk finishes, and
             dropped from memory. Default: kept in memory and joined at the end.
-        fuse: use the fused kernel where the strategies have one (``uavintercept.game.fused``);
-            ``False`` plays the Python loop (the same numbers, slower).
+        fuse: play the fused driver where both strategies provide a kernel
+            (``game.fused``); ``False`` plays the Python loop (the same numbers, slower).
 
     Returns:
         Results with ``.episodes`` (a DataFrame, one row per episode) and ``.trajectories``:
         a ``Trajectories`` in memory, or with ``trajectories_to`` a lazy ``TrajectoryStore``
         over the directory (the same ``episodes``, ``column``, ``steps`` and ``episode``);
-        None when no episode was recorded.
+        None when no episode was recorded. ``.scenario`` names the strategies that played.
 
     Raises:
-        ScenarioError: a bad count, batch size, seed or recorded episode.
+        ScenarioError: a bad count, batch size, seed, recorded episode or strategy.
         FileExistsError: ``trajectories_to`` exists and is not an empty directory.
     """
     if episodes < 1:
         raise ScenarioError(f"episodes = {episodes}: must be at least 1")
     if batch_size < 1:
         raise ScenarioError(f"batch_size = {batch_size}: must be at least 1")
-    scenario = with_strategies(scenario, attacker, defenders)
+    scenario, strat_d, strat_a = with_strategies(scenario, attacker, defenders)
     seed = scenario.seed if seed is None else checked_seed(int(seed))
-    params = GameParams.from_scenario(scenario)
-    strat_d = build_strategy(scenario.defenders.strategy, "defenders", scenario)
-    strat_a = build_strategy(scenario.attackers.strategy, "attackers", scenario)
+    game = GameParams.from_scenario(scenario)
     ids = np.arange(first_episode, first_episode + episodes)
     total = total_episodes or first_episode + episodes
     wanted = _recorded(record, ids)
@@ -97,8 +130,8 @@ def simulate(
     parts, trajs, steps_done, agent_steps = [], [], 0, 0
     chunks = _batches(ids, wanted, batch_size)
     for chunk in chunks:
-        state, rngs = initial_state(params, chunk, total, seed)
-        state = strategy_headings(params, state, strat_d, strat_a)
+        state, rngs = initial_state(scenario, game, chunk, total, seed)
+        state = strategy_headings(scenario, game, state, strat_d, strat_a)
         rows = np.flatnonzero(np.isin(chunk, wanted))
         recorder = (
             Recorder(rows, chunk[rows], strat_d.record, strat_a.record) if len(rows) else None
@@ -106,16 +139,16 @@ def simulate(
         done_before = steps_done
 
         def report(step: int, _state, base=done_before) -> None:
-            on_step(base + step, params.steps * len(chunks))
+            on_step(base + step, game.steps * len(chunks))
 
         # (without a callback the fused kernel plays the batch in one call, not in windows)
         progress = report if on_step is not None else None
-        out = rollout(params, strat_d, strat_a, state, rngs, recorder, progress, fuse)
-        steps_done += params.steps
+        out = rollout(game, strat_d, strat_a, state, rngs, recorder, progress, fuse)
+        steps_done += game.steps
         parts.append(
-            tables_from_rollout(params, out, state.attackers.pos, chunk, seed, strat_d, strat_a)
+            tables_from_rollout(game, out, state.attackers.pos, chunk, seed, strat_d, strat_a)
         )
-        agent_steps += int(np.round(out.final.time_s / params.dt).sum()) * (
+        agent_steps += int(np.round(out.final.time_s / game.dt).sum()) * (
             scenario.defenders.count + scenario.attackers.count
         )
         if recorder is not None and writer is not None:
@@ -138,14 +171,16 @@ def simulate(
     return res
 
 
-def strategy_headings(params: GameParams, state: GameState, strat_d, strat_a) -> GameState:
+def strategy_headings(
+    scenario: Scenario, game: GameParams, state: GameState, strat_d, strat_a
+) -> GameState:
     """Start headings chosen by a strategy (``initial_headings``) where the scenario gives none."""
     teams = {}
     for name, strat in (("defenders", strat_d), ("attackers", strat_a)):
         team = getattr(state, name)
         chooser = getattr(strat, "initial_headings", None)
-        if chooser is not None and getattr(params.scenario, name).start_heading_deg is None:
-            team = team._replace(heading=np.ascontiguousarray(chooser(params, state), np.float64))
+        if chooser is not None and getattr(scenario, name).start_heading_deg is None:
+            team = team._replace(heading=np.ascontiguousarray(chooser(game, state), np.float64))
         teams[name] = team
     return state._replace(**teams)
 

@@ -57,3 +57,25 @@ class GameState(NamedTuple):
     def batch(self) -> int:
         """Number of episodes B."""
         return self.time_s.shape[0]
+
+
+class HeadingMemos(NamedTuple):
+    """Each agent's (heading, cos, sin) as its last move computed them (NaN rows: none yet).
+
+    An exact cache: ``rules.geom.cos_sin(memo_row, angle)`` returns the cosine and sine of
+    ``angle`` itself whatever the row holds, and skips the two calls when the row's angle is
+    ``angle`` (the fan test and the velocity-obstacle table read them). Every row is NaN or a
+    true (angle, cos, sin) triple.
+
+    Attributes:
+        defenders: (B, N, 3).
+        attackers: (B, M, 3).
+    """
+
+    defenders: np.ndarray
+    attackers: np.ndarray
+
+    @classmethod
+    def empty(cls, B: int, N: int, M: int) -> HeadingMemos:
+        """No memo yet."""
+        return cls(np.full((B, N, 3), np.nan), np.full((B, M, 3), np.nan))

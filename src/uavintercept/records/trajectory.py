@@ -27,6 +27,13 @@ STATE_KEYS = (
 )
 
 
+def memory_field(memory, name: str) -> np.ndarray:
+    """A strategy memory's field by name (a NamedTuple's attribute, or a mapping's key)."""
+    if isinstance(memory, tuple):
+        return getattr(memory, name)
+    return memory[name]
+
+
 BLOCK_STEPS = 64  # rows per preallocated block of a recorded array
 MAPPED_BYTES = 1 << 16  # arrays at least this large get their own memory map (``_empty``)
 
@@ -107,7 +114,7 @@ class Recorder:
         self._put("known", knowledge.known)
         for team, mem in (("defenders", mem_d), ("attackers", mem_a)):
             for key in self.keys[team]:
-                self._put(f"{team}.{key}", mem[key])
+                self._put(f"{team}.{key}", memory_field(mem, key))
 
     def finish(self, state) -> None:
         """Append the final state; sensing and strategy rows repeat their last values."""

@@ -5,14 +5,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
-from uavintercept.jit import PRANGE_ONLY
+from uavintercept.config.options import Boundary
+from uavintercept.config.params import GameParams, TeamParams
+from uavintercept.game.state import GameState, HeadingMemos, TeamState
+from uavintercept.jit import kernel
 from uavintercept.rules.geom import point_in_convex, wrap_angle
 from uavintercept.rules.voronoi.polygon import project_into
 
-BOUNDARY_CLAMP = 0
-BOUNDARY_FORBID = 1
 FORBID_SAMPLES = 32  # candidate headings per side tried by the "forbid" boundary rule
 
 
@@ -53,116 +54,79 @@ def _forbid_heading(
     return new_heading
 
 
-@njit(cache=True, parallel=True)
-def move_batch(
-    pos: np.ndarray,
-    heading: np.ndarray,
-    active: np.ndarray,
-    desired: np.ndarray,
-    speed: np.ndarray,
-    turn_step: np.ndarray,
-    dt: float,
-    region: np.ndarray,
-    boundary: int,
-    skip: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Turn toward the desired headings, then advance one step (SPEC §0 steps 3-4).
-
-    Args:
-        pos: (B, N, 2) positions, km.
-        heading: (B, N) headings, rad.
-        active: (B, N) bool; inactive agents do not move.
-        desired: (B, N) desired headings theta*, rad.
-        speed: (N,) km/s.
-        turn_step: (N,) largest heading change per step, rad (may be inf).
-        dt: time step, s.
-        region: (K, 2) convex CCW region, km.
-        boundary: BOUNDARY_CLAMP (project onto the region) or BOUNDARY_FORBID (refuse
-            headings that leave it, then clamp if no reachable heading stays inside).
-        skip: (B,) bool; skipped (finished) episodes are copied unchanged.
-
-    Returns:
-        New positions (B, N, 2) and headings (B, N).
-    """
-    new_pos = pos.copy()
-    new_heading = heading.copy()
-    trig = np.empty((heading.shape[0], heading.shape[1], 3))  # (not kept by the loop)
-    for pb in prange(heading.shape[0]):
-        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
-        if not skip[b]:
-            move_episode(
-                b, pos, heading, active, desired, speed, turn_step, dt, region, boundary,
-                new_pos, new_heading, trig,
-            )  # fmt: skip
-    return new_pos, new_heading
-
-
-@njit(cache=True, _nrt=False, forceinline=True)
+@kernel
 def move_episode(
     b: int,
-    pos: np.ndarray,
-    heading: np.ndarray,
-    active: np.ndarray,
+    game: GameParams,
+    team: TeamState,
+    params: TeamParams,
     desired: np.ndarray,
-    speed: np.ndarray,
-    turn_step: np.ndarray,
-    dt: float,
-    region: np.ndarray,
-    boundary: int,
-    new_pos: np.ndarray,
-    new_heading: np.ndarray,
-    trig: np.ndarray,
+    moved: TeamState,
+    memo: np.ndarray,
 ) -> None:
-    """Episode ``b`` of :func:`move_batch`, written into ``new_pos`` and ``new_heading``.
+    """Episode ``b``'s team turns toward its desired headings, then advances one step
+    (SPEC §0 steps 3-4); inactive agents stay where they are.
 
-    ``trig`` (B, P, 3), out: (new heading, its cosine, its sine) of each agent that moved,
-    for ``geom.cos_sin`` next step.
+    Args:
+        b: the episode's row.
+        game: the compiled scenario (dt, region, boundary rule: ``clamp`` projects onto the
+            region, ``forbid`` refuses headings that leave it, then clamps if no reachable
+            heading stays inside).
+        team: the team at time t, TeamState (B, P, ...).
+        params: its TeamParams (speeds km/s, turn steps rad).
+        desired: (B, P) desired headings theta*, rad.
+        moved: TeamState written at row ``b`` (positions and headings after the move; may
+            be ``team`` itself: each agent is read before it is written).
+        memo: (B, P, 3) ``HeadingMemos`` rows, out: (new heading, cos, sin) of each agent
+            that moved.
     """
-    for i in range(heading.shape[1]):
-        if not active[b, i]:
+    for i in range(team.heading.shape[1]):
+        x = team.pos[b, i, 0]
+        y = team.pos[b, i, 1]
+        if not team.active[b, i]:
+            moved.pos[b, i, 0] = x
+            moved.pos[b, i, 1] = y
+            moved.heading[b, i] = team.heading[b, i]
             continue
-        th = turn_toward(heading[b, i], desired[b, i], turn_step[i])
-        step_km = speed[i] * dt
-        x = pos[b, i, 0]
-        y = pos[b, i, 1]
-        if boundary == BOUNDARY_FORBID:
-            th = _forbid_heading(x, y, heading[b, i], th, turn_step[i], step_km, region)
+        th = turn_toward(team.heading[b, i], desired[b, i], params.turn_step[i])
+        step_km = params.speed[i] * game.dt
+        if game.boundary == Boundary.FORBID:
+            th = _forbid_heading(
+                x, y, team.heading[b, i], th, params.turn_step[i], step_km, game.region
+            )
         c, s = math.cos(th), math.sin(th)
-        nx, ny = project_into(x + step_km * c, y + step_km * s, region)
-        new_pos[b, i, 0] = nx
-        new_pos[b, i, 1] = ny
-        new_heading[b, i] = th
-        trig[b, i, 0], trig[b, i, 1], trig[b, i, 2] = th, c, s
+        nx, ny = project_into(x + step_km * c, y + step_km * s, game.region)
+        moved.pos[b, i, 0] = nx
+        moved.pos[b, i, 1] = ny
+        moved.heading[b, i] = th
+        memo[b, i, 0], memo[b, i, 1], memo[b, i, 2] = th, c, s
 
 
-@njit(cache=True, parallel=PRANGE_ONLY)
+@njit(cache=True)  # (serial: a parallel region cannot take NamedTuples of arrays)
 def move_teams_batch(
-    def_pos, def_heading, def_active, def_desired, def_speed, def_turn_step,
-    att_pos, att_heading, att_active, att_desired, att_speed, att_turn_step,
-    dt, region, boundary, skip,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
-    """:func:`move_batch` of the defenders and of the attackers in one pass over the episodes.
+    game: GameParams,
+    state: GameState,
+    wish_d: np.ndarray,
+    wish_a: np.ndarray,
+    memos: HeadingMemos,
+) -> tuple[TeamState, TeamState]:
+    """:func:`move_episode` of both teams of every running episode (ended ones are copied).
+
+    Args:
+        game: the compiled scenario.
+        state: the game at time t.
+        wish_d, wish_a: (B, N), (B, M) desired headings, rad.
+        memos: HeadingMemos, updated in place.
 
     Returns:
-        The defenders' new positions and headings, then the attackers'.
+        The defenders' and the attackers' TeamState after the move (new arrays; ``active``
+        is the state's own).
     """
-    d_pos = def_pos.copy()
-    d_heading = def_heading.copy()
-    a_pos = att_pos.copy()
-    a_heading = att_heading.copy()
-    B = def_heading.shape[0]
-    d_trig = np.empty((B, def_heading.shape[1], 3))  # (not kept by the loop)
-    a_trig = np.empty((B, att_heading.shape[1], 3))
-    for pb in prange(B):
-        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
-        if skip[b]:
-            continue
-        move_episode(
-            b, def_pos, def_heading, def_active, def_desired, def_speed, def_turn_step, dt,
-            region, boundary, d_pos, d_heading, d_trig,
-        )  # fmt: skip
-        move_episode(
-            b, att_pos, att_heading, att_active, att_desired, att_speed, att_turn_step, dt,
-            region, boundary, a_pos, a_heading, a_trig,
-        )  # fmt: skip
-    return d_pos, d_heading, a_pos, a_heading
+    d, a = state.defenders, state.attackers
+    moved_d = TeamState(d.pos.copy(), d.heading.copy(), d.active)
+    moved_a = TeamState(a.pos.copy(), a.heading.copy(), a.active)
+    for b in range(d.heading.shape[0]):
+        if not state.done[b]:
+            move_episode(b, game, d, game.defenders, wish_d, moved_d, memos.defenders)
+            move_episode(b, game, a, game.attackers, wish_a, moved_a, memos.attackers)
+    return moved_d, moved_a

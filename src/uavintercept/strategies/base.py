@@ -1,45 +1,87 @@
-"""The Strategy protocol and helpers shared by every strategy.
+"""The strategy interface: what every strategy provides, built-in or a user's.
 
-A strategy is a small frozen object of its own parameters. ``init_memory`` builds its batched
-memory (a dict of arrays, batch axis first); ``act`` maps a view to desired headings theta*
-(before the turn limit, which the simulator applies) and the next memory. Strategies are plain
-Python calling kernels; none is passed into Numba.
+A strategy is a small frozen object of its own parameters, built for a scenario
+(``from_scenario``). The drivers call it through this interface only:
+
+- ``init_memory(game, start, rngs)``: its batched memory for the episodes of ``start`` (a
+  NamedTuple of arrays with the episode axis first, or an empty tuple);
+- ``act(game, view, memory)``: the desired headings theta* (B, count) in radians, before
+  the turn limit (the simulator applies it), from what the team knows at time t (a
+  ``DefenderView`` or ``AttackerView``), and the next memory;
+- optionally ``kernel(game)``: a :class:`StrategyKernel`, the same decision as a
+  per-episode Numba function that the fused driver plays inside its loop (the fast path;
+  ``docs/writing-a-strategy.md`` gives the contract). A strategy with a kernel needs no
+  ``act`` of its own: :class:`StrategyBase` plays the kernel over the batch;
+- ``record``: memory fields saved with the trajectory at every step;
+- ``episode_columns(memory)``: per-episode summary columns of the results table;
+- optionally ``initial_headings(game, start)``: start headings (B, count), used where the
+  scenario gives none.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from enum import IntEnum
-from typing import ClassVar, Protocol, runtime_checkable
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
+from uavintercept.config.options import RoleCode
 from uavintercept.config.params import GameParams
 from uavintercept.game.state import GameState
 from uavintercept.rules.sensing.views import AttackerView, DefenderView
 
-Memory = dict[str, np.ndarray]
+__all__ = [
+    "AttackerView",
+    "DefenderView",
+    "Memory",
+    "RoleCode",
+    "Strategy",
+    "StrategyBase",
+    "StrategyKernel",
+    "View",
+]
+
+Memory = Any  # a NamedTuple of batched arrays (episode axis first), or () for none
+View = DefenderView | AttackerView
+TEAMS = ("defenders", "attackers")
 
 
-class RoleCode(IntEnum):
-    """What a defender is executing at a step; recorded as ``defenders.role`` (int8)."""
+@dataclass(frozen=True)
+class StrategyKernel:
+    """A strategy's decision as a per-episode Numba kernel (the fused driver's fast path).
 
-    SEARCH = 0
-    AREA_REDUCTION = 1
-    DISTANCE_REDUCTION = 2
-    PURSUIT = 3  # Pierson et al. [8]
-    PURE_PURSUIT = 4
-    LOITER = 5
-    OVERLAP_AREA_REDUCTION = 6  # the guard's overlap mode (SPEC 2.4)
+    Attributes:
+        decide: a function compiled with :data:`uavintercept.kernel` (``numba.njit`` with
+            ``cache=True, nogil=True, _nrt=False, forceinline=True``), defined at the top
+            level of an importable module, called as
+            ``decide(b, game, view, memory, options, scratch, heading)`` for each running
+            episode ``b`` at each step. It reads row ``b`` of ``view`` and ``memory``, may
+            update row ``b`` of ``memory`` and any of ``scratch``, and writes the desired
+            headings of the team's agents into ``heading[b, :]`` (B, count) rad. It must
+            not allocate (Numba's reference counting is off) and must not touch other rows.
+        options: a NamedTuple of constants the kernel reads (scalars and arrays), or ().
+        scratch: ``scratch(game, batch)`` -> a NamedTuple of arrays the kernel may use
+            freely; each thread of the fused driver gets its own. Its contents on entry are
+            unspecified (a kernel writes before it reads). Default: no scratch.
+    """
+
+    decide: Any
+    options: Any = ()
+    scratch: Callable[[GameParams, int], Any] | None = None
+
+    def make_scratch(self, game: GameParams, batch: int) -> Any:
+        """One thread's scratch for a batch of ``batch`` episodes."""
+        return () if self.scratch is None else self.scratch(game, batch)
 
 
 @runtime_checkable
 class Strategy(Protocol):
-    """What the simulator needs of a strategy.
+    """What the simulator needs of a strategy (see the module docstring).
 
     Attributes:
-        team: "defenders" or "attackers".
-        record: memory keys saved with the trajectory at every step (each (B, count) or
+        team: ``"defenders"`` or ``"attackers"``.
+        record: memory fields saved with the trajectory at every step (each (B, count) or
             (B, count, ...)), e.g. roles or the evasion rule that decided.
     """
 
@@ -47,14 +89,12 @@ class Strategy(Protocol):
     record: ClassVar[tuple[str, ...]]
 
     def init_memory(
-        self, params: GameParams, state: GameState, rngs: Sequence[np.random.Generator]
+        self, game: GameParams, start: GameState, rngs: Sequence[np.random.Generator]
     ) -> Memory:
-        """Batched memory for the episodes of ``state`` (one generator per episode)."""
+        """Batched memory for the episodes of ``start`` (one generator per episode)."""
         ...
 
-    def act(
-        self, params: GameParams, view: DefenderView | AttackerView, memory: Memory
-    ) -> tuple[np.ndarray, Memory]:
+    def act(self, game: GameParams, view: View, memory: Memory) -> tuple[np.ndarray, Memory]:
         """Desired headings (B, count), rad, and the next memory."""
         ...
 
@@ -64,38 +104,40 @@ class Strategy(Protocol):
 
 
 class StrategyBase:
-    """Defaults for the optional parts of the protocol."""
+    """Defaults for the optional parts of the protocol, and ``act`` for kernel strategies.
 
+    A subclass either overrides ``act`` (NumPy over the batch) or provides ``kernel``;
+    then ``act`` plays that kernel for every running episode of the batch
+    (``game.compose.batch_runner``), with the same numbers as the fused driver.
+    """
+
+    team: ClassVar[str]
     record: ClassVar[tuple[str, ...]] = ()
 
     def init_memory(
-        self, params: GameParams, state: GameState, rngs: Sequence[np.random.Generator]
+        self, game: GameParams, start: GameState, rngs: Sequence[np.random.Generator]
     ) -> Memory:
         """No memory."""
-        return {}
+        return ()
+
+    def kernel(self, game: GameParams) -> StrategyKernel | None:
+        """No per-episode kernel (the batch ``act`` runs)."""
+        return None
+
+    def act(self, game: GameParams, view: View, memory: Memory) -> tuple[np.ndarray, Memory]:
+        """Play the strategy's kernel over the batch (a strategy without one overrides this)."""
+        k = self.kernel(game)
+        if k is None:
+            raise NotImplementedError(
+                f"{type(self).__name__} provides neither act() nor kernel(): a strategy must "
+                "implement one of them (see docs/writing-a-strategy.md)"
+            )
+        from uavintercept.game.compose import play_kernel_batch
+
+        heading = np.array(view.own.heading, dtype=np.float64, order="C", copy=True)
+        play_kernel_batch(k, game, view, memory, heading)
+        return heading, memory
 
     def episode_columns(self, memory: Memory) -> dict[str, np.ndarray]:
         """No extra columns."""
         return {}
-
-
-def bearing(from_xy: np.ndarray, to_xy: np.ndarray) -> np.ndarray:
-    """Heading (rad) from points ``from_xy`` (..., 2) to ``to_xy`` (broadcastable (..., 2))."""
-    delta = np.asarray(to_xy) - from_xy
-    return np.arctan2(delta[..., 1], delta[..., 0])
-
-
-def nearest_tracked(own_pos: np.ndarray, target_pos: np.ndarray, tracked: np.ndarray):
-    """For each own agent, the nearest tracked target.
-
-    Args:
-        own_pos: (B, N, 2) km.
-        target_pos: (B, M, 2) km.
-        tracked: (B, M) bool.
-
-    Returns:
-        index (B, N) int (valid where any target is tracked) and has_target (B,) bool.
-    """
-    dist = np.linalg.norm(own_pos[:, :, None, :] - target_pos[:, None, :, :], axis=-1)
-    dist = np.where(tracked[:, None, :], dist, np.inf)
-    return dist.argmin(axis=2), tracked.any(axis=1)

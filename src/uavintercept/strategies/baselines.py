@@ -2,17 +2,32 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 
+from uavintercept.config.options import RoleCode
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
 from uavintercept.game.state import GameState
-from uavintercept.rules.geom import bearing_to_batch
-from uavintercept.rules.sensing.views import AttackerView, DefenderView
-from uavintercept.strategies.base import Memory, RoleCode, StrategyBase, bearing, nearest_tracked
+from uavintercept.jit import kernel
+from uavintercept.rules.geom import bearing_to
+from uavintercept.strategies.base import StrategyBase, StrategyKernel
+
+LOITER = int(RoleCode.LOITER)
+PURE_PURSUIT = int(RoleCode.PURE_PURSUIT)
+
+
+@kernel
+def fly_at_center(b, game, view, memory, options, scratch, heading):
+    """Episode ``b``: theta* = atan2(O - x_a) for every attacker."""
+    own = view.own
+    for j in range(own.heading.shape[1]):
+        heading[b, j] = bearing_to(
+            own.pos[b, j, 0], own.pos[b, j, 1], game.center[0], game.center[1]
+        )
 
 
 @dataclass(frozen=True)
@@ -26,9 +41,45 @@ class DirectAttacker(StrategyBase):
         """No parameters."""
         return cls()
 
-    def act(self, params: GameParams, view: AttackerView, memory: Memory):
-        """theta* = atan2(O - x_a) for every attacker."""
-        return bearing_to_batch(view.own.pos, params.center), memory
+    def kernel(self, game: GameParams) -> StrategyKernel:
+        """:func:`fly_at_center`."""
+        return StrategyKernel(fly_at_center)
+
+
+class PursuitMemory(NamedTuple):
+    """Pure pursuit's memory: ``station`` (B, N, 2) km and ``orbit_km`` (B, N) of the loiter
+    pattern, and the ``role`` (B, N) int8 executed (recorded)."""
+
+    station: np.ndarray
+    orbit_km: np.ndarray
+    role: np.ndarray
+
+
+@kernel
+def pursue(b, game, view, memory, options, scratch, heading):
+    """Episode ``b``: straight at the nearest tracked attacker, else the loiter pattern."""
+    own = view.own
+    M = view.tracked.shape[1]
+    for i in range(own.heading.shape[1]):
+        x, y = own.pos[b, i, 0], own.pos[b, i, 1]
+        best, best_d = -1, np.inf
+        for j in range(M):
+            if view.tracked[b, j]:
+                dx, dy = x - view.target_pos[b, j, 0], y - view.target_pos[b, j, 1]
+                d = math.sqrt(dx * dx + dy * dy)
+                if d < best_d:
+                    best, best_d = j, d
+        if best >= 0:
+            tx, ty = view.target_pos[b, best, 0], view.target_pos[b, best, 1]
+            heading[b, i] = math.atan2(ty - y, tx - x)
+            memory.role[b, i] = PURE_PURSUIT
+        else:
+            sx, sy = memory.station[b, i, 0], memory.station[b, i, 1]
+            dx, dy = sx - x, sy - y
+            dist = max(math.sqrt(dx * dx + dy * dy), 1e-9)
+            orbit = 0.5 * np.pi * min(1.0, memory.orbit_km[b, i] / dist)
+            heading[b, i] = math.atan2(dy, dx) - orbit
+            memory.role[b, i] = LOITER
 
 
 @dataclass(frozen=True)
@@ -54,39 +105,20 @@ class PurePursuitDefenders(StrategyBase):
         """Read ``defense.loiter_offset_km``."""
         return cls(loiter_offset_km=scenario.defense.loiter_offset_km)
 
-    def init_memory(self, params: GameParams, state: GameState, rngs) -> Memory:
-        """Stations (B, N, 2) from the start positions, and roles (B, N)."""
-        start = state.defenders.pos
-        out = bearing(params.center, start)
-        reach = params.radius + self.loiter_offset_km
-        station = params.center + reach * np.stack([np.cos(out), np.sin(out)], axis=-1)
-        station = np.stack(
-            [
-                np.clip(station[..., k], params.region[:, k].min(), params.region[:, k].max())
-                for k in range(2)
-            ],
-            axis=-1,
-        )
-        turn_radius = params.defenders.speed * params.dt / params.defenders.turn_step
-        orbit = np.maximum(5.0, 2.0 * np.nan_to_num(turn_radius, nan=0.0))
-        role = np.full(start.shape[:2], RoleCode.LOITER, dtype=np.int8)
-        return {
-            "station": station,
-            "orbit_km": np.broadcast_to(orbit, role.shape).copy(),
-            "role": role,
-        }
+    def kernel(self, game: GameParams) -> StrategyKernel:
+        """:func:`pursue`."""
+        return StrategyKernel(pursue)
 
-    def act(self, params: GameParams, view: DefenderView, memory: Memory):
-        """Pure pursuit of the nearest tracked attacker, else the loiter pattern."""
-        pos = view.own.pos
-        target, has_target = nearest_tracked(pos, view.target_pos, view.tracked)
-        aim = np.take_along_axis(view.target_pos, target[..., None], axis=1)
-        pursue = bearing(pos, aim)
-        to_station = memory["station"] - pos
-        dist = np.maximum(np.linalg.norm(to_station, axis=-1), 1e-9)
-        loiter = bearing(pos, memory["station"]) - 0.5 * np.pi * np.minimum(
-            1.0, memory["orbit_km"] / dist
-        )
-        chase = np.broadcast_to(has_target[:, None], pos.shape[:2])
-        memory["role"] = np.where(chase, RoleCode.PURE_PURSUIT, RoleCode.LOITER).astype(np.int8)
-        return np.where(chase, pursue, loiter), memory
+    def init_memory(self, game: GameParams, start: GameState, rngs) -> PursuitMemory:
+        """Stations (B, N, 2) from the start positions, and roles (B, N)."""
+        pos = start.defenders.pos
+        rel = pos - game.center
+        out = np.arctan2(rel[..., 1], rel[..., 0])
+        reach = game.radius + self.loiter_offset_km
+        station = game.center + reach * np.stack([np.cos(out), np.sin(out)], axis=-1)
+        lo, hi = game.region.min(axis=0), game.region.max(axis=0)
+        station = np.ascontiguousarray(np.clip(station, lo, hi))
+        turn_radius = game.defenders.speed * game.dt / game.defenders.turn_step
+        orbit = np.maximum(5.0, 2.0 * np.nan_to_num(turn_radius, nan=0.0))
+        role = np.full(pos.shape[:2], RoleCode.LOITER, dtype=np.int8)
+        return PursuitMemory(station, np.broadcast_to(orbit, role.shape).copy(), role)

@@ -8,32 +8,85 @@ the attacker's own knowledge: its known defenders and the other attackers as gen
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import ClassVar, NamedTuple
 
 import numpy as np
-from numba import njit, prange
 
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
-from uavintercept.rules.sensing.views import AttackerView
-from uavintercept.rules.voronoi.cells import attacker_cells_batch
+from uavintercept.game.state import TeamState
+from uavintercept.jit import kernel
+from uavintercept.rules.voronoi.cells import Cells, CellScratch, cells_episode
 from uavintercept.rules.voronoi.polygon import area_centroid
-from uavintercept.strategies.base import Memory, StrategyBase, bearing
+from uavintercept.strategies.base import StrategyBase, StrategyKernel
 
 
-@njit(cache=True, parallel=True)
-def centroids_batch(cells: np.ndarray, counts: np.ndarray) -> np.ndarray:
-    """Centroids (B, M, 2) of padded cells (B, M, K, 2) with vertex counts (B, M); nan if empty."""
-    B, M = counts.shape
-    out = np.full((B, M, 2), np.nan)
-    for b in prange(B):
-        for j in range(M):
-            if counts[b, j] > 0:
-                _, cx, cy = area_centroid(cells[b, j], counts[b, j])
-                out[b, j, 0] = cx
-                out[b, j, 1] = cy
-    return out
+class CentroidOptions(NamedTuple):
+    """The Voronoi neighbour threshold eps_len (km), and whether the attackers pool what they
+    know (then one cell computation serves all)."""
+
+    min_edge_km: float
+    shared: bool
+
+
+class CentroidMemory(NamedTuple):
+    """``neighbours`` (B, M) int64: the known defenders neighbouring each attacker's cell
+    (recorded)."""
+
+    neighbours: np.ndarray
+
+
+class CentroidScratch(NamedTuple):
+    """The attackers' cells on one attacker's knowledge, and the cells' scratch."""
+
+    cells: Cells
+    cell: CellScratch
+
+
+def centroid_scratch(game: GameParams, batch: int) -> CentroidScratch:
+    """Scratch for a batch of ``batch`` episodes of ``game``."""
+    N, M, K = game.defenders.count, game.attackers.count, game.region.shape[0]
+    return CentroidScratch(Cells.empty(batch, M, N, K), CellScratch.empty(M, N, K))
+
+
+@kernel
+def to_centroid(b, game, view, memory, options, scratch, heading):
+    """Episode ``b``: each attacker's heading of SPEC 3(b)."""
+    own = view.own
+    M = own.heading.shape[1]
+    N = view.known.shape[2]
+    cells = scratch.cells
+    for k in range(1 if options.shared else M):
+        # attacker k's knowledge: its known defenders as generators, with the attackers
+        known = TeamState(view.threat_pos[:, k], view.threat_heading[:, k], view.known[:, k])
+        cells_episode(
+            b, own.pos, own.active, known, game.region, game.center, options.min_edge_km,
+            cells, scratch.cell,
+        )  # fmt: skip
+        for j in range(M) if options.shared else range(k, k + 1):
+            x, y = own.pos[b, j, 0], own.pos[b, j, 1]
+            neighbours, nearest, d_best = 0, -1, np.inf
+            for i in range(N):
+                neighbours += cells.edge_len[b, j, i] > 0.0
+                if view.known[b, j, i]:
+                    rx, ry = view.threat_pos[b, j, i, 0] - x, view.threat_pos[b, j, i, 1] - y
+                    d = math.sqrt(rx * rx + ry * ry)
+                    if d < d_best:
+                        nearest, d_best = i, d
+            memory.neighbours[b, j] = neighbours
+            if neighbours > 0:  # SPEC 3(b): to the own cell's centroid
+                _, cx, cy = area_centroid(cells.cells[b, j], cells.counts[b, j])
+                heading[b, j] = math.atan2(cy - y, cx - x)
+            elif nearest >= 0:  # straight away from the nearest known defender
+                rx, ry = (
+                    view.threat_pos[b, j, nearest, 0] - x,
+                    view.threat_pos[b, j, nearest, 1] - y,
+                )
+                heading[b, j] = math.atan2(-ry, -rx)
+            else:  # knowing none: at the protected area
+                heading[b, j] = math.atan2(game.center[1] - y, game.center[0] - x)
 
 
 @dataclass(frozen=True)
@@ -53,38 +106,11 @@ class CellCentroidAttacker(StrategyBase):
             min_edge_km=scenario.defense.min_edge_km, shared=scenario.attackers.share_knowledge
         )
 
-    def act(self, params: GameParams, view: AttackerView, memory: Memory):
-        """Centroid of the own cell, else away from the nearest known defender, else at O."""
-        own = view.own
-        heading = bearing(own.pos, params.center)
-        neighbours = np.zeros(own.active.shape, np.int64)
-        # with shared knowledge every attacker holds the same estimates: one pass serves all
-        views = [0] if self.shared else range(own.active.shape[1])
-        for k in views:
-            cells, counts, _, length, _, _ = attacker_cells_batch(
-                own.pos, own.active, view.threat_pos[:, k], view.known[:, k], params.region,
-                params.center, self.min_edge_km, view.done,
-            )  # fmt: skip
-            centroid = centroids_batch(cells, counts)
-            for j in range(own.active.shape[1]) if self.shared else [k]:
-                heading[:, j] = self._heading(
-                    own.pos[:, j], view, j, length[:, j], centroid[:, j], heading[:, j]
-                )
-                neighbours[:, j] = (length[:, j] > 0).sum(axis=1)
-        memory["neighbours"] = neighbours
-        return heading, memory
+    def kernel(self, game: GameParams) -> StrategyKernel:
+        """:func:`to_centroid`."""
+        options = CentroidOptions(float(self.min_edge_km), bool(self.shared))
+        return StrategyKernel(to_centroid, options, centroid_scratch)
 
-    @staticmethod
-    def _heading(pos, view: AttackerView, j: int, length, centroid, toward_o) -> np.ndarray:
-        """SPEC 3(b) for attacker j: (B,) headings."""
-        known = view.known[:, j]
-        rel = view.threat_pos[:, j] - pos[:, None, :]
-        dist = np.where(known, np.linalg.norm(rel, axis=-1), np.inf)
-        nearest = np.take_along_axis(rel, dist.argmin(axis=1)[:, None, None], axis=1)[:, 0]
-        away = np.arctan2(-nearest[:, 1], -nearest[:, 0])
-        has_nb = (length > 0).any(axis=1)
-        return np.where(has_nb, bearing(pos, centroid), np.where(known.any(axis=1), away, toward_o))
-
-    def init_memory(self, params: GameParams, state, rngs) -> Memory:
+    def init_memory(self, game: GameParams, start, rngs) -> CentroidMemory:
         """The neighbour count record."""
-        return {"neighbours": np.zeros(state.attackers.active.shape, np.int64)}
+        return CentroidMemory(np.zeros(start.attackers.active.shape, np.int64))

@@ -1,9 +1,10 @@
 """Attacker ``vo-evasion``: head for the protected area; evade threatening defenders (SPEC §1).
 
 The intent (fly at O) and the avoidance (the velocity-obstacle correction of the known,
-threatening defenders) are both computed by ``kernels.vo_batch.vo_decide_batch``;
-this module only resolves the options once and keeps the memory the rule needs (the previous
-side and threat set, for ties and the damping options) and the explanation of every step.
+threatening defenders) are both decided by ``rules.evasion.batch.vo_episode``; this module
+resolves the options once and keeps the memory the rule needs (the previous side and threat
+set, for ties and the damping options) and the explanation of every step. The decision is
+the per-episode kernel :func:`decide`.
 """
 
 from __future__ import annotations
@@ -18,34 +19,98 @@ from uavintercept.config.options import EvasionOptions
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
 from uavintercept.game.state import GameState
-from uavintercept.rules.evasion import batch as vb
-from uavintercept.rules.evasion import decide as vo
-from uavintercept.rules.evasion.vo import MULTI_THREAT_CODE, THREAT_TEST_CODE
-from uavintercept.rules.geom import bearing_to_batch
-from uavintercept.rules.sensing.views import AttackerView
-from uavintercept.strategies.base import Memory, StrategyBase
+from uavintercept.jit import kernel
+from uavintercept.rules.evasion.batch import (
+    VODecision,
+    VOOptions,
+    VOScratch,
+    count_threats_episode,
+    vo_episode,
+)
+from uavintercept.rules.evasion.cases import VOCase
+from uavintercept.rules.geom import bearing_to
+from uavintercept.strategies.base import StrategyBase, StrategyKernel
 
 
 class EvasionKernelOptions(NamedTuple):
-    """``[evasion]`` as the kernels take it (``kernels.rollout`` ``aopt``)."""
+    """The evasion's constants: whether it evades at all (else it flies at O, the paired
+    "no evasion" arm of protocol P1) and the rule's options."""
 
     enabled: bool
-    threat_radius_km: float
-    threat_test: int
-    horizon_s: float  # inf: no horizon
-    multi_mode: int
-    multi_factor: float
-    clear_margin_rad: float  # H1, 0: off
-    side_switch_rad: float  # H2, 0: off
-    lookahead: bool  # H3
-    avoid_all_known: bool
+    vo: VOOptions
 
 
-# memory keys in the order of ``kernels.rollout.play_batch``'s ``amem``
-MEMORY_KEYS = (
-    "side", "threats", "case", "dplus", "dminus", "desired", "steps_threat_1",
-    "steps_threat_2", "steps_threat_3", "first_evasion_s",
-)  # fmt: skip
+class EvasionMemory(NamedTuple):
+    """What the attacker keeps between steps, (B, ...) each.
+
+    Attributes:
+        decision: this step's VODecision (recorded: ``case``, ``threats``, ``dplus``,
+            ``dminus``; the next step reads its ``side`` and ``threats`` as the previous).
+        prev_side, prev_threats: the previous step's side (B, M) and threat sets (B, M, N).
+        desired: (B, M) theta*, rad (recorded).
+        steps_threat_1, steps_threat_2, steps_threat_3: (B,) int64 steps in which some
+            attacker had at least 1, 2, 3 threats (SPEC 6(c)-3).
+        first_evasion_s: (B,) first time some attacker had a threat, s (nan: never).
+    """
+
+    decision: VODecision
+    prev_side: np.ndarray
+    prev_threats: np.ndarray
+    desired: np.ndarray
+    steps_threat_1: np.ndarray
+    steps_threat_2: np.ndarray
+    steps_threat_3: np.ndarray
+    first_evasion_s: np.ndarray
+
+    @property
+    def case(self) -> np.ndarray:
+        """(B, M) int64 the VOCase that decided (NOT_DECIDED when not evading)."""
+        return self.decision.case
+
+    @property
+    def threats(self) -> np.ndarray:
+        """(B, M, N) bool, the threat sets T."""
+        return self.decision.threats
+
+    @property
+    def dplus(self) -> np.ndarray:
+        """(B, M) combined CCW escape margin, rad (nan: none used)."""
+        return self.decision.dplus
+
+    @property
+    def dminus(self) -> np.ndarray:
+        """(B, M) combined CW escape margin, rad (nan: none used)."""
+        return self.decision.dminus
+
+
+@kernel
+def decide(b, game, view, memory, options, scratch, heading):
+    """Episode ``b``: theta* from the velocity-obstacle rule (or straight at O when disabled).
+
+    (The strategy kernel contract: ``view`` AttackerView, ``memory`` EvasionMemory,
+    ``options`` EvasionKernelOptions, ``scratch`` VOScratch, ``heading`` (B, M) out, rad.)
+    """
+    own = view.own
+    M = own.heading.shape[1]
+    if options.enabled:
+        d = memory.decision
+        vo_episode(b, game, view, options.vo, memory.prev_side, memory.prev_threats, scratch, d)
+        for j in range(M):
+            heading[b, j] = d.heading[b, j]
+            memory.prev_side[b, j] = d.side[b, j]
+            for i in range(d.threats.shape[2]):
+                memory.prev_threats[b, j, i] = d.threats[b, j, i]
+        count_threats_episode(
+            b, d.threats, view.time_s[b], memory.steps_threat_1, memory.steps_threat_2,
+            memory.steps_threat_3, memory.first_evasion_s,
+        )  # fmt: skip
+    else:
+        for j in range(M):  # straight at O
+            heading[b, j] = bearing_to(
+                own.pos[b, j, 0], own.pos[b, j, 1], game.center[0], game.center[1]
+            )
+    for j in range(M):
+        memory.desired[b, j] = heading[b, j]
 
 
 @dataclass(frozen=True)
@@ -55,85 +120,66 @@ class VOEvasionAttacker(StrategyBase):
     With ``enabled = False`` it flies at O exactly like ``direct`` (the paired "no evasion"
     arm of protocol P1); detection and knowledge are unchanged.
 
-    Recorded per step (``attackers.<key>`` in the trajectory): ``case`` (the rule that decided,
-    ``evasion.VOCase`` codes, -1 when not evading), ``threats`` (B, M, N), ``dplus`` /
+    Recorded per step (``attackers.<key>`` in the trajectory): ``case`` (the rule that
+    decided, ``VOCase`` codes, -1 when not evading), ``threats`` (B, M, N), ``dplus`` /
     ``dminus`` (the combined escape margins, rad), ``desired`` (theta*, rad).
     """
 
     team: ClassVar[str] = "attackers"
     record: ClassVar[tuple[str, ...]] = ("case", "threats", "dplus", "dminus", "desired")
     options: EvasionOptions = EvasionOptions()
+    threat_radius_km: float = 5.0
 
     @classmethod
     def from_scenario(cls, scenario: Scenario) -> VOEvasionAttacker:
-        """Read ``[evasion]``."""
-        return cls(options=scenario.evasion)
+        """Read ``[evasion]`` and the threat radius d."""
+        return cls(options=scenario.evasion, threat_radius_km=scenario.threat_radius_km)
 
-    def kernel_options(self, params: GameParams) -> EvasionKernelOptions:
-        """The options resolved to the values and codes the kernels take."""
+    def kernel(self, game: GameParams) -> StrategyKernel:
+        """:func:`decide` with the options resolved to the values and codes it takes."""
         o = self.options
-        return EvasionKernelOptions(
-            o.enabled,
-            params.threat_radius,
-            THREAT_TEST_CODE[o.threat_test],
-            math.inf if o.horizon_s is None else o.horizon_s,
-            MULTI_THREAT_CODE[o.multi_threat],
-            o.multi_factor,
+        vo = VOOptions(
+            float(self.threat_radius_km),
+            int(o.threat_test),
+            math.inf if o.horizon_s is None else float(o.horizon_s),
+            int(o.multi_threat),
+            float(o.multi_factor),
             math.radians(o.clear_margin_deg),
             0.0 if o.side_switch_deg is None else math.radians(o.side_switch_deg),
-            o.lookahead,
-            o.avoid_all_known,
+            bool(o.lookahead),
+            bool(o.avoid_all_known),
         )
+        scratch = lambda game, batch: VOScratch.empty(game.defenders.count)  # noqa: E731
+        return StrategyKernel(decide, EvasionKernelOptions(bool(o.enabled), vo), scratch)
 
-    def init_memory(self, params: GameParams, state: GameState, rngs) -> Memory:
+    def init_memory(self, game: GameParams, start: GameState, rngs) -> EvasionMemory:
         """Previous side and threats, the last explanation, and per-episode counters."""
-        B, M = state.attackers.active.shape
-        N = state.defenders.active.shape[1]
-        return {
-            "side": np.zeros((B, M), np.int64),
-            "threats": np.zeros((B, M, N), np.bool_),
-            "case": np.full((B, M), vo.NOT_DECIDED, np.int64),
-            "dplus": np.full((B, M), np.nan),
-            "dminus": np.full((B, M), np.nan),
-            "desired": state.attackers.heading.copy(),
-            "steps_threat_1": np.zeros(B, np.int64),
-            "steps_threat_2": np.zeros(B, np.int64),
-            "steps_threat_3": np.zeros(B, np.int64),
-            "first_evasion_s": np.full(B, np.nan),
-        }
-
-    def act(self, params: GameParams, view: AttackerView, memory: Memory):
-        """theta* from the velocity-obstacle rule (or straight at O when disabled)."""
-        own, k = view.own, self.kernel_options(params)
-        if not k.enabled:
-            heading = bearing_to_batch(own.pos, params.center)
-            memory["desired"] = heading
-            return heading, memory
-        heading, case, threats, dplus, dminus, side = vb.vo_decide_batch(
-            own.pos, own.heading, params.attackers.speed, own.active, view.threat_pos,
-            view.threat_heading, params.defenders.speed, view.known, params.center,
-            k.threat_radius_km, params.attackers.turn_step, k.threat_test, k.horizon_s,
-            k.multi_mode, k.multi_factor, k.clear_margin_rad, k.side_switch_rad, k.lookahead,
-            k.avoid_all_known, memory["side"], memory["threats"], view.done,
-        )  # fmt: skip
-        vb.count_threats_batch(
-            threats,
-            view.time_s,
-            memory["steps_threat_1"],
-            memory["steps_threat_2"],
-            memory["steps_threat_3"],
-            memory["first_evasion_s"],
+        B, M = start.attackers.active.shape
+        N = start.defenders.active.shape[1]
+        decision = VODecision(
+            start.attackers.heading.copy(),
+            np.full((B, M), VOCase.NOT_DECIDED, np.int64),
+            np.zeros((B, M, N), np.bool_),
+            np.full((B, M), np.nan),
+            np.full((B, M), np.nan),
+            np.zeros((B, M), np.int64),
         )
-        memory.update(
-            side=side, threats=threats, case=case, dplus=dplus, dminus=dminus, desired=heading
+        return EvasionMemory(
+            decision,
+            np.zeros((B, M), np.int64),
+            np.zeros((B, M, N), np.bool_),
+            start.attackers.heading.copy(),
+            np.zeros(B, np.int64),
+            np.zeros(B, np.int64),
+            np.zeros(B, np.int64),
+            np.full(B, np.nan),
         )
-        return heading, memory
 
-    def episode_columns(self, memory: Memory) -> dict[str, np.ndarray]:
+    def episode_columns(self, memory: EvasionMemory) -> dict[str, np.ndarray]:
         """Steps with at least 1, 2 and 3 threats (SPEC 6(c)-3) and the first evasion time."""
         return {
-            "steps_threat_ge1": memory["steps_threat_1"],
-            "steps_threat_ge2": memory["steps_threat_2"],
-            "steps_threat_ge3": memory["steps_threat_3"],
-            "first_evasion_s": memory["first_evasion_s"],
+            "steps_threat_ge1": memory.steps_threat_1,
+            "steps_threat_ge2": memory.steps_threat_2,
+            "steps_threat_ge3": memory.steps_threat_3,
+            "first_evasion_s": memory.first_evasion_s,
         }

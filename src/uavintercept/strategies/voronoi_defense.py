@@ -6,68 +6,119 @@ over: the hunter (its first detector) reduces the attacker's Voronoi cell (AR), 
 keeps the cell away from the protected area (DR, overlap mode inside it), and the others
 pursue (Pierson et al.). ``pierson`` and ``area-reduction`` are the same machinery with every
 defender given one behaviour.
+
+The decision is the per-episode kernel :func:`decide`; the fused driver plays it inside its
+loop, and ``act`` (``StrategyBase``) plays it over a batch.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import cached_property
 from typing import ClassVar, NamedTuple
 
 import numpy as np
 
-from uavintercept.config.options import DefenseOptions, GuardMode, GuardRule, Role, Roles
+from uavintercept.config.options import DefenseOptions, RoleCode, Roles
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
 from uavintercept.game.state import GameState
-from uavintercept.rules.defense import engagement as ke
-from uavintercept.rules.defense import guards as kg
-from uavintercept.rules.defense import roles as kd
-from uavintercept.rules.search.follow import search_batch
+from uavintercept.jit import kernel
+from uavintercept.rules.defense.engagement import combine_episode, engaged_episode
+from uavintercept.rules.defense.roles import RoleBook, RoleOptions, RoleScratch, defense_episode
+from uavintercept.rules.search.follow import SearchProgress, Waypoints, search_episode
 from uavintercept.rules.search.plan import SearchPlan, pass_radius_km
 from uavintercept.rules.sensing.views import DefenderView
-from uavintercept.rules.voronoi.cells import attacker_cells_batch
-from uavintercept.strategies.base import Memory, StrategyBase
-
-_ROLE = {
-    Role.AR: kd.AR,
-    Role.DR: kd.DR,
-    Role.PIERSON: kd.PIERSON,
-    Role.PURE_PURSUIT: kd.PURE_PURSUIT,
-}
-_RULE = {
-    GuardRule.NEAREST_CRITICAL_POINT: kg.GUARD_NEAREST_CRITICAL,
-    GuardRule.NEAREST_CENTER_AT_DETECTION: kg.GUARD_AT_DETECTION,
-    GuardRule.NEAREST_CENTER: kg.GUARD_NEAREST_CENTER,
-    GuardRule.CRITICAL_FACE_OWNER: kg.GUARD_FACE_OWNER,
-}
-_MODE = {
-    GuardMode.DR_OVERLAP: kd.MODE_DR_OVERLAP,
-    GuardMode.DR_ONLY: kd.MODE_DR_ONLY,
-    GuardMode.SWITCHING: kd.MODE_SWITCHING,
-}
+from uavintercept.rules.voronoi.cells import Cells, CellScratch, cells_episode
+from uavintercept.strategies.base import StrategyBase, StrategyKernel
 
 
-class DefenseKernelOptions(NamedTuple):
-    """The defence's constants as its kernels take them (``kernels.rollout`` ``dopt``)."""
+class VoronoiOptions(NamedTuple):
+    """The defence's constants: the search plan, the Voronoi neighbour threshold eps_len
+    (km) and the role map."""
 
-    waypoints: np.ndarray  # (N, W, 2) km, padded
-    counts: np.ndarray  # (N,) waypoints per defender
-    switch_km: np.ndarray  # (N,) reach radius, km
-    pass_km: np.ndarray  # (N,) passed-behind radius, km
+    plan: Waypoints
     min_edge_km: float
-    role_codes: np.ndarray  # (3,) behaviours of the hunter, the guard and the others
-    guard_rule: int
-    guard_mode: int
-    band_km: float
-    hysteresis_km: float
+    roles: RoleOptions
 
 
-# memory keys in the order of ``kernels.rollout.play_batch``'s ``dmem``
-MEMORY_KEYS = (
-    "wp_index", "wp_direction", "engaged", "was_done", "hunter_of", "guard_of", "started",
-    "fixed_guard", "role", "target", "cell_area", "area_steps", "area_growth_steps",
-)  # fmt: skip
+class VoronoiMemory(NamedTuple):
+    """What the defence keeps between steps, (B, ...) each.
+
+    Attributes:
+        progress: the SearchProgress of every defender.
+        engaged: (B,) bool, the episode defended at the previous step (a lost track sends
+            the defenders back to their nearest waypoint).
+        book: the RoleBook (hunters, guards).
+        role: (B, N) int8 ``RoleCode`` executed (recorded).
+        target: (B, N) int64 the attacker each defender acts on (-1; recorded).
+        cell_area: (B, M) km^2 of each attacker's cell on the tracks (nan when untracked;
+            recorded).
+        area_steps, area_growth_steps: (B,) int64 steps with a cell area at both ends, and
+            those in which some attacker's area grew (SPEC 2.2 under turn limits).
+    """
+
+    progress: SearchProgress
+    engaged: np.ndarray
+    book: RoleBook
+    role: np.ndarray
+    target: np.ndarray
+    cell_area: np.ndarray
+    area_steps: np.ndarray
+    area_growth_steps: np.ndarray
+
+
+class VoronoiScratch(NamedTuple):
+    """One thread's scratch: the search and defence headings (B, N), the attackers' Cells
+    and the cells' and roles' own scratch."""
+
+    wish: np.ndarray
+    desired: np.ndarray
+    cells: Cells
+    cell: CellScratch
+    roles: RoleScratch
+
+
+def voronoi_scratch(game: GameParams, batch: int) -> VoronoiScratch:
+    """Scratch for a batch of ``batch`` episodes of ``game``."""
+    N, M, K = game.defenders.count, game.attackers.count, game.region.shape[0]
+    return VoronoiScratch(
+        np.empty((batch, N)),
+        np.empty((batch, N)),
+        Cells.empty(batch, M, N, K),
+        CellScratch.empty(M, N, K),
+        RoleScratch.empty(N, M),
+    )
+
+
+@kernel
+def decide(b, game, view, memory, options, scratch, heading):
+    """Episode ``b``: search where no attacker is tracked, the Voronoi roles elsewhere.
+
+    (The strategy kernel contract: ``game`` GameParams, ``view`` DefenderView, ``memory``
+    VoronoiMemory, ``options`` VoronoiOptions, ``scratch`` VoronoiScratch, ``heading``
+    (B, N) out, rad.)
+    """
+    own = view.own
+    wish, desired, cells = scratch.wish, scratch.desired, scratch.cells
+    engaged = engaged_episode(b, view.tracked, False)
+    for i in range(own.heading.shape[1]):
+        wish[b, i] = own.heading[b, i]
+    if not engaged:  # returning to the search after a lost track: the nearest waypoint first
+        search_episode(b, own, options.plan, memory.engaged[b], memory.progress, wish)
+    else:
+        cells_episode(
+            b, view.target_pos, view.tracked, own, game.region, game.center,
+            options.min_edge_km, cells, scratch.cell,
+        )  # fmt: skip
+    defense_episode(
+        b, view, cells, game.center, game.radius, options.roles, memory.book, scratch.roles,
+        desired, memory.role, memory.target,
+    )  # fmt: skip
+    combine_episode(
+        b, engaged, view.tracked, desired, wish, cells.area, memory.cell_area,
+        memory.area_steps, memory.area_growth_steps, heading, memory.cell_area,
+    )  # fmt: skip
+    memory.engaged[b] = engaged
 
 
 @dataclass(frozen=True)
@@ -83,6 +134,7 @@ class VoronoiDefense(StrategyBase):
     options: DefenseOptions = DefenseOptions()
     plan: SearchPlan = field(default=None, repr=False)  # type: ignore[assignment]
     pass_km: np.ndarray = field(default=None, repr=False)  # type: ignore[assignment]
+    randomize_phase: bool = False  # SPEC 6(c)-1: start each defender at a random waypoint
 
     @classmethod
     def from_scenario(cls, scenario: Scenario) -> VoronoiDefense:
@@ -91,6 +143,7 @@ class VoronoiDefense(StrategyBase):
             options=scenario.defense,
             plan=SearchPlan.from_scenario(scenario),
             pass_km=pass_radius_km(scenario),
+            randomize_phase=scenario.search.randomize_phase,
         )
 
     def describe(self) -> dict:
@@ -105,123 +158,79 @@ class VoronoiDefense(StrategyBase):
             "coverage_per_cycle": self.plan.coverage.tolist(),
         }
 
-    @cached_property
-    def role_codes(self) -> np.ndarray:
-        """(3,) behaviour codes of the hunter, the guard and the others."""
-        r = self.options.roles
-        return np.array([_ROLE[r.hunter], _ROLE[r.guard], _ROLE[r.others]], np.int64)
-
-    def kernel_options(self, params: GameParams) -> DefenseKernelOptions:
-        """The options resolved to the values and codes the kernels take."""
+    def kernel(self, game: GameParams) -> StrategyKernel:
+        """:func:`decide` with the plan and the role map as its options."""
         o = self.options
-        return DefenseKernelOptions(
-            self.plan.waypoints,
-            self.plan.counts,
-            own_switch_km(params),
-            self.pass_km,
-            o.min_edge_km,
-            self.role_codes,
-            _RULE[o.guard_rule],
-            _MODE[o.guard_mode],
-            o.guard_band_km,
-            o.guard_hysteresis_km,
+        roles = np.array([o.roles.hunter, o.roles.guard, o.roles.others], np.int64)
+        options = VoronoiOptions(
+            Waypoints(
+                self.plan.waypoints,
+                np.ascontiguousarray(self.plan.counts, np.int64),
+                np.ascontiguousarray(1.5 * game.defenders.speed * game.dt),  # SPEC 4.4
+                np.ascontiguousarray(self.pass_km, np.float64),
+            ),
+            float(o.min_edge_km),
+            RoleOptions(
+                roles,
+                int(o.guard_rule),
+                int(o.guard_mode),
+                float(o.guard_band_km),
+                float(o.guard_hysteresis_km),
+            ),
         )
+        return StrategyKernel(decide, options, voronoi_scratch)
 
-    def initial_headings(self, params: GameParams, state: GameState) -> np.ndarray:
+    def initial_headings(self, game: GameParams, start: GameState) -> np.ndarray:
         """Each defender starts heading at its first waypoint (SPEC 6(b))."""
         first = self.plan.waypoints[:, 0, :]
-        delta = first[None] - state.defenders.pos
+        delta = first[None] - start.defenders.pos
         return np.arctan2(delta[..., 1], delta[..., 0])
 
-    def init_memory(self, params: GameParams, state: GameState, rngs) -> Memory:
+    def init_memory(self, game: GameParams, start: GameState, rngs) -> VoronoiMemory:
         """Waypoint progress, role bookkeeping and the cell-area record."""
-        B, N = state.defenders.active.shape
-        M = state.attackers.active.shape[1]
+        B, N = start.defenders.active.shape
+        M = start.attackers.active.shape[1]
         index = np.zeros((B, N), np.int64)
         direction = np.ones((B, N), np.int64)
-        if params.scenario.search.randomize_phase:  # SPEC 6(c)-1: a random point of the cycle
+        if self.randomize_phase:  # SPEC 6(c)-1: a random point of the cycle
             for b, rng in enumerate(rngs):
                 index[b] = (rng.random(N) * self.plan.counts).astype(np.int64)
                 direction[b] = np.where(rng.random(N) < 0.5, 1, -1)
-        return {
-            "wp_index": index,
-            "wp_direction": direction,
-            "engaged": np.zeros(B, np.bool_),
-            "was_done": np.zeros(B, np.bool_),
-            "hunter_of": np.full((B, M), -1, np.int64),
-            "guard_of": np.full((B, M), -1, np.int64),
-            "started": np.zeros((B, M), np.bool_),
-            "fixed_guard": np.full((B, M), -1, np.int64),
-            "role": np.zeros((B, N), np.int8),
-            "target": np.full((B, N), -1, np.int64),
-            "cell_area": np.full((B, M), np.nan),
-            "area_steps": np.zeros(B, np.int64),
-            "area_growth_steps": np.zeros(B, np.int64),
-        }
-
-    def act(self, params: GameParams, view: DefenderView, memory: Memory):
-        """Search where no attacker is tracked; the Voronoi roles elsewhere."""
-        own, k = view.own, self.kernel_options(params)
-        # engaged: some attacker tracked; resume: a lost track, back to the nearest waypoint
-        engaged, resume, searching, idle, frozen = ke.engagement_batch(
-            view.tracked, view.done, memory["engaged"], memory["was_done"]
+        return VoronoiMemory(
+            SearchProgress(index, direction),
+            np.zeros(B, np.bool_),
+            RoleBook.empty(B, M),
+            np.zeros((B, N), np.int8),
+            np.full((B, N), -1, np.int64),
+            np.full((B, M), np.nan),
+            np.zeros(B, np.int64),
+            np.zeros(B, np.int64),
         )
-        wish = search_batch(
-            own.pos, own.heading, own.active, k.waypoints, k.counts, k.switch_km, k.pass_km,
-            searching, resume, memory["wp_index"], memory["wp_direction"],
-        )  # fmt: skip
-        _, _, mid, length, area, critical = attacker_cells_batch(
-            view.target_pos, view.tracked, own.pos, own.active, params.region, params.center,
-            k.min_edge_km, idle,
-        )  # fmt: skip
-        desired, role, target = kd.defense_batch(
-            own.pos, own.heading, own.active, view.target_pos, view.tracked,
-            view.first_detector, mid, length, critical, params.center, params.radius,
-            k.role_codes, k.guard_rule, k.guard_mode, k.band_km, k.hysteresis_km,
-            memory["hunter_of"], memory["guard_of"], memory["started"], memory["fixed_guard"],
-            frozen, memory["role"], memory["target"],
-        )  # fmt: skip
-        # defence headings where engaged; the cell-area record (nan where not tracked)
-        heading, area = ke.combine_batch(
-            engaged,
-            view.tracked,
-            desired,
-            wish,
-            area,
-            memory["cell_area"],
-            memory["area_steps"],
-            memory["area_growth_steps"],
-        )
-        memory.update(engaged=engaged, was_done=view.done, role=role, target=target, cell_area=area)
-        return heading, memory
 
-    def episode_columns(self, memory: Memory) -> dict[str, np.ndarray]:
+    def episode_columns(self, memory: VoronoiMemory) -> dict[str, np.ndarray]:
         """Steps with a tracked cell and steps in which its area grew (SPEC 2.2 under turns)."""
         return {
-            "cell_area_steps": memory["area_steps"],
-            "cell_area_growth_steps": memory["area_growth_steps"],
+            "cell_area_steps": memory.area_steps,
+            "cell_area_growth_steps": memory.area_growth_steps,
         }
-
-
-def own_switch_km(params: GameParams) -> np.ndarray:
-    """SPEC 4.4: a waypoint is reached within 1.5 v dt."""
-    return 1.5 * params.defenders.speed * params.dt
 
 
 @dataclass(frozen=True)
 class UniformDefense(VoronoiDefense):
     """A VoronoiDefense whose role map is one behaviour for everyone (set by subclasses)."""
 
-    behaviour: ClassVar[Role] = Role.PIERSON
+    behaviour: ClassVar[RoleCode] = RoleCode.PURSUIT
 
     @classmethod
     def from_scenario(cls, scenario: Scenario):
         """Search plan as usual; every defender gets ``behaviour`` after detection."""
-        opts = scenario.defense.model_copy(
-            update={"roles": Roles(hunter=cls.behaviour, guard=cls.behaviour, others=cls.behaviour)}
-        )
+        b = cls.behaviour
+        opts = scenario.defense.model_copy(update={"roles": Roles(hunter=b, guard=b, others=b)})
         return cls(
-            options=opts, plan=SearchPlan.from_scenario(scenario), pass_km=pass_radius_km(scenario)
+            options=opts,
+            plan=SearchPlan.from_scenario(scenario),
+            pass_km=pass_radius_km(scenario),
+            randomize_phase=scenario.search.randomize_phase,
         )
 
 
@@ -229,11 +238,14 @@ class UniformDefense(VoronoiDefense):
 class PiersonDefense(UniformDefense):
     """Search, then Pierson et al.'s pursuit for every defender (SPEC §3)."""
 
-    behaviour: ClassVar[Role] = Role.PIERSON
+    behaviour: ClassVar[RoleCode] = RoleCode.PURSUIT
 
 
 @dataclass(frozen=True)
 class AreaReductionDefense(UniformDefense):
     """Search, then area reduction for every defender (SPEC 2.3)."""
 
-    behaviour: ClassVar[Role] = Role.AR
+    behaviour: ClassVar[RoleCode] = RoleCode.AREA_REDUCTION
+
+
+__all__ = ["AreaReductionDefense", "PiersonDefense", "VoronoiDefense", "DefenderView"]

@@ -1,9 +1,18 @@
 """Event resolution after each move (SPEC §0, 6(b), 10.1): capture, breach, timeout, the
-log and the state at t + dt, from the sub-step contact times of :mod:`kernels.capture`.
+log and the state at t + dt, from the sub-step contact times of ``rules.capture.segment``.
 
-The rule is documented by ``events.resolve_step``; :func:`resolve_events_batch` applies it
-to a batch (the loop), :func:`resolve_episodes` to a range of episodes (also the fused
-kernel's one episode).
+Per attacker j of a running episode: the first fractions s of the step at which some
+defender comes within r_c (capture, the earliest defender) and at which j enters the
+protected area (breach) are found on the segments of the step. A capture at the same
+instant as a breach counts as a capture; the first breach time is logged (also when
+breaches do not end play) unless a capture came first. Captured or breached attackers
+leave the game at t + s dt. The episode ends on a breach (if ``ends_on_breach``; nothing
+after that breach happens), when no attacker is left, or at ``t_max_s``; an episode ended
+by an event plays the step only up to that event (everyone interpolated to it), and tau_FOV
+counts each attacker's played part. Finished episodes stay frozen.
+
+:func:`resolve_episode` applies the rule to one episode (the fused driver's), and
+:func:`resolve_batch` to every episode of a batch (the loop's).
 """
 
 from __future__ import annotations
@@ -13,199 +22,175 @@ import math
 import numpy as np
 from numba import njit
 
+from uavintercept.config.params import GameParams
+from uavintercept.game.state import GameState, Outcome, TeamState
+from uavintercept.jit import kernel
+from uavintercept.rules.capture.log import EventLog, ResolveScratch
 from uavintercept.rules.capture.segment import attacker_events
 
-# outcome codes (state.Outcome)
-RUNNING = 0
-CAPTURED = 1
-BREACHED = 2
-TIMEOUT = 3
+# the Outcome values the kernel writes (plain ints, for int8 arrays)
+CAPTURED = int(Outcome.CAPTURED)
+BREACHED = int(Outcome.BREACHED)
+TIMEOUT = int(Outcome.TIMEOUT)
 
 
 @njit(cache=True)  # serial: cheap per episode; a parallel region costs compile time
-def resolve_events_batch(
-    dt: float,
-    t_max: float,
-    time_tol: float,
-    last_step: bool,
-    time_s: np.ndarray,
-    done: np.ndarray,
-    outcome: np.ndarray,
-    att_pos0: np.ndarray,
-    att_heading0: np.ndarray,
-    att_active: np.ndarray,
-    att_pos1: np.ndarray,
-    att_heading1: np.ndarray,
-    def_pos0: np.ndarray,
-    def_heading0: np.ndarray,
-    def_active: np.ndarray,
-    def_pos1: np.ndarray,
-    def_heading1: np.ndarray,
+def resolve_batch(
+    game: GameParams,
+    before: GameState,
+    moved_d: TeamState,
+    moved_a: TeamState,
     seen_by_defenders: np.ndarray,
-    capture_radius: float,
-    center: np.ndarray,
-    area_radius: float,
-    ends_on_breach: bool,
-    log_outcome: np.ndarray,
-    log_end_s: np.ndarray,
-    log_capturer: np.ndarray,
-    log_breach_s: np.ndarray,
-    log_min_clearance: np.ndarray,
-    log_in_fan_s: np.ndarray,
-):
-    """One step's events, the log and the state at t + dt, for every episode (SPEC §0, 6(b)).
-
-    The rule of ``events.resolve_step`` (which documents it), episode by episode. The
-    per-attacker log arrays (B, M) are updated in place.
+    log: EventLog,
+    last_step: bool,
+) -> GameState:
+    """One step's events, the log and the state at t + dt, for every episode.
 
     Args:
-        dt, t_max, time_tol: time step, time limit and the timeout tolerance, s.
+        game: the compiled scenario.
+        before: the state at t.
+        moved_d, moved_a: the teams after moving (t + dt), before events.
+        seen_by_defenders: (B, N, M) bool, this step's fan detections of the defenders.
+        log: the per-attacker EventLog, updated in place.
         last_step: this is the run's last step (``ceil(t_max / dt)``): running episodes time
             out whatever rounding the accumulated time carries.
-        time_s, done, outcome: (B,) the episodes at t.
-        att_pos0, att_heading0, att_active: attackers at t.
-        att_pos1, att_heading1: attackers after moving, before events.
-        def_pos0, def_heading0, def_active, def_pos1, def_heading1: the same for defenders.
-        seen_by_defenders: (B, N, M) bool, this step's fan detections of the defenders.
-        capture_radius, center, area_radius: r_c, O and R_E (km).
-        ends_on_breach: a breach ends the episode (``protected_area.ends_episode``).
-        log_*: the EventLog arrays, in/out.
 
     Returns:
-        (def_pos, def_heading, att_pos, att_heading, att_active, time_s, done, outcome) at
-        t + dt.
+        The GameState at t + dt (new arrays).
     """
-    B, M = att_active.shape
-    d_pos = np.empty_like(def_pos0)
-    d_heading = np.empty_like(def_heading0)
-    a_pos = np.empty_like(att_pos0)
-    a_heading = np.empty_like(att_heading0)
-    active = att_active.copy()
-    new_time = time_s.copy()
-    new_done = done.copy()
-    new_outcome = outcome.copy()
-    scratch = np.empty((3, M))
-    hit = np.empty(M, np.bool_)
-    was_active = np.empty(M, np.bool_)
-    whos = np.empty(M, np.int64)
-    resolve_episodes(
-        0, B, dt, t_max, time_tol, last_step, time_s, done, att_pos0, att_heading0,
-        att_active, att_pos1, att_heading1, def_pos0, def_heading0, def_active, def_pos1,
-        def_heading1, seen_by_defenders, capture_radius, center, area_radius,
-        ends_on_breach, log_outcome, log_end_s, log_capturer, log_breach_s,
-        log_min_clearance, log_in_fan_s, d_pos, d_heading, a_pos, a_heading, active,
-        new_time, new_done, new_outcome, scratch, hit, was_active, whos,
-    )  # fmt: skip
-    return d_pos, d_heading, a_pos, a_heading, active, new_time, new_done, new_outcome
+    d, a = before.defenders, before.attackers
+    after = GameState(
+        TeamState(np.empty_like(d.pos), np.empty_like(d.heading), d.active),
+        TeamState(np.empty_like(a.pos), np.empty_like(a.heading), a.active.copy()),
+        before.time_s.copy(),
+        before.done.copy(),
+        before.outcome.copy(),
+    )
+    M = a.active.shape[1]
+    f = np.empty
+    scratch = ResolveScratch(f(M), f(M), f(M), f(M, np.bool_), f(M, np.bool_), f(M, np.int64))
+    for b in range(d.heading.shape[0]):
+        resolve_episode(
+            b, game, before, moved_d, moved_a, seen_by_defenders, log, after, last_step, scratch
+        )
+    return after
 
 
-@njit(cache=True, _nrt=False, forceinline=True)
-def resolve_episodes(
-    first, stop, dt, t_max, time_tol, last_step, time_s, done, att_pos0, att_heading0,
-    att_active, att_pos1, att_heading1, def_pos0, def_heading0, def_active, def_pos1,
-    def_heading1, seen_by_defenders, capture_radius, center, area_radius, ends_on_breach,
-    log_outcome, log_end_s, log_capturer, log_breach_s, log_min_clearance, log_in_fan_s,
-    d_pos, d_heading, a_pos, a_heading, active, new_time, new_done, new_outcome, scratch, hit,
-    was_active, whos,
-) -> None:  # fmt: skip
-    """Episodes ``first`` .. ``stop - 1`` of :func:`resolve_events_batch` (one call for a
-    batch, or one episode), written into the outputs ``d_pos`` .. ``new_outcome``, which
-    may be the inputs themselves (``d_pos`` the array of ``def_pos0``, ``active`` that of
-    ``att_active`` ...: every input entry is read before its output entry is written);
-    separate outputs must hold the inputs' rows of ``att_active`` and ``outcome`` on entry.
-    Scratch: ``scratch`` (3, M) float64, ``hit`` and ``was_active`` (M,) bool, ``whos``
-    (M,) int64.
+@kernel
+def resolve_episode(
+    b: int,
+    game: GameParams,
+    before: GameState,
+    moved_d: TeamState,
+    moved_a: TeamState,
+    seen_by_defenders: np.ndarray,
+    log: EventLog,
+    after: GameState,
+    last_step: bool,
+    scratch: ResolveScratch,
+) -> None:
+    """Episode ``b``'s events of one step (the rule of this module's docstring).
+
+    ``after`` receives row ``b`` of the state at t + dt; it may be ``before`` itself (every
+    input entry is read before its output entry is written); a separate ``after`` must hold
+    ``before``'s rows of the attackers' ``active`` and of ``outcome`` on entry (its
+    ``defenders.active`` is not written). ``log`` is updated in place.
     """
+    a0, d0 = before.attackers, before.defenders
+    att_active, def_active = a0.active, d0.active
+    active = after.attackers.active
     M = att_active.shape[1]
     N = def_active.shape[1]
-    event, caps, breaches = scratch[0], scratch[1], scratch[2]
-    for b in range(first, stop):
+    event, caps, breaches = scratch.event, scratch.capture, scratch.breach
+    hit, was_active, whos = scratch.hit, scratch.was_active, scratch.capturer
+    dt = game.dt
+    ends_on_breach = game.ends_on_breach
+    for j in range(M):
+        was_active[j] = att_active[b, j]  # (att_active may be the output ``active``)
+    running = not before.done[b]
+    t = before.time_s[b]
+    episode_breach = False
+    any_left = False  # an attacker still active or breached at t + dt
+    limit = math.inf  # an episode-ending breach: nothing after it happens
+    for j in range(M):
+        caps[j] = math.inf
+        whos[j] = -1
+        breaches[j] = math.inf
+        if running and was_active[j]:
+            caps[j], whos[j], breaches[j] = attacker_events(
+                b, j, a0.pos, moved_a.pos, d0.pos, moved_d.pos, def_active,
+                game.capture_radius, game.center, game.radius,
+            )  # fmt: skip
+        if ends_on_breach and breaches[j] < caps[j]:
+            limit = min(limit, breaches[j])
+    for j in range(M):
+        cap, who, breach = caps[j], whos[j], breaches[j]
+        breach_first = breach < math.inf and breach <= cap and breach <= limit
+        if breach_first and math.isnan(log.breach_s[b, j]):
+            log.breach_s[b, j] = t + breach * dt  # logged only if it happened first
+        ev = min(cap, breach) if ends_on_breach else cap
+        if ev > limit:
+            ev = math.inf
+        captured = cap < math.inf and cap <= ev  # a capture at the breach instant wins
+        breached = not captured and ev < math.inf
+        event[j] = ev
+        hit[j] = captured or breached
+        if captured:
+            log.outcome[b, j] = CAPTURED
+            log.capturer[b, j] = who
+        elif breached:
+            log.outcome[b, j] = BREACHED
+        if hit[j]:
+            log.end_s[b, j] = t + ev * dt
+            active[b, j] = False
+        episode_breach = episode_breach or breached
+        any_left = any_left or active[b, j] or breached
+    all_captured = running and not any_left
+    timeout = (
+        running and not episode_breach and not all_captured
+        and (last_step or t + dt >= game.t_max - game.time_tol)
+    )  # fmt: skip
+    ending = running and (episode_breach or all_captured or timeout)
+    # the fraction of this step actually played: up to the event that ends the episode
+    played = 1.0
+    if ending and not timeout:
+        played = -math.inf
         for j in range(M):
-            was_active[j] = att_active[b, j]  # (att_active may be the output ``active``)
-        running = not done[b]
-        t = time_s[b]
-        episode_breach = False
-        any_left = False  # an attacker still active or breached at t + dt
-        limit = math.inf  # an episode-ending breach: nothing after it happens
-        for j in range(M):
-            caps[j] = math.inf
-            whos[j] = -1
-            breaches[j] = math.inf
-            if running and was_active[j]:
-                caps[j], whos[j], breaches[j] = attacker_events(
-                    b, j, att_pos0, att_pos1, def_pos0, def_pos1, def_active, capture_radius,
-                    center, area_radius,
-                )  # fmt: skip
-            if ends_on_breach and breaches[j] < caps[j]:
-                limit = min(limit, breaches[j])
-        for j in range(M):
-            cap, who, breach = caps[j], whos[j], breaches[j]
-            breach_first = breach < math.inf and breach <= cap and breach <= limit
-            if breach_first and math.isnan(log_breach_s[b, j]):
-                log_breach_s[b, j] = t + breach * dt  # logged only if it happened first
-            ev = min(cap, breach) if ends_on_breach else cap
-            if ev > limit:
-                ev = math.inf
-            captured = cap < math.inf and cap <= ev  # a capture at the breach instant wins
-            breached = not captured and ev < math.inf
-            event[j] = ev
-            hit[j] = captured or breached
-            if captured:
-                log_outcome[b, j] = CAPTURED
-                log_capturer[b, j] = who
-            elif breached:
-                log_outcome[b, j] = BREACHED
-            if hit[j]:
-                log_end_s[b, j] = t + ev * dt
-                active[b, j] = False
-            episode_breach = episode_breach or breached
-            any_left = any_left or active[b, j] or breached
-        all_captured = running and not any_left
-        timeout = (
-            running and not episode_breach and not all_captured
-            and (last_step or t + dt >= t_max - time_tol)
-        )  # fmt: skip
-        ending = running and (episode_breach or all_captured or timeout)
-        # the fraction of this step actually played: up to the event that ends the episode
-        played = 1.0
-        if ending and not timeout:
-            played = -math.inf
-            for j in range(M):
-                played = max(played, event[j] if hit[j] else -math.inf)
-        if not running:
-            played = 0.0
-        for j in range(M):
-            in_fan = False  # tau_FOV: inside at least one defender fan at t
-            for i in range(N):
-                in_fan = in_fan or seen_by_defenders[b, i, j]
-            s = event[j] if hit[j] else played  # j's part of the step
-            if in_fan and was_active[j]:
-                log_in_fan_s[b, j] += s * dt
-            for k in range(2):
-                p0 = att_pos0[b, j, k]
-                a_pos[b, j, k] = p0 + s * (att_pos1[b, j, k] - p0) if running else p0
-            if was_active[j]:
-                dx = a_pos[b, j, 0] - center[0]
-                dy = a_pos[b, j, 1] - center[1]
-                c = math.sqrt(dx * dx + dy * dy) - area_radius
-                m = log_min_clearance[b, j]
-                log_min_clearance[b, j] = m if (m <= c or math.isnan(m)) else c  # np.minimum
-            a_heading[b, j] = att_heading1[b, j] if running else att_heading0[b, j]
+            played = max(played, event[j] if hit[j] else -math.inf)
+    if not running:
+        played = 0.0
+    for j in range(M):
+        in_fan = False  # tau_FOV: inside at least one defender fan at t
         for i in range(N):
-            for k in range(2):
-                p0 = def_pos0[b, i, k]
-                d_pos[b, i, k] = p0 + played * (def_pos1[b, i, k] - p0)
-            d_heading[b, i] = def_heading1[b, i] if running else def_heading0[b, i]
-        if ending and episode_breach:
-            new_outcome[b] = BREACHED
-        elif ending and all_captured:
-            new_outcome[b] = CAPTURED
-        elif timeout:
-            new_outcome[b] = TIMEOUT
-        if timeout:
-            for j in range(M):
-                if active[b, j]:
-                    log_outcome[b, j] = TIMEOUT
-        if running:
-            new_time[b] = t + played * dt
-        new_done[b] = done[b] or ending
+            in_fan = in_fan or seen_by_defenders[b, i, j]
+        s = event[j] if hit[j] else played  # j's part of the step
+        if in_fan and was_active[j]:
+            log.in_fan_s[b, j] += s * dt
+        for k in range(2):
+            p0 = a0.pos[b, j, k]
+            after.attackers.pos[b, j, k] = p0 + s * (moved_a.pos[b, j, k] - p0) if running else p0
+        if was_active[j]:
+            dx = after.attackers.pos[b, j, 0] - game.center[0]
+            dy = after.attackers.pos[b, j, 1] - game.center[1]
+            c = math.sqrt(dx * dx + dy * dy) - game.radius
+            m = log.min_clearance_km[b, j]
+            log.min_clearance_km[b, j] = m if (m <= c or math.isnan(m)) else c  # np.minimum
+        after.attackers.heading[b, j] = moved_a.heading[b, j] if running else a0.heading[b, j]
+    for i in range(N):
+        for k in range(2):
+            p0 = d0.pos[b, i, k]
+            after.defenders.pos[b, i, k] = p0 + played * (moved_d.pos[b, i, k] - p0)
+        after.defenders.heading[b, i] = moved_d.heading[b, i] if running else d0.heading[b, i]
+    if ending and episode_breach:
+        after.outcome[b] = BREACHED
+    elif ending and all_captured:
+        after.outcome[b] = CAPTURED
+    elif timeout:
+        after.outcome[b] = TIMEOUT
+    if timeout:
+        for j in range(M):
+            if active[b, j]:
+                log.outcome[b, j] = TIMEOUT
+    if running:
+        after.time_s[b] = t + played * dt
+    after.done[b] = before.done[b] or ending

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 
 @njit(cache=True)
@@ -31,7 +31,7 @@ def first_contact(r0x: float, r0y: float, drx: float, dry: float, radius: float)
     return s if s <= 1.0 else math.inf
 
 
-@njit(cache=True, _nrt=False, forceinline=True)
+@njit(cache=True)
 def attacker_events(
     b: int,
     j: int,
@@ -44,7 +44,22 @@ def attacker_events(
     center: np.ndarray,
     area_radius: float,
 ) -> tuple[float, int, float]:
-    """(capture_s, capturer, breach_s) of active attacker j of episode b (see below)."""
+    """When, within the step, active attacker j of episode b is first captured or breaches.
+
+    Args:
+        b, j: the episode's row and the attacker.
+        att_pos0, att_pos1: (B, M, 2) attacker positions at the start and end of the step, km.
+        def_pos0, def_pos1: (B, N, 2) defender positions at the start and end of the step, km.
+        def_active: (B, N) bool; inactive defenders capture nothing.
+        capture_radius: r_c, km.
+        center: (2,) centre O of the protected area, km.
+        area_radius: R_E, km.
+
+    Returns:
+        (capture_s, capturer, breach_s): the first fraction of the step with some defender
+        within r_c (inf: none), that defender (-1: none; the lowest index on an exact
+        tie), and the first fraction with the attacker within R_E of O (inf: none).
+    """
     N = def_active.shape[1]
     ax0 = att_pos0[b, j, 0]
     ay0 = att_pos0[b, j, 1]
@@ -67,50 +82,3 @@ def attacker_events(
             capture = s
             who = i
     return capture, who, breach
-
-
-@njit(cache=True, parallel=True)
-def step_events_batch(
-    att_pos0: np.ndarray,
-    att_pos1: np.ndarray,
-    att_active: np.ndarray,
-    def_pos0: np.ndarray,
-    def_pos1: np.ndarray,
-    def_active: np.ndarray,
-    capture_radius: float,
-    center: np.ndarray,
-    area_radius: float,
-    skip: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Capture and breach fractions of the step for every active attacker.
-
-    Args:
-        att_pos0, att_pos1: (B, M, 2) attacker positions at the start and end of the step, km.
-        att_active: (B, M) bool.
-        def_pos0, def_pos1: (B, N, 2) defender positions at the start and end of the step, km.
-        def_active: (B, N) bool.
-        capture_radius: r_c, km.
-        center: (2,) centre O of the protected area, km.
-        area_radius: R_E, km.
-        skip: (B,) bool.
-
-    Returns:
-        capture_s (B, M): first fraction of the step with some defender within r_c (inf: none);
-        capturer (B, M) int64: that defender (-1: none; the lowest index on an exact tie);
-        breach_s (B, M): first fraction with the attacker within R_E of O (inf: none).
-    """
-    B, M = att_active.shape
-    capture_s = np.full((B, M), np.inf)
-    capturer = np.full((B, M), -1, dtype=np.int64)
-    breach_s = np.full((B, M), np.inf)
-    for pb in prange(B):
-        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
-        if skip[b]:
-            continue
-        for j in range(M):
-            if att_active[b, j]:
-                capture_s[b, j], capturer[b, j], breach_s[b, j] = attacker_events(
-                    b, j, att_pos0, att_pos1, def_pos0, def_pos1, def_active, capture_radius,
-                    center, area_radius,
-                )  # fmt: skip
-    return capture_s, capturer, breach_s

@@ -5,35 +5,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from uavintercept.jit import kernel
 
 
-@njit(cache=True)
-def engagement_batch(
-    tracked: np.ndarray, done: np.ndarray, was_engaged: np.ndarray, was_done: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Which episodes defend, search, or go back to searching (SPEC 2.6, 4.4).
-
-    Args:
-        tracked: (B, M) bool, the network tracks attacker j.
-        done: (B,) bool, finished episodes.
-        was_engaged, was_done: (B,) bool, the episode defended / had ended at the previous
-            step.
-
-    Returns:
-        engaged (some attacker tracked, not done), resume (a lost track: back to the
-        nearest waypoint), searching (not engaged, not done), idle (not engaged), frozen
-        (ended before the previous step: see ``defense_batch``), all (B,).
-    """
-    engaged = np.zeros(tracked.shape[0], np.bool_)
-    for b in range(tracked.shape[0]):
-        engaged[b] = engaged_episode(b, tracked, done[b])
-    resume = was_engaged & ~engaged
-    searching = ~engaged & ~done
-    return engaged, resume, searching, ~engaged, done & was_done
-
-
-@njit(cache=True, _nrt=False, forceinline=True)
+@kernel
 def engaged_episode(b: int, tracked: np.ndarray, done: bool) -> bool:
     """Episode ``b`` defends: some attacker is tracked and the episode has not ended."""
     engaged = False
@@ -42,40 +18,7 @@ def engaged_episode(b: int, tracked: np.ndarray, done: bool) -> bool:
     return engaged and not done
 
 
-@njit(cache=True)
-def combine_batch(
-    engaged: np.ndarray,
-    tracked: np.ndarray,
-    desired: np.ndarray,
-    wish: np.ndarray,
-    area: np.ndarray,
-    prev_area: np.ndarray,
-    area_steps: np.ndarray,
-    area_growth_steps: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Defence headings where engaged, search headings elsewhere; the cell-area record.
-
-    Args:
-        engaged: (B,) bool; tracked: (B, M) bool.
-        desired, wish: (B, N) the defence and the search headings, rad.
-        area: (B, M) cell areas on the tracks, km^2; prev_area: (B, M) last step's record.
-        area_steps, area_growth_steps: (B,) int64, in/out: steps with a recorded cell area
-            at both ends, and those in which some attacker's area grew (SPEC 2.2).
-
-    Returns:
-        headings (B, N) and the recorded areas (B, M) (nan where not tracked or not engaged).
-    """
-    heading = np.empty_like(desired)
-    recorded = np.empty_like(area)
-    for b in range(tracked.shape[0]):
-        combine_episode(
-            b, engaged[b], tracked, desired, wish, area, prev_area, area_steps,
-            area_growth_steps, heading, recorded,
-        )  # fmt: skip
-    return heading, recorded
-
-
-@njit(cache=True, _nrt=False, forceinline=True)
+@kernel
 def combine_episode(
     b: int,
     engaged: bool,
@@ -89,9 +32,18 @@ def combine_episode(
     heading: np.ndarray,
     recorded: np.ndarray,
 ) -> None:
-    """Row ``b`` of :func:`combine_batch`: ``heading[b]`` and ``recorded[b]`` written.
+    """Episode ``b``'s headings: the defence's where engaged, the search's elsewhere; and
+    the cell-area record (SPEC 2.2 under turn limits).
 
-    ``recorded`` may be ``prev_area`` itself (each entry is read before it is written).
+    Args:
+        b: the episode's row; engaged: some attacker is tracked.
+        tracked: (B, M) bool.
+        desired, wish: (B, N) the defence and the search headings, rad.
+        area: (B, M) cell areas on the tracks, km^2; prev_area: (B, M) last step's record.
+        area_steps, area_growth_steps: (B,) int64, in/out: steps with a recorded cell area
+            at both ends, and those in which some attacker's area grew.
+        heading: (B, N) out; recorded: (B, M) out, nan where not tracked or not engaged
+            (it may be ``prev_area`` itself: each entry is read before it is written).
     """
     M = tracked.shape[1]
     both = False

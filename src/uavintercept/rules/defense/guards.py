@@ -9,13 +9,8 @@ import math
 import numpy as np
 from numba import njit
 
+from uavintercept.config.options import GuardRule
 from uavintercept.rules.voronoi.cells import edge_normal
-
-# guard rules (options.GuardRule)
-GUARD_NEAREST_CRITICAL = 0
-GUARD_AT_DETECTION = 1
-GUARD_NEAREST_CENTER = 2
-GUARD_FACE_OWNER = 3
 
 
 @njit(cache=True)
@@ -55,13 +50,13 @@ def pick_guard(
 ) -> int:
     """The guard of attacker j among the free defenders (SPEC 2.6, 2(c)-3), or -1."""
     N = free.shape[0]
-    if rule == GUARD_AT_DETECTION:
+    if rule == GuardRule.NEAREST_CENTER_AT_DETECTION:
         g = fixed[b, j]
         return g if g >= 0 and free[g] else -1
     qx, qy = critical[b, j, 0], critical[b, j, 1]
-    if rule == GUARD_NEAREST_CENTER:
+    if rule == GuardRule.NEAREST_CENTER:
         qx, qy = center[0], center[1]
-    if rule == GUARD_FACE_OWNER:
+    if rule == GuardRule.CRITICAL_FACE_OWNER:
         best, best_d = -1, np.inf
         for i in range(N):
             if free[i]:
@@ -79,7 +74,7 @@ def pick_guard(
                 g_d = d
             if d < best_d:
                 best, best_d = i, d
-    keep = g >= 0 and free[g] and rule != GUARD_FACE_OWNER
+    keep = g >= 0 and free[g] and rule != GuardRule.CRITICAL_FACE_OWNER
     # hysteresis: keep the previous guard unless another is closer by more than the margin
     if keep and g_d <= best_d + hysteresis:
         return g

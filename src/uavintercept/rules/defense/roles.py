@@ -1,7 +1,7 @@
 """Voronoi defence after detection: roles (SPEC 2.6, 10.1) and their headings (2.3-2.5).
 
-Inputs are the attackers' cells from ``kernels.cells.attacker_cells_batch`` (computed on the
-defenders' tracks). Role assignment keeps its state (hunters, guards) in arrays the strategy
+Inputs are the attackers' cells from ``rules.voronoi.cells`` (computed on the defenders'
+tracks). Role assignment keeps its state (hunters, guards) in arrays the strategy
 owns; every decision is recomputed each step from the state at time t. Who guards (the
 guard rules, the hunter fixed at detection) is in :mod:`uavintercept.rules.defense.guards`.
 """
@@ -9,35 +9,29 @@ guard rules, the hunter fixed at detection) is in :mod:`uavintercept.rules.defen
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
-from uavintercept.jit import PRANGE_ONLY
+from uavintercept.config.options import GuardMode, RoleCode
+from uavintercept.jit import kernel
 from uavintercept.rules.defense.engagement import engaged_episode
 from uavintercept.rules.defense.guards import distance as _dist
 from uavintercept.rules.defense.guards import pick_guard, start_tracks
 from uavintercept.rules.defense.sort import SORT_STACK, argsort_into
 from uavintercept.rules.geom import farther_than
-from uavintercept.rules.voronoi.cells import edge_normal
+from uavintercept.rules.sensing.views import DefenderView
+from uavintercept.rules.voronoi.cells import Cells, edge_normal
 from uavintercept.rules.voronoi.polygon import clip_segment_to_disk
 
-# behaviours (options.Role)
-AR = 0
-DR = 1
-PIERSON = 2
-PURE_PURSUIT = 3
-# guard modes (options.GuardMode)
-MODE_DR_OVERLAP = 0
-MODE_DR_ONLY = 1
-MODE_SWITCHING = 2
-# recorded role codes (strategies.base.RoleCode)
-CODE_SEARCH = 0
-CODE_AR = 1
-CODE_DR = 2
-CODE_PURSUIT = 3
-CODE_PURE_PURSUIT = 4
-CODE_OVERLAP_AR = 6
+# the RoleCode values the kernels assign (plain ints: a variable keeps one Numba type)
+SEARCH = int(RoleCode.SEARCH)
+AR = int(RoleCode.AREA_REDUCTION)
+DR = int(RoleCode.DISTANCE_REDUCTION)
+PURSUIT = int(RoleCode.PURSUIT)
+PURE_PURSUIT = int(RoleCode.PURE_PURSUIT)
+OVERLAP_AR = int(RoleCode.OVERLAP_AREA_REDUCTION)
 
 
 @njit(cache=True)
@@ -58,13 +52,13 @@ def _aim(
 ) -> tuple[float, float, int]:
     """Aim point of defender i against attacker j, and the role code actually executed."""
     if behaviour == PURE_PURSUIT:
-        return tgt_pos[b, j, 0], tgt_pos[b, j, 1], CODE_PURE_PURSUIT
+        return tgt_pos[b, j, 0], tgt_pos[b, j, 1], PURE_PURSUIT
     if behaviour == DR:
         clearance = _dist(critical[b, j, 0], critical[b, j, 1], center[0], center[1]) - radius
-        if mode == MODE_SWITCHING and clearance > band_km:
+        if mode == GuardMode.SWITCHING and clearance > band_km:
             behaviour = AR  # far from E: the guard reduces the area like the others
-        elif mode == MODE_DR_ONLY or clearance >= 0.0:
-            return critical[b, j, 0], critical[b, j, 1], CODE_DR  # SPEC 2.4: head for I*
+        elif mode == GuardMode.DR_ONLY or clearance >= 0.0:
+            return critical[b, j, 0], critical[b, j, 1], DR  # SPEC 2.4: head for I*
         else:  # overlap mode: midpoint of B_g inside E (SPEC 2.4), else I*
             L = edge_len[b, j, i]
             if L > 0.0:
@@ -75,110 +69,114 @@ def _aim(
                     mx - ux, my - uy, mx + ux, my + uy, center[0], center[1], radius
                 )
                 if length > 0.0:
-                    return cx, cy, CODE_OVERLAP_AR
-            return critical[b, j, 0], critical[b, j, 1], CODE_DR
-    code = CODE_AR if behaviour == AR else CODE_PURSUIT
+                    return cx, cy, OVERLAP_AR
+            return critical[b, j, 0], critical[b, j, 1], DR
+    code = AR if behaviour == AR else PURSUIT
     if edge_len[b, j, i] > 0.0:  # SPEC 2.3: neighbour -> midpoint of the shared edge
         return edge_mid[b, j, i, 0], edge_mid[b, j, i, 1], code
     return tgt_pos[b, j, 0], tgt_pos[b, j, 1], code  # not a neighbour: head at the attacker
 
 
-@njit(cache=True, parallel=PRANGE_ONLY)
-def defense_batch(
-    def_pos: np.ndarray,
-    def_heading: np.ndarray,
-    def_active: np.ndarray,
-    tgt_pos: np.ndarray,
-    tracked: np.ndarray,
-    first_detector: np.ndarray,
-    edge_mid: np.ndarray,
-    edge_len: np.ndarray,
-    critical: np.ndarray,
-    center: np.ndarray,
-    radius: float,
-    roles: np.ndarray,
-    guard_rule: int,
-    guard_mode: int,
-    band_km: float,
-    hysteresis_km: float,
-    hunter_of: np.ndarray,
-    guard_of: np.ndarray,
-    started: np.ndarray,
-    fixed_guard: np.ndarray,
-    frozen: np.ndarray,
-    prev_role: np.ndarray,
-    prev_target: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Roles and desired headings of engaged defenders (episodes with a tracked attacker).
+class RoleOptions(NamedTuple):
+    """The role map and the guard's settings (SPEC 2.6), as the kernels take them.
 
-    Args:
-        def_pos, def_heading, def_active: (B, N, 2), (B, N), (B, N).
-        tgt_pos, tracked, first_detector: the defenders' tracks, (B, M, 2), (B, M), (B, M).
-        edge_mid, edge_len, critical: from ``attacker_cells_batch`` on the tracks:
-            (B, M, N, 2), (B, M, N) (0: not a neighbour), (B, M, 2) (I*).
-        center, radius: O (2,) and R_E, km.
-        roles: (3,) int64 behaviours of the hunter, the guard and the others (AR, DR, ...).
-        guard_rule, guard_mode: GUARD_* and MODE_* codes.
+    Attributes:
+        roles: (3,) int64 ``RoleCode`` behaviours of the hunter, the guard and the others.
+        guard_rule: ``GuardRule`` code; guard_mode: ``GuardMode`` code.
         band_km: the switching mode's guard band c_band, km.
         hysteresis_km: guard hysteresis, km.
-        hunter_of, guard_of: (B, M) int64, in/out: each attacker's hunter and guard (-1).
-        started: (B, M) bool, in/out: the attacker's hunter has been fixed.
-        fixed_guard: (B, M) int64, in/out: the defender nearest O at detection.
-        frozen: (B,) bool, episodes that ended before the previous step (``engagement_batch``):
-            they get ``prev_role`` and ``prev_target`` (B, N), the previous step's output,
-            and keep their heading. Their inputs no longer change (frozen state, no cells)
-            and one step after its end an episode's decision is a fixed point (the guard
-            rules are idempotent on frozen inputs), so this is what recomputing gives; the
-            heading of an ended episode is not used.
-
-    Returns:
-        desired (B, N) headings (current heading where not engaged), role (B, N) int8 codes
-        (CODE_SEARCH where not engaged), target (B, N) int64 attacker (-1).
     """
-    B, N = def_heading.shape
-    M = tracked.shape[1]
-    desired = def_heading.copy()
-    role = np.zeros((B, N), np.int8)
-    target = np.full((B, N), -1, np.int64)
-    behaviours = np.empty((B, N), np.int64)  # per-episode scratch, allocated once
-    frees = np.empty((B, N), np.bool_)
-    clearances = np.empty((B, M))
-    orders = np.zeros((B, M), np.int64)
-    stacks = np.empty((B, 2, SORT_STACK), np.int64)
-    for pb in prange(B):
-        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
-        if frozen[b]:
-            for i in range(N):
-                role[b, i] = prev_role[b, i]
-                target[b, i] = prev_target[b, i]
-        else:
-            defense_episode(
-                b, def_pos, def_heading, def_active, tgt_pos, tracked, first_detector,
-                edge_mid, edge_len, critical, center, radius, roles, guard_rule, guard_mode,
-                band_km, hysteresis_km, hunter_of, guard_of, started, fixed_guard, desired,
-                role, target, behaviours[b], frees[b], clearances[b], orders[b], stacks[b],
-            )  # fmt: skip
-    return desired, role, target
+
+    roles: np.ndarray
+    guard_rule: int
+    guard_mode: int
+    band_km: float
+    hysteresis_km: float
 
 
-@njit(cache=True, _nrt=False, forceinline=True)
+class RoleBook(NamedTuple):
+    """Who hunts and who guards each attacker, (B, M) each, kept across steps.
+
+    Attributes:
+        hunter_of, guard_of: int64 each attacker's hunter and guard (-1: none).
+        started: bool, the attacker's hunter has been fixed (its first tracked step).
+        fixed_guard: int64 the defender nearest O when the attacker was first tracked.
+    """
+
+    hunter_of: np.ndarray
+    guard_of: np.ndarray
+    started: np.ndarray
+    fixed_guard: np.ndarray
+
+    @classmethod
+    def empty(cls, B: int, M: int) -> RoleBook:
+        """No attacker tracked yet."""
+        none = np.full((B, M), -1, np.int64)
+        return cls(none, none.copy(), np.zeros((B, M), np.bool_), none.copy())
+
+
+class RoleScratch(NamedTuple):
+    """Scratch of :func:`defense_episode`: ``behaviour`` (N,) int64, ``free`` (N,) bool,
+    ``clearance`` (M,), ``order`` (M,) int64, ``sort_stack`` (2, SORT_STACK) int64."""
+
+    behaviour: np.ndarray
+    free: np.ndarray
+    clearance: np.ndarray
+    order: np.ndarray
+    sort_stack: np.ndarray
+
+    @classmethod
+    def empty(cls, N: int, M: int) -> RoleScratch:
+        """Scratch for N defenders and M attackers."""
+        return cls(
+            np.empty(N, np.int64),
+            np.empty(N, np.bool_),
+            np.empty(M),
+            np.zeros(M, np.int64),
+            np.empty((2, SORT_STACK), np.int64),
+        )
+
+
+@kernel
 def defense_episode(
-    b, def_pos, def_heading, def_active, tgt_pos, tracked, first_detector, edge_mid,
-    edge_len, critical, center, radius, roles, guard_rule, guard_mode, band_km,
-    hysteresis_km, hunter_of, guard_of, started, fixed_guard, desired, role, target,
-    behaviour, free, clearance, order, sort_stack,
-) -> None:  # fmt: skip
-    """Row ``b`` of :func:`defense_batch` (an episode not frozen), written in place.
+    b: int,
+    view: DefenderView,
+    cells: Cells,
+    center: np.ndarray,
+    radius: float,
+    opt: RoleOptions,
+    book: RoleBook,
+    scratch: RoleScratch,
+    desired: np.ndarray,
+    role: np.ndarray,
+    target: np.ndarray,
+) -> None:
+    """Roles and desired headings of episode ``b``'s defenders after detection (SPEC 2.6).
 
-    ``desired[b]``, ``role[b]`` and ``target[b]`` are reset first (heading, CODE_SEARCH, -1).
-    Scratch: ``behaviour`` (N,) int64, ``free`` (N,) bool, ``clearance`` (M,), ``order``
-    (M,) int64, ``sort_stack`` (2, SORT_STACK) int64.
+    Args:
+        b: the episode's row.
+        view: the defenders' view (their own state and their tracks of the attackers).
+        cells: the attackers' cells on the tracks (``rules.voronoi.cells.cells_episode``).
+        center, radius: O (2,) and R_E, km.
+        opt: RoleOptions.
+        book: RoleBook, in/out.
+        scratch: RoleScratch.
+        desired: (B, N) desired headings, rad, out (the current heading where no attacker
+            is tracked, or at the aim point).
+        role: (B, N) int8 ``RoleCode`` executed, out (SEARCH where not engaged).
+        target: (B, N) int64 attacker each defender acts on, out (-1).
     """
+    def_pos, def_heading, def_active = view.own
+    tgt_pos, tracked, first_detector = view.target_pos, view.tracked, view.first_detector
+    edge_mid, edge_len, critical = cells.edge_mid, cells.edge_len, cells.critical
+    roles, guard_rule, guard_mode, band_km, hysteresis_km = opt
+    hunter_of, guard_of, started, fixed_guard = book
+    behaviour, free, clearance, order, sort_stack = scratch
     N = def_heading.shape[1]
     M = tracked.shape[1]
     for i in range(N):
         desired[b, i] = def_heading[b, i]
-        role[b, i] = CODE_SEARCH
+        role[b, i] = SEARCH
         target[b, i] = -1
     if not engaged_episode(b, tracked, False):
         return

@@ -1,146 +1,132 @@
-"""The velocity-obstacle decision for every attacker of every episode (``prange`` over B),
-and the per-episode threat counters of protocol P1 (SPEC 6(c)-3)."""
+"""The velocity-obstacle decision of one episode's attackers (SPEC §1.6), and the threat
+counters of protocol P1 (SPEC 6(c)-3): the per-episode entry of the evasion rules."""
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
-from numba import njit, prange
 
-from uavintercept.jit import PRANGE_ONLY
+from uavintercept.config.params import GameParams
+from uavintercept.jit import kernel
 from uavintercept.rules.evasion.decide import NOT_DECIDED, _decide
-from uavintercept.rules.evasion.fallback import WORK_ROWS
+from uavintercept.rules.evasion.fallback import work_array
 from uavintercept.rules.evasion.geometry import TABLE_COLS
+from uavintercept.rules.sensing.views import AttackerView
 
 
-@njit(cache=True, parallel=PRANGE_ONLY)
-def vo_decide_batch(
-    att_pos: np.ndarray,
-    att_heading: np.ndarray,
-    att_speed: np.ndarray,
-    att_active: np.ndarray,
-    def_pos: np.ndarray,
-    def_heading: np.ndarray,
-    def_speed: np.ndarray,
-    known: np.ndarray,
-    goal_xy: np.ndarray,
-    threat_radius: float,
-    max_turn_step_rad: np.ndarray,
-    threat_test: int,
-    horizon_s: float,
-    multi_mode: int,
-    multi_factor: float,
-    clear_margin_rad: float,
-    side_switch_rad: float,
-    lookahead: bool,
-    avoid_all_known: bool,
+class VOOptions(NamedTuple):
+    """The ``[evasion]`` options as the kernels take them (SPEC §0.5, 1(c)).
+
+    Attributes:
+        threat_radius_km: d, km.
+        threat_test: ``ThreatTest`` code.
+        horizon_s: closest-approach horizon tau_max, s (inf: none).
+        multi_mode: ``MultiThreat`` code; multi_factor: the "4d" rule's factor.
+        clear_margin_rad: H1, rad (0: off); side_switch_rad: H2, rad (0: off).
+        lookahead: H3; avoid_all_known: 1(c)-13.
+    """
+
+    threat_radius_km: float
+    threat_test: int
+    horizon_s: float
+    multi_mode: int
+    multi_factor: float
+    clear_margin_rad: float
+    side_switch_rad: float
+    lookahead: bool
+    avoid_all_known: bool
+
+
+class VOScratch(NamedTuple):
+    """Scratch of :func:`vo_episode` (the attackers are decided one after the other):
+    ``table`` (N, TABLE_COLS), ``work`` (``fallback.work_array``), ``flags`` (N,) bool."""
+
+    table: np.ndarray
+    work: np.ndarray
+    flags: np.ndarray
+
+    @classmethod
+    def empty(cls, N: int) -> VOScratch:
+        """Scratch for N defenders."""
+        return cls(np.empty((N, TABLE_COLS)), work_array(N), np.empty(N, np.bool_))
+
+
+class VODecision(NamedTuple):
+    """What :func:`vo_episode` decides for each attacker, (B, M, ...) each.
+
+    Attributes:
+        heading: (B, M) theta*, rad.
+        case: (B, M) int64 ``VOCase`` (NOT_DECIDED for an inactive attacker).
+        threats: (B, M, N) bool, the threat sets T.
+        dplus, dminus: (B, M) the combined escape margins, rad (nan: none used).
+        side: (B, M) int64 the side turned (+1 CCW, -1 CW), or the previous one.
+    """
+
+    heading: np.ndarray
+    case: np.ndarray
+    threats: np.ndarray
+    dplus: np.ndarray
+    dminus: np.ndarray
+    side: np.ndarray
+
+
+@kernel
+def vo_episode(
+    b: int,
+    game: GameParams,
+    view: AttackerView,
+    opt: VOOptions,
     prev_side: np.ndarray,
     prev_threats: np.ndarray,
-    skip: np.ndarray,
-):
-    """:func:`vo_decide` for every attacker of every episode, ``prange`` over episodes.
-
-    Shapes: ``att_pos`` (B, M, 2), ``att_heading`` (B, M), ``att_speed`` (M,), ``att_active``
-    (B, M); attacker j's estimates of defender i: ``def_pos`` (B, M, N, 2), ``def_heading``
-    (B, M, N), ``known`` (B, M, N); ``def_speed`` (N,); ``goal_xy`` (2,);
-    ``max_turn_step_rad`` (M,); ``prev_side`` (B, M) int64; ``prev_threats`` (B, M, N) bool;
-    ``skip`` (B,) bool.
-
-    Returns:
-        (heading (B, M), case (B, M) int64, threats (B, M, N) bool, dplus (B, M),
-        dminus (B, M), side (B, M) int64). Skipped episodes and inactive attackers keep their
-        heading, case NOT_DECIDED (-1), no threats, NaN margins and their ``prev_side``.
-    """
-    n_batch, n_att = att_heading.shape
-    n_def = def_speed.shape[0]
-    heading = att_heading.copy()
-    case = np.full((n_batch, n_att), NOT_DECIDED, dtype=np.int64)
-    threats = np.zeros((n_batch, n_att, n_def), dtype=np.bool_)
-    dplus = np.full((n_batch, n_att), np.nan)
-    dminus = np.full((n_batch, n_att), np.nan)
-    side = prev_side.copy()
-    tables = np.empty((n_batch, n_def, TABLE_COLS))
-    works = np.empty((n_batch, WORK_ROWS, max(n_def, 2)))
-    all_flags = np.empty((n_batch, n_def), np.bool_)
-    att_trig = np.full((n_batch, n_att, 3), np.nan)  # (the loop keeps no memo)
-    def_trig = np.full((n_batch, n_def, 3), np.nan)
-    for pb in prange(n_batch):
-        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
-        if not skip[b]:
-            vo_episode(
-                b, att_pos, att_heading, att_speed, att_active, def_pos, def_heading,
-                def_speed, known, goal_xy, threat_radius, max_turn_step_rad, threat_test,
-                horizon_s, multi_mode, multi_factor, clear_margin_rad, side_switch_rad,
-                lookahead, avoid_all_known, prev_side, prev_threats, tables[b], works[b],
-                all_flags[b], heading, case, threats, dplus, dminus, side, att_trig, def_trig,
-            )  # fmt: skip
-    return heading, case, threats, dplus, dminus, side
-
-
-@njit(cache=True, _nrt=False, forceinline=True)
-def vo_episode(
-    b, att_pos, att_heading, att_speed, att_active, def_pos, def_heading, def_speed, known,
-    goal_xy, threat_radius, max_turn_step_rad, threat_test, horizon_s, multi_mode,
-    multi_factor, clear_margin_rad, side_switch_rad, lookahead, avoid_all_known, prev_side,
-    prev_threats, table, work, flags, heading, case, threats, dplus, dminus, side, att_trig,
-    def_trig,
-) -> None:  # fmt: skip
-    """Row ``b`` of :func:`vo_decide_batch`, written into its outputs (reset first).
-
-    Scratch (shared by the attackers, decided one after the other): ``table`` (N,
-    TABLE_COLS), ``work`` (``vo_fallback.work_array``), ``flags``
-    (N,) bool; ``threats`` must not be ``prev_threats``. ``att_trig`` (B, M, 3) and
-    ``def_trig`` (B, N, 3): ``geom.cos_sin`` memos of the headings (NaN: none).
-    """
-    for j in range(att_heading.shape[1]):
-        heading[b, j] = att_heading[b, j]
-        case[b, j] = NOT_DECIDED
-        dplus[b, j] = np.nan
-        dminus[b, j] = np.nan
-        side[b, j] = prev_side[b, j]
-        for i in range(def_speed.shape[0]):
-            threats[b, j, i] = False
-        if not att_active[b, j]:
-            continue
-        h, c, dp, dm, s = _decide(
-            table, work, flags, att_pos[b, j, 0], att_pos[b, j, 1], att_heading[b, j],
-            att_speed[j], def_pos[b, j], def_heading[b, j], def_speed, known[b, j], threat_radius,
-            goal_xy[0], goal_xy[1], max_turn_step_rad[j], threat_test, horizon_s,
-            multi_mode, multi_factor, clear_margin_rad, side_switch_rad, lookahead,
-            avoid_all_known, prev_side[b, j], prev_threats[b, j], threats[b, j], att_trig[b, j],
-            def_trig[b],
-        )  # fmt: skip
-        heading[b, j] = h
-        case[b, j] = c
-        dplus[b, j] = dp
-        dminus[b, j] = dm
-        side[b, j] = s
-
-
-@njit(cache=True)
-def count_threats_batch(
-    threats: np.ndarray,
-    time_s: np.ndarray,
-    steps_1: np.ndarray,
-    steps_2: np.ndarray,
-    steps_3: np.ndarray,
-    first_evasion_s: np.ndarray,
+    scratch: VOScratch,
+    out: VODecision,
 ) -> None:
-    """Per-episode threat counters (SPEC 6(c)-3), updated in place.
+    """The velocity-obstacle decision of each active attacker of episode ``b`` (SPEC 1.6),
+    written into row ``b`` of ``out`` (reset first).
 
     Args:
-        threats: (B, M, N) bool, this step's threat sets T.
-        time_s: (B,) the time of the step, s.
-        steps_1, steps_2, steps_3: (B,) int64, steps in which some attacker had at least
-            1, 2 and 3 threats.
-        first_evasion_s: (B,) first time some attacker had a threat (nan: not yet).
+        b: the episode's row.
+        game: the compiled scenario (the attackers' and defenders' speeds, O as the goal,
+            the attackers' turn steps for H3).
+        view: the attackers' view (their known sets and estimates).
+        opt: VOOptions.
+        prev_side: (B, M) int64, the side of the previous decision (0: none yet).
+        prev_threats: (B, M, N) bool, the previous threat sets (must not be
+            ``out.threats``).
+        scratch: VOScratch.
+        out: VODecision, written at row ``b``.
     """
-    for b in range(threats.shape[0]):
-        count_threats_episode(b, threats, time_s[b], steps_1, steps_2, steps_3, first_evasion_s)
+    own = view.own
+    for j in range(own.heading.shape[1]):
+        out.heading[b, j] = own.heading[b, j]
+        out.case[b, j] = NOT_DECIDED
+        out.dplus[b, j] = np.nan
+        out.dminus[b, j] = np.nan
+        out.side[b, j] = prev_side[b, j]
+        for i in range(game.defenders.speed.shape[0]):
+            out.threats[b, j, i] = False
+        if not own.active[b, j]:
+            continue
+        h, c, dp, dm, s = _decide(
+            scratch.table, scratch.work, scratch.flags, own.pos[b, j, 0], own.pos[b, j, 1],
+            own.heading[b, j], game.attackers.speed[j], view.threat_pos[b, j],
+            view.threat_heading[b, j], game.defenders.speed, view.known[b, j],
+            opt.threat_radius_km, game.center[0], game.center[1], game.attackers.turn_step[j],
+            opt.threat_test, opt.horizon_s, opt.multi_mode, opt.multi_factor,
+            opt.clear_margin_rad, opt.side_switch_rad, opt.lookahead, opt.avoid_all_known,
+            prev_side[b, j], prev_threats[b, j], out.threats[b, j], view.heading_memo[b, j],
+            view.threat_memo[b, j],
+        )  # fmt: skip
+        out.heading[b, j] = h
+        out.case[b, j] = c
+        out.dplus[b, j] = dp
+        out.dminus[b, j] = dm
+        out.side[b, j] = s
 
 
-@njit(cache=True, _nrt=False, forceinline=True)
+@kernel
 def count_threats_episode(
     b: int,
     threats: np.ndarray,
@@ -150,7 +136,16 @@ def count_threats_episode(
     steps_3: np.ndarray,
     first_evasion_s: np.ndarray,
 ) -> None:
-    """Row ``b`` of :func:`count_threats_batch` (``time_s``: the episode's time, s)."""
+    """Episode ``b``'s threat counters (SPEC 6(c)-3), updated in place.
+
+    Args:
+        b: the episode's row.
+        threats: (B, M, N) bool, this step's threat sets T.
+        time_s: the episode's time, s.
+        steps_1, steps_2, steps_3: (B,) int64, steps in which some attacker had at least
+            1, 2 and 3 threats.
+        first_evasion_s: (B,) first time some attacker had a threat (nan: not yet).
+    """
     M, N = threats.shape[1], threats.shape[2]
     most = 0
     for j in range(M):

@@ -26,10 +26,6 @@ end is then moved on to the nearest candidate heading that is safe from the whol
 ``TIE_TOL_RAD``) keep ``prev_side``; ``prev_side == 0`` (first decision) turns CCW (SPEC
 1(c)-9). When no heading is safe from the set, the escape falls back to the sampled heading
 maximising min(alpha - gamma) (1(c)-4, 1.8) and reports Delta+/- = +pi/-pi.
-
-Numba caches are keyed by each function's own file: after editing ``vo_geometry``,
-``vo_escape``, ``vo_fallback``, ``vo_tangents`` or ``vo_threats``, clear
-``kernels/__pycache__/*.nb[ic]`` or callers here may run the stale code.
 """
 
 from __future__ import annotations
@@ -39,6 +35,8 @@ import math
 import numpy as np
 from numba import njit
 
+from uavintercept.config.options import MultiThreat
+from uavintercept.rules.evasion.cases import VOCase
 from uavintercept.rules.evasion.escape import choose_side, nearest_safe_extent, union_extents
 from uavintercept.rules.evasion.fallback import fallback_delta, work_array
 from uavintercept.rules.evasion.geometry import (
@@ -70,15 +68,16 @@ __all__ = [
     "vo_decide",
 ]
 
-NO_THREAT = 0  # SPEC 1.6 |T| = 0: fly to the centre of E
-ONE_THREAT = 1  # |T| = 1: minimal heading change
-TWO_THREATS = 2  # |T| = 2: union rule
-NEAREST_OF_MANY = 3  # |T| >= 3, all pairwise <= factor d: one-threat rule on the nearest
-MIDPOINT = 4  # |T| >= 3, spread: midpoint of the farthest pair
-UNION_MANY = 5  # |T| >= 3 in the robust union mode
-NOT_DECIDED = -1  # batch only: skipped episode or inactive attacker
-MULTI_FOUR_D = 0  # evasion.multi_threat = four_d_rule (the seed)
-MULTI_UNION = 1  # evasion.multi_threat = union
+# the VOCase and MultiThreat values the kernels use (plain ints: one Numba type)
+NO_THREAT = int(VOCase.NO_THREAT)  # SPEC 1.6 |T| = 0: fly to the centre of E
+ONE_THREAT = int(VOCase.ONE_THREAT)  # |T| = 1: minimal heading change
+TWO_THREATS = int(VOCase.TWO_THREATS)  # |T| = 2: union rule
+NEAREST_OF_MANY = int(VOCase.NEAREST_OF_MANY)  # |T| >= 3, all pairwise <= factor d: nearest
+MIDPOINT = int(VOCase.MIDPOINT)  # |T| >= 3, spread: midpoint of the farthest pair
+UNION_MANY = int(VOCase.UNION_MANY)  # |T| >= 3 in the robust union mode
+NOT_DECIDED = int(VOCase.NOT_DECIDED)  # not evading (inactive attacker, ended episode)
+MULTI_FOUR_D = int(MultiThreat.FOUR_D_RULE)  # evasion.multi_threat = four_d_rule (the seed)
+MULTI_UNION = int(MultiThreat.UNION)  # evasion.multi_threat = union
 # Arguments passed as typed values, not literals: a literal argument makes Numba compile a
 # separate specialisation of the callee for each value (compile time, not results).
 CCW = np.int64(1)

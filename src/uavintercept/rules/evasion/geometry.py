@@ -23,10 +23,11 @@ import math
 import numpy as np
 from numba import njit
 
+from uavintercept.config.options import ThreatTest
 from uavintercept.rules.geom import cos_sin, cross2
 
-THREAT_RAY = 0  # forward-cone test, SPEC 1.2 (default)
-THREAT_LINE = 1  # the seed literally: d_min < d on the whole line, SPEC 1(c)-1
+THREAT_RAY = int(ThreatTest.RAY)  # forward-cone test, SPEC 1.2 (default)
+THREAT_LINE = int(ThreatTest.LINE)  # the seed literally: d_min < d on the whole line, 1(c)-1
 EPS_V_REL = 1e-9  # epsilon_v of SPEC 1.2, relative to the attacker speed
 EPS_D_KM = 1e-9  # positions closer than this are coincident
 N_CANDIDATE_SLOTS = 9  # 4 tangent rays x 2 roots + theta_i (SPEC 1.3, 1.5)

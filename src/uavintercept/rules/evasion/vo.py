@@ -4,7 +4,7 @@
 rule that produced it; :func:`vo_explain` also returns the threat mask and the escape
 margins. Both validate their inputs, then call the Numba kernel
 :func:`uavintercept.rules.evasion.decide.vo_decide` (one implementation of every
-equation; batch callers use ``vo_decide_batch`` directly).
+equation; the simulator calls it per episode through ``rules.evasion.batch.vo_episode``).
 
 Units: km, km/s, rad; headings counter-clockwise from +x (SPEC §0).
 """
@@ -13,28 +13,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from enum import IntEnum, StrEnum
 
 import numpy as np
 
-from uavintercept.config.options import MultiThreat, ThreatTest
+from uavintercept.config.options import Choice, MultiThreat, ThreatTest
 from uavintercept.rules.evasion import decide as _vo
-
-
-class VOCase(IntEnum):
-    """Which branch of the decision rule of SPEC 1.6 produced the heading."""
-
-    NO_THREAT = _vo.NO_THREAT  # |T| = 0: fly to the goal
-    ONE_THREAT = _vo.ONE_THREAT  # |T| = 1: minimal heading change
-    TWO_THREATS = _vo.TWO_THREATS  # |T| = 2: union of the two threatened arcs
-    NEAREST_OF_MANY = _vo.NEAREST_OF_MANY  # |T| >= 3 within factor d: avoid the nearest
-    MIDPOINT = _vo.MIDPOINT  # |T| >= 3 spread: fly to the farthest pair's midpoint
-    UNION_MANY = _vo.UNION_MANY  # |T| >= 3, union mode
-
-
-# the options' enums (uavintercept.config.options) as the kernel's integer codes
-THREAT_TEST_CODE = {ThreatTest.RAY: _vo.THREAT_RAY, ThreatTest.LINE: _vo.THREAT_LINE}
-MULTI_THREAT_CODE = {MultiThreat.FOUR_D_RULE: _vo.MULTI_FOUR_D, MultiThreat.UNION: _vo.MULTI_UNION}
+from uavintercept.rules.evasion.cases import VOCase
 
 
 @dataclass(frozen=True)
@@ -104,12 +88,12 @@ def _flag(name: str, value: object) -> bool:
     return bool(value)
 
 
-def _member(name: str, enum: type[StrEnum], codes: dict, value: object) -> int:
-    """The kernel code of an options enum member (its string value is accepted too)."""
-    choices = ", ".join(repr(m.value) for m in enum)
+def _member(name: str, enum: type[Choice], value: object) -> int:
+    """The kernel code of a switch: a member, or its label (``"ray"``)."""
     try:
-        return codes[enum(value)]
-    except (ValueError, KeyError):
+        return int(enum.parse(value))
+    except ValueError:
+        choices = ", ".join(repr(k) for k in enum.configurable())
         raise ValueError(f"{name} must be one of {choices}; got {value!r}") from None
 
 
@@ -201,8 +185,8 @@ def vo_explain(
     radius = _scalar("threat_radius", threat_radius, low=0.0, strict=True)
     goal = _array("goal_xy", goal_xy, (2,))
     factor = _scalar("multi_factor", multi_factor, low=0.0, strict=True)
-    test = _member("threat_test", ThreatTest, THREAT_TEST_CODE, threat_test)
-    multi = _member("multi_threat", MultiThreat, MULTI_THREAT_CODE, multi_threat)
+    test = _member("threat_test", ThreatTest, threat_test)
+    multi = _member("multi_threat", MultiThreat, multi_threat)
     horizon = _scalar("horizon_s", horizon_s, low=0.0, strict=True, allow_inf=True)
     margin = _scalar("clear_margin_rad", clear_margin_rad, low=0.0, high=0.5 * math.pi)
     switch = _scalar("side_switch_rad", side_switch_rad, low=0.0, allow_inf=True)

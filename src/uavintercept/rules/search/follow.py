@@ -1,4 +1,4 @@
-"""Waypoint follower for the parallel (boustrophedon) search (SPEC 4.4), batched.
+"""Waypoint follower for the parallel (boustrophedon) search (SPEC 4.4), one episode at a time.
 
 Each defender flies its own waypoint list; after the last waypoint it flies the pattern in
 reverse, and so on (ping-pong). theta* = atan2(wp - x). A waypoint is reached when it is
@@ -10,11 +10,13 @@ defender that misses a waypoint by more than ``switch_km`` would orbit it for ev
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
-from uavintercept.jit import PRANGE_ONLY
+from uavintercept.game.state import TeamState
+from uavintercept.jit import kernel
 from uavintercept.rules.geom import farther_than
 
 
@@ -42,90 +44,76 @@ def _nearest(x: float, y: float, wp: np.ndarray, count: int) -> int:
     return k_best
 
 
-@njit(cache=True, parallel=PRANGE_ONLY)
-def search_batch(
-    pos: np.ndarray,
-    heading: np.ndarray,
-    active: np.ndarray,
-    waypoints: np.ndarray,
-    counts: np.ndarray,
-    switch_km: np.ndarray,
-    pass_km: np.ndarray,
-    searching: np.ndarray,
-    resume: np.ndarray,
-    index: np.ndarray,
-    direction: np.ndarray,
-) -> np.ndarray:
-    """Desired headings of searching defenders; waypoint indices updated in place.
+class Waypoints(NamedTuple):
+    """Each defender's search waypoints, as the follower takes them.
 
-    Args:
-        pos: (B, N, 2) positions, km.
-        heading: (B, N) headings, rad.
-        active: (B, N) bool.
-        waypoints: (N, W, 2) each defender's waypoints (padded), km.
-        counts: (N,) number of waypoints of each defender.
-        switch_km: (N,) reach radius, km.
-        pass_km: (N,) radius within which a waypoint behind counts as passed, km.
-        searching: (B,) bool, episodes whose defenders search this step.
-        resume: (B,) bool, episodes returning to search: restart at the nearest waypoint.
-        index: (B, N) int64, in/out: current waypoint.
-        direction: (B, N) int64, in/out: +1 forward, -1 reverse.
-
-    Returns:
-        (B, N) desired headings (the current heading where not searching).
+    Attributes:
+        waypoints: (N, W, 2) each defender's waypoints in flying order (padded), km.
+        counts: (N,) int64 number of waypoints of each defender.
+        switch_km: (N,) reach radius, km (SPEC 4.4: 1.5 v dt).
+        pass_km: (N,) radius within which a waypoint behind the defender counts as
+            passed, km.
     """
-    B, N = heading.shape
-    desired = heading.copy()
-    for pb in prange(B):
-        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
-        if searching[b]:
-            search_episode(
-                b, pos, heading, active, waypoints, counts, switch_km, pass_km, resume[b],
-                index, direction, desired,
-            )  # fmt: skip
-    return desired
+
+    waypoints: np.ndarray
+    counts: np.ndarray
+    switch_km: np.ndarray
+    pass_km: np.ndarray
 
 
-@njit(cache=True, _nrt=False, forceinline=True)
+class SearchProgress(NamedTuple):
+    """Where each defender is in its pattern: ``index`` (B, N) int64, the current waypoint,
+    and ``direction`` (B, N) int64, +1 forward, -1 reverse."""
+
+    index: np.ndarray
+    direction: np.ndarray
+
+
+@kernel
 def search_episode(
     b: int,
-    pos: np.ndarray,
-    heading: np.ndarray,
-    active: np.ndarray,
-    waypoints: np.ndarray,
-    counts: np.ndarray,
-    switch_km: np.ndarray,
-    pass_km: np.ndarray,
+    own: TeamState,
+    plan: Waypoints,
     resume: bool,
-    index: np.ndarray,
-    direction: np.ndarray,
+    progress: SearchProgress,
     desired: np.ndarray,
 ) -> None:
-    """Episode ``b`` of :func:`search_batch` (searching): ``desired[b]`` written in place.
+    """Episode ``b``'s searching defenders: desired headings theta* = atan2(wp - x) written
+    into ``desired[b]`` (B, N) rad, waypoint progress updated in place.
 
-    Entries of inactive defenders are left as they are.
+    Args:
+        b: the episode's row.
+        own: the defenders' TeamState; entries of inactive defenders are left as they are.
+        plan: the Waypoints.
+        resume: the episode returns to searching (a lost track): each defender restarts at
+            its nearest waypoint.
+        progress: SearchProgress, in/out.
+        desired: (B, N) float64, out.
     """
-    for i in range(heading.shape[1]):
-        if not active[b, i]:
+    index, direction = progress.index, progress.direction
+    for i in range(own.heading.shape[1]):
+        if not own.active[b, i]:
             continue
-        x = pos[b, i, 0]
-        y = pos[b, i, 1]
-        n_wp = counts[i]
+        x = own.pos[b, i, 0]
+        y = own.pos[b, i, 1]
+        n_wp = plan.counts[i]
+        wp = plan.waypoints
         if resume:
-            index[b, i] = _nearest(x, y, waypoints[i], n_wp)
-        reach = max(switch_km[i], pass_km[i])
+            index[b, i] = _nearest(x, y, wp[i], n_wp)
+        reach = max(plan.switch_km[i], plan.pass_km[i])
         for _ in range(n_wp):
-            dx = waypoints[i, index[b, i], 0] - x
-            dy = waypoints[i, index[b, i], 1] - y
+            dx = wp[i, index[b, i], 0] - x
+            dy = wp[i, index[b, i], 1] - y
             if farther_than(dx, dy, reach):
                 break  # (then neither rule below holds: the hypot is not needed)
             dist = math.hypot(dx, dy)
-            advance = dist < switch_km[i]
-            if not advance and dist < pass_km[i]:  # passed behind: the waypoint is astern
-                advance = dx * math.cos(heading[b, i]) + dy * math.sin(heading[b, i]) < 0.0
+            advance = dist < plan.switch_km[i]
+            if not advance and dist < plan.pass_km[i]:  # passed behind: the waypoint is astern
+                h = own.heading[b, i]
+                advance = dx * math.cos(h) + dy * math.sin(h) < 0.0
             if not advance:
                 break
             index[b, i], direction[b, i] = _advance(index[b, i], direction[b, i], n_wp)
-        wx = waypoints[i, index[b, i], 0]
-        wy = waypoints[i, index[b, i], 1]
-        desired[b, i] = math.atan2(wy - y, wx - x) if (wx != x or wy != y) else heading[b, i]
+        wx = wp[i, index[b, i], 0]
+        wy = wp[i, index[b, i], 1]
+        desired[b, i] = math.atan2(wy - y, wx - x) if (wx != x or wy != y) else own.heading[b, i]

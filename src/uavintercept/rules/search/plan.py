@@ -1,6 +1,6 @@
 """The defenders' search plan (SPEC §4): search region, anchors, anchored division, sweeps.
 
-Built once per scenario; the per-step waypoint follower is ``kernels.search.search_batch``.
+Built once per scenario; the per-step waypoint follower is ``rules.search.follow``.
 """
 
 from __future__ import annotations

@@ -86,9 +86,9 @@ def sweep_path(
     anchor = check_points(anchor_xy, "anchor_xy", (2,))
     W = check_positive(swath_km, "swath_km")
     try:
-        mode = TrackDirection(direction)
+        mode = TrackDirection.parse(direction)
     except ValueError:
-        valid = [m.value for m in TrackDirection]
+        valid = list(TrackDirection.configurable())
         raise ValueError(f"direction={direction!r} is not valid; choose one of {valid}") from None
     if mode is TrackDirection.CROSS_THREAT_AXIS:
         if (center_xy is None) == (threat_axis_deg is None):

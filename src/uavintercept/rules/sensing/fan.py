@@ -1,12 +1,15 @@
-"""Fan-sensor detection (SPEC 5(b)): range and bearing test, every pair, every episode."""
+"""Fan-sensor detection (SPEC 5(b)): range and bearing test of every observer-target pair."""
 
 from __future__ import annotations
 
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
+from uavintercept.config.params import TeamParams
+from uavintercept.game.state import TeamState
+from uavintercept.jit import kernel
 from uavintercept.rules.geom import wrap_angle
 
 SURE_COS = 1e-9  # a cosine gap that rounding cannot close (see in_fan)
@@ -50,87 +53,41 @@ def in_fan(
     return abs(wrap_angle(math.atan2(dy, dx) - heading)) <= half_angle
 
 
-def cos_half_angles(half_angle: np.ndarray) -> np.ndarray:
-    """cos(half_angle) for :func:`in_fan`: NaN where the half-angle is pi or more."""
-    half_angle = np.asarray(half_angle, np.float64)
-    return np.where(half_angle < math.pi, np.cos(half_angle), np.nan)
-
-
-@njit(cache=True, parallel=True)
-def fan_detect_batch(
-    obs_pos: np.ndarray,
-    obs_heading: np.ndarray,
-    obs_active: np.ndarray,
-    obs_range: np.ndarray,
-    obs_half_angle: np.ndarray,
-    tgt_pos: np.ndarray,
-    tgt_active: np.ndarray,
-    skip: np.ndarray,
-) -> np.ndarray:
-    """Which observers see which targets.
-
-    Args:
-        obs_pos: (B, P, 2) observer positions, km.
-        obs_heading: (B, P) observer headings, rad.
-        obs_active: (B, P) bool.
-        obs_range: (P,) fan ranges, km.
-        obs_half_angle: (P,) fan half-angles, rad.
-        tgt_pos: (B, Q, 2) target positions, km.
-        tgt_active: (B, Q) bool.
-        skip: (B,) bool; skipped episodes report no detection.
-
-    Returns:
-        (B, P, Q) bool, True where observer p sees target q.
-    """
-    B, P = obs_heading.shape
-    Q = tgt_pos.shape[1]
-    seen = np.zeros((B, P, Q), dtype=np.bool_)
-    no_memo = np.full((B, P, 3), np.nan)  # (the loop keeps no memo: the plain test)
-    no_cos = np.full(P, np.nan)
-    for pb in prange(B):
-        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
-        if not skip[b]:
-            fan_detect_episode(
-                b, obs_pos, obs_heading, obs_active, obs_range, obs_half_angle, tgt_pos,
-                tgt_active, seen, no_memo, no_cos,
-            )  # fmt: skip
-    return seen
-
-
-@njit(cache=True, _nrt=False, forceinline=True)
+@kernel
 def fan_detect_episode(
     b: int,
-    obs_pos: np.ndarray,
-    obs_heading: np.ndarray,
-    obs_active: np.ndarray,
-    obs_range: np.ndarray,
-    obs_half_angle: np.ndarray,
-    tgt_pos: np.ndarray,
-    tgt_active: np.ndarray,
-    seen: np.ndarray,
+    observers: TeamState,
+    sensor: TeamParams,
     memo: np.ndarray,
-    cos_half: np.ndarray,
+    targets: TeamState,
+    seen: np.ndarray,
 ) -> None:
-    """Row ``b`` of :func:`fan_detect_batch`, written into ``seen`` (B, P, Q) (zeros in).
+    """Which observers of episode ``b`` see which targets: ``seen[b]`` (P, Q) written where
+    True (it holds zeros on entry).
 
-    ``memo`` (B, P, 3) and ``cos_half`` (P,) feed :func:`in_fan` (a NaN memo: the
-    plain test).
+    Args:
+        b: the episode's row.
+        observers: TeamState (B, P, ...) of the observing team; inactive ones see nothing.
+        sensor: the observers' TeamParams (range, half-angle and its cosine per agent).
+        memo: (B, P, 3) the observers' ``HeadingMemos`` (NaN rows: the plain test).
+        targets: TeamState (B, Q, ...); inactive targets are not seen.
+        seen: (B, P, Q) bool, out.
     """
-    P = obs_heading.shape[1]
-    Q = tgt_pos.shape[1]
+    P = observers.heading.shape[1]
+    Q = targets.heading.shape[1]
     for p in range(P):
-        if not obs_active[b, p]:
+        if not observers.active[b, p]:
             continue
         for q in range(Q):
-            if tgt_active[b, q]:
+            if targets.active[b, q]:
                 seen[b, p, q] = in_fan(
-                    obs_pos[b, p, 0],
-                    obs_pos[b, p, 1],
-                    obs_heading[b, p],
-                    obs_range[p],
-                    obs_half_angle[p],
-                    tgt_pos[b, q, 0],
-                    tgt_pos[b, q, 1],
+                    observers.pos[b, p, 0],
+                    observers.pos[b, p, 1],
+                    observers.heading[b, p],
+                    sensor.sensor_range[p],
+                    sensor.sensor_half_angle[p],
+                    targets.pos[b, q, 0],
+                    targets.pos[b, q, 1],
                     memo[b, p],
-                    cos_half[p],
+                    sensor.sensor_cos_half[p],
                 )

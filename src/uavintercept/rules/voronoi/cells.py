@@ -1,18 +1,20 @@
 """Every attacker's Voronoi cell, its neighbours and its critical point (SPEC 2.1, 2.4, 10.1).
 
-The cells the defence works from, for every episode (``attacker_cells_batch``, ``prange``
-over episodes) or one (``cells_episode``, the fused kernel's): built with
-:mod:`uavintercept.rules.voronoi.cell` on the defenders' tracks of the attackers.
+The cells the defence works from, for one episode (``cells_episode``) or every episode of a
+batch (``attacker_cells_batch``): built with :mod:`uavintercept.rules.voronoi.cell` on the
+defenders' tracks of the attackers.
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
-from uavintercept.jit import PRANGE_ONLY
+from uavintercept.game.state import TeamState
+from uavintercept.jit import kernel
 from uavintercept.rules.voronoi.cell import clip_cell_into, shared_edge_d
 from uavintercept.rules.voronoi.polygon import area_centroid, closest_point_convex, project_into
 
@@ -26,90 +28,133 @@ def edge_normal(b: int, i: int, j: int, def_pos: np.ndarray, tgt_pos: np.ndarray
     return nx, ny, math.hypot(nx, ny)
 
 
-@njit(cache=True, parallel=PRANGE_ONLY)
+class Cells(NamedTuple):
+    """Every attacker's Voronoi cell and what the defence reads from it, (B, M, ...) each.
+
+    Attributes:
+        cells: (B, M, K + N + M, 2) padded cell vertices, km (the first ``counts`` rows).
+        counts: (B, M) int64 vertex counts (0: inactive attacker or skipped episode).
+        edge_mid: (B, M, N, 2) midpoint of defender i's shared edge with attacker j, km
+            (nan: not a neighbour).
+        edge_len: (B, M, N) its length, km (0: not a neighbour).
+        area: (B, M) cell area, km^2.
+        critical: (B, M, 2) I* = argmin over V_j of |q - O|, km (O itself when O lies in
+            V_j; nan for an inactive attacker).
+    """
+
+    cells: np.ndarray
+    counts: np.ndarray
+    edge_mid: np.ndarray
+    edge_len: np.ndarray
+    area: np.ndarray
+    critical: np.ndarray
+
+    @classmethod
+    def empty(cls, B: int, M: int, N: int, K: int) -> Cells:
+        """Cells of nothing yet (count 0, area 0, critical nan, no shared edge)."""
+        return cls(
+            np.zeros((B, M, K + N + M, 2)),
+            np.zeros((B, M), dtype=np.int64),
+            np.full((B, M, N, 2), np.nan),
+            np.zeros((B, M, N)),
+            np.zeros((B, M)),
+            np.full((B, M, 2), np.nan),
+        )
+
+
+class CellScratch(NamedTuple):
+    """Scratch of :func:`cells_episode`: ``gens`` (N + M, 2), ``gen_active`` (N + M,) bool,
+    ``bufs`` (2, K + N + M, 2), ``dist`` (N + M,)."""
+
+    gens: np.ndarray
+    gen_active: np.ndarray
+    bufs: np.ndarray
+    dist: np.ndarray
+
+    @classmethod
+    def empty(cls, M: int, N: int, K: int) -> CellScratch:
+        """Scratch for M sites, N defenders and a K-vertex region."""
+        return cls(
+            np.empty((N + M, 2)),
+            np.empty(N + M, np.bool_),
+            np.empty((2, K + N + M, 2)),
+            np.empty(N + M),
+        )
+
+
+@njit(cache=True)  # (serial: a parallel region cannot take NamedTuples of arrays)
 def attacker_cells_batch(
     att_pos: np.ndarray,
     att_active: np.ndarray,
-    def_pos: np.ndarray,
-    def_active: np.ndarray,
+    defenders: TeamState,
     region: np.ndarray,
     center: np.ndarray,
     min_edge_km: float,
     skip: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Every active attacker's cell, shared edges with defenders, area and I* (SPEC 2.1, 2.4, 10.1).
-
-    Generators of attacker m: all active defenders and all other active attackers. Every
-    attacker is clamped into the region first (SPEC 2.7), as a site and as a generator.
+) -> Cells:
+    """Every active attacker's cell, shared edges with defenders, area and I* (SPEC 2.1, 2.4,
+    10.1), for every episode: :func:`cells_episode` over the batch.
 
     Args:
-        att_pos: (B, M, 2) float64 attacker positions (km).
-        att_active: (B, M) bool.
-        def_pos: (B, N, 2) float64 defender positions (km).
-        def_active: (B, N) bool.
+        att_pos: (B, M, 2) float64 attacker positions (km), e.g. the defenders' tracks.
+        att_active: (B, M) bool, e.g. which attackers are tracked.
+        defenders: the defenders' TeamState (positions km, active).
         region: (K, 2) float64 convex CCW region D.
         center: (2,) float64 centre O of the protected area (km).
         min_edge_km: neighbour threshold eps_len (km).
         skip: (B,) bool; episodes to leave untouched (e.g. finished ones).
 
     Returns:
-        ``(cells (B, M, K+N+M, 2), counts (B, M) int64, edge_mid (B, M, N, 2),
-        edge_len (B, M, N), area (B, M), critical (B, M, 2))``. Inactive attackers and skipped
-        episodes: count 0, zero cell, area 0, critical nan, edge_len 0, edge_mid nan.
-        critical is I* = argmin over V_m of |q - O| (O itself when O lies in V_m).
+        Cells (B, M, ...); inactive attackers and skipped episodes: count 0, zero cell,
+        area 0, critical nan, edge_len 0, edge_mid nan.
     """
     B, M = att_active.shape
-    N = def_active.shape[1]
+    N = defenders.active.shape[1]
     K = region.shape[0]
-    cells = np.zeros((B, M, K + N + M, 2))
-    counts = np.zeros((B, M), dtype=np.int64)
-    edge_mid = np.full((B, M, N, 2), np.nan)
-    edge_len = np.zeros((B, M, N))
-    area = np.zeros((B, M))
-    critical = np.full((B, M, 2), np.nan)
+    out = Cells(
+        np.zeros((B, M, K + N + M, 2)),
+        np.zeros((B, M), dtype=np.int64),
+        np.full((B, M, N, 2), np.nan),
+        np.zeros((B, M, N)),
+        np.zeros((B, M)),
+        np.full((B, M, 2), np.nan),
+    )
     all_gens = np.empty((B, N + M, 2))  # per-episode scratch, allocated once
     all_active = np.empty((B, N + M), dtype=np.bool_)
     all_bufs = np.empty((B, 2, K + N + M, 2))
     all_dist = np.empty((B, N + M))
-    for pb in prange(B):
-        b = np.int64(pb)  # (prange's index is uint64 in the gufunc: one helper signature)
+    for b in range(B):
         if not skip[b]:
+            scratch = CellScratch(all_gens[b], all_active[b], all_bufs[b], all_dist[b])
             cells_episode(
-                b, att_pos, att_active, def_pos, def_active, region, center, min_edge_km,
-                cells, counts, edge_mid, edge_len, area, critical, all_gens[b], all_active[b],
-                all_bufs[b], all_dist[b],
-            )  # fmt: skip
-    return cells, counts, edge_mid, edge_len, area, critical
+                b, att_pos, att_active, defenders, region, center, min_edge_km, out, scratch
+            )
+    return out
 
 
-@njit(cache=True, _nrt=False, forceinline=True)
+@kernel
 def cells_episode(
     b: int,
     att_pos: np.ndarray,
     att_active: np.ndarray,
-    def_pos: np.ndarray,
-    def_active: np.ndarray,
+    defenders: TeamState,
     region: np.ndarray,
     center: np.ndarray,
     min_edge_km: float,
-    cells: np.ndarray,
-    counts: np.ndarray,
-    edge_mid: np.ndarray,
-    edge_len: np.ndarray,
-    area: np.ndarray,
-    critical: np.ndarray,
-    gens: np.ndarray,
-    gen_active: np.ndarray,
-    bufs: np.ndarray,
-    dist: np.ndarray,
+    out: Cells,
+    scratch: CellScratch,
 ) -> None:
-    """Row ``b`` of :func:`attacker_cells_batch`, written into its output arrays.
+    """Row ``b`` of :func:`attacker_cells_batch`, written into ``out``.
 
+    Generators of attacker m: all active defenders and all other active attackers. Every
+    attacker is clamped into the region first (SPEC 2.7), as a site and as a generator.
     The row's counts, areas, critical points and shared edges are reset first (count 0,
     area 0, critical nan, edge_len 0, edge_mid nan), so the arrays can be reused across
-    steps; the cell vertices beyond each count are left as they are. Scratch: ``gens``
-    (N + M, 2), ``gen_active`` (N + M,), ``bufs`` (2, K + N + M, 2), ``dist`` (N + M,).
+    steps; the cell vertices beyond each count are left as they are.
     """
+    cells, counts, edge_mid, edge_len, area, critical = out
+    gens, gen_active, bufs, dist = scratch
+    def_pos, def_active = defenders.pos, defenders.active
     M = att_active.shape[1]
     N = def_active.shape[1]
     for m in range(M):
@@ -121,7 +166,7 @@ def cells_episode(
             edge_len[b, m, i] = 0.0
             edge_mid[b, m, i, 0] = np.nan
             edge_mid[b, m, i, 1] = np.nan
-    for i in range(N):  # (explicit loops: slice copies in a prange body compile slowly)
+    for i in range(N):  # (explicit loops: slice copies compile slowly)
         gens[i, 0] = def_pos[b, i, 0]
         gens[i, 1] = def_pos[b, i, 1]
         gen_active[i] = def_active[b, i]

@@ -1,0 +1,242 @@
+"""Strategy names: the built-ins, strategies registered by a program, and installed plug-ins.
+
+A name is resolved once, at the CLI/TOML boundary, through one table: the built-in
+strategies, then those registered in this process (:func:`register_strategy`), then those
+installed packages declare under the entry-point group ``uavintercept.strategies``
+(``name = "package.module:factory"``), and last a ``"package.module:attribute"`` reference.
+A factory is a class with ``from_scenario(scenario, **options)``, or a callable
+``factory(scenario, **options)`` returning a strategy; ``options`` come from the scenario's
+``<team>.strategy_options`` table.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+from dataclasses import dataclass
+from importlib.metadata import entry_points
+from typing import Any
+
+from uavintercept.config.scenario import Scenario, ScenarioError
+
+GROUP = "uavintercept.strategies"
+TEAMS = ("defenders", "attackers")
+
+
+@dataclass(frozen=True)
+class StrategyInfo:
+    """A strategy known by name.
+
+    Attributes:
+        name: its name in scenario files and on the command line.
+        team: ``"defenders"`` or ``"attackers"``.
+        summary: one line on what it does.
+        factory: a class with ``from_scenario`` or a callable ``(scenario, **options)``.
+        origin: where it comes from: ``"built-in"``, ``"registered"`` (by a program), or
+            ``"plug-in <distribution> <version>"``.
+    """
+
+    name: str
+    team: str
+    summary: str
+    factory: Any
+    origin: str
+
+    def build(self, scenario: Scenario, options: dict | None = None):
+        """The strategy for ``scenario`` (with the scenario's strategy options)."""
+        options = dict(options or {})
+        make = getattr(self.factory, "from_scenario", self.factory)
+        try:
+            strategy = make(scenario, **options)
+        except ScenarioError:
+            raise
+        except TypeError as err:
+            if options:
+                raise ScenarioError(
+                    f"{self.team}.strategy_options: strategy '{self.name}' does not take "
+                    f"these options ({err}; got {options})"
+                ) from None
+            raise
+        except ValueError as err:  # a strategy refusing its settings: the user's to fix
+            where = "strategy_options" if options else "strategy"
+            raise ScenarioError(f"{self.team}.{where}: {err}") from None
+        team = getattr(strategy, "team", None)
+        if team != self.team:
+            raise ScenarioError(
+                f"{self.team}.strategy: '{self.name}' built a strategy whose team is {team!r}, "
+                f"not '{self.team}'"
+            )
+        return strategy
+
+
+_REGISTERED: dict[str, StrategyInfo] = {}
+
+
+def _builtins() -> dict[str, StrategyInfo]:
+    from uavintercept.strategies.baselines import DirectAttacker, PurePursuitDefenders
+    from uavintercept.strategies.cell_centroid import CellCentroidAttacker
+    from uavintercept.strategies.vo_evasion import VOEvasionAttacker
+    from uavintercept.strategies.voronoi_defense import (
+        AreaReductionDefense,
+        PiersonDefense,
+        VoronoiDefense,
+    )
+
+    table = [
+        ("direct", "attackers", "fly straight at the centre of the protected area", DirectAttacker),
+        ("vo-evasion", "attackers", "fly at the protected area; evade threatening known "
+         "defenders by velocity obstacles", VOEvasionAttacker),
+        ("cell-centroid", "attackers", "Pierson's evader: to its Voronoi cell's centroid, or "
+         "away from the nearest defender", CellCentroidAttacker),
+        ("voronoi-defense", "defenders", "search the anchored pieces, then hunter AR, guard DR, "
+         "others Pierson pursuit", VoronoiDefense),
+        ("pierson", "defenders", "search, then Pierson et al.'s pursuit for every defender",
+         PiersonDefense),
+        ("area-reduction", "defenders", "search, then area reduction (shared-edge midpoint) for "
+         "every defender", AreaReductionDefense),
+        ("pure-pursuit", "defenders", "loiter beyond the protected area, then fly straight at "
+         "the tracked attacker", PurePursuitDefenders),
+    ]  # fmt: skip
+    return {n: StrategyInfo(n, t, s, f, "built-in") for n, t, s, f in table}
+
+
+def _describe(factory: Any) -> tuple[str | None, str]:
+    team = getattr(factory, "team", None)
+    doc = inspect.getdoc(factory) or ""
+    return team, doc.splitlines()[0] if doc else ""
+
+
+def register_strategy(
+    name: str,
+    factory: Any,
+    *,
+    team: str | None = None,
+    summary: str | None = None,
+    replace: bool = False,
+) -> StrategyInfo:
+    """Make a strategy available by name in this process (scenario files, ``simulate``).
+
+    Args:
+        name: the name (letters, digits, ``-``, ``_`` and ``.``).
+        factory: a class with ``from_scenario(scenario, **options)``, or a callable
+            ``factory(scenario, **options)`` returning a strategy.
+        team: ``"defenders"`` or ``"attackers"`` (default: the factory's ``team``).
+        summary: one line on what it does (default: the first line of its docstring).
+        replace: allow replacing a name registered before (never a built-in).
+
+    Raises:
+        ValueError: a bad name or team, or a name already taken.
+    """
+    if not name or not all(c.isalnum() or c in "-_." for c in name):
+        raise ValueError(f"strategy name {name!r}: use letters, digits, '-', '_' and '.'")
+    own_team, own_summary = _describe(factory)
+    team = team or own_team
+    if team not in TEAMS:
+        raise ValueError(
+            f"strategy {name!r}: team must be 'defenders' or 'attackers' (got {team!r}); give "
+            "team= or a 'team' attribute on the factory"
+        )
+    if name in _builtins():
+        raise ValueError(f"strategy {name!r} is built in and cannot be replaced")
+    if name in _REGISTERED and not replace:
+        raise ValueError(f"strategy {name!r} is already registered (pass replace=True)")
+    info = StrategyInfo(name, team, summary or own_summary, factory, "registered")
+    _REGISTERED[name] = info
+    return info
+
+
+def _plugins() -> dict[str, StrategyInfo]:
+    found = {}
+    for ep in entry_points(group=GROUP):
+        dist = getattr(ep, "dist", None)
+        origin = f"plug-in {dist.name} {dist.version}" if dist is not None else "plug-in"
+        found[ep.name] = (ep, origin)
+    return found
+
+
+def _load_plugin(name: str, ep, origin: str) -> StrategyInfo:
+    try:
+        factory = ep.load()
+    except Exception as err:  # a broken plug-in is the user's to fix: say which one
+        raise ScenarioError(
+            f"strategy '{name}': the plug-in entry point {ep.value!r} ({origin}) fails to "
+            f"load: {type(err).__name__}: {err}"
+        ) from None
+    team, summary = _describe(factory)
+    if team not in TEAMS:
+        raise ScenarioError(
+            f"strategy '{name}': the plug-in {ep.value!r} ({origin}) has no team attribute "
+            "('defenders' or 'attackers')"
+        )
+    return StrategyInfo(name, team, summary, factory, origin)
+
+
+def known_strategies() -> dict[str, StrategyInfo]:
+    """Every strategy known by name: built-ins, registered, installed plug-ins (loaded)."""
+    table = dict(_builtins())
+    for name, (ep, origin) in _plugins().items():
+        if name not in table:
+            table[name] = _load_plugin(name, ep, origin)
+    table.update(_REGISTERED)
+    return table
+
+
+def strategy_info(name: str, team: str) -> StrategyInfo:
+    """The strategy named ``name`` for ``team``.
+
+    Raises:
+        ScenarioError: unknown name (listing the team's strategies), a strategy of the
+            other team, or a reference that does not import.
+    """
+    info = _builtins().get(name) or _REGISTERED.get(name)
+    if info is None:
+        plugin = _plugins().get(name)
+        if plugin is not None:
+            info = _load_plugin(name, *plugin)
+        elif ":" in name:
+            info = _reference(name, team)
+    if info is None:
+        valid = sorted(k for k, v in known_strategies().items() if v.team == team)
+        raise ScenarioError(
+            f"{team}.strategy: unknown strategy '{name}' (not built in, not registered, and "
+            f"no installed plug-in provides it); the {team} strategies here are " + ", ".join(valid)
+        )
+    if info.team != team:
+        raise ScenarioError(
+            f"{team}.strategy: '{name}' is a strategy for the {info.team}, not the {team}"
+        )
+    return info
+
+
+def _reference(name: str, team: str) -> StrategyInfo:
+    module, _, attr = name.partition(":")
+    if module == "__main__":
+        raise ScenarioError(
+            f"{team}.strategy: '{name}' was defined in a script, not an importable module: "
+            "register it (register_strategy) or install it as a plug-in"
+        )
+    try:
+        factory = getattr(importlib.import_module(module), attr)
+    except (ImportError, AttributeError) as err:
+        raise ScenarioError(f"{team}.strategy: '{name}' does not import ({err})") from None
+    own_team, summary = _describe(factory)
+    return StrategyInfo(name, own_team or team, summary, factory, "module reference")
+
+
+def build_strategy(name: str, team: str, scenario: Scenario, options: dict | None = None):
+    """The strategy named ``name`` for ``team``, built for ``scenario``.
+
+    Raises:
+        ScenarioError: see :func:`strategy_info`; or options the strategy does not take.
+    """
+    return strategy_info(name, team).build(scenario, options)
+
+
+def name_of(strategy: Any) -> str:
+    """The name a strategy object is known by (for the ``scenario.toml`` a run writes): its
+    registered or plug-in name, else a ``"module:Class"`` reference."""
+    cls = type(strategy)
+    for info in known_strategies().values():
+        if info.factory is cls:
+            return info.name
+    return f"{cls.__module__}:{cls.__qualname__}"
