@@ -1,0 +1,137 @@
+"""Engines: where a sweep's tasks run, all through Dask's own futures.
+
+- a ``distributed.LocalCluster`` of worker processes on this machine, one thread each (the
+  default: one worker per core);
+- an existing Dask cluster at a scheduler address (``dask scheduler`` and ``dask worker``,
+  with uavintercept installed on the workers);
+- ``workers = 1``: the tasks run one after the other in this process, without Dask (for
+  debugging: breakpoints and tracebacks where they happen).
+
+The client keeps a bounded window of tasks submitted (twice the cluster's threads) and
+submits the next as each result arrives (``distributed.as_completed``), so its memory holds
+a few tasks' tables whatever the size of the sweep. Dask reruns a task whose worker died
+(the scheduler reschedules it) and retries one that raised (``retries``).
+"""
+
+from __future__ import annotations
+
+import itertools
+import logging
+import os
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass
+
+import pandas as pd
+
+from uavintercept.experiments.sweep.model import SweepError
+from uavintercept.experiments.sweep.tasks import Job, run_job
+
+OnResult = Callable[[Job, pd.DataFrame, int], None]
+RETRIES = 2  # a task that raised is tried this many more times (then the sweep stops)
+WORKER_WAIT_S = 60.0  # how long an external cluster may take to show its first worker
+
+
+def cores() -> int:
+    """The cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # (not on Linux)
+        return os.cpu_count() or 1
+
+
+@dataclass(frozen=True)
+class Engine:
+    """Where tasks run: ``scheduler`` (an address) or ``workers`` local processes."""
+
+    workers: int | None = None  # None: one per core
+    scheduler: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.workers is not None and self.workers < 1:
+            raise SweepError(f"--workers {self.workers}: must be at least 1")
+        if self.workers is not None and self.scheduler is not None:
+            raise SweepError("--workers and --scheduler: give one (a cluster has its workers)")
+
+    @property
+    def in_process(self) -> bool:
+        """Whether the tasks run in this process, without Dask."""
+        return self.scheduler is None and self.local_workers == 1
+
+    @property
+    def local_workers(self) -> int:
+        """Worker processes of the local cluster."""
+        return self.workers if self.workers is not None else cores()
+
+    def describe(self) -> str:
+        """A few words for the progress line."""
+        if self.scheduler is not None:
+            return f"scheduler {self.scheduler}"
+        if self.in_process:
+            return "in-process"
+        return f"LocalCluster, {self.local_workers} workers"
+
+
+def execute(jobs: Iterable[Job], *, engine: Engine, key_prefix: str, on_result: OnResult) -> None:
+    """Run every job and hand each result to ``on_result`` as it arrives (in any order).
+
+    Args:
+        jobs: the jobs to run (consumed lazily).
+        engine: where they run.
+        key_prefix: names the sweep in the tasks' Dask keys (``<prefix>-<task key>``).
+        on_result: called in this process with (job, episodes table, agent-steps).
+    """
+    if engine.in_process:
+        for job in jobs:
+            on_result(job, *run_job(job))
+        return
+    from distributed import Client, LocalCluster
+
+    if engine.scheduler is not None:
+        try:
+            client = Client(engine.scheduler, timeout="20s")
+        except (OSError, TimeoutError) as err:
+            raise SweepError(f"--scheduler {engine.scheduler}: cannot connect ({err})") from None
+        with client:
+            try:
+                client.wait_for_workers(1, timeout=WORKER_WAIT_S)
+            except TimeoutError:
+                raise SweepError(
+                    f"--scheduler {engine.scheduler}: no worker joined within "
+                    f"{WORKER_WAIT_S:.0f} s (start some with `dask worker {engine.scheduler}`)"
+                ) from None
+            _submit_all(client, jobs, key_prefix, on_result)
+        return
+    cluster = LocalCluster(
+        n_workers=engine.local_workers,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address=None,
+        silence_logs=logging.ERROR,
+    )
+    with cluster, Client(cluster) as client:
+        _submit_all(client, jobs, key_prefix, on_result)
+
+
+def _submit_all(client, jobs: Iterable[Job], key_prefix: str, on_result: OnResult) -> None:
+    from distributed import as_completed
+
+    threads = sum(client.nthreads().values())
+    window = max(2, 2 * threads)
+    pending: Iterator[Job] = iter(jobs)
+    running: dict[str, Job] = {}
+
+    def submit(job: Job):
+        key = f"{key_prefix}-{job.task.key}"
+        running[key] = job
+        return client.submit(run_job, job, key=key, pure=False, retries=RETRIES)
+
+    queue = as_completed([submit(job) for job in itertools.islice(pending, window)])
+    for future in queue:
+        job = running.pop(future.key)
+        table, agent_steps = future.result()
+        future.release()
+        on_result(job, table, agent_steps)
+        following = next(pending, None)
+        if following is not None:
+            queue.add(submit(following))

@@ -1,0 +1,245 @@
+"""A sweep's figures, drawn from ``cells.parquet`` alone (never by running anything).
+
+- one grid axis: ``line-<key>.png``, outcome shares with their 95% Wilson bands and the
+  median interception time with its bootstrap interval against the axis (both arms and
+  Delta T for a paired sweep);
+- two grid axes: ``heatmap.png``, capture share and median interception time (or Delta T);
+- the attackers' start swept: outcome maps (``sweep.maps``), one per value of any other axis;
+- anything else (samples, three axes or more): ``scatter.png``, the capture share of every
+  cell against each swept key.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from uavintercept.config.scenario import Scenario  # noqa: E402
+from uavintercept.experiments.sweep.design import Axis, axes_of, flatten  # noqa: E402
+from uavintercept.experiments.sweep.model import START_KEYS, SweepError, parse_sweep  # noqa: E402
+from uavintercept.experiments.sweep.outputs import CELLS  # noqa: E402
+
+FIGURES = "figures"
+OUTCOME_COLORS = {"capture": "#2ca02c", "breach": "#d62728", "timeout": "#7f7f7f"}
+ARM_STYLES = ("-", "--")
+
+
+def arms_of(cells: pd.DataFrame) -> list[tuple[str, str]]:
+    """(label, column suffix) of each arm: ``[("", "")]`` unless the sweep is paired."""
+    suffixes = [c.removeprefix("episodes") for c in cells.columns if c.startswith("episodes")]
+    return [(s.removeprefix("_"), s) for s in suffixes]
+
+
+def label(key: str) -> str:
+    """An axis label from a key: ``defenders.max_turn_rate_deg_s`` -> its words and unit."""
+    units = {
+        "_deg_s": " (deg/s)",
+        "_km_s": " (km/s)",
+        "_km": " (km)",
+        "_deg": " (deg)",
+        "_s": " (s)",
+    }
+    for tail, unit in units.items():
+        if key.endswith(tail):
+            return key.removesuffix(tail).replace("_", " ") + unit
+    return key.replace("_", " ")
+
+
+def positions(cells: pd.DataFrame, axis: Axis) -> tuple[np.ndarray, list[str] | None]:
+    """x positions of the cells on an axis, and tick labels where the values are not numbers."""
+    values = cells[axis.key]
+    if pd.api.types.is_numeric_dtype(values) and not pd.api.types.is_bool_dtype(values):
+        return values.to_numpy(np.float64), None
+    return grid_index(values, axis).astype(np.float64), [_tick(v) for v in axis.values]
+
+
+def norm(value):
+    """A value comparable across TOML and Parquet: numbers as floats, JSON text decoded."""
+    if isinstance(value, str) and value[:1] in "[{":
+        value = json.loads(value)
+    if isinstance(value, list | tuple):
+        return tuple(norm(v) for v in value)
+    if isinstance(value, dict):
+        return tuple(sorted((k, norm(v)) for k, v in value.items()))
+    if isinstance(value, int | float | np.number) and not isinstance(value, bool | np.bool_):
+        return float(value)
+    return value
+
+
+def grid_index(column: pd.Series, axis: Axis) -> np.ndarray:
+    """Each cell's position (0, 1, ...) among a grid axis's values."""
+    where = {norm(v): i for i, v in enumerate(axis.values)}
+    return np.array([where[norm(v)] for v in column.tolist()], np.int64)
+
+
+def _band(ax, x, y, lo, hi, color, style, name, categorical):
+    if categorical:
+        ax.errorbar(
+            x, y, yerr=[y - lo, hi - y], color=color, ls=style, marker="o", capsize=3, label=name
+        )
+    else:
+        ax.plot(x, y, color=color, ls=style, marker="o", ms=3, label=name)
+        ax.fill_between(x, lo, hi, color=color, alpha=0.15, lw=0)
+
+
+def line_plot(cells: pd.DataFrame, axis: Axis, title: str, path: Path) -> Path:
+    """Shares and median interception time against one axis (and Delta T if paired)."""
+    arms = arms_of(cells)
+    paired = len(arms) > 1
+    fig, axs = plt.subplots(1, 3 if paired else 2, figsize=(13.5 if paired else 10, 4))
+    cells = cells.sort_values(axis.key) if axis.values is None else cells
+    x, names = positions(cells, axis)
+    for (arm, sfx), style in zip(arms, ARM_STYLES, strict=False):
+        for name, color in OUTCOME_COLORS.items():
+            col = f"{name}_share"
+            y, lo, hi = (cells[f"{col}{s}{sfx}"].to_numpy() for s in ("", "_lo", "_hi"))
+            if paired and name == "timeout" and not y.any():
+                continue
+            _band(axs[0], x, y, lo, hi, color, style, f"{name} {arm}".strip(), names is not None)
+        t, lo, hi = (
+            cells[f"interception_time_{s}_s{sfx}"].to_numpy() for s in ("median", "lo", "hi")
+        )
+        _band(axs[1], x, t, lo, hi, "#1f77b4", style, arm or "median", names is not None)
+    axs[0].set(ylabel="share of episodes (95% Wilson)", ylim=(-0.02, 1.02))
+    axs[1].set(ylabel="median interception time (s), 95% bootstrap")
+    if paired:
+        d = cells["delta_t_median_s"].to_numpy()
+        lo, hi = cells["delta_t_p5_s"].to_numpy(), cells["delta_t_p95_s"].to_numpy()
+        _band(axs[2], x, d, lo, hi, "#9467bd", "-", "median (5-95%)", names is not None)
+        axs[2].axhline(0, color="k", lw=0.6)
+        axs[2].set(ylabel=f"Delta T = T({arms[0][0]}) - T({arms[1][0]}) (s)")
+    for ax in axs:
+        ax.set_xlabel(label(axis.key))
+        if axis.scale == "log":
+            ax.set_xscale("log")
+        if names is not None:
+            ax.set_xticks(range(len(names)), names, rotation=30 if len(names) > 4 else 0)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def heatmap(cells: pd.DataFrame, axes: tuple[Axis, Axis], title: str, path: Path) -> Path:
+    """Capture share and median interception time (or Delta T) over two grid axes."""
+    a, b = axes
+    arms = arms_of(cells)
+    panels = [
+        (f"capture share {arm}".strip(), f"capture_share{sfx}", "RdYlGn", (0, 1))
+        for arm, sfx in arms
+    ]
+    if len(arms) > 1:
+        panels.append(("median Delta T (s)", "delta_t_median_s", "PuOr", None))
+    else:
+        panels.append(
+            ("median interception time (s)", "interception_time_median_s", "viridis", None)
+        )
+    fig, axs = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 4.4), squeeze=False)
+    rows, cols = grid_index(cells[b.key], b), grid_index(cells[a.key], a)
+    for ax, (name, col, cmap, lim) in zip(axs[0], panels, strict=True):
+        grid = np.full((len(b.values), len(a.values)), np.nan)
+        grid[rows, cols] = cells[col].to_numpy(np.float64)
+        if lim is None and col.startswith("delta"):
+            m = np.nanmax(np.abs(grid)) if np.isfinite(grid).any() else 1.0
+            lim = (-m, m)
+        im = ax.imshow(
+            grid, origin="lower", cmap=cmap, aspect="auto", vmin=lim and lim[0], vmax=lim and lim[1]
+        )
+        fig.colorbar(im, ax=ax, shrink=0.85)
+        if grid.size <= 144:
+            for (r, c), v in np.ndenumerate(grid):
+                text = "-" if np.isnan(v) else (f"{v:.2f}" if abs(v) < 10 else f"{v:.0f}")
+                shade = im.cmap(im.norm(v))[:3] if np.isfinite(v) else (1, 1, 1)
+                ink = (
+                    "white" if 0.299 * shade[0] + 0.587 * shade[1] + 0.114 * shade[2] < 0.5 else "k"
+                )
+                ax.text(c, r, text, ha="center", va="center", fontsize=7, color=ink)
+        ticks = [_tick(v) for v in a.values]
+        turn = 45 if len(a.values) > 6 or max(len(t) for t in ticks) > 5 else 0
+        ax.set_xticks(range(len(a.values)), ticks, rotation=turn)
+        ax.set_yticks(range(len(b.values)), [_tick(v) for v in b.values])
+        ax.set(xlabel=label(a.key), ylabel=label(b.key), title=name)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def scatter(cells: pd.DataFrame, axes: tuple[Axis, ...], title: str, path: Path) -> Path:
+    """The capture share of each cell against each swept key (samples, or 3+ axes)."""
+    fig, axs = plt.subplots(1, len(axes), figsize=(4.2 * len(axes), 3.8), squeeze=False)
+    for ax, axis in zip(axs[0], axes, strict=True):
+        x, names = (
+            positions(cells, axis)
+            if axis.values is not None
+            else (cells[axis.key].to_numpy(float), None)
+        )
+        for (arm, sfx), marker in zip(arms_of(cells), "os", strict=False):
+            y = cells[f"capture_share{sfx}"].to_numpy()
+            lo, hi = (
+                cells[f"capture_share_lo{sfx}"].to_numpy(),
+                cells[f"capture_share_hi{sfx}"].to_numpy(),
+            )
+            ax.errorbar(x, y, yerr=[y - lo, hi - y], fmt=marker, ms=3, alpha=0.6, label=arm or None)
+        if axis.scale == "log":
+            ax.set_xscale("log")
+        if names is not None:
+            ax.set_xticks(range(len(names)), names)
+        ax.set(xlabel=label(axis.key), ylabel="capture share (95% Wilson)", ylim=(-0.02, 1.02))
+        ax.grid(alpha=0.3)
+        if len(arms_of(cells)) > 1:
+            ax.legend(fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _tick(v) -> str:
+    return f"{v:g}" if isinstance(v, float) else (json.dumps(v) if isinstance(v, list) else str(v))
+
+
+def draw_figures(out: str | Path) -> list[Path]:
+    """Draw (or redraw) the figures of a finished sweep directory into ``out/figures``.
+
+    Raises:
+        SweepError: ``out`` holds no finished sweep.
+    """
+    out = Path(out)
+    if not (out / CELLS).is_file() or not (out / "sweep.toml").is_file():
+        raise SweepError(
+            f"{out}: no {CELLS} (not a finished sweep; run `uavintercept sweep` first)"
+        )
+    sweep = parse_sweep((out / "sweep.toml").read_text(), source=str(out / "sweep.toml")).sweep
+    base = Scenario.from_toml(
+        (out / "scenario.toml").read_text(), source=str(out / "scenario.toml")
+    )
+    scenario = base.replace(**flatten(sweep.set))
+    cells = pd.read_parquet(out / CELLS)
+    axes = axes_of(sweep)
+    figures = out / FIGURES
+    figures.mkdir(exist_ok=True)
+    paired = f", paired {sweep.paired}" if sweep.paired else ""
+    title = f"{scenario.name}: {len(cells)} cells x {sweep.episodes} episodes{paired}"
+    if any(a.key in START_KEYS for a in axes):
+        from uavintercept.experiments.sweep.maps import outcome_maps
+
+        return outcome_maps(cells, axes, scenario, title, figures)
+    grid = [a for a in axes if a.kind == "grid"]
+    if len(axes) == 1 and axes[0].kind == "grid":
+        return [line_plot(cells, axes[0], title, figures / f"line-{axes[0].key}.png")]
+    if len(axes) == 2 and len(grid) == 2:
+        return [heatmap(cells, (grid[0], grid[1]), title, figures / "heatmap.png")]
+    return [scatter(cells, axes, title, figures / "scatter.png")]

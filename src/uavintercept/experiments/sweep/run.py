@@ -1,0 +1,157 @@
+"""``run_sweep``: expand a sweep file, run (or resume) its tasks on an engine, write the tables.
+
+Every task that finishes is written at once (``tasks.write_task``); a rerun into the same
+directory runs only the tasks whose files are missing, and the final tables do not depend on
+which tasks ran when, nor where. ``cells.parquet`` and the figures are written once every
+task has finished.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+import tomli_w
+
+from uavintercept.experiments.sweep.design import Design, expand, resolve_base
+from uavintercept.experiments.sweep.engines import Engine, execute
+from uavintercept.experiments.sweep.model import SweepFile, read_sweep
+from uavintercept.experiments.sweep.outputs import key_prefix, manifest, prepare, write_cells
+from uavintercept.experiments.sweep.tasks import (
+    EPISODES_DIR,
+    Job,
+    finished,
+    job_for,
+    plan,
+    write_task,
+)
+
+
+@dataclass(frozen=True)
+class SweepProgress:
+    """Where a sweep stands (handed to ``on_progress`` after each task)."""
+
+    tasks_done: int
+    tasks_total: int
+    episodes_done: int
+    episodes_total: int
+    tasks_skipped: int  # finished by an earlier run of the same sweep
+    last_cell: int | None  # the cell of the task that just finished (None: the start)
+
+
+@dataclass
+class SweepResults:
+    """A finished sweep: the cells table and where everything was written."""
+
+    cells: pd.DataFrame
+    out: Path
+    design: Design
+    tasks_run: int
+    tasks_skipped: int
+    agent_steps: int  # agent-steps played by this call's tasks
+    wall_s: float  # this call's time, from expansion to the last file
+    figures: list[Path]
+
+    def episodes(self) -> pd.DataFrame:
+        """Every episode of the sweep (``cell`` from the dataset's partitioning)."""
+        table = pd.read_parquet(self.out / EPISODES_DIR)
+        table["cell"] = table["cell"].astype("int64")
+        return table.sort_values(["cell", "arm", "episode"], kind="stable").reset_index(drop=True)
+
+
+def load_design(sweep: str | Path | SweepFile) -> tuple[Design, str]:
+    """The expanded, validated design of a sweep file (or model), and the file's text."""
+    if isinstance(sweep, SweepFile):
+        text, source, where = (
+            tomli_w.dumps(sweep.model_dump(mode="json", exclude_none=True)),
+            "<sweep>",
+            None,
+        )
+        model = sweep
+    else:
+        model, text = read_sweep(sweep)
+        source, where = str(sweep), Path(sweep)
+    base = resolve_base(model.sweep.scenario, where)
+    return expand(model.sweep, base, source), text
+
+
+def run_sweep(
+    sweep: str | Path | SweepFile,
+    *,
+    out: str | Path,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    force: bool = False,
+    figures: bool = True,
+    on_progress: Callable[[SweepProgress], None] | None = None,
+) -> SweepResults:
+    """Run (or resume) a sweep and write its directory.
+
+    Args:
+        sweep: a sweep file's path, or a ``SweepFile`` (its scenario path taken from the
+            current directory).
+        out: the sweep directory (new, empty, or holding this same sweep to resume).
+        workers: local worker processes (default one per core); 1 runs in this process.
+        scheduler: the address of a running Dask scheduler to use instead.
+        force: start afresh in a directory that holds another sweep.
+        figures: draw ``figures/`` at the end.
+        on_progress: called after each task (and once at the start); changes no number.
+
+    Returns:
+        SweepResults; ``out`` then holds ``cells.parquet``, ``episodes/``, ``sweep.toml``,
+        ``scenario.toml``, ``sweep.json`` and ``figures/``.
+
+    Raises:
+        SweepError: a bad sweep file or an invalid cell (before anything runs).
+        OutputError: ``out`` cannot be used.
+    """
+    started = time.perf_counter()
+    engine = Engine(workers=workers, scheduler=scheduler)
+    design, text = load_design(sweep)
+    out = Path(out)
+    tasks = plan(design)
+    man = manifest(design, len(tasks))
+    prepare(out, man, text, design, force)
+    done = finished(out, tasks)
+    todo = [t for t in tasks if t not in done]
+    total_episodes = sum(t.count for t in tasks)
+    state = {"tasks": len(done), "episodes": sum(t.count for t in done), "agent_steps": 0}
+
+    def report(cell: int | None) -> None:
+        if on_progress is not None:
+            on_progress(
+                SweepProgress(
+                    state["tasks"], len(tasks), state["episodes"], total_episodes, len(done), cell
+                )
+            )
+
+    def on_result(job: Job, table: pd.DataFrame, agent_steps: int) -> None:
+        write_task(out, job.task, table)
+        state["tasks"] += 1
+        state["episodes"] += job.task.count
+        state["agent_steps"] += agent_steps
+        report(job.task.cell)
+
+    report(None)
+    threads = None if engine.in_process else 1
+    jobs = (job_for(design, t, threads) for t in todo)
+    execute(jobs, engine=engine, key_prefix=key_prefix(man), on_result=on_result)
+    cells = write_cells(out, design)
+    drawn = []
+    if figures:
+        from uavintercept.experiments.sweep.figures import draw_figures
+
+        drawn = draw_figures(out)
+    return SweepResults(
+        cells,
+        out,
+        design,
+        len(todo),
+        len(done),
+        state["agent_steps"],
+        time.perf_counter() - started,
+        drawn,
+    )
