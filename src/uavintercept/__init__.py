@@ -24,6 +24,7 @@ _HOME = {
     "load_scenario": "uavintercept.config.scenario",
     "preset_names": "uavintercept.config.scenario",
     "run_experiment": "uavintercept.experiments.paired",
+    "run_sweep": "uavintercept.experiments.sweep",
     "simulate": "uavintercept.game.simulate",
     "sweep_path": "uavintercept.rules.geometry",
     "voronoi_cell": "uavintercept.rules.geometry",
@@ -35,6 +36,7 @@ __all__ = list(_HOME)
 if TYPE_CHECKING:  # (for type checkers: the names of __all__, as they resolve)
     from uavintercept.config.scenario import Scenario, ScenarioError, load_scenario, preset_names  # noqa: F401
     from uavintercept.experiments.paired import run_experiment  # noqa: F401
+    from uavintercept.experiments.sweep import run_sweep  # noqa: F401
     from uavintercept.game.simulate import simulate  # noqa: F401
     from uavintercept.game.state import Outcome  # noqa: F401
     from uavintercept.records.results import Results  # noqa: F401

@@ -32,4 +32,5 @@ from uavintercept.cli import (  # noqa: E402, F401
     info,
     run,
     scenario,
+    sweep,
 )
