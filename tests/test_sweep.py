@@ -11,6 +11,7 @@ import json
 import logging
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -389,3 +390,16 @@ def test_schema_and_help_stay_light():
     code = f"import sys, uavintercept.cli; print(any(m in sys.modules for m in {heavy}))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+EXAMPLES = sorted((Path(__file__).resolve().parents[1] / "examples" / "sweeps").glob("*.toml"))
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
+def test_example_sweeps_are_valid(path):
+    design, text = load_design(path)
+    assert text == path.read_text()
+    command = f"uavintercept sweep examples/sweeps/{path.name} --out results/{path.stem}"
+    assert command in text  # each file says how it is run
+    cells = {"outcome-map-study": 800, "paired-evasion": 4, "turn-rate-capture-radius": 40}
+    assert len(design.cells) == cells[path.stem]

@@ -94,7 +94,6 @@ class SweepBar:
     def __init__(self, label: str, console) -> None:
         from rich.progress import (
             BarColumn,
-            MofNCompleteColumn,
             Progress,
             TextColumn,
             TimeElapsedColumn,
@@ -103,10 +102,9 @@ class SweepBar:
 
         self.bar = Progress(
             TextColumn("{task.description}"),
-            BarColumn(),
-            TextColumn("{task.fields[tasks]} tasks"),
-            MofNCompleteColumn(),
-            TextColumn("episodes"),
+            BarColumn(bar_width=24),
+            TextColumn("{task.fields[tasks]} tasks,"),
+            TextColumn("{task.completed:.0f}/{task.total:.0f} episodes"),
             TextColumn("{task.fields[rate]}"),
             TimeElapsedColumn(),
             TextColumn("left"),
@@ -128,7 +126,7 @@ class SweepBar:
         self.bar.update(self.task, completed=p.episodes_done, tasks=tasks)
         speed = self.bar.tasks[0].speed
         if speed:
-            self.bar.update(self.task, rate=f"{speed:.0f}/s")
+            self.bar.update(self.task, rate=f"{speed:.1f} episodes/s")
 
     def close(self) -> None:
         if self.task is not None:

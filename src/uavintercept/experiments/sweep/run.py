@@ -26,6 +26,7 @@ from uavintercept.experiments.sweep.tasks import (
     finished,
     job_for,
     plan,
+    remove_stale,
     write_task,
 )
 
@@ -139,6 +140,7 @@ def run_sweep(
     threads = None if engine.in_process else 1
     jobs = (job_for(design, t, threads) for t in todo)
     execute(jobs, engine=engine, key_prefix=key_prefix(man), on_result=on_result)
+    remove_stale(out)
     cells = write_cells(out, design)
     drawn = []
     if figures:

@@ -125,3 +125,9 @@ def read_cell(out: Path, cell: int) -> pd.DataFrame:
     files = sorted((Path(out) / EPISODES_DIR / f"cell={cell}").glob("[!.]*.parquet"))
     table = pd.concat([pd.read_parquet(f) for f in files], ignore_index=True)
     return table.sort_values(["arm", "episode"], kind="stable").reset_index(drop=True)
+
+
+def remove_stale(out: Path) -> None:
+    """Delete the hidden half-written files a killed client left (once every task is done)."""
+    for tmp in (Path(out) / EPISODES_DIR).glob("*/.*.tmp"):
+        tmp.unlink(missing_ok=True)
