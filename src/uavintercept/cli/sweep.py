@@ -38,7 +38,8 @@ def sweep(
 
     out = out or Path("results") / file.stem
     engine = Engine(workers=workers, scheduler=scheduler)
-    bar = SweepBar(f"{file.stem} ({engine.describe()})", err_console)
+    err_console.print(f"{file}: {engine.describe()}", highlight=False)
+    bar = SweepBar(file.stem[:16], err_console)
     try:
         res = run_sweep(
             file,
@@ -102,12 +103,13 @@ class SweepBar:
 
         self.bar = Progress(
             TextColumn("{task.description}"),
-            BarColumn(bar_width=24),
-            TextColumn("{task.fields[tasks]} tasks,"),
-            TextColumn("{task.completed:.0f}/{task.total:.0f} episodes"),
+            BarColumn(bar_width=16),
+            TextColumn(
+                "{task.fields[tasks]} tasks, {task.completed:.0f}/{task.total:.0f} episodes"
+            ),
             TextColumn("{task.fields[rate]}"),
             TimeElapsedColumn(),
-            TextColumn("left"),
+            TextColumn("eta"),
             TimeRemainingColumn(),
             console=console,
             transient=False,
@@ -126,7 +128,7 @@ class SweepBar:
         self.bar.update(self.task, completed=p.episodes_done, tasks=tasks)
         speed = self.bar.tasks[0].speed
         if speed:
-            self.bar.update(self.task, rate=f"{speed:.1f} episodes/s")
+            self.bar.update(self.task, rate=f"{speed:.3g}/s")
 
     def close(self) -> None:
         if self.task is not None:
@@ -134,28 +136,26 @@ class SweepBar:
 
 
 def cells_table(cells, keys: list[str]):
-    """The cells with their shares and times, as a rich table (small sweeps only)."""
+    """The cells with their capture shares (and Delta T), as a rich table (small sweeps)."""
     from rich.table import Table
 
     suffixes = [c.removeprefix("episodes") for c in cells.columns if c.startswith("episodes")]
     t = Table(header_style="bold")
     for key in keys:
-        t.add_column(key)
+        t.add_column(key.rsplit(".", 1)[-1])
     for sfx in suffixes:
-        t.add_column(f"capture share{sfx.replace('_', ' ')} [95%]", justify="right")
-        t.add_column(f"median T{sfx.replace('_', ' ')} (s)", justify="right")
+        t.add_column(f"captured{sfx.replace('_', ' ')} [95%]", justify="right")
     if len(suffixes) > 1:
         t.add_column("median dT (s)", justify="right")
+    else:
+        t.add_column("median T (s)", justify="right")
     for _, row in cells.iterrows():
         values = [_fmt(row[k]) for k in keys]
         for sfx in suffixes:
             share, lo, hi = (row[f"capture_share{s}{sfx}"] for s in ("", "_lo", "_hi"))
-            values += [
-                f"{share:.2f} [{lo:.2f}, {hi:.2f}]",
-                _fmt(row[f"interception_time_median_s{sfx}"]),
-            ]
-        if len(suffixes) > 1:
-            values.append(_fmt(row["delta_t_median_s"]))
+            values.append(f"{share:.2f} [{lo:.2f}, {hi:.2f}]")
+        column = "delta_t_median_s" if len(suffixes) > 1 else "interception_time_median_s"
+        values.append(_fmt(row[column]))
         t.add_row(*values)
     return t
 

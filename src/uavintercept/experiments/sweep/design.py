@@ -42,6 +42,7 @@ class Axis:
     kind: str  # "grid" or "sample"
     scale: str  # "linear" or "log"
     values: tuple | None  # a grid axis's values in order; None for a sampled key
+    group: str  # the zip label of a zipped grid axis, else the key (one dimension per group)
 
 
 @dataclass(frozen=True)
@@ -137,9 +138,13 @@ def sample_points(sweep: Sweep) -> list[dict[str, Any]]:
 
 def axes_of(sweep: Sweep) -> tuple[Axis, ...]:
     """The swept keys, grid axes first, then the sampled ones."""
-    grid = [Axis(a.key, "grid", a.scale, tuple(a.points())) for a in sweep.axis]
+    grid = [
+        Axis(a.key, "grid", a.scale, tuple(a.points()), f"zip:{a.zip}" if a.zip else a.key)
+        for a in sweep.axis
+    ]
     sampled = [
-        Axis(a.key, "sample", a.scale, None) for a in (sweep.sample.axis if sweep.sample else [])
+        Axis(a.key, "sample", a.scale, None, a.key)
+        for a in (sweep.sample.axis if sweep.sample else [])
     ]
     return tuple(grid + sampled)
 

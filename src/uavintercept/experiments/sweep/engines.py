@@ -19,7 +19,9 @@ import itertools
 import logging
 import os
 from collections.abc import Callable, Iterable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
+from functools import partial
 
 import pandas as pd
 
@@ -29,6 +31,7 @@ from uavintercept.experiments.sweep.tasks import Job, run_job
 OnResult = Callable[[Job, pd.DataFrame, int], None]
 RETRIES = 2  # a task that raised is tried this many more times (then the sweep stops)
 WORKER_WAIT_S = 60.0  # how long an external cluster may take to show its first worker
+CONNECT_S = 10  # how long connecting to a scheduler may take, s
 
 
 def cores() -> int:
@@ -71,49 +74,56 @@ class Engine:
         return f"LocalCluster, {self.local_workers} workers"
 
 
-def execute(jobs: Iterable[Job], *, engine: Engine, key_prefix: str, on_result: OnResult) -> None:
-    """Run every job and hand each result to ``on_result`` as it arrives (in any order).
+@contextmanager
+def started(engine: Engine) -> Iterator[Callable[..., None]]:
+    """Start (or connect to) the engine; yields ``run(jobs, key_prefix=, on_result=)``, which
+    runs every job and hands each result to ``on_result`` as it arrives (in any order).
 
-    Args:
-        jobs: the jobs to run (consumed lazily).
-        engine: where they run.
-        key_prefix: names the sweep in the tasks' Dask keys (``<prefix>-<task key>``).
-        on_result: called in this process with (job, episodes table, agent-steps).
+    ``run``'s arguments: the jobs (consumed lazily); a name of the sweep for the tasks' Dask
+    keys (``<prefix>-<task key>``); ``on_result(job, episodes table, agent-steps)``, called in
+    this process.
+
+    Raises:
+        SweepError: the scheduler cannot be reached, or shows no worker in time.
     """
     if engine.in_process:
-        for job in jobs:
-            on_result(job, *run_job(job))
+
+        def run_here(jobs: Iterable[Job], *, key_prefix: str, on_result: OnResult) -> None:
+            for job in jobs:
+                on_result(job, *run_job(job))
+
+        yield run_here
         return
     from distributed import Client, LocalCluster
 
-    if engine.scheduler is not None:
-        try:
-            client = Client(engine.scheduler, timeout="20s")
-        except (OSError, TimeoutError) as err:
-            raise SweepError(f"--scheduler {engine.scheduler}: cannot connect ({err})") from None
-        with client:
-            try:
-                client.wait_for_workers(1, timeout=WORKER_WAIT_S)
-            except TimeoutError:
-                raise SweepError(
-                    f"--scheduler {engine.scheduler}: no worker joined within "
-                    f"{WORKER_WAIT_S:.0f} s (start some with `dask worker {engine.scheduler}`)"
-                ) from None
-            _submit_all(client, jobs, key_prefix, on_result)
+    if engine.scheduler is None:
+        cluster = LocalCluster(
+            n_workers=engine.local_workers,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        )
+        with cluster, Client(cluster) as client:
+            yield partial(_submit_all, client)
         return
-    cluster = LocalCluster(
-        n_workers=engine.local_workers,
-        threads_per_worker=1,
-        processes=True,
-        host="127.0.0.1",
-        dashboard_address=None,
-        silence_logs=logging.ERROR,
-    )
-    with cluster, Client(cluster) as client:
-        _submit_all(client, jobs, key_prefix, on_result)
+    try:
+        client = Client(engine.scheduler, timeout=CONNECT_S)
+    except (OSError, TimeoutError) as err:
+        raise SweepError(f"--scheduler {engine.scheduler}: cannot connect ({err})") from None
+    with client:
+        try:
+            client.wait_for_workers(1, timeout=WORKER_WAIT_S)
+        except TimeoutError:
+            raise SweepError(
+                f"--scheduler {engine.scheduler}: no worker joined within "
+                f"{WORKER_WAIT_S:.0f} s (start some with `dask worker {engine.scheduler}`)"
+            ) from None
+        yield partial(_submit_all, client)
 
 
-def _submit_all(client, jobs: Iterable[Job], key_prefix: str, on_result: OnResult) -> None:
+def _submit_all(client, jobs: Iterable[Job], *, key_prefix: str, on_result: OnResult) -> None:
     from distributed import as_completed
 
     threads = sum(client.nthreads().values())

@@ -89,8 +89,23 @@ def _band(ax, x, y, lo, hi, color, style, name, categorical):
         ax.fill_between(x, lo, hi, color=color, alpha=0.15, lw=0)
 
 
-def line_plot(cells: pd.DataFrame, axis: Axis, title: str, path: Path) -> Path:
+def dimensions(axes: tuple[Axis, ...]) -> list[tuple[Axis, ...]]:
+    """The design's dimensions: the axes grouped by ``group`` (zipped axes are one)."""
+    groups: dict[str, list[Axis]] = {}
+    for axis in axes:
+        groups.setdefault(axis.group, []).append(axis)
+    return [tuple(g) for g in groups.values()]
+
+
+def dim_label(dim: tuple[Axis, ...]) -> str:
+    """The label of a dimension: its first key's, and the keys zipped with it."""
+    others = ", ".join(a.key for a in dim[1:])
+    return label(dim[0].key) + (f"\n(zipped with {others})" if others else "")
+
+
+def line_plot(cells: pd.DataFrame, dim: tuple[Axis, ...], title: str, path: Path) -> Path:
     """Shares and median interception time against one axis (and Delta T if paired)."""
+    axis = dim[0]
     arms = arms_of(cells)
     paired = len(arms) > 1
     fig, axs = plt.subplots(1, 3 if paired else 2, figsize=(13.5 if paired else 10, 4))
@@ -107,16 +122,16 @@ def line_plot(cells: pd.DataFrame, axis: Axis, title: str, path: Path) -> Path:
             cells[f"interception_time_{s}_s{sfx}"].to_numpy() for s in ("median", "lo", "hi")
         )
         _band(axs[1], x, t, lo, hi, "#1f77b4", style, arm or "median", names is not None)
-    axs[0].set(ylabel="share of episodes (95% Wilson)", ylim=(-0.02, 1.02))
-    axs[1].set(ylabel="median interception time (s), 95% bootstrap")
+    axs[0].set(ylabel="share of episodes", ylim=(-0.02, 1.02), title="outcomes (95% Wilson)")
+    axs[1].set(ylabel="median interception time (s)", title="captured: median (95% bootstrap)")
     if paired:
         d = cells["delta_t_median_s"].to_numpy()
         lo, hi = cells["delta_t_p5_s"].to_numpy(), cells["delta_t_p95_s"].to_numpy()
         _band(axs[2], x, d, lo, hi, "#9467bd", "-", "median (5-95%)", names is not None)
         axs[2].axhline(0, color="k", lw=0.6)
-        axs[2].set(ylabel=f"Delta T = T({arms[0][0]}) - T({arms[1][0]}) (s)")
+        axs[2].set(ylabel="Delta T (s)", title=f"T({arms[0][0]}) - T({arms[1][0]}), both captured")
     for ax in axs:
-        ax.set_xlabel(label(axis.key))
+        ax.set_xlabel(dim_label(dim))
         if axis.scale == "log":
             ax.set_xscale("log")
         if names is not None:
@@ -130,9 +145,11 @@ def line_plot(cells: pd.DataFrame, axis: Axis, title: str, path: Path) -> Path:
     return path
 
 
-def heatmap(cells: pd.DataFrame, axes: tuple[Axis, Axis], title: str, path: Path) -> Path:
-    """Capture share and median interception time (or Delta T) over two grid axes."""
-    a, b = axes
+def heatmap(
+    cells: pd.DataFrame, dims: tuple[tuple[Axis, ...], ...], title: str, path: Path
+) -> Path:
+    """Capture share and median interception time (or Delta T) over two grid dimensions."""
+    (a, b) = (dims[0][0], dims[1][0])
     arms = arms_of(cells)
     panels = [
         (f"capture share {arm}".strip(), f"capture_share{sfx}", "RdYlGn", (0, 1))
@@ -168,7 +185,7 @@ def heatmap(cells: pd.DataFrame, axes: tuple[Axis, Axis], title: str, path: Path
         turn = 45 if len(a.values) > 6 or max(len(t) for t in ticks) > 5 else 0
         ax.set_xticks(range(len(a.values)), ticks, rotation=turn)
         ax.set_yticks(range(len(b.values)), [_tick(v) for v in b.values])
-        ax.set(xlabel=label(a.key), ylabel=label(b.key), title=name)
+        ax.set(xlabel=dim_label(dims[0]), ylabel=dim_label(dims[1]), title=name)
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -232,14 +249,15 @@ def draw_figures(out: str | Path) -> list[Path]:
     figures = out / FIGURES
     figures.mkdir(exist_ok=True)
     paired = f", paired {sweep.paired}" if sweep.paired else ""
-    title = f"{scenario.name}: {len(cells)} cells x {sweep.episodes} episodes{paired}"
+    each = f"{sweep.episodes} episode{'s' if sweep.episodes > 1 else ''}{paired}"
+    title = f"{scenario.name}: {len(cells)} cells x {each}"
     if any(a.key in START_KEYS for a in axes):
         from uavintercept.experiments.sweep.maps import outcome_maps
 
-        return outcome_maps(cells, axes, scenario, title, figures)
-    grid = [a for a in axes if a.kind == "grid"]
-    if len(axes) == 1 and axes[0].kind == "grid":
-        return [line_plot(cells, axes[0], title, figures / f"line-{axes[0].key}.png")]
-    if len(axes) == 2 and len(grid) == 2:
-        return [heatmap(cells, (grid[0], grid[1]), title, figures / "heatmap.png")]
+        return outcome_maps(cells, axes, scenario, each, figures)
+    dims = dimensions(axes)
+    if len(dims) == 1 and dims[0][0].kind == "grid":
+        return [line_plot(cells, dims[0], title, figures / f"line-{dims[0][0].key}.png")]
+    if len(dims) == 2 and all(d[0].kind == "grid" for d in dims):
+        return [heatmap(cells, (dims[0], dims[1]), title, figures / "heatmap.png")]
     return [scatter(cells, axes, title, figures / "scatter.png")]

@@ -100,7 +100,7 @@ def draw_layout(ax, scenario: Scenario) -> None:
     ax.set(ylim=(vx[:, 1].min() - pad, vx[:, 1].max() + pad), xlabel="x (km)", ylabel="y (km)")
 
 
-def _legend(ax) -> None:
+def _legend(fig) -> None:
     handles = [
         Patch(fc=c, label=n.replace("capture", "captured").replace("breach", "breached"))
         for n, c in OUTCOME_COLORS.items()
@@ -109,7 +109,7 @@ def _legend(ax) -> None:
         Line2D([], [], ls="", marker="^", mfc="#ffdd00", mec="k", label="defenders' starts"),
         Patch(fc="#1f77b4", alpha=0.25, ec="#1f77b4", label="protected area"),
     ]
-    ax.legend(handles=handles, fontsize=7, loc="upper right", framealpha=0.9)
+    fig.legend(handles=handles, fontsize=8, loc="lower center", ncol=len(handles), frameon=False)
 
 
 def _panel(ax, polys, points, colors=None, values=None, cmap=None, lim=None):
@@ -171,30 +171,35 @@ def outcome_map(
     fig.colorbar(art, ax=axs[-1], shrink=0.8)
     for ax in axs:
         draw_layout(ax, scenario)
-    _legend(axs[0])
+    _legend(fig)
     fig.suptitle(title)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
 
 
 def outcome_maps(
-    cells: pd.DataFrame, axes: tuple[Axis, ...], scenario: Scenario, title: str, figures: Path
+    cells: pd.DataFrame, axes: tuple[Axis, ...], scenario: Scenario, each: str, figures: Path
 ) -> list[Path]:
-    """The outcome maps of a start sweep: one figure, or one per value of the other axes."""
+    """The outcome maps of a start sweep: one figure, or one per value of the other axes.
+
+    ``each``: what each start played (``"1 episode"``), for the titles.
+    """
     others = [a for a in axes if a.key not in START_KEYS]
+    title = f"{scenario.name}: {{}} starts x {each}"
     if not others:
-        return [outcome_map(cells, axes, scenario, title, figures / "outcome-map.png")]
+        path = figures / "outcome-map.png"
+        return [outcome_map(cells, axes, scenario, title.format(len(cells)), path)]
     paths = []
     group = cells[[a.key for a in others]].map(norm).apply(tuple, axis=1)
     for k, value in enumerate(dict.fromkeys(group)):
         part = cells[group == value]
-        where = ", ".join(
-            f"{a.key} = {v:g}" if isinstance(v, float) and math.isfinite(v) else f"{a.key} = {v}"
-            for a, v in zip(others, value, strict=True)
-        )
-        paths.append(
-            outcome_map(part, axes, scenario, f"{title}\n{where}", figures / f"outcome-map-{k}.png")
-        )
+        where = ", ".join(f"{a.key} = {_show(v)}" for a, v in zip(others, value, strict=True))
+        path = figures / f"outcome-map-{k}.png"
+        paths.append(outcome_map(part, axes, scenario, f"{title.format(len(part))}\n{where}", path))
     return paths
+
+
+def _show(v) -> str:
+    return f"{v:g}" if isinstance(v, float) and math.isfinite(v) else str(v)

@@ -17,18 +17,20 @@ import pandas as pd
 import tomli_w
 
 from uavintercept.experiments.sweep.design import Design, expand, resolve_base
-from uavintercept.experiments.sweep.engines import Engine, execute
+from uavintercept.experiments.sweep.engines import Engine, started
 from uavintercept.experiments.sweep.model import SweepFile, read_sweep
 from uavintercept.experiments.sweep.outputs import key_prefix, manifest, prepare, write_cells
 from uavintercept.experiments.sweep.tasks import (
     EPISODES_DIR,
     Job,
+    Task,
     finished,
     job_for,
     plan,
     remove_stale,
     write_task,
 )
+from uavintercept.records.output import check_output_dir
 
 
 @dataclass(frozen=True)
@@ -61,6 +63,38 @@ class SweepResults:
         table = pd.read_parquet(self.out / EPISODES_DIR)
         table["cell"] = table["cell"].astype("int64")
         return table.sort_values(["cell", "arm", "episode"], kind="stable").reset_index(drop=True)
+
+
+class Tally:
+    """Writes each finished task and counts what is done (``on_progress`` after each)."""
+
+    def __init__(self, out: Path, tasks: list[Task], skipped: set[Task], on_progress) -> None:
+        self.out, self.skipped, self.on_progress = out, skipped, on_progress
+        self.tasks_total, self.episodes_total = len(tasks), sum(t.count for t in tasks)
+        self.tasks_done, self.episodes_done = len(skipped), sum(t.count for t in skipped)
+        self.agent_steps = 0
+        self.report(None)
+
+    def record(self, job: Job, table: pd.DataFrame, agent_steps: int) -> None:
+        """A task's result: its file first, then the counts."""
+        write_task(self.out, job.task, table)
+        self.tasks_done += 1
+        self.episodes_done += job.task.count
+        self.agent_steps += agent_steps
+        self.report(job.task.cell)
+
+    def report(self, cell: int | None) -> None:
+        if self.on_progress is not None:
+            self.on_progress(
+                SweepProgress(
+                    self.tasks_done,
+                    self.tasks_total,
+                    self.episodes_done,
+                    self.episodes_total,
+                    len(self.skipped),
+                    cell,
+                )
+            )
 
 
 def load_design(sweep: str | Path | SweepFile) -> tuple[Design, str]:
@@ -109,37 +143,19 @@ def run_sweep(
         SweepError: a bad sweep file or an invalid cell (before anything runs).
         OutputError: ``out`` cannot be used.
     """
-    started = time.perf_counter()
+    began = time.perf_counter()
     engine = Engine(workers=workers, scheduler=scheduler)
     design, text = load_design(sweep)
     out = Path(out)
     tasks = plan(design)
     man = manifest(design, len(tasks))
-    prepare(out, man, text, design, force)
-    done = finished(out, tasks)
-    todo = [t for t in tasks if t not in done]
-    total_episodes = sum(t.count for t in tasks)
-    state = {"tasks": len(done), "episodes": sum(t.count for t in done), "agent_steps": 0}
-
-    def report(cell: int | None) -> None:
-        if on_progress is not None:
-            on_progress(
-                SweepProgress(
-                    state["tasks"], len(tasks), state["episodes"], total_episodes, len(done), cell
-                )
-            )
-
-    def on_result(job: Job, table: pd.DataFrame, agent_steps: int) -> None:
-        write_task(out, job.task, table)
-        state["tasks"] += 1
-        state["episodes"] += job.task.count
-        state["agent_steps"] += agent_steps
-        report(job.task.cell)
-
-    report(None)
-    threads = None if engine.in_process else 1
-    jobs = (job_for(design, t, threads) for t in todo)
-    execute(jobs, engine=engine, key_prefix=key_prefix(man), on_result=on_result)
+    check_output_dir(out)  # refused before a cluster is started for nothing
+    with started(engine) as execute:
+        prepare(out, man, text, design, force)
+        tally = Tally(out, tasks, finished(out, tasks), on_progress)
+        threads = None if engine.in_process else 1
+        jobs = (job_for(design, t, threads) for t in tasks if t not in tally.skipped)
+        execute(jobs, key_prefix=key_prefix(man), on_result=tally.record)
     remove_stale(out)
     cells = write_cells(out, design)
     drawn = []
@@ -151,9 +167,9 @@ def run_sweep(
         cells,
         out,
         design,
-        len(todo),
-        len(done),
-        state["agent_steps"],
-        time.perf_counter() - started,
+        tally.tasks_done - len(tally.skipped),
+        len(tally.skipped),
+        tally.agent_steps,
+        time.perf_counter() - began,
         drawn,
     )
