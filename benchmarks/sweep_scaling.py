@@ -4,7 +4,8 @@ The sweep is ``examples/sweeps/turn-rate-capture-radius.toml`` (40 cells x 330 e
 ``--file`` names another. In one run, on the same machine:
 
 1. baseline: ``simulate`` on every cell's episodes (the cell's scenario and seed) in this
-   process, its kernel on all of Numba's threads (one per core);
+   process, its kernel on all of Numba's threads (one per core), and on one thread; then
+   ``run_sweep(workers=1)``, in this process without Dask (tasks, files and tables alone);
 2. ``run_sweep(workers=2)``, as the command line runs it: LocalCluster start, workers loading
    the Numba cache, tasks, files, ``cells.parquet`` (figures off);
 3. ``run_sweep`` on an already started and warmed LocalCluster of 1 worker, then of 2 workers
@@ -22,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 import resource
 import shutil
 import tempfile
@@ -72,14 +74,22 @@ class RssSampler:
         self.thread.join()
 
 
-def baseline(path: Path) -> tuple[float, int]:
-    """Wall time and agent-steps of ``simulate`` on every cell's episodes, in this process."""
+def baseline(path: Path, threads: int | None = None) -> tuple[float, int]:
+    """Wall time and agent-steps of ``simulate`` on every cell's episodes, in this process,
+    on ``threads`` Numba threads (default: all)."""
+    import numba
+
     design, _ = load_design(path)
     n = design.sweep.episodes
-    started, steps = time.perf_counter(), 0
-    for cell in design.cells:
-        for _, scenario in cell.arms:
-            steps += simulate(scenario, episodes=n, seed=cell.seed, record=0).agent_steps
+    previous = numba.get_num_threads()
+    numba.set_num_threads(threads or previous)
+    try:
+        started, steps = time.perf_counter(), 0
+        for cell in design.cells:
+            for _, scenario in cell.arms:
+                steps += simulate(scenario, episodes=n, seed=cell.seed, record=0).agent_steps
+    finally:
+        numba.set_num_threads(previous)
     return time.perf_counter() - started, steps
 
 
@@ -130,6 +140,12 @@ def smaller(path: Path, cells: int, folder: Path) -> Path:
     return small
 
 
+def load(when: str) -> str:
+    """The machine's load average (other work on the cores moves every figure)."""
+    one, five, fifteen = os.getloadavg()
+    return f"load average at the {when} (1, 5, 15 min): {one:.1f} {five:.1f} {fifteen:.1f}"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--file", type=Path, default=EXAMPLE)
@@ -140,8 +156,13 @@ def main() -> None:
         design, _ = load_design(args.file)
         cells, n = len(design.cells), design.sweep.episodes
         print(f"sweep {args.file.name}: {cells} cells x {n} episodes x {len(design.arms)} arm(s)")
+        print(load("start"))
         warm()
         base_s, base_steps = baseline(args.file)
+        base1_s, _ = baseline(args.file, threads=1)
+        started = time.perf_counter()
+        run_sweep(args.file, out=work / "here", workers=1, figures=False)
+        here_s = time.perf_counter() - started
         started = time.perf_counter()
         cold = run_sweep(args.file, out=work / "cold", workers=2, figures=False)
         cold_s = time.perf_counter() - started
@@ -154,6 +175,8 @@ def main() -> None:
         print(f"agent-steps: {base_steps:.4g}")
         rows = [
             ("simulate, one process (baseline)", base_s, rate),
+            ("simulate, one process, one Numba thread", base1_s, base_steps / base1_s),
+            ("sweep, --workers 1 (in-process, no Dask)", here_s, base_steps / here_s),
             ("sweep, --workers 2 (cluster start included)", cold_s, base_steps / cold_s),
             ("sweep, warm LocalCluster, 1 worker", one["wall"], base_steps / one["wall"]),
             ("sweep, warm LocalCluster, 2 workers", two["wall"], base_steps / two["wall"]),
@@ -166,8 +189,11 @@ def main() -> None:
         ratio = (base_steps / two["wall"]) / rate
         verdict = "met" if ratio >= 0.8 else "NOT met"
         print(f"sweep (warm, 2 workers) / simulate: {ratio:.2f}x (target 0.8x: {verdict})")
+        print(f"sweep, 1 worker / simulate, one thread: {base1_s / one['wall']:.2f}x")
+        print(f"sweep, in-process / simulate: {base_s / here_s:.2f}x")
         cold_ratio = (base_steps / cold_s) / rate
         print(f"sweep (--workers 2, from cold) / simulate: {cold_ratio:.2f}x")
+        print(load("end"))
         for m, c in ((two, cells), (small, small_cells)):
             print(
                 f"memory, {c:4d} cells: worker peak RSS {m['worker_mb']:.0f} MB, "
