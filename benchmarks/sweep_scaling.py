@@ -95,9 +95,13 @@ def baseline(path: Path, threads: int | None = None) -> tuple[float, int]:
 
 def on_cluster(path: Path, out: Path, workers: int) -> dict:
     """``run_sweep`` on a started, warmed LocalCluster: wall, agent-steps, memory."""
+    import dask
     from distributed import Client, LocalCluster
 
+    from uavintercept.experiments.sweep.engines import LOCAL_WORKER_CONFIG
+
     with (
+        dask.config.set(LOCAL_WORKER_CONFIG),  # as run_sweep starts its LocalCluster
         LocalCluster(
             n_workers=workers,
             threads_per_worker=1,

@@ -31,6 +31,7 @@ from uavintercept.experiments.sweep.tasks import Job, run_job
 OnResult = Callable[[Job, pd.DataFrame, int], None]
 RETRIES = 2  # a task that raised is tried this many more times (then the sweep stops)
 WORKER_WAIT_S = 60.0  # how long an external cluster may take to show its first worker
+LOCAL_WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
 CONNECT_S = 10  # how long connecting to a scheduler may take, s
 
 
@@ -97,16 +98,21 @@ def started(engine: Engine) -> Iterator[Callable[..., None]]:
     from distributed import Client, LocalCluster
 
     if engine.scheduler is None:
-        cluster = LocalCluster(
-            n_workers=engine.local_workers,
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address=None,
-            silence_logs=logging.ERROR,
-        )
-        with cluster, Client(cluster) as client:
-            yield partial(_submit_all, client)
+        import dask
+
+        # the workers' statistical profiler (stack samples every 10 ms) measured as some 25%
+        # of a task's time; the nanny hands this setting to each worker, restarts included
+        with dask.config.set(LOCAL_WORKER_CONFIG):
+            cluster = LocalCluster(
+                n_workers=engine.local_workers,
+                threads_per_worker=1,
+                processes=True,
+                host="127.0.0.1",
+                dashboard_address=None,
+                silence_logs=logging.ERROR,
+            )
+            with cluster, Client(cluster) as client:
+                yield partial(_submit_all, client)
         return
     try:
         client = Client(engine.scheduler, timeout=CONNECT_S)
