@@ -38,8 +38,7 @@ def sweep(
 
     out = out or Path("results") / file.stem
     engine = Engine(workers=workers, scheduler=scheduler)
-    err_console.print(f"{file}: {engine.describe()}", highlight=False)
-    bar = SweepBar(file.stem[:16], err_console)
+    bar = SweepBar(file.stem[:16], err_console, f"{file}: {engine.describe()}")
     try:
         res = run_sweep(
             file,
@@ -92,7 +91,7 @@ def sweep_schema() -> None:
 class SweepBar:
     """A rich progress bar of a sweep: tasks and episodes done, episodes per second, time left."""
 
-    def __init__(self, label: str, console) -> None:
+    def __init__(self, label: str, console, heading: str) -> None:
         from rich.progress import (
             BarColumn,
             Progress,
@@ -114,12 +113,13 @@ class SweepBar:
             console=console,
             transient=False,
         )
-        self.label = label
+        self.label, self.console, self.heading = label, console, heading
         self.task = None
 
     def __call__(self, p) -> None:
         tasks = f"{p.tasks_done}/{p.tasks_total}"
-        if self.task is None:
+        if self.task is None:  # (once the file is valid and the engine has started)
+            self.console.print(self.heading, highlight=False)
             self.bar.start()
             self.task = self.bar.add_task(
                 self.label, total=p.episodes_total, completed=p.episodes_done, tasks=tasks, rate=""
