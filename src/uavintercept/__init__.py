@@ -33,6 +33,7 @@ _HOME = {
     "run_experiment": "uavintercept.experiments.paired",
     "Scenario": "uavintercept.config.scenario",
     "ScenarioError": "uavintercept.config.scenario",
+    "run_sweep": "uavintercept.experiments.sweep",
     "simulate": "uavintercept.game.simulate",
     "Strategy": "uavintercept.strategies.base",
     "StrategyBase": "uavintercept.strategies.base",
@@ -53,6 +54,7 @@ if TYPE_CHECKING:  # (for type checkers: the names of __all__, as they resolve)
     from uavintercept.config.params import GameParams, TeamParams  # noqa: F401
     from uavintercept.config.scenario import Scenario, ScenarioError, load_scenario, preset_names  # noqa: F401
     from uavintercept.experiments.paired import run_experiment  # noqa: F401
+    from uavintercept.experiments.sweep import run_sweep  # noqa: F401
     from uavintercept.game.simulate import simulate  # noqa: F401
     from uavintercept.game.state import GameState, HeadingMemos, Outcome, TeamState  # noqa: F401
     from uavintercept.jit import kernel  # noqa: F401
