@@ -28,6 +28,24 @@ def evasion_moments(traj: Trajectories, episode: int, count: int = 3, gap_s: flo
     return moments[:count]
 
 
+def vo_cone(attacker_xy, threat_xy, threat_radius_km: float):
+    """The collision cone of a threat circle seen from the attacker (SPEC 1.1).
+
+    Args:
+        attacker_xy: (..., 2) attacker positions, km.
+        threat_xy: (..., 2) threat (defender) positions, km, broadcastable with them.
+        threat_radius_km: d, the threat circle's radius.
+
+    Returns:
+        phi (...) the line-of-sight bearing, rad; gamma (...) the cone half-angle
+        arcsin(min(1, d / D)), rad; dist (...) D, km. The tangent rays are phi +- gamma.
+    """
+    los = np.asarray(threat_xy, float) - np.asarray(attacker_xy, float)
+    dist = np.hypot(los[..., 0], los[..., 1])
+    gamma = np.arcsin(np.minimum(1.0, threat_radius_km / np.maximum(dist, 1e-9)))
+    return np.arctan2(los[..., 1], los[..., 0]), gamma, dist
+
+
 def draw_evasion(ax, traj: Trajectories, scenario: Scenario, e: int, k: int, tag: str = "") -> None:
     """Threat circles and velocity-obstacle cones of attacker 0's threats at step ``k``,
     with its heading (solid arrow) and the heading the rule chose (dashed arrow)."""
@@ -43,10 +61,7 @@ def draw_evasion(ax, traj: Trajectories, scenario: Scenario, e: int, k: int, tag
             x,
             arrowprops=dict(arrowstyle="->", color="#1f3b73", lw=1.0),
         )
-        los = x - a
-        dist = float(np.hypot(*los))
-        gamma = np.arcsin(min(1.0, d / max(dist, 1e-9)))
-        phi = np.arctan2(los[1], los[0])
+        phi, gamma, dist = (float(v) for v in vo_cone(a, x, d))
         reach = max(dist, d) * 1.3
         for side in (-1, 1):  # the cone's two tangent rays, SPEC 1.1 gamma = arcsin(d / D)
             ang = phi + side * gamma
@@ -107,13 +122,21 @@ def first_tracked_step(traj: Trajectories, episode: int) -> int | None:
     return int(hits[0]) if len(hits) else None
 
 
+def attacker_cell(traj: Trajectories, scenario: Scenario, e: int, k: int, j: int = 0):
+    """Attacker ``j``'s Voronoi cell V_j at step ``k`` of recorded column ``e``: (n, 2) km, CCW.
+
+    The generators are the active defenders and the other active attackers (SPEC 2.1, 10.1).
+    """
+    a = traj["att_pos"][k, e].astype(float)
+    d = traj["def_pos"][k, e].astype(float)[traj["def_active"][k, e]]
+    others = traj["att_active"][k, e].copy()
+    others[j] = False
+    return voronoi_cell(a[j], np.concatenate([d, a[others]]), scenario.region.as_array())
+
+
 def draw_attacker_cell(ax, traj: Trajectories, scenario: Scenario, e: int, k: int) -> None:
     """Attacker 0's Voronoi cell V_a at step ``k`` (all defenders and attackers as generators)."""
-    a = traj["att_pos"][k, e].astype(float)
-    d = traj["def_pos"][k, e].astype(float)
-    active = traj["att_active"][k, e]
-    others = np.concatenate([d, a[1:][active[1:]]])
-    cell = voronoi_cell(a[0], others, scenario.region.as_array())
+    cell = attacker_cell(traj, scenario, e, k)
     if len(cell) >= 3:
         ax.add_patch(
             Polygon(
