@@ -30,6 +30,7 @@ from uavintercept.cli import (  # noqa: E402, F401
     animate,
     experiment,
     info,
+    replay,
     run,
     scenario,
 )

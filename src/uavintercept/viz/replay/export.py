@@ -1,0 +1,248 @@
+"""``write_replay``: recorded episodes of a results directory as one self-contained HTML page.
+
+Downstream like the snapshot and the animation: it reads a directory written by
+``uavintercept run`` (its streamed ``trajectories/``, ``scenario.toml``, and for the outcomes
+``episodes.parquet`` and ``attackers.parquet``), never runs the simulation, and computes what the
+page draws with the figures' own functions (``viz.overlays``, ``SearchPlan``).
+"""
+
+from __future__ import annotations
+
+import os
+import warnings
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from uavintercept import __version__
+from uavintercept.config.scenario import Scenario, ScenarioError
+from uavintercept.records.output import OutputError
+from uavintercept.records.store import INDEX, LEGACY_FILE, TRAJECTORY_DIR, open_trajectories
+from uavintercept.records.trajectory import describe_episodes
+from uavintercept.strategies.base import RoleCode
+from uavintercept.viz.overlays import CASE_NAMES
+from uavintercept.viz.replay.episode import episode_arrays
+from uavintercept.viz.replay.events import episode_events
+from uavintercept.viz.replay.page import FORMAT, FORMAT_VERSION, render_page
+from uavintercept.viz.snapshot import ATTACKER_COLOR, ROLE_COLORS, ROLE_LABELS
+
+DEFAULT_EPISODES = 10  # without --episode, the page holds at most this many recorded episodes
+ATTACKER_COLORS = (ATTACKER_COLOR, "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#637939")
+DEFENDER_COLOR = "#1f3b73"  # the snapshot's defender marker
+SUFFIXES = (".html", ".htm")
+
+
+def write_replay(
+    results_dir: Path | str, out: Path | str, *, episodes: Sequence[int] | None = None
+) -> Path:
+    """Write the replay page of recorded episodes of ``results_dir`` to ``out``.
+
+    Args:
+        results_dir: a directory written by ``uavintercept run``.
+        out: the page, ending in .html; written to a hidden file beside it and renamed, so an
+            interrupted export leaves nothing that looks done.
+        episodes: episode numbers to put in the page (each must have been recorded). Default:
+            the recorded episodes, at most ``DEFAULT_EPISODES`` of them (a warning says so when
+            more were recorded).
+
+    Returns:
+        ``out``.
+
+    Raises:
+        OutputError: not a results directory, nothing recorded, an episode not recorded, or an
+            unusable ``out``; one line naming what is wrong.
+    """
+    out = Path(out)
+    if out.suffix.lower() not in SUFFIXES:
+        raise OutputError(f"--out {out}: the page must end in .html (got '{out.suffix}')")
+    if out.is_dir():
+        raise OutputError(f"--out {out}: is a directory; give a file name ending in .html")
+    payload = replay_payload(results_dir, episodes=episodes)
+    title = f"{payload['scenario']['name']}: replay"
+    text = render_page(payload, title=title)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
+    try:
+        tmp.write_text(text, encoding="utf-8")
+        tmp.replace(out)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return out
+
+
+def replay_payload(results_dir: Path | str, *, episodes: Sequence[int] | None = None) -> dict:
+    """The page's data: the scenario's geometry, the legend's colours and every episode.
+
+    Raises:
+        OutputError: as ``write_replay``.
+    """
+    results_dir = Path(results_dir)
+    store, scenario = _open(results_dir)
+    chosen = _choose(store.episodes, episodes, results_dir)
+    tables = _tables(results_dir)
+    parts, searched = [], False
+    for k in chosen:
+        traj = store.episode(k)
+        row = _episode_row(tables, k)
+        outcomes = _outcomes(tables, k, traj["att_active"].shape[2])
+        part = {
+            "episode": k,
+            "seed": row.get("seed"),
+            "outcome": row.get("outcome"),
+            "end_time_s": row.get("end_time_s", float(traj["time_s"][-1, 0])),
+            "capturing_defender": row.get("capturing_defender", -1),
+            "steps": traj.steps(k),
+            "arrays": episode_arrays(traj, scenario, k),
+            "events": episode_events(
+                traj, k, outcomes=outcomes, timeout=row.get("outcome") == "timeout"
+            ),
+            "attackers": outcomes,
+        }
+        parts.append(part)
+        roles = traj.data.get("defenders.role")
+        searched |= roles is not None and bool((roles == RoleCode.SEARCH).any())
+    return {
+        "format": FORMAT,
+        "version": FORMAT_VERSION,
+        "package_version": __version__,
+        "source": str(results_dir),
+        "scenario": _scenario(scenario),
+        "style": _style(),
+        "search": _search(scenario) if searched else None,
+        "episodes": parts,
+    }
+
+
+def _open(results_dir: Path):
+    """The trajectory store and the scenario of a results directory, or OutputError."""
+    try:
+        store = open_trajectories(results_dir) if results_dir.is_dir() else None
+    except FileNotFoundError:
+        store = None
+    except ValueError as err:  # an index of another format, or not JSON
+        raise OutputError(str(err)) from None
+    if store is None:
+        raise OutputError(
+            f"{results_dir}: no {TRAJECTORY_DIR}/{INDEX} nor {LEGACY_FILE} (not a results "
+            "directory, or nothing was recorded); `uavintercept run --record N` keeps the "
+            "trajectories of N episodes"
+        )
+    path = results_dir / "scenario.toml"
+    if not path.is_file():
+        raise OutputError(f"{results_dir}: no scenario.toml beside the trajectories")
+    return store, Scenario.from_toml(path.read_text(), source=str(path))
+
+
+def _choose(recorded: np.ndarray, episodes: Sequence[int] | None, results_dir: Path) -> list[int]:
+    """The episodes to export, in the order given (duplicates once), or the default."""
+    recorded = [int(k) for k in recorded]
+    if episodes is None:
+        if len(recorded) > DEFAULT_EPISODES:
+            warnings.warn(
+                f"{results_dir}: {len(recorded)} episodes recorded; the page holds the first "
+                f"{DEFAULT_EPISODES} (choose others with --episode K)",
+                stacklevel=3,
+            )
+        return recorded[:DEFAULT_EPISODES]
+    missing = [int(k) for k in episodes if int(k) not in recorded]
+    if missing:
+        raise OutputError(
+            f"--episode: episode {missing[0]} was not recorded in {results_dir}; recorded: "
+            f"{describe_episodes(np.asarray(recorded))} (`uavintercept run --record N` keeps more)"
+        )
+    return list(dict.fromkeys(int(k) for k in episodes))
+
+
+def _tables(results_dir: Path) -> dict:
+    """``episodes.parquet`` and ``attackers.parquet`` indexed by episode, those present."""
+    import pandas as pd
+
+    tables = {}
+    for name in ("episodes", "attackers"):
+        path = results_dir / f"{name}.parquet"
+        if path.is_file():
+            tables[name] = pd.read_parquet(path)
+    return tables
+
+
+def _episode_row(tables: dict, episode: int) -> dict:
+    """Episode ``episode``'s row of episodes.parquet as plain values ({} if not there)."""
+    ep = tables.get("episodes")
+    if ep is None or episode not in set(ep["episode"]):
+        return {}
+    row = ep[ep["episode"] == episode].iloc[0]
+    keys = ("seed", "outcome", "end_time_s", "capturing_defender")
+    return {k: _plain(row[k]) for k in keys if k in row.index}
+
+
+def _outcomes(tables: dict, episode: int, M: int) -> list[dict] | None:
+    """Per attacker ``{"outcome", "time_s", "capturer"}`` from attackers.parquet, or None."""
+    at = tables.get("attackers")
+    if at is None:
+        return None
+    rows = at[at["episode"] == episode].set_index("attacker")
+    if sorted(rows.index) != list(range(M)):
+        return None
+    return [
+        {
+            "outcome": str(rows.loc[j, "outcome"]),
+            "time_s": float(rows.loc[j, "end_time_s"]),
+            "capturer": int(rows.loc[j, "capturing_defender"]),
+        }
+        for j in range(M)
+    ]
+
+
+def _plain(value):
+    """A NumPy scalar as a Python one."""
+    return value.item() if hasattr(value, "item") else value
+
+
+def _scenario(s: Scenario) -> dict:
+    """The geometry and constants the page draws with (km, s, deg)."""
+    return {
+        "name": s.name,
+        "dt_s": s.dt_s,
+        "t_max_s": s.t_max_s,
+        "region_km": s.region.as_array().tolist(),
+        "protected_area": {
+            "center_km": list(s.protected_area.center_km),
+            "radius_km": s.protected_area.radius_km,
+        },
+        "threat_radius_km": s.threat_radius_km,
+        "capture_radius_km": s.capture_radius_km,
+        "defenders": {"count": s.defenders.count, "strategy": s.defenders.strategy},
+        "attackers": {"count": s.attackers.count, "strategy": s.attackers.strategy},
+        "sensors": {
+            "defenders": [s.defenders.sensor.range_km, s.defenders.sensor.half_angle_deg],
+            "attackers": [s.attackers.sensor.range_km, s.attackers.sensor.half_angle_deg],
+        },
+    }
+
+
+def _style() -> dict:
+    """The snapshot's colours and names, so the page and the figures agree."""
+    return {
+        "roles": {int(r): [ROLE_LABELS[r], ROLE_COLORS[r]] for r in RoleCode},
+        "attackers": list(ATTACKER_COLORS),
+        "defender": DEFENDER_COLOR,
+        "cases": {int(c): name for c, name in CASE_NAMES.items()},
+    }
+
+
+def _search(s: Scenario) -> dict | None:
+    """The anchored division of the search region and each defender's planned sweep."""
+    from uavintercept.rules.search.plan import SearchPlan
+
+    try:
+        plan = SearchPlan.from_scenario(s)
+    except (ScenarioError, ValueError):
+        return None
+    return {
+        "pieces_km": [np.asarray(p).tolist() for p in plan.pieces],
+        "sweeps_km": [
+            plan.waypoints[i, : plan.counts[i]].tolist() for i in range(len(plan.pieces))
+        ],
+    }

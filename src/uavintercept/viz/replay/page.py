@@ -1,0 +1,51 @@
+"""The replay page as one HTML file: the package's template, style and script, and the data.
+
+The page's files live beside this module (``page.html``, ``replay.css``, ``SCRIPTS``) and are
+inlined here, with the data as one JSON block, so the written file needs nothing else: no
+network, no other file. The JSON is made safe to sit inside ``<script>`` (``</`` escaped).
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import math
+import re
+from importlib.resources import files
+
+FORMAT = "uavintercept-replay"
+FORMAT_VERSION = 1
+SCRIPTS = ("data.js", "draw.js", "timeline.js", "panels.js", "ui.js")  # inlined in this order
+_SLOT = re.compile(r"/\*@(TITLE|STYLE|SCRIPT|DATA)@\*/")
+
+
+def asset(name: str) -> str:
+    """The text of one of the page's package data files."""
+    return (files("uavintercept.viz.replay") / name).read_text(encoding="utf-8")
+
+
+def finite(value):
+    """``value`` with every non-finite float (NaN, inf) turned into None, for strict JSON."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: finite(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [finite(v) for v in value]
+    return value
+
+
+def render_page(payload: dict, *, title: str) -> str:
+    """The whole HTML text of a replay page for ``payload`` (see ``export.replay_payload``)."""
+    data = json.dumps(finite(payload), separators=(",", ":"), allow_nan=False)
+    parts = {
+        "TITLE": html.escape(title),
+        "STYLE": asset("replay.css"),
+        "SCRIPT": "\n".join(asset(name) for name in SCRIPTS),
+        "DATA": data.replace("</", "<\\/"),
+    }
+    for slot, end in (("STYLE", "</style"), ("SCRIPT", "</script")):
+        if end in parts[slot].lower():  # it would close the element early
+            raise ValueError(f"the replay page's {slot.lower()} holds '{end}'")
+    # one pass, so nothing inserted is itself searched for slots
+    return _SLOT.sub(lambda m: parts[m.group(1)], asset("page.html"))
