@@ -49,6 +49,8 @@ def test_report_is_complete(report):
         assert (docs / "figures" / fig).stat().st_size > 10_000
         assert f"figures/{fig}" in text
     assert "| base |" in text and "| rc-3 |" in text
+    replay = (docs / "fig8-replay.html").read_text()
+    assert replay.startswith("<!DOCTYPE html>") and "seed-fig8" in replay
 
 
 def test_numbers_come_from_the_tables(report):

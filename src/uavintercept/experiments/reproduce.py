@@ -144,8 +144,9 @@ def reproduce(
 
     Args:
         episodes: pairs of the main Monte Carlo.
-        out: directory of ``reproduction.md``, ``reproduction.json`` and ``figures/``.
-        work: directory for the experiments' tables (resumable).
+        out: directory of ``reproduction.md``, ``reproduction.json``, ``figures/`` and
+            ``fig8-replay.html`` (the Fig. 8 case as a replay page).
+        work: directory for the experiments' tables (resumable) and the Fig. 8 run (``fig8/``).
         variants: calibration variant names (default: all of ``VARIANTS``).
         calibration_episodes: pairs per calibration variant (default ``episodes``).
         force: start afresh experiments in ``work`` that were run with other settings.
@@ -156,6 +157,8 @@ def reproduce(
     """
     from uavintercept.experiments.report import write_report
     from uavintercept.experiments.report_figures import delta_t_plot, fig8_panels
+    from uavintercept.records.output import write_run
+    from uavintercept.viz.replay import write_replay
 
     say = on_progress or (lambda msg: None)
     chosen = variant_by_name(variants)
@@ -166,6 +169,8 @@ def reproduce(
     say("Fig. 8 case")
     f8, f8_res = fig8_facts(fig8)
     fig8_panels(f8_res.trajectories, fig8, figures / "fig8-panels.png")
+    write_run(f8_res, work / "fig8", snapshot=False)  # the replay reads a run directory
+    write_replay(work / "fig8", out / "fig8-replay.html")
     say(f"protocol P1, {episodes} pairs")
     mc = monte_carlo_facts(mc_base, work / "montecarlo", episodes, force)
     delta_t_plot(
