@@ -59,9 +59,22 @@ def launch_chromium(playwright):
 
 
 def open_offline(
-    browser, path: Path | str, *, width: int = 1400, height: int = 900, hash: str = ""
+    browser,
+    path: Path | str,
+    *,
+    width: int = 1400,
+    height: int = 900,
+    hash: str = "",
+    replay: bool = True,
 ):
     """A new page in its own context showing ``path`` (``#hash`` appended), network refused.
+
+    Args:
+        browser: from ``launch_chromium``.
+        path: the HTML file.
+        width, height: the viewport, CSS pixels.
+        hash: the URL fragment (the replay reads ``episode=E&step=K``).
+        replay: check that the replay page's script has started (``window.uavReplay``).
 
     Returns:
         (page, log): the Playwright page, loaded, and its ``PageLog``.
@@ -76,5 +89,7 @@ def open_offline(
     page.on("console", lambda message: log.console.append((message.type, message.text)))
     page.on("pageerror", lambda error: log.errors.append(str(error)))
     page.goto(url + (f"#{hash}" if hash else ""))
-    page.wait_for_function("window.uavReplay !== undefined", timeout=15_000)
+    # the page's script runs before the load event that goto waits for
+    if replay and page.evaluate("typeof window.uavReplay") != "object":
+        raise RuntimeError(f"{path}: the replay did not start: {log.console_errors()}")
     return page, log

@@ -17,12 +17,16 @@ const sy = (y) => view.H / 2 - (y - view.cy) * view.scale;
 const wx = (px) => view.cx + (px - view.W / 2) / view.scale;
 const wy = (py) => view.cy - (py - view.H / 2) / view.scale;
 
+const FIT_MARGIN_PX = { top: 44, bottom: 30, side: 12 };  // room for the time stamp, tools, scale
+
+// The whole region in view, below the time stamp and the tools, above the scale bar.
 function fitView() {
-  const r = SC.region_km;
+  const r = SC.region_km, m = FIT_MARGIN_PX;
   const xs = r.map((p) => p[0]), ys = r.map((p) => p[1]);
-  const x0 = Math.min(...xs) - 5, x1 = Math.max(...xs) + 5, y0 = Math.min(...ys) - 5, y1 = Math.max(...ys) + 5;
-  view.cx = (x0 + x1) / 2; view.cy = (y0 + y1) / 2;
-  view.scale = Math.min(view.W / (x1 - x0), view.H / (y1 - y0));
+  const x0 = Math.min(...xs), x1 = Math.max(...xs), y0 = Math.min(...ys), y1 = Math.max(...ys);
+  view.scale = Math.max(1e-6, Math.min((view.W - 2 * m.side) / (x1 - x0), (view.H - m.top - m.bottom) / (y1 - y0)));
+  view.cx = (x0 + x1) / 2;
+  view.cy = (y0 + y1) / 2 + (m.top - m.bottom) / 2 / view.scale;
 }
 
 let staticCanvas = null, staticKey = "";
@@ -33,12 +37,16 @@ function polygonPath(ctx, pts) {
   ctx.closePath();
 }
 
+// The static layer as an ImageBitmap where the browser has OffscreenCanvas: an immutable image
+// is copied each frame without the browser snapshotting a canvas first.
 function drawStatic(layers) {
   const key = [view.cx, view.cy, view.scale, view.W, view.H, view.dpr, layers.division, layers.sweeps].join();
   if (staticCanvas && key === staticKey) return staticCanvas;
-  staticCanvas = staticCanvas || document.createElement("canvas");
-  staticCanvas.width = Math.round(view.W * view.dpr); staticCanvas.height = Math.round(view.H * view.dpr);
-  const ctx = staticCanvas.getContext("2d");
+  const width = Math.round(view.W * view.dpr), height = Math.round(view.H * view.dpr);
+  const offscreen = typeof OffscreenCanvas === "function";
+  const canvas = offscreen ? new OffscreenCanvas(width, height) : document.createElement("canvas");
+  canvas.width = width; canvas.height = height;
+  const ctx = canvas.getContext("2d");
   ctx.setTransform(view.dpr, 0, 0, view.dpr, 0, 0);
   ctx.fillStyle = COLORS.outside; ctx.fillRect(0, 0, view.W, view.H);
   polygonPath(ctx, SC.region_km);
@@ -61,6 +69,8 @@ function drawStatic(layers) {
   }
   ctx.setLineDash([]);
   scaleBar(ctx);
+  if (staticCanvas && staticCanvas.close) staticCanvas.close();
+  staticCanvas = offscreen ? canvas.transferToImageBitmap() : canvas;
   staticKey = key;
   return staticCanvas;
 }
@@ -220,6 +230,14 @@ function agents(ctx, ep, k, layers, picked) {
   }
 }
 
+function timeStamp(ctx, ep, k) {
+  const text = "t = " + ep.a.time_s[k].toFixed(1) + " s";
+  ctx.font = "bold 15px sans-serif";
+  const w = ctx.measureText(text).width;
+  ctx.fillStyle = "rgba(255, 255, 255, 0.85)"; ctx.fillRect(8, 8, w + 12, 24);
+  ctx.fillStyle = "#222"; ctx.fillText(text, 14, 26);
+}
+
 // Draw step k of ep; returns the milliseconds it took.
 function drawMap(canvas, ep, k, layers, selected, hovered) {
   const t0 = performance.now();
@@ -236,6 +254,7 @@ function drawMap(canvas, ep, k, layers, selected, hovered) {
   if (layers.vo) evasionOverlay(ctx, ep, k);
   if (layers.marks) marksLayer(ctx, ep, k);
   agents(ctx, ep, k, layers, [[selected, 2.5], [hovered, 1]]);
+  timeStamp(ctx, ep, k);
   return performance.now() - t0;
 }
 

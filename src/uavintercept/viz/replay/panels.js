@@ -42,6 +42,7 @@ function defenderTracks(ep, k, i) {
 }
 
 function attackerTracks(ep, k, j) {
+  if (!attActive(ep, k, j)) return "\u2014";
   const parts = [];
   const seen = listOf("d", (i) => attSees(ep, k, j, i));
   if (seen.length) parts.push("sees " + seen.join(", "));
@@ -97,7 +98,7 @@ function agentDetails(ep, k, agent) {
     (agent.team === "d" ? "role: " : "state: ") + row.state,
     "tracks: " + row.tracks,
   ];
-  if (agent.team === "a") {
+  if (agent.team === "a" && attActive(ep, k, agent.n)) {  // (out of the game: records stale)
     const j = agent.n, o = k * M + j;
     if (ep.a.threats) lines.push("threats: " + (listOf("d", (i) => threat(ep, k, j, i)).join(", ") || "none"));
     if (evading(ep, k, j) && ep.a.dplus) {

@@ -27,6 +27,7 @@ function seek(k) {
 
 function setPlaying(on) {
   if (on && state.k >= state.ep.T - 1) seek(0);
+  if (state.playing && !on) state.dirty = true;  // the panels catch up with the map
   state.playing = on; state.lastTs = 0;
   $("play").innerHTML = icon(on ? "pause" : "play");
   $("play").setAttribute("aria-label", on ? "pause" : "play");
@@ -45,19 +46,27 @@ function frame(ts) {
   }
   if (state.dirty) {
     state.dirty = false;
-    const ms = render();
+    const ms = render(ts);
     if (state.playing) { frameLog.push([ts, ms]); if (frameLog.length > 5000) frameLog.shift(); }
   }
   if (state.playing) schedule();
 }
 
-function render() {
+// While playing, the map (with its time stamp) follows every frame and what is beside it
+// (clock, slider, timeline, table, details, events) at PANEL_HZ: redrawing the side panel each
+// frame would cost the browser about as much as the map. Paused, everything shows step k.
+const PANEL_HZ = 10;
+let panelTs = -Infinity;
+
+function render(ts) {
   const ep = state.ep, k = state.k;
   if (state.selected && $("follow").checked) {
     const p = state.selected.team === "d" ? defXY(ep, k, state.selected.n) : attXY(ep, k, state.selected.n);
     view.cx = p[0]; view.cy = p[1];
   }
   const ms = drawMap($("map"), ep, k, state.layers, state.selected, state.hovered);
+  if (state.playing && ts !== undefined && ts - panelTs < 1000 / PANEL_HZ) return ms;
+  panelTs = state.playing && ts !== undefined ? ts : -Infinity;
   drawTimeline($("timeline"), ep, k);
   setText($("time"), "t = " + ep.a.time_s[k].toFixed(1) + " s");
   setText($("step"), "step " + k + " / " + (ep.T - 1));
@@ -77,6 +86,10 @@ function render() {
   if (current !== state.currentEvent) {
     state.eventItems.forEach((li, n) => li.classList.toggle("current", n === current));
     state.currentEvent = current;
+    const li = state.eventItems[current], list = $("events");
+    if (li && (li.offsetTop < list.scrollTop || li.offsetTop + li.offsetHeight > list.scrollTop + list.clientHeight)) {
+      list.scrollTop = li.offsetTop - list.clientHeight / 2;  // keep the current event in view
+    }
   }
   return ms;
 }
