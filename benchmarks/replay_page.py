@@ -1,0 +1,118 @@
+"""The replay page's size and playback frame rate, against the targets (2 MB, 60 frames/s).
+
+The episode: seed-fig8 at dt = 0.5 s cut at 500 s, so 1,000 steps of 5 agents (4 defenders, 1
+attacker) with search, detection, roles and evasions. It is simulated, written as a run
+directory and exported with ``write_replay`` into a temporary directory. Then, in headless
+Chromium (Debian's ``chromium`` driven by Playwright, network refused):
+
+1. the baseline: the browser's own frame rate, requestAnimationFrame callbacks per second on
+   an empty page over the same time (the most any page can draw here);
+2. the replay page playing the episode at x60 (120 steps a second: every frame shows a new
+   step): frames drawn per second, and the time each frame's drawing took (mean, 95th
+   percentile, max), which says how much of the 16.7 ms frame budget is left.
+
+Both are measured ``--repeats`` times, alternately, each replay run in a freshly loaded page;
+the medians are printed (the machine is shared: the one-minute load average is printed too).
+
+Usage:
+    python3 benchmarks/replay_page.py [--seconds 5] [--repeats 3]
+
+Needs the ``browser`` extra (pip install -e ".[browser]") and /usr/bin/chromium. Nothing here
+asserts: it reports.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import tempfile
+from pathlib import Path
+
+TARGET_MB = 2.0
+TARGET_FPS = 60.0
+SPEED = "60"  # simulated seconds per second: 120 steps/s at dt = 0.5 s
+
+BLANK_RATE = """seconds => new Promise(done => {
+  let n = 0, first = 0, last = 0;
+  function tick(t) {
+    if (!first) first = t;
+    last = t; n++;
+    if (t - first < seconds * 1000) requestAnimationFrame(tick);
+    else done((n - 1) * 1000 / (last - first));
+  }
+  requestAnimationFrame(tick);
+})"""
+
+
+def build_page(directory: Path) -> tuple[Path, int, int]:
+    """Simulate the episode, write its run directory and its page; (page, steps, agents)."""
+    from uavintercept import load_scenario, simulate
+    from uavintercept.records.output import write_run
+    from uavintercept.viz.replay import write_replay
+
+    scenario = load_scenario("seed-fig8").replace(dt_s=0.5, t_max_s=500.0)
+    results = simulate(scenario)
+    write_run(results, directory / "run", snapshot=False)
+    steps = results.trajectories.steps(0) - 1
+    agents = scenario.defenders.count + scenario.attackers.count
+    return write_replay(directory / "run", directory / "replay.html"), steps, agents
+
+
+def measure_playback(page_path: Path, seconds: float, repeats: int) -> tuple[float, dict]:
+    """(blank page's frame rate, the replay's playback stats), medians of ``repeats``."""
+    from playwright.sync_api import sync_playwright
+
+    from uavintercept.viz.replay.browser import launch_chromium, open_offline
+
+    baselines, runs = [], []
+    with sync_playwright() as p:
+        browser = launch_chromium(p)
+        try:
+            for _ in range(repeats):
+                blank = browser.new_page()
+                blank.set_content("<!DOCTYPE html><title>blank</title>")
+                baselines.append(blank.evaluate(BLANK_RATE, seconds))
+                blank.close()
+                page, log = open_offline(browser, page_path)
+                page.select_option("#speed", SPEED)
+                page.evaluate("uavReplay.resetStats()")
+                page.click("#play")
+                page.wait_for_timeout(seconds * 1000)
+                runs.append(page.evaluate("uavReplay.stats()"))
+                if log.console_errors() or any(not ok for _, ok in log.requests):
+                    raise RuntimeError(f"the page misbehaved: {log}")
+                page.context.close()
+        finally:
+            browser.close()
+    median = {key: statistics.median(r[key] for r in runs) for key in runs[0]}
+    return statistics.median(baselines), median
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seconds", type=float, default=5.0, help="playing time measured")
+    parser.add_argument("--repeats", type=int, default=3, help="measurements (medians shown)")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        page, steps, agents = build_page(Path(tmp))
+        size_mb = page.stat().st_size / 1e6
+        load = os.getloadavg()[0]
+        baseline, stats = measure_playback(page, args.seconds, args.repeats)
+        load = max(load, os.getloadavg()[0])
+    print(f"replay page of seed-fig8 at dt 0.5 s: {steps} steps, {agents} agents")
+    print(f"headless Chromium, medians of {args.repeats} runs of {args.seconds:g} s; "
+          f"load average (1 min) up to {load:.1f} on {os.cpu_count()} cores")  # fmt: skip
+    print(f"{'quantity':<44}{'measured':>12}{'target':>14}")
+    print(f"{'page size (MB)':<44}{size_mb:>12.3f}{'< ' + str(TARGET_MB):>14}")
+    print(f"{'blank page, frames/s (baseline)':<44}{baseline:>12.1f}{'':>14}")
+    fps_label = f"playback at x{SPEED}, frames drawn/s"
+    print(f"{fps_label:<44}{stats['fps']:>12.1f}{'>= ' + str(TARGET_FPS):>14}")
+    print(f"{'  frames measured, over s':<44}{stats['frames']:>7.0f} / {stats['seconds']:.1f}")
+    for key, label in (("draw_ms_mean", "mean"), ("draw_ms_p95", "95th percentile"),
+                       ("draw_ms_max", "max")):  # fmt: skip
+        print(f"{'  draw time per frame, ' + label + ' (ms)':<44}{stats[key]:>12.2f}{'< 16.7':>14}")
+
+
+if __name__ == "__main__":
+    main()
