@@ -19,9 +19,11 @@ TWO_ATTACKERS = {
 }  # a1 is tracked and evades; a2 goes unseen and breaches at 444.8 s
 
 
-def write_fig8(out: Path, **changes) -> Path:
-    """seed-fig8 (with ``changes``), one episode, written to ``out``."""
-    write_run(simulate(load_scenario("seed-fig8").replace(**changes)), out, snapshot=False)
+def write_fig8(out: Path, strategies: dict | None = None, **changes) -> Path:
+    """seed-fig8 (with ``changes``; ``strategies`` as simulate's ``defenders``/``attacker``),
+    one episode, written to ``out``."""
+    scenario = load_scenario("seed-fig8").replace(**changes)
+    write_run(simulate(scenario, **(strategies or {})), out, snapshot=False)
     return out
 
 

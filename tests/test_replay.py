@@ -133,6 +133,17 @@ def test_two_attackers_are_told_apart(two_run):
     assert unpack(part["arrays"]["att_pos"]).shape == (part["steps"], 2, 2)
 
 
+def test_strategies_that_record_less(tmp_path):
+    plain = {"defenders": "pure-pursuit", "attacker": "direct"}
+    run = write_fig8(tmp_path / "run", strategies=plain)
+    (part,) = replay_payload(run)["episodes"]
+    assert "threats" not in part["arrays"] and "cone_phi" not in part["arrays"]
+    assert "role" in part["arrays"]  # the baseline records its roles (loiter, pure pursuit)
+    kinds = [ev["kind"] for ev in part["events"]]
+    assert "evasion" not in kinds and kinds[-1] == "capture"
+    assert replay_payload(run)["search"] is None  # nobody searched: no division drawn
+
+
 def test_page_is_one_self_contained_file(fig8_run, fig8_payload, tmp_path):
     out = write_replay(fig8_run, tmp_path / "sub" / "r.html")
     assert sorted(p.name for p in out.parent.iterdir()) == ["r.html"]  # no temporary left

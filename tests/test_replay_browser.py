@@ -269,3 +269,18 @@ def test_screenshot_of_a_known_step_for_the_docs(chromium, fig8):
     assert DOCS_FIGURE.stat().st_size > 50_000
     assert log.console_errors() == []
     page.context.close()
+
+
+def test_a_page_of_strategies_that_record_less_plays(chromium, tmp_path):
+    run = write_fig8(
+        tmp_path / "run", strategies={"defenders": "pure-pursuit", "attacker": "direct"}
+    )
+    page, log = open_offline(chromium, write_replay(run, tmp_path / "plain.html"))
+    layers = page.eval_on_selector_all("#layers input", "boxes => boxes.map(b => b.dataset.layer)")
+    assert "vo" not in layers and "division" not in layers  # nothing of theirs to draw
+    page.keyboard.press("End")
+    traj = open_trajectories(run).episode(0)
+    assert_shows_step(page, traj, traj.steps(0) - 1)
+    assert "captured" in page.inner_text("#agents")
+    assert log.console_errors() == []
+    page.context.close()

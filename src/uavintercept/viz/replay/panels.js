@@ -127,6 +127,7 @@ function buildLayers(box, layers, onToggle) {
   box.replaceChildren();
   for (const [key, label] of LAYERS) {
     if ((key === "division" || key === "sweeps") && !PAYLOAD.search) continue;
+    if (key === "vo" && !PAYLOAD.episodes.some((part) => "threats" in part.arrays)) continue;
     const input = el("input", { type: "checkbox", "data-layer": key, id: "layer-" + key });
     input.checked = layers[key];
     input.addEventListener("change", () => onToggle(key, input.checked));
