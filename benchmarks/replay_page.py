@@ -11,7 +11,13 @@ Chromium (Debian's ``chromium`` driven by Playwright, network refused):
    step): frames drawn per second, and the time each frame's drawing took (mean, 95th
    percentile, max), which says how much of the 16.7 ms frame budget is left.
 
-Both are measured ``--repeats`` times, alternately, each replay run in a freshly loaded page;
+3. the browser's CPU time per frame drawn, from a Chromium trace of one more playback: the
+   renderer's main thread (script, style, layout, paint, canvas), its compositor thread and
+   the display compositor (software compositing, as with --disable-gpu), summed over their
+   tasks. A frame rate below 60 on a busy machine is the machine's; this says whether the
+   page itself fits the 16.7 ms frame budget.
+
+1 and 2 are measured ``--repeats`` times, alternately, each replay run in a freshly loaded page;
 the medians are printed (the machine is shared: the one-minute load average is printed too).
 
 Usage:
@@ -59,34 +65,64 @@ def build_page(directory: Path) -> tuple[Path, int, int]:
     return write_replay(directory / "run", directory / "replay.html"), steps, agents
 
 
-def measure_playback(page_path: Path, seconds: float, repeats: int) -> tuple[float, dict]:
-    """(blank page's frame rate, the replay's playback stats), medians of ``repeats``."""
-    from playwright.sync_api import sync_playwright
-
-    from uavintercept.viz.replay.browser import launch_chromium, open_offline
+def measure_playback(browser, page_path: Path, seconds: float, repeats: int):
+    """(blank page's frame rate, the replay's playback stats), medians of ``repeats``, in
+    ``browser`` (from ``launch_chromium``)."""
+    from uavintercept.viz.replay.browser import open_offline
 
     baselines, runs = [], []
-    with sync_playwright() as p:
-        browser = launch_chromium(p)
-        try:
-            for _ in range(repeats):
-                blank = browser.new_page()
-                blank.set_content("<!DOCTYPE html><title>blank</title>")
-                baselines.append(blank.evaluate(BLANK_RATE, seconds))
-                blank.close()
-                page, log = open_offline(browser, page_path)
-                page.select_option("#speed", SPEED)
-                page.evaluate("uavReplay.resetStats()")
-                page.click("#play")
-                page.wait_for_timeout(seconds * 1000)
-                runs.append(page.evaluate("uavReplay.stats()"))
-                if log.console_errors() or any(not ok for _, ok in log.requests):
-                    raise RuntimeError(f"the page misbehaved: {log}")
-                page.context.close()
-        finally:
-            browser.close()
+    for _ in range(repeats):
+        blank = browser.new_page()
+        blank.set_content("<!DOCTYPE html><title>blank</title>")
+        baselines.append(blank.evaluate(BLANK_RATE, seconds))
+        blank.close()
+        page, log = open_offline(browser, page_path)
+        page.select_option("#speed", SPEED)
+        page.evaluate("uavReplay.resetStats()")
+        page.click("#play")
+        page.wait_for_timeout(seconds * 1000)
+        runs.append(page.evaluate("uavReplay.stats()"))
+        if log.console_errors() or any(not ok for _, ok in log.requests):
+            raise RuntimeError(f"the page misbehaved: {log}")
+        page.context.close()
     median = {key: statistics.median(r[key] for r in runs) for key in runs[0]}
     return statistics.median(baselines), median
+
+
+THREADS = {  # Chromium thread names -> what the table calls them
+    "CrRendererMain": "renderer main thread",
+    "Compositor": "renderer compositor thread",
+    "VizCompositorThread": "display compositor",
+}
+
+
+def cpu_per_frame(browser, page_path: Path, seconds: float) -> tuple[dict[str, float], int]:
+    """Thread CPU ms per frame drawn while playing, by thread (``THREADS``), and the frames."""
+    import json
+
+    from uavintercept.viz.replay.browser import open_offline
+
+    page, _ = open_offline(browser, page_path)
+    page.select_option("#speed", SPEED)
+    browser.start_tracing(page=page, categories=["toplevel"])
+    page.evaluate("uavReplay.resetStats()")
+    page.click("#play")
+    page.wait_for_timeout(seconds * 1000)
+    frames = page.evaluate("uavReplay.stats()")["frames"]
+    trace = json.loads(browser.stop_tracing())
+    page.context.close()
+    events = trace["traceEvents"] if isinstance(trace, dict) else trace
+    names = {
+        (e["pid"], e["tid"]): e["args"]["name"]
+        for e in events
+        if e.get("ph") == "M" and e.get("name") == "thread_name"
+    }
+    busy = dict.fromkeys(THREADS.values(), 0.0)
+    for e in events:  # each task a thread ran, with its thread CPU time (tdur, us)
+        thread = THREADS.get(names.get((e.get("pid"), e.get("tid"))))
+        if thread and e.get("ph") == "X" and e.get("name") == "ThreadControllerImpl::RunTask":
+            busy[thread] += e.get("tdur", 0) / 1000
+    return {k: v / max(1, frames) for k, v in busy.items()}, frames
 
 
 def main() -> None:
@@ -94,11 +130,21 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=5.0, help="playing time measured")
     parser.add_argument("--repeats", type=int, default=3, help="measurements (medians shown)")
     args = parser.parse_args()
+    from playwright.sync_api import sync_playwright
+
+    from uavintercept.viz.replay.browser import launch_chromium
+
     with tempfile.TemporaryDirectory() as tmp:
         page, steps, agents = build_page(Path(tmp))
         size_mb = page.stat().st_size / 1e6
         load = os.getloadavg()[0]
-        baseline, stats = measure_playback(page, args.seconds, args.repeats)
+        with sync_playwright() as p:
+            browser = launch_chromium(p)
+            try:
+                baseline, stats = measure_playback(browser, page, args.seconds, args.repeats)
+                cpu, traced = cpu_per_frame(browser, page, args.seconds)
+            finally:
+                browser.close()
         load = max(load, os.getloadavg()[0])
     print(f"replay page of seed-fig8 at dt 0.5 s: {steps} steps, {agents} agents")
     print(f"headless Chromium, medians of {args.repeats} runs of {args.seconds:g} s; "
@@ -111,7 +157,11 @@ def main() -> None:
     print(f"{'  frames measured, over s':<44}{stats['frames']:>7.0f} / {stats['seconds']:.1f}")
     for key, label in (("draw_ms_mean", "mean"), ("draw_ms_p95", "95th percentile"),
                        ("draw_ms_max", "max")):  # fmt: skip
-        print(f"{'  draw time per frame, ' + label + ' (ms)':<44}{stats[key]:>12.2f}{'< 16.7':>14}")
+        print(f"{'  script draw time, ' + label + ' (ms)':<44}{stats[key]:>12.2f}{'< 16.7':>14}")
+    print(f"browser CPU per frame drawn, traced over {traced} frames (ms):")
+    for thread, ms in cpu.items():
+        print(f"{'  ' + thread:<44}{ms:>12.2f}")
+    print(f"{'  all three':<44}{sum(cpu.values()):>12.2f}{'< 16.7':>14}")
 
 
 if __name__ == "__main__":

@@ -284,3 +284,16 @@ def test_a_page_of_strategies_that_record_less_plays(chromium, tmp_path):
     assert "captured" in page.inner_text("#agents")
     assert log.console_errors() == []
     page.context.close()
+
+
+def test_the_benchmark_measures_playback(chromium, fig8):
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).parents[1] / "benchmarks"))
+    from replay_page import cpu_per_frame, measure_playback
+
+    baseline, stats = measure_playback(chromium, fig8.page, 0.5, 1)
+    assert baseline > 0 and stats["frames"] > 2 and stats["fps"] > 0
+    assert 0 < stats["draw_ms_mean"] <= stats["draw_ms_max"]
+    cpu, frames = cpu_per_frame(chromium, fig8.page, 0.5)
+    assert frames > 2 and cpu["renderer main thread"] > 0 and cpu["display compositor"] > 0
