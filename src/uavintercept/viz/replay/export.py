@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from uavintercept import __version__
-from uavintercept.config.scenario import Scenario, ScenarioError
+from uavintercept.config.scenario import Scenario
 from uavintercept.records.output import OutputError
 from uavintercept.records.store import INDEX, LEGACY_FILE, TRAJECTORY_DIR, open_trajectories
 from uavintercept.records.trajectory import describe_episodes
@@ -238,7 +238,7 @@ def _search(s: Scenario) -> dict | None:
 
     try:
         plan = SearchPlan.from_scenario(s)
-    except (ScenarioError, ValueError):
+    except ValueError:  # (a ScenarioError) a scenario whose search cannot be planned
         return None
     return {
         "pieces_km": [np.asarray(p).tolist() for p in plan.pieces],
