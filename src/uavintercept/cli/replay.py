@@ -23,7 +23,7 @@ def replay(
     ] = None,
     out: Annotated[Path, typer.Option(help="the page, .html")] = Path("replay.html"),
 ) -> None:
-    """Write recorded episodes as one HTML page that plays offline in any browser.
+    """Write recorded episodes as one HTML page that plays offline in a browser.
 
     The page holds its data, script and style: open it from the disk, or send it. It plays,
     pauses and steps through each episode, with every agent's role, fan and track, the
