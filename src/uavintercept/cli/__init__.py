@@ -31,6 +31,7 @@ from uavintercept.cli import (  # noqa: E402, F401
     cache,
     experiment,
     info,
+    replay,
     run,
     scenario,
     sweep,
