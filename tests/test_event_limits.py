@@ -9,27 +9,40 @@ import numpy as np
 import pytest
 
 from uavintercept import Scenario, load_scenario, simulate
-from uavintercept.rules.capture.events import EventLog
-from uavintercept.rules.capture.resolve import BREACHED, CAPTURED, RUNNING, TIMEOUT
-from uavintercept.rules.capture.resolve import resolve_events_batch as resolve
+from uavintercept.config.params import GameParams
+from uavintercept.game.state import GameState, TeamState
+from uavintercept.rules.capture.log import EventLog
+from uavintercept.rules.capture.resolve import BREACHED, CAPTURED, TIMEOUT, resolve_batch
 
+RUNNING = 0
 CENTER, AREA_R, CAPTURE_R = np.array([0.0, 0.0]), 10.0, 1.0
 
 
 def one_step(att0, att1, def0, def1, *, t=0.0, dt=1.0, t_max=100.0, ends=True, last=False):
     """Resolve one step of one episode: attackers (M, 2) and defenders (N, 2) before and
-    after moving. Returns (state at t + dt, log)."""
+    after moving. Returns (the state at t + dt, the log)."""
     att0, att1 = np.asarray([att0], float), np.asarray([att1], float)
     def0, def1 = np.asarray([def0], float), np.asarray([def1], float)
     M, N = att0.shape[1], def0.shape[1]
-    log = EventLog.empty(1, M)
-    out = resolve(
-        dt, t_max, 1e-9, last, np.array([t]), np.zeros(1, bool), np.zeros(1, np.int8),
-        att0, np.zeros((1, M)), np.ones((1, M), bool), att1, np.zeros((1, M)),
-        def0, np.zeros((1, N)), np.ones((1, N), bool), def1, np.zeros((1, N)),
-        np.zeros((1, N, M), bool), CAPTURE_R, CENTER, AREA_R, ends, *log,
+    game = GameParams.from_scenario(load_scenario("seed-fig8"))._replace(
+        center=CENTER, radius=AREA_R, capture_radius=CAPTURE_R, dt=dt, t_max=t_max,
+        ends_on_breach=ends,
     )  # fmt: skip
-    return out, log
+    d_active, a_active = np.ones((1, N), bool), np.ones((1, M), bool)
+    before = GameState(
+        TeamState(def0, np.zeros((1, N)), d_active),
+        TeamState(att0, np.zeros((1, M)), a_active),
+        np.array([t]),
+        np.zeros(1, bool),
+        np.zeros(1, np.int8),
+    )
+    log = EventLog.start(att0, CENTER, AREA_R)
+    seen = np.zeros((1, N, M), bool)
+    after = resolve_batch(
+        game, before, TeamState(def1, np.zeros((1, N)), d_active),
+        TeamState(att1, np.zeros((1, M)), a_active), seen, log, last,
+    )  # fmt: skip
+    return after, log
 
 
 # attacker 0 enters the protected area at s = 0.3; attacker 1 meets the defender at s ~ 1;
@@ -42,8 +55,10 @@ DEF0, DEF1 = [[100.0, 60.0]], [[100.0, 41.0]]
 def test_no_capture_after_the_breach_that_ends_the_episode():
     """The crash of issue 14: attacker 1's capture comes after attacker 0's breach in the same
     step; it was logged 'captured' at t = inf and the state became inf/NaN."""
-    (d_pos, _, a_pos, _, active, time_s, done, outcome), log = one_step(ATT0, ATT1, DEF0, DEF1)
-    assert np.isfinite(a_pos).all() and np.isfinite(d_pos).all()
+    after, log = one_step(ATT0, ATT1, DEF0, DEF1)
+    a_pos, active = after.attackers.pos, after.attackers.active
+    time_s, done, outcome = after.time_s, after.done, after.outcome
+    assert np.isfinite(a_pos).all() and np.isfinite(after.defenders.pos).all()
     assert time_s[0] == pytest.approx(0.3) and done[0] and outcome[0] == BREACHED
     assert log.outcome[0].tolist() == [BREACHED, RUNNING, RUNNING]
     assert log.end_s[0, 0] == pytest.approx(0.3) and np.isnan(log.end_s[0, 1:]).all()
@@ -53,7 +68,13 @@ def test_no_capture_after_the_breach_that_ends_the_episode():
 
 
 def test_breach_that_does_not_end_play_lets_the_capture_happen():
-    (_, _, a_pos, _, active, time_s, done, _), log = one_step(ATT0, ATT1, DEF0, DEF1, ends=False)
+    after, log = one_step(ATT0, ATT1, DEF0, DEF1, ends=False)
+    a_pos, active, time_s, done = (
+        after.attackers.pos,
+        after.attackers.active,
+        after.time_s,
+        after.done,
+    )
     assert np.isfinite(a_pos).all() and not done[0] and time_s[0] == 1.0
     assert log.outcome[0, 1] == CAPTURED and math.isfinite(log.end_s[0, 1])
     assert log.breach_s[0, 0] == pytest.approx(0.3)  # logged, not ending
@@ -64,15 +85,13 @@ def test_nothing_happens_after_t_max():
     """A step from 99.5 s with t_max = 100 s: the breach at 99.8 s does not count; the
     episode times out at 100 s, everyone halfway along the step."""
     att0, att1 = [[13.0, 0.0]], [[3.0, 0.0]]  # breach at s = 0.3 of a step of 1 s
-    (_, _, a_pos, _, _, time_s, done, outcome), log = one_step(
-        att0, att1, [[50.0, 50.0]], [[50.0, 50.0]], t=99.75, t_max=100.0
-    )
+    after, log = one_step(att0, att1, [[50.0, 50.0]], [[50.0, 50.0]], t=99.75, t_max=100.0)
+    a_pos, time_s, done, outcome = after.attackers.pos, after.time_s, after.done, after.outcome
     assert outcome[0] == TIMEOUT and done[0] and time_s[0] == 100.0
     assert log.outcome[0, 0] == TIMEOUT and np.isnan(log.breach_s[0, 0])
     np.testing.assert_allclose(a_pos[0, 0], [10.5, 0.0])  # 25% of the step played
-    (_, _, _, _, _, time_s, _, outcome), log = one_step(
-        att0, att1, [[50.0, 50.0]], [[50.0, 50.0]], t=99.6, t_max=100.0
-    )
+    after, log = one_step(att0, att1, [[50.0, 50.0]], [[50.0, 50.0]], t=99.6, t_max=100.0)
+    time_s, outcome = after.time_s, after.outcome
     assert outcome[0] == BREACHED and time_s[0] == pytest.approx(99.9)  # before t_max: counts
 
 

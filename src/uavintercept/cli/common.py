@@ -5,7 +5,7 @@ from __future__ import annotations
 
 def load_checked(name: str, attacker: str | None = None, defenders: str | None = None):
     """The scenario ``name`` (a preset or a file) with the ``--attacker`` / ``--defenders``
-    overrides, its strategies built once to check them.
+    overrides, its strategies built once to check them (``game.simulate.with_strategies``).
 
     Raises:
         ScenarioError: one line naming the file (or the option) and the field: an override
@@ -15,7 +15,7 @@ def load_checked(name: str, attacker: str | None = None, defenders: str | None =
     from uavintercept.config.scenario import ScenarioError, load_scenario, scenario_source
     from uavintercept.errors import shown
     from uavintercept.game.simulate import with_strategies
-    from uavintercept.strategies import build_strategy
+    from uavintercept.strategies import strategy_info
 
     sc = load_scenario(name)
     overrides = (("--attacker", attacker, "attackers"), ("--defenders", defenders, "defenders"))
@@ -24,13 +24,11 @@ def load_checked(name: str, attacker: str | None = None, defenders: str | None =
             if not value.isprintable() or value != value.encode("utf-8", "replace").decode():
                 raise ScenarioError(f"{option}: not UTF-8 text (got {shown(value)})")
             try:
-                build_strategy(value, team, sc.replace(**{f"{team}.strategy": value}))
+                strategy_info(value, team)
             except ScenarioError as err:
                 raise ScenarioError(f"{option}: {err}".replace(f"{team}.strategy: ", "")) from None
-    sc = with_strategies(sc, attacker, defenders)
     try:
-        build_strategy(sc.defenders.strategy, "defenders", sc)
-        build_strategy(sc.attackers.strategy, "attackers", sc)
+        sc, _, _ = with_strategies(sc, attacker, defenders)
     except ScenarioError as err:
         raise ScenarioError(f"{scenario_source(name)}: {err}") from None
     return sc

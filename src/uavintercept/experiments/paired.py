@@ -30,10 +30,9 @@ from uavintercept.defaults import DEFAULT_CHUNK
 from uavintercept.errors import DamagedFileError
 from uavintercept.experiments import directory
 from uavintercept.experiments.stats import paired_statistics
-from uavintercept.game.simulate import simulate
+from uavintercept.game.simulate import simulate, with_strategies
 from uavintercept.records.integrity import identity_of, scenario_digest, write_table
 from uavintercept.records.results import to_json
-from uavintercept.strategies import build_strategy
 
 
 @dataclass(frozen=True)
@@ -121,8 +120,7 @@ def run_experiment(
     out = Path(out)
     arm_scenarios = [scenario.replace(**arm.changes) for arm in arms]
     for sc in arm_scenarios:  # fail on a bad strategy name or setting before writing anything
-        build_strategy(sc.defenders.strategy, "defenders", sc)
-        build_strategy(sc.attackers.strategy, "attackers", sc)
+        with_strategies(sc)
     if scenario.attackers.strategy not in DESIGN_ATTACKERS[paired]:
         raise ScenarioError(
             f"--paired {paired}: the attacker strategy '{scenario.attackers.strategy}' ignores "

@@ -23,7 +23,7 @@ from uavintercept.records.output import check_replaceable, make_dirs, replacing,
 from uavintercept.records.results import to_json
 
 COMMAND = "reproduce"  # what the report's files are signed with (``records.output``)
-REPORT, FACTS = "reproduction.md", "reproduction.json"
+REPORT, FACTS, REPLAY = "reproduction.md", "reproduction.json", "fig8-replay.html"
 FIG8, DELTA_T = "fig8-panels.png", "delta-t.png"  # in ``figures/``
 
 
@@ -149,8 +149,9 @@ def reproduce(
 
     Args:
         episodes: pairs of the main Monte Carlo.
-        out: directory of ``reproduction.md``, ``reproduction.json`` and ``figures/``.
-        work: directory for the experiments' tables (resumable).
+        out: directory of ``reproduction.md``, ``reproduction.json``, ``figures/`` and
+            ``fig8-replay.html`` (the Fig. 8 case as a replay page).
+        work: directory for the experiments' tables (resumable) and the Fig. 8 run (``fig8/``).
         variants: calibration variant names (default: all of ``VARIANTS``).
         calibration_episodes: pairs per calibration variant (default ``episodes``).
         force: start afresh experiments in ``work`` that were run with other settings, and
@@ -166,6 +167,8 @@ def reproduce(
     """
     from uavintercept.experiments.report import write_report
     from uavintercept.experiments.report_figures import delta_t_plot, fig8_panels
+    from uavintercept.records.output import write_run
+    from uavintercept.viz.replay import write_replay
 
     say = on_progress or (lambda msg: None)
     chosen = variant_by_name(variants)
@@ -173,7 +176,7 @@ def reproduce(
     fig8, mc_base = load_scenario("seed-fig8"), load_scenario("seed-montecarlo")
     out = Path(out)
     figures = out / "figures"
-    written = [out / REPORT, out / FACTS, figures / FIG8, figures / DELTA_T]
+    written = [out / REPORT, out / FACTS, out / REPLAY, figures / FIG8, figures / DELTA_T]
     for path in written:  # refuse a user's file, or a place that cannot be made, up front
         check_replaceable(path, COMMAND, force)
     make_dirs(figures, "the report's directory")
@@ -182,6 +185,8 @@ def reproduce(
     f8, f8_res = fig8_facts(fig8)
     with replacing(figures / FIG8, COMMAND, force) as tmp:
         fig8_panels(f8_res.trajectories, fig8, tmp)
+    write_run(f8_res, work / "fig8", snapshot=False)  # the replay reads a run directory
+    write_replay(work / "fig8", out / REPLAY, command=COMMAND, force=force)
     say(f"protocol P1, {episodes} pairs")
     mc = monte_carlo_facts(mc_base, work / "montecarlo", episodes, force)
     with replacing(figures / DELTA_T, COMMAND, force) as tmp:
