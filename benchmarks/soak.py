@@ -24,10 +24,11 @@ import numpy as np
 
 from uavintercept import ScenarioError, load_scenario, simulate
 from uavintercept.config.validation import edge_distances
-from uavintercept.strategies import REGISTRY
+from uavintercept.strategies import known_strategies
 
-DEFENDERS = sorted(k for k, v in REGISTRY.items() if v.team == "defenders")
-ATTACKERS = sorted(k for k, v in REGISTRY.items() if v.team == "attackers")
+BUILT_IN = {k: v for k, v in known_strategies().items() if v.origin == "built-in"}
+DEFENDERS = sorted(k for k, v in BUILT_IN.items() if v.team == "defenders")
+ATTACKERS = sorted(k for k, v in BUILT_IN.items() if v.team == "attackers")
 PAIRINGS = [(d, a) for d in DEFENDERS for a in ATTACKERS]
 
 

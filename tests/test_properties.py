@@ -19,10 +19,11 @@ from hypothesis import strategies as st
 from uavintercept import Scenario, ScenarioError, simulate
 from uavintercept.config.validation import edge_distances
 from uavintercept.records.trajectory import Trajectories
-from uavintercept.strategies import REGISTRY
+from uavintercept.strategies import known_strategies
 
-DEFENDERS = sorted(k for k, v in REGISTRY.items() if v.team == "defenders")
-ATTACKERS = sorted(k for k, v in REGISTRY.items() if v.team == "attackers")
+BUILT_IN = {k: v for k, v in known_strategies().items() if v.origin == "built-in"}
+DEFENDERS = sorted(k for k, v in BUILT_IN.items() if v.team == "defenders")
+ATTACKERS = sorted(k for k, v in BUILT_IN.items() if v.team == "attackers")
 PAIRINGS = [(d, a) for d in DEFENDERS for a in ATTACKERS]
 POS_TOL_KM = 1e-4  # inside the region, recorded in float32 (1.5e-5 km) with margin
 TURN_TOL_RAD = 1e-5  # the turn limit, from float32 headings (2.4e-7 rad a difference)

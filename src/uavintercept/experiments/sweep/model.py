@@ -21,14 +21,15 @@ file's JSON schema (``uavintercept sweep-schema``). Example::
 
 from __future__ import annotations
 
+import json
 import math
-import tomllib
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import Field, ValidationError, field_validator, model_validator
 
+from uavintercept.config.reading import parse_toml, plain_config, read_config_text
 from uavintercept.config.scenario import Frozen, ScenarioError, describe_error
 
 Finite = Annotated[float, Field(allow_inf_nan=False)]
@@ -205,24 +206,25 @@ class SweepFile(Frozen):
 
 
 def parse_sweep(text: str, source: str = "<string>") -> SweepFile:
-    """Parse and validate sweep TOML, raising ``SweepError`` with one line naming the field."""
+    """Parse and validate sweep TOML, raising ``SweepError`` with one line naming the field.
+
+    As a scenario (``config.reading``): nesting, 64-bit integers and finite bounded floats
+    checked first, then strict types in pydantic's JSON mode.
+    """
     try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise SweepError(f"{source}: not valid TOML: {err}") from None
+        plain = plain_config(parse_toml(text, source), source)
+    except ScenarioError as err:
+        raise SweepError(str(err)) from None
     try:
-        return SweepFile.model_validate(data)
+        return SweepFile.model_validate_json(json.dumps(plain))
     except ValidationError as err:
-        raise SweepError(f"{source}: {describe_error(err)}") from None
+        raise SweepError(f"{source}: {describe_error(err, plain)}") from None
 
 
 def read_sweep(path: str | Path) -> tuple[SweepFile, str]:
     """Read a sweep file; returns the model and the file's text (kept with the results)."""
-    path = Path(path)
-    if not path.is_file():
-        raise SweepError(f"sweep file '{path}' does not exist")
     try:
-        text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as err:
-        raise SweepError(f"{path}: not a UTF-8 text file ({err.reason})") from None
+        text = read_config_text(path, "sweep file")
+    except ScenarioError as err:  # (not a file, too large, not UTF-8, lone CRs)
+        raise SweepError(str(err)) from None
     return parse_sweep(text, source=str(path)), text

@@ -29,13 +29,16 @@ import numpy as np
 import pandas as pd
 
 from uavintercept import __version__
+from uavintercept.errors import DamagedFileError
 from uavintercept.experiments.stats import paired_statistics, wilson_interval
 from uavintercept.experiments.sweep.design import UNPAIRED_ARM, Cell, Design
-from uavintercept.experiments.sweep.tasks import read_cell
-from uavintercept.records.output import MARKER, OutputError, check_output_dir
+from uavintercept.experiments.sweep.tasks import EPISODES_DIR, read_cell
+from uavintercept.records.output import OutputError, check_output_dir, make_dirs, mark_directory
 
 MANIFEST = "sweep.json"
 CELLS = "cells.parquet"
+KIND = "sweep"  # the kind of result directory (``records.output``)
+SWEEP_FILES = frozenset({MANIFEST, "sweep.toml", "scenario.toml", EPISODES_DIR, CELLS, "figures"})
 BOOTSTRAP_STREAM = 2**63 - 1
 BOOTSTRAP_RESAMPLES = 2000
 SHARES = (("captured", "capture"), ("breached", "breach"), ("timeout", "timeout"))
@@ -67,13 +70,24 @@ def prepare(out: Path, man: dict, sweep_text: str, design: Design, force: bool) 
     Raises:
         OutputError: ``out`` is a file, a directory uavintercept did not write, the
             directory of a run or an experiment, or (without ``force``) another sweep.
+        DamagedFileError: ``sweep.json`` is not JSON (without ``force``).
     """
     out = Path(out)
-    check_output_dir(out)
+    check_output_dir(out, KIND, SWEEP_FILES)
     if out.is_dir() and any(out.iterdir()):
         path = out / MANIFEST
-        old = json.loads(path.read_text()) if path.is_file() else None
-        if old is None or old.get("kind") != man["kind"]:
+        try:
+            old = json.loads(path.read_text(encoding="utf-8")) if path.is_file() else None
+        except (UnicodeDecodeError, ValueError):
+            if not force:
+                raise DamagedFileError(
+                    f"{path}: not valid JSON (damaged or truncated); delete the directory or "
+                    "rerun with --force (which starts it afresh)"
+                ) from None
+            old = {}
+        if old is None and not (out / EPISODES_DIR).exists():
+            old = man  # (killed before its manifest was written: nothing ran)
+        if not isinstance(old, dict) or old.get("kind") != man["kind"] and not force:
             raise OutputError(
                 f"--out {out}: holds uavintercept results that are not a sweep (no {MANIFEST}); "
                 "choose another directory"
@@ -85,9 +99,14 @@ def prepare(out: Path, man: dict, sweep_text: str, design: Design, force: bool) 
                 "to resume. Use --force to start it afresh"
             )
         if old != man:
-            shutil.rmtree(out)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / MARKER).write_text(f"uavintercept {__version__}\n")
+            for name in SWEEP_FILES:  # only what a sweep writes
+                p = out / name
+                if p.is_dir() and not p.is_symlink():
+                    shutil.rmtree(p)
+                elif os.path.lexists(p):
+                    p.unlink()
+    make_dirs(out, "the sweep's directory")
+    mark_directory(out, KIND)  # (first: a directory killed at any moment is resumable)
     write_text(out / MANIFEST, json.dumps(man, indent=2) + "\n")
     write_text(out / "sweep.toml", sweep_text)
     write_text(out / "scenario.toml", design.base.to_toml())

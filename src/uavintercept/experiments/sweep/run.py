@@ -19,7 +19,14 @@ import tomli_w
 from uavintercept.experiments.sweep.design import Design, expand, resolve_base
 from uavintercept.experiments.sweep.engines import Engine, started
 from uavintercept.experiments.sweep.model import SweepFile, read_sweep
-from uavintercept.experiments.sweep.outputs import key_prefix, manifest, prepare, write_cells
+from uavintercept.experiments.sweep.outputs import (
+    KIND,
+    SWEEP_FILES,
+    key_prefix,
+    manifest,
+    prepare,
+    write_cells,
+)
 from uavintercept.experiments.sweep.tasks import (
     EPISODES_DIR,
     Job,
@@ -68,8 +75,11 @@ class SweepResults:
 class Tally:
     """Writes each finished task and counts what is done (``on_progress`` after each)."""
 
-    def __init__(self, out: Path, tasks: list[Task], skipped: set[Task], on_progress) -> None:
+    def __init__(
+        self, out: Path, tasks: list[Task], skipped: set[Task], on_progress, sweep_key: str
+    ) -> None:
         self.out, self.skipped, self.on_progress = out, skipped, on_progress
+        self.sweep_key = sweep_key
         self.tasks_total, self.episodes_total = len(tasks), sum(t.count for t in tasks)
         self.tasks_done, self.episodes_done = len(skipped), sum(t.count for t in skipped)
         self.agent_steps = 0
@@ -77,7 +87,7 @@ class Tally:
 
     def record(self, job: Job, table: pd.DataFrame, agent_steps: int) -> None:
         """A task's result: its file first, then the counts."""
-        write_task(self.out, job.task, table)
+        write_task(self.out, job.task, table, self.sweep_key)
         self.tasks_done += 1
         self.episodes_done += job.task.count
         self.agent_steps += agent_steps
@@ -131,7 +141,8 @@ def run_sweep(
         out: the sweep directory (new, empty, or holding this same sweep to resume).
         workers: local worker processes (default one per core); 1 runs in this process.
         scheduler: the address of a running Dask scheduler to use instead.
-        force: start afresh in a directory that holds another sweep.
+        force: start afresh in a directory that holds another sweep, and run again a task
+            whose file is damaged or foreign (without it, both are refused by name).
         figures: draw ``figures/`` at the end.
         on_progress: called after each task (and once at the start); changes no number.
 
@@ -149,10 +160,11 @@ def run_sweep(
     out = Path(out)
     tasks = plan(design)
     man = manifest(design, len(tasks))
-    check_output_dir(out)  # refused before a cluster is started for nothing
+    check_output_dir(out, KIND, SWEEP_FILES)  # refused before a cluster is started for nothing
     with started(engine) as execute:
         prepare(out, man, text, design, force)
-        tally = Tally(out, tasks, finished(out, tasks), on_progress)
+        key = key_prefix(man)
+        tally = Tally(out, tasks, finished(out, tasks, key, force), on_progress, key)
         threads = None if engine.in_process else 1
         jobs = (job_for(design, t, threads) for t in tasks if t not in tally.skipped)
         execute(jobs, key_prefix=key_prefix(man), on_result=tally.record)

@@ -6,12 +6,17 @@ total_episodes=cell_episodes, seed=cell_seed, record=0)``, so its rows are those
 cell run at once (``total_episodes`` keeps the bearing stratification of SPEC 6(c)-1 over
 the cell). A finished task is one Parquet file of the episode dataset,
 ``episodes/cell=<index>/<arm>-<first episode, 6 digits>.parquet``, written under a hidden
-name and renamed into place (atomic on POSIX), so a file that exists is complete.
+name and renamed into place (atomic on POSIX), so a file that exists is complete. Each carries
+its identity (the sweep's key, cell, arm, episode range, version) and a checksum of its rows
+(``records.integrity``); a resume verifies every task file before running anything, and
+refuses by name a file that is truncated, altered or of another sweep, and any other file in
+``episodes/`` (``force``: deleted, and the task run again).
 """
 
 from __future__ import annotations
 
 import os
+import shutil
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,7 +24,9 @@ from pathlib import Path
 import pandas as pd
 
 from uavintercept.config.scenario import Scenario
+from uavintercept.errors import DamagedFileError
 from uavintercept.experiments.sweep.design import Design
+from uavintercept.records.integrity import identity_of, read_table, write_table
 
 EPISODES_DIR = "episodes"
 
@@ -106,18 +113,78 @@ def run_job(job: Job) -> tuple[pd.DataFrame, int]:
     return res.episodes.assign(arm=job.task.arm), int(res.agent_steps)
 
 
-def write_task(out: Path, task: Task, table: pd.DataFrame) -> None:
-    """Write a finished task's table atomically: a hidden file, then a rename."""
+TASK_FORMAT = "uavintercept-sweep-task"
+
+
+def task_identity(sweep_key: str, task: Task) -> dict:
+    """What identifies a task's file: the sweep (``outputs.key_prefix`` of its manifest), the
+    cell, the arm and the episode range."""
+    return identity_of(
+        format=TASK_FORMAT,
+        sweep=sweep_key,
+        cell=task.cell,
+        arm=task.arm,
+        first_episode=task.first,
+        episodes=task.count,
+    )
+
+
+def write_task(out: Path, task: Task, table: pd.DataFrame, sweep_key: str) -> None:
+    """Write a finished task's table atomically (a hidden file, then a rename), with its
+    identity and checksum."""
     path = Path(out) / task.relpath
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    table.to_parquet(tmp, index=False)
-    os.replace(tmp, path)
+    write_table(table, path, task_identity(sweep_key, task))
 
 
-def finished(out: Path, tasks: list[Task]) -> set[Task]:
-    """The tasks whose files are already in ``out`` (a rerun skips them)."""
-    return {t for t in tasks if (Path(out) / t.relpath).is_file()}
+def _remove(path: Path) -> None:
+    if path.is_dir() and not path.is_symlink():
+        shutil.rmtree(path)
+    else:
+        path.unlink()
+
+
+def finished(out: Path, tasks: list[Task], sweep_key: str, force: bool = False) -> set[Task]:
+    """The tasks whose files are already in ``out``, each verified (a rerun skips them).
+
+    Raises:
+        DamagedFileError: a task file that is truncated, altered, of another sweep or of other
+            episodes, or a file in ``episodes/`` that is no task of this sweep (with
+            ``force``: deleted instead, and its task run again).
+    """
+    root = Path(out) / EPISODES_DIR
+    expected = {t.relpath: t for t in tasks}
+    if root.exists() and not root.is_dir():
+        if not force:
+            raise DamagedFileError(f"{root}: not a directory; delete it or rerun with --force")
+        _remove(root)
+    for path in sorted(root.glob("*/*")) + sorted(p for p in root.glob("*") if p.is_file()):
+        rel = path.relative_to(out).as_posix()
+        if rel in expected or (path.name.startswith(".") and path.name.endswith(".tmp")):
+            continue
+        if not force:
+            raise DamagedFileError(
+                f"{path}: not a task of this sweep (its tasks are "
+                "episodes/cell=<k>/<arm>-<first episode>.parquet); delete it or rerun with --force"
+            )
+        _remove(path)
+    done = set()
+    for rel, task in expected.items():
+        path = Path(out) / rel
+        if not os.path.lexists(path):
+            continue
+        try:
+            table = read_table(path, task_identity(sweep_key, task))
+            if table["episode"].tolist() != list(range(task.first, task.first + task.count)):
+                raise DamagedFileError(f"{path}: does not hold the episodes of its name; "
+                                       "delete it or rerun with --force")  # fmt: skip
+        except DamagedFileError:
+            if not force:
+                raise
+            _remove(path)
+            continue
+        done.add(task)
+    return done
 
 
 def read_cell(out: Path, cell: int) -> pd.DataFrame:

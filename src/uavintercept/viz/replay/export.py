@@ -72,7 +72,7 @@ def write_replay(
     text = render_page(payload, title=title)
     doctype = "<!DOCTYPE html>\n"
     if text.startswith(doctype):  # (a comment before the doctype would change the rendering)
-        text = f"{doctype}<!-- {signature(command)} -->\n{text[len(doctype):]}"
+        text = f"{doctype}<!-- {signature(command)} -->\n{text[len(doctype) :]}"
     with replacing(out, command, force) as tmp:
         tmp.write_text(text, encoding="utf-8")
     return out
