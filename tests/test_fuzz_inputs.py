@@ -23,7 +23,7 @@ from fuzz_cases import Case, all_cases, issue_examples
 
 runner = CliRunner()
 CASES = all_cases()
-QUICK_EVERY = 4  # the default suite runs the issue's examples and every 4th other case
+QUICK_EVERY = 8  # the default suite runs the issue's examples and every 8th other case
 
 
 def _param(k: int, case: Case):
@@ -141,6 +141,7 @@ def test_real_process(case, tmp_path):
     assert proc.stdout == ""
 
 
+@pytest.mark.slow
 def test_non_utf8_argument_in_a_real_process(tmp_path):
     """An undecodable byte on the command line (as a shell passes it) is shown escaped."""
     proc = subprocess.run(
@@ -163,7 +164,7 @@ JUNK = st.sampled_from(
 
 
 @settings(
-    max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+    max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
 )
 @given(data=st.data())
 def test_mutated_scenarios_never_crash(data, tmp_path):

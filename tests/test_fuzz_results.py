@@ -23,6 +23,12 @@ runner = CliRunner()
 PAIRS, CHUNK = 4, 2
 
 
+def some_quick(names, quick: set[str]) -> list:
+    """``names`` as parameters, those not in ``quick`` marked slow (the default suite runs
+    the examples of issue 14; ``-m slow`` the rest)."""
+    return [pytest.param(n, marks=() if n in quick else pytest.mark.slow) for n in names]
+
+
 def quick_file(directory: Path, **changes) -> Path:
     """seed-montecarlo cut to 200 s (the compiled kernels of the default suite)."""
     sc = load_scenario("seed-montecarlo").replace(t_max_s=200.0, **changes)
@@ -184,7 +190,19 @@ def _snapshot(d: Path) -> dict:
     }
 
 
-@pytest.mark.parametrize("name", EXPERIMENT_DAMAGE)
+QUICK_EXPERIMENT = {
+    "manifest garbage",
+    "manifest a directory",
+    "chunk truncated",
+    "chunk empty",
+    "chunks a file",
+    "chunk of another seed",
+    "chunk altered",
+    "chunk copied in",
+}
+
+
+@pytest.mark.parametrize("name", some_quick(EXPERIMENT_DAMAGE, QUICK_EXPERIMENT))
 def test_damaged_experiment_is_refused_by_name(made, tmp_path, name):
     d = _damaged(made, tmp_path, name)
     before = _snapshot(d)
@@ -198,10 +216,7 @@ def test_damaged_experiment_is_refused_by_name(made, tmp_path, name):
     assert _snapshot(d) == before  # nothing counted, nothing changed
 
 
-@pytest.mark.parametrize(
-    "name",
-    [pytest.param(n, marks=() if k < 2 else pytest.mark.slow) for k, n in enumerate(REPAIRABLE)],
-)
+@pytest.mark.parametrize("name", some_quick(REPAIRABLE, {"chunk truncated"}))
 def test_force_computes_a_damaged_chunk_again(made, tmp_path, name):
     d = _damaged(made, tmp_path, name)
     res = runner.invoke(app, experiment_args(made[1], d, "--force"))
@@ -285,7 +300,10 @@ RUN_DAMAGE = {
 }
 
 
-@pytest.mark.parametrize("name", RUN_DAMAGE)
+QUICK_RUN = {"chunk missing", "chunk truncated", "index garbage", "legacy npz holding objects"}
+
+
+@pytest.mark.parametrize("name", some_quick(RUN_DAMAGE, QUICK_RUN))
 def test_damaged_run_is_refused_by_animate(made, tmp_path, name):
     root, _ = made
     d = tmp_path / "run"
@@ -352,3 +370,100 @@ def test_write_run_replaces_only_its_own_kind(tmp_path):
     with pytest.raises(OutputError, match="mine.txt"):
         write_run(res, out)
     assert (out / "mine.txt").read_text() == "x"
+
+
+SWEEP = """
+[sweep]
+scenario = "seed-montecarlo"
+episodes = 4
+seed = {seed}
+block = 2
+set = {{ t_max_s = 200.0 }}
+
+[[sweep.axis]]
+key = "capture_radius_km"
+values = [1.0, 2.0]
+"""  # 2 cells x 2 blocks = 4 tasks
+TASK = "episodes/cell=0/run-000000.parquet"
+SWEEP_DAMAGE = {
+    "manifest garbage": (
+        lambda d, r: (d / "sweep.json").write_text("{"),
+        "sweep.json: not valid JSON",
+    ),
+    "task truncated": (lambda d, r: _truncate(d / TASK), f"{TASK}: not a readable Parquet file"),
+    "task empty": (lambda d, r: (d / TASK).write_bytes(b""), "Parquet file size is 0 bytes"),
+    "task of another sweep": (
+        lambda d, r: shutil.copy(r / "sweep_other" / TASK, d / TASK),
+        "belongs to another result (sweep is",
+    ),
+    "task of another block": (
+        lambda d, r: shutil.copy(d / "episodes/cell=0/run-000002.parquet", d / TASK),
+        "belongs to another result (first_episode is 2, here 0)",
+    ),
+    "task altered": (lambda d, r: _alter_rows(d / TASK), "differ from its checksum (altered)"),
+    "task without identity": (
+        lambda d, r: pd.read_parquet(d / TASK).to_parquet(d / TASK, index=False),
+        "not written by uavintercept (no identity)",
+    ),
+    "task copied in": (
+        lambda d, r: shutil.copy(d / TASK, d / "episodes/cell=0/run-000004.parquet"),
+        "run-000004.parquet: not a task of this sweep",
+    ),
+    "stray file": (
+        lambda d, r: (d / "episodes/cell=1/notes.txt").write_text("x"),
+        "notes.txt: not a task of this sweep",
+    ),
+    "episodes a file": (
+        lambda d, r: (shutil.rmtree(d / "episodes"), (d / "episodes").write_text("x")),
+        "episodes: not a directory",
+    ),
+    "foreign file": (lambda d, r: (d / "mine.txt").write_text("x"), "'mine.txt', which"),
+}
+
+
+@pytest.fixture(scope="module")
+def sweeps(tmp_path_factory):
+    root = tmp_path_factory.mktemp("sweeps")
+    for name, seed in (("sweep", 3), ("sweep_other", 4)):
+        f = root / f"{name}.toml"
+        f.write_text(SWEEP.format(seed=seed))
+        res = runner.invoke(
+            app, ["sweep", str(f), "--out", str(root / name), "--workers", "1", "--no-figures"]
+        )
+        assert res.exit_code == 0, res.output
+    return root
+
+
+@pytest.mark.parametrize(
+    "name", some_quick(SWEEP_DAMAGE, {"task truncated", "task of another sweep", "stray file"})
+)
+def test_damaged_sweep_is_refused_by_name(sweeps, tmp_path, name):
+    d = tmp_path / "sweep"
+    shutil.copytree(sweeps / "sweep", d)
+    SWEEP_DAMAGE[name][0](d, sweeps)
+    before = _snapshot(d)
+    args = ["sweep", str(sweeps / "sweep.toml"), "--out", str(d), "--workers", "1", "--no-figures"]
+    res = runner.invoke(app, args)
+    out = res.output
+    assert res.exit_code == 2, out
+    assert "Traceback" not in out
+    lines = [line for line in out.splitlines() if line.strip()]
+    assert len(lines) <= 3 and lines[-1].startswith("error: "), lines
+    assert SWEEP_DAMAGE[name][1] in out, out
+    assert _snapshot(d) == before
+    if name in ("task truncated", "task of another sweep", "stray file"):
+        res = runner.invoke(app, [*args, "--force"])
+        assert res.exit_code == 0, res.output
+        pd.testing.assert_frame_equal(
+            pd.read_parquet(d / "cells.parquet"),
+            pd.read_parquet(sweeps / "sweep" / "cells.parquet"),
+        )
+
+
+def test_run_refuses_a_sweep(sweeps, tmp_path):
+    d = tmp_path / "sweep"
+    shutil.copytree(sweeps / "sweep", d)
+    before = _snapshot(d)
+    res = runner.invoke(app, ["run", "--out", str(d)])
+    assert res.exit_code == 2 and "holds a uavintercept sweep, not a run" in res.output
+    assert _snapshot(d) == before

@@ -74,3 +74,49 @@ def test_sigkill_at_random_moments_then_resume(tmp_path, seed):
         len([p for p in (out / "chunks").iterdir() if not p.name.startswith(".")])
         == 2 * PAIRS // CHUNK
     )
+
+
+SWEEP = """
+[sweep]
+scenario = "seed-montecarlo"
+episodes = 6
+seed = 11
+block = 2
+set = { t_max_s = 600.0 }
+
+[[sweep.axis]]
+key = "capture_radius_km"
+values = [1.0, 2.0]
+"""  # 2 cells x 3 blocks = 6 tasks
+
+
+@pytest.mark.slow
+def test_sweep_sigkill_at_random_moments_then_resume(tmp_path):
+    """The same for ``uavintercept sweep`` run in its own process (``--workers 1``: no
+    cluster processes outlive a killed client)."""
+    from uavintercept import run_sweep
+
+    f = tmp_path / "grid.toml"
+    f.write_text(SWEEP)
+    whole = run_sweep(f, out=tmp_path / "whole", workers=1, figures=False)
+    args = [sys.executable, "-m", "uavintercept", "sweep", str(f), "--workers", "1", "--no-figures"]
+    started = time.perf_counter()
+    subprocess.run([*args, "--out", str(tmp_path / "timing")], check=True, capture_output=True)
+    span = time.perf_counter() - started
+    out, kills = tmp_path / "killed", 0
+    for delay in sorted(np.random.default_rng(3).uniform(0.3, 1.0, 5) * span):
+        proc = subprocess.Popen([*args, "--out", str(out)], stdout=subprocess.DEVNULL)
+        time.sleep(delay)
+        if proc.poll() is None:
+            os.kill(proc.pid, signal.SIGKILL)
+            kills += 1
+        proc.wait()
+        assert proc.returncode in (0, -signal.SIGKILL)
+    assert kills >= 1
+    subprocess.run([*args, "--out", str(out)], check=True, capture_output=True)
+    pd.testing.assert_frame_equal(pd.read_parquet(out / "cells.parquet"), whole.cells)
+    episodes = pd.read_parquet(out / "episodes")
+    episodes["cell"] = episodes["cell"].astype("int64")
+    episodes = episodes.sort_values(["cell", "arm", "episode"], kind="stable")
+    pd.testing.assert_frame_equal(episodes.reset_index(drop=True), whole.episodes())
+    assert not episodes.duplicated(["cell", "arm", "episode"]).any()

@@ -2,7 +2,8 @@
 sensors and every strategy pairing run with finite outputs, agents inside the region, the turn
 limit kept, time limits honoured and outcome columns that agree with each other.
 
-A few examples run by default; ``-m slow`` runs many more. Checks against the recording
+Four pairings run by default (the fused path, the loop with each team's baselines); ``-m
+slow`` runs the other pairings and 150 random scenarios of any pairing. Checks against the recording
 allow its float32 rounding (``records.trajectory``: 1.5e-5 km, 1.2e-7 rad).
 """
 
@@ -162,7 +163,21 @@ def check_invariants(sc: Scenario, res) -> None:
             assert (turn[active] <= np.broadcast_to(limit, turn.shape)[active]).all(), team
 
 
-@pytest.mark.parametrize("pairing", PAIRINGS, ids=[f"{d}-vs-{a}" for d, a in PAIRINGS])
+QUICK = {
+    ("voronoi-defense", "vo-evasion"),
+    ("pierson", "vo-evasion"),
+    ("area-reduction", "cell-centroid"),
+    ("pure-pursuit", "direct"),
+}
+
+
+@pytest.mark.parametrize(
+    "pairing",
+    [
+        pytest.param(p, id=f"{p[0]}-vs-{p[1]}", marks=() if p in QUICK else pytest.mark.slow)
+        for p in PAIRINGS
+    ],
+)
 @settings(
     max_examples=1,
     deadline=None,

@@ -28,15 +28,18 @@ def sweep(
     scheduler: Annotated[
         str | None, typer.Option(help="address of a running Dask scheduler, e.g. tcp://host:8786")
     ] = None,
-    force: Annotated[bool, typer.Option(help="start afresh over another sweep")] = False,
+    force: Annotated[
+        bool, typer.Option(help="start afresh over another sweep; rerun damaged task files")
+    ] = False,
     figures: Annotated[bool, typer.Option(help="draw figures/ at the end")] = True,
 ) -> None:
     """Run (or resume) a sweep: every cell of a grid or sample, in tasks on Dask."""
     from uavintercept.cli.display import console, err_console
     from uavintercept.experiments.sweep import run_sweep
     from uavintercept.experiments.sweep.engines import Engine
+    from uavintercept.records.output import default_out
 
-    out = out or Path("results") / file.stem
+    out = out or default_out(file.stem)
     engine = Engine(workers=workers, scheduler=scheduler)
     bar = SweepBar(file.stem[:16], err_console, f"{file}: {engine.describe()}")
     try:
