@@ -144,3 +144,23 @@ def test_markers_are_json_of_their_kind(tmp_path):
     assert json.loads((d / ".uavintercept-run").read_text())["kind"] == "run"
     assert output.directory_kind(d) == "run"
     assert [p.name for p in d.iterdir()] == [".uavintercept-run"]
+
+
+def test_replay_pages_are_signed_and_others_need_force(tmp_path):
+    run_dir = tmp_path / "r"
+    sc = load_scenario("seed-montecarlo").replace(t_max_s=60.0)
+    (tmp_path / "s.toml").write_text(sc.to_toml())
+    assert (
+        runner.invoke(app, ["run", str(tmp_path / "s.toml"), "--out", str(run_dir)]).exit_code == 0
+    )
+    page = tmp_path / "p.html"
+    args = ["replay", str(run_dir), "--out", str(page)]
+    assert runner.invoke(app, args).exit_code == 0
+    text = page.read_text()
+    assert text.startswith("<!DOCTYPE html>\n<!-- written by uavintercept replay -->\n")
+    assert runner.invoke(app, args).exit_code == 0  # its own: replaced
+    page.write_text("<p>my page</p>")
+    res = runner.invoke(app, args)
+    assert res.exit_code == 2 and "not written by uavintercept replay" in res.output
+    assert page.read_text() == "<p>my page</p>"
+    assert runner.invoke(app, [*args, "--force"]).exit_code == 0
