@@ -80,7 +80,12 @@ ENUM_FIELDS = (
     "tracking.velocity",
     "motion.boundary",
 )
-NOT_ENUMS = (('"nope"', "got 'nope'"), ("1", "got 1"), ("true", "got true"), ('""', "got ''"))
+NOT_ENUMS = (
+    ('"nope"', "must be one of"),
+    ("1", "must be one of"),
+    ("true", "must be one of"),
+    ('""', "must be one of"),
+)
 SEMANTIC = (  # (field, value, words): values of the right type outside what is allowed
     ("dt_s", "0", "greater than 0"),
     ("dt_s", "-1", "greater than 0"),
@@ -102,6 +107,8 @@ SEMANTIC = (  # (field, value, words): values of the right type outside what is 
     ("attackers.approach_bearing_deg", "[75.0, 15.0]", "low <= high"),
     ("attackers.approach_bearing_deg", "[15.0, inf]", "finite"),
     ("attackers.approach_bearing_deg", "[15.0]", "approach_bearing_deg"),
+    ("attackers.approach_bearing_deg", "[10.0, 200.0]", "needs 0 < high - low < 180 deg"),
+    ("attackers.approach_bearing_deg", "[45.0, 45.0]", "needs 0 < high - low < 180 deg"),
     ("defenders.start_km", "[[60.0, 50.0]]", "lists 1 values but count = 4"),
     ("defenders.start_km", "[[999.0, 50.0], [1, 1], [2, 2], [3, 3]]", "outside the region"),
     ("region.vertices_km", "[[0, 0], [1, 1]]", "region"),

@@ -64,6 +64,13 @@ def check_geometry(s: Scenario) -> None:
         cfg = getattr(s, team)
         if cfg.start_km is not None:
             _check_inside(region, np.asarray(cfg.start_km, dtype=float), f"{team}.start_km")
+    lo, hi = s.attackers.approach_bearing_deg
+    if s.defenders.start_km is None and not 0 < hi - lo < 180:
+        raise ValueError(
+            f"attackers.approach_bearing_deg = {[lo, hi]}: the defenders' start layout on the "
+            "chord of the approach sector (SPEC 4.2, used when defenders.start_km is not given) "
+            "needs 0 < high - low < 180 deg; give defenders.start_km or a narrower range"
+        )
     if s.attackers.start_km is None:
         arc = attacker_start_arc(s)
         bad = edge_distances(region, arc).min(axis=1) < -INSIDE_TOL_KM
