@@ -1,9 +1,13 @@
 """The command line (typer): every command is a thin call into the library.
 
 Each command group lives in a module of its own and imports the heavy libraries (NumPy,
-Numba, pandas, matplotlib) only inside the commands that need them, so ``--help`` answers
-at once. A user's mistake prints one line ``error: ...`` and exits with status 2
+Numba, pandas, pydantic, matplotlib) only inside the commands that need them, so ``--help``
+answers at once (``tests/test_cli_light.py`` keeps them out; ``benchmarks/first_contact.py``
+times it). A user's mistake prints one line ``error: ...`` and exits with status 2
 (:mod:`uavintercept.cli.errors`).
+
+Help is formatted as plain text (``rich_markup_mode=None``): typer's rich help formatter
+imports Markdown and syntax-highlighting libraries, some 0.25 s before the first line.
 """
 
 from __future__ import annotations
@@ -11,25 +15,57 @@ from __future__ import annotations
 import warnings
 
 import typer
+from typer.core import TyperGroup
 
-app = typer.Typer(
-    add_completion=False,
-    no_args_is_help=False,
+
+class LightGroup(TyperGroup):
+    """A command group whose ``--help`` option needs no value coercion when it is absent.
+
+    Typer coerces every parameter value through a pydantic adapter except a flag that is
+    already a bool; an absent ``--help`` of a group is None, so ``uavintercept run --help``
+    would import pydantic (about 0.1 s) to coerce the group's own unused help flag. Its
+    default False keeps it on the bool path.
+    """
+
+    def get_help_option(self, ctx):
+        option = super().get_help_option(ctx)
+        if option is not None and option.default is None:
+            option.default = False
+        return option
+
+
+SETTINGS = {"help_option_names": ["-h", "--help"]}
+
+
+def light_app(**kwargs) -> typer.Typer:
+    """A typer app (or sub-app) with plain-text help and the light help flag."""
+    return typer.Typer(
+        cls=LightGroup,
+        rich_markup_mode=None,
+        pretty_exceptions_enable=False,
+        add_completion=False,
+        context_settings=SETTINGS,
+        **kwargs,
+    )
+
+
+app = light_app(
+    no_args_is_help=True,
     help="UAV swarm active interception: simulate, run experiments, reproduce the study.",
 )
 
 
 @app.callback()
 def _setup() -> None:
-    """UAV swarm active interception: simulate, run experiments, reproduce the study."""
+    """UAV swarm active interception: simulate, run experiments, reproduce the study.
+
+    Start with `uavintercept run` (the study's Fig. 8 case); `uavintercept COMMAND --help`
+    explains each command.
+    """
     warnings.formatwarning = lambda message, *args, **kwargs: f"warning: {message}\n"
 
 
-# each module adds its commands to ``app`` (order: the order of ``--help``)
-from uavintercept.cli import (  # noqa: E402, F401
-    animate,
-    experiment,
-    info,
-    run,
-    scenario,
-)
+# each module adds its commands to ``app``, in the order of ``--help``
+# isort: off
+from uavintercept.cli import run, animate, experiment, scenario, info  # noqa: E402, F401
+# isort: on

@@ -1,7 +1,5 @@
 """``uavintercept animate``: one recorded episode as a GIF or MP4."""
 
-from __future__ import annotations
-
 from pathlib import Path
 from typing import Annotated
 

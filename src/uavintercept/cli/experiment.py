@@ -1,7 +1,5 @@
 """``uavintercept experiment`` and ``uavintercept reproduce``: paired Monte Carlo designs."""
 
-from __future__ import annotations
-
 import time
 from pathlib import Path
 from typing import Annotated

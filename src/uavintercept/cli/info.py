@@ -1,7 +1,5 @@
 """``uavintercept strategies`` and ``uavintercept version``."""
 
-from __future__ import annotations
-
 from uavintercept.cli import app
 
 

@@ -1,7 +1,5 @@
 """``uavintercept run``: simulate a scenario and write its run directory."""
 
-from __future__ import annotations
-
 from pathlib import Path
 from typing import Annotated
 

@@ -1,17 +1,15 @@
 """``uavintercept scenario ...``: inspect, validate and describe scenario files."""
 
-from __future__ import annotations
-
 import json
 import sys
 from typing import Annotated
 
 import typer
 
-from uavintercept.cli import app
+from uavintercept.cli import app, light_app
 from uavintercept.cli.errors import user_errors
 
-scenario_app = typer.Typer(help="Inspect, validate and describe scenarios.")
+scenario_app = light_app(help="Inspect, validate and describe scenarios.")
 app.add_typer(scenario_app, name="scenario")
 
 

@@ -1,0 +1,198 @@
+"""What a newcomer waits for (issue 13), each figure beside its target, measured in one run.
+
+Usage:
+    python benchmarks/first_contact.py [--repeats 5] [--skip-first-run]
+
+Rows:
+
+1. Baseline: a bare interpreter (``python -c pass``), the floor under every other row.
+2. Import of the command line: ``import uavintercept.cli`` timed inside a fresh process.
+3. Help latency: ``python -m uavintercept [COMMAND ...] --help`` for the top level and every
+   command and subcommand, wall time of a fresh process (target < 0.5 s each), and the same
+   through the ``uavintercept`` console script found on PATH (a pyenv shim adds its own
+   start-up there: see the baseline row printed beside it).
+4. First run from an empty Numba cache: ``python -m uavintercept run`` (the README's first
+   command) with ``NUMBA_CACHE_DIR`` pointing at a new empty directory, so every kernel it
+   needs is compiled: the seconds until its first output and until it ends (targets: 1 s and
+   20 s). ``first_run_from_empty_cache`` is the hook for this row.
+
+Timings are medians of fresh processes; the machine is shared, so compare figures printed by
+the same run (the load average is printed first). Nothing here asserts: it reports.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import selectors
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HELP_TARGET_S = 0.5
+FIRST_OUTPUT_TARGET_S = 1.0
+FIRST_RUN_TARGET_S = 20.0
+SRC = Path(__file__).resolve().parents[1] / "src"
+
+
+def met(ok: bool) -> str:
+    """How a target reads in the tables."""
+    return "met" if ok else "NOT met"
+
+
+def environment() -> dict[str, str]:
+    """The environment of the measured processes: this checkout's package first."""
+    path = os.environ.get("PYTHONPATH", "")
+    return {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in (str(SRC), path) if p)}
+
+
+def wall_s(argv: list[str], env: dict | None = None, timeout: float = 120) -> float:
+    """Wall time of one fresh process running ``argv`` (which must exit with status 0), s."""
+    t0 = time.perf_counter()
+    proc = subprocess.run(argv, capture_output=True, text=True, timeout=timeout, env=env)
+    took = time.perf_counter() - t0
+    if proc.returncode != 0:
+        raise RuntimeError(f"{' '.join(argv)} failed ({proc.returncode}):\n{proc.stderr[-2000:]}")
+    return took
+
+
+def median_s(argv: list[str], repeats: int, env: dict | None = None) -> float:
+    """Median wall time of ``repeats`` fresh processes, s."""
+    return statistics.median(wall_s(argv, env) for _ in range(repeats))
+
+
+def command_paths() -> list[list[str]]:
+    """Every command path of the CLI: [], ["run"], ..., ["scenario", "show"], ..."""
+    import typer
+
+    from uavintercept.cli import app
+
+    paths: list[list[str]] = []
+
+    def walk(command, prefix: list[str]) -> None:
+        paths.append(prefix)
+        for name, sub in getattr(command, "commands", {}).items():
+            walk(sub, [*prefix, name])
+
+    walk(typer.main.get_command(app), [])
+    return paths
+
+
+def baseline(repeats: int, env: dict) -> float:
+    t = median_s([sys.executable, "-c", "pass"], repeats, env)
+    print(f"{'python -c pass (bare interpreter: the floor of every row)':62s} {t:6.3f} s")
+    return t
+
+
+IMPORT_CODE = (
+    "import time; t = time.perf_counter(); import uavintercept.cli; print(time.perf_counter() - t)"
+)
+
+
+def cli_import(repeats: int, env: dict) -> None:
+    times = []
+    for _ in range(repeats):
+        out = subprocess.run(
+            [sys.executable, "-c", IMPORT_CODE], capture_output=True, text=True, env=env
+        )
+        times.append(float(out.stdout))
+    t = statistics.median(times)
+    print(f"{'import uavintercept.cli (inside the process)':62s} {t:6.3f} s")
+
+
+def help_latency(repeats: int, env: dict, floor_s: float) -> None:
+    print(f"\n== help latency: fresh process, median of {repeats} (target < {HELP_TARGET_S} s) ==")
+    worst = 0.0
+    for path in command_paths():
+        argv = [sys.executable, "-m", "uavintercept", *path, "--help"]
+        t = median_s(argv, repeats, env)
+        worst = max(worst, t)
+        label = " ".join(["uavintercept", *path, "--help"])
+        over = f"{t - floor_s:.3f} s over bare"
+        print(f"{label:62s} {t:6.3f} s  ({met(t < HELP_TARGET_S)}; {over})")
+    ok = met(worst < HELP_TARGET_S)
+    print(f"{'slowest':62s} {worst:6.3f} s  (target < {HELP_TARGET_S} s: {ok})")
+    script = shutil.which("uavintercept")
+    if script:
+        t = median_s([script, "--help"], repeats, env)
+        shim = Path(script).read_text(errors="replace")[:200].startswith("#!/usr/bin/env bash")
+        note = "a shell shim" if shim else "the console script"
+        label = f"uavintercept --help via {script}"
+        print(f"{label:62s} {t:6.3f} s  ({note}; {met(t < HELP_TARGET_S)})")
+
+
+def first_run_from_empty_cache(env: dict, timeout: float = 600) -> tuple[float, float]:
+    """The README's first command, ``uavintercept run``, with an empty Numba cache.
+
+    Returns (seconds until its first byte of output, seconds until it ended). It runs in a new
+    working directory (so it writes a new ``results/seed-fig8``) with ``NUMBA_CACHE_DIR`` set
+    to a new empty directory: every kernel the run needs is compiled, as on a fresh install.
+    """
+    with tempfile.TemporaryDirectory() as work, tempfile.TemporaryDirectory() as cache:
+        run_env = {**env, "NUMBA_CACHE_DIR": cache}
+        t0 = time.perf_counter()
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "uavintercept", "run"],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            cwd=work,
+            env=run_env,
+        )
+        first = None
+        sel = selectors.DefaultSelector()
+        for stream in (proc.stdout, proc.stderr):
+            sel.register(stream, selectors.EVENT_READ)
+        open_streams = 2
+        while open_streams:
+            for key, _ in sel.select(timeout=timeout):
+                chunk = os.read(key.fileobj.fileno(), 65536)
+                if not chunk:
+                    sel.unregister(key.fileobj)
+                    open_streams -= 1
+                elif first is None:
+                    first = time.perf_counter() - t0
+        proc.wait(timeout=timeout)
+        total = time.perf_counter() - t0
+        if proc.returncode != 0:
+            raise RuntimeError(f"uavintercept run failed with status {proc.returncode}")
+        return (total if first is None else first), total
+
+
+def first_run(env: dict) -> None:
+    print("\n== first run from an empty Numba cache: uavintercept run (seed-fig8) ==")
+    first, total = first_run_from_empty_cache(env)
+    print(
+        f"{'first output':62s} {first:6.2f} s  (target < {FIRST_OUTPUT_TARGET_S:.0f} s: "
+        f"{met(first < FIRST_OUTPUT_TARGET_S)})"
+    )
+    print(
+        f"{'whole run':62s} {total:6.2f} s  (target < {FIRST_RUN_TARGET_S:.0f} s: "
+        f"{met(total < FIRST_RUN_TARGET_S)})"
+    )
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=5, help="fresh processes per figure")
+    ap.add_argument(
+        "--skip-first-run", action="store_true", help="skip the ~1 min compile of the first run"
+    )
+    args = ap.parse_args(argv)
+    env = environment()
+    print(
+        f"python {sys.version.split()[0]} ({sys.executable}), {os.cpu_count()} cores, "
+        f"load average {os.getloadavg()[0]:.2f}\n"
+    )
+    floor_s = baseline(args.repeats, env)
+    cli_import(args.repeats, env)
+    help_latency(args.repeats, env, floor_s)
+    if not args.skip_first_run:
+        first_run(env)
+
+
+if __name__ == "__main__":
+    main()
