@@ -35,7 +35,7 @@ def capture_study(region: np.ndarray, attacker: str, dt: float = 1.0, t_max: flo
             "threat_radius_km": 5.0,
             "capture_radius_km": 1.0,
             "region": {"vertices_km": region.tolist()},
-            "protected_area": {"center_km": c.tolist(), "radius_km": 1.0, "ends_episode": False},
+            "protected_area": {"center_km": c.tolist(), "radius_km": 1.0, "on_breach": "ignore"},
             "defenders": {
                 "count": 4,
                 **team,

@@ -52,7 +52,7 @@ CONFIGS = {
         "seed-montecarlo",
         {
             "attackers.count": 3,
-            "protected_area.ends_episode": False,
+            "protected_area.on_breach": "ignore",
             "defense.guard_rule": "critical_face_owner",
             "defense.guard_mode": "switching",
         },

@@ -52,11 +52,11 @@ def numpy_resolve_step(params, before, defenders, attackers, in_fan, log, last) 
         a0.pos, attackers.pos, a0.active, d0.pos, defenders.pos, d0.active,
         params.capture_radius, params.center, params.radius, before.done,
     )  # fmt: skip
-    ends_on_breach = params.scenario.protected_area.ends_episode
+    on_breach = params.scenario.protected_area.on_breach
     # an episode-ending breach (before any capture of that attacker): nothing after it happens
     ending_breach = (
         np.where(breach_s < cap_s, breach_s, np.inf)
-        if ends_on_breach
+        if on_breach == "end"
         else (np.full_like(breach_s, np.inf))
     )
     limit = ending_breach.min(axis=1, keepdims=True)
@@ -64,7 +64,7 @@ def numpy_resolve_step(params, before, defenders, attackers, in_fan, log, last) 
         np.isfinite(breach_s) & (breach_s <= cap_s) & (breach_s <= limit) & np.isnan(log.breach_s)
     )
     log.breach_s[first_breach] = (t[:, None] + breach_s * dt)[first_breach]
-    event_s = np.minimum(cap_s, breach_s) if ends_on_breach else cap_s
+    event_s = np.minimum(cap_s, breach_s) if on_breach != "ignore" else cap_s
     event_s = np.where(event_s > limit, np.inf, event_s)
     captured = np.isfinite(cap_s) & (cap_s <= event_s)
     breached = ~captured & np.isfinite(event_s)
@@ -74,8 +74,9 @@ def numpy_resolve_step(params, before, defenders, attackers, in_fan, log, last) 
     log.end_s[hit] = (t[:, None] + event_s * dt)[hit]
     log.capturer[captured] = capturer[captured]
     active = a0.active & ~hit
-    episode_breach = breached.any(axis=1)
-    all_captured = ~(active | breached).any(axis=1) & running
+    episode_breach = breached.any(axis=1) & (on_breach == "end")
+    any_breached = (log.outcome == Outcome.BREACHED).any(axis=1)  # now or before (SPEC 10.1)
+    all_captured = ~active.any(axis=1) & running
     timeout = (
         running & ~episode_breach & ~all_captured & (last | (t + dt >= params.t_max - TIME_TOL_S))
     )
@@ -94,9 +95,9 @@ def numpy_resolve_step(params, before, defenders, attackers, in_fan, log, last) 
         log.min_clearance_km, np.where(a0.active, clearance, np.inf), out=log.min_clearance_km
     )
     outcome = before.outcome.copy()
-    outcome[ending & episode_breach] = Outcome.BREACHED
-    outcome[ending & ~episode_breach & all_captured] = Outcome.CAPTURED
-    outcome[timeout] = Outcome.TIMEOUT
+    outcome[ending & any_breached] = Outcome.BREACHED
+    outcome[ending & ~any_breached & all_captured] = Outcome.CAPTURED
+    outcome[timeout & ~any_breached] = Outcome.TIMEOUT
     log.outcome[timeout[:, None] & active] = Outcome.TIMEOUT
     return GameState(
         TeamState(d_pos, np.where(running[:, None], defenders.heading, d0.heading), d0.active),
@@ -157,8 +158,17 @@ SCENARIOS = {
         {
             "attackers.count": 3,
             "attackers.start_km": [[180, 80], [150, 150], [60, 180]],
-            "protected_area.ends_episode": False,
+            "protected_area.on_breach": "ignore",
             "t_max_s": 900.0,
+        },
+        3,
+    ),
+    "three attackers, a breached attacker leaves and the others play on": (
+        "seed-fig8",
+        {
+            "attackers.count": 3,
+            "attackers.start_km": [[180, 80], [150, 150], [60, 180]],
+            "protected_area.on_breach": "continue",
         },
         3,
     ),

@@ -86,7 +86,7 @@ def test_breach_not_ending_play(fig8):
     blind = fig8.replace(
         **{
             "defenders.sensor": {"range_km": 0.01, "half_angle_deg": 1.0},
-            "protected_area.ends_episode": False,
+            "protected_area.on_breach": "ignore",
             "t_max_s": 600.0,
         }
     )
@@ -145,7 +145,7 @@ def test_timeout_with_a_step_that_does_not_add_up(fig8):
         **{
             "defenders.sensor": {"range_km": 0.01, "half_angle_deg": 1.0},
             "attackers.sensor": {"range_km": 0.01, "half_angle_deg": 1.0},
-            "protected_area.ends_episode": False,
+            "protected_area.on_breach": "ignore",
             "dt_s": 0.1,
             "t_max_s": 2305.0,
         }

@@ -72,7 +72,7 @@ def play(
     pd, pa = params.defenders, params.attackers
     game = (
         params.dt, params.t_max, TIME_TOL_S, params.steps, params.region, params.center,
-        params.radius, params.capture_radius, s.protected_area.ends_episode,
+        params.radius, params.capture_radius, s.protected_area.breach_code,
         BOUNDARY_CODE[s.motion.boundary], sensing.DEFENDER_MODES[s.tracking.defenders],
         s.tracking.coast_s, sensing.ATTACKER_MODES[s.tracking.attacker_memory],
         sensing.VELOCITY_MODES[s.tracking.velocity], s.attackers.share_knowledge,

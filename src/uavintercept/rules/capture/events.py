@@ -2,7 +2,7 @@
 
 Capture and breach are found on the segment of the step (``kernels.capture``) and their times
 interpolated. A captured or breached attacker leaves the game; an episode ends when a breach
-ends it (``protected_area.ends_episode``), when every attacker is captured, or at ``t_max_s``.
+ends it (``protected_area.on_breach = "end"``), when no attacker is left, or at ``t_max_s``.
 Finished episodes are frozen at their end time.
 """
 
@@ -68,10 +68,12 @@ def resolve_step(
     protected area (breach) are found on the segments (``kernels.capture``). A capture at
     the same instant as a breach counts as a capture; the first breach time is logged (also
     when breaches do not end play) unless a capture came first. Captured or breached
-    attackers leave the game at t + s dt. The episode ends on a breach (if
-    ``protected_area.ends_episode``; nothing after that breach happens), when no attacker is
-    left, or at ``t_max_s``; an episode ended by an event plays the step only up to that event
-    (everyone interpolated to it), and tau_FOV counts each attacker's played part.
+    attackers leave the game at t + s dt (with ``protected_area.on_breach = "ignore"`` a breach
+    is only logged). The episode ends on a breach (``on_breach = "end"``; nothing after that
+    breach happens), when no attacker is left, or at ``t_max_s``; it is BREACHED if some
+    attacker breached (with ``"continue"`` the others play on until then, SPEC 10.1). An
+    episode ended by an event plays the step only up to that event (everyone interpolated to
+    it), and tau_FOV counts each attacker's played part.
     Finished episodes stay frozen.
 
     Args:
@@ -89,7 +91,7 @@ def resolve_step(
         a0.pos, a0.heading, a0.active, attackers.pos, attackers.heading,
         d0.pos, d0.heading, d0.active, defenders.pos, defenders.heading,
         seen_by_defenders, params.capture_radius, params.center, params.radius,
-        params.scenario.protected_area.ends_episode, *log,
+        params.scenario.protected_area.breach_code, *log,
     )  # fmt: skip
     return GameState(
         defenders=TeamState(d_pos, d_heading, d0.active),

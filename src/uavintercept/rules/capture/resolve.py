@@ -20,6 +20,10 @@ RUNNING = 0
 CAPTURED = 1
 BREACHED = 2
 TIMEOUT = 3
+# what a breach does (scenario.ON_BREACH_CODES, ``protected_area.on_breach``)
+ON_BREACH_IGNORE = 0
+ON_BREACH_END = 1
+ON_BREACH_CONTINUE = 2
 
 
 @njit(cache=True)  # serial: cheap per episode; a parallel region costs compile time
@@ -68,7 +72,9 @@ def resolve_events_batch(
         def_pos0, def_heading0, def_active, def_pos1, def_heading1: the same for defenders.
         seen_by_defenders: (B, N, M) bool, this step's fan detections of the defenders.
         capture_radius, center, area_radius: r_c, O and R_E (km).
-        ends_on_breach: a breach ends the episode (``protected_area.ends_episode``).
+        ends_on_breach: what a breach does, ``protected_area.breach_code``: ON_BREACH_END
+            (it ends the episode), ON_BREACH_CONTINUE (the attacker leaves, the others play
+            on, SPEC 10.1) or ON_BREACH_IGNORE (logged only).
         log_*: the EventLog arrays, in/out.
 
     Returns:
@@ -124,8 +130,9 @@ def resolve_episodes(
             was_active[j] = att_active[b, j]  # (att_active may be the output ``active``)
         running = not done[b]
         t = time_s[b]
-        episode_breach = False
-        any_left = False  # an attacker still active or breached at t + dt
+        episode_breach = False  # an attacker breached in this step
+        any_breached = False  # an attacker has breached, in this step or before
+        any_left = False  # an attacker still active at t + dt
         limit = math.inf  # an episode-ending breach: nothing after it happens
         for j in range(M):
             caps[j] = math.inf
@@ -136,14 +143,14 @@ def resolve_episodes(
                     b, j, att_pos0, att_pos1, def_pos0, def_pos1, def_active, capture_radius,
                     center, area_radius,
                 )  # fmt: skip
-            if ends_on_breach and breaches[j] < caps[j]:
+            if ends_on_breach == ON_BREACH_END and breaches[j] < caps[j]:
                 limit = min(limit, breaches[j])
         for j in range(M):
             cap, who, breach = caps[j], whos[j], breaches[j]
             breach_first = breach < math.inf and breach <= cap and breach <= limit
             if breach_first and math.isnan(log_breach_s[b, j]):
                 log_breach_s[b, j] = t + breach * dt  # logged only if it happened first
-            ev = min(cap, breach) if ends_on_breach else cap
+            ev = min(cap, breach) if ends_on_breach != ON_BREACH_IGNORE else cap
             if ev > limit:
                 ev = math.inf
             captured = cap < math.inf and cap <= ev  # a capture at the breach instant wins
@@ -158,9 +165,10 @@ def resolve_episodes(
             if hit[j]:
                 log_end_s[b, j] = t + ev * dt
                 active[b, j] = False
-            episode_breach = episode_breach or breached
-            any_left = any_left or active[b, j] or breached
-        all_captured = running and not any_left
+            episode_breach = episode_breach or (breached and ends_on_breach == ON_BREACH_END)
+            any_breached = any_breached or log_outcome[b, j] == BREACHED
+            any_left = any_left or active[b, j]
+        all_captured = running and not any_left  # (with "continue": every attacker gone)
         timeout = (
             running and not episode_breach and not all_captured
             and (last_step or t + dt >= t_max - time_tol)
@@ -196,7 +204,7 @@ def resolve_episodes(
                 p0 = def_pos0[b, i, k]
                 d_pos[b, i, k] = p0 + played * (def_pos1[b, i, k] - p0)
             d_heading[b, i] = def_heading1[b, i] if running else def_heading0[b, i]
-        if ending and episode_breach:
+        if ending and any_breached:
             new_outcome[b] = BREACHED
         elif ending and all_captured:
             new_outcome[b] = CAPTURED
