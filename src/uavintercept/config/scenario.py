@@ -15,7 +15,6 @@ from pathlib import Path
 from typing import Annotated, Literal
 
 import numpy as np
-import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from uavintercept.config.options import (
@@ -67,12 +66,38 @@ class Region(Frozen):
         return np.asarray(self.vertices_km, dtype=np.float64)
 
 
+# what a breach does (``ProtectedArea.on_breach``), as the event kernel's code
+# (``rules.capture.resolve``: ON_BREACH_IGNORE, ON_BREACH_END, ON_BREACH_CONTINUE)
+ON_BREACH_CODES = {"ignore": 0, "end": 1, "continue": 2}
+
+
 class ProtectedArea(Frozen):
-    """The circular protected area E (SPEC §0)."""
+    """The circular protected area E (SPEC §0) and what a breach of it does.
+
+    ``on_breach``: ``"end"``, the first breach ends the episode, as BREACHED (SPEC §0, the
+    study's one attacker); ``"continue"``, the breached attacker leaves the game and the
+    others play on, the episode BREACHED at its end if any attacker breached (SPEC 10.1);
+    ``"ignore"``, the breach time is logged and the attacker plays on (capture studies).
+    """
 
     center_km: Point = (40.0, 40.0)
     radius_km: PositiveFloat = 25.0
-    ends_episode: bool = True  # false: a breach is logged but play goes on (capture studies)
+    on_breach: Literal["end", "continue", "ignore"] = "end"
+
+    @model_validator(mode="before")
+    @classmethod
+    def _replaced_key(cls, data: object) -> object:
+        if isinstance(data, dict) and "ends_episode" in data:
+            raise ValueError(
+                f"ends_episode = {data['ends_episode']!r} was replaced by on_breach = "
+                '"end" | "continue" | "ignore" (ends_episode = false was "ignore")'
+            )
+        return data
+
+    @property
+    def breach_code(self) -> int:
+        """``on_breach`` as the event kernel's code (``ON_BREACH_CODES``)."""
+        return ON_BREACH_CODES[self.on_breach]
 
 
 class Sensor(Frozen):
@@ -193,10 +218,16 @@ class Scenario(Frozen):
         """Number of time steps until ``t_max_s``."""
         return int(math.ceil(self.t_max_s / self.dt_s - 1e-9))
 
-    def to_toml(self) -> str:
-        """The scenario as TOML text; ``Scenario.from_toml(s.to_toml()) == s``."""
-        data = self.model_dump(mode="json", exclude_none=True)
-        return tomli_w.dumps(data)
+    def to_toml(self, header: str = "") -> str:
+        """The scenario as TOML text, every field with its value, arrays on one line, and each
+        optional field left unset as a comment; ``Scenario.from_toml(s.to_toml()) == s``.
+
+        Args:
+            header: comment lines to write first (without their ``#``).
+        """
+        from uavintercept.config.toml_text import scenario_toml
+
+        return scenario_toml(self.model_dump(mode="json"), header)
 
     @classmethod
     def from_toml(cls, text: str, source: str = "<string>") -> Scenario:
