@@ -7,7 +7,10 @@ times it). A user's mistake prints one line ``error: ...`` and exits with status
 (:mod:`uavintercept.cli.errors`).
 
 Help is formatted as plain text (``rich_markup_mode=None``): typer's rich help formatter
-imports Markdown and syntax-highlighting libraries, some 0.25 s before the first line.
+imports Markdown and syntax-highlighting libraries, some 0.25 s before the first line. The
+command modules do not use ``from __future__ import annotations``: typer would then evaluate
+every parameter's annotation string when it builds the commands, 20-50 ms of each ``--help``.
+Help texts are plain text as well (no reST or Markdown markup: it would be printed as is).
 """
 
 from __future__ import annotations
@@ -51,17 +54,15 @@ def light_app(**kwargs) -> typer.Typer:
 
 app = light_app(
     no_args_is_help=True,
-    help="UAV swarm active interception: simulate, run experiments, reproduce the study.",
+    help="UAV swarm active interception: simulate, run experiments, reproduce the study.\n\n"
+    "Start with: uavintercept run (the study's Fig. 8 case, written to results/seed-fig8). "
+    "uavintercept COMMAND --help explains each command.",
 )
 
 
 @app.callback()
 def _setup() -> None:
-    """UAV swarm active interception: simulate, run experiments, reproduce the study.
-
-    Start with `uavintercept run` (the study's Fig. 8 case); `uavintercept COMMAND --help`
-    explains each command.
-    """
+    """Set up the warnings' format (one line each)."""
     warnings.formatwarning = lambda message, *args, **kwargs: f"warning: {message}\n"
 
 

@@ -66,7 +66,7 @@ def summary_table(summary: dict) -> Table:
             value = (
                 f"{st['median']:.2f}"
                 if st["count"] == 1
-                else f"median {st['median']:.2f} [{st['min']:.2f}, {st['max']:.2f}]"
+                else f"median {st['median']:.2f} (min {st['min']:.2f}, max {st['max']:.2f})"
             )
             t.add_row(label, value)
     t.add_row("wall time (s)", f"{summary['wall_s']:.2f}")

@@ -20,9 +20,13 @@ def user_errors(func):
         try:
             return func(*args, **kwargs)
         except (ScenarioError, OutputError) as err:
+            from rich.markup import escape
+
             from uavintercept.cli.display import err_console
 
-            err_console.print(f"[bold red]error:[/] {err}", highlight=False, soft_wrap=True)
+            # (escaped: a message may hold brackets, e.g. pip install 'uavintercept[anim]')
+            message = escape(str(err))
+            err_console.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
             raise typer.Exit(2) from None
 
     return wrapper

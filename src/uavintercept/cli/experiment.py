@@ -8,29 +8,49 @@ import typer
 
 from uavintercept.cli import app
 from uavintercept.cli.errors import user_errors
-from uavintercept.defaults import DEFAULT_CHUNK
+from uavintercept.defaults import ATTACKER_STRATEGIES, DEFAULT_CHUNK, DEFENDER_STRATEGIES
 
 
 @app.command()
 @user_errors
 def experiment(
     scenario: Annotated[str, typer.Argument(help="preset name or TOML file")],
-    paired: Annotated[str, typer.Option(help="paired design")] = "evasion",
-    episodes: Annotated[int | None, typer.Option(min=1, help="pairs (default: scenario)")] = None,
-    seed: Annotated[int | None, typer.Option(help="design seed (default: scenario)")] = None,
+    paired: Annotated[
+        str, typer.Option(help="paired design: evasion (the attacker evades, or not)")
+    ] = "evasion",
+    episodes: Annotated[
+        int | None, typer.Option(min=1, help="pairs (default: the scenario's experiment.pairs)")
+    ] = None,
+    seed: Annotated[
+        int | None, typer.Option(help="design seed (default: the scenario's experiment.seed)")
+    ] = None,
     chunk_size: Annotated[int, typer.Option(min=1, help="episodes per chunk file")] = DEFAULT_CHUNK,
-    out: Annotated[Path | None, typer.Option(help="experiment directory")] = None,
+    out: Annotated[
+        Path | None,
+        typer.Option(help="experiment directory (default: results/<scenario name>-<design>)"),
+    ] = None,
     force: Annotated[bool, typer.Option(help="start afresh over another experiment")] = False,
-    attacker: Annotated[str | None, typer.Option(help="attacker strategy name")] = None,
-    defenders: Annotated[str | None, typer.Option(help="defender strategy name")] = None,
+    attacker: Annotated[
+        str | None,
+        typer.Option(help="attacker strategy, one of: " + ", ".join(ATTACKER_STRATEGIES)),
+    ] = None,
+    defenders: Annotated[
+        str | None,
+        typer.Option(help="defender strategy, one of: " + ", ".join(DEFENDER_STRATEGIES)),
+    ] = None,
 ) -> None:
-    """Run (or resume) a paired Monte Carlo experiment, e.g. evasion on versus off."""
-    from uavintercept.cli.display import LazyProgress, console, paired_table
-    from uavintercept.config.scenario import load_scenario
-    from uavintercept.experiments.paired import run_experiment
-    from uavintercept.game.simulate import with_strategies
+    """Run or resume a paired Monte Carlo experiment.
 
-    sc = with_strategies(load_scenario(scenario), attacker, defenders)
+    The evasion design plays every episode twice, with and without the attacker's evasion,
+    from the same start; finished chunks are kept, so an interrupted experiment resumes. It
+    prints the paired statistics (SPEC 6(c)-4) and writes episodes.parquet, pairs.parquet,
+    statistics.json and chunks/ into OUT.
+    """
+    from uavintercept.cli.display import LazyProgress, console, paired_table
+    from uavintercept.cli.load import load_with_strategies
+    from uavintercept.experiments.paired import run_experiment
+
+    sc = load_with_strategies(scenario, attacker, defenders)
     out = out or Path("results") / f"{sc.name}-{paired}"
     progress = LazyProgress(f"{sc.name} {paired}", delay_s=0.0)
     try:
@@ -48,7 +68,9 @@ def experiment(
         progress.close()
     console.print(paired_table(res.statistics))
     console.print(
-        f"wrote {out}: episodes.parquet, pairs.parquet, statistics.json, chunks/", highlight=False
+        f"wrote {out}: episodes.parquet, pairs.parquet, statistics.json, chunks/",
+        markup=False,
+        highlight=False,
     )
 
 
@@ -56,13 +78,29 @@ def experiment(
 @user_errors
 def reproduce(
     episodes: Annotated[int, typer.Option(min=1, help="pairs of the Monte Carlo")] = 330,
-    out: Annotated[Path, typer.Option(help="report directory")] = Path("docs"),
-    work: Annotated[Path, typer.Option(help="experiment tables")] = Path("results/reproduce"),
-    variants: Annotated[str | None, typer.Option(help="comma-separated variant names")] = None,
-    calibration_episodes: Annotated[int | None, typer.Option(min=1)] = None,
+    out: Annotated[
+        Path, typer.Option(help="report directory: reproduction.md, .json, figures/")
+    ] = Path("docs"),
+    work: Annotated[
+        Path, typer.Option(help="directory of the experiments' tables (kept to resume)")
+    ] = Path("results/reproduce"),
+    variants: Annotated[
+        str | None,
+        typer.Option(help="comma-separated calibration variant names (default: all eleven)"),
+    ] = None,
+    calibration_episodes: Annotated[
+        int | None,
+        typer.Option(min=1, help="pairs per calibration variant (default: --episodes)"),
+    ] = None,
     force: Annotated[bool, typer.Option(help="redo experiments run with other settings")] = False,
 ) -> None:
-    """Reproduce the study: Fig. 8, the paired Monte Carlo, the calibration grid."""
+    """Reproduce the study's Section 4 into a report.
+
+    Runs the Fig. 8 case, the paired Monte Carlo with and without evasion and the calibration
+    variants, and writes OUT/reproduction.md (each figure beside the study's), its facts and
+    settings as OUT/reproduction.json, and OUT/figures/. tests/test_report_is_current.py checks
+    that the committed report is what this command produces.
+    """
     from uavintercept.cli.display import console, err_console
     from uavintercept.experiments.reproduce import reproduce as run_reproduction
 
@@ -75,7 +113,7 @@ def reproduce(
         variants=names,
         calibration_episodes=calibration_episodes,
         force=force,
-        on_progress=lambda msg: err_console.print(f"[dim]{msg}[/]"),
+        on_progress=lambda msg: err_console.print(msg, style="dim", markup=False),
     )
     wall = time.perf_counter() - started
-    console.print(f"wrote [bold]{report}[/] and its figures in {wall:.1f} s", highlight=False)
+    console.print(f"wrote {report} and its figures in {wall:.1f} s", markup=False, highlight=False)

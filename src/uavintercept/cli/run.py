@@ -7,7 +7,19 @@ import typer
 
 from uavintercept.cli import app
 from uavintercept.cli.errors import user_errors
-from uavintercept.defaults import DEFAULT_BATCH, DEFAULT_SCENARIO
+from uavintercept.defaults import (
+    ATTACKER_STRATEGIES,
+    DEFAULT_BATCH,
+    DEFAULT_SCENARIO,
+    DEFENDER_STRATEGIES,
+    RECORD_ALL_UP_TO,
+)
+
+RECORD_HELP = (
+    "episodes whose trajectories are kept: the first N (default: every episode of a run of "
+    f"at most {RECORD_ALL_UP_TO}, else the first); 0 keeps none, and then no snapshot.png "
+    "is drawn"
+)
 
 
 @app.command()
@@ -16,29 +28,38 @@ def run(
     scenario: Annotated[str, typer.Argument(help="preset name or TOML file")] = DEFAULT_SCENARIO,
     episodes: Annotated[int, typer.Option(min=1, help="number of episodes")] = 1,
     seed: Annotated[int | None, typer.Option(help="run seed (default: the scenario's)")] = None,
-    attacker: Annotated[str | None, typer.Option(help="attacker strategy name")] = None,
-    defenders: Annotated[str | None, typer.Option(help="defender strategy name")] = None,
-    record: Annotated[
-        int | None, typer.Option(help="episodes whose trajectories are kept (streamed to disk)")
+    attacker: Annotated[
+        str | None,
+        typer.Option(help="attacker strategy, one of: " + ", ".join(ATTACKER_STRATEGIES)),
     ] = None,
+    defenders: Annotated[
+        str | None,
+        typer.Option(help="defender strategy, one of: " + ", ".join(DEFENDER_STRATEGIES)),
+    ] = None,
+    record: Annotated[int | None, typer.Option(min=0, help=RECORD_HELP)] = None,
     batch_size: Annotated[
         int, typer.Option(min=1, help="episodes simulated (and trajectories held) at once")
     ] = DEFAULT_BATCH,
-    out: Annotated[Path | None, typer.Option(help="output directory")] = None,
+    out: Annotated[
+        Path | None, typer.Option(help="output directory (default: results/<scenario name>)")
+    ] = None,
 ) -> None:
-    """Simulate a scenario and write its tables, summary, trajectories and snapshot.
+    """Simulate a scenario and write its run directory.
 
-    The recorded trajectories are streamed into the output directory chunk by chunk
-    (``trajectories/``), so memory holds one chunk's recording at most. Everything is written
-    into a hidden sibling directory that replaces ``out`` only when the run has finished.
+    Writes episodes.parquet, attackers.parquet, detections.parquet, summary.json and
+    scenario.toml into OUT, and for the recorded episodes trajectories/ and snapshot.png (the
+    first recorded episode). Trajectories are streamed to disk chunk by chunk, so memory holds
+    one chunk's recording at most. Everything is written into a hidden sibling directory that
+    replaces OUT only when the run has finished; an existing directory that uavintercept did
+    not write is refused.
     """
     from uavintercept.cli.display import LazyProgress, console, summary_table
-    from uavintercept.config.scenario import load_scenario
+    from uavintercept.cli.load import load_with_strategies
     from uavintercept.game.simulate import simulate
     from uavintercept.records.output import listing, staged, write_files
     from uavintercept.records.store import TRAJECTORY_DIR
 
-    sc = load_scenario(scenario)
+    sc = load_with_strategies(scenario, attacker, defenders)
     out = out or Path("results") / sc.name
     with staged(out) as tmp:
         progress = LazyProgress(f"{sc.name}")
@@ -47,8 +68,6 @@ def run(
                 sc,
                 episodes=episodes,
                 seed=seed,
-                attacker=attacker,
-                defenders=defenders,
                 record=record,
                 batch_size=batch_size,
                 on_step=progress,
@@ -59,7 +78,5 @@ def run(
         write_files(results, tmp)
     files = listing(out)
     console.print(summary_table(results.summary()))
-    console.print(
-        f"wrote [bold]{out}[/]: " + ", ".join(p.name + "/" * p.is_dir() for p in files),
-        highlight=False,
-    )
+    names = ", ".join(p.name + "/" * p.is_dir() for p in files)
+    console.print(f"wrote {out}: {names}", markup=False, highlight=False)

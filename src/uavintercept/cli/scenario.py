@@ -16,7 +16,11 @@ app.add_typer(scenario_app, name="scenario")
 @scenario_app.command("show")
 @user_errors
 def scenario_show(name: Annotated[str, typer.Argument(help="preset name or TOML file")]) -> None:
-    """Print a scenario as TOML, every default filled in."""
+    """Print a scenario as TOML with every field.
+
+    Each field is printed with its value, defaults filled in; an optional field left unset
+    is printed as a comment (# name: not set). The output loads back as the same scenario.
+    """
     from uavintercept.config.scenario import load_scenario
 
     sys.stdout.write(load_scenario(name).to_toml())
@@ -25,13 +29,10 @@ def scenario_show(name: Annotated[str, typer.Argument(help="preset name or TOML 
 @scenario_app.command("validate")
 @user_errors
 def scenario_validate(name: Annotated[str, typer.Argument(help="preset or TOML file")]) -> None:
-    """Check a scenario; print 'ok' or the first problem."""
-    from uavintercept.config.scenario import load_scenario
-    from uavintercept.strategies import build_strategy
+    """Check a scenario: print ok, or one line naming the first bad field."""
+    from uavintercept.cli.load import load_with_strategies
 
-    sc = load_scenario(name)
-    build_strategy(sc.defenders.strategy, "defenders", sc)
-    build_strategy(sc.attackers.strategy, "attackers", sc)
+    sc = load_with_strategies(name)
     print(f"ok: {sc.name} ({name})")
 
 
@@ -39,7 +40,7 @@ def scenario_validate(name: Annotated[str, typer.Argument(help="preset or TOML f
 def scenario_schema(
     name: Annotated[str | None, typer.Argument(help="ignored; the schema is the same")] = None,
 ) -> None:
-    """Print the JSON schema of scenario files."""
+    """Print the JSON schema of scenario files (every field, its type and default)."""
     from uavintercept.config.scenario import Scenario
 
     sys.stdout.write(json.dumps(Scenario.model_json_schema(), indent=2) + "\n")
