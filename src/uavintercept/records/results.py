@@ -1,7 +1,10 @@
-"""Per-episode tables, summaries, and saving them (Parquet, JSON, NPZ, PNG).
+"""Per-episode and per-attacker tables and the run's summary (SPEC 6(b), 10.1).
 
-Columns carry their units. ``outcome`` is ``captured`` / ``breached`` / ``timeout`` for an
-episode; per attacker also ``running`` (still in play when a breach ended the episode).
+Columns carry their units. Every value of one attacker is kept in the ``attackers`` table;
+an ``episodes`` column that combines the attackers says how (``EPISODE_COLUMNS``: "earliest
+over the attackers", "the last capture", ...), so with one attacker it is that attacker's
+value. ``OUTCOMES`` says what each outcome means; ``docs/outputs.md`` documents every column
+(tests/test_outputs_doc.py checks that it names each one).
 """
 
 from __future__ import annotations
@@ -25,6 +28,59 @@ if TYPE_CHECKING:
     from uavintercept.game.loop import Rollout
 
 LABELS = np.array([o.label for o in Outcome])
+
+OUTCOMES = {
+    "captured": "episode: every attacker was captured; attacker: a defender came within "
+    "capture_radius_km of it",
+    "breached": "episode: some attacker entered the protected area (SPEC 10.1); attacker: it "
+    "entered the protected area",
+    "timeout": "episode: t_max_s was reached with an attacker still in play and none breached; "
+    "attacker: still in play at t_max_s",
+    "running": "attacker only: still in play when another attacker's breach ended the episode "
+    '(protected_area.on_breach = "end")',
+}
+
+EPISODE_COLUMNS = {
+    "episode": "episode number k (its generator is SeedSequence([seed, k]))",
+    "seed": "the run's seed",
+    "outcome": "captured / breached / timeout (OUTCOMES)",
+    "end_time_s": "time the episode ended, s",
+    "interception_time_s": "the last capture time, s, when the episode is captured "
+    "(SPEC 10.1); empty (NaN) otherwise",
+    "attackers_captured": "number of attackers captured",
+    "attackers_breached": "number of attackers that breached",
+    "first_detection_by_defenders_s": "earliest over the attackers of the first time a "
+    "defender's fan held it, s (NaN: never)",
+    "first_detection_by_attacker_s": "earliest over the attackers of the first time an "
+    "attacker's fan held a defender, s (NaN: never)",
+    "engagement_time_s": "end_time_s - first_detection_by_defenders_s, s",
+    "in_fan_time_s": "longest over the attackers of the time inside at least one defender "
+    "fan (tau_FOV), s; each attacker's is in attackers.parquet",
+    "capturing_defender": "the defender that made the last capture of a captured episode "
+    "(-1 otherwise)",
+    "first_detector": "the defender that first detected the earliest-detected attacker (the "
+    "nearest on a tie; -1: none was detected)",
+    "min_clearance_km": "smallest over the attackers and the episode of the distance to the "
+    "protected area's edge, km (negative: inside)",
+    "attacker_start_bearing_deg": "bearing of attacker 0's start from the protected area's "
+    "centre, deg counter-clockwise from +x",
+}
+
+ATTACKER_COLUMNS = {
+    "episode": "episode number",
+    "attacker": "attacker index j (0 .. M-1)",
+    "outcome": "captured / breached / timeout / running (OUTCOMES)",
+    "end_time_s": "time it left the game (captured or breached), s; NaN if it did not",
+    "interception_time_s": "time it was captured, s; NaN if it was not",
+    "capturing_defender": "the defender that captured it (-1: none)",
+    "breach_time_s": "first time inside the protected area, s (also when breaches do not "
+    'remove it, on_breach = "ignore"); NaN: never',
+    "first_detection_by_defenders_s": "first time a defender's fan held it, s (NaN: never)",
+    "first_detector": "the defender that first detected it (the nearest on a tie; -1: none)",
+    "in_fan_time_s": "its time inside at least one defender fan (tau_FOV), s",
+    "min_clearance_km": "its smallest distance to the protected area's edge, km",
+    "start_bearing_deg": "bearing of its start from the protected area's centre, deg",
+}
 
 
 def _first_time(a: np.ndarray, axis: int) -> np.ndarray:
@@ -54,27 +110,37 @@ def tables_from_rollout(
     """
     log, final, tracks, know = out.log, out.final, out.tracks, out.knowledge
     B, M = log.outcome.shape
+    rows = np.arange(B)
     end = final.time_s
+    captured = log.outcome == Outcome.CAPTURED
+    caught_s = np.where(captured, log.end_s, np.nan)  # (B, M) each attacker's capture time
     t_det_d = _first_time(tracks.first_s, axis=1)
     t_det_a = _first_time(know.pair_first_s.reshape(B, -1), axis=1)
-    # the episode's capturing defender is the one that took the last attacker
-    last = np.argmax(np.where(log.outcome == Outcome.CAPTURED, log.end_s, -np.inf), axis=1)
-    capturer = np.where(final.outcome == Outcome.CAPTURED, log.capturer[np.arange(B), last], -1)
-    rel = start_pos[:, 0, :] - params.center
-    start = np.degrees(np.arctan2(rel[:, 1], rel[:, 0]))
+    # the episode's capturing defender is the one that took the last attacker (SPEC 10.1)
+    last = np.argmax(np.where(captured, log.end_s, -np.inf), axis=1)
+    episode_captured = final.outcome == Outcome.CAPTURED
+    capturer = np.where(episode_captured, log.capturer[rows, last], -1)
+    # the first detector of the attacker detected first (the lowest index on a tie)
+    earliest = np.argmin(np.where(np.isnan(tracks.first_s), np.inf, tracks.first_s), axis=1)
+    first_detector = np.where(np.isnan(t_det_d), -1, tracks.first_detector[rows, earliest])
+    rel = start_pos - params.center
+    start = np.degrees(np.arctan2(rel[..., 1], rel[..., 0]))  # (B, M)
     columns = {
         "episode": episodes.astype(np.int64),
         "seed": np.full(B, seed, np.int64),
         "outcome": LABELS[final.outcome],
         "end_time_s": end,
+        "interception_time_s": np.where(episode_captured, end, np.nan),
+        "attackers_captured": captured.sum(axis=1).astype(np.int64),
+        "attackers_breached": (log.outcome == Outcome.BREACHED).sum(axis=1).astype(np.int64),
         "first_detection_by_defenders_s": t_det_d,
         "first_detection_by_attacker_s": t_det_a,
         "engagement_time_s": end - t_det_d,
-        "in_fan_time_s": log.in_fan_s.sum(axis=1),
+        "in_fan_time_s": log.in_fan_s.max(axis=1),
         "capturing_defender": capturer.astype(np.int64),
-        "first_detector": tracks.first_detector[:, 0].astype(np.int64),
+        "first_detector": first_detector.astype(np.int64),
         "min_clearance_km": log.min_clearance_km.min(axis=1),
-        "attacker_start_bearing_deg": start,
+        "attacker_start_bearing_deg": start[:, 0],
     }
     for strat, memory in ((strat_d, out.defender_memory), (strat_a, out.attacker_memory)):
         columns.update(strat.episode_columns(memory))
@@ -85,11 +151,16 @@ def tables_from_rollout(
             "attacker": np.tile(np.arange(M), B),
             "outcome": LABELS[log.outcome.ravel()],
             "end_time_s": log.end_s.ravel(),
+            "interception_time_s": caught_s.ravel(),
             "capturing_defender": log.capturer.ravel(),
             "breach_time_s": log.breach_s.ravel(),
             "first_detection_by_defenders_s": tracks.first_s.ravel(),
+            "first_detector": np.where(np.isnan(tracks.first_s), -1, tracks.first_detector)
+            .ravel()
+            .astype(np.int64),
             "in_fan_time_s": log.in_fan_s.ravel(),
             "min_clearance_km": log.min_clearance_km.ravel(),
+            "start_bearing_deg": start.ravel(),
         }
     )
     det = _detections(episodes, tracks.pair_first_s, know.pair_first_s)
@@ -133,8 +204,8 @@ class Results:
     """The outcome of ``simulate``.
 
     Attributes:
-        episodes: one row per episode (see the module docstring for the columns).
-        attackers: one row per (episode, attacker).
+        episodes: one row per episode (``EPISODE_COLUMNS``, then the strategies' columns).
+        attackers: one row per (episode, attacker) (``ATTACKER_COLUMNS``).
         detections: first sightings per (episode, observer, target).
         trajectories: the recorded episodes: in memory (``Trajectories``), or streamed to
             disk (``TrajectoryStore``, read one episode at a time); None if none was recorded.
@@ -194,7 +265,7 @@ class Results:
             "capture_rate": counts["captured"] / len(ep),
             "breach_rate": counts["breached"] / len(ep),
             "end_time_s": _stats(ep["end_time_s"]),
-            "interception_time_s": _stats(ep.loc[ep["outcome"] == "captured", "end_time_s"]),
+            "interception_time_s": _stats(ep["interception_time_s"]),
             "first_detection_by_defenders_s": _stats(ep["first_detection_by_defenders_s"]),
             "engagement_time_s": _stats(ep["engagement_time_s"]),
             "in_fan_time_s": _stats(ep["in_fan_time_s"]),
