@@ -8,6 +8,7 @@ import numpy as np
 
 from uavintercept.config.scenario import Scenario
 from uavintercept.records.trajectory import Trajectories
+from uavintercept.viz.labels import place_labels
 from uavintercept.viz.overlays import (
     draw_attacker_cell,
     draw_division,
@@ -15,7 +16,8 @@ from uavintercept.viz.overlays import (
     evasion_moments,
     first_tracked_step,
 )
-from uavintercept.viz.snapshot import draw_frame, legend, plt, roles_used
+from uavintercept.viz.snapshot import draw_frame, plt, roles_used
+from uavintercept.viz.style import legend_items, note_role
 
 PANEL_TITLES = (
     "(a) start",
@@ -46,24 +48,41 @@ def fig8_moments(traj: Trajectories, episode: int = 0) -> list[tuple[str, int]]:
 
 def fig8_panels(traj: Trajectories, scenario: Scenario, path: Path, episode: int = 0) -> Path:
     """The four-panel snapshot figure (fans, trajectories coloured by strategy, division lines,
-    protected area; threat cones where the attacker evades)."""
+    protected area; each attacker's cell while tracked and its threat cones while it evades),
+    with one legend beside the panels naming every mark drawn in any of them."""
     moments = fig8_moments(traj, episode)
-    fig, axes = plt.subplots(2, 2, figsize=(12, 12), dpi=100)
+    fig, axes = plt.subplots(2, 2, figsize=(15, 12), dpi=100, layout="constrained")
     e = traj.column(episode)
     evading = traj.data.get("attackers.threats")
-    used = roles_used(traj, episode)
+    names: dict = {}
     for ax, (title, k) in zip(axes.ravel(), moments, strict=False):
+        names[ax] = []
         draw_division(ax, scenario)
-        draw_frame(ax, traj, scenario, episode, step=k)
-        if traj["tracked"][k, e, 0]:
-            draw_attacker_cell(ax, traj, scenario, e, k)
-        if evading is not None and evading[k, e, 0].any():
-            draw_evasion(ax, traj, scenario, e, k)
+        draw_frame(ax, traj, scenario, episode, step=k, labels=names[ax])
+        for j in range(traj["att_pos"].shape[2]):
+            if not (traj["att_active"][k, e, j] or k == 0):
+                continue
+            if traj["tracked"][k, e, j]:
+                draw_attacker_cell(ax, traj, scenario, e, k, attacker=j, when=False)
+            if evading is not None and evading[k, e, j].any():
+                draw_evasion(ax, traj, scenario, e, k, attacker=j)
         ax.set_title(f"{title}: t = {traj['time_s'][k, e]:.1f} s", fontsize=10)
     for ax in axes.ravel()[len(moments) :]:
         ax.axis("off")
-    legend(axes[0, 0], used)
-    fig.tight_layout()
+    key = axes.ravel()[0]
+    for ax in axes.ravel()[1 : len(moments)]:  # one legend: every panel's marks
+        for kind, (colors, labels) in ax.__dict__.get("_uav_marks", {}).items():
+            book = key.__dict__.setdefault("_uav_marks", {}).setdefault(kind, (set(), []))
+            book[0].update(colors)
+            book[1].extend(s for s in labels if s not in book[1])
+    for r in roles_used(traj, episode):
+        note_role(key, r)
+    handles, labels = legend_items(key)
+    fig.legend(handles, labels, loc="outside right upper", fontsize=8, frameon=False)
+    fig.canvas.draw()  # the layout is fixed here; the labels are placed on it
+    fig.set_layout_engine("none")
+    for ax, todo in names.items():
+        place_labels(ax, todo)
     fig.savefig(path)
     plt.close(fig)
     return path

@@ -1,8 +1,9 @@
 """Render one recorded episode of a results directory to GIF or MP4, without a display.
 
-Downstream, like ``plotting``, whose functions draw every frame: region, protected area, search
-division, tracks coloured by each defender's role at the time, every fan, the attacker's Voronoi
-cell while tracked and its threat circles and velocity-obstacle cones while evading. Frames are
+Downstream, like ``snapshot``, whose functions draw every frame: region, protected area, search
+division, tracks coloured by each defender's role at the time, each attacker in its own colour
+and labelled (A1, A2, ...), every fan, each attacker's Voronoi cell while tracked and its threat
+circles and velocity-obstacle cones while it evades. Frames are
 recorded steps 0, s, 2s, ... and the last row, which states the outcome and is held ``HOLD_S``.
 """
 
@@ -27,7 +28,16 @@ from uavintercept.viz.overlays import (
     evasion_moments,
     first_tracked_step,
 )
-from uavintercept.viz.snapshot import ATTACKER_COLOR, ROLE_COLORS, plt
+from uavintercept.viz.snapshot import plt
+from uavintercept.viz.style import (
+    ATTACKER_COLORS,
+    CELL_EDGE,
+    DEFENDER_COLOR,
+    DIVISION_COLOR,
+    PROTECTED_EDGE,
+    ROLE_COLORS,
+    SWEEP_COLOR,
+)
 
 MAX_FRAMES = 300  # default frame budget: the smallest stride that fits the episode in it
 HOLD_S = 1.0  # the final frame (with the outcome) stays this long, s
@@ -186,7 +196,8 @@ def _gif_palette(traj: Trajectories, episode: int, render: Callable, caption: st
     last = traj.steps(episode) - 1
     ks = sorted({0, first_tracked_step(traj, episode) or 0, *evasion_moments(traj, episode)})
     samples = [render(k, "") for k in ks] + [render(last, caption)]
-    names = {*ROLE_COLORS.values(), ATTACKER_COLOR, "#ffffff", "#1f3b73", "#e6550d"}
+    names = {*ROLE_COLORS.values(), *ATTACKER_COLORS, "#ffffff", DEFENDER_COLOR, CELL_EDGE}
+    names |= {DIVISION_COLOR, SWEEP_COLOR, PROTECTED_EDGE}
     exact = [v for c in sorted(names) for v in ImageColor.getrgb(c)]
     cut = Image.fromarray(np.concatenate(samples)).quantize(256 - len(names))
     flat = exact + cut.getpalette()[: 768 - len(exact)]

@@ -7,11 +7,10 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-from matplotlib.lines import Line2D
-from matplotlib.patches import Patch
 
 from uavintercept.config.scenario import Scenario
 from uavintercept.records.trajectory import Trajectories
+from uavintercept.viz.labels import Label, place_labels
 from uavintercept.viz.overlays import (
     draw_attacker_cell,
     draw_division,
@@ -19,10 +18,18 @@ from uavintercept.viz.overlays import (
     evasion_moments,
     first_tracked_step,
 )
-from uavintercept.viz.snapshot import draw_frame, legend, roles_used
+from uavintercept.viz.snapshot import draw_frame, roles_used
+from uavintercept.viz.style import (
+    CELL_EDGE,
+    DEFENDER_COLOR,
+    attacker_color,
+    legend_items,
+    note,
+    note_role,
+)
 
 FIGSIZE_IN = (10.4, 8.0)  # the map on the left; legend, time and outcome on the right
-AXES_RECT = (0.07, 0.06, 0.66, 0.88)  # figure fractions: a square map
+AXES_RECT = (0.06, 0.06, 0.64, 0.88)  # figure fractions: a square map
 
 
 def frame_renderer(
@@ -49,12 +56,16 @@ def frame_renderer(
 
     def render(k: int, caption: str) -> np.ndarray:
         _clear(ax, base)
-        draw_frame(ax, traj, scenario, episode, step=k)
-        alive = bool(traj["att_active"][k, e, 0])
-        if alive and tracked is not None and tracked[k, e, 0]:
-            draw_attacker_cell(ax, traj, scenario, e, k)
-        if alive and threats is not None and threats[k, e, 0].any():
-            draw_evasion(ax, traj, scenario, e, k)
+        names: list[Label] = []
+        draw_frame(ax, traj, scenario, episode, step=k, labels=names)
+        for j in range(traj["att_pos"].shape[2]):  # every attacker in play: its cell, evasion
+            if not traj["att_active"][k, e, j]:
+                continue
+            if tracked is not None and tracked[k, e, j]:
+                draw_attacker_cell(ax, traj, scenario, e, k, attacker=j, when=False)
+            if threats is not None and threats[k, e, j].any():
+                draw_evasion(ax, traj, scenario, e, k, attacker=j)
+        place_labels(ax, names)
         ax.text(1.03, 0.1, f"t = {traj['time_s'][k, e]:.1f} s", fontsize=15, **side)
         if caption:
             box = dict(fc="white", ec="#333333", boxstyle="round,pad=0.4")
@@ -80,23 +91,19 @@ def _clear(ax, keep: set) -> None:
 
 
 def _side_legend(ax, traj: Trajectories, scenario: Scenario, episode: int) -> None:
-    """The snapshot's legend of the whole episode beside the map, plus evasion and fans.
+    """The legend of the whole episode beside the map: every mark that some frame draws.
 
     It draws the whole episode (for the axis limits and the entries); the caller clears it.
     """
-    e = traj.column(episode)
-    draw_frame(ax, traj, scenario, episode)
-    k = first_tracked_step(traj, episode)
-    if k is not None:
-        draw_attacker_cell(ax, traj, scenario, e, k)
-    legend(ax, roles_used(traj, episode))
-    snap = ax.get_legend()
-    handles = list(snap.legend_handles)
-    labels = [t.get_text() for t in snap.get_texts()]
-    labels = [s.split(", t =")[0] + " (while tracked)" if "Voronoi" in s else s for s in labels]
-    if evasion_moments(traj, episode):
-        handles += [Line2D([], [], color="#d62728", ls=":"), Line2D([], [], color="#d62728")]
-        labels += ["threat circle (attacker evading)", "velocity-obstacle cone"]
-    handles += [Patch(fc="#1f77b4", alpha=0.3), Patch(fc="#d62728", alpha=0.3)]
-    labels += ["defender fan", "attacker fan"]
-    ax.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8)
+    draw_frame(ax, traj, scenario, episode, labels=[])
+    for r in roles_used(traj, episode):
+        note_role(ax, r)
+    for j in range(traj["att_pos"].shape[2]):
+        if first_tracked_step(traj, episode, attacker=j) is not None:
+            note(ax, "cell", CELL_EDGE, "an attacker's Voronoi cell, while tracked")
+        if evasion_moments(traj, episode, count=1, attacker=j):
+            for kind in ("threat", "cone", "heading", "chosen"):
+                note(ax, kind, attacker_color(j))
+            note(ax, "threat heading", DEFENDER_COLOR)
+    handles, labels = legend_items(ax)
+    ax.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7)

@@ -1,5 +1,9 @@
 """Overlays that explain decisions: velocity-obstacle cones, the search division, sweeps,
-and the attacker's Voronoi cell. Downstream of the simulation, like ``plotting``."""
+and an attacker's Voronoi cell. Downstream of the simulation, like ``snapshot``.
+
+Every overlay of an attacker is drawn in that attacker's colour (``style.attacker_color``) and
+noted for the legend (``style.note``).
+"""
 
 from __future__ import annotations
 
@@ -9,15 +13,27 @@ from matplotlib.patches import Circle, Polygon
 from uavintercept.config.scenario import Scenario
 from uavintercept.records.trajectory import Trajectories
 from uavintercept.rules.geometry import voronoi_cell
+from uavintercept.viz.style import (
+    CELL_EDGE,
+    CELL_FILL,
+    DEFENDER_COLOR,
+    DIVISION_COLOR,
+    SWEEP_COLOR,
+    attacker_color,
+    attacker_name,
+    note,
+)
 
 
-def evasion_moments(traj: Trajectories, episode: int, count: int = 3, gap_s: float = 30.0):
-    """Steps at which the attacker starts evading a new threat set (at most ``count``, at
+def evasion_moments(
+    traj: Trajectories, episode: int, count: int = 3, gap_s: float = 30.0, attacker: int = 0
+) -> list[int]:
+    """Steps at which ``attacker`` starts evading a new threat set (at most ``count``, at
     least ``gap_s`` apart)."""
     if "attackers.threats" not in traj.data:
         return []
     e = traj.column(episode)
-    threats = traj["attackers.threats"][: traj.steps(episode), e, 0]  # (T, N)
+    threats = traj["attackers.threats"][: traj.steps(episode), e, attacker]  # (T, N)
     time = traj["time_s"][:, e]
     prev = np.zeros(threats.shape[1], bool)
     moments: list[int] = []
@@ -28,20 +44,34 @@ def evasion_moments(traj: Trajectories, episode: int, count: int = 3, gap_s: flo
     return moments[:count]
 
 
-def draw_evasion(ax, traj: Trajectories, scenario: Scenario, e: int, k: int, tag: str = "") -> None:
-    """Threat circles and velocity-obstacle cones of attacker 0's threats at step ``k``,
-    with its heading (solid arrow) and the heading the rule chose (dashed arrow)."""
+def first_evader(traj: Trajectories, episode: int) -> int | None:
+    """The attacker that evaded first (the lowest index on a tie); None if none evaded."""
+    firsts = []
+    for j in range(traj["att_pos"].shape[2]):
+        moments = evasion_moments(traj, episode, count=1, attacker=j)
+        if moments:
+            firsts.append((moments[0], j))
+    return min(firsts)[1] if firsts else None
+
+
+def draw_evasion(
+    ax, traj: Trajectories, scenario: Scenario, e: int, k: int, attacker: int = 0
+) -> None:
+    """Threat circles and velocity-obstacle cones of ``attacker``'s threats at step ``k``,
+    with its heading (solid arrow), the heading the rule chose (dashed arrow) and each
+    threat's heading (a dark blue arrow from the defender), all in the attacker's colour."""
     d = scenario.threat_radius_km
-    a = traj["att_pos"][k, e, 0].astype(float)
-    for i in np.flatnonzero(traj["attackers.threats"][k, e, 0]):
+    color = attacker_color(attacker)
+    a = traj["att_pos"][k, e, attacker].astype(float)
+    for i in np.flatnonzero(traj["attackers.threats"][k, e, attacker]):
         x = traj["def_pos"][k, e, i].astype(float)
-        ax.add_patch(Circle(x, d, fill=False, ec="#d62728", lw=1.0, ls=":"))
+        ax.add_patch(Circle(x, d, fill=False, ec=color, lw=1.0, ls=":"))
         hd = float(traj["def_heading"][k, e, i])  # the threat's velocity direction
         ax.annotate(
             "",
             x + 6.0 * np.array([np.cos(hd), np.sin(hd)]),
             x,
-            arrowprops=dict(arrowstyle="->", color="#1f3b73", lw=1.0),
+            arrowprops=dict(arrowstyle="->", color=DEFENDER_COLOR, lw=1.0),
         )
         los = x - a
         dist = float(np.hypot(*los))
@@ -53,23 +83,26 @@ def draw_evasion(ax, traj: Trajectories, scenario: Scenario, e: int, k: int, tag
             ax.plot(
                 [a[0], a[0] + reach * np.cos(ang)],
                 [a[1], a[1] + reach * np.sin(ang)],
-                color="#d62728",
+                color=color,
                 lw=0.7,
                 alpha=0.8,
             )
+        note(ax, "threat", color)
+        note(ax, "cone", color)
+        note(ax, "threat heading", DEFENDER_COLOR)
     arrow = 12.0
-    for key, style in (("att_heading", "-"), ("attackers.desired", "--")):
-        h = float(traj[key][k, e, 0])
+    for key, style, kind in (
+        ("att_heading", "-", "heading"),
+        ("attackers.desired", "--", "chosen"),
+    ):
+        h = float(traj[key][k, e, attacker])
         ax.annotate(
             "",
             a + arrow * np.array([np.cos(h), np.sin(h)]),
             a,
-            arrowprops=dict(arrowstyle="->", color="#000000", ls=style, lw=1.1),
+            arrowprops=dict(arrowstyle="->", color=color, ls=style, lw=1.1),
         )
-    if tag:
-        ax.annotate(
-            tag, a, xytext=(-14, -14), textcoords="offset points", fontsize=8, color="#d62728"
-        )
+        note(ax, kind, color)
 
 
 CASE_NAMES = {
@@ -83,8 +116,8 @@ CASE_NAMES = {
 
 
 def draw_division(ax, scenario: Scenario) -> None:
-    """The searched region and its anchored division (the seed's yellow dotted lines), and
-    each defender's planned sweep (thin dashed)."""
+    """The searched region's anchored division (dotted grey) and each defender's planned
+    sweep (thin dashed light blue)."""
     from uavintercept.rules.search.plan import SearchPlan
 
     try:
@@ -92,37 +125,48 @@ def draw_division(ax, scenario: Scenario) -> None:
     except ValueError:
         return
     for piece in plan.pieces:
-        ax.add_patch(Polygon(piece, closed=True, fill=False, ec="#e6b800", ls=":", lw=1.3))
+        ax.add_patch(Polygon(piece, closed=True, fill=False, ec=DIVISION_COLOR, ls=":", lw=1.3))
+    note(ax, "division", DIVISION_COLOR)
     for i in range(len(plan.pieces)):
         wp = plan.waypoints[i, : plan.counts[i]]
-        ax.plot(wp[:, 0], wp[:, 1], ls="--", lw=0.5, color="#6baed6", alpha=0.8)
+        ax.plot(wp[:, 0], wp[:, 1], ls="--", lw=0.5, color=SWEEP_COLOR, alpha=0.8)
+    if len(plan.pieces):
+        note(ax, "sweep", SWEEP_COLOR)
 
 
-def first_tracked_step(traj: Trajectories, episode: int) -> int | None:
-    """First recorded step at which the defenders track attacker 0."""
+def first_tracked_step(traj: Trajectories, episode: int, attacker: int = 0) -> int | None:
+    """First recorded step at which the defenders track ``attacker``."""
     if "tracked" not in traj.data:
         return None
     e = traj.column(episode)
-    hits = np.flatnonzero(traj["tracked"][: traj.steps(episode), e, 0])
+    hits = np.flatnonzero(traj["tracked"][: traj.steps(episode), e, attacker])
     return int(hits[0]) if len(hits) else None
 
 
-def draw_attacker_cell(ax, traj: Trajectories, scenario: Scenario, e: int, k: int) -> None:
-    """Attacker 0's Voronoi cell V_a at step ``k`` (all defenders and attackers as generators)."""
+def first_tracked(traj: Trajectories, episode: int) -> tuple[int, int] | None:
+    """(step, attacker) of the first track of any attacker (the lowest index on a tie)."""
+    found = []
+    for j in range(traj["att_pos"].shape[2]):
+        k = first_tracked_step(traj, episode, attacker=j)
+        if k is not None:
+            found.append((k, j))
+    return min(found) if found else None
+
+
+def draw_attacker_cell(
+    ax, traj: Trajectories, scenario: Scenario, e: int, k: int, attacker: int = 0, when: bool = True
+) -> None:
+    """``attacker``'s Voronoi cell V_a at step ``k`` (every defender and every other active
+    attacker a generator); ``when`` puts the time in its legend label."""
     a = traj["att_pos"][k, e].astype(float)
     d = traj["def_pos"][k, e].astype(float)
-    active = traj["att_active"][k, e]
-    others = np.concatenate([d, a[1:][active[1:]]])
-    cell = voronoi_cell(a[0], others, scenario.region.as_array())
+    others = np.delete(np.arange(a.shape[0]), attacker)
+    others = others[traj["att_active"][k, e, others]]
+    cell = voronoi_cell(a[attacker], np.concatenate([d, a[others]]), scenario.region.as_array())
     if len(cell) >= 3:
         ax.add_patch(
-            Polygon(
-                cell,
-                closed=True,
-                fc="#fdae6b",
-                ec="#e6550d",
-                alpha=0.25,
-                lw=1.0,
-                label=f"attacker's Voronoi cell, t = {traj['time_s'][k, e]:.0f} s",
-            )
+            Polygon(cell, closed=True, fc=CELL_FILL, ec=CELL_EDGE, alpha=0.45, lw=1.0, zorder=0.9)
         )
+        label = f"{attacker_name(attacker)}'s Voronoi cell"
+        label += f" when first tracked, t = {traj['time_s'][k, e]:.0f} s" if when else ""
+        note(ax, "cell", CELL_EDGE, label)

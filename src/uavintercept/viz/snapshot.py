@@ -1,7 +1,8 @@
 """Figures from recorded trajectories: region, protected area, tracks coloured by role, fans.
 
 Plotting is downstream: it reads a ``Trajectories`` and a ``Scenario`` and never runs the
-simulation. The Agg backend is used, so no display is needed.
+simulation. The Agg backend is used, so no display is needed. Colours and the legend come from
+:mod:`uavintercept.viz.style`; labels are placed apart by :mod:`uavintercept.viz.labels`.
 """
 
 from __future__ import annotations
@@ -14,56 +15,50 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Circle, Polygon, Wedge  # noqa: E402
 
 from uavintercept.config.scenario import Scenario  # noqa: E402
 from uavintercept.records.trajectory import Trajectories  # noqa: E402
 from uavintercept.strategies.base import RoleCode  # noqa: E402
+from uavintercept.viz.labels import Label, place_labels  # noqa: E402
 from uavintercept.viz.overlays import (  # noqa: E402
     CASE_NAMES,
     draw_attacker_cell,
     draw_division,
     draw_evasion,
     evasion_moments,
-    first_tracked_step,
+    first_evader,
+    first_tracked,
 )
-
-ROLE_COLORS = {  # the seed's Fig. 8: area reduction green, distance reduction yellow, pursuit red
-    RoleCode.SEARCH: "#1f77b4",
-    RoleCode.AREA_REDUCTION: "#2ca02c",
-    RoleCode.DISTANCE_REDUCTION: "#e6b800",
-    RoleCode.PURSUIT: "#d62728",
-    RoleCode.PURE_PURSUIT: "#ff7f0e",
-    RoleCode.LOITER: "#7f7f7f",
-    RoleCode.OVERLAP_AREA_REDUCTION: "#9467bd",
-}
-ROLE_LABELS = {
-    RoleCode.SEARCH: "search",
-    RoleCode.AREA_REDUCTION: "area reduction",
-    RoleCode.DISTANCE_REDUCTION: "distance reduction",
-    RoleCode.PURSUIT: "pursuit (Pierson)",
-    RoleCode.PURE_PURSUIT: "pure pursuit",
-    RoleCode.LOITER: "loiter",
-    RoleCode.OVERLAP_AREA_REDUCTION: "guard, overlap mode",
-}
-ATTACKER_COLOR = "#000000"
+from uavintercept.viz.style import (  # noqa: E402, F401  (ROLE_* and ATTACKER_COLOR: re-exported)
+    ATTACKER_COLOR,
+    DEFENDER_COLOR,
+    PROTECTED_EDGE,
+    PROTECTED_FILL,
+    REGION_EDGE,
+    ROLE_COLORS,
+    ROLE_LABELS,
+    attacker_color,
+    attacker_name,
+    defender_name,
+    legend_items,
+    note,
+    note_attacker,
+    note_role,
+)
 
 
 def draw_world(ax, scenario: Scenario) -> None:
     """Region outline and protected area."""
-    ax.add_patch(Polygon(scenario.region.as_array(), closed=True, fill=False, lw=1.2, ec="#333333"))
+    ax.add_patch(
+        Polygon(scenario.region.as_array(), closed=True, fill=False, lw=1.2, ec=REGION_EDGE)
+    )
     pa = scenario.protected_area
     ax.add_patch(
-        Circle(
-            pa.center_km,
-            pa.radius_km,
-            fc="#9ecae1",
-            ec="#3182bd",
-            alpha=0.5,
-            label="protected area",
-        )
+        Circle(pa.center_km, pa.radius_km, fc=PROTECTED_FILL, ec=PROTECTED_EDGE, alpha=0.5)
     )
+    note(ax, "region", REGION_EDGE)
+    note(ax, "protected", PROTECTED_EDGE)
     ax.set_aspect("equal")
     ax.set_xlabel("x (km)")
     ax.set_ylabel("y (km)")
@@ -89,8 +84,9 @@ def draw_fan(ax, xy, heading_rad: float, range_km: float, half_angle_deg: float,
 def _role_segments(xy: np.ndarray, roles: np.ndarray | None):
     seg = np.stack([xy[:-1], xy[1:]], axis=1)
     if roles is None:
-        return seg, ["#1f77b4"] * len(seg)
-    return seg, [ROLE_COLORS.get(RoleCode(int(r)), "#1f77b4") for r in roles[: len(seg)]]
+        return seg, [ROLE_COLORS[RoleCode.SEARCH]] * len(seg), []
+    codes = [RoleCode(int(r)) for r in roles[: len(seg)]]
+    return seg, [ROLE_COLORS.get(c, ROLE_COLORS[RoleCode.SEARCH]) for c in codes], set(codes)
 
 
 def draw_frame(
@@ -101,82 +97,84 @@ def draw_frame(
     step: int | None = None,
     fans: bool = True,
     marks: bool = True,
+    labels: list[Label] | None = None,
 ) -> int:
-    """Draw one recorded episode up to ``step`` (default: its end). Returns the step drawn."""
+    """Draw one recorded episode up to ``step`` (default: its end). Returns the step drawn.
+
+    Defender tracks take their role's colour, each attacker its own (dashed). The names
+    d1, ..., A1, ... at the last positions are appended to ``labels`` for
+    :func:`~uavintercept.viz.labels.place_labels` (drawn at once, unplaced, when None).
+    """
     e = traj.column(episode)
     last = traj.steps(episode) - 1
     k = last if step is None else min(step, last)
     draw_world(ax, scenario)
     roles = traj.data.get("defenders.role")
     def_pos, att_pos = traj["def_pos"][: k + 1, e], traj["att_pos"][: k + 1, e]
+    names: list[Label] = []
     for i in range(def_pos.shape[1]):
-        seg, colors = _role_segments(def_pos[:, i], None if roles is None else roles[:k, e, i])
-        ax.add_collection(LineCollection(seg, colors=colors, lw=1.4))
-        ax.plot(*def_pos[-1, i], "o", ms=4, color="#1f3b73")
-        ax.annotate(
-            f"d{i + 1}", def_pos[-1, i], xytext=(3, 3), textcoords="offset points", fontsize=7
+        seg, colors, used = _role_segments(
+            def_pos[:, i], None if roles is None else roles[:k, e, i]
         )
+        ax.add_collection(LineCollection(seg, colors=colors, lw=1.4))
+        for r in used or [RoleCode.SEARCH]:
+            note_role(ax, r)
+        ax.plot(*def_pos[-1, i], "o", ms=4, color=DEFENDER_COLOR)
+        names.append(Label(defender_name(i), tuple(def_pos[-1, i]), DEFENDER_COLOR))
+    note(ax, "defender", DEFENDER_COLOR)
     for j in range(att_pos.shape[1]):
-        ax.plot(att_pos[:, j, 0], att_pos[:, j, 1], "--", color=ATTACKER_COLOR, lw=1.2)
-        ax.plot(*att_pos[-1, j], "^", ms=6, color=ATTACKER_COLOR)
+        c = attacker_color(j)
+        ax.plot(att_pos[:, j, 0], att_pos[:, j, 1], "--", color=c, lw=1.2)
+        ax.plot(*att_pos[-1, j], "^", ms=6, color=c)
+        note_attacker(ax, j)
+        names.append(Label(attacker_name(j), tuple(att_pos[-1, j]), c, weight="bold"))
     if fans:
         _draw_fans(ax, traj, scenario, e, k)
     if marks:
         _mark_detections(ax, traj, e, k)
-    ax.set_xlim(
-        scenario.region.as_array()[:, 0].min() - 5, scenario.region.as_array()[:, 0].max() + 5
-    )
-    ax.set_ylim(
-        scenario.region.as_array()[:, 1].min() - 5, scenario.region.as_array()[:, 1].max() + 5
-    )
+    region = scenario.region.as_array()
+    ax.set_xlim(region[:, 0].min() - 5, region[:, 0].max() + 5)
+    ax.set_ylim(region[:, 1].min() - 5, region[:, 1].max() + 5)
     ax.set_title(f"t = {traj['time_s'][k, e]:.1f} s", fontsize=9)
+    if labels is None:
+        for lab in names:
+            ax.annotate(lab.text, lab.xy, xytext=(3, 3), textcoords="offset points",
+                        fontsize=lab.fontsize, color=lab.color, weight=lab.weight)  # fmt: skip
+    else:
+        labels.extend(names)
     return k
 
 
 def _draw_fans(ax, traj: Trajectories, scenario: Scenario, e: int, k: int) -> None:
     ds, at = scenario.defenders.sensor, scenario.attackers.sensor
     for i in range(traj["def_pos"].shape[2]):
-        draw_fan(
-            ax,
-            traj["def_pos"][k, e, i],
-            traj["def_heading"][k, e, i],
-            ds.range_km,
-            ds.half_angle_deg,
-            "#1f77b4",
-        )
+        xy, h = traj["def_pos"][k, e, i], traj["def_heading"][k, e, i]
+        draw_fan(ax, xy, h, ds.range_km, ds.half_angle_deg, DEFENDER_COLOR)
+    note(ax, "defender fan", DEFENDER_COLOR)
     for j in range(traj["att_pos"].shape[2]):
         if traj["att_active"][k, e, j] or k == traj.steps(traj.episodes[e]) - 1:
-            draw_fan(
-                ax,
-                traj["att_pos"][k, e, j],
-                traj["att_heading"][k, e, j],
-                at.range_km,
-                at.half_angle_deg,
-                "#d62728",
-            )
+            xy, h = traj["att_pos"][k, e, j], traj["att_heading"][k, e, j]
+            draw_fan(ax, xy, h, at.range_km, at.half_angle_deg, attacker_color(j))
+            note(ax, "attacker fan", attacker_color(j))
 
 
 def _mark_detections(ax, traj: Trajectories, e: int, k: int) -> None:
-    """Stars where the defenders first saw an attacker, diamonds where an attacker first saw."""
-    for key, marker, pos_key, label in (
-        ("seen_by_defenders", "*", "att_pos", "first detection by defenders"),
-        ("seen_by_attackers", "D", "att_pos", "first detection by attacker"),
+    """Stars where the defenders first saw each attacker, diamonds where each attacker first
+    saw a defender, in the attacker's colour."""
+    for key, marker, kind, axes in (
+        ("seen_by_defenders", "*", "detected", 1),  # (T, N, M): any defender saw j
+        ("seen_by_attackers", "D", "detects", 2),  # (T, M, N): j saw any defender
     ):
         if key not in traj.data:
             continue
-        seen = traj[key][: k + 1, e].any(axis=(1, 2))
-        hits = np.flatnonzero(seen)
-        if len(hits):
-            xy = traj[pos_key][hits[0], e, 0]
-            ax.plot(
-                *xy,
-                marker,
-                ms=11 if marker == "*" else 6,
-                mfc="none",
-                mec="#e6550d",
-                mew=1.5,
-                label=label,
-            )
+        seen = traj[key][: k + 1, e].any(axis=axes)  # (T, M)
+        for j in range(seen.shape[1]):
+            hits = np.flatnonzero(seen[:, j])
+            if len(hits):
+                c = attacker_color(j)
+                xy = traj["att_pos"][hits[0], e, j]
+                ax.plot(*xy, marker, ms=11 if marker == "*" else 6, mfc="none", mec=c, mew=1.5)
+                note(ax, kind, c)
 
 
 def roles_used(traj: Trajectories, episode: int) -> list[RoleCode]:
@@ -187,38 +185,37 @@ def roles_used(traj: Trajectories, episode: int) -> list[RoleCode]:
     return sorted({RoleCode(int(r)) for r in np.unique(roles[:, traj.column(episode)])})
 
 
-def legend(ax, roles: list[RoleCode]) -> None:
-    """Legend with the role colours that appear, the attacker and the marks."""
-    handles = [Line2D([], [], color=ROLE_COLORS[r], lw=2, label=ROLE_LABELS[r]) for r in roles]
-    handles.append(Line2D([], [], color=ATTACKER_COLOR, ls="--", label="attacker"))
-    handles += [
-        h
-        for h in ax.get_legend_handles_labels()[0]
-        if isinstance(h, Line2D) or "Voronoi" in h.get_label()
-    ]
-    if any(isinstance(p, Polygon) and p.get_linestyle() == ":" for p in ax.patches):
-        handles.append(Line2D([], [], color="#e6b800", ls=":", label="search division"))
-    ax.legend(handles=handles, loc="upper left", fontsize=7, framealpha=0.85)
+def legend(ax, roles: list[RoleCode] | None = None, **kwargs) -> None:
+    """A legend naming every mark drawn on ``ax`` (``style.legend_items``); ``roles`` adds
+    roles not drawn on this axes (e.g. flown later in the episode), ``kwargs`` go to
+    ``ax.legend`` (default: upper left, inside)."""
+    for r in roles or ():
+        note_role(ax, r)
+    handles, labels = legend_items(ax)
+    opts = dict(loc="upper left", fontsize=7, framealpha=0.85)
+    ax.legend(handles, labels, **{**opts, **kwargs})
 
 
 def draw_evasion_zoom(
-    ax, traj: Trajectories, scenario: Scenario, episode: int, k: int, half_km: float = 25.0
-) -> None:
-    """A close-up of one evasion: positions, fans, threat cones and the decision."""
+    ax, traj: Trajectories, scenario: Scenario, episode: int, k: int, attacker: int = 0,
+    half_km: float = 25.0, labels: list[Label] | None = None,
+) -> None:  # fmt: skip
+    """A close-up of one evasion of ``attacker``: positions, fans, threat cones and the
+    decision, titled with the attacker's name."""
     e = traj.column(episode)
-    draw_frame(ax, traj, scenario, episode, step=k, marks=False)
-    draw_evasion(ax, traj, scenario, e, k)
-    a = traj["att_pos"][k, e, 0]
+    draw_frame(ax, traj, scenario, episode, step=k, marks=False, labels=labels)
+    draw_evasion(ax, traj, scenario, e, k, attacker=attacker)
+    a = traj["att_pos"][k, e, attacker]
     ax.set_xlim(a[0] - half_km, a[0] + half_km)
     ax.set_ylim(a[1] - half_km, a[1] + half_km)
-    case = int(traj["attackers.case"][k, e, 0])
-    dp, dm = traj["attackers.dplus"][k, e, 0], traj["attackers.dminus"][k, e, 0]
-    wish = traj["attackers.desired"][k, e, 0] - traj["att_heading"][k, e, 0]
+    case = int(traj["attackers.case"][k, e, attacker])
+    dp, dm = traj["attackers.dplus"][k, e, attacker], traj["attackers.dminus"][k, e, attacker]
+    wish = traj["attackers.desired"][k, e, attacker] - traj["att_heading"][k, e, attacker]
     turn = np.degrees(np.angle(np.exp(1j * wish)))
     ax.set_title(
-        f"why it turned, t = {traj['time_s'][k, e]:.0f} s: {CASE_NAMES.get(case, case)}"
-        f"\nmargins CCW {np.degrees(dp):+.1f} deg, CW {np.degrees(dm):+.1f} deg; "
-        f"wished turn {turn:+.1f} deg",
+        f"why {attacker_name(attacker)} turned, t = {traj['time_s'][k, e]:.0f} s: "
+        f"{CASE_NAMES.get(case, case)}\nescape margins: counter-clockwise {np.degrees(dp):+.1f}"
+        f" deg, clockwise {np.degrees(dm):+.1f} deg; wished turn {turn:+.1f} deg",
         fontsize=8,
     )
 
@@ -226,28 +223,55 @@ def draw_evasion_zoom(
 def snapshot(
     traj: Trajectories, scenario: Scenario, episode: int, path: Path, title: str = ""
 ) -> Path:
-    """Write the whole-episode figure (trajectories, last-step fans, detection marks) as PNG.
+    """Write the whole-episode figure (trajectories, last-step fans, detection marks) as PNG,
+    with a legend beside the map naming every mark.
 
-    When the attacker evaded, a second panel zooms on its first evasion and explains it.
+    When an attacker evaded, its first evasions are marked E1, E2, ... on the map, and a
+    second panel zooms on its first evasion, names it and explains the turn, with a legend.
     """
-    moments = evasion_moments(traj, episode)
-    panels = 2 if moments else 1
-    fig, axes = plt.subplots(1, panels, figsize=(7.5 * panels, 7.5), dpi=110, squeeze=False)
-    ax = axes[0, 0]
+    evader = first_evader(traj, episode)
+    moments = [] if evader is None else evasion_moments(traj, episode, attacker=evader)
+    widths = [7.5, 3.3] + ([5.6] if moments else [])
+    fig = plt.figure(figsize=(sum(widths), 8.2), dpi=110, layout="constrained")
+    grid = fig.add_gridspec(1, len(widths), width_ratios=widths)
+    ax, side = fig.add_subplot(grid[0]), fig.add_subplot(grid[1])
+    side.axis("off")
+    names: list[Label] = []
     draw_division(ax, scenario)
-    draw_frame(ax, traj, scenario, episode)
+    draw_frame(ax, traj, scenario, episode, labels=names)
     e = traj.column(episode)
-    k_det = first_tracked_step(traj, episode)
-    if k_det is not None:
-        draw_attacker_cell(ax, traj, scenario, e, k_det)
+    tracked = first_tracked(traj, episode)
+    if tracked is not None:
+        draw_attacker_cell(ax, traj, scenario, e, tracked[0], attacker=tracked[1])
+    c = attacker_color(0 if evader is None else evader)
     for n, k in enumerate(moments):
-        draw_evasion(ax, traj, scenario, e, k, tag=f"E{n + 1}: {traj['time_s'][k, e]:.0f} s")
-    legend(ax, roles_used(traj, episode))
+        draw_evasion(ax, traj, scenario, e, k, attacker=evader)
+        xy = tuple(traj["att_pos"][k, e, evader])
+        names.append(Label(f"E{n + 1}: {traj['time_s'][k, e]:.0f} s", xy, c, fontsize=8))
+        note(ax, "evasion", c, f"E1, E2, ...: {attacker_name(evader)}'s first evasions")
+    handles, labels = legend_items(ax)
+    side.legend(handles, labels, loc="upper left", fontsize=7.5, frameon=False, title="map")
     if title:
         ax.set_title(title, fontsize=10)
+    zoom_names: list[Label] = []
     if moments:
-        draw_evasion_zoom(axes[0, 1], traj, scenario, episode, moments[0])
-    fig.tight_layout()
+        zax = fig.add_subplot(grid[2])
+        draw_evasion_zoom(
+            zax, traj, scenario, episode, moments[0], attacker=evader, labels=zoom_names
+        )
+        zh, zl = legend_items(zax, skip=("region", "protected", "division", "sweep"))
+        zax.legend(zh, zl, loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=2, fontsize=7,
+                   frameon=False, title="close-up")  # fmt: skip
+    fig.canvas.draw()  # the layout is fixed here; the labels are placed on it
+    fig.set_layout_engine("none")
+    place_labels(ax, names)
+    if moments:
+        place_labels(zax, [lab for lab in zoom_names if _inside(zax, lab.xy)])
     fig.savefig(path)
     plt.close(fig)
     return path
+
+
+def _inside(ax, xy) -> bool:
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    return x0 <= xy[0] <= x1 and y0 <= xy[1] <= y1
