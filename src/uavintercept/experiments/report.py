@@ -86,8 +86,32 @@ def _mc_section(f: dict) -> list[str]:
     ]
     for row, cols in mc["outcome_table"].items():
         lines.append(f"| {row} | " + " | ".join(str(cols[c]) for c in cols) + " |")
-    lines += ["", "![Delta T distribution](figures/delta-t.png)", ""]
+    lines += ["", *_symmetry(mc), "", "![Delta T distribution](figures/delta-t.png)", ""]
     return lines
+
+
+def _symmetry(mc: dict) -> list[str]:
+    """Why the outcome table may come out symmetric: equal capture rates force it."""
+    table, n = mc["outcome_table"], mc["n_pairs"]
+    lost = sum(v for c, v in table["captured"].items() if c != "captured")  # captured w/o only
+    won = sum(row["captured"] for r, row in table.items() if r != "captured")  # with only
+    cap_none = sum(table["captured"].values())
+    cap_evasion = sum(row["captured"] for row in table.values())
+    symmetric = all(table[r][c] == table[c][r] for r in table for c in table[r])
+    return [
+        (
+            "The table is symmetric, and that follows from the equal capture rates alone. "
+            if symmetric
+            else ""
+        )
+        + "Rows add up to the no-evasion arm's outcomes and columns to the evasion arm's, so "
+        "the pairs captured only without evasion minus those captured only with it equal the "
+        "no-evasion arm's captures minus the evasion arm's: here "
+        f"{lost} − {won} = {cap_none} − {cap_evasion}. Equal capture rates therefore force "
+        "the two off-diagonal counts to be equal; they do not mean that evasion leaves each "
+        f"episode's outcome alone: {lost + won} of the {n} pairs end differently in the two "
+        "arms.",
+    ]
 
 
 def _calibration_section(f: dict) -> list[str]:
@@ -148,8 +172,10 @@ def write_report(facts: dict, path: Path) -> Path:
         f"```bash\n{facts['command']}\n```",
         "",
         f"with uavintercept {facts['version']}. Every number is read from the run's tables "
-        "(also in `reproduction.json`); the study's figures are in the *study* columns. "
-        "The model and its interpretations are in [model.md](model.md).",
+        "(also in `reproduction.json`, with the settings); the study's figures are in the "
+        "*study* columns. The model and its interpretations are in [model.md](model.md). "
+        "`python3 -m pytest -m slow tests/test_report_is_current.py` reruns this command and "
+        "fails if this report is not what the code produces.",
         "",
         *_fig8_section(facts),
         *_mc_section(facts),

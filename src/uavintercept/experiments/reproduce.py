@@ -202,6 +202,11 @@ def reproduce(
         "variants": rows,
         "closest": closest["name"] if closest else None,
         "command": _command(episodes, variants, calibration_episodes),
+        "settings": {  # what reproduce() was given: rerunning with these gives this report
+            "episodes": episodes,
+            "variants": variants,
+            "calibration_episodes": calibration_episodes,
+        },
     }
     (out / "reproduction.json").write_text(to_json(facts))
     return write_report(facts, out / "reproduction.md")

@@ -29,15 +29,7 @@ from uavintercept.viz.overlays import (
     first_tracked_step,
 )
 from uavintercept.viz.snapshot import plt
-from uavintercept.viz.style import (
-    ATTACKER_COLORS,
-    CELL_EDGE,
-    DEFENDER_COLOR,
-    DIVISION_COLOR,
-    PROTECTED_EDGE,
-    ROLE_COLORS,
-    SWEEP_COLOR,
-)
+from uavintercept.viz.style import ATTACKER_COLORS, CELL_EDGE, DEFENDER_COLOR, ROLE_COLORS
 
 MAX_FRAMES = 300  # default frame budget: the smallest stride that fits the episode in it
 HOLD_S = 1.0  # the final frame (with the outcome) stays this long, s
@@ -196,8 +188,8 @@ def _gif_palette(traj: Trajectories, episode: int, render: Callable, caption: st
     last = traj.steps(episode) - 1
     ks = sorted({0, first_tracked_step(traj, episode) or 0, *evasion_moments(traj, episode)})
     samples = [render(k, "") for k in ks] + [render(last, caption)]
-    names = {*ROLE_COLORS.values(), *ATTACKER_COLORS, "#ffffff", DEFENDER_COLOR, CELL_EDGE}
-    names |= {DIVISION_COLOR, SWEEP_COLOR, PROTECTED_EDGE}
+    attackers = ATTACKER_COLORS[: traj["att_pos"].shape[2]]  # the colours of those drawn
+    names = {*ROLE_COLORS.values(), *attackers, "#ffffff", DEFENDER_COLOR, CELL_EDGE}
     exact = [v for c in sorted(names) for v in ImageColor.getrgb(c)]
     cut = Image.fromarray(np.concatenate(samples)).quantize(256 - len(names))
     flat = exact + cut.getpalette()[: 768 - len(exact)]

@@ -223,11 +223,20 @@ def draw_evasion_zoom(
 def snapshot(
     traj: Trajectories, scenario: Scenario, episode: int, path: Path, title: str = ""
 ) -> Path:
-    """Write the whole-episode figure (trajectories, last-step fans, detection marks) as PNG,
-    with a legend beside the map naming every mark.
+    """Write the whole-episode figure (``snapshot_figure``) as PNG."""
+    fig = snapshot_figure(traj, scenario, episode, title)
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+def snapshot_figure(traj: Trajectories, scenario: Scenario, episode: int, title: str = ""):
+    """The whole-episode figure (trajectories, last-step fans, detection marks), with a
+    legend beside the map naming every mark.
 
     When an attacker evaded, its first evasions are marked E1, E2, ... on the map, and a
     second panel zooms on its first evasion, names it and explains the turn, with a legend.
+    The figure's axes are [map, legend, close-up (if any)].
     """
     evader = first_evader(traj, episode)
     moments = [] if evader is None else evasion_moments(traj, episode, attacker=evader)
@@ -267,9 +276,7 @@ def snapshot(
     place_labels(ax, names)
     if moments:
         place_labels(zax, [lab for lab in zoom_names if _inside(zax, lab.xy)])
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return fig
 
 
 def _inside(ax, xy) -> bool:
