@@ -268,9 +268,10 @@ def snapshot_figure(traj: Trajectories, scenario: Scenario, episode: int, title:
         draw_evasion_zoom(
             zax, traj, scenario, episode, moments[0], attacker=evader, labels=zoom_names
         )
-        zh, zl = legend_items(zax, skip=("region", "protected", "division", "sweep"))
+        skip = ("region", "protected", "division", "sweep")  # (and the tracks: see "map")
+        zh, zl = legend_items(zax, skip=skip, tracks=False)
         zax.legend(zh, zl, loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=2, fontsize=7,
-                   frameon=False, title="close-up")  # fmt: skip
+                   frameon=False, title="close-up (tracks as on the map)")  # fmt: skip
     fig.canvas.draw()  # the layout is fixed here; the labels are placed on it
     fig.set_layout_engine("none")
     place_labels(ax, names)

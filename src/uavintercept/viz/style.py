@@ -111,20 +111,21 @@ def note_attacker(ax, j: int) -> None:
     ax.__dict__.setdefault("_uav_attackers", set()).add(int(j))
 
 
-def legend_items(ax, skip: tuple[str, ...] = ()) -> tuple[list, list[str]]:
-    """(handles, labels) naming every mark noted on ``ax``: the roles flown, each attacker,
-    then each kind of mark in ``MARKS`` order (less the kinds in ``skip``). A kind drawn in
-    several attackers' colours gets a grey handle and "(attacker's colour)"."""
+def legend_items(ax, skip: tuple[str, ...] = (), tracks: bool = True) -> tuple[list, list[str]]:
+    """(handles, labels) naming every mark noted on ``ax``: the roles flown and each attacker
+    (unless not ``tracks``: a close-up whose tracks another legend names), then each kind of
+    mark in ``MARKS`` order (less the kinds in ``skip``). A kind drawn in several attackers'
+    colours gets a grey handle and "(attacker's colour)"."""
     handles, labels = [], []
     book = {k: v for k, v in ax.__dict__.get("_uav_marks", {}).items() if k not in skip}
     head = [k for k in ("region", "protected", "division", "sweep") if k in book]
     tail = [k for k in MARKS if k in book and k not in head]
     for kind in head:
         _add(handles, labels, kind, *book[kind])
-    for role in sorted(ax.__dict__.get("_uav_roles", ())):
+    for role in sorted(ax.__dict__.get("_uav_roles", ())) if tracks else ():
         handles.append(Line2D([], [], color=ROLE_COLORS[role], lw=2))
         labels.append(f"defender track: {ROLE_LABELS[role]}")
-    for j in sorted(ax.__dict__.get("_uav_attackers", ())):
+    for j in sorted(ax.__dict__.get("_uav_attackers", ())) if tracks else ():
         handles.append(Line2D([], [], color=attacker_color(j), ls="--", lw=1.2, marker="^"))
         labels.append(f"attacker {attacker_name(j)}: track, last position")
     for kind in tail:
