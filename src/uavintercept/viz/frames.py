@@ -65,7 +65,7 @@ def frame_renderer(
                 draw_attacker_cell(ax, traj, scenario, e, k, attacker=j, when=False)
             if threats is not None and threats[k, e, j].any():
                 draw_evasion(ax, traj, scenario, e, k, attacker=j)
-        place_labels(ax, names)
+        place_labels(ax, names, box=False)
         ax.text(1.03, 0.1, f"t = {traj['time_s'][k, e]:.1f} s", fontsize=15, **side)
         if caption:
             box = dict(fc="white", ec="#333333", boxstyle="round,pad=0.4")

@@ -36,13 +36,16 @@ def _offsets():
             yield r * math.cos(a), r * math.sin(a)
 
 
-def place_labels(ax, labels: list[Label], taken: list | None = None) -> list:
+def place_labels(ax, labels: list[Label], taken: list | None = None, box: bool = True) -> list:
     """Draw ``labels`` on ``ax`` without overlaps; returns the boxes taken (display units).
 
     Call it once the figure's layout and the axes' limits are final (a layout engine that
     moves the axes afterwards would move the points but not the text sizes). ``taken``: boxes
-    already used (e.g. by an earlier call on the same axes), which are avoided too.
+    already used (e.g. by an earlier call on the same axes), which are avoided too. ``box``:
+    a translucent white box behind each label (off for animation frames, whose small labels
+    would hide more of the tracks than they gain).
     """
+    backing = BOX if box else None
     from matplotlib.transforms import Bbox
 
     fig = ax.figure
@@ -61,7 +64,7 @@ def place_labels(ax, labels: list[Label], taken: list | None = None) -> list:
             text = ax.annotate(
                 lab.text, lab.xy, xytext=(dx, dy), textcoords="offset points", ha=ha, va=va,
                 fontsize=lab.fontsize, color=lab.color, weight=lab.weight, annotation_clip=True,
-                bbox=BOX,
+                bbox=backing,
             )  # fmt: skip
             box = text.get_window_extent(renderer).expanded(1.08, 1.15)
             inside = frame.contains(box.x0, box.y0) and frame.contains(box.x1, box.y1)
@@ -73,7 +76,7 @@ def place_labels(ax, labels: list[Label], taken: list | None = None) -> list:
             text = ax.annotate(
                 lab.text, lab.xy, xytext=(MAX_RADIUS_PT, MAX_RADIUS_PT), textcoords="offset points",
                 fontsize=lab.fontsize, color=lab.color, weight=lab.weight,
-                arrowprops=dict(arrowstyle="-", color=lab.color, lw=0.5), bbox=BOX,
+                arrowprops=dict(arrowstyle="-", color=lab.color, lw=0.5), bbox=backing,
             )  # fmt: skip
             best = (text, text.get_window_extent(renderer))
         taken.append(best[1])
