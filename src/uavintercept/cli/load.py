@@ -12,8 +12,9 @@ def scenario_source(name: str) -> str:
 def load_with_strategies(name: str, attacker: str | None = None, defenders: str | None = None):
     """The scenario ``name`` (preset or file) with the strategy options applied.
 
-    Each strategy is checked here, so a bad name reads ``error: <file>: attackers.strategy:
-    ...`` for one in the file and ``error: --attacker: ...`` for the option's.
+    Each side's strategy is checked here, so that a bad name reads
+    ``error: <file>: attackers.strategy: ...`` when the file gave it and
+    ``error: --attacker: ...`` when the option did.
 
     Raises:
         ScenarioError: the scenario or a strategy is invalid; the message names its source.
@@ -23,20 +24,16 @@ def load_with_strategies(name: str, attacker: str | None = None, defenders: str 
     from uavintercept.strategies import build_strategy
 
     sc = load_scenario(name)
-    checks = [
-        (sc.defenders.strategy, "defenders", scenario_source(name)),
-        (sc.attackers.strategy, "attackers", scenario_source(name)),
-    ]
-    for value, team, option in ((defenders, "defenders", "--defenders"),
-                                (attacker, "attackers", "--attacker")):  # fmt: skip
-        if value is not None:
-            checks[0 if team == "defenders" else 1] = (value, team, option)
-    for value, team, source in checks:
+    for team, option, given, in_file in (
+        ("defenders", "--defenders", defenders, sc.defenders.strategy),
+        ("attackers", "--attacker", attacker, sc.attackers.strategy),
+    ):
+        value, source = (in_file, scenario_source(name)) if given is None else (given, option)
         try:
             build_strategy(value, team, sc)
         except ScenarioError as err:
             message = str(err)
-            if source.startswith("--"):
+            if given is not None:  # the option, not the file's field, is what was wrong
                 message = message.removeprefix(f"{team}.strategy: ")
             raise ScenarioError(f"{source}: {message}") from None
     return with_strategies(sc, attacker, defenders)
