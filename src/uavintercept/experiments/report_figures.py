@@ -51,7 +51,8 @@ def fig8_panels(traj: Trajectories, scenario: Scenario, path: Path, episode: int
     protected area; each attacker's cell while tracked and its threat cones while it evades),
     with one legend beside the panels naming every mark drawn in any of them."""
     moments = fig8_moments(traj, episode)
-    fig, axes = plt.subplots(2, 2, figsize=(15, 12), dpi=100, layout="constrained")
+    fig, axes = plt.subplots(2, 2, figsize=(15, 12), dpi=100)
+    fig.subplots_adjust(left=0.05, right=0.74, bottom=0.05, top=0.96, wspace=0.2, hspace=0.18)
     e = traj.column(episode)
     evading = traj.data.get("attackers.threats")
     names: dict = {}
@@ -78,9 +79,8 @@ def fig8_panels(traj: Trajectories, scenario: Scenario, path: Path, episode: int
     for r in roles_used(traj, episode):
         note_role(key, r)
     handles, labels = legend_items(key)
-    fig.legend(handles, labels, loc="outside right upper", fontsize=8, frameon=False)
-    fig.canvas.draw()  # the layout is fixed here; the labels are placed on it
-    fig.set_layout_engine("none")
+    fig.legend(handles, labels, loc="upper left", bbox_to_anchor=(0.75, 0.96), fontsize=8,
+               frameon=False)  # fmt: skip
     for ax, todo in names.items():
         place_labels(ax, todo)
     fig.savefig(path)

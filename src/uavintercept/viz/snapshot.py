@@ -47,6 +47,11 @@ from uavintercept.viz.style import (  # noqa: E402, F401  (ROLE_* and ATTACKER_C
     note_role,
 )
 
+MAP_IN = (7.5, 7.0)  # the map's column: width, and the map's height, inches
+LEGEND_IN = 3.3  # the legend's column, inches
+ZOOM_IN = (5.6, 2.2)  # the close-up's column: width, and the room below it for its legend
+HEIGHT_IN = 8.2
+
 
 def draw_world(ax, scenario: Scenario) -> None:
     """Region outline and protected area."""
@@ -240,10 +245,16 @@ def snapshot_figure(traj: Trajectories, scenario: Scenario, episode: int, title:
     """
     evader = first_evader(traj, episode)
     moments = [] if evader is None else evasion_moments(traj, episode, attacker=evader)
-    widths = [7.5, 3.3] + ([5.6] if moments else [])
-    fig = plt.figure(figsize=(sum(widths), 8.2), dpi=110, layout="constrained")
-    grid = fig.add_gridspec(1, len(widths), width_ratios=widths)
-    ax, side = fig.add_subplot(grid[0]), fig.add_subplot(grid[1])
+    # a fixed layout (inches): map, its legend, the close-up with its legend below; no layout
+    # engine, so the labels are placed on the final positions and the figure is drawn once
+    width = MAP_IN[0] + LEGEND_IN + (ZOOM_IN[0] if moments else 0.0)
+    fig = plt.figure(figsize=(width, HEIGHT_IN), dpi=110)
+
+    def rect(x0: float, y0: float, w: float, h: float) -> tuple:
+        return (x0 / width, y0 / HEIGHT_IN, w / width, h / HEIGHT_IN)
+
+    ax = fig.add_axes(rect(0.7, 0.6, MAP_IN[0] - 1.0, MAP_IN[1]))
+    side = fig.add_axes(rect(MAP_IN[0], 0.3, LEGEND_IN, HEIGHT_IN - 0.6))
     side.axis("off")
     names: list[Label] = []
     draw_division(ax, scenario)
@@ -262,9 +273,11 @@ def snapshot_figure(traj: Trajectories, scenario: Scenario, episode: int, title:
     side.legend(handles, labels, loc="upper left", fontsize=7.5, frameon=False, title="map")
     if title:
         ax.set_title(title, fontsize=10)
-    zoom_names: list[Label] = []
+    place_labels(ax, names)
     if moments:
-        zax = fig.add_subplot(grid[2])
+        x0 = MAP_IN[0] + LEGEND_IN + 0.7
+        zax = fig.add_axes(rect(x0, ZOOM_IN[1], ZOOM_IN[0] - 0.9, HEIGHT_IN - ZOOM_IN[1] - 0.8))
+        zoom_names: list[Label] = []
         draw_evasion_zoom(
             zax, traj, scenario, episode, moments[0], attacker=evader, labels=zoom_names
         )
@@ -272,10 +285,6 @@ def snapshot_figure(traj: Trajectories, scenario: Scenario, episode: int, title:
         zh, zl = legend_items(zax, skip=skip, tracks=False)
         zax.legend(zh, zl, loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=2, fontsize=7,
                    frameon=False, title="close-up (tracks as on the map)")  # fmt: skip
-    fig.canvas.draw()  # the layout is fixed here; the labels are placed on it
-    fig.set_layout_engine("none")
-    place_labels(ax, names)
-    if moments:
         place_labels(zax, [lab for lab in zoom_names if _inside(zax, lab.xy)])
     return fig
 
