@@ -65,7 +65,15 @@ def run_random_starts(scenario: Scenario, rng, episodes: int, record: bool = Fal
     return out, (rec.result() if rec else None)
 
 
-@pytest.mark.parametrize("attacker", ["cell-centroid", "direct", "vo-evasion"])
+@pytest.mark.parametrize(
+    "attacker",
+    [
+        # slow: the same guarantee as the two quick cases, against the slowest evader
+        pytest.param("cell-centroid", marks=pytest.mark.slow),
+        "direct",
+        "vo-evasion",
+    ],
+)
 def test_area_reduction_always_captures_with_simple_motion(attacker):
     rng = np.random.default_rng(42)
     captured = total = 0
@@ -125,6 +133,7 @@ def _area(cell, n):
     return 0.5 * (np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
 
 
+@pytest.mark.slow  # quick cover: test_voronoi's area rate and test_area_rate_never_positive_...
 def test_small_steps_never_grow_the_cell():
     rng = np.random.default_rng(3)
     growth = []

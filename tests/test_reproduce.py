@@ -88,6 +88,7 @@ def test_calibrated_preset_is_the_reported_closest_variant():
     assert load_scenario("seed-calibrated") == expected
 
 
+@pytest.mark.slow  # quick cover: test_experiment's test_refuses_other_experiment_unless_forced
 def test_force_redoes_experiments_run_with_other_settings(tmp_path):
     def run(episodes: int, *extra: str):
         args = ["reproduce", "--episodes", str(episodes), "--out", str(tmp_path / "docs")]
