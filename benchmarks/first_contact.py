@@ -16,14 +16,19 @@ Rows:
    needs is compiled: the seconds until its first output and until it ends (targets: 1 s and
    20 s). ``first_run_from_empty_cache`` is the hook for this row.
 
-Timings are medians of fresh processes; the machine is shared, so compare figures printed by
-the same run (the load average is printed first). Nothing here asserts: it reports.
+Timings are medians of fresh processes, wall time and (in brackets) the process's own CPU
+time, user + system: on a busy shared machine the wall time grows with the load while the CPU
+time stays near what an idle machine's wall time would be (a help is one thread). Compare
+figures printed by the same run (the load average is printed first). ``--baseline-src DIR``
+also times the help of another checkout's ``src`` (e.g. an earlier commit's, from
+``git archive``) in the same run. Nothing here asserts: it reports.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import resource
 import selectors
 import shutil
 import statistics
@@ -44,25 +49,37 @@ def met(ok: bool) -> str:
     return "met" if ok else "NOT met"
 
 
-def environment() -> dict[str, str]:
-    """The environment of the measured processes: this checkout's package first."""
+def environment(src: Path = SRC) -> dict[str, str]:
+    """The environment of the measured processes: ``src``'s package first, byte code written
+    (as an installed package has it; the first process writes it)."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     path = os.environ.get("PYTHONPATH", "")
-    return {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in (str(SRC), path) if p)}
+    return {**env, "PYTHONPATH": os.pathsep.join(p for p in (str(src), path) if p)}
 
 
-def wall_s(argv: list[str], env: dict | None = None, timeout: float = 120) -> float:
-    """Wall time of one fresh process running ``argv`` (which must exit with status 0), s."""
+def timed(argv: list[str], env: dict | None = None, timeout: float = 120) -> tuple[float, float]:
+    """(wall, CPU) seconds of one fresh process running ``argv`` (it must exit with 0)."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     proc = subprocess.run(argv, capture_output=True, text=True, timeout=timeout, env=env)
     took = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if proc.returncode != 0:
         raise RuntimeError(f"{' '.join(argv)} failed ({proc.returncode}):\n{proc.stderr[-2000:]}")
-    return took
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return took, cpu
 
 
-def median_s(argv: list[str], repeats: int, env: dict | None = None) -> float:
-    """Median wall time of ``repeats`` fresh processes, s."""
-    return statistics.median(wall_s(argv, env) for _ in range(repeats))
+def median_s(argv: list[str], repeats: int, env: dict | None = None) -> tuple[float, float]:
+    """Median wall and median CPU time of ``repeats`` fresh processes, s."""
+    runs = [timed(argv, env) for _ in range(repeats)]
+    return statistics.median(r[0] for r in runs), statistics.median(r[1] for r in runs)
+
+
+def row(label: str, wall: float, cpu: float, target: float | None = None, note: str = "") -> None:
+    """One line: the label, wall [CPU] seconds, and the target's verdict on the wall time."""
+    verdict = "" if target is None else f"  (target < {target} s: {met(wall < target)})"
+    print(f"{label:58s} {wall:6.3f} s [{cpu:5.3f}]{verdict}{note}")
 
 
 def command_paths() -> list[list[str]]:
@@ -82,10 +99,9 @@ def command_paths() -> list[list[str]]:
     return paths
 
 
-def baseline(repeats: int, env: dict) -> float:
-    t = median_s([sys.executable, "-c", "pass"], repeats, env)
-    print(f"{'python -c pass (bare interpreter: the floor of every row)':62s} {t:6.3f} s")
-    return t
+def baseline(repeats: int, env: dict) -> None:
+    wall, cpu = median_s([sys.executable, "-c", "pass"], repeats, env)
+    row("python -c pass (bare interpreter: the floor of every row)", wall, cpu)
 
 
 IMPORT_CODE = (
@@ -101,28 +117,27 @@ def cli_import(repeats: int, env: dict) -> None:
         )
         times.append(float(out.stdout))
     t = statistics.median(times)
-    print(f"{'import uavintercept.cli (inside the process)':62s} {t:6.3f} s")
+    print(f"{'import uavintercept.cli (inside the process, wall)':58s} {t:6.3f} s")
 
 
-def help_latency(repeats: int, env: dict, floor_s: float) -> None:
-    print(f"\n== help latency: fresh process, median of {repeats} (target < {HELP_TARGET_S} s) ==")
-    worst = 0.0
+def help_latency(repeats: int, env: dict, title: str = "this checkout") -> None:
+    print(
+        f"\n== help latency, {title}: fresh process, median of {repeats}, wall [CPU] "
+        f"(target < {HELP_TARGET_S} s) =="
+    )
+    worst = (0.0, 0.0)
     for path in command_paths():
         argv = [sys.executable, "-m", "uavintercept", *path, "--help"]
-        t = median_s(argv, repeats, env)
-        worst = max(worst, t)
-        label = " ".join(["uavintercept", *path, "--help"])
-        over = f"{t - floor_s:.3f} s over bare"
-        print(f"{label:62s} {t:6.3f} s  ({met(t < HELP_TARGET_S)}; {over})")
-    ok = met(worst < HELP_TARGET_S)
-    print(f"{'slowest':62s} {worst:6.3f} s  (target < {HELP_TARGET_S} s: {ok})")
+        wall, cpu = median_s(argv, repeats, env)
+        worst = max(worst, (wall, cpu))
+        row(" ".join(["uavintercept", *path, "--help"]), wall, cpu, HELP_TARGET_S)
+    row("slowest", *worst, HELP_TARGET_S)
     script = shutil.which("uavintercept")
-    if script:
-        t = median_s([script, "--help"], repeats, env)
+    if script and title == "this checkout":
+        wall, cpu = median_s([script, "--help"], repeats, env)
         shim = Path(script).read_text(errors="replace")[:200].startswith("#!/usr/bin/env bash")
-        note = "a shell shim" if shim else "the console script"
-        label = f"uavintercept --help via {script}"
-        print(f"{label:62s} {t:6.3f} s  ({note}; {met(t < HELP_TARGET_S)})")
+        note = " (a shell shim)" if shim else " (the console script)"
+        row(f"{script} --help", wall, cpu, HELP_TARGET_S, note)
 
 
 def first_run_from_empty_cache(env: dict, timeout: float = 600) -> tuple[float, float]:
@@ -166,11 +181,11 @@ def first_run(env: dict) -> None:
     print("\n== first run from an empty Numba cache: uavintercept run (seed-fig8) ==")
     first, total = first_run_from_empty_cache(env)
     print(
-        f"{'first output':62s} {first:6.2f} s  (target < {FIRST_OUTPUT_TARGET_S:.0f} s: "
+        f"{'first output':58s} {first:6.2f} s  (target < {FIRST_OUTPUT_TARGET_S:.0f} s: "
         f"{met(first < FIRST_OUTPUT_TARGET_S)})"
     )
     print(
-        f"{'whole run':62s} {total:6.2f} s  (target < {FIRST_RUN_TARGET_S:.0f} s: "
+        f"{'whole run':58s} {total:6.2f} s  (target < {FIRST_RUN_TARGET_S:.0f} s: "
         f"{met(total < FIRST_RUN_TARGET_S)})"
     )
 
@@ -181,15 +196,23 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument(
         "--skip-first-run", action="store_true", help="skip the ~1 min compile of the first run"
     )
+    ap.add_argument("--baseline-src", type=Path, help="another checkout's src/ to time beside")
     args = ap.parse_args(argv)
     env = environment()
     print(
         f"python {sys.version.split()[0]} ({sys.executable}), {os.cpu_count()} cores, "
         f"load average {os.getloadavg()[0]:.2f}\n"
     )
-    floor_s = baseline(args.repeats, env)
+    subprocess.run([sys.executable, "-m", "uavintercept", "--help"], env=env, capture_output=True)
+    baseline(args.repeats, env)
     cli_import(args.repeats, env)
-    help_latency(args.repeats, env, floor_s)
+    help_latency(args.repeats, env)
+    if args.baseline_src:
+        other = environment(args.baseline_src.resolve())
+        subprocess.run([sys.executable, "-m", "uavintercept", "--help"], env=other,
+                       capture_output=True)  # fmt: skip
+        help_latency(args.repeats, other, f"baseline {args.baseline_src}")
+    print(f"\nload average {os.getloadavg()[0]:.2f} at the end")
     if not args.skip_first_run:
         first_run(env)
 
