@@ -35,7 +35,8 @@ EPISODE_COLUMNS = {
     "capturing_defender": "the defender that made the last capture of a captured episode "
     "(-1 otherwise)",
     "first_detector": "the defender that first detected the earliest-detected attacker (the "
-    "nearest on a tie; -1: none was detected)",
+    "lowest-numbered of attackers first seen together; the nearest defender on a tie; -1: "
+    "none was detected)",
     "min_clearance_km": "smallest over the attackers and the episode of the distance to the "
     "protected area's edge, km (negative: inside)",
     "attacker_start_bearing_deg": "bearing of attacker 0's start from the protected area's "
