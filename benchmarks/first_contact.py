@@ -9,8 +9,8 @@ Rows:
 2. Import of the command line: ``import uavintercept.cli`` timed inside a fresh process.
 3. Help latency: ``python -m uavintercept [COMMAND ...] --help`` for the top level and every
    command and subcommand, wall time of a fresh process (target < 0.5 s each), and the same
-   through the ``uavintercept`` console script found on PATH (a pyenv shim adds its own
-   start-up there: see the baseline row printed beside it).
+   through the ``uavintercept`` console script, and through pyenv's shell shim where there is
+   one (a bash script that finds the interpreter: some 0.3 s of its own on this machine).
 4. First run from an empty Numba cache: ``python -m uavintercept run`` (the README's first
    command) with ``NUMBA_CACHE_DIR`` pointing at a new empty directory, so every kernel it
    needs is compiled: the seconds until its first output and until it ends (targets: 1 s and
@@ -132,12 +132,15 @@ def help_latency(repeats: int, env: dict, title: str = "this checkout") -> None:
         worst = max(worst, (wall, cpu))
         row(" ".join(["uavintercept", *path, "--help"]), wall, cpu, HELP_TARGET_S)
     row("slowest", *worst, HELP_TARGET_S)
-    script = shutil.which("uavintercept")
-    if script and title == "this checkout":
-        wall, cpu = median_s([script, "--help"], repeats, env)
-        shim = Path(script).read_text(errors="replace")[:200].startswith("#!/usr/bin/env bash")
-        note = " (a shell shim)" if shim else " (the console script)"
-        row(f"{script} --help", wall, cpu, HELP_TARGET_S, note)
+    if title != "this checkout":
+        return
+    shim = Path(os.environ.get("PYENV_ROOT", Path.home() / ".pyenv")) / "shims" / "uavintercept"
+    scripts = [(shutil.which("uavintercept"), " (the console script)")]
+    scripts.append((str(shim) if shim.is_file() else None, " (pyenv's shell shim)"))
+    for script, note in scripts:
+        if script:
+            wall, cpu = median_s([script, "--help"], repeats, env)
+            row(f"{script} --help", wall, cpu, HELP_TARGET_S, note)
 
 
 def first_run_from_empty_cache(env: dict, timeout: float = 600) -> tuple[float, float]:
