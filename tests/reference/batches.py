@@ -74,7 +74,7 @@ def minimal_game(region, *, dt: float = 1.0, boundary: int = 0, center=(0.0, 0.0
         time_tol=1e-9,
         capture_radius=1.0,
         threat_radius=5.0,
-        ends_on_breach=True,
+        on_breach=1,
         boundary=int(boundary),
         defender_tracks=0,
         coast_s=0.0,

@@ -1,8 +1,6 @@
 """``uavintercept sweep``, ``sweep-plot`` and ``sweep-schema``: studies over many cells, on
 this machine's cores or a Dask cluster (docs/sweeps.md)."""
 
-from __future__ import annotations
-
 import json
 import sys
 from pathlib import Path

@@ -70,8 +70,9 @@ class GameParams(NamedTuple):
         time_tol: a time within this of ``t_max`` has reached it, s.
         capture_radius: r_c, km.
         threat_radius: the VO threat radius d, km.
-        ends_on_breach: a breach ends the episode (else the breached attacker leaves and
-            the others play on, SPEC 10.1).
+        on_breach: ``OnBreach`` code: a breach ends the episode (END), the breached attacker
+            leaves and the others play on (CONTINUE, SPEC 10.1), or it is only logged
+            (IGNORE).
         boundary: ``Boundary`` code of the region's edge rule.
         defender_tracks: ``DefenderTracks`` code; coast_s: coasting time of track loss, s.
         attacker_memory: ``AttackerMemory`` code; velocity: ``VelocityKnowledge`` code.
@@ -88,7 +89,7 @@ class GameParams(NamedTuple):
     time_tol: float
     capture_radius: float
     threat_radius: float
-    ends_on_breach: bool
+    on_breach: int
     boundary: int
     defender_tracks: int
     coast_s: float
@@ -111,7 +112,7 @@ class GameParams(NamedTuple):
             time_tol=TIME_TOL_S,
             capture_radius=float(s.capture_radius_km),
             threat_radius=float(s.threat_radius_km),
-            ends_on_breach=bool(s.protected_area.ends_episode),
+            on_breach=int(s.protected_area.on_breach),
             boundary=int(s.motion.boundary),
             defender_tracks=int(s.tracking.defenders),
             coast_s=float(s.tracking.coast_s),

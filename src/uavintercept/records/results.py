@@ -1,7 +1,10 @@
-"""Per-episode tables, summaries, and saving them (Parquet, JSON, NPZ, PNG).
+"""Per-episode and per-attacker tables and the run's summary (SPEC 6(b), 10.1).
 
-Columns carry their units. ``outcome`` is ``captured`` / ``breached`` / ``timeout`` for an
-episode; per attacker also ``running`` (still in play when a breach ended the episode).
+Columns carry their units. Every value of one attacker is kept in the ``attackers`` table;
+an ``episodes`` column that combines the attackers says how (``EPISODE_COLUMNS``: "earliest
+over the attackers", "the last capture", ...), so with one attacker it is that attacker's
+value. ``OUTCOMES`` says what each outcome means; ``docs/outputs.md`` documents every column
+(tests/test_outputs_doc.py checks that it names each one).
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ import pandas as pd
 from uavintercept import __version__
 from uavintercept.config.scenario import Scenario
 from uavintercept.game.state import Outcome
+from uavintercept.records.columns import ATTACKER_COLUMNS, EPISODE_COLUMNS, OUTCOMES  # noqa: F401
 from uavintercept.records.store import TrajectoryStore
 from uavintercept.records.trajectory import Trajectories
 
@@ -54,27 +58,37 @@ def tables_from_rollout(
     """
     log, final, tracks, know = out.log, out.final, out.tracks, out.knowledge
     B, M = log.outcome.shape
+    rows = np.arange(B)
     end = final.time_s
+    captured = log.outcome == Outcome.CAPTURED
+    caught_s = np.where(captured, log.end_s, np.nan)  # (B, M) each attacker's capture time
     t_det_d = _first_time(tracks.first_s, axis=1)
     t_det_a = _first_time(know.pair_first_s.reshape(B, -1), axis=1)
-    # the episode's capturing defender is the one that took the last attacker
-    last = np.argmax(np.where(log.outcome == Outcome.CAPTURED, log.end_s, -np.inf), axis=1)
-    capturer = np.where(final.outcome == Outcome.CAPTURED, log.capturer[np.arange(B), last], -1)
-    rel = start_pos[:, 0, :] - params.center
-    start = np.degrees(np.arctan2(rel[:, 1], rel[:, 0]))
+    # the episode's capturing defender is the one that took the last attacker (SPEC 10.1)
+    last = np.argmax(np.where(captured, log.end_s, -np.inf), axis=1)
+    episode_captured = final.outcome == Outcome.CAPTURED
+    capturer = np.where(episode_captured, log.capturer[rows, last], -1)
+    # the first detector of the attacker detected first (the lowest index on a tie)
+    earliest = np.argmin(np.where(np.isnan(tracks.first_s), np.inf, tracks.first_s), axis=1)
+    first_detector = np.where(np.isnan(t_det_d), -1, tracks.first_detector[rows, earliest])
+    rel = start_pos - params.center
+    start = np.degrees(np.arctan2(rel[..., 1], rel[..., 0]))  # (B, M)
     columns = {
         "episode": episodes.astype(np.int64),
         "seed": np.full(B, seed, np.int64),
         "outcome": LABELS[final.outcome],
         "end_time_s": end,
+        "interception_time_s": np.where(episode_captured, end, np.nan),
+        "attackers_captured": captured.sum(axis=1).astype(np.int64),
+        "attackers_breached": (log.outcome == Outcome.BREACHED).sum(axis=1).astype(np.int64),
         "first_detection_by_defenders_s": t_det_d,
         "first_detection_by_attacker_s": t_det_a,
         "engagement_time_s": end - t_det_d,
-        "in_fan_time_s": log.in_fan_s.sum(axis=1),
+        "in_fan_time_s": log.in_fan_s.max(axis=1),
         "capturing_defender": capturer.astype(np.int64),
-        "first_detector": tracks.first_detector[:, 0].astype(np.int64),
+        "first_detector": first_detector.astype(np.int64),
         "min_clearance_km": log.min_clearance_km.min(axis=1),
-        "attacker_start_bearing_deg": start,
+        "attacker_start_bearing_deg": start[:, 0],
     }
     for strat, memory in ((strat_d, out.defender_memory), (strat_a, out.attacker_memory)):
         columns.update(strat.episode_columns(memory))
@@ -85,11 +99,16 @@ def tables_from_rollout(
             "attacker": np.tile(np.arange(M), B),
             "outcome": LABELS[log.outcome.ravel()],
             "end_time_s": log.end_s.ravel(),
+            "interception_time_s": caught_s.ravel(),
             "capturing_defender": log.capturer.ravel(),
             "breach_time_s": log.breach_s.ravel(),
             "first_detection_by_defenders_s": tracks.first_s.ravel(),
+            "first_detector": np.where(np.isnan(tracks.first_s), -1, tracks.first_detector)
+            .ravel()
+            .astype(np.int64),
             "in_fan_time_s": log.in_fan_s.ravel(),
             "min_clearance_km": log.min_clearance_km.ravel(),
+            "start_bearing_deg": start.ravel(),
         }
     )
     det = _detections(episodes, tracks.pair_first_s, know.pair_first_s)
@@ -133,8 +152,8 @@ class Results:
     """The outcome of ``simulate``.
 
     Attributes:
-        episodes: one row per episode (see the module docstring for the columns).
-        attackers: one row per (episode, attacker).
+        episodes: one row per episode (``EPISODE_COLUMNS``, then the strategies' columns).
+        attackers: one row per (episode, attacker) (``ATTACKER_COLUMNS``).
         detections: first sightings per (episode, observer, target).
         trajectories: the recorded episodes: in memory (``Trajectories``), or streamed to
             disk (``TrajectoryStore``, read one episode at a time); None if none was recorded.
@@ -194,7 +213,7 @@ class Results:
             "capture_rate": counts["captured"] / len(ep),
             "breach_rate": counts["breached"] / len(ep),
             "end_time_s": _stats(ep["end_time_s"]),
-            "interception_time_s": _stats(ep.loc[ep["outcome"] == "captured", "end_time_s"]),
+            "interception_time_s": _stats(ep["interception_time_s"]),
             "first_detection_by_defenders_s": _stats(ep["first_detection_by_defenders_s"]),
             "engagement_time_s": _stats(ep["engagement_time_s"]),
             "in_fan_time_s": _stats(ep["in_fan_time_s"]),
