@@ -12,7 +12,7 @@ from uavintercept.cli.errors import user_errors
 @app.command()
 @user_errors
 def replay(
-    results_dir: Annotated[Path, typer.Argument(help="a directory written by `run`")],
+    results_dir: Annotated[Path, typer.Argument(help="a directory written by uavintercept run")],
     episode: Annotated[
         list[int] | None,
         typer.Option(
