@@ -40,9 +40,11 @@ def test_issue_layout_loads_and_matches_preset(fig8):
     s = Scenario.from_toml(ISSUE_TOML)
     assert s.defenders.count == 4 and s.attackers.start_km == [(180.0, 80.0)]
     assert s.defenders.strategy == "pure-pursuit" and s.attackers.strategy == "direct"
-    # the preset is the same case with the study's strategies and headings from the search
+    # the preset is the same case with the study's strategies, headings from the search and
+    # the defenders on the exact SPEC 4.2 anchors (the issue's layout rounds them to 10 m)
     same = s.replace(
         **{
+            "defenders.start_km": None,
             "defenders.strategy": "voronoi-defense",
             "attackers.strategy": "vo-evasion",
             "defenders.start_heading_deg": None,
