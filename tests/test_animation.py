@@ -16,7 +16,7 @@ SEARCH_BLUE = np.array([0x1F, 0x77, 0xB4])
 
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory):
-    """seed-fig8 cut at 260 s: search, first detection at 183 s, tracking and evasion."""
+    """seed-fig8 cut at 260 s: search, first detection at 168 s, tracking and evasion."""
     scenario = load_scenario("seed-fig8").replace(t_max_s=260.0)
     out = tmp_path_factory.mktemp("anim") / "run"
     write_run(simulate(scenario), out, snapshot=False)

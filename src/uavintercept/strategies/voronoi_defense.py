@@ -128,9 +128,14 @@ class VoronoiDefense(StrategyBase):
         )
 
     def initial_headings(self, params: GameParams, state: GameState) -> np.ndarray:
-        """Each defender starts heading at its first waypoint (SPEC 6(b))."""
-        first = self.plan.waypoints[:, 0, :]
-        delta = first[None] - state.defenders.pos
+        """Each defender starts heading at its first waypoint (SPEC 6(b)) beyond the follower's
+        reach radius 1.5 v dt (SPEC 4.4): one it starts on is reached at once, and aiming at
+        it would start the sweep with a turn to wherever that point happens to lie."""
+        wps, counts = self.plan.waypoints, self.plan.counts  # (N, W, 2), (N,)
+        gap = np.linalg.norm(wps[None] - state.defenders.pos[:, :, None], axis=-1)  # (B, N, W)
+        far = (gap >= own_switch_km(params)[:, None]) & (np.arange(wps.shape[1]) < counts[:, None])
+        k = np.where(far.any(axis=-1), far.argmax(axis=-1), 0)  # (B, N), 0 if none is beyond
+        delta = wps[np.arange(len(counts)), k] - state.defenders.pos
         return np.arctan2(delta[..., 1], delta[..., 0])
 
     def init_memory(self, params: GameParams, state: GameState, rngs) -> Memory:
