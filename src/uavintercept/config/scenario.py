@@ -170,6 +170,8 @@ class Scenario(Frozen):
     t_max_s: PositiveFloat = 3000.0
     threat_radius_km: PositiveFloat = 5.0
     capture_radius_km: PositiveFloat = 1.0
+    # explicit opt-in to capture_radius_km >= threat_radius_km (validation.check_geometry)
+    allow_capture_radius_above_threat: bool = False
     region: Region = Region()
     protected_area: ProtectedArea = ProtectedArea()
     defenders: Defenders = Defenders()

@@ -54,9 +54,18 @@ def check_geometry(s: Scenario) -> None:
             f"edge; it must be at least the radius)"
         )
     if s.threat_radius_km <= s.capture_radius_km:
-        raise ValueError(
-            f"threat_radius_km = {s.threat_radius_km} must be larger than capture_radius_km = "
-            f"{s.capture_radius_km} (SPEC 6(b)): the evasion margin would be meaningless"
+        if not s.allow_capture_radius_above_threat:
+            raise ValueError(
+                f"threat_radius_km = {s.threat_radius_km} must be larger than capture_radius_km "
+                f"= {s.capture_radius_km} (SPEC 6(b)): the evasion margin would be meaningless; "
+                "set allow_capture_radius_above_threat = true to run it anyway"
+            )
+        warnings.warn(  # the opt-in: run it, but say what it means
+            f"capture_radius_km = {s.capture_radius_km} >= threat_radius_km = "
+            f"{s.threat_radius_km} (allow_capture_radius_above_threat): the velocity-obstacle "
+            "escape keeps a miss distance the capture radius still reaches (SPEC 6(b))",
+            UserWarning,
+            stacklevel=3,
         )
     for team in ("defenders", "attackers"):
         cfg = getattr(s, team)
