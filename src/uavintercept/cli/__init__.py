@@ -28,6 +28,7 @@ def _setup() -> None:
 # each module adds its commands to ``app`` (order: the order of ``--help``)
 from uavintercept.cli import (  # noqa: E402, F401
     animate,
+    calibrate,
     experiment,
     info,
     run,

@@ -1,0 +1,224 @@
+"""The calibration file: targets, search space and budget (TOML, validated like scenarios).
+
+A file names the base scenarios (the paired experiment's and the Fig. 8 case's), scenario
+changes fixed for every trial, the targets (a statistic of ``distance.STATISTICS`` with the
+study's value) and the parameters to search (scenario keys or ``space.DERIVED`` names, each a
+range, a log range or a list of choices). ``load_calibration`` checks every field and every
+parameter's end points against the base scenarios, so a file that loads is one whose search
+can run; a mistake is one line naming the field, the value and what is allowed.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from uavintercept.config.scenario import Scenario, ScenarioError, describe_error, load_scenario
+from uavintercept.experiments.calibrate.distance import STATISTICS
+from uavintercept.experiments.stats import STUDY
+
+Scalar = bool | int | float | str
+Choice = Scalar | dict[str, object]
+PositiveInt = Annotated[int, Field(ge=1)]
+
+
+class CalibrationError(ScenarioError):
+    """A calibration file or directory that cannot be used; one readable line."""
+
+
+class _Frozen(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+class Target(_Frozen):
+    """One figure to match: a statistic and the study's value (SPEC 6(d))."""
+
+    statistic: str = Field(description="a name of distance.STATISTICS, e.g. 'paired.max'")
+    study: float | str = Field(description="the study's value, or a key of stats.STUDY")
+    gap: Literal["relative", "log", "absolute"] = "relative"
+    scale: Annotated[float, Field(gt=0)] | None = None
+    weight: Annotated[float, Field(gt=0)] = 1.0
+    near: Annotated[float, Field(gt=0)] = 0.25  # a gap this small counts as reproduced
+    label: str | None = None
+
+    @field_validator("statistic")
+    @classmethod
+    def _known_statistic(cls, v: str) -> str:
+        if v not in STATISTICS:
+            raise ValueError(f"unknown statistic '{v}'; choose from {', '.join(STATISTICS)}")
+        return v
+
+    @field_validator("study")
+    @classmethod
+    def _known_study_key(cls, v: float | str) -> float | str:
+        if isinstance(v, str) and v not in STUDY:
+            raise ValueError(f"'{v}' is not a key of the study's figures ({', '.join(STUDY)})")
+        return v
+
+    @property
+    def value(self) -> float:
+        """The study's value as a number."""
+        return float(STUDY[self.study]) if isinstance(self.study, str) else float(self.study)
+
+    @property
+    def name(self) -> str:
+        """The label, or the statistic's name."""
+        return self.label or self.statistic
+
+    @model_validator(mode="after")
+    def _gap_needs(self) -> Target:
+        if self.gap in ("relative", "log") and not self.value > 0:
+            raise ValueError(f"gap = '{self.gap}' needs a positive study value (got {self.value})")
+        return self
+
+
+class Param(_Frozen):
+    """One searched parameter: scenario key(s) or a derived name, and its range or choices."""
+
+    key: str | list[str] | None = Field(None, description="dotted scenario key(s), one value")
+    derived: str | None = Field(None, description="a name of space.DERIVED")
+    range: tuple[float, float] | None = None
+    log: bool = False
+    integer: bool = False
+    choices: list[Choice] | None = Field(None, description='values; "none" means absent')
+    labels: list[str] | None = None
+    name: str | None = None
+
+    @model_validator(mode="after")
+    def _one_of_each(self) -> Param:
+        from uavintercept.experiments.calibrate.space import DERIVED
+
+        tables = any(isinstance(c, dict) for c in self.choices or [])
+        if tables and (self.key is not None or self.derived is not None):
+            raise ValueError("choices that are tables of changes take no key and no derived")
+        if not tables and (self.key is None) == (self.derived is None):
+            raise ValueError("give exactly one of key (scenario key or keys) and derived")
+        if self.derived is not None and self.derived not in DERIVED:
+            raise ValueError(f"derived: unknown '{self.derived}'; choose from {', '.join(DERIVED)}")
+        if (self.range is None) == (self.choices is None):
+            raise ValueError(f"{self.label}: give exactly one of range and choices")
+        if self.range is not None:
+            lo, hi = self.range
+            if not lo < hi:
+                raise ValueError(f"{self.label}: range must be [low, high] with low < high")
+            if self.log and not lo > 0:
+                raise ValueError(f"{self.label}: a log range needs low > 0 (got {lo})")
+        elif self.log or self.integer:
+            raise ValueError(f"{self.label}: log and integer apply to ranges, not choices")
+        if self.choices is not None:
+            if len(self.choices) < 2:
+                raise ValueError(f"{self.label}: give at least two choices")
+            if self.labels is not None and len(self.labels) != len(self.choices):
+                raise ValueError(f"{self.label}: {len(self.labels)} labels for {len(self.choices)}")
+        return self
+
+    @property
+    def label(self) -> str:
+        """The name Optuna and the report use."""
+        if self.name:
+            return self.name
+        if self.derived:
+            return self.derived
+        return self.key if isinstance(self.key, str) else "+".join(self.key or ["changes"])
+
+    @property
+    def keys(self) -> list[str]:
+        """The scenario keys this parameter sets (empty for derived ones)."""
+        return [] if self.key is None else [self.key] if isinstance(self.key, str) else self.key
+
+
+class Budget(_Frozen):
+    """How many episodes each stage spends (SPEC 6(c) pairs)."""
+
+    trials: PositiveInt = 300
+    rungs: list[PositiveInt] = [66, 330]
+    reduction_factor: Annotated[int, Field(ge=2)] = 3
+    startup_trials: Annotated[int, Field(ge=0)] = 20
+    final_top: PositiveInt = 5
+    final_pairs: PositiveInt = 330
+    final_seeds: list[Annotated[int, Field(ge=0)]] = [2023, 2024, 2025]
+    sensitivity: bool = True
+    sensitivity_step: Annotated[float, Field(gt=0, lt=1)] = 0.1
+
+    @field_validator("rungs")
+    @classmethod
+    def _increasing(cls, v: list[int]) -> list[int]:
+        if not v or any(b <= a for a, b in zip(v, v[1:], strict=False)):
+            raise ValueError(f"must be a non-empty, strictly increasing list of pairs (got {v})")
+        return v
+
+    @field_validator("final_seeds")
+    @classmethod
+    def _some_seeds(cls, v: list[int]) -> list[int]:
+        if not v or len(set(v)) != len(v):
+            raise ValueError(f"must be a non-empty list of distinct seeds (got {v})")
+        return v
+
+
+class CalibrationFile(_Frozen):
+    """The whole file."""
+
+    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_.-]+$")]
+    scenario: str = "seed-montecarlo"
+    fig8: str = "seed-fig8"
+    sampler_seed: Annotated[int, Field(ge=0)] = 0
+    fixed: dict[str, object] = {}
+    budget: Budget = Budget()
+    target: Annotated[list[Target], Field(min_length=1)]
+    param: Annotated[list[Param], Field(min_length=1)]
+
+    @model_validator(mode="after")
+    def _distinct_names(self) -> CalibrationFile:
+        names = [p.label for p in self.param]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ValueError(f"param: the names {dup} appear twice; give each a distinct name")
+        return self
+
+
+def schema() -> dict:
+    """JSON schema of calibration files."""
+    return CalibrationFile.model_json_schema()
+
+
+def load_calibration(path: Path) -> tuple[CalibrationFile, Scenario, Scenario]:
+    """Read and check a calibration file.
+
+    Returns:
+        The file model and the two base scenarios (paired experiment, Fig. 8) with the
+        ``fixed`` changes applied.
+
+    Raises:
+        CalibrationError: one line naming the file, the field, the value and what is allowed.
+    """
+    from uavintercept.experiments.calibrate.space import apply_changes, endpoints, param_changes
+
+    path = Path(path)
+    if not path.is_file():
+        raise CalibrationError(f"calibration file '{path}' does not exist")
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
+        raise CalibrationError(f"{path}: not a valid TOML text file: {err}") from None
+    try:
+        cal = CalibrationFile.model_validate(data)
+    except ValidationError as err:
+        raise CalibrationError(f"{path}: {describe_error(err)}") from None
+    bases = []
+    for field in ("scenario", "fig8"):
+        ref = getattr(cal, field)
+        where = path.parent / ref if ref.endswith(".toml") else ref
+        try:
+            base = load_scenario(where)
+        except ScenarioError as err:
+            raise CalibrationError(f"{path}: {field}: {err}") from None
+        bases.append(apply_changes(base, dict(cal.fixed), f"{path}: fixed"))
+    for k, p in enumerate(cal.param):
+        for value in endpoints(p):
+            for base in bases:
+                where = f"{path}: param[{k}] ({p.label} = {value!r})"
+                apply_changes(base, param_changes(p, value, base), where)
+    return cal, bases[0], bases[1]

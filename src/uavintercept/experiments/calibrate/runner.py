@@ -1,0 +1,93 @@
+"""``calibrate()``: the whole calibration into one directory, resumable.
+
+The directory holds ``calibration.toml`` (the file that made it: a rerun with another file is
+refused unless ``force``), ``study.db`` (the Optuna study), and at the end
+``calibration.json`` and ``seed-calibrated.toml`` (``results``). Those two are written only
+once the search and the re-evaluation are done, each atomically, so a directory holding them
+holds a finished calibration.
+"""
+
+from __future__ import annotations
+
+import shutil
+import warnings
+from collections.abc import Callable
+from pathlib import Path
+
+from uavintercept import __version__
+from uavintercept.config.scenario import load_scenario
+from uavintercept.experiments.calibrate import finish, results
+from uavintercept.experiments.calibrate.model import CalibrationError, load_calibration
+from uavintercept.experiments.calibrate.search import run_search
+from uavintercept.records.output import MARKER, check_output_dir
+
+COPY = "calibration.toml"
+
+
+def prepare(out: Path, text: str, force: bool) -> None:
+    """Create ``out``, or check that it holds a calibration of the same file."""
+    out = Path(out)
+    check_output_dir(out)
+    old = out / COPY
+    other = not old.exists() or old.read_text() != text
+    if out.is_dir() and any(out.iterdir()) and other:
+        if not force:
+            raise CalibrationError(
+                f"--out {out}: holds a calibration of another file; refusing to resume. "
+                "Use --force to start it afresh"
+            )
+        shutil.rmtree(out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / MARKER).write_text(f"uavintercept {__version__}\n")
+    if not old.exists():
+        old.write_text(text)
+
+
+def calibrate(
+    file: Path,
+    *,
+    out: Path,
+    trials: int | None = None,
+    search_only: bool = False,
+    force: bool = False,
+    command: str | None = None,
+    on_trial: Callable[[object, int], None] | None = None,
+    on_progress: Callable[[str], None] | None = None,
+) -> Path | None:
+    """Run (or resume) a calibration.
+
+    Args:
+        file: the calibration TOML file.
+        out: its directory.
+        trials: finished trials the study should hold (default: the file's budget).
+        search_only: add trials only (an extra worker on a shared study); no final stage.
+        force: start afresh in a directory holding a calibration of another file.
+        command: the command line recorded in the report data.
+        on_trial: callback (frozen trial, finished trials) after each trial.
+        on_progress: callback with a line describing the final stage's step.
+
+    Returns:
+        The path of ``calibration.json``, or None with ``search_only``.
+    """
+    say = on_progress or (lambda msg: None)
+    cal, mc, fig8 = load_calibration(file)
+    prepare(out, Path(file).read_text(encoding="utf-8"), force)
+    n = trials or cal.budget.trials
+    study = run_search(cal, mc, fig8, out, trials=n, on_trial=on_trial)
+    if search_only:
+        return None
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # the scenarios' kinematics notes
+        best = finish.reevaluate(study, cal, mc, fig8, say)
+        sens = None
+        if best and cal.budget.sensitivity:
+            sens = finish.sensitivity(study, cal, mc, fig8, best[0], say)
+    imp = finish.importances(study, cal)
+    command = command or f"uavintercept calibrate {file} --trials {n} --out {out}"
+    data = results.build(study, cal, file=str(file), command=command, best=best, sens=sens, imp=imp)
+    preset = None
+    if best:
+        ref = cal.scenario
+        base = load_scenario(Path(file).parent / ref if ref.endswith(".toml") else ref)
+        preset = results.preset_scenario(base, data)
+    return results.write(out, data, preset)

@@ -1,0 +1,219 @@
+"""The joint calibration: file model, space, distance, pruner, and a tiny run end to end."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from calibrate_files import tiny_file
+from typer.testing import CliRunner
+
+from uavintercept.cli import app
+from uavintercept.config.scenario import ScenarioError, load_scenario
+from uavintercept.experiments.calibrate import space
+from uavintercept.experiments.calibrate.distance import LOG_FLOOR, MISSING_GAP, distance, gap
+from uavintercept.experiments.calibrate.evaluate import evaluate
+from uavintercept.experiments.calibrate.model import (
+    CalibrationError,
+    Param,
+    Target,
+    load_calibration,
+)
+from uavintercept.experiments.paired import run_experiment
+from uavintercept.rules.search.plan import SearchPlan
+
+ROOT = Path(__file__).resolve().parents[1]
+optuna = pytest.importorskip("optuna")
+
+KEY = "unknown scenario key 'capture_km'"
+GUARD = '[[param]]\nkey = "defense.guard_mode"\nchoices = ["dr_only", "x"]\n'
+HEAD = 'name = "x"\n[[target]]\nstatistic = "paired.max"\nstudy = "max_gain_s"\n'
+PARAM = '[[param]]\nkey = "capture_radius_km"\nrange = [0.5, 2.0]\n'
+BAD_FILES = {
+    "unknown statistic": (HEAD.replace("paired.max", "paired.maxx") + PARAM, "unknown statistic"),
+    "unknown study key": (HEAD.replace('"max_gain_s"', '"gain"') + PARAM, "'gain' is not a key"),
+    "empty range": (HEAD + PARAM.replace("[0.5, 2.0]", "[2.0, 0.5]"), "low < high"),
+    "log from zero": (HEAD + PARAM.replace("0.5", "0") + "log = true\n", "low > 0"),
+    "no targets": ('name = "x"\n' + PARAM, "target"),
+    "unknown scenario key": (HEAD + PARAM.replace("capture_radius_km", "capture_km"), KEY),
+    "capture radius past the threat radius": (
+        HEAD + PARAM.replace("2.0]", "6.0]"), "allow_capture_radius_above_threat"
+    ),
+    "both key and derived": (HEAD + PARAM + 'derived = "turn_step_deg"\n', "exactly one of key"),
+    "unknown derived": (HEAD + '[[param]]\nderived = "nope"\nrange = [1, 2]\n', "unknown 'nope'"),
+    "bad choice": (HEAD + GUARD, "guard_mode"),
+    "same name twice": (HEAD + PARAM + PARAM, "appear twice"),
+    "unknown field": (HEAD + PARAM + "[budget]\nrung = [3]\n", "unknown key 'budget.rung'"),
+    "rungs not increasing": (HEAD + PARAM + "[budget]\nrungs = [6, 3]\n", "strictly increasing"),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("text, message", BAD_FILES.values(), ids=BAD_FILES.keys())
+def test_bad_files_are_one_line_naming_the_field(tmp_path, text, message):
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    with pytest.raises(CalibrationError, match="bad.toml") as err:
+        load_calibration(path)
+    assert message in str(err.value) and "\n" not in str(err.value)
+    res = CliRunner().invoke(app, ["calibrate", str(path), "--check"])
+    assert res.exit_code == 2 and message in res.output
+
+
+def test_the_example_file_loads():
+    cal, mc, fig8 = load_calibration(ROOT / "examples" / "calibrate-study.toml")
+    assert [t.statistic for t in cal.target][:3] == [
+        "fig8.engagement_share",
+        "paired.p_positive",
+        "paired.max",
+    ]
+    assert mc.allow_capture_radius_above_threat and fig8.attackers.start_km == [(180.0, 80.0)]
+    assert len(cal.param) >= 15
+
+
+def test_schema_lists_the_sections():
+    res = CliRunner().invoke(app, ["calibrate", "--schema"])
+    assert res.exit_code == 0
+    props = json.loads(res.output)["properties"]
+    assert {"target", "param", "budget", "fixed"} <= set(props)
+
+
+def test_gaps():
+    assert gap(0.45, 0.225, "relative") == pytest.approx(1.0)
+    assert gap(5.84 * 3, 5.84, "log") == pytest.approx(math.log(3))
+    assert gap(5.84 / 3, 5.84, "log") == pytest.approx(math.log(3))
+    assert gap(-4.0, 5.84, "log") == pytest.approx(-math.log(LOG_FLOOR))
+    assert gap(0.8, 1.0, "absolute", 0.5) == pytest.approx(0.4)
+    assert gap(math.nan, 1.0, "relative") == MISSING_GAP == gap(None, 1.0, "log")
+    targets = [
+        Target(statistic="paired.max", study="max_gain_s", gap="log", weight=2.0),
+        Target(statistic="paired.p_positive", study=0.5, label="p"),
+    ]
+    d, gaps = distance({"paired.max": 5.84 * math.e, "paired.p_positive": 0.75}, targets)
+    assert gaps == pytest.approx({"paired.max": 2.0, "p": 0.5}) and d == pytest.approx(2.5)
+
+
+def test_derived_anchor_radius_moves_the_starts_and_the_search_sector(fig8):
+    p = Param(derived="anchor_radius_km", range=(25.0, 60.0))
+    s = space.apply_changes(fig8, space.param_changes(p, 40.0, fig8), "test")
+    starts = np.asarray(s.defenders.start_km)
+    centre = np.asarray(s.protected_area.center_km)
+    chord_point_distance = 40.0 * math.cos(math.radians(30.0))  # bearings 15-75: +-30 deg
+    assert np.hypot(*(starts - centre).T).min() > chord_point_distance - 1e-9
+    plan = SearchPlan.from_scenario(s)
+    assert np.allclose(plan.anchors, starts, atol=1e-9)  # the starts are the anchors
+
+
+def test_turn_step_follows_the_time_step_and_none_means_absent(fig8):
+    params = [
+        Param(name="step", choices=[{"dt_s": 1.0}, {"dt_s": 0.2}], labels=["1", "0.2"]),
+        Param(derived="turn_step_deg", range=(2.0, 10.0)),
+        Param(key="evasion.horizon_s", choices=["none", 60.0]),
+        Param(key=["defenders.sensor.range_km", "attackers.sensor.range_km"], range=(15, 30)),
+    ]
+    values = {"step": "0.2", "turn_step_deg": 5.0, "evasion.horizon_s": "none",
+              "defenders.sensor.range_km+attackers.sensor.range_km": 25.0}  # fmt: skip
+    changes = space.trial_changes(values, params, fig8)
+    s = space.apply_changes(fig8, changes, "test")
+    assert s.dt_s == 0.2 and s.defenders.max_turn_rate_deg_s == pytest.approx(25.0)
+    assert s.attackers.max_turn_rate_deg_s == pytest.approx(25.0)
+    assert s.evasion.horizon_s is None
+    assert s.defenders.sensor.range_km == s.attackers.sensor.range_km == 25.0
+
+
+def test_neighbours():
+    lin = Param(key="search.swath_km", range=(20.0, 30.0))
+    assert space.neighbours(lin, 29.5, 0.1) == pytest.approx([28.5, 30.0])
+    log = Param(key="capture_radius_km", range=(0.5, 8.0), log=True)
+    assert space.neighbours(log, 2.0, 0.25) == pytest.approx([1.0, 4.0])
+    cat = Param(key="defense.guard_mode", choices=["dr_overlap", "dr_only", "switching"])
+    assert space.neighbours(cat, "dr_only", 0.1) == ["dr_overlap", "switching"]
+
+
+def test_capture_radius_opt_in(fig8):
+    with pytest.raises(ScenarioError, match="allow_capture_radius_above_threat"):
+        fig8.replace(capture_radius_km=5.0)
+    with pytest.warns(UserWarning, match="allow_capture_radius_above_threat"):
+        s = fig8.replace(capture_radius_km=6.0, allow_capture_radius_above_threat=True)
+    assert s.capture_radius_km == 6.0
+
+
+def test_rung_pruner_keeps_the_best_third():
+    from uavintercept.experiments.calibrate.search import RungPruner
+
+    study = optuna.create_study(direction="minimize")
+    pruner = RungPruner([10, 100], 3)
+    decisions = []
+    for value in [5.0, 3.0, 4.0, 1.0, 2.0, 6.0]:
+        trial = study.ask()
+        trial.report(value, step=10)
+        frozen = study._storage.get_trial(trial._trial_id)
+        decisions.append(pruner.prune(study, frozen))
+        study.tell(trial, state=optuna.trial.TrialState.PRUNED)
+    # kept while among the best max(1, n // 3) of the n values reported at step 10
+    assert decisions == [False, False, True, False, True, True]
+    trial = study.ask()
+    trial.report(0.5, step=100)  # the last rung never prunes
+    assert not pruner.prune(study, study._storage.get_trial(trial._trial_id))
+
+
+def test_evaluate_agrees_with_run_experiment(tmp_path, montecarlo, fig8):
+    short = {"t_max_s": 1200.0}
+    mc, f8 = montecarlo.replace(**short), fig8.replace(**short)
+    stats = evaluate(mc, f8, pairs=6, seed=2023, attacker_range=True)
+    ref = run_experiment(mc, out=tmp_path / "exp", episodes=6, seed=2023).statistics
+    assert ref["n_both_captured"] > 0  # (so that the Delta T statistics exist)
+    assert stats["paired.both_captured_share"] == ref["n_both_captured"] / 6
+    assert stats["paired.breach_rate_evasion"] == ref["breach_rate"]["evasion"]
+    assert stats["paired.max"] == ref["max"] and stats["paired.p_positive"] == ref["p_positive"]
+    detect = stats["fig8.first_detection_s"]
+    if math.isfinite(detect):  # straight at O until then: the range is R0 - v t
+        assert stats["fig8.attacker_range_at_detection_km"] == pytest.approx(
+            145.6 - 0.3063 * detect, abs=0.5
+        )
+
+
+def test_tiny_calibration_end_to_end_and_resume(tmp_path):
+    file = tiny_file(tmp_path, trials=3)
+    out = tmp_path / "out"
+    runner = CliRunner()
+    res = runner.invoke(app, ["calibrate", str(file), "--out", str(out)])
+    assert res.exit_code == 0, res.output
+    data = json.loads((out / "calibration.json").read_text())
+    assert data["trials"]["finished"] == 3 and data["trials"]["complete"] >= 1
+    best = data["best"][0]
+    assert len(best["per_seed"]) == 2 and best["seeds"] == [1, 2]
+    assert best["mean_distance"] == pytest.approx(np.mean(best["distances"]))
+    assert data["sensitivity"]["trial"] == best["trial"] and data["sensitivity"]["rows"]
+    assert data["costs"]["trial_cpu_s"] > 0
+    # the preset is the base scenario with the best changes, and plays the stored figures
+    preset = load_scenario(out / "seed-calibrated.toml")
+    again = load_scenario("seed-montecarlo").replace(
+        name="seed-calibrated", **data["preset"]["changes"]
+    )
+    assert preset == again
+    f8 = load_scenario("seed-fig8").replace(**data["preset"]["changes"])
+    stats = evaluate(preset, f8, pairs=4, seed=1, attacker_range=True)
+    stored = best["per_seed"][0]
+    for key in ("paired.max", "paired.both_captured_share", "fig8.engagement_share"):
+        assert (stats[key] == stored[key]) or (math.isnan(stats[key]) and stored[key] is None)
+    # a rerun with more trials resumes the study: only the new one is played
+    res = runner.invoke(app, ["calibrate", str(file), "--out", str(out), "--trials", "4"])
+    assert res.exit_code == 0, res.output
+    assert res.output.count("trial ") >= 1 and "(4/4)" in res.output
+    data = json.loads((out / "calibration.json").read_text())
+    assert data["trials"]["finished"] == 4
+    # another file into the same directory is refused
+    other = tiny_file(tmp_path / "..", trials=3, t_max=300.0)
+    res = runner.invoke(app, ["calibrate", str(other), "--out", str(out)])
+    assert res.exit_code == 2 and "--force" in res.output
+
+
+def test_paired_tables_pair_the_episodes(montecarlo):
+    from uavintercept.experiments.calibrate.evaluate import paired_tables
+
+    t = paired_tables(montecarlo.replace(t_max_s=300.0), pairs=4, seed=3)
+    assert isinstance(t, pd.DataFrame) and t["episode"].tolist() == [0, 1, 2, 3]
