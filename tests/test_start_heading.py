@@ -61,9 +61,7 @@ def test_first_search_command_is_within_90_deg_of_the_start_heading(changes):
 @pytest.mark.parametrize("starts", [None, ROUNDED], ids=["exact starts", "rounded starts"])
 def test_fig8_defenders_turn_less_than_90_deg_in_their_first_20_s(starts):
     """The old rule turned d0 by 162 deg (rounded starts) and d2 by 105 deg at the start."""
-    scenario = load_scenario("seed-fig8").replace(
-        t_max_s=20.0, **{"defenders.start_km": starts}
-    )
+    scenario = load_scenario("seed-fig8").replace(t_max_s=20.0, **{"defenders.start_km": starts})
     heading = simulate(scenario, record=1).trajectories["def_heading"][:, 0]  # (T, N)
     turned = _turn_deg(heading[1:], heading[:-1]).sum(axis=0)
     assert turned.max() < 90.0, turned
