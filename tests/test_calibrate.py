@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -176,40 +177,94 @@ def test_evaluate_agrees_with_run_experiment(tmp_path, montecarlo, fig8):
         )
 
 
-def test_tiny_calibration_end_to_end_and_resume(tmp_path):
-    file = tiny_file(tmp_path, trials=3)
-    out = tmp_path / "out"
-    runner = CliRunner()
-    res = runner.invoke(app, ["calibrate", str(file), "--out", str(out)])
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    """A tiny calibration (3 trials of 3 and 6 pairs), run once through the command line."""
+    root = tmp_path_factory.mktemp("cal")
+    file, out = tiny_file(root, trials=3), root / "out"
+    res = CliRunner().invoke(app, ["calibrate", str(file), "--out", str(out)])
     assert res.exit_code == 0, res.output
+    return file, out
+
+
+def test_tiny_calibration_writes_its_report_data(tiny_run):
+    _, out = tiny_run
     data = json.loads((out / "calibration.json").read_text())
     assert data["trials"]["finished"] == 3 and data["trials"]["complete"] >= 1
     best = data["best"][0]
     assert len(best["per_seed"]) == 2 and best["seeds"] == [1, 2]
     assert best["mean_distance"] == pytest.approx(np.mean(best["distances"]))
+    assert [r["mean_distance"] for r in data["best"]] == sorted(
+        r["mean_distance"] for r in data["best"]
+    )
     assert data["sensitivity"]["trial"] == best["trial"] and data["sensitivity"]["rows"]
     assert data["costs"]["trial_cpu_s"] > 0
+    assert data["feasibility"]["trials"] == data["trials"]["complete"]
     # the preset is the base scenario with the best changes, and plays the stored figures
     preset = load_scenario(out / "seed-calibrated.toml")
-    again = load_scenario("seed-montecarlo").replace(
-        name="seed-calibrated", **data["preset"]["changes"]
-    )
+    changes = data["preset"]["changes"]
+    again = load_scenario("seed-montecarlo").replace(name="seed-calibrated", **changes)
     assert preset == again
-    f8 = load_scenario("seed-fig8").replace(**data["preset"]["changes"])
+    f8 = load_scenario("seed-fig8").replace(**changes)
     stats = evaluate(preset, f8, pairs=4, seed=1, attacker_range=True)
     stored = best["per_seed"][0]
     for key in ("paired.max", "paired.both_captured_share", "fig8.engagement_share"):
         assert (stats[key] == stored[key]) or (math.isnan(stats[key]) and stored[key] is None)
-    # a rerun with more trials resumes the study: only the new one is played
+
+
+def test_a_rerun_resumes_the_study(tiny_run, tmp_path):
+    file, done = tiny_run
+    out = tmp_path / "copy"
+    shutil.copytree(done, out)
+    runner = CliRunner()
     res = runner.invoke(app, ["calibrate", str(file), "--out", str(out), "--trials", "4"])
     assert res.exit_code == 0, res.output
-    assert res.output.count("trial ") >= 1 and "(4/4)" in res.output
+    assert "(4/4)" in res.output and "(3/4)" not in res.output  # only the new trial is played
     data = json.loads((out / "calibration.json").read_text())
     assert data["trials"]["finished"] == 4
-    # another file into the same directory is refused
-    other = tiny_file(tmp_path / "..", trials=3, t_max=300.0)
+    # a file that only adds a check continues the same study; one that searches otherwise
+    # (another fixed t_max) is refused
+    checked = tmp_path / "checked.toml"
+    check = '[[check]]\nstatistic = "fig8.first_detection_s"\nstudy = "detection_s"\n'
+    checked.write_text(file.read_text() + check)
+    res = runner.invoke(app, ["calibrate", str(checked), "--out", str(out), "--trials", "4"])
+    assert res.exit_code == 0, res.output
+    data = json.loads((out / "calibration.json").read_text())
+    assert data["trials"]["finished"] == 4 and data["checks"][0]["study"] == pytest.approx(
+        144.67, abs=0.01
+    )
+    other = tiny_file(tmp_path, trials=3, t_max=300.0)
     res = runner.invoke(app, ["calibrate", str(other), "--out", str(out)])
     assert res.exit_code == 2 and "--force" in res.output
+
+
+def test_the_report_renders_the_joint_calibration(tiny_run, tmp_path):
+    _, out = tiny_run
+    docs = tmp_path / "docs"
+    args = ["reproduce", "--episodes", "3", "--variants", "base", "--out", str(docs)]
+    args += ["--work", str(tmp_path / "work"), "--calibration", str(out / "calibration.json")]
+    res = CliRunner().invoke(app, args)
+    assert res.exit_code == 0, res.output
+    text = (docs / "reproduction.md").read_text()
+    data = json.loads((out / "calibration.json").read_text())
+    best = data["best"][0]
+    for heading in (
+        "## 4. Joint calibration: 3 trials",
+        f"### `seed-calibrated`: trial {best['trial']}",
+        "### Parameter importances",
+        f"### Sensitivity around trial {best['trial']}",
+        "### Which figures are met together",
+        "**Joint verdict.**",
+        "## 5. What the study's figures require",
+        "| first detection | 144.7 s |",
+        "| that defender's start, from O, at least | 37.0 km |",
+    ):
+        assert heading in text
+    assert f"| {best['trial']} | {best['mean_distance']:.2f} (" in text
+    facts = json.loads((docs / "reproduction.json").read_text())
+    assert facts["joint"]["rerun"]["seeds"] == [1, 2]
+    # the shipped preset is not this tiny calibration's best, and the report says so
+    assert not facts["joint"]["rerun"]["matches_best"] and "is **not**" in text
 
 
 def test_paired_tables_pair_the_episodes(montecarlo):

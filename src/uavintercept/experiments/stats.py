@@ -14,6 +14,7 @@ STUDY = {
     "engagement_s": 42.0,
     "engagement_share": 0.225,
     "total_s": 42.0 / 0.225,
+    "detection_s": 42.0 / 0.225 - 42.0,  # derived: the Fig. 8 case's first detection
     "p_positive": 305 / 330,
     "max_gain_s": 5.84,
     "pairs": 330,

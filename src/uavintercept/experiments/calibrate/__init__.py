@@ -9,6 +9,8 @@ The parts, each a small module:
 - ``search``: the Optuna study (SQLite, TPE, successive halving), resumable and shareable.
 - ``finish``: the re-evaluation of the best trials, the sensitivity table, importances.
 - ``results``: the report data (``calibration.json``) and the calibrated preset.
+- ``runner``: the whole calibration into one directory; ``rerun``: the preset played again
+  for the report.
 
 Optuna is imported only by ``search`` and ``finish`` (the ``calibrate`` extra).
 """

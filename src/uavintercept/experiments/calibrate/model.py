@@ -168,15 +168,29 @@ class CalibrationFile(_Frozen):
     fixed: dict[str, object] = {}
     budget: Budget = Budget()
     target: Annotated[list[Target], Field(min_length=1)]
+    check: list[Target] = Field([], description="figures counted in the report, not searched")
     param: Annotated[list[Param], Field(min_length=1)]
 
     @model_validator(mode="after")
     def _distinct_names(self) -> CalibrationFile:
-        names = [p.label for p in self.param]
-        dup = sorted({n for n in names if names.count(n) > 1})
-        if dup:
-            raise ValueError(f"param: the names {dup} appear twice; give each a distinct name")
+        for what, names in (
+            ("param", [p.label for p in self.param]),
+            ("target and check", [t.name for t in [*self.target, *self.check]]),
+        ):
+            dup = sorted({n for n in names if names.count(n) > 1})
+            if dup:
+                raise ValueError(f"{what}: the names {dup} appear twice; give each its own")
         return self
+
+    def search_identity(self) -> str:
+        """What defines the study's trials (a JSON text): a file that differs only in its
+        checks, ``budget.trials`` or the final stage's settings continues the same study."""
+        import json
+
+        keep = ("rungs", "reduction_factor", "startup_trials")
+        data = self.model_dump(mode="json", exclude={"check", "budget"})
+        data["budget"] = {k: v for k, v in self.budget.model_dump().items() if k in keep}
+        return json.dumps(data, sort_keys=True)
 
 
 def schema() -> dict:

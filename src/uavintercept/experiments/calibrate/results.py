@@ -13,6 +13,8 @@ import itertools
 import os
 from pathlib import Path
 
+import numpy as np
+
 from uavintercept import __version__
 from uavintercept.config.scenario import Scenario
 from uavintercept.experiments.calibrate.distance import gap
@@ -53,39 +55,98 @@ def costs(study) -> dict:
     }
 
 
+def _last_rung_stats(study, cal: CalibrationFile) -> list[dict]:
+    """The statistics of every complete trial on the last rung's pairs (with its changes)."""
+    key = f"rung{len(cal.budget.rungs) - 1}"
+    return [
+        {**t.user_attrs[key]["stats"], "changes": t.user_attrs["changes"]}
+        for t in study.get_trials(deepcopy=False)
+        if key in t.user_attrs
+    ]
+
+
 def feasibility(study, cal: CalibrationFile) -> dict:
-    """How many trials come near each target, and each pair of targets, at the first rung.
+    """How many complete trials (last rung) meet each target and check, alone and in pairs;
+    and for each target, the closest value among the trials meeting every other target.
 
-    Near: the target's gap at most ``target.near``. A pair that no trial meets together,
-    while each is met alone, is a pair of the study's figures the searched space cannot
-    reproduce at once.
+    Met: the gap at most ``near``. A pair that no trial meets together, while each is met
+    alone, is a pair of the study's figures the searched space cannot reproduce at once.
     """
-    first = cal.budget.rungs[0]
-    stats = [
-        t.user_attrs["rung0"]["stats"] for t in study.get_trials(deepcopy=False)
-        if "rung0" in t.user_attrs
-    ]  # fmt: skip
-    near = {
-        t.name: [gap(s.get(t.statistic), t.value, t.gap, t.scale) <= t.near for s in stats]
-        for t in cal.target
+    stats = _last_rung_stats(study, cal)
+    every = [*cal.target, *cal.check]
+    gaps = {
+        t.name: [gap(s.get(t.statistic), t.value, t.gap, t.scale) for s in stats] for t in every
     }
-    pairs = {
-        f"{a} & {b}": sum(x and y for x, y in zip(near[a], near[b], strict=True))
-        for a, b in itertools.combinations(near, 2)
+    met = {t.name: [g <= t.near for g in gaps[t.name]] for t in every}
+    together = {
+        f"{a} & {b}": sum(x and y for x, y in zip(met[a], met[b], strict=True))
+        for a, b in itertools.combinations(met, 2)
     }
-    every = sum(all(col) for col in zip(*near.values(), strict=True)) if stats else 0
+    targets = [t.name for t in cal.target]
+    closest = {}
+    for t in cal.target:
+        others = [i for i in range(len(stats)) if all(met[o][i] for o in targets if o != t.name)]
+        if others:
+            i = min(others, key=lambda k: gaps[t.name][k])
+            closest[t.name] = {"trials": len(others), "value": stats[i].get(t.statistic)}
+        else:
+            closest[t.name] = {"trials": 0, "value": None}
     return {
-        "pairs": first,
+        "pairs": cal.budget.rungs[-1],
         "trials": len(stats),
-        "near": {t.name: t.near for t in cal.target},
-        "alone": {k: sum(v) for k, v in near.items()},
-        "together": pairs,
-        "all": every,
+        "near": {t.name: t.near for t in every},
+        "checks": [t.name for t in cal.check],
+        "alone": {k: sum(v) for k, v in met.items()},
+        "together": together,
+        "all_targets": sum(all(met[n][i] for n in targets) for i in range(len(stats))),
+        "all": sum(all(col) for col in zip(*met.values(), strict=True)) if stats else 0,
+        "closest_given_the_others": closest,
     }
 
 
-def build(study, cal: CalibrationFile, *, file: str, command: str, best: list, sens, imp) -> dict:
-    """The whole report data."""
+RATIO_EDGES = (0.0, 0.6, 0.8, 0.9, 0.95, 1.0, 1.05, 1.1, 1.6)  # capture over threat radius
+
+
+def by_capture_ratio(study, cal: CalibrationFile, base: Scenario) -> list[dict]:
+    """Complete trials (last rung) by capture radius over threat radius: how many, and the
+    spread of their max Delta T and of their share of pairs captured in both arms."""
+    rows = []
+    stats = _last_rung_stats(study, cal)
+    ratio = [
+        s["changes"].get("capture_radius_km", base.capture_radius_km)
+        / s["changes"].get("threat_radius_km", base.threat_radius_km)
+        for s in stats
+    ]
+    for lo, hi in itertools.pairwise(RATIO_EDGES):
+        inside = [s for s, r in zip(stats, ratio, strict=True) if lo <= r < hi]
+        if not inside:
+            continue
+        mx = np.array([s["paired.max"] for s in inside], float)
+        both = np.array([s["paired.both_captured_share"] for s in inside], float)
+        rows.append(
+            {
+                "ratio": [lo, hi],
+                "trials": len(inside),
+                "min_max_delta_s": float(np.nanmin(mx)) if np.isfinite(mx).any() else None,
+                "median_max_delta_s": float(np.nanmedian(mx)) if np.isfinite(mx).any() else None,
+                "median_both_captured": float(np.median(both)),
+            }
+        )
+    return rows
+
+
+def build(
+    study,
+    cal: CalibrationFile,
+    base: Scenario,
+    *,
+    file: str,
+    command: str,
+    best: list,
+    sens,
+    imp,
+) -> dict:
+    """The whole report data (``base``: the paired experiment's scenario of the trials)."""
     return {
         "version": __version__,
         "name": cal.name,
@@ -114,7 +175,18 @@ def build(study, cal: CalibrationFile, *, file: str, command: str, best: list, s
         "best": best,
         "importances": imp,
         "sensitivity": sens,
+        "checks": [
+            {
+                "name": t.name,
+                "statistic": t.statistic,
+                "study": t.value,
+                "gap": t.gap,
+                "near": t.near,
+            }
+            for t in cal.check
+        ],  # fmt: skip
         "feasibility": feasibility(study, cal),
+        "by_capture_ratio": by_capture_ratio(study, cal, base),
         "preset": {"name": PRESET, "changes": {**flatten(dict(cal.fixed)), **best[0]["changes"]}}
         if best
         else None,

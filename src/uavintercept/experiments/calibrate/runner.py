@@ -1,7 +1,8 @@
 """``calibrate()``: the whole calibration into one directory, resumable.
 
-The directory holds ``calibration.toml`` (the file that made it: a rerun with another file is
-refused unless ``force``), ``study.db`` (the Optuna study), and at the end
+The directory holds ``calibration.toml`` (the latest file run on it), ``search.json`` (what
+defines the trials: a rerun with a file that searches differently is refused unless
+``force``), ``study.db`` (the Optuna study), and at the end
 ``calibration.json`` and ``seed-calibrated.toml`` (``results``). Those two are written only
 once the search and the re-evaluation are done, each atomically, so a directory holding them
 holds a finished calibration.
@@ -9,6 +10,7 @@ holds a finished calibration.
 
 from __future__ import annotations
 
+import os
 import shutil
 import warnings
 from collections.abc import Callable
@@ -21,26 +23,36 @@ from uavintercept.experiments.calibrate.model import CalibrationError, load_cali
 from uavintercept.experiments.calibrate.search import run_search
 from uavintercept.records.output import MARKER, check_output_dir
 
-COPY = "calibration.toml"
+COPY = "calibration.toml"  # the latest file that worked on the study
+IDENTITY = "search.json"  # what defines its trials (CalibrationFile.search_identity)
 
 
-def prepare(out: Path, text: str, force: bool) -> None:
-    """Create ``out``, or check that it holds a calibration of the same file."""
+def prepare(out: Path, text: str, identity: str, force: bool) -> None:
+    """Create ``out``, or check that it holds the same search (``search_identity``).
+
+    Safe against another worker preparing the same directory at the same moment: the marker
+    comes first, the files are written atomically, and a directory holding nothing but the
+    marker counts as new. The file's copy is updated to the latest text.
+    """
     out = Path(out)
     check_output_dir(out)
-    old = out / COPY
-    other = not old.exists() or old.read_text() != text
-    if out.is_dir() and any(out.iterdir()) and other:
+    ident = out / IDENTITY
+    contents = {p.name for p in out.iterdir()} if out.is_dir() else set()
+    started = {n for n in contents if n != MARKER and not n.endswith(".tmp")}
+    if started and (not ident.exists() or ident.read_text() != identity):
         if not force:
             raise CalibrationError(
-                f"--out {out}: holds a calibration of another file; refusing to resume. "
-                "Use --force to start it afresh"
+                f"--out {out}: holds a calibration of another search (its targets, space, "
+                "base scenarios, seed or rungs differ); refusing to resume. Use --force to "
+                "start it afresh"
             )
         shutil.rmtree(out)
     out.mkdir(parents=True, exist_ok=True)
     (out / MARKER).write_text(f"uavintercept {__version__}\n")
-    if not old.exists():
-        old.write_text(text)
+    for name, body in ((IDENTITY, identity), (COPY, text)):
+        tmp = out / f".{name}.{os.getpid()}.tmp"
+        tmp.write_text(body)
+        os.replace(tmp, out / name)
 
 
 def calibrate(
@@ -71,7 +83,7 @@ def calibrate(
     """
     say = on_progress or (lambda msg: None)
     cal, mc, fig8 = load_calibration(file)
-    prepare(out, Path(file).read_text(encoding="utf-8"), force)
+    prepare(out, Path(file).read_text(encoding="utf-8"), cal.search_identity(), force)
     n = trials or cal.budget.trials
     study = run_search(cal, mc, fig8, out, trials=n, on_trial=on_trial)
     if search_only:
@@ -84,10 +96,14 @@ def calibrate(
             sens = finish.sensitivity(study, cal, mc, fig8, best[0], say)
     imp = finish.importances(study, cal)
     command = command or f"uavintercept calibrate {file} --trials {n} --out {out}"
-    data = results.build(study, cal, file=str(file), command=command, best=best, sens=sens, imp=imp)
+    data = results.build(
+        study, cal, mc, file=str(file), command=command, best=best, sens=sens, imp=imp
+    )
     preset = None
     if best:
         ref = cal.scenario
-        base = load_scenario(Path(file).parent / ref if ref.endswith(".toml") else ref)
-        preset = results.preset_scenario(base, data)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            base = load_scenario(Path(file).parent / ref if ref.endswith(".toml") else ref)
+            preset = results.preset_scenario(base, data)
     return results.write(out, data, preset)

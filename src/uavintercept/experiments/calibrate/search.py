@@ -80,12 +80,21 @@ class RungPruner:
 def open_study(cal: CalibrationFile, out: Path):
     """Create or load the file's study in ``out/study.db``."""
     optuna = optuna_module()
-    storage = optuna.storages.RDBStorage(
-        f"sqlite:///{Path(out).absolute() / DB}",
-        engine_kwargs={"connect_args": {"timeout": 120}},
-        heartbeat_interval=HEARTBEAT_S,
-        grace_period=GRACE_S,
-    )
+    from sqlalchemy.exc import SQLAlchemyError
+
+    for attempt in range(3):  # two workers making the tables at once: one of them waits
+        try:
+            storage = optuna.storages.RDBStorage(
+                f"sqlite:///{Path(out).absolute() / DB}",
+                engine_kwargs={"connect_args": {"timeout": 120}},
+                heartbeat_interval=HEARTBEAT_S,
+                grace_period=GRACE_S,
+            )
+            break
+        except SQLAlchemyError:
+            if attempt == 2:
+                raise
+            time.sleep(1.0)
     sampler = optuna.samplers.TPESampler(
         seed=cal.sampler_seed,
         n_startup_trials=cal.budget.startup_trials,
@@ -162,6 +171,7 @@ def run_search(
     """Add trials to the study until it holds ``trials`` finished ones; return the study."""
     optuna = optuna_module()
     study = open_study(cal, out)
+    optuna.storages.fail_stale_trials(study)  # a killed process's trial, once its beat is old
     done_before = finished(study)
     started, cpu = time.perf_counter(), time.process_time()
 
@@ -179,6 +189,7 @@ def run_search(
                 gc_after_trial=False,
             )
     finally:
+        optuna.storages.fail_stale_trials(study)
         key = f"session:{time.strftime('%Y%m%dT%H%M%S')}:{os.getpid()}"
         study.set_user_attr(
             key,
