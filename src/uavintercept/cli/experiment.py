@@ -62,6 +62,10 @@ def reproduce(
     work: Annotated[Path, typer.Option(help="experiment tables")] = Path("results/reproduce"),
     variants: Annotated[str | None, typer.Option(help="comma-separated variant names")] = None,
     calibration_episodes: Annotated[int | None, typer.Option(min=1)] = None,
+    calibration: Annotated[
+        Path | None,
+        typer.Option(help="joint calibration data [default: OUT/calibration.json, if there]"),
+    ] = None,
     force: Annotated[bool, typer.Option(help="redo experiments run with other settings")] = False,
 ) -> None:
     """Reproduce the study: Fig. 8, the paired Monte Carlo, the calibration grid."""
@@ -76,6 +80,7 @@ def reproduce(
         work=work,
         variants=names,
         calibration_episodes=calibration_episodes,
+        calibration=calibration,
         force=force,
         on_progress=lambda msg: err_console.print(f"[dim]{msg}[/]"),
     )

@@ -10,15 +10,12 @@ import math
 import os
 from pathlib import Path
 
+from uavintercept.experiments.report_calibration import calibration_section
+from uavintercept.experiments.report_format import pct as _pct
+from uavintercept.experiments.report_format import sec as _s
+from uavintercept.experiments.report_requirements import requirements_section
+
 MATCH_DISTANCE = 0.3  # sum of relative gaps under which a variant "comes close" to the study
-
-
-def _s(x: float, digits: int = 1) -> str:
-    return "n/a" if x is None or not math.isfinite(x) else f"{x:.{digits}f} s"
-
-
-def _pct(x: float) -> str:
-    return "n/a" if x is None or not math.isfinite(x) else f"{100 * x:.1f}%"
 
 
 def _fig8_section(f: dict) -> list[str]:
@@ -87,7 +84,30 @@ def _mc_section(f: dict) -> list[str]:
     for row, cols in mc["outcome_table"].items():
         lines.append(f"| {row} | " + " | ".join(str(cols[c]) for c in cols) + " |")
     lines += ["", "![Delta T distribution](figures/delta-t.png)", ""]
-    return lines
+    return lines + _seam(f)
+
+
+def _seam(f: dict) -> list[str]:
+    """The breaches no defender ever saw: the seam between two search pieces."""
+    unseen = f["montecarlo"].get("undetected_breaches")
+    if not unseen or not unseen["evasion"]:
+        return []
+    lo, hi = f["montecarlo"]["undetected_bearing_deg"]
+    line = (
+        f"**The seam.** {unseen['evasion']} of the {f['montecarlo']['n_pairs']} runs with "
+        f"evasion ({unseen['no_evasion']} without) breach without ever being detected, all "
+        f"from start bearings {lo:.1f}° to {hi:.1f}°: the attacker flies in along the seam "
+        "between two search pieces, where the sweeps of the full swath (2 R sin 60° = "
+        "34.64 km, SPEC 4.4, the default of `search.swath_km`) leave a moving target unseen."
+    )
+    by_name = {v["name"]: v for v in f["variants"]}
+    if "swath-30" in by_name:
+        other = by_name["swath-30"]["mc"].get("undetected_breaches", {})
+        line += (
+            f" With the conservative 30 km swath (variant `swath-30`) "
+            f"{other.get('evasion', 'n/a')} do."
+        )
+    return [line, ""]
 
 
 def _calibration_section(f: dict) -> list[str]:
@@ -133,7 +153,10 @@ def _verdict(f: dict) -> list[str]:
         f"max ΔT {_s(mc.get('max', math.nan), 2)} (study {_s(st['max_gain_s'], 2)}), with "
         "breach rates "
         f"{_pct(mc['breach_rate']['evasion'])} (evasion) and "
-        f"{_pct(mc['breach_rate']['no_evasion'])} (none).",
+        f"{_pct(mc['breach_rate']['no_evasion'])} (none)."
+        + (
+            " Single changes only: section 4 searches them jointly." if f.get("calibration") else ""
+        ),
     ]
 
 
@@ -154,6 +177,8 @@ def write_report(facts: dict, path: Path) -> Path:
         *_fig8_section(facts),
         *_mc_section(facts),
         *_calibration_section(facts),
+        *calibration_section(facts),
+        *requirements_section(facts),
     ]
     tmp = path.with_name(f".{path.name}.tmp")
     tmp.write_text("\n".join(lines))

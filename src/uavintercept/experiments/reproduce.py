@@ -7,6 +7,7 @@ in the report is computed here from the run's tables (the ``facts`` dict, also s
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -17,6 +18,7 @@ import numpy as np
 from uavintercept import __version__
 from uavintercept.config.scenario import Scenario, ScenarioError, load_scenario
 from uavintercept.experiments.paired import run_experiment
+from uavintercept.experiments.requirements import first_pass, kinematic_requirements, wide_pairs
 from uavintercept.experiments.stats import STUDY
 from uavintercept.game.simulate import simulate
 from uavintercept.records.results import to_json
@@ -31,6 +33,7 @@ class Variant:
     changes: dict = field(default_factory=dict)
 
 
+SEAM_FREE_SWATH_KM = 30.0  # SPEC 4.4's conservative swath (~13% overlap)
 AGILE = {"defenders.max_turn_rate_deg_s": 25.0, "attackers.max_turn_rate_deg_s": 25.0}
 VARIANTS = (  # SPEC 6(c)-5 and the issue's grid
     Variant("base", "seed-montecarlo as shipped: 5 deg/s, dt 1 s, r_c 1 km, study roles"),
@@ -72,6 +75,11 @@ VARIANTS = (  # SPEC 6(c)-5 and the issue's grid
         "defenders keep the track only while a fan holds it (+30 s)",
         {"tracking.defenders": "track_loss"},
     ),
+    Variant(
+        "swath-30",
+        "search swath 30 km, SPEC 4.4's conservative option (no seam between pieces)",
+        {"search.swath_km": SEAM_FREE_SWATH_KM},
+    ),
 )
 
 
@@ -92,6 +100,12 @@ def fig8_facts(scenario: Scenario) -> tuple[dict, object]:
     row = res.episodes.iloc[0]
     total = float(row["end_time_s"])
     engagement = float(row["engagement_time_s"])
+    detect = float(row["first_detection_by_defenders_s"])
+    at_detection = math.nan
+    if math.isfinite(detect):  # the attacker's distance from O then
+        k = int(np.argmin(np.abs(res.trajectories["time_s"][:, 0] - detect)))
+        gap = res.trajectories["att_pos"][k, 0, 0] - np.asarray(scenario.protected_area.center_km)
+        at_detection = float(np.hypot(*gap))
     return {
         "outcome": str(row["outcome"]),
         "end_time_s": total,
@@ -103,18 +117,35 @@ def fig8_facts(scenario: Scenario) -> tuple[dict, object]:
         "in_fan_share": float(row["in_fan_time_s"]) / total if total > 0 else math.nan,
         "capturing_defender": int(row["capturing_defender"]),
         "first_evasion_s": float(row.get("first_evasion_s", math.nan)),
+        "attacker_range_at_detection_km": at_detection,
     }, res
 
 
-def monte_carlo_facts(scenario: Scenario, out: Path, episodes: int, force: bool = False) -> dict:
-    """Protocol P1 statistics (paired evasion on/off) and the per-arm breach rates."""
+def monte_carlo_facts(
+    scenario: Scenario,
+    out: Path,
+    episodes: int,
+    force: bool = False,
+    one_pass_s: float | None = None,
+) -> dict:
+    """Protocol P1 statistics (paired evasion on/off), the per-arm breach rates, the
+    breaches never detected (count and start bearings, deg), and with ``one_pass_s`` the
+    captures within one pass (``requirements.first_pass``)."""
     res = run_experiment(scenario, out=out, episodes=episodes, force=force)
     st = dict(res.statistics)
     ep = res.episodes
+    unseen = ep[(ep.outcome == "breached") & ep.first_detection_by_defenders_s.isna()]
+    st["undetected_breaches"] = {
+        arm: int((unseen.arm == arm).sum()) for arm in ("evasion", "no_evasion")
+    }
+    bearings = unseen.attacker_start_bearing_deg
+    st["undetected_bearing_deg"] = [float(bearings.min()), float(bearings.max())]
     for arm in ("evasion", "no_evasion"):
         rows = ep[ep.arm == arm]
         st[f"median_engagement_s_{arm}"] = float(rows["engagement_time_s"].median())
         st[f"median_end_time_s_{arm}"] = float(rows["end_time_s"].median())
+    if one_pass_s is not None:
+        st["first_pass"] = first_pass(wide_pairs(ep), one_pass_s)
     return st
 
 
@@ -137,6 +168,7 @@ def reproduce(
     work: Path = Path("results/reproduce"),
     variants: list[str] | None = None,
     calibration_episodes: int | None = None,
+    calibration: Path | None = None,
     force: bool = False,
     on_progress: Callable[[str], None] | None = None,
 ) -> Path:
@@ -148,6 +180,8 @@ def reproduce(
         work: directory for the experiments' tables (resumable).
         variants: calibration variant names (default: all of ``VARIANTS``).
         calibration_episodes: pairs per calibration variant (default ``episodes``).
+        calibration: the joint calibration's report data (default ``out/calibration.json``;
+            its section is left out when that file does not exist).
         force: start afresh experiments in ``work`` that were run with other settings.
         on_progress: callback with a line describing the stage being run.
 
@@ -166,8 +200,9 @@ def reproduce(
     say("Fig. 8 case")
     f8, f8_res = fig8_facts(fig8)
     fig8_panels(f8_res.trajectories, fig8, figures / "fig8-panels.png")
+    need = kinematic_requirements(fig8)
     say(f"protocol P1, {episodes} pairs")
-    mc = monte_carlo_facts(mc_base, work / "montecarlo", episodes, force)
+    mc = monte_carlo_facts(mc_base, work / "montecarlo", episodes, force, need["one_pass_s"])
     delta_t_plot(
         np.asarray(mc["delta_t_s"]),
         figures / "delta-t.png",
@@ -192,6 +227,14 @@ def reproduce(
             }
         )
     closest = min(rows, key=lambda r: r["distance"]) if rows else None
+    joint, data = None, None
+    cal_path = Path(calibration) if calibration is not None else out / "calibration.json"
+    if cal_path.exists():  # the joint calibration's data (uavintercept calibrate)
+        from uavintercept.experiments.calibrate.rerun import rerun_preset
+
+        say(f"joint calibration: {cal_path}, seed-calibrated played again")
+        data = json.loads(cal_path.read_text())
+        joint = {"file": cal_path.name, "rerun": rerun_preset(data, one_pass_s=need["one_pass_s"])}
     facts = {
         "version": __version__,
         "episodes": episodes,
@@ -201,10 +244,12 @@ def reproduce(
         "montecarlo": mc,
         "variants": rows,
         "closest": closest["name"] if closest else None,
+        "requirements": need,
+        "joint": joint,
         "command": _command(episodes, variants, calibration_episodes),
     }
     (out / "reproduction.json").write_text(to_json(facts))
-    return write_report(facts, out / "reproduction.md")
+    return write_report({**facts, "calibration": data}, out / "reproduction.md")
 
 
 def _command(episodes: int, variants: list[str] | None, cal: int | None) -> str:
