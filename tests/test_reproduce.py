@@ -76,16 +76,16 @@ def test_unknown_variant_is_one_clear_line(tmp_path):
     assert res.exit_code == 2 and "unknown ['nope']" in res.output
 
 
-def test_calibrated_preset_is_the_reported_closest_variant():
+def test_calibrated_preset_is_the_joint_calibrations_best():
     from pathlib import Path
 
     from uavintercept.config.scenario import load_scenario
-    from uavintercept.experiments.reproduce import VARIANTS
 
-    facts = json.loads((Path(__file__).parents[1] / "docs" / "reproduction.json").read_text())
-    variant = {v.name: v for v in VARIANTS}[facts["closest"]]
-    expected = load_scenario("seed-montecarlo").replace(name="seed-calibrated", **variant.changes)
+    data = json.loads((Path(__file__).parents[1] / "docs" / "calibration.json").read_text())
+    changes = data["preset"]["changes"]
+    expected = load_scenario(data["scenario"]).replace(name="seed-calibrated", **changes)
     assert load_scenario("seed-calibrated") == expected
+    assert data["best"][0]["changes"].items() <= changes.items()
 
 
 def test_force_redoes_experiments_run_with_other_settings(tmp_path):
