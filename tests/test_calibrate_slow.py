@@ -1,0 +1,109 @@
+"""The calibration killed with SIGKILL resumes; two workers share a study; the shipped
+``seed-calibrated`` preset plays the figures stored in ``docs/calibration.json``."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from calibrate_files import tiny_file
+
+ROOT = Path(__file__).resolve().parents[1]
+pytestmark = pytest.mark.slow
+optuna = pytest.importorskip("optuna")
+
+
+def _command(file: Path, out: Path, *extra: str) -> list[str]:
+    return [sys.executable, "-m", "uavintercept", "calibrate", str(file), "--out", str(out), *extra]
+
+
+def _env() -> dict:
+    return {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+
+
+def _finished(out: Path) -> int:
+    db = out / "study.db"
+    if not db.exists():
+        return 0
+    try:
+        with sqlite3.connect(db, timeout=30) as con:
+            rows = con.execute(
+                "SELECT COUNT(*) FROM trials WHERE state IN ('COMPLETE', 'PRUNED')"
+            ).fetchone()
+    except sqlite3.OperationalError:  # tables not made yet
+        return 0
+    return int(rows[0])
+
+
+def _study(out: Path):
+    return optuna.load_study(study_name="tiny", storage=f"sqlite:///{out / 'study.db'}")
+
+
+def test_sigkill_mid_search_then_resume(tmp_path):
+    file, out = tiny_file(tmp_path, trials=8), tmp_path / "out"
+    proc = subprocess.Popen(
+        _command(file, out), env=_env(), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+    deadline = time.monotonic() + 600
+    while _finished(out) < 3 and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert proc.poll() is None, "the calibration ended before it could be killed"
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    killed_at = _finished(out)
+    assert 3 <= killed_at < 8
+    assert not (out / "calibration.json").exists()  # nothing that looks finished
+    res = subprocess.run(_command(file, out), env=_env(), capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    data = json.loads((out / "calibration.json").read_text())
+    assert data["trials"]["finished"] == 8
+    played = [line for line in res.stderr.splitlines() if line.startswith("trial ")]
+    assert len(played) == 8 - killed_at  # only the missing trials were played
+    states = [t.state for t in _study(out).trials]
+    running = states.count(optuna.trial.TrialState.RUNNING)
+    failed = states.count(optuna.trial.TrialState.FAIL)
+    assert running + failed <= 1  # the trial the kill interrupted, if any: not counted
+
+
+def test_two_workers_share_one_study(tmp_path):
+    file, out = tiny_file(tmp_path, trials=8), tmp_path / "out"
+    helper = subprocess.Popen(
+        _command(file, out, "--search-only"), env=_env(), stderr=subprocess.PIPE, text=True
+    )
+    # started together: both may make the study's tables at once (open_study retries)
+    main = subprocess.run(_command(file, out), env=_env(), capture_output=True, text=True)
+    _, helper_err = helper.communicate(timeout=600)
+    assert helper.returncode == 0 and main.returncode == 0, main.stderr + helper_err
+    study = _study(out)
+    counted = [t for t in study.trials if t.state.is_finished() and t.state.name != "FAIL"]
+    assert len(counted) >= 8
+    by_main = sum(line.startswith("trial ") for line in main.stderr.splitlines())
+    by_helper = sum(line.startswith("trial ") for line in helper_err.splitlines())
+    assert by_main + by_helper == len(counted) and by_main and by_helper
+    data = json.loads((out / "calibration.json").read_text())
+    assert len(data["costs"]["sessions"]) == 2
+
+
+def test_shipped_preset_plays_its_stored_figures():
+    from uavintercept.config.scenario import load_scenario
+    from uavintercept.experiments.calibrate.rerun import rerun_preset
+    from uavintercept.experiments.requirements import kinematic_requirements
+
+    data = json.loads((ROOT / "docs" / "calibration.json").read_text())
+    need = kinematic_requirements(load_scenario("seed-fig8"))
+    rerun = rerun_preset(data, one_pass_s=need["one_pass_s"])
+    assert rerun["matches_best"]
+    stored = data["best"][0]["per_seed"]
+    for mine, theirs in zip(rerun["per_seed"], stored, strict=True):
+        for key in ("paired.max", "paired.p_positive", "paired.both_captured_share"):
+            a, b = mine[key], theirs[key]
+            assert (a is None or math.isnan(a)) if b is None else a == pytest.approx(b, abs=1e-9)
+    assert rerun["reproduces"]
