@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Callable
+from inspect import signature
 
 import numpy as np
 
@@ -156,7 +157,12 @@ def importances(study, cal: CalibrationFile) -> dict:
         tmp.add_trial(
             optuna.trial.create_trial(params=t.params, distributions=t.distributions, value=v)
         )
-    evaluator = optuna.importance.PedAnovaImportanceEvaluator(target_quantile=TOP_QUANTILE)
+    ped = optuna.importance.PedAnovaImportanceEvaluator
+    # the quantile's name: baseline_quantile in Optuna 3.6, target_quantile from 4
+    name = (
+        "target_quantile" if "target_quantile" in signature(ped).parameters else "baseline_quantile"
+    )
+    evaluator = ped(**{name: TOP_QUANTILE})
     imp = optuna.importance.get_param_importances(tmp, evaluator=evaluator)
     return {
         "evaluator": "PED-ANOVA",
