@@ -11,6 +11,7 @@ can run; a mistake is one line naming the field, the value and what is allowed.
 from __future__ import annotations
 
 import tomllib
+import warnings
 from pathlib import Path
 from typing import Annotated, Literal
 
@@ -230,9 +231,15 @@ def load_calibration(path: Path) -> tuple[CalibrationFile, Scenario, Scenario]:
         except ScenarioError as err:
             raise CalibrationError(f"{path}: {field}: {err}") from None
         bases.append(apply_changes(base, dict(cal.fixed), f"{path}: fixed"))
+    notes = set()
     for k, p in enumerate(cal.param):
         for value in endpoints(p):
             for base in bases:
                 where = f"{path}: param[{k}] ({p.label} = {value!r})"
-                apply_changes(base, param_changes(p, value, base), where)
+                with warnings.catch_warnings(record=True) as seen:
+                    warnings.simplefilter("always")
+                    apply_changes(base, param_changes(p, value, base), where)
+                notes |= {f"{path}: param[{k}] ({p.label}) reaches: {w.message}" for w in seen}
+    for note in sorted(notes):  # once each, not once per base scenario and end point
+        warnings.warn(note, UserWarning, stacklevel=2)
     return cal, bases[0], bases[1]
