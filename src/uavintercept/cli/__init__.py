@@ -68,5 +68,15 @@ def _setup() -> None:
 
 # each module adds its commands to ``app``, in the order of ``--help``
 # isort: off
-from uavintercept.cli import run, animate, replay, experiment, sweep, scenario, cache, info  # noqa: E402, F401, I001
+from uavintercept.cli import (  # noqa: E402, F401, I001
+    run,
+    animate,
+    replay,
+    experiment,
+    sweep,
+    calibrate,
+    scenario,
+    cache,
+    info,
+)
 # isort: on

@@ -86,11 +86,15 @@ def reproduce(
     ] = Path("results/reproduce"),
     variants: Annotated[
         str | None,
-        typer.Option(help="comma-separated calibration variant names (default: all eleven)"),
+        typer.Option(help="comma-separated calibration variant names (default: all of them)"),
     ] = None,
     calibration_episodes: Annotated[
         int | None,
         typer.Option(min=1, help="pairs per calibration variant (default: --episodes)"),
+    ] = None,
+    calibration: Annotated[
+        Path | None,
+        typer.Option(help="joint calibration data [default: OUT/calibration.json, if there]"),
     ] = None,
     force: Annotated[bool, typer.Option(help="redo experiments run with other settings")] = False,
 ) -> None:
@@ -112,6 +116,7 @@ def reproduce(
         work=work,
         variants=names,
         calibration_episodes=calibration_episodes,
+        calibration=calibration,
         force=force,
         on_progress=lambda msg: err_console.print(msg, style="dim", markup=False),
     )

@@ -181,9 +181,15 @@ class VoronoiDefense(StrategyBase):
         return StrategyKernel(decide, options, voronoi_scratch)
 
     def initial_headings(self, game: GameParams, start: GameState) -> np.ndarray:
-        """Each defender starts heading at its first waypoint (SPEC 6(b))."""
-        first = self.plan.waypoints[:, 0, :]
-        delta = first[None] - start.defenders.pos
+        """Each defender starts heading at its first waypoint (SPEC 6(b)) beyond the follower's
+        reach radius 1.5 v dt (SPEC 4.4): one it starts on is reached at once, and aiming at
+        it would start the sweep with a turn to wherever that point happens to lie."""
+        wps, counts = self.plan.waypoints, self.plan.counts  # (N, W, 2), (N,)
+        gap = np.linalg.norm(wps[None] - start.defenders.pos[:, :, None], axis=-1)  # (B, N, W)
+        reach = 1.5 * game.defenders.speed * game.dt  # SPEC 4.4 (the follower's switch_km)
+        far = (gap >= reach[:, None]) & (np.arange(wps.shape[1]) < counts[:, None])
+        k = np.where(far.any(axis=-1), far.argmax(axis=-1), 0)  # (B, N), 0 if none is beyond
+        delta = wps[np.arange(len(counts)), k] - start.defenders.pos
         return np.arctan2(delta[..., 1], delta[..., 0])
 
     def init_memory(self, game: GameParams, start: GameState, rngs) -> VoronoiMemory:
