@@ -4,8 +4,8 @@ Usage:
     python benchmarks/soak.py [--episodes 100000] [--per-scenario 2000] [--seed 0]
 
 Each scenario is seed-montecarlo with random team sizes (1-5 defenders, 1-4 attackers),
-speeds, turn rates (or none), sensors, radii, time step, time limit, a breach that ends play
-or not, a random convex region and one of every strategy pairing in turn; each runs
+speeds, turn rates (or none), sensors, radii, time step, time limit, what a breach does,
+a random convex region and one of every strategy pairing in turn; each runs
 ``--per-scenario`` episodes. Every episode's table row and every attacker's row is checked:
 finite end times, times in a fan and clearances, no infinite attacker time, end times within
 ``t_max_s``, known outcomes. The script prints the wall time, the episodes per second and the
@@ -58,7 +58,7 @@ def random_scenario(rng: np.random.Generator, pairing: tuple[str, str]):
             "region.vertices_km": vertices.round(3).tolist(),
             "protected_area.center_km": center.round(3).tolist(),
             "protected_area.radius_km": float(radius),
-            "protected_area.ends_episode": bool(rng.random() < 0.8),
+            "protected_area.on_breach": str(rng.choice(["end", "end", "continue", "ignore"])),
             "attackers.start_radius_km": float(start),
             "attackers.approach_bearing_deg": sorted(rng.uniform(0, 360, 2).round(2).tolist()),
             "defenders.count": n,

@@ -61,7 +61,7 @@ NOT_NUMBERS = (
     ("1979-05-27", "date or time"),
 )
 BOOL_FIELDS = (
-    "protected_area.ends_episode",
+    "evasion.avoid_all_known",
     "evasion.enabled",
     "evasion.lookahead",
     "attackers.share_knowledge",
@@ -71,6 +71,7 @@ NOT_BOOLS = (('"yes"', "got 'yes'"), ("1", "got 1"), ("0", "got 0"), ("1.0", "go
 ENUM_FIELDS = (
     "evasion.threat_test",
     "evasion.multi_threat",
+    "protected_area.on_breach",
     "defense.guard_rule",
     "defense.guard_mode",
     "defense.roles.hunter",
@@ -570,7 +571,7 @@ def issue_examples() -> list[Case]:
         Case(
             "issue: ends_episode yes",
             ("run", "{f}"),
-            "ends_episode: Input should be a valid boolean (got 'yes')",
+            "ends_episode = 'yes' was replaced by on_breach",
             '[protected_area]\nends_episode = "yes"\n',
         ),
     ]

@@ -11,7 +11,7 @@ from typer.testing import CliRunner
 
 from uavintercept import load_scenario
 from uavintercept.cli import app
-from uavintercept.cli import common as cli_common
+from uavintercept.cli import load as cli_load
 from uavintercept.records import output
 from uavintercept.records.output import (
     OutputError,
@@ -42,7 +42,7 @@ def _raising(exc: BaseException):
     ],
 )
 def test_environment_problems_are_one_line(monkeypatch, exc, code, words):
-    monkeypatch.setattr(cli_common, "load_checked", _raising(exc))
+    monkeypatch.setattr(cli_load, "load_with_strategies", _raising(exc))
     res = runner.invoke(app, ["run"])
     lines = res.output.strip().splitlines()
     assert res.exit_code == code and len(lines) == 1 and words in lines[0], res.output
@@ -50,7 +50,7 @@ def test_environment_problems_are_one_line(monkeypatch, exc, code, words):
 
 @pytest.mark.parametrize("exc", [ZeroDivisionError("boom"), RecursionError("deep")])
 def test_a_bug_says_so_and_shows_its_traceback(monkeypatch, exc):
-    monkeypatch.setattr(cli_common, "load_checked", _raising(exc))
+    monkeypatch.setattr(cli_load, "load_with_strategies", _raising(exc))
     res = runner.invoke(app, ["run"])
     first, *rest = res.output.splitlines()
     assert res.exit_code == 3

@@ -9,16 +9,19 @@ import numpy as np
 import pytest
 
 from uavintercept import Scenario, load_scenario, simulate
+from uavintercept.config.options import OnBreach
 from uavintercept.config.params import GameParams
 from uavintercept.game.state import GameState, TeamState
 from uavintercept.rules.capture.log import EventLog
 from uavintercept.rules.capture.resolve import BREACHED, CAPTURED, TIMEOUT, resolve_batch
 
+IGNORE, END, CONTINUE = int(OnBreach.IGNORE), int(OnBreach.END), int(OnBreach.CONTINUE)
+
 RUNNING = 0
 CENTER, AREA_R, CAPTURE_R = np.array([0.0, 0.0]), 10.0, 1.0
 
 
-def one_step(att0, att1, def0, def1, *, t=0.0, dt=1.0, t_max=100.0, ends=True, last=False):
+def one_step(att0, att1, def0, def1, *, t=0.0, dt=1.0, t_max=100.0, on_breach=END, last=False):
     """Resolve one step of one episode: attackers (M, 2) and defenders (N, 2) before and
     after moving. Returns (the state at t + dt, the log)."""
     att0, att1 = np.asarray([att0], float), np.asarray([att1], float)
@@ -26,7 +29,7 @@ def one_step(att0, att1, def0, def1, *, t=0.0, dt=1.0, t_max=100.0, ends=True, l
     M, N = att0.shape[1], def0.shape[1]
     game = GameParams.from_scenario(load_scenario("seed-fig8"))._replace(
         center=CENTER, radius=AREA_R, capture_radius=CAPTURE_R, dt=dt, t_max=t_max,
-        ends_on_breach=ends,
+        on_breach=on_breach,
     )  # fmt: skip
     d_active, a_active = np.ones((1, N), bool), np.ones((1, M), bool)
     before = GameState(
@@ -67,8 +70,9 @@ def test_no_capture_after_the_breach_that_ends_the_episode():
     np.testing.assert_allclose(a_pos[0, 1], [100.0, 47.0])
 
 
-def test_breach_that_does_not_end_play_lets_the_capture_happen():
-    after, log = one_step(ATT0, ATT1, DEF0, DEF1, ends=False)
+@pytest.mark.parametrize("on_breach", [IGNORE, CONTINUE])
+def test_breach_that_does_not_end_play_lets_the_capture_happen(on_breach):
+    after, log = one_step(ATT0, ATT1, DEF0, DEF1, on_breach=on_breach)
     a_pos, active, time_s, done = (
         after.attackers.pos,
         after.attackers.active,
@@ -78,7 +82,8 @@ def test_breach_that_does_not_end_play_lets_the_capture_happen():
     assert np.isfinite(a_pos).all() and not done[0] and time_s[0] == 1.0
     assert log.outcome[0, 1] == CAPTURED and math.isfinite(log.end_s[0, 1])
     assert log.breach_s[0, 0] == pytest.approx(0.3)  # logged, not ending
-    assert active[0].tolist() == [True, False, True]
+    # IGNORE: the breached attacker plays on; CONTINUE: it leaves
+    assert active[0].tolist() == [on_breach == IGNORE, False, True]
 
 
 def test_nothing_happens_after_t_max():

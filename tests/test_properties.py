@@ -88,7 +88,7 @@ def scenarios(draw, pairing=None):
         "protected_area": {
             "center_km": center.round(3).tolist(),
             "radius_km": radius,
-            "ends_episode": draw(st.booleans()),
+            "on_breach": draw(st.sampled_from(["end", "continue", "ignore"])),
         },
         "defenders": team(n, d_name),
         "attackers": team(m, a_name),
@@ -131,13 +131,13 @@ def check_invariants(sc: Scenario, res) -> None:
         if row.outcome == "captured":
             assert outs == {"captured"} and 0 <= row.capturing_defender < sc.defenders.count
         elif row.outcome == "breached":
-            assert "breached" in outs and sc.protected_area.ends_episode
+            assert "breached" in outs and sc.protected_area.on_breach.label != "ignore"
         else:
             assert math.isclose(row.end_time_s, t_max, rel_tol=1e-9, abs_tol=1e-6)
-            assert "breached" not in outs or not sc.protected_area.ends_episode
+            assert "breached" not in outs  # (a breach that does not end play: breached at the end)
             assert row.capturing_defender == -1
-        if "running" in outs:
-            assert row.outcome == "breached"
+        if "running" in outs:  # (still in play when another's breach ended the episode)
+            assert row.outcome == "breached" and sc.protected_area.on_breach.label == "end"
         ended = mine[mine.outcome.isin(["captured", "breached"])]
         assert (ended.end_time_s <= row.end_time_s + 1e-9).all()
         assert (mine[mine.outcome == "captured"].capturing_defender >= 0).all()

@@ -1,16 +1,14 @@
 """``uavintercept cache ...``: where compiled code is kept, compile it ahead of time, clear it."""
 
-from __future__ import annotations
-
 from typing import Annotated
 
 import typer
 
-from uavintercept.cli import app
+from uavintercept.cli import app, light_app
 from uavintercept.cli.errors import user_errors
 from uavintercept.defaults import DEFAULT_SCENARIO
 
-cache_app = typer.Typer(help="Compiled code: where it is, compile it ahead of time, clear it.")
+cache_app = light_app(help="Compiled code: where it is, compile it ahead of time, clear it.")
 app.add_typer(cache_app, name="cache")
 
 

@@ -117,6 +117,9 @@ class OneLineErrors(TyperGroup):
         try:
             code = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
         except ClickException as err:
+            if type(err).__name__ == "NoArgsIsHelpError":  # (the help, as click shows it)
+                err.show()
+                sys.exit(err.exit_code)
             ctx = getattr(err, "ctx", None)
             hint = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
             report(f"{_command_name(ctx)}: {err.format_message().rstrip('.')}{hint}")

@@ -1,7 +1,5 @@
 """``uavintercept replay``: recorded episodes as one self-contained HTML page."""
 
-from __future__ import annotations
-
 from pathlib import Path
 from typing import Annotated
 
@@ -14,7 +12,7 @@ from uavintercept.cli.errors import user_errors
 @app.command()
 @user_errors
 def replay(
-    results_dir: Annotated[Path, typer.Argument(help="a directory written by `run`")],
+    results_dir: Annotated[Path, typer.Argument(help="a directory written by uavintercept run")],
     episode: Annotated[
         list[int] | None,
         typer.Option(

@@ -1,7 +1,5 @@
 """``uavintercept run``: simulate a scenario and write its run directory."""
 
-from __future__ import annotations
-
 from pathlib import Path
 from typing import Annotated
 
@@ -10,7 +8,19 @@ import typer
 from uavintercept.cli import app
 from uavintercept.cli.errors import user_errors
 from uavintercept.config.limits import MAX_BATCH_SIZE, MAX_EPISODES, MAX_RECORD, SEED_BOUND
-from uavintercept.defaults import DEFAULT_BATCH, DEFAULT_SCENARIO
+from uavintercept.defaults import (
+    ATTACKER_STRATEGIES,
+    DEFAULT_BATCH,
+    DEFAULT_SCENARIO,
+    DEFENDER_STRATEGIES,
+    RECORD_ALL_UP_TO,
+)
+
+RECORD_HELP = (
+    "episodes whose trajectories are kept: the first N (default: every episode of a run of "
+    f"at most {RECORD_ALL_UP_TO}, else the first); 0 keeps none, and then no snapshot.png "
+    "is drawn"
+)
 
 
 @app.command()
@@ -22,35 +32,41 @@ def run(
         int | None,
         typer.Option(min=0, max=SEED_BOUND - 1, help="run seed (default: the scenario's)"),
     ] = None,
-    attacker: Annotated[str | None, typer.Option(help="attacker strategy name")] = None,
-    defenders: Annotated[str | None, typer.Option(help="defender strategy name")] = None,
-    record: Annotated[
-        int | None,
-        typer.Option(
-            min=0, max=MAX_RECORD, help="episodes whose trajectories are kept (streamed to disk)"
-        ),
+    attacker: Annotated[
+        str | None,
+        typer.Option(help="attacker strategy, one of: " + ", ".join(ATTACKER_STRATEGIES)),
     ] = None,
+    defenders: Annotated[
+        str | None,
+        typer.Option(help="defender strategy, one of: " + ", ".join(DEFENDER_STRATEGIES)),
+    ] = None,
+    record: Annotated[int | None, typer.Option(min=0, max=MAX_RECORD, help=RECORD_HELP)] = None,
     batch_size: Annotated[
         int,
         typer.Option(
             min=1, max=MAX_BATCH_SIZE, help="episodes simulated (and trajectories held) at once"
         ),
     ] = DEFAULT_BATCH,
-    out: Annotated[Path | None, typer.Option(help="output directory")] = None,
+    out: Annotated[
+        Path | None, typer.Option(help="output directory (default: results/<scenario name>)")
+    ] = None,
 ) -> None:
-    """Simulate a scenario and write its tables, summary, trajectories and snapshot.
+    """Simulate a scenario and write its run directory.
 
-    The recorded trajectories are streamed into the output directory chunk by chunk
-    (``trajectories/``), so memory holds one chunk's recording at most. Everything is written
-    into a hidden sibling directory that replaces ``out`` only when the run has finished.
+    Writes episodes.parquet, attackers.parquet, detections.parquet, summary.json and
+    scenario.toml into OUT, and for the recorded episodes trajectories/ and snapshot.png (the
+    first recorded episode). Trajectories are streamed to disk chunk by chunk, so memory holds
+    one chunk's recording at most. Everything is written into a hidden sibling directory that
+    replaces OUT only when the run has finished; an existing directory that uavintercept did
+    not write is refused.
     """
-    from uavintercept.cli.common import load_checked
     from uavintercept.cli.display import LazyProgress, console, summary_table
+    from uavintercept.cli.load import load_with_strategies
     from uavintercept.game.simulate import simulate
     from uavintercept.records.output import default_out, listing, staged, write_files
     from uavintercept.records.store import TRAJECTORY_DIR
 
-    sc = load_checked(scenario, attacker, defenders)
+    sc = load_with_strategies(scenario, attacker, defenders)
     out = out or default_out(sc.name)
     with staged(out) as tmp:
         progress = LazyProgress(f"{sc.name}")
@@ -69,7 +85,5 @@ def run(
         write_files(results, tmp)
     files = listing(out)
     console.print(summary_table(results.summary()))
-    console.print(
-        f"wrote [bold]{out}[/]: " + ", ".join(p.name + "/" * p.is_dir() for p in files),
-        highlight=False,
-    )
+    names = ", ".join(p.name + "/" * p.is_dir() for p in files)
+    console.print(f"wrote {out}: {names}", markup=False, highlight=False)

@@ -174,6 +174,14 @@ class VelocityKnowledge(Choice):
     FINITE_DIFFERENCE = 1
 
 
+class OnBreach(Choice):
+    """What a breach of the protected area does (SPEC §0, 10.1)."""
+
+    IGNORE = 0  # the breach time is logged and the attacker plays on (capture studies)
+    END = 1  # the first breach ends the episode, as BREACHED
+    CONTINUE = 2  # the breached attacker leaves the game and the others play on
+
+
 class Boundary(Choice):
     """What happens at the edge of the region (SPEC 1(c)-12)."""
 

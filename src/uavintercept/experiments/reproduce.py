@@ -7,6 +7,7 @@ in the report is computed here from the run's tables (the ``facts`` dict, also s
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -17,6 +18,7 @@ import numpy as np
 from uavintercept import __version__
 from uavintercept.config.scenario import Scenario, ScenarioError, load_scenario
 from uavintercept.experiments.paired import run_experiment
+from uavintercept.experiments.requirements import first_pass, kinematic_requirements, wide_pairs
 from uavintercept.experiments.stats import STUDY
 from uavintercept.game.simulate import simulate
 from uavintercept.records.output import check_replaceable, make_dirs, replacing, signature
@@ -36,6 +38,7 @@ class Variant:
     changes: dict = field(default_factory=dict)
 
 
+SEAM_FREE_SWATH_KM = 30.0  # SPEC 4.4's conservative swath (~13% overlap)
 AGILE = {"defenders.max_turn_rate_deg_s": 25.0, "attackers.max_turn_rate_deg_s": 25.0}
 VARIANTS = (  # SPEC 6(c)-5 and the issue's grid
     Variant("base", "seed-montecarlo as shipped: 5 deg/s, dt 1 s, r_c 1 km, study roles"),
@@ -77,6 +80,11 @@ VARIANTS = (  # SPEC 6(c)-5 and the issue's grid
         "defenders keep the track only while a fan holds it (+30 s)",
         {"tracking.defenders": "track_loss"},
     ),
+    Variant(
+        "swath-30",
+        "search swath 30 km, SPEC 4.4's conservative option (no seam between pieces)",
+        {"search.swath_km": SEAM_FREE_SWATH_KM},
+    ),
 )
 
 
@@ -97,6 +105,12 @@ def fig8_facts(scenario: Scenario) -> tuple[dict, object]:
     row = res.episodes.iloc[0]
     total = float(row["end_time_s"])
     engagement = float(row["engagement_time_s"])
+    detect = float(row["first_detection_by_defenders_s"])
+    at_detection = math.nan
+    if math.isfinite(detect):  # the attacker's distance from O then
+        k = int(np.argmin(np.abs(res.trajectories["time_s"][:, 0] - detect)))
+        gap = res.trajectories["att_pos"][k, 0, 0] - np.asarray(scenario.protected_area.center_km)
+        at_detection = float(np.hypot(*gap))
     return {
         "outcome": str(row["outcome"]),
         "end_time_s": total,
@@ -108,18 +122,35 @@ def fig8_facts(scenario: Scenario) -> tuple[dict, object]:
         "in_fan_share": float(row["in_fan_time_s"]) / total if total > 0 else math.nan,
         "capturing_defender": int(row["capturing_defender"]),
         "first_evasion_s": float(row.get("first_evasion_s", math.nan)),
+        "attacker_range_at_detection_km": at_detection,
     }, res
 
 
-def monte_carlo_facts(scenario: Scenario, out: Path, episodes: int, force: bool = False) -> dict:
-    """Protocol P1 statistics (paired evasion on/off) and the per-arm breach rates."""
+def monte_carlo_facts(
+    scenario: Scenario,
+    out: Path,
+    episodes: int,
+    force: bool = False,
+    one_pass_s: float | None = None,
+) -> dict:
+    """Protocol P1 statistics (paired evasion on/off), the per-arm breach rates, the
+    breaches never detected (count and start bearings, deg), and with ``one_pass_s`` the
+    captures within one pass (``requirements.first_pass``)."""
     res = run_experiment(scenario, out=out, episodes=episodes, force=force)
     st = dict(res.statistics)
     ep = res.episodes
+    unseen = ep[(ep.outcome == "breached") & ep.first_detection_by_defenders_s.isna()]
+    st["undetected_breaches"] = {
+        arm: int((unseen.arm == arm).sum()) for arm in ("evasion", "no_evasion")
+    }
+    bearings = unseen.attacker_start_bearing_deg
+    st["undetected_bearing_deg"] = [float(bearings.min()), float(bearings.max())]
     for arm in ("evasion", "no_evasion"):
         rows = ep[ep.arm == arm]
         st[f"median_engagement_s_{arm}"] = float(rows["engagement_time_s"].median())
         st[f"median_end_time_s_{arm}"] = float(rows["end_time_s"].median())
+    if one_pass_s is not None:
+        st["first_pass"] = first_pass(wide_pairs(ep), one_pass_s)
     return st
 
 
@@ -142,6 +173,7 @@ def reproduce(
     work: Path = Path("results/reproduce"),
     variants: list[str] | None = None,
     calibration_episodes: int | None = None,
+    calibration: Path | None = None,
     force: bool = False,
     on_progress: Callable[[str], None] | None = None,
 ) -> Path:
@@ -154,6 +186,8 @@ def reproduce(
         work: directory for the experiments' tables (resumable) and the Fig. 8 run (``fig8/``).
         variants: calibration variant names (default: all of ``VARIANTS``).
         calibration_episodes: pairs per calibration variant (default ``episodes``).
+        calibration: the joint calibration's report data (default ``out/calibration.json``;
+            its section is left out when that file does not exist).
         force: start afresh experiments in ``work`` that were run with other settings, and
             overwrite report files in ``out`` that ``reproduce`` did not write (without it,
             such a file is refused before anything runs: ``records.output``).
@@ -161,9 +195,6 @@ def reproduce(
 
     Returns:
         The path of the report.
-
-    Raises:
-        OutputError: a file of the report exists and was not written by ``reproduce``.
     """
     from uavintercept.experiments.report import write_report
     from uavintercept.experiments.report_figures import delta_t_plot, fig8_panels
@@ -187,8 +218,9 @@ def reproduce(
         fig8_panels(f8_res.trajectories, fig8, tmp)
     write_run(f8_res, work / "fig8", snapshot=False)  # the replay reads a run directory
     write_replay(work / "fig8", out / REPLAY, command=COMMAND, force=force)
+    need = kinematic_requirements(fig8)
     say(f"protocol P1, {episodes} pairs")
-    mc = monte_carlo_facts(mc_base, work / "montecarlo", episodes, force)
+    mc = monte_carlo_facts(mc_base, work / "montecarlo", episodes, force, need["one_pass_s"])
     with replacing(figures / DELTA_T, COMMAND, force) as tmp:
         delta_t_plot(np.asarray(mc["delta_t_s"]), tmp, STUDY["max_gain_s"], STUDY["p_positive"])
     rows = []
@@ -209,6 +241,14 @@ def reproduce(
             }
         )
     closest = min(rows, key=lambda r: r["distance"]) if rows else None
+    joint, data = None, None
+    cal_path = Path(calibration) if calibration is not None else out / "calibration.json"
+    if cal_path.exists():  # the joint calibration's data (uavintercept calibrate)
+        from uavintercept.experiments.calibrate.rerun import rerun_preset
+
+        say(f"joint calibration: {cal_path}, seed-calibrated played again")
+        data = json.loads(cal_path.read_text())
+        joint = {"file": cal_path.name, "rerun": rerun_preset(data, one_pass_s=need["one_pass_s"])}
     facts = {
         "written_by": signature(COMMAND),
         "version": __version__,
@@ -219,11 +259,18 @@ def reproduce(
         "montecarlo": mc,
         "variants": rows,
         "closest": closest["name"] if closest else None,
+        "requirements": need,
+        "joint": joint,
         "command": _command(episodes, variants, calibration_episodes),
+        "settings": {  # what reproduce() was given: rerunning with these gives this report
+            "episodes": episodes,
+            "variants": variants,
+            "calibration_episodes": calibration_episodes,
+        },
     }
     with replacing(out / FACTS, COMMAND, force) as tmp:
         tmp.write_text(to_json(facts))
-    return write_report(facts, out / REPORT, force)
+    return write_report({**facts, "calibration": data}, out / REPORT, force)
 
 
 def _command(episodes: int, variants: list[str] | None, cal: int | None) -> str:

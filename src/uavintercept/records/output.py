@@ -177,7 +177,9 @@ def mark_directory(directory: Path, kind: str) -> None:
     """Write the marker of ``kind`` into ``directory`` (and drop a legacy marker)."""
     directory = Path(directory)
     data = {"format": "uavintercept-output", "kind": kind, "version": __version__}
-    tmp = directory / f".{kind}-marker.tmp"  # (atomic: a killed command leaves no half marker)
+    # atomic (a killed command leaves no half marker), and per process (two workers of one
+    # calibration may mark its directory at once)
+    tmp = directory / f".{kind}-marker.{os.getpid()}.tmp"
     tmp.write_text(json.dumps(data) + "\n")
     tmp.replace(directory / marker_name(kind))
     (directory / LEGACY_MARKER).unlink(missing_ok=True)

@@ -6,13 +6,16 @@ defender comes within r_c (capture, the earliest defender) and at which j enters
 protected area (breach) are found on the segments of the step. A capture at the same
 instant as a breach counts as a capture; the first breach time is logged (also when
 breaches do not end play) unless a capture came first. Captured or breached attackers
-leave the game at t + s dt. The episode ends on a breach (if ``ends_on_breach``; nothing
-after that breach happens, a later capture in the step included), when no attacker is left,
-or at ``t_max_s``; an episode ended by an event plays the step only up to that event
-(everyone interpolated to it), and tau_FOV counts each attacker's played part. Nothing
-happens after ``t_max_s``: a step that would end later is clipped there (events after it do
-not count; a running episode times out at exactly ``t_max_s``). Finished episodes stay
-frozen.
+leave the game at t + s dt. What a breach does is ``protected_area.on_breach``: END, the
+first breach ends the episode (nothing after that breach happens); CONTINUE, the breached
+attacker leaves and the others play on (SPEC 10.1); IGNORE, the breach is only logged and
+the attacker plays on. The episode ends at an ending breach, when no attacker is left, or at
+``t_max_s``, and is BREACHED if any attacker breached; an episode ended by an event plays
+the step only up to that event (everyone interpolated to it), and tau_FOV counts each
+attacker's played part. Nothing happens after ``t_max_s``: a step that would end later is
+clipped there (a capture or breach after it does not count, and a running episode times out
+at exactly ``t_max_s``); and no capture counts after the breach that ended the episode.
+Finished episodes stay frozen.
 
 :func:`resolve_episode` applies the rule to one episode (the fused driver's), and
 :func:`resolve_batch` to every episode of a batch (the loop's).
@@ -25,16 +28,19 @@ import math
 import numpy as np
 from numba import njit
 
+from uavintercept.config.options import OnBreach
 from uavintercept.config.params import GameParams
 from uavintercept.game.state import GameState, Outcome, TeamState
 from uavintercept.jit import kernel
 from uavintercept.rules.capture.log import EventLog, ResolveScratch
 from uavintercept.rules.capture.segment import attacker_events
 
-# the Outcome values the kernel writes (plain ints, for int8 arrays)
+# the Outcome values the kernel writes (plain ints, for int8 arrays), and the OnBreach codes
 CAPTURED = int(Outcome.CAPTURED)
 BREACHED = int(Outcome.BREACHED)
 TIMEOUT = int(Outcome.TIMEOUT)
+IGNORE = int(OnBreach.IGNORE)
+END = int(OnBreach.END)
 
 
 @njit(cache=True)  # serial: cheap per episode; a parallel region costs compile time
@@ -107,7 +113,7 @@ def resolve_episode(
     event, caps, breaches = scratch.event, scratch.capture, scratch.breach
     hit, was_active, whos = scratch.hit, scratch.was_active, scratch.capturer
     dt = game.dt
-    ends_on_breach = game.ends_on_breach
+    on_breach = game.on_breach
     for j in range(M):
         was_active[j] = att_active[b, j]  # (att_active may be the output ``active``)
     running = not before.done[b]
@@ -117,8 +123,9 @@ def resolve_episode(
     horizon = 1.0
     if t + dt > game.t_max + game.time_tol:
         horizon = max(0.0, (game.t_max - t) / dt)
-    episode_breach = False
-    any_left = False  # an attacker still active or breached at t + dt
+    episode_breach = False  # a breach in this step ends the episode
+    any_breached = False  # an attacker has breached, in this step or before
+    any_left = False  # an attacker still active at t + dt
     limit = math.inf  # an episode-ending breach: nothing after it happens
     for j in range(M):
         caps[j] = math.inf
@@ -133,14 +140,14 @@ def resolve_episode(
                 caps[j], whos[j] = math.inf, -1
             if breaches[j] > horizon:
                 breaches[j] = math.inf
-        if ends_on_breach and breaches[j] < caps[j]:
+        if on_breach == END and breaches[j] < caps[j]:
             limit = min(limit, breaches[j])
     for j in range(M):
         cap, who, breach = caps[j], whos[j], breaches[j]
         breach_first = breach < math.inf and breach <= cap and breach <= limit
         if breach_first and math.isnan(log.breach_s[b, j]):
             log.breach_s[b, j] = t + breach * dt  # logged only if it happened first
-        ev = min(cap, breach) if ends_on_breach else cap
+        ev = min(cap, breach) if on_breach != IGNORE else cap
         if ev > limit:
             ev = math.inf
         # a capture at the breach instant wins; none after an episode-ending breach
@@ -156,9 +163,10 @@ def resolve_episode(
         if hit[j]:
             log.end_s[b, j] = t + ev * dt
             active[b, j] = False
-        episode_breach = episode_breach or breached
-        any_left = any_left or active[b, j] or breached
-    all_captured = running and not any_left
+        episode_breach = episode_breach or (breached and on_breach == END)
+        any_breached = any_breached or log.outcome[b, j] == BREACHED
+        any_left = any_left or active[b, j]
+    all_captured = running and not any_left  # (with CONTINUE: every attacker gone)
     timeout = (
         running and not episode_breach and not all_captured
         and (last_step or t + dt >= game.t_max - game.time_tol)
@@ -194,7 +202,7 @@ def resolve_episode(
             p0 = d0.pos[b, i, k]
             after.defenders.pos[b, i, k] = p0 + played * (moved_d.pos[b, i, k] - p0)
         after.defenders.heading[b, i] = moved_d.heading[b, i] if running else d0.heading[b, i]
-    if ending and episode_breach:
+    if ending and any_breached:
         after.outcome[b] = BREACHED
     elif ending and all_captured:
         after.outcome[b] = CAPTURED
