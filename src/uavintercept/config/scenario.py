@@ -36,7 +36,10 @@ __all__ = ["Scenario", "ScenarioError", "checked_seed", "load_scenario", "preset
 
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 Finite = Annotated[float, Field(allow_inf_nan=False)]
-Point = tuple[Finite, Finite]
+# a pair from TOML is a list: lax on the pair itself (a model's ``mode="before"`` validator
+# hands its fields Python lists even in JSON mode), strict on its numbers
+Pair = Annotated[tuple[Finite, Finite], Field(strict=False)]
+Point = Pair
 
 
 def checked_seed(seed: object, name: str = "seed") -> int:
@@ -173,7 +176,7 @@ class Attackers(Team):
 
     count: Annotated[int, Field(ge=1, le=limits.MAX_AGENTS)] = 1
     strategy: str = "direct"
-    approach_bearing_deg: tuple[float, float] = (15.0, 75.0)
+    approach_bearing_deg: Pair = (15.0, 75.0)
     start_radius_km: PositiveFloat = 145.60
     share_knowledge: bool = True  # attackers pool what they know (SPEC 10.1)
 
