@@ -152,7 +152,7 @@ def test_non_utf8_argument_in_a_real_process(tmp_path):
     )
     err = proc.stderr.decode()
     assert proc.returncode == 2 and err.count("\n") == 1, err
-    assert "run: --attacker: not UTF-8 text (got '\\udcff')" in err
+    assert "error: --attacker: not UTF-8 text (got '\\udcff')" in err
 
 
 VALID = (

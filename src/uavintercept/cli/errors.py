@@ -50,15 +50,8 @@ def _command_name(ctx: typer.Context | None) -> str:
     return " ".join(words[1:]) or words[0]
 
 
-def _where(command: str, message: str) -> str:
-    """An option's error names the command it belongs to: ``run: --seed: ...``."""
-    return f"{command}: {message}" if message.startswith("--") else message
-
-
 def user_errors(func):
     """Run a command inside the error boundary (see the module docstring)."""
-
-    command = func.__name__.replace("_", " ")  # scenario_show: the command `scenario show`
 
     @wraps(func)
     def wrapper(*args, **kwargs):
@@ -69,7 +62,7 @@ def user_errors(func):
         except PASSED_ON:
             raise
         except UserError as err:
-            report(_where(command, str(err)))
+            report(str(err))
             raise typer.Exit(EXIT_USER) from None
         except MemoryError:
             report(
