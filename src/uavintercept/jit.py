@@ -9,6 +9,8 @@ Two flavours of ``numba.njit``, one per role:
   GIL, and marked ``forceinline`` (LLVM ``alwaysinline``): each array is passed as some ten
   scalars, so an out-of-line call with dozens of arrays would spend hundreds of cycles on its
   arguments.
+  A kernel gets no Python entry point (it is called from compiled code only), which saves
+  compile time.
 - :data:`helper`: a scalar building block called from kernels (LLVM inlines it where that
   pays).
 
@@ -23,7 +25,11 @@ function in the package's kernel sources (and in a generated driver) is a hash o
 sources (:func:`source_stamp`): no edit can run stale compiled code.
 ``uavintercept cache clear`` removes it all.
 
-Importing this module also loads Intel TBB from the environment's ``lib/`` where the ``tbb``
+Importing this module turns Numba's loop vectorizer off unless ``NUMBA_LOOP_VECTORIZE`` is
+set: the kernels are scalar code, and the vectorizer cost a quarter of the first compilation
+for no measurable speed (``benchmarks/first_contact.py``).
+
+It also loads Intel TBB from the environment's ``lib/`` where the ``tbb``
 wheel puts it, so that Numba's ``tbb`` threading layer loads in a plain virtual environment
 for a user's kernels that use ``prange`` (Numba looks only on the system's library path, and
 silently falls back to OpenMP, which stalls for milliseconds per parallel region when the
@@ -37,6 +43,8 @@ import functools
 import hashlib
 import os
 import sys
+import threading
+import time
 from pathlib import Path
 
 import numba
@@ -44,7 +52,14 @@ from numba.core import caching
 
 PACKAGE_DIR = Path(__file__).resolve().parent
 
-kernel = numba.njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+kernel = numba.njit(
+    cache=True,
+    nogil=True,
+    _nrt=False,
+    forceinline=True,
+    no_cpython_wrapper=True,  # (called from compiled code only: no Python entry is built)
+    no_cfunc_wrapper=True,
+)
 helper = numba.njit(cache=True)
 
 
@@ -162,5 +177,51 @@ def _preload_tbb() -> None:
                 continue
 
 
+class CompileClock:
+    """Seconds spent compiling (Numba's outermost compilations) while the clock is on::
+
+        with CompileClock() as clock:
+            ...
+        clock.seconds
+    """
+
+    def __init__(self) -> None:
+        self.seconds = 0.0
+        self._depth = threading.local()
+        self._listener = None
+
+    def __enter__(self) -> CompileClock:
+        from numba.core import event
+
+        clock = self
+
+        class Listener(event.Listener):
+            def on_start(self, ev) -> None:
+                depth = getattr(clock._depth, "n", 0)
+                if depth == 0:
+                    clock._depth.start = time.perf_counter()
+                clock._depth.n = depth + 1
+
+            def on_end(self, ev) -> None:
+                clock._depth.n -= 1
+                if clock._depth.n == 0:
+                    clock.seconds += time.perf_counter() - clock._depth.start
+
+        self._listener = Listener()
+        event.register("numba:compile", self._listener)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        from numba.core import event
+
+        event.unregister("numba:compile", self._listener)
+
+
+def _no_loop_vectorizer() -> None:
+    if "NUMBA_LOOP_VECTORIZE" not in os.environ:
+        numba.config.LOOP_VECTORIZE = 0
+
+
 _install_locator()
 _preload_tbb()
+_no_loop_vectorizer()

@@ -13,15 +13,27 @@ console = Console()
 
 
 class LazyProgress:
-    """A progress bar that appears only once a run has lasted more than ``delay_s``."""
+    """A progress bar that appears only once a run has lasted more than ``delay_s``; with a
+    ``notice``, a spinner says it at once, until the run reports its first progress (the
+    notice of a first compilation, say)."""
 
-    def __init__(self, label: str, delay_s: float = 1.0):
+    def __init__(self, label: str, delay_s: float = 1.0, notice: str | None = None):
         self.label, self.delay_s = label, delay_s
         self.start = time.perf_counter()
         self.bar: Progress | None = None
         self.task = None
+        self.status = None
+        if notice is not None:
+            self.status = err_console.status(notice, spinner="dots")
+            self.status.start()
+
+    def _stop_notice(self) -> None:
+        if self.status is not None:
+            self.status.stop()
+            self.status = None
 
     def __call__(self, done: int, total: int) -> None:
+        self._stop_notice()
         if self.bar is None:
             if time.perf_counter() - self.start < self.delay_s:
                 return
@@ -38,6 +50,7 @@ class LazyProgress:
         self.bar.update(self.task, completed=done, total=total)
 
     def close(self) -> None:
+        self._stop_notice()
         if self.bar is not None:
             self.bar.stop()
 
@@ -70,6 +83,8 @@ def summary_table(summary: dict) -> Table:
             )
             t.add_row(label, value)
     t.add_row("wall time (s)", f"{summary['wall_s']:.2f}")
+    if summary.get("compile_s", 0.0) >= 0.05:
+        t.add_row("compiling kernels, once (s)", f"{summary['compile_s']:.2f}")
     return t
 
 

@@ -22,6 +22,22 @@ RECORD_HELP = (
 )
 
 
+def compile_notice(sc) -> str | None:
+    """What to say at once when the run's kernels have to be compiled first."""
+    from uavintercept.config.params import GameParams
+    from uavintercept.game.fused import needs_compiling
+    from uavintercept.game.simulate import with_strategies
+    from uavintercept.jit import cache_dir
+
+    _, d, a = with_strategies(sc)
+    if not needs_compiling(d, a, GameParams.from_scenario(sc)):
+        return None
+    return (
+        f"compiling the simulator for {sc.defenders.strategy} against {sc.attackers.strategy}: "
+        f"once, about a minute here; it is kept in {cache_dir()} for the next runs"
+    )
+
+
 @app.command()
 @user_errors
 def run(
@@ -62,7 +78,7 @@ def run(
     sc = load_with_strategies(scenario, attacker, defenders)
     out = out or Path("results") / sc.name
     with staged(out) as tmp:
-        progress = LazyProgress(f"{sc.name}")
+        progress = LazyProgress(f"{sc.name}", notice=compile_notice(sc))
         try:
             results = simulate(
                 sc,

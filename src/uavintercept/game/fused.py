@@ -47,6 +47,17 @@ def kernels(defenders: Strategy, attackers: Strategy, game: GameParams):
     return (k_d, k_a) if k_d is not None and k_a is not None else None
 
 
+def needs_compiling(defenders: Strategy, attackers: Strategy, game: GameParams) -> bool:
+    """Whether this pairing's fused driver has yet to be compiled (it is not in the cache)."""
+    pair = kernels(defenders, attackers, game)
+    if pair is None:
+        return False
+    driver = fused_driver(pair[0].decide, pair[1].decide)
+    if driver.overloads:
+        return False
+    return not driver._cache._cache_file._load_index()
+
+
 def play(
     game: GameParams,
     pair: tuple[StrategyKernel, StrategyKernel],

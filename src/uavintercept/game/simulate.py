@@ -14,6 +14,7 @@ from uavintercept.defaults import DEFAULT_BATCH
 from uavintercept.game.initial import initial_state
 from uavintercept.game.loop import rollout
 from uavintercept.game.state import GameState
+from uavintercept.jit import CompileClock
 from uavintercept.records.results import Results, tables_from_rollout
 from uavintercept.records.store import ChunkWriter
 from uavintercept.records.trajectory import Recorder, Trajectories
@@ -127,43 +128,45 @@ def simulate(
     wanted = _recorded(record, ids)
     writer = None if trajectories_to is None else ChunkWriter(trajectories_to)
     started = time.perf_counter()
-    parts, trajs, steps_done, agent_steps = [], [], 0, 0
-    chunks = _batches(ids, wanted, batch_size)
-    for chunk in chunks:
-        state, rngs = initial_state(scenario, game, chunk, total, seed)
-        state = strategy_headings(scenario, game, state, strat_d, strat_a)
-        rows = np.flatnonzero(np.isin(chunk, wanted))
-        recorder = (
-            Recorder(rows, chunk[rows], strat_d.record, strat_a.record) if len(rows) else None
-        )
-        done_before = steps_done
+    with CompileClock() as clock:  # (compilation is timed apart from the run)
+        parts, trajs, steps_done, agent_steps = [], [], 0, 0
+        chunks = _batches(ids, wanted, batch_size)
+        for chunk in chunks:
+            state, rngs = initial_state(scenario, game, chunk, total, seed)
+            state = strategy_headings(scenario, game, state, strat_d, strat_a)
+            rows = np.flatnonzero(np.isin(chunk, wanted))
+            recorder = (
+                Recorder(rows, chunk[rows], strat_d.record, strat_a.record) if len(rows) else None
+            )
+            done_before = steps_done
 
-        def report(step: int, _state, base=done_before) -> None:
-            on_step(base + step, game.steps * len(chunks))
+            def report(step: int, _state, base=done_before) -> None:
+                on_step(base + step, game.steps * len(chunks))
 
-        # (without a callback the fused kernel plays the batch in one call, not in windows)
-        progress = report if on_step is not None else None
-        out = rollout(game, strat_d, strat_a, state, rngs, recorder, progress, fuse)
-        steps_done += game.steps
-        parts.append(
-            tables_from_rollout(game, out, state.attackers.pos, chunk, seed, strat_d, strat_a)
-        )
-        agent_steps += int(np.round(out.final.time_s / game.dt).sum()) * (
-            scenario.defenders.count + scenario.attackers.count
-        )
-        if recorder is not None and writer is not None:
-            writer.write(recorder.result())  # never bound here: freed before the next chunk
-        elif recorder is not None:
-            trajs.append(recorder.result())
-        recorder = out = None
+            # (without a callback the fused kernel plays the batch in one call, not in windows)
+            progress = report if on_step is not None else None
+            out = rollout(game, strat_d, strat_a, state, rngs, recorder, progress, fuse)
+            steps_done += game.steps
+            parts.append(
+                tables_from_rollout(game, out, state.attackers.pos, chunk, seed, strat_d, strat_a)
+            )
+            agent_steps += int(np.round(out.final.time_s / game.dt).sum()) * (
+                scenario.defenders.count + scenario.attackers.count
+            )
+            if recorder is not None and writer is not None:
+                writer.write(recorder.result())  # never bound here: freed before the next chunk
+            elif recorder is not None:
+                trajs.append(recorder.result())
+            recorder = out = None
     res = Results.combine(
         parts,
         Trajectories.concat(trajs) if writer is None else writer.close(),
         scenario,
         seed,
-        wall_s=time.perf_counter() - started,
+        wall_s=time.perf_counter() - started - clock.seconds,
         agent_steps=agent_steps,
     )
+    res.compile_s = clock.seconds
     for team, strat in (("defenders", strat_d), ("attackers", strat_a)):
         describe = getattr(strat, "describe", None)
         if describe is not None:

@@ -159,7 +159,8 @@ class Results:
             disk (``TrajectoryStore``, read one episode at a time); None if none was recorded.
         scenario: the scenario that ran (with the strategy overrides applied).
         seed: the run's seed.
-        wall_s: wall-clock time of the simulation, s.
+        wall_s: wall-clock time of the simulation, s, compilation excluded.
+        compile_s: wall-clock time spent compiling kernels during the run, s.
         agent_steps: agent-steps simulated (each agent, each step it was in play).
         extra: what the strategies report of themselves (``describe()``), per team.
     """
@@ -173,6 +174,7 @@ class Results:
     wall_s: float = 0.0
     agent_steps: int = 0
     extra: dict = field(default_factory=dict)
+    compile_s: float = 0.0
 
     @classmethod
     def combine(cls, parts, trajectories, scenario, seed, wall_s, agent_steps) -> Results:
@@ -218,6 +220,7 @@ class Results:
             "engagement_time_s": _stats(ep["engagement_time_s"]),
             "in_fan_time_s": _stats(ep["in_fan_time_s"]),
             "wall_s": self.wall_s,
+            "compile_s": self.compile_s,
             "agent_steps": self.agent_steps,
             "agent_steps_per_s": self.agent_steps / self.wall_s if self.wall_s > 0 else None,
             "strategies": self.extra,
