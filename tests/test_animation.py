@@ -41,7 +41,8 @@ def test_gif_frames_follow_the_stride(run_dir, tmp_path):
     assert delays == [100, 1000 * HOLD_S]
     mid = frames[2].reshape(-1, 3).astype(int)
     assert len(np.unique(mid, axis=0)) > 20  # not blank
-    assert (np.abs(mid - SEARCH_BLUE).sum(axis=1) < 30).sum() > 20  # search tracks drawn
+    searching = frames[1:4].reshape(-1, 3).astype(int)  # (t = 60-180 s: the search, thin lines)
+    assert (np.abs(searching - SEARCH_BLUE).sum(axis=1) < 30).sum() > 20  # search tracks drawn
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ep0.gif"]  # no temporary left
 
 

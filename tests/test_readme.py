@@ -2,8 +2,10 @@
 
 Every ``python`` block of README.md and docs/*.md (less docs/SPEC.md, whose blocks are the
 specification's pseudo-code) runs as written, on a smaller run (``episodes=100`` becomes 4); a
-``# -> TEXT`` comment after a ``print`` is output the block must print. Every ``uavintercept``
-command line of a ``bash`` block names a command that exists and only options it has.
+``# -> TEXT`` comment after a ``print`` is output the block must print. A ``py`` block reads
+what a long command shown above it writes (a sweep's tables, say): it must compile, and is not
+run. Every ``uavintercept`` command line of a ``bash`` block names a command that exists and
+only options it has.
 """
 
 from __future__ import annotations
@@ -36,6 +38,12 @@ def blocks(language: str) -> list[tuple[Path, str]]:
 
 
 PYTHON = blocks("python")
+
+
+@pytest.mark.parametrize("n", range(len(blocks("py"))))
+def test_py_blocks_compile(n):
+    page, code = blocks("py")[n]
+    compile(code, str(page), "exec")
 
 
 def test_there_are_snippets():

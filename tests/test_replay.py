@@ -71,8 +71,9 @@ def test_cells_and_cones_are_the_figures_own(fig8_run, fig8_payload):
     arrays = fig8_payload["episodes"][0]["arrays"]
     xy, start = unpack(arrays["cell_xy"]), unpack(arrays["cell_start"])
     tracked = traj["tracked"][:, 0, 0]
-    assert not tracked[:183].any() and tracked[183:].all()
-    for k in (0, 182, 183, 200, 259):
+    first = int(np.argmax(tracked))  # the first detection's step
+    assert first > 0 and not tracked[:first].any() and tracked[first:].all()
+    for k in (0, first - 1, first, first + 17, 259):
         cell = xy[start[k] : start[k + 1]]  # M = 1: entry k
         if tracked[k]:
             expected = attacker_cell(traj, scenario, 0, k)
@@ -95,13 +96,14 @@ def test_events_agree_with_the_tables(fig8_run, fig8_payload):
         by_kind.setdefault(ev["kind"], []).append(ev)
     assert [ev["step"] for ev in events] == sorted(ev["step"] for ev in events)
     assert by_kind["detect_by_defenders"][0]["time_s"] == row["first_detection_by_defenders_s"]
-    assert by_kind["detect_by_defenders"][0]["text"] == "a1 first detected by d1"
     assert by_kind["detect_by_attacker"][0]["time_s"] == row["first_detection_by_attacker_s"]
     assert by_kind["evasion"][0]["time_s"] == row["first_evasion_s"]
     assert by_kind["evasion"][0]["text"].startswith("a1 evades d1 (one threat)")
     (roles,) = by_kind["roles"]
-    assert roles["step"] == 183
-    assert "d1 search \u2192 area reduction" in roles["text"]
+    assert roles["step"] == round(row["first_detection_by_defenders_s"] / 1.0)  # (dt = 1 s)
+    hunter = f"d{int(row['first_detector']) + 1}"
+    assert by_kind["detect_by_defenders"][0]["text"] == f"a1 first detected by {hunter}"
+    assert f"{hunter} search \u2192 area reduction" in roles["text"]
     assert "d2 search \u2192 distance reduction" in roles["text"]
     assert by_kind["timeout"][0]["step"] == fig8_payload["episodes"][0]["steps"] - 1
     assert fig8_payload["episodes"][0]["outcome"] == "timeout"

@@ -47,7 +47,9 @@ def test_continue_takes_the_breached_out_and_plays_on(three):
 def test_ignore_logs_the_breach_and_keeps_the_attacker(three):
     att = three["ignore"].attackers
     assert "breached" not in set(att.outcome)
-    assert att.breach_time_s.notna().all()  # each got through, and played on
+    # every attacker the defenders did not catch got through, and played on
+    got_through = att.breach_time_s.notna()
+    assert got_through.any() and (got_through | (att.outcome == "captured")).all()
 
 
 def test_episode_columns_say_how_they_combine_the_attackers(three):

@@ -180,9 +180,9 @@ def _preload_tbb() -> None:
 class CompileClock:
     """Seconds spent compiling (Numba's outermost compilations) while the clock is on::
 
-        with CompileClock() as clock:
-            ...
-        clock.seconds
+    with CompileClock() as clock:
+        ...
+    clock.seconds
     """
 
     def __init__(self) -> None:

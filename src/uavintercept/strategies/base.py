@@ -114,6 +114,12 @@ class StrategyBase:
     team: ClassVar[str]
     record: ClassVar[tuple[str, ...]] = ()
 
+    @classmethod
+    def from_scenario(cls, scenario, **options):
+        """The strategy for a scenario: by default its own fields set from the scenario's
+        ``<team>.strategy_options`` (a subclass reads what it needs of the scenario)."""
+        return cls(**options)
+
     def init_memory(
         self, game: GameParams, start: GameState, rngs: Sequence[np.random.Generator]
     ) -> Memory:
