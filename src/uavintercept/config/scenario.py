@@ -286,9 +286,19 @@ UNION_MEMBERS = {
 }
 
 
+def _is_tag(part: object) -> bool:
+    """A part of pydantic's error location that names a union member or a validator
+    (``float``, ``list[float]``, ``function-after[...]``), not a key."""
+    return isinstance(part, str) and (
+        part in ("float", "int", "str", "bool", "list", "dict", "tuple", "none")
+        or "[" in part
+        or part.startswith(("function-", "literal", "json-or-python", "lax-or-strict"))
+    )
+
+
 def _data_loc(loc: tuple, data: object) -> list[str]:
-    """The parts of pydantic's error location that are keys or indices of ``data`` (the tags
-    of union members and validators, like ``float`` or ``function-after[...]``, left out)."""
+    """The parts of pydantic's error location that are keys or indices (the tags of union
+    members and validators left out; a missing key is kept: it is what the error names)."""
     parts, node = [], data
     for p in loc:
         if isinstance(node, dict) and p in node:
@@ -297,6 +307,9 @@ def _data_loc(loc: tuple, data: object) -> list[str]:
         elif isinstance(node, list) and isinstance(p, int) and 0 <= p < len(node):
             parts.append(f"[{p}]")
             node = node[p]
+        elif not _is_tag(p):
+            parts.append(f"[{p}]" if isinstance(p, int) else str(p))
+            node = None
     return parts
 
 
@@ -313,7 +326,7 @@ def describe_error(err: ValidationError, data: object = None) -> str:
     same = [
         e
         for e in errors
-        if e.get("input") is first.get("input") and len(e["loc"]) == len(first["loc"])
+        if e.get("input") == first.get("input") and len(e["loc"]) == len(first["loc"])
     ]
     if len(same) > 1 and first["type"] != "finite_number":  # a union: say what it takes
         kinds = [UNION_MEMBERS.get(str(e["loc"][-1]), "a list" if "list" in str(e["loc"][-1])
