@@ -318,6 +318,8 @@ def describe_error(err: ValidationError, data: object = None) -> str:
     (for a value that fits none of a union's members: what each member takes)."""
     errors = err.errors()
     first = errors[0]
+    if isinstance(first.get("input"), list):  # a list in a union: the list member's error
+        first = next((e for e in errors if any("list" in str(p) for p in e["loc"])), first)
     parts = _data_loc(first["loc"], data) if data is not None else [str(p) for p in first["loc"]]
     loc = ".".join(parts).replace(".[", "[")
     if first["type"] == "extra_forbidden":
