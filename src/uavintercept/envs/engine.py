@@ -1,0 +1,275 @@
+"""B episodes of one :class:`~uavintercept.envs.setup.Setup` in play, stepped together.
+
+The step is ``game.loop.Play``'s (sense -> decide -> move -> resolve, SPEC §0): the learning
+team's desired headings are passed to ``Play.step``, the scripted team's strategy decides.
+The engine adds what an environment needs on top: episodes that start and end at different
+times in one batch (the rows of an ended episode are replaced by a fresh episode's,
+``rows.put_rows``), each episode's step count, what a step did (:class:`StepEvents`), the
+rewards, the reference strategies' headings, and the episodes' result rows.
+
+Each row's step count replaces the batch's: ``Play`` times out running episodes on the
+batch's last step (``resolve_batch``'s ``last_step``), which for rows started at different
+times is each row's own last step; the engine plays every step with ``last_step`` off and
+times out itself the rows that reach their last step still running, exactly as
+``rules.capture.resolve`` does (SPEC §0: the episode ends at ``t_max_s``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import NamedTuple
+
+import numpy as np
+
+from uavintercept.envs.rewards import StepEvents
+from uavintercept.envs.rows import check_batched, concat_rows, owned, put_rows, take_rows
+from uavintercept.envs.setup import Setup
+from uavintercept.game.compose import batch_runner
+from uavintercept.game.initial import initial_state
+from uavintercept.game.loop import Play, Rollout
+from uavintercept.game.simulate import strategy_headings
+from uavintercept.game.state import Outcome
+from uavintercept.records.results import tables_from_rollout
+from uavintercept.strategies.base import StrategyBase
+
+CAPTURED, TIMEOUT = int(Outcome.CAPTURED), int(Outcome.TIMEOUT)
+
+
+class Step(NamedTuple):
+    """What :meth:`Engine.step` returns (B rows each).
+
+    Attributes:
+        events: the step's StepEvents.
+        terminated: (B,) ended by capture or breach in this step.
+        truncated: (B,) ended at the time limit in this step.
+        left: (B, M) attackers that left the game in this step (captured, or breached where
+            breaches take them out).
+    """
+
+    events: StepEvents
+    terminated: np.ndarray
+    truncated: np.ndarray
+    left: np.ndarray
+
+
+class _Chain(Sequence):
+    """Several batches' episode generators as one sequence."""
+
+    def __init__(self, parts: list[Sequence]) -> None:
+        self.parts = parts
+        self.index = [(p, i) for p in parts for i in range(len(p))]
+
+    def __len__(self) -> int:
+        return len(self.index)
+
+    def __getitem__(self, b):
+        if isinstance(b, slice):
+            return [self[i] for i in range(*b.indices(len(self)))]
+        part, i = self.index[b]
+        return part[i]
+
+
+class _KernelAct:
+    """A kernel strategy's batch ``act`` with its runner and scratch looked up once (the
+    same numbers as ``StrategyBase.act``, without finding the runner again every step)."""
+
+    def __init__(self, strategy, game) -> None:
+        self.strategy = strategy
+        self.team, self.record = strategy.team, strategy.record
+        self.k = strategy.kernel(game)
+        self.run = batch_runner(self.k.decide)
+        self.scratch: dict[int, object] = {}
+
+    def init_memory(self, game, start, rngs):
+        return self.strategy.init_memory(game, start, rngs)
+
+    def episode_columns(self, memory):
+        return self.strategy.episode_columns(memory)
+
+    def act(self, game, view, memory):
+        heading = np.array(view.own.heading, dtype=np.float64, order="C", copy=True)
+        B = heading.shape[0]
+        if B not in self.scratch:
+            self.scratch[B] = self.k.make_scratch(game, B)
+        self.run(game, view, memory, self.k.options, self.scratch[B], heading)
+        return heading, memory
+
+
+def fast(strategy, game):
+    """``strategy`` itself, or :class:`_KernelAct` where its ``act`` is the kernel's."""
+    if type(strategy).act is StrategyBase.act and strategy.kernel(game) is not None:
+        return _KernelAct(strategy, game)
+    return strategy
+
+
+class Engine:
+    """B episodes in play.
+
+    Args:
+        setup: what is played.
+        batch: B.
+    """
+
+    def __init__(self, setup: Setup, batch: int) -> None:
+        self.setup, self.B = setup, int(batch)
+        game = setup.game
+        self.slots = {t: fast(s, game) for t, s in setup.slots.items()}
+        M = setup.count("attackers")
+        self.play: Play | None = None
+        self.k = np.zeros(self.B, np.int64)  # steps played in each row's episode
+        self.seed = np.zeros(self.B, np.int64)
+        self.episode = np.zeros(self.B, np.int64)
+        self.total = np.ones(self.B, np.int64)
+        self.start_attackers = np.zeros((self.B, M, 2))
+        self.reference = {t: np.full((self.B, setup.count(t)), np.nan) for t in setup.references}
+
+    # -- starting episodes --------------------------------------------------------------
+
+    def start(self, rows: np.ndarray, seeds, episodes, totals) -> None:
+        """Start new episodes in ``rows``: row r plays episode ``episodes[r]`` of the run
+        (``seeds[r]``, ``totals[r]`` episodes), as ``simulate`` would."""
+        rows = np.asarray(rows, np.int64)
+        seeds, episodes, totals = (
+            np.broadcast_to(np.asarray(v, np.int64), rows.shape) for v in (seeds, episodes, totals)
+        )
+        s, game = self.setup.scenario, self.setup.game
+        order, states, rngs = [], [], []
+        for seed, total in sorted({(int(a), int(b)) for a, b in zip(seeds, totals, strict=True)}):
+            sel = np.flatnonzero((seeds == seed) & (totals == total))
+            state, g_rngs = initial_state(s, game, episodes[sel], total, seed)
+            states.append(state)
+            rngs.append(g_rngs)
+            order.append(sel)
+        sel = np.concatenate(order)
+        rows, seeds, episodes, totals = rows[sel], seeds[sel], episodes[sel], totals[sel]
+        state = concat_rows(states)
+        starts = self.setup.starts
+        state = strategy_headings(s, game, state, starts["defenders"], starts["attackers"])
+        fresh = Play(game, self.slots["defenders"], self.slots["attackers"], state, _Chain(rngs))
+        refs = self._reference_act(fresh)
+        if self.play is None:
+            if not np.array_equal(np.sort(rows), np.arange(self.B)):
+                raise ValueError("the first start must fill every row")
+            fresh.mem_d, fresh.mem_a = owned(fresh.mem_d), owned(fresh.mem_a)
+            check_batched(fresh.mem_d, self.B, "defenders' strategy memory")
+            check_batched(fresh.mem_a, self.B, "attackers' strategy memory")
+            self.play = fresh
+            if not np.array_equal(rows, np.arange(self.B)):
+                self._permute(np.argsort(rows))
+        else:
+            p = self.play
+            for mine, theirs in (
+                (p.state, fresh.state),
+                (p.memos, fresh.memos),
+                (p.tracks, fresh.tracks),
+                (p.knowledge, fresh.knowledge),
+                (p.log, fresh.log),
+                (p.seen, fresh.seen),
+                (p.mem_d, fresh.mem_d),
+                (p.mem_a, fresh.mem_a),
+            ):
+                put_rows(mine, theirs, rows)
+        for team, heading in refs.items():  # (rows[i] is fresh's row i)
+            self.reference[team][rows] = heading
+        self.k[rows] = 0
+        self.seed[rows], self.episode[rows], self.total[rows] = seeds, episodes, totals
+        self.start_attackers[rows] = state.attackers.pos
+
+    def _permute(self, order: np.ndarray) -> None:
+        """Reorder the rows of a play just made (``order``: new row -> old row)."""
+        p = self.play
+        p.state, p.memos, p.tracks = (take_rows(x, order) for x in (p.state, p.memos, p.tracks))
+        p.knowledge, p.log, p.seen = (take_rows(x, order) for x in (p.knowledge, p.log, p.seen))
+        p.mem_d, p.mem_a = take_rows(p.mem_d, order), take_rows(p.mem_a, order)
+
+    def _reference_act(self, play: Play) -> dict[str, np.ndarray]:
+        """The reference strategies' desired headings (B, count) on the current state of
+        ``play``; called once per state, it advances their memory as playing would."""
+        out = {}
+        views = play.views()
+        for team in self.reference:
+            game = self.setup.game
+            if team == "defenders":
+                heading, play.mem_d = self.slots[team].act(game, views[0], play.mem_d)
+            else:
+                heading, play.mem_a = self.slots[team].act(game, views[1], play.mem_a)
+            out[team] = np.array(heading, np.float64)
+        return out
+
+    # -- stepping -----------------------------------------------------------------------
+
+    def step(self, wishes: dict[str, np.ndarray]) -> Step:
+        """Play one step of every running episode with the learners' desired headings
+        ``wishes`` (team -> (B, count) rad); ended episodes stay frozen."""
+        p, game = self.play, self.setup.game
+        before = p.state
+        running = ~before.done
+        active = before.attackers.active.copy()
+        outcome0 = p.log.outcome.copy()
+        breach0 = np.isnan(p.log.breach_s)
+        p.steps = 0  # the engine keeps each row's step count (module docstring)
+        p.step(wish_d=wishes.get("defenders"), wish_a=wishes.get("attackers"))
+        after = p.state
+        self.k[running] += 1
+        self._time_out(running & ~after.done & (self.k >= game.steps))
+        log = p.log
+        ended = running & after.done
+        events = StepEvents(
+            game=game,
+            before=before,
+            after=after,
+            running=running,
+            captured=(log.outcome == CAPTURED) & (outcome0 != CAPTURED),
+            capturer=log.capturer,
+            breached=breach0 & ~np.isnan(log.breach_s),
+            ended=ended,
+            outcome=after.outcome,
+        )
+        timeout = after.outcome == TIMEOUT
+        step = Step(events, ended & ~timeout, ended & timeout, active & ~after.attackers.active)
+        for team, heading in self._reference_act(p).items():
+            self.reference[team][running] = heading[running]
+        return step
+
+    def _time_out(self, rows: np.ndarray) -> None:
+        """Running episodes at their last step: as ``resolve_episode`` with ``last_step``."""
+        if not rows.any():
+            return
+        p = self.play
+        p.state.outcome[rows] = TIMEOUT
+        p.state.done[rows] = True
+        still = rows[:, None] & p.state.attackers.active
+        p.log.outcome[still] = TIMEOUT
+
+    # -- reading ------------------------------------------------------------------------
+
+    def views(self):
+        """(DefenderView, AttackerView) of the current state."""
+        return self.play.views()
+
+    def results(self, rows: np.ndarray) -> dict:
+        """The episode, attacker and detection tables (``records.results``) of the episodes
+        in ``rows``, as they stand (rows of ended episodes: their final results)."""
+        p, rows = self.play, np.asarray(rows, np.int64)
+        out = Rollout(
+            take_rows(p.state, rows),
+            take_rows(p.log, rows),
+            take_rows(p.tracks, rows),
+            take_rows(p.knowledge, rows),
+            take_rows(p.mem_d, rows),
+            take_rows(p.mem_a, rows),
+            int(self.k[rows].max(initial=0)),
+            False,
+        )
+        slots = self.setup.slots
+        tables = tables_from_rollout(
+            self.setup.game,
+            out,
+            self.start_attackers[rows],
+            self.episode[rows],
+            0,
+            slots["defenders"],
+            slots["attackers"],
+        )
+        tables["episodes"]["seed"] = self.seed[rows]
+        return tables

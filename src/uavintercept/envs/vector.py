@@ -1,0 +1,243 @@
+"""``InterceptVectorEnv``: B episodes stepped together by the batch kernels (Gymnasium).
+
+One ``Play`` of B rows plays every sub-environment at once (``envs.engine``): one call of
+each batch kernel per step for all B episodes, and (B, ...) arrays in and out. It behaves
+as ``gymnasium.vector.SyncVectorEnv`` over B :class:`~uavintercept.envs.single.InterceptEnv`
+(the same observations, rewards, flags and infos, tested), only faster: autoreset is
+``NEXT_STEP`` (the step after an episode ends returns the next episode's first
+observation, with reward 0 and both flags false; that step's action is not used), and
+``reset(seed=s)`` seeds sub-environment i with s + i.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from uavintercept.config.scenario import Scenario
+from uavintercept.envs import actions as act
+from uavintercept.envs.engine import Engine
+from uavintercept.envs.observe import observation_space, team_observation
+from uavintercept.envs.rewards import RewardFn, team_total
+from uavintercept.envs.seeding import choose_episode
+from uavintercept.envs.setup import DEFAULT_SCENARIO, OTHER, make_setup
+
+
+class InterceptVectorEnv(VectorEnv):
+    """B sub-environments of :class:`~uavintercept.envs.single.InterceptEnv`, batched.
+
+    Args:
+        num_envs: B.
+        scenario, team, opponent, overrides, action, levels, observation, reward,
+            reference: as :class:`~uavintercept.envs.single.InterceptEnv`.
+        render_mode: None (render a single ``InterceptEnv`` to see an episode).
+    """
+
+    metadata: dict[str, Any] = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        scenario: Scenario | str | Path = DEFAULT_SCENARIO,
+        *,
+        team: str = "defenders",
+        opponent: Any = None,
+        overrides: dict | None = None,
+        action: str = "turn",
+        levels: int = 5,
+        observation: str = "partial",
+        reward: RewardFn | None = None,
+        reference: Any = None,
+        render_mode: str | None = None,
+    ) -> None:
+        if isinstance(num_envs, bool) or not isinstance(num_envs, int | np.integer) or num_envs < 1:
+            raise ValueError(f"num_envs: expected an integer >= 1 (got {num_envs!r})")
+        if team not in OTHER:
+            raise ValueError(f"team: expected 'defenders' or 'attackers' (got {team!r})")
+        if render_mode is not None:
+            raise ValueError(
+                f"render_mode: the vector environment does not render; render a single "
+                f"InterceptEnv to see an episode (got {render_mode!r})"
+            )
+        self.setup = make_setup(
+            scenario,
+            learners=team,
+            opponent=opponent,
+            overrides=overrides,
+            action=action,
+            levels=levels,
+            observation=observation,
+            reward=reward,
+            reference=reference,
+        )
+        self.num_envs, self.team = int(num_envs), team
+        self.scenario, self.game = self.setup.scenario, self.setup.game
+        P, Q = self.setup.count(team), self.setup.count(OTHER[team])
+        self.single_action_space = act.action_space(action, P, self.setup.levels)
+        self.single_observation_space = observation_space(P, Q, rows=P)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self._scale = act.turn_scale(self.game.team(team).turn_step)
+        self._engine = Engine(self.setup, self.num_envs)
+        self._rngs: list[np.random.Generator] = []
+        self._run_seed = np.full(self.num_envs, -1, np.int64)
+        self._pending = np.zeros(0, np.int64)
+
+    @property
+    def play(self):
+        """The ``game.loop.Play`` of the B episodes (None before the first reset)."""
+        return self._engine.play
+
+    def reset(self, *, seed: int | list[int] | None = None, options: dict | None = None):
+        """Start an episode in every sub-environment.
+
+        Args:
+            seed: None, an int s (sub-environment i gets s + i) or B ints.
+            options: ``episode`` and ``total_episodes``, each an int or B ints (as
+                ``InterceptEnv.reset``'s, per sub-environment).
+
+        Returns:
+            Observations (B, count, F) and ``info`` (``seed``, ``episode``,
+            ``total_episodes`` arrays (B,) with their ``_key`` masks).
+        """
+        B = self.num_envs
+        if seed is None:
+            seeds = [None] * B
+        elif isinstance(seed, int | np.integer) and not isinstance(seed, bool):
+            seeds = [int(seed) + i for i in range(B)]
+        else:
+            seeds = list(seed)
+            if len(seeds) != B:
+                raise ValueError(f"reset: expected {B} seeds (got {len(seeds)})")
+        super().reset(seed=seeds[0])
+        per_env = _per_env_options(options, B)
+        self._rngs = [seeding.np_random(s)[0] for s in seeds]
+        chosen = [choose_episode(seeds[i], per_env[i], None, self._rngs[i]) for i in range(B)]
+        runs, eps, totals = (np.array(c, np.int64) for c in zip(*chosen, strict=True))
+        self._run_seed[:] = runs
+        self._engine.start(np.arange(B), runs, eps, totals)
+        self._pending = np.zeros(0, np.int64)
+        info: dict[str, Any] = {}
+        _put_start(info, np.arange(B), runs, eps, totals, B)
+        info.update(self._reference_info())
+        return self._observe(), info
+
+    def step(self, actions):
+        """Step every sub-environment (see the module docstring for autoreset).
+
+        Args:
+            actions: (B, count) actions.
+
+        Returns:
+            observations (B, count, F) float32, rewards (B,) float64, terminations (B,),
+            truncations (B,), infos (``outcome`` and ``episodes_row`` for the rows that
+            ended, ``seed``/``episode``/``total_episodes`` for the rows that restarted, each
+            with its ``_key`` mask).
+        """
+        if self.play is None:
+            raise RuntimeError("no episodes in play: call reset() first")
+        s, team, B = self.setup, self.team, self.num_envs
+        heading = getattr(self.play.state, team).heading
+        wish = act.desired_headings(s.action, actions, heading, self._scale, s.levels, "actions")
+        out = self._engine.step({team: wish})
+        rewards = team_total(s.reward(out.events, team), B, s.count(team), "reward")
+        terminated, truncated = out.terminated.copy(), out.truncated.copy()
+        infos: dict[str, Any] = {}
+        ended = np.flatnonzero(terminated | truncated)
+        if len(ended):
+            _put_end(infos, ended, self._engine.results(ended)["episodes"], B)
+        restart = self._pending
+        if len(restart):
+            chosen = [
+                choose_episode(None, None, int(self._run_seed[i]), self._rngs[i]) for i in restart
+            ]
+            runs, eps, totals = (np.array(c, np.int64) for c in zip(*chosen, strict=True))
+            self._run_seed[restart] = runs
+            self._engine.start(restart, runs, eps, totals)
+            rewards[restart] = 0.0
+            terminated[restart] = False
+            truncated[restart] = False
+            _put_start(infos, restart, runs, eps, totals, B)
+        self._pending = ended
+        infos.update(self._reference_info())
+        return self._observe(), rewards, terminated, truncated, infos
+
+    def _observe(self) -> np.ndarray:
+        s = self.setup
+        return team_observation(
+            s.game, self.team, self.play.views(), self.play.state, s.observation, s.length_km
+        )
+
+    def _reference_info(self) -> dict:
+        if self.team not in self._engine.reference:
+            return {}
+        desired = self._engine.reference[self.team].copy()
+        heading = getattr(self.play.state, self.team).heading
+        s = self.setup
+        a = act.action_of_heading(s.action, desired, heading, self._scale, s.levels)
+        every = np.ones(self.num_envs, np.bool_)
+        return {
+            "reference_heading": desired,
+            "_reference_heading": every,
+            "reference_action": a,
+            "_reference_action": every.copy(),
+        }
+
+    def close_extras(self, **kwargs: Any) -> None:
+        """Nothing to release."""
+
+
+def _per_env_options(options: dict | None, B: int) -> list[dict]:
+    """``reset`` options per sub-environment (an int applies to all, B ints one each)."""
+    options = dict(options or {})
+    out: list[dict] = [{} for _ in range(B)]
+    for key, value in options.items():
+        values = np.asarray(value)
+        if values.ndim == 0:
+            per = [value] * B
+        elif values.shape == (B,):
+            per = [v.item() if isinstance(v, np.generic) else v for v in values.tolist()]
+        else:
+            raise ValueError(f"reset options: {key}: expected one value or {B} (got {value!r})")
+        for i in range(B):
+            out[i][key] = per[i]
+    return out
+
+
+def _column(values: np.ndarray, B: int) -> np.ndarray:
+    """An empty (B,) info array for a table column, of the type SyncVectorEnv would make."""
+    if values.dtype.kind in "iu":
+        return np.zeros(B, np.int64)
+    if values.dtype.kind == "f":
+        return np.zeros(B, np.float64)
+    if values.dtype.kind == "b":
+        return np.zeros(B, np.bool_)
+    return np.full(B, None, dtype=object)
+
+
+def _put(infos: dict, key: str, rows: np.ndarray, values: np.ndarray, B: int) -> None:
+    """Write ``values`` at ``rows`` of the info array ``key`` and its mask."""
+    if key not in infos:
+        infos[key] = _column(np.asarray(values), B)
+        infos[f"_{key}"] = np.zeros(B, np.bool_)
+    infos[key][rows] = values
+    infos[f"_{key}"][rows] = True
+
+
+def _put_start(infos: dict, rows, runs, eps, totals, B: int) -> None:
+    for key, values in (("seed", runs), ("episode", eps), ("total_episodes", totals)):
+        _put(infos, key, rows, values, B)
+
+
+def _put_end(infos: dict, rows: np.ndarray, table, B: int) -> None:
+    _put(infos, "outcome", rows, table["outcome"].to_numpy(), B)
+    row_info = infos.setdefault("episodes_row", {})
+    for col in table.columns:
+        _put(row_info, col, rows, table[col].to_numpy(), B)
+    mask = infos.setdefault("_episodes_row", np.zeros(B, np.bool_))
+    mask[rows] = True
