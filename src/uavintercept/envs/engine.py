@@ -21,6 +21,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from uavintercept.envs.outcomes import episode_columns
 from uavintercept.envs.rewards import StepEvents
 from uavintercept.envs.rows import check_batched, concat_rows, owned, put_rows, take_rows
 from uavintercept.envs.setup import Setup
@@ -247,9 +248,25 @@ class Engine:
         """(DefenderView, AttackerView) of the current state."""
         return self.play.views()
 
-    def results(self, rows: np.ndarray) -> dict:
-        """The episode, attacker and detection tables (``records.results``) of the episodes
-        in ``rows``, as they stand (rows of ended episodes: their final results)."""
+    def results(self, rows: np.ndarray) -> dict[str, np.ndarray]:
+        """The ``episodes.parquet`` columns (R,) of the episodes in ``rows``, as they stand
+        (rows of ended episodes: their final results; ``envs.outcomes``)."""
+        rows = np.asarray(rows, np.int64)
+        slots = self.setup.slots
+        return episode_columns(
+            self.setup.game,
+            self.play,
+            rows,
+            self.start_attackers[rows],
+            self.episode[rows],
+            self.seed[rows],
+            slots["defenders"],
+            slots["attackers"],
+        )
+
+    def tables(self, rows: np.ndarray) -> dict:
+        """``records.results.tables_from_rollout`` of the episodes in ``rows``: the episode,
+        attacker and detection tables (DataFrames; slower than :meth:`results`)."""
         p, rows = self.play, np.asarray(rows, np.int64)
         out = Rollout(
             take_rows(p.state, rows),

@@ -13,7 +13,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pandas as pd
 
 
 def python_value(value, missing):
@@ -25,9 +24,9 @@ def python_value(value, missing):
     return value
 
 
-def row_dict(table: pd.DataFrame, i: int, missing=math.nan) -> dict:
-    """Row ``i`` of a results table as {column: Python value}."""
-    return {c: python_value(table[c].iat[i], missing) for c in table.columns}
+def row_dict(columns: dict[str, np.ndarray], i: int, missing=math.nan) -> dict:
+    """Row ``i`` of results columns as {column: Python value}."""
+    return {c: python_value(v[i], missing) for c, v in columns.items()}
 
 
 def start_info(seed: int, episode: int, total: int) -> dict:
@@ -35,7 +34,7 @@ def start_info(seed: int, episode: int, total: int) -> dict:
     return {"seed": int(seed), "episode": int(episode), "total_episodes": int(total)}
 
 
-def end_info(table: pd.DataFrame, i: int, missing=math.nan) -> dict:
+def end_info(columns: dict[str, np.ndarray], i: int, missing=math.nan) -> dict:
     """What the last step of an episode tells: its outcome and its row of the table."""
-    row = row_dict(table, i, missing)
+    row = row_dict(columns, i, missing)
     return {"outcome": row["outcome"], "episodes_row": row}

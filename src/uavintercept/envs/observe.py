@@ -22,8 +22,11 @@ at its true state): for debugging, never for a fair learner.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from gymnasium import spaces
+from numba import njit
 
 from uavintercept.config.params import GameParams
 from uavintercept.game.state import GameState, TeamState
@@ -92,26 +95,82 @@ def observation_space(own_count: int, opponent_count: int, rows: int | None = No
     return spaces.Box(low, high, dtype=np.float32)
 
 
-def _unit(dx: np.ndarray, dy: np.ndarray, c: np.ndarray, s: np.ndarray, scale: float):
-    """Body-frame unit vector (x ahead, y left) and distance / scale of world offsets."""
-    d = np.sqrt(dx * dx + dy * dy)
-    safe = np.where(d > 1e-12, d, 1.0)
-    bx = (c * dx + s * dy) / safe
-    by = (c * dy - s * dx) / safe
-    zero = d <= 1e-12
-    return np.where(zero, 0.0, bx), np.where(zero, 0.0, by), np.minimum(d / scale, CLIP)
+@njit(cache=True)
+def _unit(dx: float, dy: float, c: float, s: float, scale: float):
+    """Body-frame unit vector (x ahead, y left) and distance / scale (clipped) of an offset."""
+    d = math.sqrt(dx * dx + dy * dy)
+    if d <= 1e-12:
+        return 0.0, 0.0, 0.0
+    return (c * dx + s * dy) / d, (c * dy - s * dx) / d, min(d / scale, CLIP)
 
 
-def nearest_boundary(pos: np.ndarray, region: np.ndarray) -> np.ndarray:
-    """(..., 2) the nearest point of the region's boundary to each position (..., 2), km."""
-    a = region
-    e = np.roll(region, -1, axis=0) - a  # (K, 2) edges
-    rel = pos[..., None, :] - a  # (..., K, 2)
-    t = np.clip((rel * e).sum(-1) / (e * e).sum(-1), 0.0, 1.0)
-    q = a + t[..., None] * e
-    d2 = ((pos[..., None, :] - q) ** 2).sum(-1)
-    k = np.argmin(d2, axis=-1)
-    return np.take_along_axis(q, k[..., None, None], axis=-2)[..., 0, :]
+@njit(cache=True)
+def nearest_boundary(x: float, y: float, region: np.ndarray):
+    """The nearest point of the region's boundary (vertices (K, 2), km) to (x, y), km."""
+    K = region.shape[0]
+    best, bx, by = math.inf, x, y
+    for k in range(K):
+        ax, ay = region[k, 0], region[k, 1]
+        ex, ey = region[(k + 1) % K, 0] - ax, region[(k + 1) % K, 1] - ay
+        t = ((x - ax) * ex + (y - ay) * ey) / (ex * ex + ey * ey)
+        t = min(max(t, 0.0), 1.0)
+        qx, qy = ax + t * ex, ay + t * ey
+        d2 = (x - qx) ** 2 + (y - qy) ** 2
+        if d2 < best:
+            best, bx, by = d2, qx, qy
+    return bx, by
+
+
+@njit(cache=True)
+def _observe_batch(
+    pos, heading, active, time_s, held, held_pos, held_heading, seen, center, radius,
+    region, t_max, scale, out,
+):  # fmt: skip
+    """The loop of :func:`observe` (``held*`` may have one row for the whole team)."""
+    B, P = heading.shape
+    Q = held.shape[2]
+    n_own, n_mate = len(OWN), len(MATE)
+    cos_h, sin_h = np.empty(P), np.empty(P)
+    for b in range(B):
+        for i in range(P):
+            cos_h[i], sin_h[i] = math.cos(heading[b, i]), math.sin(heading[b, i])
+        for i in range(P):
+            row = out[b, i]
+            row[:] = 0.0
+            if not active[b, i]:
+                continue
+            x, y = pos[b, i, 0], pos[b, i, 1]
+            c, s = cos_h[i], sin_h[i]
+            row[0] = 1.0
+            row[1], row[2], row[3] = _unit(center[0] - x, center[1] - y, c, s, scale)
+            qx, qy = nearest_boundary(x, y, region)
+            row[4], row[5], row[6] = _unit(qx - x, qy - y, c, s, scale)
+            row[7] = min(max(time_s[b] / t_max, 0.0), 1.0)
+            row[8], row[9] = c, s
+            col = n_own
+            for k in range(P):
+                if k == i:
+                    continue
+                if active[b, k]:
+                    row[col] = 1.0
+                    row[col + 1], row[col + 2], row[col + 3] = _unit(
+                        pos[b, k, 0] - x, pos[b, k, 1] - y, c, s, scale
+                    )
+                    row[col + 4] = cos_h[k] * c + sin_h[k] * s  # cos(h_k - h)
+                    row[col + 5] = sin_h[k] * c - cos_h[k] * s  # sin(h_k - h)
+                col += n_mate
+            src = i if held.shape[1] > 1 else 0
+            for j in range(Q):
+                if held[b, src, j]:
+                    ox, oy = held_pos[b, src, j, 0], held_pos[b, src, j, 1]
+                    row[col] = 1.0
+                    row[col + 1] = 1.0 if seen[b, i, j] else 0.0
+                    row[col + 2], row[col + 3], row[col + 4] = _unit(ox - x, oy - y, c, s, scale)
+                    dh = held_heading[b, src, j] - heading[b, i]
+                    row[col + 5], row[col + 6] = math.cos(dh), math.sin(dh)
+                    r = math.sqrt((ox - center[0]) ** 2 + (oy - center[1]) ** 2)
+                    row[col + 7] = min(max((r - radius) / scale, -CLIP), CLIP)
+                col += len(OPPONENT)
 
 
 def observe(
@@ -130,57 +189,19 @@ def observe(
         game: the compiled scenario.
         own: the observing team (pos (B, P, 2) km, heading (B, P) rad, active (B, P)).
         time_s: (B,) time, s.
-        held: (B, P, Q) bool, agent i's team holds opponent j (track or known set).
-        held_pos, held_heading: (B, P, Q, 2) km, (B, P, Q) rad: the held estimates.
+        held: (B, P, Q) or (B, 1, Q) bool, agent i's team holds opponent j (track or known
+            set); one row: the same for the whole team.
+        held_pos, held_heading: (B, P or 1, Q, 2) km, (B, P or 1, Q) rad: the estimates.
         seen: (B, P, Q) bool, agent i's own fan sees opponent j now.
         scale_km: the length scale L, km.
     """
-    pos, h, active = own.pos, own.heading, own.active
-    B, P = h.shape
-    Q = held.shape[2]
-    c, s = np.cos(h), np.sin(h)
-    out = np.zeros((B, P, feature_count(P, Q)))
-    out[..., 0] = active
-    dx, dy = game.center[0] - pos[..., 0], game.center[1] - pos[..., 1]
-    out[..., 1], out[..., 2], out[..., 3] = _unit(dx, dy, c, s, scale_km)
-    q = nearest_boundary(pos, game.region)
-    out[..., 4], out[..., 5], out[..., 6] = _unit(
-        q[..., 0] - pos[..., 0], q[..., 1] - pos[..., 1], c, s, scale_km
-    )
-    out[..., 7] = np.clip(time_s / game.t_max, 0.0, 1.0)[:, None]
-    out[..., 8], out[..., 9] = c, s
-    col = len(OWN)
-    if P > 1:
-        idx = np.array([[k for k in range(P) if k != i] for i in range(P)])  # (P, P-1)
-        mate = np.zeros((B, P, P - 1, len(MATE)))
-        on = active[:, idx]  # (B, P, P-1)
-        mate[..., 0] = on
-        rel = pos[:, idx] - pos[:, :, None]
-        mate[..., 1], mate[..., 2], mate[..., 3] = _unit(
-            rel[..., 0], rel[..., 1], c[..., None], s[..., None], scale_km
-        )
-        dh = h[:, idx] - h[:, :, None]
-        mate[..., 4], mate[..., 5] = np.cos(dh), np.sin(dh)
-        mate *= on[..., None]
-        out[..., col : col + mate[0, 0].size] = mate.reshape(B, P, -1)
-        col += mate[0, 0].size
-    opp = np.zeros((B, P, Q, len(OPPONENT)))
-    mask = held & active[..., None]
-    opp[..., 0] = mask
-    opp[..., 1] = seen & mask
-    rel = held_pos - pos[:, :, None]
-    opp[..., 2], opp[..., 3], opp[..., 4] = _unit(
-        rel[..., 0], rel[..., 1], c[..., None], s[..., None], scale_km
-    )
-    dh = held_heading - h[..., None]
-    opp[..., 5], opp[..., 6] = np.cos(dh), np.sin(dh)
-    to_o = held_pos - game.center
-    clearance = (np.sqrt((to_o * to_o).sum(-1)) - game.radius) / scale_km
-    opp[..., 7] = np.clip(clearance, -CLIP, CLIP)
-    opp *= mask[..., None]
-    out[..., col:] = opp.reshape(B, P, -1)
-    out[~active] = 0.0
-    return out.astype(np.float32)
+    B, P = own.heading.shape
+    out = np.empty((B, P, feature_count(P, held.shape[2])), np.float32)
+    _observe_batch(
+        own.pos, own.heading, own.active, time_s, held, held_pos, held_heading, seen,
+        game.center, game.radius, game.region, game.t_max, scale_km, out,
+    )  # fmt: skip
+    return out
 
 
 def team_observation(
@@ -195,20 +216,19 @@ def team_observation(
     ``"full-debug"`` mode, from the true state of the opponents."""
     d_view, a_view = views
     view = d_view if team == "defenders" else a_view
-    own = view.own
-    P = own.heading.shape[1]
     if mode == "full-debug":
         other = state.attackers if team == "defenders" else state.defenders
-        Q = other.heading.shape[1]
-        held = np.broadcast_to(other.active[:, None, :], (own.heading.shape[0], P, Q))
-        held_pos = other.pos[:, None, :, :]
-        held_heading = other.heading[:, None, :]
+        held, held_pos, held_heading = (
+            other.active[:, None, :],
+            other.pos[:, None, :, :],
+            other.heading[:, None, :],
+        )
     elif team == "defenders":
-        held = view.tracked[:, None, :]
-        held_pos = view.target_pos[:, None, :, :]
-        held_heading = view.target_heading[:, None, :]
+        held, held_pos, held_heading = (
+            view.tracked[:, None, :],
+            view.target_pos[:, None, :, :],
+            view.target_heading[:, None, :],
+        )
     else:
         held, held_pos, held_heading = view.known, view.threat_pos, view.threat_heading
-    B, Q = own.heading.shape[0], held.shape[-1]
-    held = np.broadcast_to(held, (B, P, Q))
-    return observe(game, own, view.time_s, held, held_pos, held_heading, view.seen, scale_km)
+    return observe(game, view.own, view.time_s, held, held_pos, held_heading, view.seen, scale_km)

@@ -189,7 +189,7 @@ class InterceptParallelEnv(ParallelEnv):
         rew, term, trunc, infos = {}, {}, {}, {}
         row = None
         if ended:
-            row = end_info(self._engine.results(np.zeros(1, np.int64))["episodes"], 0, None)
+            row = end_info(self._engine.results(np.zeros(1, np.int64)), 0, None)
         for agent in live:
             team, i = self._index[agent]
             rew[agent] = float(rewards[team][i])

@@ -28,7 +28,8 @@ SEED_BOUND = 2**32  # drawn run seeds are below this
 
 def _count(value, name: str, low: int) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < low:
-        raise ValueError(f"reset options: {name}: expected an integer >= {low} (got {value!r})")
+        where = "reset" if name == "seed" else "reset options"
+        raise ValueError(f"{where}: {name}: expected an integer >= {low} (got {value!r})")
     return int(value)
 
 
@@ -76,3 +77,14 @@ def choose_episode(
             f"(episodes 0..{total - 1})"
         )
     return run, k, total
+
+
+def choose_run(seed: int | None, np_random: np.random.Generator) -> int:
+    """A run's seed: ``seed`` itself, or drawn from ``np_random`` when None.
+
+    Raises:
+        ValueError: a negative or non-integer seed.
+    """
+    if seed is None:
+        return int(np_random.integers(SEED_BOUND))
+    return _count(seed, "seed", 0)

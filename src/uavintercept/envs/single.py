@@ -143,7 +143,7 @@ class InterceptEnv(gym.Env):
         info = self._reference_info()
         if terminated or truncated:
             self._ended = True
-            info.update(end_info(self._engine.results(np.zeros(1, np.int64))["episodes"], 0))
+            info.update(end_info(self._engine.results(np.zeros(1, np.int64)), 0))
         if self._frames is not None:
             self._frames.add(self.play)
             if self.render_mode == "human":

@@ -1,12 +1,18 @@
 """``InterceptVectorEnv``: B episodes stepped together by the batch kernels (Gymnasium).
 
 One ``Play`` of B rows plays every sub-environment at once (``envs.engine``): one call of
-each batch kernel per step for all B episodes, and (B, ...) arrays in and out. It behaves
-as ``gymnasium.vector.SyncVectorEnv`` over B :class:`~uavintercept.envs.single.InterceptEnv`
-(the same observations, rewards, flags and infos, tested), only faster: autoreset is
-``NEXT_STEP`` (the step after an episode ends returns the next episode's first
-observation, with reward 0 and both flags false; that step's action is not used), and
-``reset(seed=s)`` seeds sub-environment i with s + i.
+each batch kernel per step for all B episodes, and (B, ...) arrays in and out. Each row is
+the episode an :class:`~uavintercept.envs.single.InterceptEnv` would play with the same
+seed, episode number and actions (the same observations, rewards, flags and infos,
+tested). Autoreset is ``NEXT_STEP``: the step after an episode ends returns the next
+episode's first observation, with reward 0 and both flags false (that step's action is not
+used).
+
+Which episodes: ``reset(seed=s)`` starts episodes 0..B-1 of the run ``simulate(scenario,
+seed=s, episodes=B)``; the rows that restart together at a step play episodes 0..n-1 of a
+new run of n episodes, its seed drawn from the environment's generator (seeded by the last
+``reset(seed=...)``). ``info`` tells each new episode's ``seed``, ``episode`` and
+``total_episodes``, with which ``simulate`` or ``InterceptEnv.reset`` replays it.
 """
 
 from __future__ import annotations
@@ -15,7 +21,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
@@ -24,7 +29,7 @@ from uavintercept.envs import actions as act
 from uavintercept.envs.engine import Engine
 from uavintercept.envs.observe import observation_space, team_observation
 from uavintercept.envs.rewards import RewardFn, team_total
-from uavintercept.envs.seeding import choose_episode
+from uavintercept.envs.seeding import choose_run
 from uavintercept.envs.setup import DEFAULT_SCENARIO, OTHER, make_setup
 
 
@@ -84,8 +89,6 @@ class InterceptVectorEnv(VectorEnv):
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self._scale = act.turn_scale(self.game.team(team).turn_step)
         self._engine = Engine(self.setup, self.num_envs)
-        self._rngs: list[np.random.Generator] = []
-        self._run_seed = np.full(self.num_envs, -1, np.int64)
         self._pending = np.zeros(0, np.int64)
 
     @property
@@ -93,37 +96,30 @@ class InterceptVectorEnv(VectorEnv):
         """The ``game.loop.Play`` of the B episodes (None before the first reset)."""
         return self._engine.play
 
-    def reset(self, *, seed: int | list[int] | None = None, options: dict | None = None):
-        """Start an episode in every sub-environment.
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Start an episode in every sub-environment: row i plays episode
+        ``first_episode + i`` of the run with seed ``seed`` and ``total_episodes``
+        episodes, as ``simulate(scenario, seed=seed, episodes=total_episodes)`` does.
 
         Args:
-            seed: None, an int s (sub-environment i gets s + i) or B ints.
-            options: ``episode`` and ``total_episodes``, each an int or B ints (as
-                ``InterceptEnv.reset``'s, per sub-environment).
+            seed: the run's seed (None: drawn from the environment's generator); it also
+                seeds the generator that draws the seeds of the autoreset runs.
+            options: ``first_episode`` (default 0) and ``total_episodes`` (default
+                ``first_episode + B``).
 
         Returns:
             Observations (B, count, F) and ``info`` (``seed``, ``episode``,
             ``total_episodes`` arrays (B,) with their ``_key`` masks).
         """
         B = self.num_envs
-        if seed is None:
-            seeds = [None] * B
-        elif isinstance(seed, int | np.integer) and not isinstance(seed, bool):
-            seeds = [int(seed) + i for i in range(B)]
-        else:
-            seeds = list(seed)
-            if len(seeds) != B:
-                raise ValueError(f"reset: expected {B} seeds (got {len(seeds)})")
-        super().reset(seed=seeds[0])
-        per_env = _per_env_options(options, B)
-        self._rngs = [seeding.np_random(s)[0] for s in seeds]
-        chosen = [choose_episode(seeds[i], per_env[i], None, self._rngs[i]) for i in range(B)]
-        runs, eps, totals = (np.array(c, np.int64) for c in zip(*chosen, strict=True))
-        self._run_seed[:] = runs
-        self._engine.start(np.arange(B), runs, eps, totals)
+        super().reset(seed=seed)
+        run = choose_run(seed, self.np_random)
+        first, total = _first_and_total(options, B)
+        rows = np.arange(B)
+        self._engine.start(rows, run, first + rows, total)
         self._pending = np.zeros(0, np.int64)
         info: dict[str, Any] = {}
-        _put_start(info, np.arange(B), runs, eps, totals, B)
+        _put_start(info, rows, np.full(B, run), first + rows, np.full(B, total), B)
         info.update(self._reference_info())
         return self._observe(), info
 
@@ -150,19 +146,15 @@ class InterceptVectorEnv(VectorEnv):
         infos: dict[str, Any] = {}
         ended = np.flatnonzero(terminated | truncated)
         if len(ended):
-            _put_end(infos, ended, self._engine.results(ended)["episodes"], B)
+            _put_end(infos, ended, self._engine.results(ended), B)
         restart = self._pending
-        if len(restart):
-            chosen = [
-                choose_episode(None, None, int(self._run_seed[i]), self._rngs[i]) for i in restart
-            ]
-            runs, eps, totals = (np.array(c, np.int64) for c in zip(*chosen, strict=True))
-            self._run_seed[restart] = runs
-            self._engine.start(restart, runs, eps, totals)
+        if len(restart):  # one new run for the rows restarting together
+            run, n = choose_run(None, self.np_random), len(restart)
+            self._engine.start(restart, run, np.arange(n), n)
             rewards[restart] = 0.0
             terminated[restart] = False
             truncated[restart] = False
-            _put_start(infos, restart, runs, eps, totals, B)
+            _put_start(infos, restart, np.full(n, run), np.arange(n), np.full(n, n), B)
         self._pending = ended
         infos.update(self._reference_info())
         return self._observe(), rewards, terminated, truncated, infos
@@ -192,21 +184,24 @@ class InterceptVectorEnv(VectorEnv):
         """Nothing to release."""
 
 
-def _per_env_options(options: dict | None, B: int) -> list[dict]:
-    """``reset`` options per sub-environment (an int applies to all, B ints one each)."""
+def _first_and_total(options: dict | None, B: int) -> tuple[int, int]:
+    """``first_episode`` and ``total_episodes`` of the vector ``reset`` options."""
     options = dict(options or {})
-    out: list[dict] = [{} for _ in range(B)]
-    for key, value in options.items():
-        values = np.asarray(value)
-        if values.ndim == 0:
-            per = [value] * B
-        elif values.shape == (B,):
-            per = [v.item() if isinstance(v, np.generic) else v for v in values.tolist()]
-        else:
-            raise ValueError(f"reset options: {key}: expected one value or {B} (got {value!r})")
-        for i in range(B):
-            out[i][key] = per[i]
-    return out
+    unknown = sorted(set(options) - {"first_episode", "total_episodes"})
+    if unknown:
+        raise ValueError(
+            f"reset options: unknown {unknown} (the options are first_episode and total_episodes)"
+        )
+    first = options.get("first_episode", 0)
+    if isinstance(first, bool) or not isinstance(first, int | np.integer) or first < 0:
+        raise ValueError(f"reset options: first_episode: expected an integer >= 0 (got {first!r})")
+    total = options.get("total_episodes", int(first) + B)
+    if isinstance(total, bool) or not isinstance(total, int | np.integer) or total < first + B:
+        raise ValueError(
+            f"reset options: total_episodes: expected an integer >= first_episode + {B} "
+            f"(the episodes {first}..{first + B - 1} are played) (got {total!r})"
+        )
+    return int(first), int(total)
 
 
 def _column(values: np.ndarray, B: int) -> np.ndarray:
@@ -234,10 +229,10 @@ def _put_start(infos: dict, rows, runs, eps, totals, B: int) -> None:
         _put(infos, key, rows, values, B)
 
 
-def _put_end(infos: dict, rows: np.ndarray, table, B: int) -> None:
-    _put(infos, "outcome", rows, table["outcome"].to_numpy(), B)
+def _put_end(infos: dict, rows: np.ndarray, columns: dict[str, np.ndarray], B: int) -> None:
+    _put(infos, "outcome", rows, columns["outcome"], B)
     row_info = infos.setdefault("episodes_row", {})
-    for col in table.columns:
-        _put(row_info, col, rows, table[col].to_numpy(), B)
+    for col, values in columns.items():
+        _put(row_info, col, rows, values, B)
     mask = infos.setdefault("_episodes_row", np.zeros(B, np.bool_))
     mask[rows] = True
