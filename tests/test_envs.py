@@ -51,6 +51,16 @@ def same(a, b) -> bool:
     return a == b
 
 
+def plain(row: dict) -> dict:
+    """A row's values as Python scalars."""
+    return {k: v.item() if hasattr(v, "item") else v for k, v in row.items()}
+
+
+def row_at(info: dict, b: int) -> dict:
+    """Row b of a vector info's ``episodes_row``, as Python scalars."""
+    return plain({k: v[b] for k, v in info["episodes_row"].items() if not k.startswith("_")})
+
+
 def test_check_env_passes_through_gymnasium_make():
     env = gym.make("uavintercept/Intercept-v0", overrides=SHORT)
     with warnings.catch_warnings():
@@ -129,8 +139,7 @@ def test_vector_rows_are_single_envs_with_next_step_autoreset():
             end = {}
             if term[b] or trunc[b]:
                 cur["ended"] = True
-                end = {"outcome": info["outcome"][b], "row": {
-                    k: v[b] for k, v in info["episodes_row"].items() if not k.startswith("_")}}  # fmt: skip
+                end = {"outcome": info["outcome"][b], "row": row_at(info, b)}
             cur["steps"].append((obs[b], r[b], term[b], trunc[b], end))
     assert restarted_after_end >= B  # every row ended (25 s) and restarted at least once
     kw_single = dict(kw)
@@ -144,8 +153,7 @@ def test_vector_rows_are_single_envs_with_next_step_autoreset():
                 assert np.array_equal(o, so) and rew == srew and te == ste and tr == str_
                 if end:
                     assert end["outcome"] == sinfo["outcome"]
-                    assert same({k: v.item() if hasattr(v, "item") else v
-                                 for k, v in end["row"].items()}, sinfo["episodes_row"])  # fmt: skip
+                    assert same(end["row"], sinfo["episodes_row"])
 
 
 def test_vector_env_with_gymnasium_wrappers():
@@ -180,7 +188,7 @@ def test_reset_seed_gives_simulates_episode(kind):
             want["outcome"] == "timeout",
         )
         if kind == "heading":  # bit for bit
-            assert same(row, {c: (v.item() if hasattr(v, "item") else v) for c, v in want.items()})
+            assert same(row, plain(want))
         else:  # float32 actions: the same episode up to the rounding of the action
             assert abs(row["end_time_s"] - want["end_time_s"]) < 1.0
 
@@ -196,12 +204,10 @@ def test_vector_reset_seed_is_simulates_run():
     while not done.all():
         obs, r, term, trunc, info = env.step(info["reference_heading"])
         for b in np.flatnonzero((term | trunc) & ~done):
-            got[b] = {k: v[b] for k, v in info["episodes_row"].items() if not k.startswith("_")}
+            got[b] = row_at(info, b)
         done |= term | trunc
     for b in range(B):
-        want = sim.iloc[b].to_dict()
-        assert same({k: got[b][k].item() if hasattr(got[b][k], "item") else got[b][k]
-                     for k in want}, want)  # fmt: skip
+        assert same(got[b], plain(sim.iloc[b].to_dict()))
 
 
 def test_several_attackers_leave_the_parallel_env_as_in_simulate():
