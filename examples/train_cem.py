@@ -172,6 +172,25 @@ def evaluate(args, weights: np.ndarray) -> None:
     print(f"the learned policy {verdict} pure pursuit ({learned} vs {pursuit} captures of {n})")
 
 
+def draw_episode(args, weights: np.ndarray, path: str) -> None:
+    """One fresh episode of the learned policy, drawn by ``render_mode="rgb_array"``."""
+    import matplotlib.pyplot as plt
+
+    from uavintercept.envs import InterceptEnv
+
+    env = InterceptEnv(overrides=SETTINGS[args.setting], render_mode="rgb_array")
+    held_col = env.observation_space.shape[1] - 8
+    obs, _ = env.reset(seed=EVAL_SEED, options={"episode": 0, "total_episodes": 1})
+    while True:
+        turn = act(weights[None], features(obs[None], held_col))[0]
+        obs, _, term, trunc, info = env.step(turn)
+        if term or trunc:
+            break
+    plt.imsave(path, env.render())
+    print(f"wrote {path}: episode 0 of seed {EVAL_SEED}, {info['outcome']} at "
+          f"{info['episodes_row']['end_time_s']:.0f} s")  # fmt: skip
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--setting", choices=sorted(SETTINGS), default="fast-attacker")
@@ -184,6 +203,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--noise", type=float, default=0.02, help="added to the refitted std")
     ap.add_argument("--eval-episodes", type=int, default=330)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--figure", default=None, help="PNG of one fresh episode, learned policy")
     args = ap.parse_args(argv)
     # (the faster attacker makes the scenario warn that the Voronoi laws lose their
     # guarantee, SPEC 10.2: said once here instead of at every environment)
@@ -193,6 +213,8 @@ def main(argv: list[str] | None = None) -> None:
     started = time.perf_counter()
     weights = train(args)
     evaluate(args, weights)
+    if args.figure:
+        draw_episode(args, weights, args.figure)
     print(f"total wall time {time.perf_counter() - started:.0f} s")
 
 
