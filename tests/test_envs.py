@@ -412,3 +412,59 @@ def test_engine_results_are_the_episode_table():
         for c in cols:
             assert same(np.asarray(cols[c]), table[c].to_numpy()), c
     assert set(table.outcome) <= {o.label for o in Outcome}
+
+
+def test_docs_python_blocks_run(monkeypatch, tmp_path):
+    import re
+    from pathlib import Path
+
+    monkeypatch.chdir(tmp_path)
+    docs = Path(__file__).resolve().parents[1] / "docs" / "environments.md"
+    blocks = re.findall(r"```python\n(.*?)```", docs.read_text(encoding="utf-8"), flags=re.S)
+    assert len(blocks) >= 2
+    for code in blocks:
+        exec(compile(code, str(docs), "exec"), {})
+
+
+def test_benchmark_counts_agent_steps():
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from envs import measure_vector
+
+    m = measure_vector(4, steps=3, repeats=1, warmup=2)
+    assert m["agent_steps"] == 4 * 3 * 5  # every row running, 5 agents each
+    assert m["agent_steps_per_s"] > 0
+
+
+@pytest.mark.slow
+def test_train_cem_example_runs(capsys):
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
+    import train_cem
+
+    train_cem.main(
+        ["--generations", "2", "--population", "6", "--episodes", "2", "--eval-episodes", "4",
+         "--max-steps", "60"]
+    )  # fmt: skip
+    out = capsys.readouterr().out
+    assert "gen mean fit" in out and "pure-pursuit" in out and "learned (CEM)" in out
+
+
+@pytest.mark.slow
+def test_benchmark_report_prints_every_row():
+    import argparse
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from envs import report
+
+    lines = report(argparse.Namespace(batch=8, steps=5, repeats=1, vmas_python=None))
+    text = "\n".join(lines)
+    for name in ("InterceptVectorEnv", "limit proxy", "VMAS simple_tag: not measured",
+                 "InterceptEnv.step", "simulate, fused"):  # fmt: skip
+        assert name in text
