@@ -374,6 +374,11 @@ def test_bad_arguments_get_one_clear_line():
         env.step(np.zeros(4, np.float32))
     with pytest.raises(ValueError, match="episode 3 is not in a run of total_episodes = 2"):
         env.reset(seed=0, options={"episode": 3, "total_episodes": 2})
+    with pytest.raises(ValueError, match=r"reset options: unknown \['episodes'\]"):
+        env.reset(seed=0, options={"episodes": 3})
+    vec = InterceptVectorEnv(2, overrides=SHORT)
+    with pytest.raises(ValueError, match="total_episodes: expected an integer >= first_episode"):
+        vec.reset(seed=0, options={"first_episode": 1, "total_episodes": 2})
 
 
 def test_scenario_as_name_path_or_object(tmp_path):

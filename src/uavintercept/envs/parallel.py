@@ -132,7 +132,7 @@ class InterceptParallelEnv(ParallelEnv):
         """
         if seed is not None:
             self._np_random = np.random.default_rng(int(seed))
-        run, k, total = choose_episode(seed, options, self._run_seed, self._np_random)
+        run, k, total = choose_episode(seed, options, self._run_seed, self._np_random, strict=False)
         self._run_seed = run
         self._engine.start(np.zeros(1, np.int64), run, k, total)
         self.agents = list(self.possible_agents)

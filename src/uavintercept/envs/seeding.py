@@ -38,21 +38,25 @@ def choose_episode(
     options: Mapping | None,
     current_seed: int | None,
     np_random: np.random.Generator,
+    strict: bool = True,
 ) -> tuple[int, int, int]:
     """(run seed, episode number, run size) of the episode a ``reset`` starts.
 
     Args:
         seed: the seed given to ``reset`` (None: none).
-        options: ``reset``'s options: ``episode`` and ``total_episodes`` (other keys are
-            warned about and not used).
+        options: ``reset``'s options: ``episode`` and ``total_episodes``.
         current_seed: the run seed of the previous episode (None: none yet).
         np_random: the environment's generator (already seeded by ``reset(seed=...)``).
+        strict: refuse other option keys; else warn about them and use none (PettingZoo's
+            API test resets with an option of its own).
 
     Raises:
         ValueError: a negative seed, or bad options.
     """
     options = dict(options or {})
     unknown = sorted(set(options) - set(OPTIONS))
+    if unknown and strict:
+        raise ValueError(f"reset options: unknown {unknown} (the options are {', '.join(OPTIONS)})")
     if unknown:
         warnings.warn(
             f"reset options: {unknown} are not options of this environment and are not used "
