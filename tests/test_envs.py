@@ -10,6 +10,7 @@ suite compiles (``voronoi-defense`` / ``vo-evasion`` on ``seed-montecarlo``).
 from __future__ import annotations
 
 import math
+import os
 import warnings
 
 import numpy as np
@@ -356,7 +357,6 @@ def test_bad_arguments_get_one_clear_line():
         (dict(opponent="pure-pursuit"), "pure-pursuit"),
         (dict(render_mode="human"), "render_mode: 'human' needs a display"),
     ]
-    import os
 
     display = os.environ.pop("DISPLAY", None), os.environ.pop("WAYLAND_DISPLAY", None)
     try:
@@ -399,6 +399,24 @@ def test_rgb_array_renders_the_episode():
     frame = env.render()
     assert frame.shape == (600, 600, 3) and frame.dtype == np.uint8
     assert len(np.unique(frame.reshape(-1, 3), axis=0)) > 20  # a picture, not a blank
+
+
+@pytest.mark.skipif(
+    not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")), reason="no display"
+)
+def test_human_mode_draws_in_a_window():
+    pytest.importorskip("tkinter")
+    import matplotlib.pyplot as plt
+
+    env = InterceptEnv(overrides=SHORT, render_mode="human")
+    assert env.metadata["render_modes"] == ["rgb_array", "human"]
+    env.reset(seed=0)
+    env.step(env.action_space.sample())
+    assert env.render() is None
+    fig = env._frames.window[0]
+    assert plt.fignum_exists(fig.number) and plt.get_backend().lower() == "tkagg"
+    env.close()
+    assert not plt.fignum_exists(fig.number)
 
 
 def test_engine_results_are_the_episode_table():
