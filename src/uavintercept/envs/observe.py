@@ -130,10 +130,20 @@ def _observe_batch(
     B, P = heading.shape
     Q = held.shape[2]
     n_own, n_mate = len(OWN), len(MATE)
+    S = held.shape[1]
     cos_h, sin_h = np.empty(P), np.empty(P)
+    cos_o, sin_o, clear = np.empty((S, Q)), np.empty((S, Q)), np.empty((S, Q))
     for b in range(B):
         for i in range(P):
             cos_h[i], sin_h[i] = math.cos(heading[b, i]), math.sin(heading[b, i])
+        for src in range(S):  # what the team holds: once per holder, not per agent
+            for j in range(Q):
+                if held[b, src, j]:
+                    cos_o[src, j] = math.cos(held_heading[b, src, j])
+                    sin_o[src, j] = math.sin(held_heading[b, src, j])
+                    ox, oy = held_pos[b, src, j, 0] - center[0], held_pos[b, src, j, 1] - center[1]
+                    r = (math.sqrt(ox * ox + oy * oy) - radius) / scale
+                    clear[src, j] = min(max(r, -CLIP), CLIP)
         for i in range(P):
             row = out[b, i]
             row[:] = 0.0
@@ -159,17 +169,16 @@ def _observe_batch(
                     row[col + 4] = cos_h[k] * c + sin_h[k] * s  # cos(h_k - h)
                     row[col + 5] = sin_h[k] * c - cos_h[k] * s  # sin(h_k - h)
                 col += n_mate
-            src = i if held.shape[1] > 1 else 0
+            src = i if S > 1 else 0
             for j in range(Q):
                 if held[b, src, j]:
                     ox, oy = held_pos[b, src, j, 0], held_pos[b, src, j, 1]
                     row[col] = 1.0
                     row[col + 1] = 1.0 if seen[b, i, j] else 0.0
                     row[col + 2], row[col + 3], row[col + 4] = _unit(ox - x, oy - y, c, s, scale)
-                    dh = held_heading[b, src, j] - heading[b, i]
-                    row[col + 5], row[col + 6] = math.cos(dh), math.sin(dh)
-                    r = math.sqrt((ox - center[0]) ** 2 + (oy - center[1]) ** 2)
-                    row[col + 7] = min(max((r - radius) / scale, -CLIP), CLIP)
+                    row[col + 5] = cos_o[src, j] * c + sin_o[src, j] * s  # cos(h_j - h)
+                    row[col + 6] = sin_o[src, j] * c - cos_o[src, j] * s  # sin(h_j - h)
+                    row[col + 7] = clear[src, j]
                 col += len(OPPONENT)
 
 
