@@ -37,7 +37,7 @@ def _first_time(a: np.ndarray, axis: int) -> np.ndarray:
     return np.where(np.isinf(earliest), np.nan, earliest)
 
 
-def tables_from_rollout(
+def episode_columns(
     params: GameParams,
     out: Rollout,
     start_pos: np.ndarray,
@@ -45,23 +45,18 @@ def tables_from_rollout(
     seed: int,
     strat_d,
     strat_a,
-) -> dict[str, pd.DataFrame]:
-    """Episode, attacker and detection tables of one finished batch.
+) -> dict[str, np.ndarray]:
+    """The columns (B,) of the episode table of one finished batch, as arrays (the
+    ``episodes`` table of :func:`tables_from_rollout`, without building a DataFrame: the
+    learning environments read the rows of the episodes that end at each step).
 
-    Args:
-        params: the compiled scenario.
-        out: the finished rollout.
-        start_pos: (B, M, 2) the attackers' start positions, km.
-        episodes: (B,) episode numbers.
-        seed: the run's seed.
-        strat_d, strat_a: the strategies (for their extra episode columns).
+    Args: as :func:`tables_from_rollout`.
     """
     log, final, tracks, know = out.log, out.final, out.tracks, out.knowledge
     B, M = log.outcome.shape
     rows = np.arange(B)
     end = final.time_s
     captured = log.outcome == Outcome.CAPTURED
-    caught_s = np.where(captured, log.end_s, np.nan)  # (B, M) each attacker's capture time
     t_det_d = _first_time(tracks.first_s, axis=1)
     t_det_a = _first_time(know.pair_first_s.reshape(B, -1), axis=1)
     # the episode's capturing defender is the one that took the last attacker (SPEC 10.1)
@@ -92,7 +87,35 @@ def tables_from_rollout(
     }
     for strat, memory in ((strat_d, out.defender_memory), (strat_a, out.attacker_memory)):
         columns.update(strat.episode_columns(memory))
+    return columns
+
+
+def tables_from_rollout(
+    params: GameParams,
+    out: Rollout,
+    start_pos: np.ndarray,
+    episodes: np.ndarray,
+    seed: int,
+    strat_d,
+    strat_a,
+) -> dict[str, pd.DataFrame]:
+    """Episode, attacker and detection tables of one finished batch.
+
+    Args:
+        params: the compiled scenario.
+        out: the finished rollout.
+        start_pos: (B, M, 2) the attackers' start positions, km.
+        episodes: (B,) episode numbers.
+        seed: the run's seed.
+        strat_d, strat_a: the strategies (for their extra episode columns).
+    """
+    columns = episode_columns(params, out, start_pos, episodes, seed, strat_d, strat_a)
     ep = pd.DataFrame(columns)  # (at once: adding columns one by one copies the frame)
+    log, tracks, know = out.log, out.tracks, out.knowledge
+    B, M = log.outcome.shape
+    caught_s = np.where(log.outcome == Outcome.CAPTURED, log.end_s, np.nan)
+    rel = start_pos - params.center
+    start = np.degrees(np.arctan2(rel[..., 1], rel[..., 0]))  # (B, M)
     att = pd.DataFrame(
         {
             "episode": np.repeat(episodes, M).astype(np.int64),
