@@ -1,11 +1,10 @@
-"""The ``episodes.parquet`` row of finished episodes, computed without building tables.
+"""The ``episodes.parquet`` row of finished episodes, as arrays.
 
 ``records.results.tables_from_rollout`` builds the episode, attacker and detection tables of
 a batch as DataFrames: some milliseconds a call, more than a vector step of 1024 episodes,
-and a vector environment has episodes ending at almost every step. :func:`episode_columns`
-computes the episode table's columns alone, as arrays, by the same rules; the test suite
-checks them against ``tables_from_rollout`` column by column (``tests/test_envs.py``), so a
-change of the table is caught there.
+and a vector environment has episodes ending at almost every step. The episode table's
+columns alone come from ``records.results.episode_columns``, the same function that table
+is made of, on the rows of the episodes that ended.
 """
 
 from __future__ import annotations
@@ -13,8 +12,9 @@ from __future__ import annotations
 import numpy as np
 
 from uavintercept.config.params import GameParams
-from uavintercept.game.state import Outcome
-from uavintercept.records.results import LABELS, _first_time
+from uavintercept.envs.rows import take_rows
+from uavintercept.game.loop import Rollout
+from uavintercept.records.results import episode_columns as table_columns
 
 
 def episode_columns(
@@ -37,35 +37,17 @@ def episode_columns(
         episodes, seeds: (R,) episode numbers and run seeds.
         strat_d, strat_a: the strategies in the play's slots (their ``episode_columns``).
     """
-    from uavintercept.envs.rows import take_rows
-
-    final, log, tracks = play.state, play.log, play.tracks
-    R = len(rows)
-    outcome = log.outcome[rows]
-    end = final.time_s[rows]
-    t_det_d = _first_time(tracks.first_s[rows], axis=1)
-    t_det_a = _first_time(play.knowledge.pair_first_s[rows].reshape(R, -1), axis=1)
-    last = np.argmax(np.where(outcome == Outcome.CAPTURED, log.end_s[rows], -np.inf), axis=1)
-    episode_outcome = final.outcome[rows]
-    capturer = np.where(
-        episode_outcome == Outcome.CAPTURED, log.capturer[rows][np.arange(R), last], -1
+    out = Rollout(
+        take_rows(play.state, rows),
+        take_rows(play.log, rows),
+        take_rows(play.tracks, rows),
+        take_rows(play.knowledge, rows),
+        take_rows(play.mem_d, rows),
+        take_rows(play.mem_a, rows),
+        0,
+        False,
     )
-    rel = start_attackers[:, 0, :] - game.center
-    columns = {
-        "episode": np.asarray(episodes, np.int64),
-        "seed": np.asarray(seeds, np.int64),
-        "outcome": LABELS[episode_outcome].astype(object),
-        "end_time_s": end,
-        "first_detection_by_defenders_s": t_det_d,
-        "first_detection_by_attacker_s": t_det_a,
-        "engagement_time_s": end - t_det_d,
-        "in_fan_time_s": log.in_fan_s[rows].sum(axis=1),
-        "capturing_defender": capturer.astype(np.int64),
-        "first_detector": tracks.first_detector[rows, 0].astype(np.int64),
-        "min_clearance_km": log.min_clearance_km[rows].min(axis=1),
-        "attacker_start_bearing_deg": np.degrees(np.arctan2(rel[:, 1], rel[:, 0])),
-    }
-    for strat, memory in ((strat_d, play.mem_d), (strat_a, play.mem_a)):
-        extra = strat.episode_columns(take_rows(memory, rows))
-        columns.update({k: np.asarray(v) for k, v in extra.items()})
-    return columns
+    columns = table_columns(game, out, start_attackers, np.asarray(episodes), 0, strat_d, strat_a)
+    columns["seed"] = np.asarray(seeds, np.int64)
+    columns["outcome"] = np.asarray(columns["outcome"], dtype=object)
+    return {k: np.asarray(v) for k, v in columns.items()}

@@ -94,9 +94,9 @@ class Frames:
         """The episode so far, (H, W, 3) uint8."""
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
-        from matplotlib.lines import Line2D
 
-        from uavintercept.viz.snapshot import ATTACKER_COLOR, draw_frame
+        from uavintercept.viz.snapshot import draw_frame
+        from uavintercept.viz.style import legend_items
 
         dpi = 100
         fig = Figure(figsize=(self.size_px / dpi, self.size_px / dpi), dpi=dpi)
@@ -105,11 +105,10 @@ class Frames:
         if self.rows:
             traj = self.trajectories()
             draw_frame(ax, traj, self.scenario, 0)
-            handles = [
-                Line2D([], [], color="#1f77b4", lw=2, label="defenders"),
-                Line2D([], [], color=ATTACKER_COLOR, ls="--", label="attackers"),
-            ] + [h for h in ax.get_legend_handles_labels()[0] if isinstance(h, Line2D)]
-            ax.legend(handles=handles, loc="upper left", fontsize=7, framealpha=0.85)
+            handles, labels = legend_items(ax)
+            # (the learner flies no role: its tracks take the first role's colour)
+            labels = ["defender track" if s.startswith("defender track:") else s for s in labels]
+            ax.legend(handles, labels, loc="upper left", fontsize=7, framealpha=0.85)
             last = self.rows[-1]
             state = Outcome(int(last["outcome"])).label if last["done"] else "in play"
             ax.set_title(f"{title}t = {float(last['time_s']):.0f} s, {state}".strip(), fontsize=9)
