@@ -9,8 +9,9 @@ at once: one row per candidate and episode), and refits the Gaussian to the best
 The setting is ``seed-montecarlo`` with one change (``--setting``, default ``fast-attacker``):
 
 - ``fast-attacker``: the attacker flies at 0.36 km/s, 18% faster than the defenders. On the
-  literal preset pure pursuit captures every attacker (330 of 330 episodes, seed 2023: no
-  test); here it catches few and the rest breach the protected area.
+  literal preset pure pursuit captures nearly every attacker (330 of 330 episodes of seed
+  2023, 329 of 330 of seed 777): beating it there would be no test. Here it catches few and
+  the rest breach the protected area.
 - ``short-time``: the time limit is 700 s instead of 3000 s: capture in time, not at last.
 
 Usage:
