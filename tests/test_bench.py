@@ -1,5 +1,6 @@
 """``benchmarks/throughput.py``'s measurements and table (figures are not asserted: only what they
-count and how they are reported)."""
+count and how they are reported). Slow: the benchmark's own baselines and proxies compile
+kernels that nothing else uses."""
 
 from __future__ import annotations
 
@@ -8,7 +9,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parents[1] / "benchmarks"))
 
+import pytest  # noqa: E402
 from throughput import format_table, measure_simulate, run_bench  # noqa: E402
+
+pytestmark = pytest.mark.slow
 
 
 def test_fused_and_loop_rows_count_the_same_agent_steps():

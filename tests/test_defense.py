@@ -68,9 +68,10 @@ def run_random_starts(scenario: Scenario, rng, episodes: int, record: bool = Fal
 @pytest.mark.parametrize(
     "attacker",
     [
-        # slow: the same guarantee as the two quick cases, against the slowest evader
+        # slow: the same guarantee as the quick case, against the slowest evader and against
+        # a straight line (a driver of its own to compile)
         pytest.param("cell-centroid", marks=pytest.mark.slow),
-        "direct",
+        pytest.param("direct", marks=pytest.mark.slow),
         "vo-evasion",
     ],
 )

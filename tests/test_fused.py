@@ -89,7 +89,17 @@ def _run(scenario, fuse: bool, progress: bool):
     )
 
 
-@pytest.mark.parametrize("name", list(CONFIGS))
+# slow: pairings whose drivers only these cases compile (each ~10 s on a cold cache); the
+# quick cases cover every rule option and several attackers
+SLOW = {
+    "pure pursuit against evasion",
+    "pierson against the centroid evader, two attackers, not shared",
+}
+
+
+@pytest.mark.parametrize(
+    "name", [pytest.param(n, marks=pytest.mark.slow) if n in SLOW else n for n in CONFIGS]
+)
 def test_fused_kernel_equals_the_loop(name):
     preset, changes = CONFIGS[name]
     scenario = load_scenario(preset).replace(**changes) if changes else load_scenario(preset)

@@ -81,6 +81,18 @@ def _parallel_sum(x):
 
 
 @pytest.mark.skipif(platform.machine() != "x86_64", reason="the tbb wheel is for x86-64")
+def test_llvm_settings_follow_the_environment():
+    """Loop vectorizer off and optimisation level 1 unless the user's environment sets them."""
+    code = (
+        "import numba, uavintercept.jit; print(int(numba.config.OPT), numba.config.LOOP_VECTORIZE)"
+    )
+    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_OPT", "NUMBA_LOOP_VECTORIZE")}
+    run = [sys.executable, "-c", code]
+    assert subprocess.run(run, env=env, capture_output=True, text=True).stdout.split() == ["1", "0"]
+    env |= {"NUMBA_OPT": "3", "NUMBA_LOOP_VECTORIZE": "1"}
+    assert subprocess.run(run, env=env, capture_output=True, text=True).stdout.split() == ["3", "1"]
+
+
 def test_numba_threading_layer_is_tbb():
     assert _parallel_sum(np.ones(1000)) == 1000.0
     assert numba.threading_layer() == "tbb"

@@ -26,8 +26,11 @@ sources (:func:`source_stamp`): no edit can run stale compiled code.
 ``uavintercept cache clear`` removes it all.
 
 Importing this module turns Numba's loop vectorizer off unless ``NUMBA_LOOP_VECTORIZE`` is
-set: the kernels are scalar code, and the vectorizer cost a quarter of the first compilation
-for no measurable speed (``benchmarks/first_contact.py``).
+set, and sets LLVM's optimisation level to 1 unless ``NUMBA_OPT`` is set: the kernels are
+scalar code; the vectorizer cost a quarter of the first compilation and level 3 another fifth,
+for no measurable speed, and neither changes a result (no fast-math: the same instructions'
+IEEE semantics at every level; ``benchmarks/first_contact.py``, ``docs/performance.md``).
+Both are process-wide Numba settings, read when Numba compiles its first function.
 
 It also loads Intel TBB from the environment's ``lib/`` where the ``tbb``
 wheel puts it, so that Numba's ``tbb`` threading layer loads in a plain virtual environment
@@ -217,11 +220,13 @@ class CompileClock:
         event.unregister("numba:compile", self._listener)
 
 
-def _no_loop_vectorizer() -> None:
+def _light_llvm() -> None:
     if "NUMBA_LOOP_VECTORIZE" not in os.environ:
         numba.config.LOOP_VECTORIZE = 0
+    if "NUMBA_OPT" not in os.environ:
+        numba.config.OPT = type(numba.config.OPT)(1)  # Numba's level type (an int)
 
 
 _install_locator()
 _preload_tbb()
-_no_loop_vectorizer()
+_light_llvm()
