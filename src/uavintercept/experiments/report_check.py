@@ -38,10 +38,17 @@ def recorded_settings(directory: Path) -> dict:
 
 def regenerate(directory: Path, out: Path, work: Path) -> Path:
     """Rerun ``reproduce`` with ``directory``'s recorded settings into ``out`` (tables in
-    ``work``); returns the new report's path."""
+    ``work``), reading the joint calibration's data from ``directory/calibration.json`` when
+    it has one (as the committed report does); returns the new report's path."""
     from uavintercept.experiments.reproduce import reproduce
 
-    return reproduce(**recorded_settings(directory), out=Path(out), work=Path(work))
+    cal = Path(directory) / "calibration.json"
+    return reproduce(
+        **recorded_settings(directory),
+        out=Path(out),
+        work=Path(work),
+        calibration=cal if cal.exists() else None,
+    )
 
 
 def differences(committed: Path, fresh: Path) -> list[str]:
