@@ -29,6 +29,7 @@ def _setup() -> None:
 from uavintercept.cli import (  # noqa: E402, F401
     animate,
     experiment,
+    hj,
     info,
     run,
     scenario,

@@ -1,0 +1,237 @@
+"""``uavintercept hj ...``: solve the 1v1 game by HJ reachability, plot it, cross-check it.
+
+Needs the extra ``uavintercept[hj]`` (hj-reachability, jax); JAX is imported only inside
+the commands that solve.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from uavintercept.cli import app
+from uavintercept.cli.errors import out, user_errors
+from uavintercept.defaults import DEFAULT_SCENARIO
+
+hj_app = typer.Typer(
+    help="Optimal 1v1 play from Hamilton-Jacobi reachability (extra hj): solve, plot, cross-check."
+)
+app.add_typer(hj_app, name="hj")
+
+Scenario_ = Annotated[str, typer.Argument(help="preset name or TOML file (its kinematics)")]
+Horizon = Annotated[float, typer.Option("--horizon", help="horizon T of the tube, s")]
+GridOpt = Annotated[str, typer.Option("--grid", help="nodes along x, y and psi: NX,NY,NPSI")]
+Box = Annotated[float, typer.Option("--box", help="half-width of the relative-position box, km")]
+Accuracy = Annotated[
+    str, typer.Option("--accuracy", help="hj_reachability accuracy: low, medium, high, very_high")
+]
+Sets = Annotated[
+    list[str] | None,
+    typer.Option("--set", help="scenario change KEY=VALUE (dotted key), e.g. "
+                 "defenders.max_turn_rate_deg_s=25; repeatable"),
+]  # fmt: skip
+
+
+def _spec(scenario: str, sets, horizon: float, grid: str, box: float, accuracy: str):
+    """The scenario (with ``--set`` changes) and the SolveSpec of its kinematics."""
+    from uavintercept.hj.spec import GridSpec, Kinematics, SolveSpec
+
+    sc = _scenario(scenario, sets or [])
+    return sc, SolveSpec(
+        Kinematics.from_scenario(sc), horizon, GridSpec(_shape(grid), box), accuracy
+    )
+
+
+def _scenario(name: str, sets: list[str]):
+    import tomllib
+
+    from uavintercept.config.scenario import ScenarioError, load_scenario
+
+    sc = load_scenario(name)
+    changes = {}
+    for item in sets:
+        key, eq, text = item.partition("=")
+        if not eq or not key:
+            raise ScenarioError(f"--set: expected KEY=VALUE (got {item!r})")
+        try:
+            changes[key] = tomllib.loads(f"v = {text}")["v"]
+        except tomllib.TOMLDecodeError:
+            changes[key] = text
+    try:
+        return sc.replace(**changes) if changes else sc
+    except (KeyError, TypeError):
+        raise ScenarioError(f"--set: no such scenario field among {sorted(changes)}") from None
+
+
+def _shape(grid: str) -> tuple[int, int, int]:
+    from uavintercept.config.scenario import ScenarioError
+
+    try:
+        shape = tuple(int(v) for v in grid.split(","))
+    except ValueError:
+        shape = ()
+    if len(shape) != 3:
+        raise ScenarioError(f"--grid: three integers NX,NY,NPSI (got {grid!r})")
+    return shape  # type: ignore[return-value]
+
+
+def _table(spec, refresh: bool = False):
+    """The cached table, or solved now (saying so on standard error)."""
+    from uavintercept.cli.display import err_console
+    from uavintercept.hj import cache
+
+    table = None if refresh else cache.load(spec)
+    if table is None:
+        g = spec.grid
+        err_console.print(
+            f"solving {'x'.join(map(str, g.shape))} nodes, box +-{g.box_km:g} km, "
+            f"T = {spec.horizon_s:g} s, accuracy {spec.accuracy} ...",
+            highlight=False,
+        )
+        table, _ = cache.solve_cached(spec, refresh=True)
+    return table
+
+
+@hj_app.command("solve")
+@user_errors
+def hj_solve(
+    scenario: Scenario_ = DEFAULT_SCENARIO,
+    horizon: Horizon = 60.0,
+    grid: GridOpt = "61,61,36",
+    box: Box = 10.0,
+    accuracy: Accuracy = "high",
+    refresh: Annotated[bool, typer.Option(help="solve again even if cached")] = False,
+    sets: Sets = None,
+) -> None:
+    """Solve the capture set of the scenario's 1v1 game (cached on disk) and describe it."""
+    from uavintercept.hj import cache
+    from uavintercept.hj.slices import touches_box
+
+    _, spec = _spec(scenario, sets, horizon, grid, box, accuracy)
+    table, cached = cache.solve_cached(spec, refresh=refresh)
+    k, g = spec.kinematics, spec.grid
+    area, times = table.area_km2, table.times_s
+    back = max(0, len(times) - 1 - round(10.0 / spec.slice_s))
+    how = "cached (solved in" if cached else "solved in"
+    out(
+        f"kinematics: {k.describe()}\n"
+        f"grid: {'x'.join(map(str, g.shape))} nodes, x and y in +-{g.box_km:g} km "
+        f"({g.spacing[0]:.3g} km), psi every {360 / g.shape[2]:.3g} deg; "
+        f"T = {spec.horizon_s:g} s; accuracy {spec.accuracy}\n"
+        f"{how} {table.solve_s:.1f} s wall, {table.cpu_s:.1f} s CPU{')' if cached else ''}\n"
+        f"capture set (psi-averaged area): {area[-1]:.2f} km^2 at T, "
+        f"{area[back]:.2f} km^2 at {times[back]:g} s\n"
+        f"file: {cache.table_path(spec, table.versions)}\n"
+    )
+    if touches_box(table):
+        out("warning: the capture set reaches the box's edge; solve again with a larger --box\n")
+
+
+@hj_app.command("plot")
+@user_errors
+def hj_plot(
+    scenario: Scenario_ = DEFAULT_SCENARIO,
+    out_path: Annotated[Path, typer.Option("--out", help="PNG file to write")] = Path(
+        "hj-slices.png"
+    ),
+    horizon: Horizon = 60.0,
+    grid: GridOpt = "61,61,36",
+    box: Box = 10.0,
+    accuracy: Accuracy = "high",
+    psi: Annotated[str, typer.Option(help="relative headings of the slices, deg")] = (
+        "0,45,90,135,180,-90"
+    ),
+    extent: Annotated[float | None, typer.Option(help="half-width plotted, km")] = None,
+    sets: Sets = None,
+    compare: Annotated[
+        list[str] | None,
+        typer.Option(help="a further row: the same scenario with KEY=VALUE[;KEY=VALUE]"),
+    ] = None,
+) -> None:
+    """Draw capture-set slices at fixed relative headings, boundary marked (solves if needed)."""
+    from uavintercept.config.scenario import ScenarioError
+    from uavintercept.hj.slices import plot_slices
+
+    try:
+        angles = tuple(float(v) for v in psi.split(","))
+    except ValueError:
+        raise ScenarioError(f"--psi: comma-separated degrees (got {psi!r})") from None
+    rows = []
+    for extra in [None, *(compare or [])]:
+        more = [] if extra is None else extra.split(";")
+        _, spec = _spec(scenario, [*(sets or []), *more], horizon, grid, box, accuracy)
+        rows.append((_label(spec.kinematics), _table(spec)))
+    path = plot_slices(rows, out_path, psi_deg=angles, extent_km=extent)
+    out(f"wrote {path}\n")
+
+
+def _label(k) -> str:
+    return (
+        f"defender {k.defender_speed_km_s:g} km/s, {k.defender_turn_rate_deg_s:g} deg/s\n"
+        f"attacker {k.attacker_speed_km_s:g} km/s, {k.attacker_turn_rate_deg_s:g} deg/s"
+    )
+
+
+@hj_app.command("crosscheck")
+@user_errors
+def hj_crosscheck(
+    scenario: Scenario_ = DEFAULT_SCENARIO,
+    horizon: Horizon = 60.0,
+    grid: Annotated[
+        list[str] | None,
+        typer.Option("--grid", help="NX,NY,NPSI; repeat to compare grids (default 61,61,36)"),
+    ] = None,
+    box: Box = 10.0,
+    accuracy: Accuracy = "high",
+    step: Annotated[float, typer.Option(help="spacing of the starts' x and y, km")] = 0.5,
+    x_from: Annotated[float, typer.Option(help="starts' smallest x, km")] = -4.0,
+    x_to: Annotated[float, typer.Option(help="starts' largest x, km")] = 10.0,
+    y_to: Annotated[float, typer.Option(help="starts' largest y (from 0), km")] = 6.0,
+    psi_count: Annotated[int, typer.Option(help="starts' relative headings")] = 8,
+    heuristics: Annotated[
+        bool, typer.Option(help="also play the heuristic strategies against hj-evasion/pursuit")
+    ] = False,
+    min_agreement: Annotated[
+        float, typer.Option(help="exit status 1 below this agreement, percent")
+    ] = 97.0,
+    sets: Sets = None,
+) -> None:
+    """Play hj-pursuit against hj-evasion from a grid of starts; print the agreement with V."""
+    from uavintercept.cli.display import LazyProgress
+    from uavintercept.hj.crosscheck import StartGrid, crosscheck, heuristic_rows
+
+    starts = StartGrid(step_km=step, x_km=(x_from, x_to), y_km=y_to, psi_count=psi_count)
+    worst = 100.0
+    out(
+        "grid          res_km  states  clear  agree_%  escaped_in  captured_out  near0  "
+        "near0_agree\n"
+    )
+    for g in grid or ["61,61,36"]:
+        sc, spec = _spec(scenario, sets, horizon, g, box, accuracy)
+        table = _table(spec)
+        progress = LazyProgress(f"cross-check {g}")
+        try:
+            a = crosscheck(table, sc, starts, on_state=progress)
+        finally:
+            progress.close()
+        c, rate = a.counts(), 100 * a.rate()
+        worst = min(worst, rate)
+        out(
+            f"{g:<13} {a.resolution_km:6.3f}  {c['states']:6d}  {c['clear']:5d}  {rate:7.2f}  "
+            f"{c['escaped_from_inside']:10d}  {c['captured_from_outside']:12d}  "
+            f"{c['near_zero']:5d}  {c['near_zero_agree']:11d}\n"
+        )
+    out(f"agreement: {worst:.2f}% of the clear states (|V| > grid resolution)\n")
+    if heuristics:
+        out("\ndefenders        attacker        starts   played  against_value\n")
+        for row in heuristic_rows(
+            table, sc, starts,
+            ["pure-pursuit", "pierson", "area-reduction", "voronoi-defense"],
+            ["direct", "vo-evasion", "cell-centroid"],
+        ):  # fmt: skip
+            d, att, where, n, bad = row
+            out(f"{d:<16} {att:<15} {where:<8} {n:6d}  {bad:13d}\n")
+    if worst < min_agreement:
+        raise typer.Exit(1)
