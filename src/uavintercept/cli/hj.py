@@ -174,6 +174,17 @@ def _label(k) -> str:
     )
 
 
+def _played(label: str, run, *args, **kwargs):
+    """``run(*args, on_state=progress, **kwargs)`` with a progress bar on standard error."""
+    from uavintercept.cli.display import LazyProgress
+
+    progress = LazyProgress(label)
+    try:
+        return run(*args, on_state=progress, **kwargs)
+    finally:
+        progress.close()
+
+
 @hj_app.command("crosscheck")
 @user_errors
 def hj_crosscheck(
@@ -193,45 +204,51 @@ def hj_crosscheck(
     heuristics: Annotated[
         bool, typer.Option(help="also play the heuristic strategies against hj-evasion/pursuit")
     ] = False,
+    heuristics_step: Annotated[
+        float, typer.Option(help="spacing of the heuristics' starts, km")
+    ] = 1.0,
     min_agreement: Annotated[
         float, typer.Option(help="exit status 1 below this agreement, percent")
     ] = 97.0,
     sets: Sets = None,
 ) -> None:
     """Play hj-pursuit against hj-evasion from a grid of starts; print the agreement with V."""
-    from uavintercept.cli.display import LazyProgress
-    from uavintercept.hj.crosscheck import StartGrid, crosscheck, heuristic_rows
+    from uavintercept.hj.crosscheck import StartGrid, crosscheck, heuristic_pairs
 
     starts = StartGrid(step_km=step, x_km=(x_from, x_to), y_km=y_to, psi_count=psi_count)
     worst = 100.0
     out(
-        "grid          res_km  states  clear  agree_%  escaped_in  captured_out  near0  "
-        "near0_agree\n"
+        "grid        res_km  states  clear_in  clear_out  agree_%  escaped_in  captured_out  "
+        "near0  near0_agree\n"
     )
     for g in grid or ["61,61,36"]:
         sc, spec = _spec(scenario, sets, horizon, g, box, accuracy)
         table = _table(spec)
-        progress = LazyProgress(f"cross-check {g}")
-        try:
-            a = crosscheck(table, sc, starts, on_state=progress)
-        finally:
-            progress.close()
+        a = _played(f"cross-check {g}", crosscheck, table, sc, starts)
         c, rate = a.counts(), 100 * a.rate()
         worst = min(worst, rate)
         out(
-            f"{g:<13} {a.resolution_km:6.3f}  {c['states']:6d}  {c['clear']:5d}  {rate:7.2f}  "
-            f"{c['escaped_from_inside']:10d}  {c['captured_from_outside']:12d}  "
-            f"{c['near_zero']:5d}  {c['near_zero_agree']:11d}\n"
+            f"{g:<11} {a.resolution_km:6.3f}  {c['states']:6d}  {c['clear_inside']:8d}  "
+            f"{c['clear_outside']:9d}  {rate:7.2f}  {c['escaped_from_inside']:10d}  "
+            f"{c['captured_from_outside']:12d}  {c['near_zero']:5d}  {c['near_zero_agree']:11d}\n"
         )
     out(f"agreement: {worst:.2f}% of the clear states (|V| > grid resolution)\n")
     if heuristics:
-        out("\ndefenders        attacker        starts   played  against_value\n")
-        for row in heuristic_rows(
-            table, sc, starts,
-            ["pure-pursuit", "pierson", "area-reduction", "voronoi-defense"],
-            ["direct", "vo-evasion", "cell-centroid"],
-        ):  # fmt: skip
-            d, att, where, n, bad = row
-            out(f"{d:<16} {att:<15} {where:<8} {n:6d}  {bad:13d}\n")
+        few = StartGrid(heuristics_step, (x_from, x_to), y_to, psi_count)
+        out(
+            f"\nheuristics against the last grid's table, starts every {heuristics_step:g} km "
+            "(captured: % of the starts played; optimal play: 100 inside, 0 outside):\n"
+            "defenders        attacker        inside  captured_%  outside  captured_%\n"
+        )
+        for d, att in heuristic_pairs():
+            row = f"{d:<16} {att:<15}"
+            for where in ("inside", "outside"):
+                a = _played(
+                    f"{d} vs {att} ({where})", crosscheck, table, sc, few,
+                    defenders=d, attacker=att, only=where,
+                )  # fmt: skip
+                pct = 100 * a.captured.mean() if len(a.value) else float("nan")
+                row += f" {len(a.value):7d}  {pct:10.1f}"
+            out(row + "\n")
     if worst < min_agreement:
         raise typer.Exit(1)

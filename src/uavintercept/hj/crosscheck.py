@@ -16,7 +16,7 @@ The mirror image (y, psi) -> (-y, -psi) is the same game, so only y >= 0 is play
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -209,25 +209,17 @@ def crosscheck(
     return Agreement(states, value, captured, res)
 
 
-def heuristic_rows(
-    table: ValueTable,
-    base: Scenario,
-    grid: StartGrid,
-    defenders: Iterable[str],
-    attackers: Iterable[str],
-) -> list[tuple[str, str, str, int, int]]:
-    """Heuristic defenders against ``hj-evasion`` from outside, heuristic attackers against
-    ``hj-pursuit`` from inside.
+HEURISTIC_DEFENDERS = ("pure-pursuit", "pierson", "area-reduction", "voronoi-defense")
+HEURISTIC_ATTACKERS = ("direct", "vo-evasion", "cell-centroid")
 
-    Returns:
-        Rows (defenders, attacker, where, states played, outcomes against the value: captures
-        from outside or escapes from inside).
-    """
-    rows = []
-    for d in defenders:
-        a = crosscheck(table, base, grid, defenders=d, attacker="hj-evasion", only="outside")
-        rows.append((d, "hj-evasion", "outside", len(a.value), int(a.captured.sum())))
-    for att in attackers:
-        a = crosscheck(table, base, grid, defenders="hj-pursuit", attacker=att, only="inside")
-        rows.append(("hj-pursuit", att, "inside", len(a.value), int((~a.captured).sum())))
-    return rows
+
+def heuristic_pairs() -> list[tuple[str, str]]:
+    """(defenders, attacker) of the heuristics' check: each heuristic defender against
+    ``hj-evasion``, each heuristic attacker against ``hj-pursuit``. From outside the capture
+    set a heuristic defender should never capture; from inside it a heuristic attacker should
+    never escape. The other side of each (a heuristic defender's captures from inside, a
+    heuristic attacker's escapes from outside, where optimal play scores 100%) measures how
+    far the heuristic is from optimal."""
+    return [(d, "hj-evasion") for d in HEURISTIC_DEFENDERS] + [
+        ("hj-pursuit", a) for a in HEURISTIC_ATTACKERS
+    ]
