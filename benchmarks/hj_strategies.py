@@ -7,22 +7,38 @@ Prints the HJ solve (the study's kinematics at the given grid, from the cache or
 its wall and CPU time), then the agent-steps/s of the study's Monte Carlo (``seed-montecarlo``,
 one batch of ``--episodes``) with each defence against ``vo-evasion``, measured in the same
 run, and their ratio (the issue's target: >= 0.3). ``voronoi-defense`` plays the fused kernel;
-``hj-pursuit`` plays the Python step loop (it has no kernel), so the loop's own baseline,
-``pure-pursuit`` against ``vo-evasion``, is printed too. The outcome counts of each come
-last. Timings are medians; the machine is shared, so the ratio is the figure to compare.
+``hj-pursuit`` plays the Python step loop (it has no fused kernel; its decision is a Numba
+batch kernel, ``hj.decide``), so the loop's own baseline, ``pure-pursuit`` against
+``vo-evasion``, is printed too, and so is ``hj-pursuit`` on its NumPy reference path
+(registered here for the run as ``hj-pursuit-numpy``). The outcome counts of each come last.
+Timings are medians; the machine is shared, so the ratios are the figures to compare.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import statistics
 
 from uavintercept import load_scenario, simulate
 from uavintercept.hj import cache
 from uavintercept.hj.spec import DEFAULT_SHAPE, GridSpec, Kinematics, SolveSpec
+from uavintercept.hj.strategies import HJPursuit
+from uavintercept.strategies import REGISTRY, StrategyInfo
 
 TARGET = 0.3
+
+
+class NumpyPursuit(HJPursuit):
+    """``hj-pursuit`` on its NumPy reference path (``kernel=False``)."""
+
+    @classmethod
+    def from_scenario(cls, scenario):
+        return dataclasses.replace(super().from_scenario(scenario), kernel=False)
+
+
+REGISTRY["hj-pursuit-numpy"] = StrategyInfo("defenders", "hj-pursuit, NumPy path", NumpyPursuit)
 
 
 def measure(scenario, episodes: int, repeats: int, defenders: str) -> tuple[float, float, dict]:
@@ -59,15 +75,17 @@ def main(argv: list[str] | None = None) -> None:
         + (" (from the cache; solved earlier)" if cached else "")
     )
     rows = {}
-    for name in ("voronoi-defense", "hj-pursuit", "pure-pursuit"):
+    for name in ("voronoi-defense", "hj-pursuit", "hj-pursuit-numpy", "pure-pursuit"):
         rows[name] = measure(scenario, args.episodes, args.repeats, name)
         wall, rate, _ = rows[name]
         print(f"{name:>16} vs vo-evasion: {rate:.3e} agent-steps/s (wall {wall:.2f} s)")
     ratio = rows["hj-pursuit"][1] / rows["voronoi-defense"][1]
-    loop = rows["pure-pursuit"][1] / rows["voronoi-defense"][1]
+    base = rows["voronoi-defense"][1]
     print(
         f"ratio hj-pursuit / voronoi-defense: {ratio:.2f} (target >= {TARGET}: "
-        f"{'met' if ratio >= TARGET else 'NOT met'}); pure-pursuit (the loop's) {loop:.2f}"
+        f"{'met' if ratio >= TARGET else 'NOT met'}); NumPy path "
+        f"{rows['hj-pursuit-numpy'][1] / base:.2f}; pure-pursuit (the loop's) "
+        f"{rows['pure-pursuit'][1] / base:.2f}"
     )
     for name, (_, _, counts) in rows.items():
         print(f"{name:>16} outcomes: {counts}")

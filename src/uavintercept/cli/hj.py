@@ -204,9 +204,9 @@ def hj_crosscheck(
     heuristics: Annotated[
         bool, typer.Option(help="also play the heuristic strategies against hj-evasion/pursuit")
     ] = False,
-    heuristics_step: Annotated[
-        float, typer.Option(help="spacing of the heuristics' starts, km")
-    ] = 1.0,
+    heuristics_band: Annotated[
+        float, typer.Option(help="heuristics: only starts with |V| below this, km")
+    ] = 3.0,
     min_agreement: Annotated[
         float, typer.Option(help="exit status 1 below this agreement, percent")
     ] = 97.0,
@@ -234,18 +234,18 @@ def hj_crosscheck(
         )
     out(f"agreement: {worst:.2f}% of the clear states (|V| > grid resolution)\n")
     if heuristics:
-        few = StartGrid(heuristics_step, (x_from, x_to), y_to, psi_count)
         out(
-            f"\nheuristics against the last grid's table, starts every {heuristics_step:g} km "
-            "(captured: % of the starts played; optimal play: 100 inside, 0 outside):\n"
+            f"\nheuristics against the last grid's table, the clear starts with |V| < "
+            f"{heuristics_band:g} km (captured: % of the starts played; optimal: 100 inside, "
+            "0 outside):\n"
             "defenders        attacker        inside  captured_%  outside  captured_%\n"
         )
         for d, att in heuristic_pairs():
             row = f"{d:<16} {att:<15}"
             for where in ("inside", "outside"):
                 a = _played(
-                    f"{d} vs {att} ({where})", crosscheck, table, sc, few,
-                    defenders=d, attacker=att, only=where,
+                    f"{d} vs {att} ({where})", crosscheck, table, sc, starts,
+                    defenders=d, attacker=att, only=where, band_km=heuristics_band,
                 )  # fmt: skip
                 pct = 100 * a.captured.mean() if len(a.value) else float("nan")
                 row += f" {len(a.value):7d}  {pct:10.1f}"

@@ -185,6 +185,7 @@ def crosscheck(
     attacker: str = "hj-evasion",
     on_state: Callable[[int, int], None] | None = None,
     only: str | None = None,
+    band_km: float = math.inf,
 ) -> Agreement:
     """Play every start of ``grid`` and compare with the sign of V.
 
@@ -196,6 +197,7 @@ def crosscheck(
         on_state: progress callback (done, total).
         only: ``"outside"``: play only the clear states with V > 0; ``"inside"``: only
             those with V < 0 (for heuristic opponents); None: all.
+        band_km: with ``only``, also leave out the states with |V| >= band_km.
     """
     game = game_scenario(base, table)
     states = grid.states(table.spec.kinematics.capture_radius_km)
@@ -203,7 +205,8 @@ def crosscheck(
     value = fields[:, 0]
     res = table.spec.grid.resolution_km
     if only is not None:
-        keep = value > res if only == "outside" else value < -res
+        keep = (value > res) if only == "outside" else (value < -res)
+        keep &= np.abs(value) < band_km
         states, value = states[keep], value[keep]
     captured = play(game, states, defenders, attacker, on_state)
     return Agreement(states, value, captured, res)
