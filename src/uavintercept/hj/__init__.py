@@ -14,6 +14,7 @@ Modules (only ``dynamics`` and ``solve`` import JAX; the rest is NumPy):
 - ``table``: the value table, its gradients and their trilinear interpolation;
 - ``cache``: solutions on disk, keyed by everything they depend on;
 - ``slices``: capture-set slices at fixed relative headings, and their figure;
+- ``decide``: the strategies' per-step decisions (a NumPy reference and Numba kernels);
 - ``strategies``: ``hj-pursuit`` and ``hj-evasion``;
 - ``crosscheck``: optimal play in uavintercept's own simulator against the value's sign.
 """
