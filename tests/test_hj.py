@@ -142,6 +142,8 @@ def test_strategies_refuse_without_a_solution(montecarlo, cache_at):
         build_strategy("hj-pursuit", "defenders", montecarlo)
     with pytest.raises(HJError, match=r"attackers\.strategy: 'hj-evasion' needs an HJ solution"):
         build_strategy("hj-evasion", "attackers", montecarlo)
+    with pytest.raises(HJError, match=r"defenders\.strategy: 'hj-voronoi' needs"):
+        build_strategy("hj-voronoi", "defenders", montecarlo)
 
 
 def test_strategies_refuse_without_the_extra(montecarlo, monkeypatch, cache_at):
@@ -245,6 +247,9 @@ def test_hj_strategies_play_the_monte_carlo(solved, montecarlo):
     assert set(np.unique(modes)) <= {0, 1, 2, 3} and (modes == 0).any()
     res = simulate(montecarlo, defenders="hj-pursuit", attacker="vo-evasion", episodes=2, record=0)
     assert len(res.episodes) == 2
+    res = simulate(montecarlo, defenders="hj-voronoi", attacker="vo-evasion", episodes=2, record=1)
+    assert {"hj_first_inside_s", "cell_area_steps"} <= set(res.episodes.columns)
+    assert set(np.unique(res.trajectories.data["defenders.hj_mode"])) <= {0, 3}
 
 
 def test_commands_solve_plot_crosscheck(solved, tmp_path):

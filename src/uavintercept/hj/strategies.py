@@ -53,7 +53,7 @@ Memory = dict[str, np.ndarray]  # (the protocol's, ``strategies.base``; not impo
 # so that the registry in ``uavintercept.strategies`` can import this module)
 
 
-def find_table(scenario: Scenario, strategy: str) -> ValueTable:
+def find_table(scenario: Scenario, strategy: str, team: str) -> ValueTable:
     """The cached solution for ``scenario``'s kinematics, or an error saying how to make it.
 
     Raises:
@@ -62,7 +62,6 @@ def find_table(scenario: Scenario, strategy: str) -> ValueTable:
     """
     from uavintercept.hj import cache
 
-    team = "defenders" if strategy == "hj-pursuit" else "attackers"
     try:
         kin = Kinematics.from_scenario(scenario)
         table = cache.find(kin, prefer=SolveSpec(kin, grid=GridSpec()))
@@ -102,7 +101,7 @@ class HJPursuit:
     @classmethod
     def from_scenario(cls, scenario: Scenario) -> HJPursuit:
         """The cached table for the kinematics (the search plan is laid on first use)."""
-        return cls(table=find_table(scenario, "hj-pursuit"))
+        return cls(table=find_table(scenario, "hj-pursuit", "defenders"))
 
     def search_plan(self, params: GameParams) -> SearchPlan:
         """``voronoi-defense``'s search plan for the scenario, laid once."""
@@ -201,7 +200,7 @@ class HJEvasion:
     @classmethod
     def from_scenario(cls, scenario: Scenario) -> HJEvasion:
         """The cached table for the kinematics."""
-        return cls(table=find_table(scenario, "hj-evasion"))
+        return cls(table=find_table(scenario, "hj-evasion", "attackers"))
 
     def init_memory(self, params: GameParams, state: GameState, rngs) -> Memory:
         """The record and a per-episode count of evading steps."""
