@@ -6,6 +6,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from uavintercept.config.scenario import Scenario, ScenarioError
+from uavintercept.hj.finisher import HJVoronoiDefense
+from uavintercept.hj.strategies import HJEvasion, HJPursuit
 from uavintercept.strategies.baselines import DirectAttacker, PurePursuitDefenders
 from uavintercept.strategies.cell_centroid import CellCentroidAttacker
 from uavintercept.strategies.vo_evasion import VOEvasionAttacker
@@ -56,6 +58,21 @@ REGISTRY: dict[str, StrategyInfo] = {
         "defenders",
         "loiter beyond the protected area, then fly straight at the tracked attacker",
         PurePursuitDefenders,
+    ),
+    "hj-pursuit": StrategyInfo(
+        "defenders",
+        "search, then each defender plays the optimal 1v1 pursuit of a solved HJ game (extra hj)",
+        HJPursuit,
+    ),
+    "hj-voronoi": StrategyInfo(
+        "defenders",
+        "voronoi-defense; a defender holding the attacker in its HJ capture set finishes it",
+        HJVoronoiDefense,
+    ),
+    "hj-evasion": StrategyInfo(
+        "attackers",
+        "fly at the protected area; evade optimally near a known defender's HJ capture set",
+        HJEvasion,
     ),
 }
 
