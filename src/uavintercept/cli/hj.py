@@ -206,7 +206,7 @@ def hj_crosscheck(
     ] = False,
     heuristics_band: Annotated[
         float, typer.Option(help="heuristics: only starts with |V| below this, km")
-    ] = 3.0,
+    ] = 2.0,
     min_agreement: Annotated[
         float, typer.Option(help="exit status 1 below this agreement, percent")
     ] = 97.0,

@@ -99,11 +99,12 @@ def plot_slices(
             if r == rows - 1:
                 ax.set_xlabel("x (km)", fontsize=8)
     fig.suptitle(
-        "Capture sets (V <= 0, red boundary): attacker positions in the defender's frame "
-        "(defender at 0 heading +x, blue; attacker heading psi, red arrow; dashed: r_c)",
+        "Capture sets (V <= 0, shaded, red boundary) over the attacker's position in the "
+        "defender's frame: defender at 0 heading +x (blue), attacker heading psi (red arrow);\n"
+        "dashed: the capture radius; grey: V = 1, 2, 3, ... km",
         fontsize=8,
     )
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.97))
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)
