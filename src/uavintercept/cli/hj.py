@@ -6,6 +6,7 @@ the commands that solve.
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Annotated
 
@@ -232,6 +233,11 @@ def hj_crosscheck(
             f"{c['clear_outside']:9d}  {rate:7.2f}  {c['escaped_from_inside']:10d}  "
             f"{c['captured_from_outside']:12d}  {c['near_zero']:5d}  {c['near_zero_agree']:11d}\n"
         )
+        bad = a.clear & ~a.agree
+        for (x, y, p), v, cap in zip(a.states[bad], a.value[bad], a.captured[bad], strict=True):
+            what = "captured" if cap else "escaped"
+            out(f"  disagrees: x {x:g} km, y {y:g} km, psi {math.degrees(p):g} deg, V {v:.3f} km: "
+                f"{what}\n")  # fmt: skip
     out(f"agreement: {worst:.2f}% of the clear states (|V| > grid resolution)\n")
     if heuristics:
         out(
