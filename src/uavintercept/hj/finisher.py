@@ -33,7 +33,8 @@ class HJVoronoiDefense:
     Recorded per step: ``voronoi-defense``'s ``role``, ``target`` and ``cell_area`` (the role
     the defence assigned, even where the finisher overrides it), and ``hj_mode`` (3 where the
     finisher flies, else 0). Per episode: ``voronoi-defense``'s columns and
-    ``hj_first_inside_s``.
+    ``hj_first_inside_s`` (the first time a defender held a tracked attacker clearly inside its
+    capture set: V below minus the grid's resolution).
     """
 
     team: ClassVar[str] = "defenders"
@@ -72,13 +73,14 @@ class HJVoronoiDefense:
         play = memory["engaged"][:, None] & own.active
         if "args" not in self.memo:
             self.memo["args"] = hd.kernel_args(self.table)
-        optimal, mode, _, _ = hd.pursuit_batch(
+        optimal, mode, _, value = hd.pursuit_batch(
             *self.memo["args"], own.pos, own.heading, play, view.target_pos,
             view.target_heading, view.tracked, params.defenders.turn_step,
         )  # fmt: skip
         finish = mode == hd.MODE_INSIDE
         first = memory["first_inside_s"]
-        memory["first_inside_s"] = np.where(np.isnan(first) & finish.any(1), view.time_s, first)
+        held = (value < -self.table.spec.grid.resolution_km).any(axis=1)  # (nan: False)
+        memory["first_inside_s"] = np.where(np.isnan(first) & held, view.time_s, first)
         memory["hj_mode"] = np.where(finish, hd.MODE_INSIDE, hd.MODE_IDLE).astype(np.int8)
         return np.where(finish, optimal, heading), memory
 

@@ -158,7 +158,7 @@ class HJPursuit:
         else:
             heading, mode, target, value = hd.pursuit_numpy(self.table, *args)
         heading = np.where(play, heading, wish)
-        hit = (value <= 0.0).any(axis=1)  # (nan compares False)
+        hit = (value < -self.table.spec.grid.resolution_km).any(axis=1)  # (nan: False)
         first = memory["first_inside_s"]
         memory.update(
             engaged=engaged,
@@ -171,7 +171,8 @@ class HJPursuit:
         return heading, memory
 
     def episode_columns(self, memory: Memory) -> dict[str, np.ndarray]:
-        """``hj_first_inside_s``: when a defender first held its target in its capture set."""
+        """``hj_first_inside_s``: when a defender first held its target clearly inside its
+        capture set (V below minus the grid's resolution; nan: never)."""
         return {"hj_first_inside_s": memory["first_inside_s"]}
 
 
