@@ -73,7 +73,7 @@ def compiled_dir() -> Path:
     return cache_dir() / "compiled" / checkout_key()
 
 
-KERNEL_SOURCES = ("jit.py", "defaults.py", "config", "game", "rules", "strategies")
+KERNEL_SOURCES = ("jit.py", "defaults.py", "config", "game", "rules", "strategies", "hj")
 
 
 @functools.cache
