@@ -1,9 +1,10 @@
 """Strategy names: the built-ins, strategies registered by a program, and installed plug-ins.
 
 A name is resolved once, at the CLI/TOML boundary, through one table: the built-in
-strategies, then those registered in this process (:func:`register_strategy`), then those
-installed packages declare under the entry-point group ``uavintercept.strategies``
-(``name = "package.module:factory"``), and last a ``"package.module:attribute"`` reference.
+strategies (with those of the package's extras, ``hj-*``), then those registered in this
+process (:func:`register_strategy`), then those installed packages declare under the
+entry-point group ``uavintercept.strategies`` (``name = "package.module:factory"``), and last
+a ``"package.module:attribute"`` reference.
 A factory is a class with ``from_scenario(scenario, **options)``, or a callable
 ``factory(scenario, **options)`` returning a strategy; ``options`` come from the scenario's
 ``<team>.strategy_options`` table.
@@ -100,6 +101,15 @@ def _builtins() -> dict[str, StrategyInfo]:
     return {n: StrategyInfo(n, t, s, f, "built-in") for n, t, s, f in table}
 
 
+def _extras() -> dict[str, StrategyInfo]:
+    """The strategies of the package's extras (``uavintercept.hj``, extra ``hj``), named like
+    the built-ins; their origin says whether the extra is installed."""
+    from uavintercept.hj.names import extra_strategies, origin
+
+    where = origin()
+    return {n: StrategyInfo(n, t, s, f, where) for n, t, s, f in extra_strategies()}
+
+
 def _describe(factory: Any) -> tuple[str | None, str]:
     team = getattr(factory, "team", None)
     doc = inspect.getdoc(factory) or ""
@@ -136,7 +146,7 @@ def register_strategy(
             f"strategy {name!r}: team must be 'defenders' or 'attackers' (got {team!r}); give "
             "team= or a 'team' attribute on the factory"
         )
-    if name in _builtins():
+    if name in _builtins() or name in _extras():
         raise ValueError(f"strategy {name!r} is built in and cannot be replaced")
     if name in _REGISTERED and not replace:
         raise ValueError(f"strategy {name!r} is already registered (pass replace=True)")
@@ -173,7 +183,7 @@ def _load_plugin(name: str, ep, origin: str) -> StrategyInfo:
 
 def known_strategies() -> dict[str, StrategyInfo]:
     """Every strategy known by name: built-ins, registered, installed plug-ins (loaded)."""
-    table = dict(_builtins())
+    table = {**_builtins(), **_extras()}
     for name, (ep, origin) in _plugins().items():
         if name not in table:
             table[name] = _load_plugin(name, ep, origin)
@@ -188,7 +198,7 @@ def strategy_info(name: str, team: str) -> StrategyInfo:
         ScenarioError: unknown name (listing the team's strategies), a strategy of the
             other team, or a reference that does not import.
     """
-    info = _builtins().get(name) or _REGISTERED.get(name)
+    info = _builtins().get(name) or _extras().get(name) or _REGISTERED.get(name)
     if info is None:
         plugin = _plugins().get(name)
         if plugin is not None:
@@ -236,6 +246,10 @@ def name_of(strategy: Any) -> str:
     """The name a strategy object is known by (for the ``scenario.toml`` a run writes): its
     registered or plug-in name, else a ``"module:Class"`` reference."""
     cls = type(strategy)
+    own = (*_builtins().values(), *_extras().values(), *_REGISTERED.values())
+    for info in own:  # (first without the plug-ins' entry points: a scan of every package)
+        if info.factory is cls:
+            return info.name
     for info in known_strategies().values():
         if info.factory is cls:
             return info.name
