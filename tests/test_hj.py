@@ -1,5 +1,10 @@
-"""The HJ extra: spec and cache keys, the table's interpolation, the kernels against NumPy,
-the strategies' refusals, and (with jax) a coarse solve, optimal play and the commands."""
+"""The hj extra, quick: spec and cache keys, the table's interpolation, the strategy kernels
+against their NumPy reference (``tests/reference/hj_decide.py``), the names and refusals, and
+(with jax) a coarse solve, optimal play in the simulator and the commands.
+
+The strategies play the batch path here (``fuse=False``: each kernel through its batch runner);
+the fused pairings, whose drivers take tens of seconds to compile, are ``test_hj_slow.py``'s.
+"""
 
 from __future__ import annotations
 
@@ -15,28 +20,40 @@ import pytest
 from typer.testing import CliRunner
 
 from uavintercept.cli import app
+from uavintercept.config.params import GameParams
+from uavintercept.game.state import GameState, TeamState
 from uavintercept.hj import HJError, cache, spec
-from uavintercept.hj import decide as hd
+from uavintercept.hj import kernels as hk
+from uavintercept.hj.finisher import HJVoronoiDefense
 from uavintercept.hj.spec import GridSpec, Kinematics, SolveSpec, cache_key
+from uavintercept.hj.strategies import HJEvasion, HJPursuit
 from uavintercept.hj.table import ValueTable, time_to_reach
-from uavintercept.strategies import REGISTRY, build_strategy
+from uavintercept.jit import cache_dir as root_cache_dir
+from uavintercept.rules.sensing.views import AttackerView, DefenderView
+from uavintercept.strategies import build_strategy, known_strategies, register_strategy
+from uavintercept.strategies.voronoi_defense import VoronoiDefense
+
+from reference.hj_decide import evasion_numpy, pursuit_numpy
 
 runner = CliRunner()
 STUDY = Kinematics(0.3063, 0.3063, 5.0, 5.0, 1.0)
 COARSE = SolveSpec(STUDY, horizon_s=12.0, grid=GridSpec((31, 31, 16), 6.0), accuracy="low")
 COARSE_CLI = ["--horizon", "12", "--grid", "31,31,16", "--box", "6", "--accuracy", "low"]
+HAS_EXTRA = spec.extra_installed()
+INSTALL = 'pip install "uavintercept[hj]"'
 
 
 @pytest.fixture
 def cache_at(tmp_path, monkeypatch):
-    """An empty cache directory of the test's own."""
-    monkeypatch.setenv(cache.ENV_VAR, str(tmp_path / "c"))
-    return tmp_path / "c" / "hj"
+    """An empty solution cache of the test's own (the compiled code's cache is left alone)."""
+    folder = tmp_path / "hj"
+    monkeypatch.setattr(cache, "cache_dir", lambda: folder)
+    return folder
 
 
-def random_table(rng, shape=(9, 11, 8), box=4.0) -> ValueTable:
+def random_table(rng, shape=(13, 13, 12), box=8.0) -> ValueTable:
     s = SolveSpec(STUDY, horizon_s=5.0, grid=GridSpec(shape, box))
-    data = rng.normal(size=(*shape, 8)).astype(np.float32)
+    data = (3.0 * rng.normal(size=(*shape, 8))).astype(np.float32)
     return ValueTable(s, {"hj-reachability": "x"}, 0.0, data, np.zeros(2), np.zeros(2))
 
 
@@ -74,12 +91,9 @@ def test_cache_key_changes_with_every_value_and_version():
     assert cache_key(again, versions) == base
 
 
-def test_cache_dir_default_and_override(monkeypatch, tmp_path):
-    monkeypatch.delenv(cache.ENV_VAR, raising=False)
-    monkeypatch.delenv("XDG_CACHE_HOME", raising=False)
-    monkeypatch.setenv("HOME", str(tmp_path))
-    assert cache.cache_dir() == tmp_path / ".cache" / "uavintercept" / "hj"
-    monkeypatch.setenv(cache.ENV_VAR, str(tmp_path / "mine"))
+def test_solutions_live_beside_the_compiled_code(monkeypatch, tmp_path):
+    assert cache.cache_dir() == root_cache_dir() / "hj"
+    monkeypatch.setenv("UAVINTERCEPT_CACHE_DIR", str(tmp_path / "mine"))  # (nothing compiles)
     assert cache.cache_dir() == tmp_path / "mine" / "hj"
 
 
@@ -93,7 +107,7 @@ def test_interpolation_matches_scipy_and_wraps_psi():
     from scipy.interpolate import RegularGridInterpolator
 
     rng = np.random.default_rng(3)
-    table = random_table(rng)
+    table = random_table(rng, shape=(9, 11, 8), box=4.0)
     xs, ys, ps = table.axes()
     data = table.data.astype(np.float64)
     ref = RegularGridInterpolator(
@@ -108,45 +122,147 @@ def test_interpolation_matches_scipy_and_wraps_psi():
     assert not out.any()
 
 
-def test_kernels_match_the_numpy_reference():
-    rng = np.random.default_rng(7)
-    table = random_table(rng, shape=(13, 13, 12), box=8.0)
-    args = hd.kernel_args(table)
-    B, N, M = 50, 4, 3
-    pos, heading = rng.uniform(-9, 9, (B, N, 2)), rng.uniform(-4, 4, (B, N))
-    play = rng.random((B, N)) < 0.8
-    tpos, thead = rng.uniform(-9, 9, (B, M, 2)), rng.uniform(-4, 4, (B, M))
+# ---- the kernels against the NumPy reference --------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def play_scenario():
+    """seed-montecarlo with three attackers and one agile defender (per-agent turn steps)."""
+    from uavintercept.config.scenario import load_scenario
+
+    return load_scenario("seed-montecarlo").replace(
+        **{"attackers.count": 3, "defenders.max_turn_rate_deg_s": [5.0, 5.0, 25.0, 5.0]}
+    )
+
+
+def random_defender_view(rng, B, N, M) -> DefenderView:
+    """Defenders and tracks near (100, 100) km (in the region, within a few table boxes)."""
+    own = TeamState(rng.uniform(92, 108, (B, N, 2)), rng.uniform(-4, 4, (B, N)),
+                    rng.random((B, N)) < 0.85)  # fmt: skip
     tracked = rng.random((B, M)) < 0.7
-    tracked[:, 0] = True
-    turn = np.radians([5.0, 5.0, 25.0, 5.0])
-    got = hd.pursuit_batch(*args, pos, heading, play, tpos, thead, tracked, turn)
-    ref = hd.pursuit_numpy(table, pos, heading, play, tpos, thead, tracked, turn)
-    for g, r in zip(got, ref, strict=True):
-        np.testing.assert_allclose(g, r, atol=1e-9)
-    assert set(np.unique(got[1])) >= {hd.MODE_CHASE, hd.MODE_INSIDE, hd.MODE_OUTSIDE}
-    apos, ahead = rng.uniform(-9, 9, (B, M, 2)), rng.uniform(-4, 4, (B, M))
-    active = rng.random((B, M)) < 0.9
-    kpos, khead = rng.uniform(-9, 9, (B, M, N, 2)), rng.uniform(-4, 4, (B, M, N))
+    tracked[: B // 2, 0] = True
+    tracked[-3:] = False  # (three episodes searching)
+    first = np.where(tracked, rng.integers(0, N, (B, M)), -1)
+    return DefenderView(
+        own, np.full((B, N, 3), np.nan), rng.uniform(0, 500, B), np.zeros(B, np.bool_),
+        tracked, rng.uniform(92, 108, (B, M, 2)), rng.uniform(-4, 4, (B, M)), first,
+        np.zeros((B, N, M), np.bool_),
+    )  # fmt: skip
+
+
+def start_of(view_d: DefenderView, M: int) -> GameState:
+    B = view_d.time_s.shape[0]
+    attackers = TeamState(np.zeros((B, M, 2)), np.zeros((B, M)), np.ones((B, M), np.bool_))
+    return GameState(view_d.own, attackers, view_d.time_s, view_d.done, np.zeros(B, np.int8))
+
+
+def rngs_for(B: int):
+    return [np.random.default_rng(b) for b in range(B)]
+
+
+def test_pursuit_kernel_matches_the_numpy_reference(play_scenario):
+    rng = np.random.default_rng(7)
+    table = random_table(rng)
+    game = GameParams.from_scenario(play_scenario)
+    B, N, M = 40, 4, 3
+    view = random_defender_view(rng, B, N, M)
+    strategy = HJPursuit.for_table(play_scenario, table)
+    memory = strategy.init_memory(game, start_of(view, M), rngs_for(B))
+    heading, memory = strategy.act(game, view, memory)
+    engaged = view.tracked.any(axis=1)
+    play = engaged[:, None] & view.own.active
+    ref = pursuit_numpy(table, view.own.pos, view.own.heading, play, view.target_pos,
+                        view.target_heading, view.tracked, game.defenders.turn_step)  # fmt: skip
+    e = engaged
+    np.testing.assert_allclose(heading[e], ref[0][e], atol=1e-9)
+    for got, want in zip((memory.hj_mode, memory.target, memory.value), ref[1:], strict=True):
+        np.testing.assert_allclose(got[e], want[e], atol=1e-9)
+    assert set(np.unique(memory.hj_mode[e])) == {0, 1, 2, 3}  # idle (inactive), chase, both
+    held = np.nanmin(np.where(play, ref[3], np.inf), axis=1) < -table.spec.grid.resolution_km
+    np.testing.assert_array_equal(memory.first_inside_s, np.where(held, view.time_s, np.nan))
+    assert held.any() and not held.all()
+    np.testing.assert_array_equal(memory.engaged, engaged)
+    # the searching episodes fly voronoi-defense's search, exactly
+    search = VoronoiDefense.from_scenario(play_scenario)
+    want, _ = search.act(game, view, search.init_memory(game, start_of(view, M), rngs_for(B)))
+    np.testing.assert_array_equal(heading[~e], want[~e])
+    assert (memory.hj_mode[~e] == 0).all() and (memory.target[~e] == -1).all()
+
+
+def test_evasion_kernel_matches_the_numpy_reference(play_scenario):
+    rng = np.random.default_rng(11)
+    table = random_table(rng)
+    game = GameParams.from_scenario(play_scenario)
+    B, M, N = 40, 3, 4
+    own = TeamState(rng.uniform(-9, 9, (B, M, 2)), rng.uniform(-4, 4, (B, M)),
+                    rng.random((B, M)) < 0.9)  # fmt: skip
+    done = np.zeros(B, np.bool_)
+    done[-2:] = True
     known = rng.random((B, M, N)) < 0.6
-    center, turn_a = np.array([40.0, 40.0]), np.radians([5.0, 5.0, 5.0])
-    got = hd.evasion_batch(*args, apos, ahead, active, kpos, khead, known, center, 0.5, turn_a)
-    ref = hd.evasion_numpy(table, apos, ahead, active, kpos, khead, known, center, 0.5, turn_a)
-    for g, r in zip(got, ref, strict=True):
-        np.testing.assert_allclose(g, r, atol=1e-9)
-    assert (got[2] >= 0).any() and (got[2] < 0).any()
+    view = AttackerView(
+        own, np.full((B, M, 3), np.nan), np.zeros(B), done, known,
+        rng.uniform(-9, 9, (B, M, N, 2)), rng.uniform(-4, 4, (B, M, N)),
+        np.full((B, M, N, 3), np.nan), np.zeros((B, M, N), np.bool_),
+    )  # fmt: skip
+    strategy = HJEvasion(table=table, margin_km=0.5)
+    start = GameState(TeamState(np.zeros((B, N, 2)), np.zeros((B, N)), np.ones((B, N), bool)),
+                      own, view.time_s, done, np.zeros(B, np.int8))  # fmt: skip
+    memory = strategy.init_memory(game, start, rngs_for(B))
+    heading, memory = strategy.act(game, view, memory)
+    ref = evasion_numpy(table, own.pos, own.heading, own.active, view.threat_pos,
+                        view.threat_heading, known, game.center, 0.5,
+                        game.attackers.turn_step)  # fmt: skip
+    run = ~done
+    np.testing.assert_allclose(heading[run], ref[0][run], atol=1e-9)
+    for got, want in zip((memory.hj_mode, memory.threat, memory.value), ref[1:], strict=True):
+        np.testing.assert_allclose(got[run], want[run], atol=1e-9)
+    assert (memory.threat[run] >= 0).any() and (memory.threat[run] < 0).any()
+    np.testing.assert_array_equal(memory.evasion_steps, (ref[2] >= 0).any(axis=1) & run)
+    np.testing.assert_array_equal(heading[done], own.heading[done])  # (ended: not decided)
+    assert HJEvasion(table=table).margin(game) == pytest.approx(4 * 0.3063 * game.dt)
+    with pytest.raises(ValueError, match=r"margin_km: a distance >= 0 in km"):
+        HJEvasion(table=table, margin_km=-1.0)
 
 
-def test_strategies_refuse_without_a_solution(montecarlo, cache_at):
-    assert REGISTRY["hj-pursuit"].team == "defenders" and REGISTRY["hj-evasion"].team == "attackers"
-    with pytest.raises(HJError, match=r"uavintercept hj solve seed-montecarlo"):
-        build_strategy("hj-pursuit", "defenders", montecarlo)
-    with pytest.raises(HJError, match=r"attackers\.strategy: 'hj-evasion' needs an HJ solution"):
-        build_strategy("hj-evasion", "attackers", montecarlo)
-    with pytest.raises(HJError, match=r"defenders\.strategy: 'hj-voronoi' needs"):
-        build_strategy("hj-voronoi", "defenders", montecarlo)
+def test_finisher_is_voronoi_defense_but_inside_the_capture_set(play_scenario):
+    rng = np.random.default_rng(5)
+    table = random_table(rng)
+    game = GameParams.from_scenario(play_scenario)
+    B, N, M = 40, 4, 3
+    view = random_defender_view(rng, B, N, M)
+    strategy = HJVoronoiDefense.for_table(play_scenario, table)
+    memory = strategy.init_memory(game, start_of(view, M), rngs_for(B))
+    heading, memory = strategy.act(game, view, memory)
+    defence = strategy.voronoi
+    want, vmem = defence.act(game, view, defence.init_memory(game, start_of(view, M), rngs_for(B)))
+    engaged = view.tracked.any(axis=1)
+    play = engaged[:, None] & view.own.active
+    ref = pursuit_numpy(table, view.own.pos, view.own.heading, play, view.target_pos,
+                        view.target_heading, view.tracked, game.defenders.turn_step)  # fmt: skip
+    finish = ref[1] == hk.MODE_INSIDE
+    assert finish.any() and (~finish & play).any()
+    np.testing.assert_allclose(heading, np.where(finish, ref[0], want), atol=1e-9)
+    np.testing.assert_array_equal(memory.hj_mode, np.where(finish, 3, 0))
+    for key in ("role", "target", "cell_area"):
+        np.testing.assert_array_equal(getattr(memory, key), getattr(vmem, key))
+    held = np.nanmin(np.where(play, ref[3], np.inf), axis=1) < -table.spec.grid.resolution_km
+    np.testing.assert_array_equal(memory.first_inside_s, np.where(held, view.time_s, np.nan))
 
 
-def test_strategies_refuse_without_the_extra(montecarlo, monkeypatch, cache_at):
+# ---- names, refusals, the command line --------------------------------------------------
+
+
+def test_the_names_are_listed_like_the_built_ins():
+    table = known_strategies()
+    assert {"hj-pursuit", "hj-voronoi", "hj-evasion"} <= set(table)
+    assert table["hj-pursuit"].team == "defenders" and table["hj-evasion"].team == "attackers"
+    origin = "built-in (extra hj)" if HAS_EXTRA else f"needs the hj extra: {INSTALL}"
+    assert table["hj-voronoi"].origin == origin
+    with pytest.raises(ValueError, match="built in"):
+        register_strategy("hj-pursuit", HJPursuit)
+
+
+def without_extra(monkeypatch):
     real = metadata.version
 
     def missing(name):
@@ -156,21 +272,71 @@ def test_strategies_refuse_without_the_extra(montecarlo, monkeypatch, cache_at):
 
     monkeypatch.setattr(metadata, "version", missing)
     spec._versions.cache_clear()
-    try:
-        with pytest.raises(HJError, match=r"hj extra \(jax is not installed\).*uavintercept\[hj\]"):
-            build_strategy("hj-pursuit", "defenders", montecarlo)
-    finally:
-        spec._versions.cache_clear()
 
 
-def test_hj_help_does_not_import_jax():
-    code = (
-        "import sys\nfrom typer.testing import CliRunner\nfrom uavintercept.cli import app\n"
-        "r = CliRunner().invoke(app, ['hj', 'solve', '--help'])\n"
-        "print(r.exit_code, 'jax' in sys.modules, 'hj_reachability' in sys.modules)"
+@pytest.fixture
+def no_extra(monkeypatch):
+    without_extra(monkeypatch)
+    yield
+    spec._versions.cache_clear()
+
+
+def test_without_the_extra_they_are_marked_and_refuse_in_one_line(
+    montecarlo, no_extra, tmp_path, monkeypatch
+):
+    assert known_strategies()["hj-pursuit"].origin == f"needs the hj extra: {INSTALL}"
+    res = runner.invoke(app, ["strategies"])
+    assert res.exit_code == 0 and "hj-evasion" in res.output and "needs the hj" in res.output
+    with pytest.raises(HJError) as err:
+        build_strategy("hj-pursuit", "defenders", montecarlo)
+    assert str(err.value) == (
+        f"defenders.strategy: 'hj-pursuit': needs the hj extra (jax is not installed): {INSTALL}"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert out.stdout.split() == ["0", "False", "False"], out.stderr
+    monkeypatch.chdir(tmp_path)
+    res = runner.invoke(app, ["run", "seed-montecarlo", "--defenders", "hj-voronoi"])
+    assert res.exit_code == 2 and INSTALL in res.output and len(res.output.splitlines()) == 1
+    assert not (tmp_path / "results").exists()
+
+
+@pytest.mark.skipif(not HAS_EXTRA, reason="needs the hj extra")
+def test_without_a_solution_they_name_the_exact_solve(montecarlo, cache_at, monkeypatch):
+    command = (
+        "uavintercept hj solve seed-montecarlo --horizon 60 --grid 61,61,36 --box 10 "
+        "--accuracy high"
+    )
+    with pytest.raises(HJError, match=r"defenders\.strategy: 'hj-pursuit' needs an HJ solution"):
+        build_strategy("hj-pursuit", "defenders", montecarlo)
+    with pytest.raises(HJError) as err:
+        build_strategy("hj-evasion", "attackers", montecarlo)
+    assert f"`{command}`" in str(err.value) and str(cache_at) in str(err.value)
+    agile = montecarlo.replace(**{"defenders.max_turn_rate_deg_s": 25.0, "capture_radius_km": 0.5})
+    with pytest.raises(HJError) as err:
+        build_strategy("hj-voronoi", "defenders", agile)
+    assert ("uavintercept hj solve seed-montecarlo --set defenders.max_turn_rate_deg_s=25.0 "
+            "--set capture_radius_km=0.5 --horizon 60") in str(err.value)  # fmt: skip
+    monkeypatch.chdir(cache_at.parent)
+    res = runner.invoke(app, ["run", "seed-montecarlo", "--attacker", "hj-evasion"])
+    assert res.exit_code == 2 and command in res.output and len(res.output.splitlines()) == 1
+
+
+PROBE = """
+import sys
+from uavintercept.__main__ import main
+for argv in (["--help"], ["hj", "--help"], ["hj", "solve", "--help"], ["strategies"]):
+    sys.argv = ["uavintercept", *argv]
+    try:
+        main()
+    except SystemExit as e:
+        assert not e.code, (argv, e.code)
+print("JAX", sorted(m for m in ("jax", "jaxlib", "hj_reachability") if m in sys.modules))
+"""
+
+
+def test_help_and_the_strategy_list_import_no_jax():
+    proc = subprocess.run([sys.executable, "-c", PROBE], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.splitlines()[-1] == "JAX []"
+    assert "hj-evasion" in proc.stdout
 
 
 def test_cli_defaults_are_the_library_defaults():
@@ -183,11 +349,13 @@ def test_cli_defaults_are_the_library_defaults():
     assert defaults["accuracy"] == spec.DEFAULT_ACCURACY
 
 
-def test_bad_grid_is_one_line(cache_at):
+def test_bad_options_are_one_line(cache_at):
     res = runner.invoke(app, ["hj", "solve", "--grid", "31,31"])
     assert res.exit_code == 2 and "error:" in res.output and "--grid" in res.output
     res = runner.invoke(app, ["hj", "solve", "--set", "defenders.nope.x=1"])
     assert res.exit_code == 2 and "--set" in res.output
+    res = runner.invoke(app, ["hj", "solve", "--accuracy", "best"])
+    assert res.exit_code == 2 and "accuracy: must be one of" in res.output
 
 
 # ---- with jax and hj_reachability: a coarse solve -------------------------------------------
@@ -200,7 +368,7 @@ def coarse(tmp_path_factory):
     pytest.importorskip("hj_reachability")
     root = tmp_path_factory.mktemp("hjcache")
     with pytest.MonkeyPatch.context() as mp:
-        mp.setenv(cache.ENV_VAR, str(root))
+        mp.setattr(cache, "cache_dir", lambda: root)
         table, hit = cache.solve_cached(COARSE)
     assert not hit
     return root, table
@@ -209,7 +377,7 @@ def coarse(tmp_path_factory):
 @pytest.fixture
 def solved(coarse, monkeypatch):
     root, table = coarse
-    monkeypatch.setenv(cache.ENV_VAR, str(root))
+    monkeypatch.setattr(cache, "cache_dir", lambda: root)
     return table
 
 
@@ -217,6 +385,7 @@ def test_coarse_solve_is_the_game_of_two_cars(solved):
     t = solved
     assert t.data.shape == (31, 31, 16, 8) and np.isfinite(t.data).all()
     assert cache.load(COARSE).data.tobytes() == t.data.tobytes()  # (from the disk)
+    assert t.cores >= 1 and all(math.isfinite(v) for v in t.load_average)
     f, _ = t.interpolate(
         np.array([0.0, 2.0, 4.0, -3.0]), np.array([0.0, 0.0, 0.0, 0.0]), np.array([0, np.pi, 0, 0])
     )
@@ -232,49 +401,31 @@ def test_coarse_solve_is_the_game_of_two_cars(solved):
 def test_optimal_play_in_the_simulator_agrees_with_the_value(solved, montecarlo):
     from uavintercept.hj.crosscheck import StartGrid, crosscheck
 
-    a = crosscheck(solved, montecarlo, StartGrid(0.5, (-1.0, 4.0), 1.5, 4))
+    a = crosscheck(solved, montecarlo, StartGrid(0.5, (-1.0, 4.0), 1.5, 4), fuse=False)
     c = a.counts()
     assert c["clear_inside"] >= 5 and c["clear_outside"] >= 50
     assert a.rate() >= 0.97, c
 
 
-def test_hj_strategies_play_the_monte_carlo(solved, montecarlo):
+def test_hj_strategies_play_the_study_by_name(solved, montecarlo):
     from uavintercept import simulate
 
-    res = simulate(montecarlo, defenders="hj-pursuit", attacker="hj-evasion", episodes=3, record=1)
+    short = montecarlo.replace(t_max_s=400.0)
+    res = simulate(short, defenders="hj-pursuit", attacker="hj-evasion", episodes=2, record=1,
+                   fuse=False)  # fmt: skip
     assert {"hj_first_inside_s", "hj_evasion_steps"} <= set(res.episodes.columns)
     modes = res.trajectories.data["defenders.hj_mode"]
     assert set(np.unique(modes)) <= {0, 1, 2, 3} and (modes == 0).any()
-    res = simulate(montecarlo, defenders="hj-pursuit", attacker="vo-evasion", episodes=2, record=0)
-    assert len(res.episodes) == 2
-    res = simulate(montecarlo, defenders="hj-voronoi", attacker="vo-evasion", episodes=2, record=1)
-    assert {"hj_first_inside_s", "cell_area_steps"} <= set(res.episodes.columns)
-    assert set(np.unique(res.trajectories.data["defenders.hj_mode"])) <= {0, 3}
+    assert res.scenario.defenders.strategy == "hj-pursuit"
+    assert res.extra["defenders"]["hj_grid"] == [31, 31, 16]
 
 
-def test_commands_solve_plot_crosscheck(solved, tmp_path):
+def test_commands_solve_and_plot(solved, tmp_path):
     res = runner.invoke(app, ["hj", "solve", *COARSE_CLI])
     assert res.exit_code == 0, res.output
     assert "cached (solved in" in res.output and "capture set" in res.output
+    assert "load average" in res.output
     png = tmp_path / "s.png"
     res = runner.invoke(app, ["hj", "plot", *COARSE_CLI, "--out", str(png), "--psi", "0,180"])
     assert res.exit_code == 0, res.output
     assert png.stat().st_size > 10_000
-    res = runner.invoke(
-        app,
-        ["hj", "crosscheck", *COARSE_CLI, "--step", "2", "--x-from", "-2", "--x-to", "4",
-         "--y-to", "2", "--psi-count", "2", "--min-agreement", "0"],
-    )  # fmt: skip
-    assert res.exit_code == 0, res.output
-    assert "agreement:" in res.output and "% of the clear states" in res.output
-
-
-@pytest.mark.slow
-def test_default_grid_cross_check_meets_97_percent(montecarlo, cache_at):
-    pytest.importorskip("hj_reachability")
-    from uavintercept.hj.crosscheck import StartGrid, crosscheck
-
-    table, _ = cache.solve_cached(SolveSpec(STUDY))
-    a = crosscheck(table, montecarlo, StartGrid(step_km=1.0))
-    assert a.rate() >= 0.97, a.counts()
-    assert math.isfinite(table.solve_s)

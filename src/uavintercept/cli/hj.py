@@ -1,10 +1,8 @@
 """``uavintercept hj ...``: solve the 1v1 game by HJ reachability, plot it, cross-check it.
 
-Needs the extra ``uavintercept[hj]`` (hj-reachability, jax); JAX is imported only inside
-the commands that solve.
+Needs the extra uavintercept[hj] (hj-reachability, jax); JAX is imported only inside the
+commands that solve, and nothing heavy is imported to answer --help.
 """
-
-from __future__ import annotations
 
 import math
 from pathlib import Path
@@ -12,11 +10,15 @@ from typing import Annotated
 
 import typer
 
-from uavintercept.cli import app
+from uavintercept.cli import app, light_app
 from uavintercept.cli.errors import out, user_errors
 from uavintercept.defaults import DEFAULT_SCENARIO
 
-hj_app = typer.Typer(
+# the solve's defaults (``hj.spec``: DEFAULT_HORIZON_S, DEFAULT_SHAPE, DEFAULT_BOX_KM,
+# DEFAULT_ACCURACY; tests/test_hj.py checks that they agree), here so --help stays light
+HORIZON_S, GRID, BOX_KM, ACCURACY = 60.0, "61,61,36", 10.0, "high"
+
+hj_app = light_app(
     help="Optimal 1v1 play from Hamilton-Jacobi reachability (extra hj): solve, plot, cross-check."
 )
 app.add_typer(hj_app, name="hj")
@@ -99,10 +101,10 @@ def _table(spec, refresh: bool = False):
 @user_errors
 def hj_solve(
     scenario: Scenario_ = DEFAULT_SCENARIO,
-    horizon: Horizon = 60.0,
-    grid: GridOpt = "61,61,36",
-    box: Box = 10.0,
-    accuracy: Accuracy = "high",
+    horizon: Horizon = HORIZON_S,
+    grid: GridOpt = GRID,
+    box: Box = BOX_KM,
+    accuracy: Accuracy = ACCURACY,
     refresh: Annotated[bool, typer.Option(help="solve again even if cached")] = False,
     sets: Sets = None,
 ) -> None:
@@ -116,12 +118,15 @@ def hj_solve(
     area, times = table.area_km2, table.times_s
     back = max(0, len(times) - 1 - round(10.0 / spec.slice_s))
     how = "cached (solved in" if cached else "solved in"
+    la = table.load_average
+    load = f"load average {la[0]:.1f} at the start, {la[1]:.1f} at the end, {table.cores} cores"
     out(
         f"kinematics: {k.describe()}\n"
         f"grid: {'x'.join(map(str, g.shape))} nodes, x and y in +-{g.box_km:g} km "
         f"({g.spacing[0]:.3g} km), psi every {360 / g.shape[2]:.3g} deg; "
         f"T = {spec.horizon_s:g} s; accuracy {spec.accuracy}\n"
-        f"{how} {table.solve_s:.1f} s wall, {table.cpu_s:.1f} s CPU{')' if cached else ''}\n"
+        f"{how} {table.solve_s:.1f} s wall, {table.cpu_s:.1f} s CPU, {load}"
+        f"{')' if cached else ''}\n"
         f"capture set (psi-averaged area): {area[-1]:.2f} km^2 at T, "
         f"{area[back]:.2f} km^2 at {times[back]:g} s\n"
         f"file: {cache.table_path(spec, table.versions)}\n"
@@ -137,10 +142,10 @@ def hj_plot(
     out_path: Annotated[Path, typer.Option("--out", help="PNG file to write")] = Path(
         "hj-slices.png"
     ),
-    horizon: Horizon = 60.0,
-    grid: GridOpt = "61,61,36",
-    box: Box = 10.0,
-    accuracy: Accuracy = "high",
+    horizon: Horizon = HORIZON_S,
+    grid: GridOpt = GRID,
+    box: Box = BOX_KM,
+    accuracy: Accuracy = ACCURACY,
     psi: Annotated[str, typer.Option(help="relative headings of the slices, deg")] = (
         "0,45,90,135,180,-90"
     ),
@@ -190,13 +195,13 @@ def _played(label: str, run, *args, **kwargs):
 @user_errors
 def hj_crosscheck(
     scenario: Scenario_ = DEFAULT_SCENARIO,
-    horizon: Horizon = 60.0,
+    horizon: Horizon = HORIZON_S,
     grid: Annotated[
         list[str] | None,
-        typer.Option("--grid", help="NX,NY,NPSI; repeat to compare grids (default 61,61,36)"),
+        typer.Option("--grid", help=f"NX,NY,NPSI; repeat to compare grids (default {GRID})"),
     ] = None,
-    box: Box = 10.0,
-    accuracy: Accuracy = "high",
+    box: Box = BOX_KM,
+    accuracy: Accuracy = ACCURACY,
     step: Annotated[float, typer.Option(help="spacing of the starts' x and y, km")] = 0.5,
     x_from: Annotated[float, typer.Option(help="starts' smallest x, km")] = -4.0,
     x_to: Annotated[float, typer.Option(help="starts' largest x, km")] = 10.0,
@@ -222,7 +227,7 @@ def hj_crosscheck(
         "grid        res_km  states  clear_in  clear_out  agree_%  escaped_in  captured_out  "
         "near0  near0_agree\n"
     )
-    for g in grid or ["61,61,36"]:
+    for g in grid or [GRID]:
         sc, spec = _spec(scenario, sets, horizon, g, box, accuracy)
         table = _table(spec)
         a = _played(f"cross-check {g}", crosscheck, table, sc, starts)

@@ -1,34 +1,29 @@
 """Solved tables on disk, one ``<key>.npz`` per solve, keyed by everything it depends on.
 
-The directory is ``$UAVINTERCEPT_CACHE_DIR/hj`` when that variable is set, else
-``$XDG_CACHE_HOME/uavintercept/hj``, else ``~/.cache/uavintercept/hj``. The key
-(:func:`~uavintercept.hj.spec.cache_key`) hashes the speeds, turn rates, capture radius,
-horizon, grid, accuracy, slice interval, table format and the versions of hj-reachability,
-jax and jaxlib, so a changed value or an upgraded package never reads a stale table. A
-``<key>.json`` beside each table states what it holds, for people and for :func:`find`.
+The directory is ``<cache_dir>/hj``, beside the compiled code (``uavintercept.jit.cache_dir``:
+``$UAVINTERCEPT_CACHE_DIR``, else ``$NUMBA_CACHE_DIR/uavintercept``, else
+``$XDG_CACHE_HOME/uavintercept``, else ``~/.cache/uavintercept``); ``uavintercept cache clear``
+leaves it alone. The key (:func:`~uavintercept.hj.spec.cache_key`) hashes the speeds, turn
+rates, capture radius, horizon, grid, accuracy, slice interval, table format and the versions
+of hj-reachability, jax and jaxlib, so a changed value or an upgraded package never reads a
+stale table. A ``<key>.json`` beside each table states what it holds, for people and for
+:func:`find`.
 """
 
 from __future__ import annotations
 
 import json
-import os
 from functools import lru_cache
 from pathlib import Path
 
 from uavintercept.hj.spec import Kinematics, SolveSpec, cache_key, package_versions
 from uavintercept.hj.table import ValueTable
-
-ENV_VAR = "UAVINTERCEPT_CACHE_DIR"
+from uavintercept.jit import cache_dir as _cache_root
 
 
 def cache_dir() -> Path:
-    """Where solved tables live (see the module's docstring); not created here."""
-    root = os.environ.get(ENV_VAR)
-    if root:
-        return Path(root).expanduser() / "hj"
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    base = Path(xdg).expanduser() if xdg else Path.home() / ".cache"
-    return base / "uavintercept" / "hj"
+    """Where solved tables live: ``<uavintercept.jit.cache_dir()>/hj`` (not created here)."""
+    return _cache_root() / "hj"
 
 
 def table_path(spec: SolveSpec, versions: dict[str, str] | None = None) -> Path:
@@ -47,6 +42,8 @@ def store(table: ValueTable) -> Path:
         "versions": table.versions,
         "solve_s": table.solve_s,
         "cpu_s": table.cpu_s,
+        "load_average": list(table.load_average),
+        "cores": table.cores,
         "file": path.name,
     }
     tmp = path.with_suffix(".json.part")

@@ -3,12 +3,14 @@
 On a grid of initial relative states (x, y, psi), one defender and one attacker play in
 ``uavintercept.simulate`` with everything but the 1v1 game taken away: a 6000 km square region
 (no boundary effects), the protected area 2000 km ahead of the attacker with
-``protected_area.ends_episode = false`` (``hj-evasion`` flies at it while safe, so straight on),
-sensors that see everything (so both sides know each other from the first step), and
-``t_max_s`` = the table's horizon. A state agrees when the episode ends in capture exactly
-where V <= 0. States whose |V| is within the grid's resolution of zero are reported apart:
-there the discrete model (SPEC §0: the turn at the start of a step, straight segments, capture
-on the segment) and the grid may both tip the outcome.
+``protected_area.on_breach = "ignore"`` (``hj-evasion`` flies at it while safe, so straight
+on), sensors that see everything (so both sides know each other from the first step), and
+``t_max_s`` = the table's horizon. The hj strategies play the very table whose value the
+outcomes are compared with (``for_table``), not whichever table the cache prefers. A state
+agrees when the episode ends in capture exactly where V <= 0. States whose |V| is within the
+grid's resolution of zero are reported apart: there the discrete model (SPEC §0: the turn at
+the start of a step, straight segments, capture on the segment) and the grid may both tip
+the outcome.
 
 The mirror image (y, psi) -> (-y, -psi) is the same game, so only y >= 0 is played.
 """
@@ -73,7 +75,7 @@ def open_field(base: Scenario, state: np.ndarray, defenders: str, attacker: str)
         **{
             "region.vertices_km": box + [[-REGION_KM, REGION_KM]],
             "protected_area.center_km": list(ahead),
-            "protected_area.ends_episode": False,
+            "protected_area.on_breach": "ignore",
             "defenders.count": 1,
             "defenders.start_km": [[0.0, 0.0]],
             "defenders.start_heading_deg": [0.0],
@@ -112,20 +114,56 @@ def game_scenario(base: Scenario, table: ValueTable) -> Scenario:
     return s
 
 
+def strategy_for(name: str, team: str, scenario: Scenario, table: ValueTable):
+    """The strategy ``name`` for ``scenario``: an hj strategy playing ``table``, any other
+    built as its name says."""
+    from uavintercept.hj.finisher import HJVoronoiDefense
+    from uavintercept.hj.strategies import HJEvasion, HJPursuit
+    from uavintercept.strategies import build_strategy
+
+    own = {"hj-pursuit": HJPursuit, "hj-voronoi": HJVoronoiDefense, "hj-evasion": HJEvasion}
+    if name in own:
+        return own[name].for_table(scenario, table)
+    return build_strategy(name, team, scenario)
+
+
 def play(
     base: Scenario,
     states: np.ndarray,
     defenders: str,
     attacker: str,
+    table: ValueTable,
     on_state: Callable[[int, int], None] | None = None,
+    fuse: bool = True,
 ) -> np.ndarray:
-    """Whether each state's episode ended in capture (S,) bool."""
+    """Whether each state's episode ended in capture (S,) bool.
+
+    The strategies are built once, on the first start's field (the hj strategies on
+    ``table``): the fields differ only in the attacker's start and the protected area's
+    place, which a strategy reads from the game at every step, and in the search plans,
+    which never fly, since both sides see each other from the first step (checked: every
+    episode's first detections are at t = 0). ``fuse`` is ``simulate``'s.
+
+    Raises:
+        HJError: an episode whose sides did not see each other from the start.
+    """
     from uavintercept.game.simulate import simulate
 
     out = np.zeros(len(states), np.bool_)
+    if not len(states):
+        return out
+    first = open_field(base, states[0], defenders, attacker)
+    sides = {
+        "defenders": strategy_for(defenders, "defenders", first, table),
+        "attacker": strategy_for(attacker, "attackers", first, table),
+    }
     for k, st in enumerate(states):
-        res = simulate(open_field(base, st, defenders, attacker), record=0)
-        out[k] = res.episodes["outcome"].iloc[0] == "captured"
+        res = simulate(open_field(base, st, defenders, attacker), record=0, fuse=fuse, **sides)
+        row = res.episodes.iloc[0]
+        seen = (row["first_detection_by_defenders_s"], row["first_detection_by_attacker_s"])
+        if seen != (0.0, 0.0):
+            raise HJError(f"cross-check start {st.tolist()}: first detections at {seen} s, not 0")
+        out[k] = row["outcome"] == "captured"
         if on_state is not None:
             on_state(k + 1, len(states))
     return out
@@ -186,6 +224,7 @@ def crosscheck(
     on_state: Callable[[int, int], None] | None = None,
     only: str | None = None,
     band_km: float = math.inf,
+    fuse: bool = True,
 ) -> Agreement:
     """Play every start of ``grid`` and compare with the sign of V.
 
@@ -198,6 +237,7 @@ def crosscheck(
         only: ``"outside"``: play only the clear states with V > 0; ``"inside"``: only
             those with V < 0 (for heuristic opponents); None: all.
         band_km: with ``only``, also leave out the states with |V| >= band_km.
+        fuse: play the fused driver (as ``simulate``; the same numbers either way).
     """
     game = game_scenario(base, table)
     states = grid.states(table.spec.kinematics.capture_radius_km)
@@ -208,7 +248,7 @@ def crosscheck(
         keep = (value > res) if only == "outside" else (value < -res)
         keep &= np.abs(value) < band_km
         states, value = states[keep], value[keep]
-    captured = play(game, states, defenders, attacker, on_state)
+    captured = play(game, states, defenders, attacker, table, on_state, fuse)
     return Agreement(states, value, captured, res)
 
 

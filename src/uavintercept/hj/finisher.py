@@ -2,32 +2,130 @@
 
 Every defender plays ``voronoi-defense`` (search, then the roles of SPEC 2.6), except that a
 defender holding a tracked attacker in its capture set (V <= 0 for the tracked attacker of
-lowest value, ``decide.pursuit_batch``) switches to the optimal pursuit of it, while it holds
-it. This is the second multi-defender rule of ``docs/optimal-play.md``: the roles keep the
-attacker away from the protected area, and the HJ solution closes each capture it can force.
+lowest value, ``kernels.pursue_episode``) switches to the optimal pursuit of it, while it
+holds it. This is the second multi-defender rule of ``docs/optimal-play.md``: the roles keep
+the attacker away from the protected area, and the HJ solution closes each capture it can
+force.
 
-The ``voronoi-defense`` instance is built inside ``from_scenario`` (not imported at the top),
-so that the strategy registry can import this module without an import cycle.
+The kernel is composed: ``voronoi-defense``'s own kernel (``strategies.voronoi_defense.decide``,
+with its memory, options and scratch nested in this strategy's), then the pursuit of
+``hj.kernels`` over the defence's headings.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
 from uavintercept.game.state import GameState
-from uavintercept.hj import decide as hd
-from uavintercept.hj.strategies import Memory, find_table
+from uavintercept.hj import kernels as hk
+from uavintercept.hj.strategies import table_summary
 from uavintercept.hj.table import ValueTable
-from uavintercept.rules.sensing.views import DefenderView
+from uavintercept.hj.tables import find_table
+from uavintercept.jit import kernel
+from uavintercept.strategies.base import StrategyBase, StrategyKernel
+from uavintercept.strategies.voronoi_defense import (
+    VoronoiDefense,
+    VoronoiMemory,
+    VoronoiOptions,
+    VoronoiScratch,
+    voronoi_scratch,
+)
+from uavintercept.strategies.voronoi_defense import decide as voronoi_decide
 
 
-@dataclass(frozen=True)
-class HJVoronoiDefense:
+class FinisherOptions(NamedTuple):
+    """The defence's options, the table and the hold threshold (km, the grid's resolution)."""
+
+    voronoi: VoronoiOptions
+    table: hk.TableArrays
+    hold_km: float
+
+
+class FinisherScratch(NamedTuple):
+    """The defence's scratch, the interpolation's, and the pursuit's decision (B, N) each:
+    ``optimal`` headings (rad), ``mode``, ``target`` and ``value``."""
+
+    voronoi: VoronoiScratch
+    hj: hk.HJScratch
+    optimal: np.ndarray
+    mode: np.ndarray
+    target: np.ndarray
+    value: np.ndarray
+
+
+def finisher_scratch(game: GameParams, batch: int) -> FinisherScratch:
+    """Scratch for a batch of ``batch`` episodes of ``game``."""
+    N = game.defenders.count
+    return FinisherScratch(
+        voronoi_scratch(game, batch),
+        hk.HJScratch.empty(),
+        np.empty((batch, N)),
+        np.empty((batch, N), np.int8),
+        np.empty((batch, N), np.int64),
+        np.empty((batch, N)),
+    )
+
+
+class FinisherMemory(NamedTuple):
+    """``voronoi-defense``'s memory, ``hj_mode`` (B, N) int8 (3 where the finisher flies, else
+    0; recorded) and ``first_inside_s`` (B,) s (nan: never). ``role``, ``target`` and
+    ``cell_area`` are the defence's (recorded)."""
+
+    voronoi: VoronoiMemory
+    hj_mode: np.ndarray
+    first_inside_s: np.ndarray
+
+    @property
+    def role(self) -> np.ndarray:
+        """(B, N) int8 the ``RoleCode`` the defence assigned (even where the finisher flies)."""
+        return self.voronoi.role
+
+    @property
+    def target(self) -> np.ndarray:
+        """(B, N) int64 the attacker each defender acts on in the defence (-1)."""
+        return self.voronoi.target
+
+    @property
+    def cell_area(self) -> np.ndarray:
+        """(B, M) km^2 each attacker's cell on the tracks (nan when untracked)."""
+        return self.voronoi.cell_area
+
+
+@kernel
+def decide_finisher(b, game, view, memory, options, scratch, heading):
+    """Episode ``b``: ``voronoi-defense``'s headings, the optimal pursuit's where a defender
+    holds its target in its capture set.
+
+    (The strategy kernel contract: ``view`` DefenderView, ``memory`` FinisherMemory,
+    ``options`` FinisherOptions, ``scratch`` FinisherScratch, ``heading`` (B, N) out, rad.)
+    """
+    voronoi_decide(b, game, view, memory.voronoi, options.voronoi, scratch.voronoi, heading)
+    N = view.own.heading.shape[1]
+    for i in range(N):
+        memory.hj_mode[b, i] = hk.MODE_IDLE
+    if not memory.voronoi.engaged[b]:  # (the defence's flag for this step)
+        return
+    lowest = hk.pursue_episode(
+        b, options.table, view.own, view.tracked, view.target_pos, view.target_heading,
+        game.defenders.turn_step, scratch.hj, scratch.optimal, scratch.mode, scratch.target,
+        scratch.value,
+    )  # fmt: skip
+    for i in range(N):
+        if scratch.mode[b, i] == hk.MODE_INSIDE:
+            heading[b, i] = scratch.optimal[b, i]
+            memory.hj_mode[b, i] = hk.MODE_INSIDE
+    if lowest < -options.hold_km and math.isnan(memory.first_inside_s[b]):
+        memory.first_inside_s[b] = view.time_s[b]
+
+
+@dataclass(frozen=True, eq=False)
+class HJVoronoiDefense(StrategyBase):
     """``voronoi-defense`` whose defenders finish with the optimal pursuit inside the capture set.
 
     Recorded per step: ``voronoi-defense``'s ``role``, ``target`` and ``cell_area`` (the role
@@ -35,58 +133,56 @@ class HJVoronoiDefense:
     finisher flies, else 0). Per episode: ``voronoi-defense``'s columns and
     ``hj_first_inside_s`` (the first time a defender held a tracked attacker clearly inside its
     capture set: V below minus the grid's resolution).
+
+    Attributes:
+        voronoi: the defence.
+        table: the solved game.
     """
 
     team: ClassVar[str] = "defenders"
     record: ClassVar[tuple[str, ...]] = ("role", "target", "cell_area", "hj_mode")
-    voronoi: Any = None
-    table: ValueTable = field(repr=False, default=None)  # type: ignore[assignment]
-    memo: dict = field(repr=False, compare=False, default_factory=dict)
+    voronoi: VoronoiDefense = field(default=None, repr=False)  # type: ignore[assignment]
+    table: ValueTable = field(default=None, repr=False)  # type: ignore[assignment]
 
     @classmethod
     def from_scenario(cls, scenario: Scenario) -> HJVoronoiDefense:
         """``voronoi-defense`` from the scenario and the cached table for its kinematics."""
-        from uavintercept.strategies.voronoi_defense import VoronoiDefense
+        return cls.for_table(scenario, find_table(scenario, "hj-voronoi", "defenders"))
 
-        table = find_table(scenario, "hj-voronoi", "defenders")
+    @classmethod
+    def for_table(cls, scenario: Scenario, table: ValueTable) -> HJVoronoiDefense:
+        """The strategy for ``scenario`` playing ``table`` (whatever is cached)."""
         return cls(voronoi=VoronoiDefense.from_scenario(scenario), table=table)
 
     def describe(self) -> dict:
-        """``voronoi-defense``'s search plan."""
-        return self.voronoi.describe()
+        """``voronoi-defense``'s search plan and the table."""
+        return {**self.voronoi.describe(), **table_summary(self.table)}
 
-    def initial_headings(self, params: GameParams, state: GameState) -> np.ndarray:
+    def kernel(self, game: GameParams) -> StrategyKernel:
+        """:func:`decide_finisher`: the defence's kernel options, the table and the threshold."""
+        options = FinisherOptions(
+            self.voronoi.kernel(game).options,
+            hk.TableArrays.of(self.table),
+            float(self.table.spec.grid.resolution_km),
+        )
+        return StrategyKernel(decide_finisher, options, finisher_scratch)
+
+    def initial_headings(self, game: GameParams, start: GameState) -> np.ndarray:
         """As ``voronoi-defense``: at the first waypoint."""
-        return self.voronoi.initial_headings(params, state)
+        return self.voronoi.initial_headings(game, start)
 
-    def init_memory(self, params: GameParams, state: GameState, rngs) -> Memory:
+    def init_memory(self, game: GameParams, start: GameState, rngs) -> FinisherMemory:
         """``voronoi-defense``'s memory, the finisher's record and its first-inside time."""
-        memory = self.voronoi.init_memory(params, state, rngs)
-        memory["hj_mode"] = np.zeros(state.defenders.active.shape, np.int8)
-        memory["first_inside_s"] = np.full(state.defenders.active.shape[0], np.nan)
-        return memory
+        B, N = start.defenders.active.shape
+        return FinisherMemory(
+            self.voronoi.init_memory(game, start, rngs),
+            np.zeros((B, N), np.int8),
+            np.full(B, np.nan),
+        )
 
-    def act(self, params: GameParams, view: DefenderView, memory: Memory):
-        """The defence's headings, the optimal pursuit's where a defender holds its target."""
-        heading, memory = self.voronoi.act(params, view, memory)
-        own = view.own
-        play = memory["engaged"][:, None] & own.active
-        if "args" not in self.memo:
-            self.memo["args"] = hd.kernel_args(self.table)
-        optimal, mode, _, value = hd.pursuit_batch(
-            *self.memo["args"], own.pos, own.heading, play, view.target_pos,
-            view.target_heading, view.tracked, params.defenders.turn_step,
-        )  # fmt: skip
-        finish = mode == hd.MODE_INSIDE
-        first = memory["first_inside_s"]
-        held = (value < -self.table.spec.grid.resolution_km).any(axis=1)  # (nan: False)
-        memory["first_inside_s"] = np.where(np.isnan(first) & held, view.time_s, first)
-        memory["hj_mode"] = np.where(finish, hd.MODE_INSIDE, hd.MODE_IDLE).astype(np.int8)
-        return np.where(finish, optimal, heading), memory
-
-    def episode_columns(self, memory: Memory) -> dict[str, np.ndarray]:
+    def episode_columns(self, memory: FinisherMemory) -> dict[str, np.ndarray]:
         """``voronoi-defense``'s columns and ``hj_first_inside_s``."""
         return {
-            **self.voronoi.episode_columns(memory),
-            "hj_first_inside_s": memory["first_inside_s"],
+            **self.voronoi.episode_columns(memory.voronoi),
+            "hj_first_inside_s": memory.first_inside_s,
         }

@@ -34,7 +34,7 @@ def import_jax():
 
 def solve(spec: SolveSpec) -> ValueTable:
     """Solve the game of ``spec`` and return its table (wall and CPU time of the solve
-    included, JAX's compile with them).
+    included, JAX's compile with them, and the machine's load average at both ends).
 
     Raises:
         HJError: the hj extra is not installed.
@@ -43,6 +43,7 @@ def solve(spec: SolveSpec) -> ValueTable:
     jax, hj = import_jax()
     from uavintercept.hj.dynamics import RelativeDubinsGame, initial_values
 
+    load_start = os.getloadavg()[0]
     started, cpu = time.perf_counter(), time.process_time()
     g = spec.grid
     lo = np.array([-g.box_km, -g.box_km, -np.pi])
@@ -65,4 +66,7 @@ def solve(spec: SolveSpec) -> ValueTable:
     slices = np.asarray(jax.block_until_ready(values))
     solve_s = time.perf_counter() - started
     cpu_s = time.process_time() - cpu
-    return ValueTable.from_slices(spec, versions, solve_s, slices, cpu_s=cpu_s)
+    load = (load_start, os.getloadavg()[0])
+    return ValueTable.from_slices(
+        spec, versions, solve_s, slices, cpu_s=cpu_s, load_average=load, cores=os.cpu_count() or 0
+    )

@@ -180,10 +180,18 @@ def _versions() -> tuple[tuple[str, str], ...]:
         try:
             out[name] = metadata.version(name)
         except metadata.PackageNotFoundError:
-            raise HJError(
-                f"the HJ solver needs the hj extra ({name} is not installed): {INSTALL_HINT}"
-            ) from None
+            raise HJError(f"needs the hj extra ({name} is not installed): {INSTALL_HINT}") from None
     return tuple(out.items())
+
+
+def extra_installed() -> bool:
+    """Whether the hj extra's packages are installed (read from their metadata: nothing is
+    imported)."""
+    try:
+        package_versions()
+    except HJError:
+        return False
+    return True
 
 
 def cache_key(spec: SolveSpec, versions: dict[str, str]) -> str:

@@ -1,251 +1,279 @@
 """``hj-pursuit`` (defenders) and ``hj-evasion`` (attackers): optimal 1v1 play from a solved table.
 
 Both read the cached solution for the scenario's kinematics (``uavintercept hj solve``) and
-interpolate it at every step (``table.ValueTable.interpolate``, NumPy, the whole batch at
-once). The relative state of attacker a against defender d is (x, y, psi): a's position in
-d's frame and theta_a - theta_d. With g the gradient of the time to reach R inside the capture
-set (V <= 0: capture can be forced; the defender hurries, the attacker delays) and of the value
-V outside it, the Hamiltonian's optimal turn rates are bang-bang (``dynamics``):
-
-    u_d = -omega_d sign(g_x y - g_y x - g_psi),    u_a = +omega_a sign(g_psi),
-
-sent to the simulator as the desired heading theta* = theta + sign(u) * turn_step (SPEC §0
-step 3 then applies the same limit).
+decide in a per-episode kernel (the strategy kernel contract of ``docs/writing-a-strategy.md``),
+so that any pairing with another kernel strategy plays in the fused driver; ``act`` is
+``StrategyBase``'s, which plays the same kernel over a batch. The table's interpolation and the
+bang-bang turns are ``hj.kernels``.
 
 Rules beyond the 1v1 game (documented in ``docs/optimal-play.md``):
 
 - Defenders act only on attackers the network tracks (``view.tracked``). Until one is tracked
-  they fly the search of ``voronoi-defense`` (SPEC §4). Each defender then plays its own 1v1
-  against the tracked attacker of lowest value V (the one it is best placed to capture);
-  an attacker outside the table's box counts after every one inside it, nearest first, and is
-  chased by pure pursuit until it comes inside the box.
+  they fly the search of ``voronoi-defense`` (SPEC §4, its kernel pieces). Each defender then
+  plays its own 1v1 against the tracked attacker of lowest value V (the one it is best placed
+  to capture); an attacker outside the table's box counts after every one inside it, nearest
+  first, and is chased by pure pursuit until it comes inside the box.
 - Attackers act only on defenders they know (``view.known``). Each flies at the centre O of
   the protected area while every known defender's value exceeds ``margin_km``; otherwise it
   plays the optimal evasion against the known defender of lowest value (a least-restrictive
   safety filter). The default margin is two steps of the largest closing, 2 (v_d + v_a) dt.
+
+Recorded ``hj_mode`` codes (``kernels.MODE_*``): 0 idle (defenders: searching; attackers:
+flying at O), 1 chase (defenders only: the target is outside the box, pure pursuit), 2 outside
+(optimal play on V: outside the capture set), 3 inside (optimal play on R: inside it).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
-from typing import ClassVar
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
 from uavintercept.game.state import GameState
-from uavintercept.hj import HJError
-from uavintercept.hj import decide as hd
-from uavintercept.hj.spec import GridSpec, Kinematics, SolveSpec
+from uavintercept.hj import kernels as hk
 from uavintercept.hj.table import ValueTable
-from uavintercept.rules.defense import engagement as ke
-from uavintercept.rules.search.follow import search_batch
-from uavintercept.rules.search.plan import SearchPlan, pass_radius_km
-from uavintercept.rules.sensing.views import AttackerView, DefenderView
-
-# hj_mode codes, recorded per agent and step (``decide``'s MODE_*):
-# 0 idle (defenders: searching; attackers: flying at O), 1 chase (defenders only: the target is
-# outside the table's box, pure pursuit), 2 outside (optimal play on V: outside the capture
-# set), 3 inside (optimal play on R: inside the capture set)
-
-Memory = dict[str, np.ndarray]  # (the protocol's, ``strategies.base``; not imported from there
-# so that the registry in ``uavintercept.strategies`` can import this module)
+from uavintercept.hj.tables import find_table
+from uavintercept.jit import kernel
+from uavintercept.rules.defense.engagement import engaged_episode
+from uavintercept.rules.search.follow import SearchProgress, Waypoints, search_episode
+from uavintercept.strategies.base import StrategyBase, StrategyKernel
+from uavintercept.strategies.voronoi_defense import VoronoiDefense
 
 
-def find_table(scenario: Scenario, strategy: str, team: str) -> ValueTable:
-    """The cached solution for ``scenario``'s kinematics, or an error saying how to make it.
+class PursuitOptions(NamedTuple):
+    """``hj-pursuit``'s constants: the search plan, the table, and the hold threshold (km: a
+    target counts as held inside the capture set below V = -hold_km, the grid's resolution)."""
 
-    Raises:
-        HJError: the hj extra is missing, the kinematics differ within a team, or no
-            solution is cached for them.
+    plan: Waypoints
+    table: hk.TableArrays
+    hold_km: float
+
+
+class PursuitMemory(NamedTuple):
+    """What ``hj-pursuit`` keeps between steps, (B, ...) each.
+
+    Attributes:
+        progress: the SearchProgress of every defender.
+        engaged: (B,) bool, the episode was engaged at the previous step.
+        hj_mode: (B, N) int8 ``kernels.MODE_*`` (recorded).
+        target: (B, N) int64 the attacker pursued (-1: none; recorded).
+        value: (B, N) V of the defender against its target, km (nan: none or outside the
+            box; recorded).
+        first_inside_s: (B,) the first time a defender held its target clearly inside its
+            capture set (V < -hold_km), s (nan: never).
     """
-    from uavintercept.hj import cache
 
-    try:
-        kin = Kinematics.from_scenario(scenario)
-        table = cache.find(kin, prefer=SolveSpec(kin, grid=GridSpec()))
-    except HJError as err:
-        raise HJError(f"{team}.strategy: '{strategy}': {err}") from None
-    if table is None:
-        raise HJError(
-            f"{team}.strategy: '{strategy}' needs an HJ solution for {kin.describe()}, and "
-            f"none is cached in {cache.cache_dir()}; solve it with "
-            f"`uavintercept hj solve {scenario_hint(scenario)}`"
-        )
-    return table
+    progress: SearchProgress
+    engaged: np.ndarray
+    hj_mode: np.ndarray
+    target: np.ndarray
+    value: np.ndarray
+    first_inside_s: np.ndarray
 
 
-def scenario_hint(scenario: Scenario) -> str:
-    """The name to pass to ``hj solve``: the preset's name, else a placeholder."""
-    from uavintercept.config.scenario import preset_names
+@kernel
+def decide_pursuit(b, game, view, memory, options, scratch, heading):
+    """Episode ``b``: the search where nothing is tracked, the optimal pursuit elsewhere.
 
-    return scenario.name if scenario.name in preset_names() else "<scenario file>"
+    (The strategy kernel contract: ``view`` DefenderView, ``memory`` PursuitMemory,
+    ``options`` PursuitOptions, ``scratch`` kernels.HJScratch, ``heading`` (B, N) out, rad.)
+    """
+    own = view.own
+    engaged = engaged_episode(b, view.tracked, False)
+    if engaged:
+        lowest = hk.pursue_episode(
+            b, options.table, own, view.tracked, view.target_pos, view.target_heading,
+            game.defenders.turn_step, scratch, heading, memory.hj_mode, memory.target,
+            memory.value,
+        )  # fmt: skip
+        if lowest < -options.hold_km and math.isnan(memory.first_inside_s[b]):
+            memory.first_inside_s[b] = view.time_s[b]
+    else:  # returning to the search after a lost track: the nearest waypoint first
+        for i in range(own.heading.shape[1]):
+            heading[b, i] = own.heading[b, i]
+            memory.hj_mode[b, i] = hk.MODE_IDLE
+            memory.target[b, i] = -1
+            memory.value[b, i] = np.nan
+        search_episode(b, own, options.plan, memory.engaged[b], memory.progress, heading)
+    memory.engaged[b] = engaged
 
 
-@dataclass(frozen=True)
-class HJPursuit:
-    """Defenders: search, then each plays the optimal 1v1 pursuit (see the module's docstring).
+def _scratch(game: GameParams, batch: int) -> hk.HJScratch:
+    return hk.HJScratch.empty()
 
-    Recorded per step: ``hj_mode`` (``decide.MODE_*``), ``target`` (attacker index, -1:
+
+def table_summary(table: ValueTable) -> dict:
+    """What a run's results say of the table played (``Results.extra``)."""
+    g = table.spec.grid
+    return {
+        "hj_grid": list(g.shape),
+        "hj_box_km": g.box_km,
+        "hj_horizon_s": table.spec.horizon_s,
+        "hj_accuracy": table.spec.accuracy,
+    }
+
+
+@dataclass(frozen=True, eq=False)
+class HJPursuit(StrategyBase):
+    """Defenders: search, then each plays the optimal 1v1 pursuit of a solved HJ game.
+
+    Recorded per step: ``hj_mode`` (``kernels.MODE_*``), ``target`` (attacker index, -1:
     none) and ``value`` (V of the defender against its target, km; nan when none or outside
-    the box). ``kernel``: play the Numba kernels (``decide``); False: the NumPy reference.
+    the box). Per episode: ``hj_first_inside_s``.
+
+    Attributes:
+        table: the solved game.
+        search: the ``voronoi-defense`` whose search plan (and start headings) it flies.
     """
 
     team: ClassVar[str] = "defenders"
     record: ClassVar[tuple[str, ...]] = ("hj_mode", "target", "value")
-    table: ValueTable = field(repr=False, default=None)  # type: ignore[assignment]
-    kernel: bool = True
-    memo: dict = field(repr=False, compare=False, default_factory=dict)
+    table: ValueTable = field(default=None, repr=False)  # type: ignore[assignment]
+    search: VoronoiDefense = field(default=None, repr=False)  # type: ignore[assignment]
 
     @classmethod
     def from_scenario(cls, scenario: Scenario) -> HJPursuit:
-        """The cached table for the kinematics (the search plan is laid on first use)."""
-        return cls(table=find_table(scenario, "hj-pursuit", "defenders"))
+        """The cached table for the scenario's kinematics and its search plan."""
+        return cls.for_table(scenario, find_table(scenario, "hj-pursuit", "defenders"))
 
-    def search_plan(self, params: GameParams) -> SearchPlan:
-        """``voronoi-defense``'s search plan for the scenario, laid once."""
-        if "plan" not in self.memo:
-            self.memo["plan"] = SearchPlan.from_scenario(params.scenario)
-        return self.memo["plan"]
+    @classmethod
+    def for_table(cls, scenario: Scenario, table: ValueTable) -> HJPursuit:
+        """The strategy for ``scenario`` playing ``table`` (whatever is cached)."""
+        return cls(table=table, search=VoronoiDefense.from_scenario(scenario))
 
-    def kernel_args(self) -> tuple:
-        """The table as the kernels take it (``decide.kernel_args``), made once."""
-        if "args" not in self.memo:
-            self.memo["args"] = hd.kernel_args(self.table)
-        return self.memo["args"]
+    def describe(self) -> dict:
+        """The search plan and the table."""
+        return {**self.search.describe(), **table_summary(self.table)}
 
-    def initial_headings(self, params: GameParams, state: GameState) -> np.ndarray:
-        """Each defender starts heading at its first search waypoint (as ``voronoi-defense``)."""
-        delta = self.search_plan(params).waypoints[None, :, 0, :] - state.defenders.pos
-        return np.arctan2(delta[..., 1], delta[..., 0])
-
-    def init_memory(self, params: GameParams, state: GameState, rngs) -> Memory:
-        """Search progress, engagement flags, the record and the first-inside time."""
-        B, N = state.defenders.active.shape
-        return {
-            "wp_index": np.zeros((B, N), np.int64),
-            "wp_direction": np.ones((B, N), np.int64),
-            "engaged": np.zeros(B, np.bool_),
-            "was_done": np.zeros(B, np.bool_),
-            "hj_mode": np.zeros((B, N), np.int8),
-            "target": np.full((B, N), -1, np.int64),
-            "value": np.full((B, N), np.nan),
-            "first_inside_s": np.full(B, np.nan),
-        }
-
-    def act(self, params: GameParams, view: DefenderView, memory: Memory):
-        """Search headings where nothing is tracked; optimal pursuit headings elsewhere."""
-        own = view.own
-        engaged, resume, searching, _, _ = ke.engagement_batch(
-            view.tracked, view.done, memory["engaged"], memory["was_done"]
+    def kernel(self, game: GameParams) -> StrategyKernel:
+        """:func:`decide_pursuit` with the search plan and the table as its options."""
+        options = PursuitOptions(
+            self.search.kernel(game).options.plan,
+            hk.TableArrays.of(self.table),
+            float(self.table.spec.grid.resolution_km),
         )
-        wish = own.heading
-        if searching.any():
-            plan = self.search_plan(params)
-            wish = search_batch(
-                own.pos, own.heading, own.active, plan.waypoints, plan.counts,
-                1.5 * params.defenders.speed * params.dt, pass_radius_km(params.scenario),
-                searching, resume, memory["wp_index"], memory["wp_direction"],
-            )  # fmt: skip
-        play = engaged[:, None] & own.active
-        args = (
-            own.pos, own.heading, play, view.target_pos, view.target_heading, view.tracked,
-            params.defenders.turn_step,
-        )  # fmt: skip
-        if self.kernel:
-            heading, mode, target, value = hd.pursuit_batch(*self.kernel_args(), *args)
-        else:
-            heading, mode, target, value = hd.pursuit_numpy(self.table, *args)
-        heading = np.where(play, heading, wish)
-        hit = (value < -self.table.spec.grid.resolution_km).any(axis=1)  # (nan: False)
-        first = memory["first_inside_s"]
-        memory.update(
-            engaged=engaged,
-            was_done=view.done,
-            hj_mode=mode,
-            target=target,
-            value=value,
-            first_inside_s=np.where(np.isnan(first) & hit, view.time_s, first),
-        )
-        return heading, memory
+        return StrategyKernel(decide_pursuit, options, _scratch)
 
-    def episode_columns(self, memory: Memory) -> dict[str, np.ndarray]:
+    def initial_headings(self, game: GameParams, start: GameState) -> np.ndarray:
+        """As ``voronoi-defense``: at the first waypoint beyond the follower's reach."""
+        return self.search.initial_headings(game, start)
+
+    def init_memory(self, game: GameParams, start: GameState, rngs) -> PursuitMemory:
+        """The search progress (``voronoi-defense``'s), the record and the first-inside time."""
+        B, N = start.defenders.active.shape
+        return PursuitMemory(
+            self.search.init_memory(game, start, rngs).progress,
+            np.zeros(B, np.bool_),
+            np.zeros((B, N), np.int8),
+            np.full((B, N), -1, np.int64),
+            np.full((B, N), np.nan),
+            np.full(B, np.nan),
+        )
+
+    def episode_columns(self, memory: PursuitMemory) -> dict[str, np.ndarray]:
         """``hj_first_inside_s``: when a defender first held its target clearly inside its
         capture set (V below minus the grid's resolution; nan: never)."""
-        return {"hj_first_inside_s": memory["first_inside_s"]}
+        return {"hj_first_inside_s": memory.first_inside_s}
 
 
-@dataclass(frozen=True)
-class HJEvasion:
-    """Attackers: fly at O, evading optimally when a known defender comes near its capture set.
+class EvasionOptions(NamedTuple):
+    """``hj-evasion``'s constants: the table and the filter's margin, km."""
+
+    table: hk.TableArrays
+    margin_km: float
+
+
+class EvasionMemory(NamedTuple):
+    """What ``hj-evasion`` keeps: ``hj_mode`` (B, M) int8, ``threat`` (B, M) int64 (the
+    defender evaded, -1: none), ``value`` (B, M) km (the lowest V of a known defender in the
+    box, nan: none), all recorded; ``evasion_steps`` (B,) int64, steps in which some attacker
+    evaded."""
+
+    hj_mode: np.ndarray
+    threat: np.ndarray
+    value: np.ndarray
+    evasion_steps: np.ndarray
+
+
+@kernel
+def decide_evasion(b, game, view, memory, options, scratch, heading):
+    """Episode ``b``: theta* at O, or the optimal evasion of the most dangerous known defender.
+
+    (The strategy kernel contract: ``view`` AttackerView, ``memory`` EvasionMemory,
+    ``options`` EvasionOptions, ``scratch`` kernels.HJScratch, ``heading`` (B, M) out, rad.)
+    """
+    evading = hk.evade_episode(
+        b, options.table, view.own, view.known, view.threat_pos, view.threat_heading,
+        game.center, options.margin_km, game.attackers.turn_step, scratch, heading,
+        memory.hj_mode, memory.threat, memory.value,
+    )  # fmt: skip
+    memory.evasion_steps[b] += evading
+
+
+@dataclass(frozen=True, eq=False)
+class HJEvasion(StrategyBase):
+    """Attackers: fly at O, evading optimally when a known defender nears its HJ capture set.
 
     Attributes:
         table: the solved game.
         margin_km: evade when some known defender's V is below this, km (None: two steps of
             the largest closing, 2 (v_d + v_a) dt).
-        kernel: play the Numba kernels (``decide``); False: the NumPy reference (the same
-            numbers, slower).
 
-    Recorded per step: ``hj_mode`` (``decide.MODE_*``), ``threat`` (the defender evaded, -1: none),
-    ``value`` (its V, km; nan when no known defender is inside the box).
+    Recorded per step: ``hj_mode`` (``kernels.MODE_*``), ``threat`` (the defender evaded, -1:
+    none), ``value`` (its V, km; nan when no known defender is inside the box). Per episode:
+    ``hj_evasion_steps``.
     """
 
     team: ClassVar[str] = "attackers"
     record: ClassVar[tuple[str, ...]] = ("hj_mode", "threat", "value")
-    table: ValueTable = field(repr=False, default=None)  # type: ignore[assignment]
+    table: ValueTable = field(default=None, repr=False)  # type: ignore[assignment]
     margin_km: float | None = None
-    kernel: bool = True
-    memo: dict = field(repr=False, compare=False, default_factory=dict)
+
+    def __post_init__(self) -> None:
+        m = self.margin_km
+        if m is not None and not (isinstance(m, int | float) and math.isfinite(m) and m >= 0):
+            raise ValueError(f"margin_km: a distance >= 0 in km, or unset (got {m!r})")
 
     @classmethod
-    def from_scenario(cls, scenario: Scenario) -> HJEvasion:
-        """The cached table for the kinematics."""
-        return cls(table=find_table(scenario, "hj-evasion", "attackers"))
+    def from_scenario(cls, scenario: Scenario, margin_km: float | None = None) -> HJEvasion:
+        """The cached table for the scenario's kinematics (option: ``margin_km``)."""
+        return cls(table=find_table(scenario, "hj-evasion", "attackers"), margin_km=margin_km)
 
-    def init_memory(self, params: GameParams, state: GameState, rngs) -> Memory:
-        """The record and a per-episode count of evading steps."""
-        B, M = state.attackers.active.shape
-        return {
-            "hj_mode": np.zeros((B, M), np.int8),
-            "threat": np.full((B, M), -1, np.int64),
-            "value": np.full((B, M), np.nan),
-            "evasion_steps": np.zeros(B, np.int64),
-        }
+    @classmethod
+    def for_table(cls, scenario: Scenario, table: ValueTable) -> HJEvasion:
+        """The strategy playing ``table`` (whatever is cached)."""
+        return cls(table=table)
 
-    def kernel_args(self) -> tuple:
-        """The table as the kernels take it (``decide.kernel_args``), made once."""
-        if "args" not in self.memo:
-            self.memo["args"] = hd.kernel_args(self.table)
-        return self.memo["args"]
+    def describe(self) -> dict:
+        """The table."""
+        return table_summary(self.table)
 
-    def margin(self, params: GameParams) -> float:
+    def margin(self, game: GameParams) -> float:
         """The filter's margin, km."""
         if self.margin_km is not None:
-            return self.margin_km
+            return float(self.margin_km)
         k = self.table.spec.kinematics
-        return 2.0 * (k.defender_speed_km_s + k.attacker_speed_km_s) * params.dt
+        return 2.0 * (k.defender_speed_km_s + k.attacker_speed_km_s) * game.dt
 
-    def act(self, params: GameParams, view: AttackerView, memory: Memory):
-        """theta* at O, or the optimal evasion of the most dangerous known defender."""
-        own = view.own
-        args = (
-            own.pos, own.heading, own.active, view.threat_pos, view.threat_heading, view.known,
-            params.center, self.margin(params), params.attackers.turn_step,
-        )  # fmt: skip
-        if self.kernel:
-            heading, mode, threat, value = hd.evasion_batch(*self.kernel_args(), *args)
-        else:
-            heading, mode, threat, value = hd.evasion_numpy(self.table, *args)
-        evade = threat >= 0
-        memory.update(
-            hj_mode=mode,
-            threat=threat,
-            value=value,
-            evasion_steps=memory["evasion_steps"] + (evade.any(axis=1) & ~view.done),
+    def kernel(self, game: GameParams) -> StrategyKernel:
+        """:func:`decide_evasion` with the table and the margin as its options."""
+        options = EvasionOptions(hk.TableArrays.of(self.table), self.margin(game))
+        return StrategyKernel(decide_evasion, options, _scratch)
+
+    def init_memory(self, game: GameParams, start: GameState, rngs) -> EvasionMemory:
+        """The record and a per-episode count of evading steps."""
+        B, M = start.attackers.active.shape
+        return EvasionMemory(
+            np.zeros((B, M), np.int8),
+            np.full((B, M), -1, np.int64),
+            np.full((B, M), np.nan),
+            np.zeros(B, np.int64),
         )
-        return heading, memory
 
-    def episode_columns(self, memory: Memory) -> dict[str, np.ndarray]:
+    def episode_columns(self, memory: EvasionMemory) -> dict[str, np.ndarray]:
         """``hj_evasion_steps``: steps in which some attacker evaded."""
-        return {"hj_evasion_steps": memory["evasion_steps"]}
+        return {"hj_evasion_steps": memory.evasion_steps}

@@ -40,6 +40,9 @@ class ValueTable:
         area_km2: (S,) area of the capture set's psi-averaged slice at each stored time, km^2
             (its growth shows whether the tube has converged by T).
         times_s: (S,) the times of ``area_km2``, s.
+        load_average: the machine's 1-minute load average when the solve started and ended
+            (nan: not known), with ``cores``, its number of cores: wall times mean little
+            without them on a shared machine.
     """
 
     spec: SolveSpec
@@ -49,6 +52,8 @@ class ValueTable:
     area_km2: np.ndarray
     times_s: np.ndarray
     cpu_s: float = float("nan")
+    load_average: tuple[float, float] = (float("nan"), float("nan"))
+    cores: int = 0
 
     @classmethod
     def from_slices(
@@ -58,6 +63,8 @@ class ValueTable:
         solve_s: float,
         slices: np.ndarray,
         cpu_s: float = float("nan"),
+        load_average: tuple[float, float] = (float("nan"), float("nan")),
+        cores: int = 0,
     ) -> ValueTable:
         """Build the table from the solver's value slices.
 
@@ -66,6 +73,7 @@ class ValueTable:
             versions: package versions.
             solve_s: wall time, s.
             cpu_s: CPU time, s.
+            load_average, cores: the machine's load when the solve started and ended.
             slices: (S, nx, ny, npsi) values at tau = 0, dt, ..., T (tube: non-increasing).
         """
         slices = np.asarray(slices, dtype=np.float64)
@@ -81,7 +89,10 @@ class ValueTable:
         parts = [value, *gradient(value, dx, dy, dpsi), ttr, *gradient(ttr, dx, dy, dpsi)]
         data = np.stack(parts, axis=-1).astype(np.float32)
         area = (slices <= 0).mean(axis=3).sum(axis=(1, 2)) * dx * dy
-        return cls(spec, dict(versions), float(solve_s), data, area, times, float(cpu_s))
+        return cls(
+            spec, dict(versions), float(solve_s), data, area, times, float(cpu_s),
+            tuple(map(float, load_average)), int(cores),
+        )  # fmt: skip
 
     @property
     def value(self) -> np.ndarray:
@@ -148,6 +159,8 @@ class ValueTable:
             "versions": self.versions,
             "solve_s": self.solve_s,
             "cpu_s": self.cpu_s,
+            "load_average": list(self.load_average),
+            "cores": self.cores,
         }
         tmp = path.with_name(path.name + ".part")
         with open(tmp, "wb") as fh:
@@ -173,6 +186,8 @@ class ValueTable:
                 z["area_km2"],
                 z["times_s"],
                 float(meta.get("cpu_s", "nan")),
+                tuple(meta.get("load_average", (float("nan"),) * 2)),
+                int(meta.get("cores", 0)),
             )
 
 
