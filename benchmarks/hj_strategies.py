@@ -1,94 +1,93 @@
 """``hj-pursuit`` against ``vo-evasion`` beside ``voronoi-defense`` against ``vo-evasion``.
 
 Usage:
-    python benchmarks/hj_strategies.py [--episodes 660] [--repeats 3] [--grid 61,61,36]
+    python benchmarks/hj_strategies.py [--episodes 660] [--repeats 5] [--grid 61,61,36]
 
-Prints the HJ solve (the study's kinematics at the given grid, from the cache or solved now:
-its wall and CPU time), then the agent-steps/s of the study's Monte Carlo (``seed-montecarlo``,
-one batch of ``--episodes``) with each defence against ``vo-evasion``, measured in the same
-run, and their ratio (the issue's target: >= 0.3). ``voronoi-defense`` plays the fused kernel;
-``hj-pursuit`` plays the Python step loop (it has no fused kernel; its decision is a Numba
-batch kernel, ``hj.decide``), so the loop's own baseline, ``pure-pursuit`` against
-``vo-evasion``, is printed too, and so is ``hj-pursuit`` on its NumPy reference path
-(registered here for the run as ``hj-pursuit-numpy``). The outcome counts of each come last.
-Timings are medians; the machine is shared, so the ratios are the figures to compare.
+Prints the machine (cores, load average), the HJ solve of the study's kinematics at the given
+grid (from the cache, or solved now: its wall and CPU time and the load average when it ran),
+then the agent-steps/s of the study's Monte Carlo (``seed-montecarlo``, one batch of
+``--episodes``) with each defence against ``vo-evasion``, every one in the fused driver (all
+the strategies here have kernels), measured in the same run: the repeats interleave the
+defences (A B C A B C ...), so that a change of the shared machine's load falls on all of
+them. ``hj-voronoi`` and ``pure-pursuit`` are printed for scale. Last: the ratio of the medians
+hj-pursuit / voronoi-defense (the issue's target: >= 0.3), the ratio within each repeat, and
+each run's outcome counts.
 """
 
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import os
 import statistics
 
 from uavintercept import load_scenario, simulate
 from uavintercept.hj import cache
 from uavintercept.hj.spec import DEFAULT_SHAPE, GridSpec, Kinematics, SolveSpec
-from uavintercept.hj.strategies import HJPursuit
-from uavintercept.strategies import REGISTRY, StrategyInfo
 
 TARGET = 0.3
+DEFENCES = ("voronoi-defense", "hj-pursuit", "hj-voronoi", "pure-pursuit")
 
 
-class NumpyPursuit(HJPursuit):
-    """``hj-pursuit`` on its NumPy reference path (``kernel=False``)."""
-
-    @classmethod
-    def from_scenario(cls, scenario):
-        return dataclasses.replace(super().from_scenario(scenario), kernel=False)
+def load() -> str:
+    """The 1-minute load average, for the printout."""
+    return f"{os.getloadavg()[0]:.1f}"
 
 
-REGISTRY["hj-pursuit-numpy"] = StrategyInfo("defenders", "hj-pursuit, NumPy path", NumpyPursuit)
-
-
-def measure(scenario, episodes: int, repeats: int, defenders: str) -> tuple[float, float, dict]:
-    """Median wall (s) and agent-steps/s of one batch, and its outcome counts."""
-    kwargs = dict(defenders=defenders, attacker="vo-evasion", record=0, batch_size=episodes)
-    simulate(scenario, episodes=2, **kwargs)  # (compile or load the kernels)
-    walls, rates = [], []
-    for _ in range(repeats):
-        res = simulate(scenario, episodes=episodes, **kwargs)
-        walls.append(res.wall_s)
-        rates.append(res.agent_steps / res.wall_s)
-    return statistics.median(walls), statistics.median(rates), counts(res)
-
-
-def counts(res) -> dict:
-    """Outcome counts of a run."""
-    return {k: int(v) for k, v in res.episodes["outcome"].value_counts().items()}
+def run_once(scenario, episodes: int, defenders: str):
+    """One batch: (agent-steps/s, wall s, outcome counts)."""
+    res = simulate(scenario, episodes=episodes, defenders=defenders, attacker="vo-evasion",
+                   record=0, batch_size=episodes)  # fmt: skip
+    counts = {k: int(v) for k, v in res.episodes["outcome"].value_counts().items()}
+    return res.agent_steps / res.wall_s, res.wall_s, counts
 
 
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--episodes", type=int, default=660)
-    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--grid", default=",".join(map(str, DEFAULT_SHAPE)))
     args = ap.parse_args(argv)
     scenario = load_scenario("seed-montecarlo")
     shape = tuple(int(v) for v in args.grid.split(","))
     spec = SolveSpec(Kinematics.from_scenario(scenario), grid=GridSpec(shape))
+    print(f"machine: {os.cpu_count()} cores, load average {load()} at the start")
     table, cached = cache.solve_cached(spec)
-    print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}")
+    la = table.load_average
     print(
         f"HJ solve {args.grid} (T = {spec.horizon_s:g} s, {spec.accuracy}): "
-        f"{table.solve_s:.1f} s wall, {table.cpu_s:.1f} s CPU"
-        + (" (from the cache; solved earlier)" if cached else "")
+        f"{table.solve_s:.1f} s wall, {table.cpu_s:.1f} s CPU, load average {la[0]:.1f} -> "
+        f"{la[1]:.1f} on {table.cores} cores" + (" (from the cache)" if cached else "")
     )
-    rows = {}
-    for name in ("voronoi-defense", "hj-pursuit", "hj-pursuit-numpy", "pure-pursuit"):
-        rows[name] = measure(scenario, args.episodes, args.repeats, name)
-        wall, rate, _ = rows[name]
-        print(f"{name:>16} vs vo-evasion: {rate:.3e} agent-steps/s (wall {wall:.2f} s)")
-    ratio = rows["hj-pursuit"][1] / rows["voronoi-defense"][1]
-    base = rows["voronoi-defense"][1]
+    for name in DEFENCES:  # (compile or load each pairing's fused driver first)
+        simulate(scenario, episodes=2, defenders=name, attacker="vo-evasion", record=0)
+    rates: dict[str, list[float]] = {name: [] for name in DEFENCES}
+    walls: dict[str, list[float]] = {name: [] for name in DEFENCES}
+    outcomes = {}
+    for r in range(args.repeats):
+        for name in DEFENCES:
+            rate, wall, outcomes[name] = run_once(scenario, args.episodes, name)
+            rates[name].append(rate)
+            walls[name].append(wall)
+        print(f"repeat {r + 1}: done (load average {load()})")
+    base = statistics.median(rates["voronoi-defense"])
+    print(f"{args.episodes} episodes of seed-montecarlo against vo-evasion, fused, median of "
+          f"{args.repeats}:")  # fmt: skip
+    for name in DEFENCES:
+        med = statistics.median(rates[name])
+        print(
+            f"{name:>16}: {med:.3e} agent-steps/s (wall {statistics.median(walls[name]):.2f} s)"
+            f"  / voronoi-defense {med / base:.2f}"
+        )
+    ratio = statistics.median(rates["hj-pursuit"]) / base
+    each = [h / v for h, v in zip(rates["hj-pursuit"], rates["voronoi-defense"], strict=True)]
     print(
         f"ratio hj-pursuit / voronoi-defense: {ratio:.2f} (target >= {TARGET}: "
-        f"{'met' if ratio >= TARGET else 'NOT met'}); NumPy path "
-        f"{rows['hj-pursuit-numpy'][1] / base:.2f}; pure-pursuit (the loop's) "
-        f"{rows['pure-pursuit'][1] / base:.2f}"
+        f"{'met' if ratio >= TARGET else 'NOT met'}); per repeat "
+        + ", ".join(f"{x:.2f}" for x in each)
     )
-    for name, (_, _, counts) in rows.items():
-        print(f"{name:>16} outcomes: {counts}")
+    print(f"load average at the end: {load()}")
+    for name in DEFENCES:
+        print(f"{name:>16} outcomes: {outcomes[name]}")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,83 @@
+"""The hj extra, slow: the strategy contract check (``uavintercept.testing.check_strategy``,
+fused driver against the batch path) on the three hj strategies, the cross-check command, and
+the default grid's cross-check at the issue's 97%. Each new pairing of kernels compiles a fused
+driver (tens of seconds, then cached on disk)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from typer.testing import CliRunner
+
+from uavintercept.cli import app
+from uavintercept.hj import cache
+from uavintercept.hj.finisher import HJVoronoiDefense
+from uavintercept.hj.spec import GridSpec, Kinematics, SolveSpec
+from uavintercept.hj.strategies import HJEvasion, HJPursuit
+from uavintercept.testing import check_strategy
+
+pytestmark = pytest.mark.slow
+runner = CliRunner()
+STUDY = Kinematics(0.3063, 0.3063, 5.0, 5.0, 1.0)
+COARSE = SolveSpec(STUDY, horizon_s=12.0, grid=GridSpec((31, 31, 16), 6.0), accuracy="low")
+COARSE_CLI = ["--horizon", "12", "--grid", "31,31,16", "--box", "6", "--accuracy", "low"]
+
+
+@pytest.fixture(scope="module")
+def root(tmp_path_factory):
+    """A solution cache of the module's own, with the coarse game solved in it."""
+    pytest.importorskip("jax")
+    pytest.importorskip("hj_reachability")
+    folder = tmp_path_factory.mktemp("hjcache")
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(cache, "cache_dir", lambda: folder)
+        cache.solve_cached(COARSE)
+    return folder
+
+
+@pytest.fixture
+def coarse(root, monkeypatch):
+    monkeypatch.setattr(cache, "cache_dir", lambda: root)
+    return cache.load(COARSE)
+
+
+FUSED = "kernel: the fused driver equals the batch path"
+
+
+@pytest.mark.parametrize("name", ["hj-pursuit", "hj-voronoi", "hj-evasion"])
+def test_the_contract_check_passes(name, coarse, montecarlo):
+    cls = {"hj-pursuit": HJPursuit, "hj-voronoi": HJVoronoiDefense, "hj-evasion": HJEvasion}
+    lines = check_strategy(cls[name].for_table(montecarlo, coarse))
+    assert FUSED in lines
+
+
+def test_the_contract_check_passes_on_optimal_against_optimal(coarse, montecarlo):
+    short = montecarlo.replace(t_max_s=600.0)
+    evasion = HJEvasion.for_table(short, coarse)
+    lines = check_strategy(HJPursuit.for_table(short, coarse), short, opponent=evasion)
+    assert FUSED in lines
+
+
+def test_the_crosscheck_command(coarse):
+    res = runner.invoke(
+        app,
+        ["hj", "crosscheck", *COARSE_CLI, "--step", "1", "--x-from", "-2", "--x-to", "4",
+         "--y-to", "2", "--psi-count", "4", "--heuristics", "--heuristics-band", "3"],
+    )  # fmt: skip
+    assert res.exit_code == 0, res.output
+    assert "agreement:" in res.output and "% of the clear states" in res.output
+    assert "voronoi-defense" in res.output and "hj-evasion" in res.output
+
+
+def test_default_grid_cross_check_meets_97_percent(montecarlo, tmp_path, monkeypatch):
+    pytest.importorskip("hj_reachability")
+    from uavintercept.hj.crosscheck import StartGrid, crosscheck
+
+    monkeypatch.setattr(cache, "cache_dir", lambda: tmp_path / "hj")
+    table, hit = cache.solve_cached(SolveSpec(STUDY))
+    assert not hit and math.isfinite(table.solve_s)
+    a = crosscheck(table, montecarlo, StartGrid(step_km=1.0))
+    c = a.counts()
+    assert c["clear_inside"] >= 10 and c["clear_outside"] >= 500
+    assert a.rate() >= 0.97, c
