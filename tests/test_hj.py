@@ -1,6 +1,7 @@
-"""The hj extra, quick: spec and cache keys, the table's interpolation, the strategy kernels
-against their NumPy reference (``tests/reference/hj_decide.py``), the names and refusals, and
-(with jax) a coarse solve, optimal play in the simulator and the commands.
+"""The hj extra, quick: spec and cache keys, the table's interpolation, the names and
+refusals, the commands' help, and (with jax; skipped without it) a coarse solve, optimal play
+in the simulator and the commands. ``test_hj_kernels.py`` tests the strategy kernels against
+their NumPy reference.
 
 The strategies play the batch path here (``fuse=False``: each kernel through its batch runner);
 the fused pairings, whose drivers take tens of seconds to compile, are ``test_hj_slow.py``'s.
@@ -20,20 +21,12 @@ import pytest
 from typer.testing import CliRunner
 
 from uavintercept.cli import app
-from uavintercept.config.params import GameParams
-from uavintercept.game.state import GameState, TeamState
 from uavintercept.hj import HJError, cache, spec
-from uavintercept.hj import kernels as hk
-from uavintercept.hj.finisher import HJVoronoiDefense
 from uavintercept.hj.spec import GridSpec, Kinematics, SolveSpec, cache_key
-from uavintercept.hj.strategies import HJEvasion, HJPursuit
+from uavintercept.hj.strategies import HJPursuit
 from uavintercept.hj.table import ValueTable, time_to_reach
 from uavintercept.jit import cache_dir as root_cache_dir
-from uavintercept.rules.sensing.views import AttackerView, DefenderView
 from uavintercept.strategies import build_strategy, known_strategies, register_strategy
-from uavintercept.strategies.voronoi_defense import VoronoiDefense
-
-from reference.hj_decide import evasion_numpy, pursuit_numpy
 
 runner = CliRunner()
 STUDY = Kinematics(0.3063, 0.3063, 5.0, 5.0, 1.0)
@@ -120,133 +113,6 @@ def test_interpolation_matches_scipy_and_wraps_psi():
     assert in_box.all()
     _, out = table.interpolate(np.array([4.5, 0.0]), np.array([0.0, -4.2]), np.zeros(2))
     assert not out.any()
-
-
-# ---- the kernels against the NumPy reference --------------------------------------------
-
-
-@pytest.fixture(scope="module")
-def play_scenario():
-    """seed-montecarlo with three attackers and one agile defender (per-agent turn steps)."""
-    from uavintercept.config.scenario import load_scenario
-
-    return load_scenario("seed-montecarlo").replace(
-        **{"attackers.count": 3, "defenders.max_turn_rate_deg_s": [5.0, 5.0, 25.0, 5.0]}
-    )
-
-
-def random_defender_view(rng, B, N, M) -> DefenderView:
-    """Defenders and tracks near (100, 100) km (in the region, within a few table boxes)."""
-    own = TeamState(rng.uniform(92, 108, (B, N, 2)), rng.uniform(-4, 4, (B, N)),
-                    rng.random((B, N)) < 0.85)  # fmt: skip
-    tracked = rng.random((B, M)) < 0.7
-    tracked[: B // 2, 0] = True
-    tracked[-3:] = False  # (three episodes searching)
-    first = np.where(tracked, rng.integers(0, N, (B, M)), -1)
-    return DefenderView(
-        own, np.full((B, N, 3), np.nan), rng.uniform(0, 500, B), np.zeros(B, np.bool_),
-        tracked, rng.uniform(92, 108, (B, M, 2)), rng.uniform(-4, 4, (B, M)), first,
-        np.zeros((B, N, M), np.bool_),
-    )  # fmt: skip
-
-
-def start_of(view_d: DefenderView, M: int) -> GameState:
-    B = view_d.time_s.shape[0]
-    attackers = TeamState(np.zeros((B, M, 2)), np.zeros((B, M)), np.ones((B, M), np.bool_))
-    return GameState(view_d.own, attackers, view_d.time_s, view_d.done, np.zeros(B, np.int8))
-
-
-def rngs_for(B: int):
-    return [np.random.default_rng(b) for b in range(B)]
-
-
-def test_pursuit_kernel_matches_the_numpy_reference(play_scenario):
-    rng = np.random.default_rng(7)
-    table = random_table(rng)
-    game = GameParams.from_scenario(play_scenario)
-    B, N, M = 40, 4, 3
-    view = random_defender_view(rng, B, N, M)
-    strategy = HJPursuit.for_table(play_scenario, table)
-    memory = strategy.init_memory(game, start_of(view, M), rngs_for(B))
-    heading, memory = strategy.act(game, view, memory)
-    engaged = view.tracked.any(axis=1)
-    play = engaged[:, None] & view.own.active
-    ref = pursuit_numpy(table, view.own.pos, view.own.heading, play, view.target_pos,
-                        view.target_heading, view.tracked, game.defenders.turn_step)  # fmt: skip
-    e = engaged
-    np.testing.assert_allclose(heading[e], ref[0][e], atol=1e-9)
-    for got, want in zip((memory.hj_mode, memory.target, memory.value), ref[1:], strict=True):
-        np.testing.assert_allclose(got[e], want[e], atol=1e-9)
-    assert set(np.unique(memory.hj_mode[e])) == {0, 1, 2, 3}  # idle (inactive), chase, both
-    held = np.nanmin(np.where(play, ref[3], np.inf), axis=1) < -table.spec.grid.resolution_km
-    np.testing.assert_array_equal(memory.first_inside_s, np.where(held, view.time_s, np.nan))
-    assert held.any() and not held.all()
-    np.testing.assert_array_equal(memory.engaged, engaged)
-    # the searching episodes fly voronoi-defense's search, exactly
-    search = VoronoiDefense.from_scenario(play_scenario)
-    want, _ = search.act(game, view, search.init_memory(game, start_of(view, M), rngs_for(B)))
-    np.testing.assert_array_equal(heading[~e], want[~e])
-    assert (memory.hj_mode[~e] == 0).all() and (memory.target[~e] == -1).all()
-
-
-def test_evasion_kernel_matches_the_numpy_reference(play_scenario):
-    rng = np.random.default_rng(11)
-    table = random_table(rng)
-    game = GameParams.from_scenario(play_scenario)
-    B, M, N = 40, 3, 4
-    own = TeamState(rng.uniform(-9, 9, (B, M, 2)), rng.uniform(-4, 4, (B, M)),
-                    rng.random((B, M)) < 0.9)  # fmt: skip
-    done = np.zeros(B, np.bool_)
-    done[-2:] = True
-    known = rng.random((B, M, N)) < 0.6
-    view = AttackerView(
-        own, np.full((B, M, 3), np.nan), np.zeros(B), done, known,
-        rng.uniform(-9, 9, (B, M, N, 2)), rng.uniform(-4, 4, (B, M, N)),
-        np.full((B, M, N, 3), np.nan), np.zeros((B, M, N), np.bool_),
-    )  # fmt: skip
-    strategy = HJEvasion(table=table, margin_km=0.5)
-    start = GameState(TeamState(np.zeros((B, N, 2)), np.zeros((B, N)), np.ones((B, N), bool)),
-                      own, view.time_s, done, np.zeros(B, np.int8))  # fmt: skip
-    memory = strategy.init_memory(game, start, rngs_for(B))
-    heading, memory = strategy.act(game, view, memory)
-    ref = evasion_numpy(table, own.pos, own.heading, own.active, view.threat_pos,
-                        view.threat_heading, known, game.center, 0.5,
-                        game.attackers.turn_step)  # fmt: skip
-    run = ~done
-    np.testing.assert_allclose(heading[run], ref[0][run], atol=1e-9)
-    for got, want in zip((memory.hj_mode, memory.threat, memory.value), ref[1:], strict=True):
-        np.testing.assert_allclose(got[run], want[run], atol=1e-9)
-    assert (memory.threat[run] >= 0).any() and (memory.threat[run] < 0).any()
-    np.testing.assert_array_equal(memory.evasion_steps, (ref[2] >= 0).any(axis=1) & run)
-    np.testing.assert_array_equal(heading[done], own.heading[done])  # (ended: not decided)
-    assert HJEvasion(table=table).margin(game) == pytest.approx(4 * 0.3063 * game.dt)
-    with pytest.raises(ValueError, match=r"margin_km: a distance >= 0 in km"):
-        HJEvasion(table=table, margin_km=-1.0)
-
-
-def test_finisher_is_voronoi_defense_but_inside_the_capture_set(play_scenario):
-    rng = np.random.default_rng(5)
-    table = random_table(rng)
-    game = GameParams.from_scenario(play_scenario)
-    B, N, M = 40, 4, 3
-    view = random_defender_view(rng, B, N, M)
-    strategy = HJVoronoiDefense.for_table(play_scenario, table)
-    memory = strategy.init_memory(game, start_of(view, M), rngs_for(B))
-    heading, memory = strategy.act(game, view, memory)
-    defence = strategy.voronoi
-    want, vmem = defence.act(game, view, defence.init_memory(game, start_of(view, M), rngs_for(B)))
-    engaged = view.tracked.any(axis=1)
-    play = engaged[:, None] & view.own.active
-    ref = pursuit_numpy(table, view.own.pos, view.own.heading, play, view.target_pos,
-                        view.target_heading, view.tracked, game.defenders.turn_step)  # fmt: skip
-    finish = ref[1] == hk.MODE_INSIDE
-    assert finish.any() and (~finish & play).any()
-    np.testing.assert_allclose(heading, np.where(finish, ref[0], want), atol=1e-9)
-    np.testing.assert_array_equal(memory.hj_mode, np.where(finish, 3, 0))
-    for key in ("role", "target", "cell_area"):
-        np.testing.assert_array_equal(getattr(memory, key), getattr(vmem, key))
-    held = np.nanmin(np.where(play, ref[3], np.inf), axis=1) < -table.spec.grid.resolution_km
-    np.testing.assert_array_equal(memory.first_inside_s, np.where(held, view.time_s, np.nan))
 
 
 # ---- names, refusals, the command line --------------------------------------------------
