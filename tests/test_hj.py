@@ -224,6 +224,31 @@ def test_bad_options_are_one_line(cache_at):
     assert res.exit_code == 2 and "accuracy: must be one of" in res.output
 
 
+def test_compare_counts_what_became_of_the_holds():
+    import pandas as pd
+
+    from uavintercept.hj.compare import cell
+
+    episodes = pd.DataFrame(
+        {
+            "outcome": ["captured", "captured", "breached", "breached", "timeout"],
+            "end_time_s": [100.0, 200.0, 300.0, 400.0, 500.0],
+            "hj_first_inside_s": [90.0, np.nan, 297.5, np.nan, np.nan],
+        }
+    )
+    c = cell("hj-voronoi", "vo-evasion", episodes)
+    assert (c.episodes, c.captured, c.breached, c.held, c.held_captured) == (5, 2, 2, 2, 1)
+    assert c.captured_without_hold == 1 and c.held_breach_after_s == (2.5, 2.5)
+    plain = cell("voronoi-defense", "direct", episodes.drop(columns="hj_first_inside_s"))
+    assert plain.held is None and plain.captured_without_hold is None
+
+
+def test_compare_refuses_a_bad_name_in_one_line():
+    res = runner.invoke(app, ["hj", "compare", "--episodes", "2", "--defenders", "nope"])
+    assert res.exit_code == 2 and "error: --defenders: unknown strategy 'nope'" in res.output
+    assert len(res.output.strip().splitlines()) == 1
+
+
 # ---- with jax and hj_reachability: a coarse solve -------------------------------------------
 
 

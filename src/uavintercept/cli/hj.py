@@ -1,4 +1,5 @@
-"""``uavintercept hj ...``: solve the 1v1 game by HJ reachability, plot it, cross-check it.
+"""``uavintercept hj ...``: solve the 1v1 game by HJ reachability, plot it, cross-check it,
+compare the defences on the study's Monte Carlo.
 
 Needs the extra uavintercept[hj] (hj-reachability, jax); JAX is imported only inside the
 commands that solve, and nothing heavy is imported to answer --help.
@@ -19,7 +20,8 @@ from uavintercept.defaults import DEFAULT_SCENARIO
 HORIZON_S, GRID, BOX_KM, ACCURACY = 60.0, "61,61,36", 10.0, "high"
 
 hj_app = light_app(
-    help="Optimal 1v1 play from Hamilton-Jacobi reachability (extra hj): solve, plot, cross-check."
+    help="Optimal 1v1 play from Hamilton-Jacobi reachability (extra hj): solve, plot, "
+    "cross-check, compare the defences."
 )
 app.add_typer(hj_app, name="hj")
 
@@ -263,3 +265,60 @@ def hj_crosscheck(
             out(row + "\n")
     if worst < min_agreement:
         raise typer.Exit(1)
+
+
+@hj_app.command("compare")
+@user_errors
+def hj_compare(
+    scenario: Annotated[str, typer.Argument(help="preset name or TOML file")] = "seed-montecarlo",
+    episodes: Annotated[int, typer.Option(min=1, help="episodes of each pairing")] = 660,
+    defenders: Annotated[
+        str, typer.Option(help="defences, comma-separated")
+    ] = "voronoi-defense,hj-voronoi,hj-pursuit,pure-pursuit",
+    attackers: Annotated[
+        str, typer.Option(help="attackers, comma-separated")
+    ] = "direct,vo-evasion,hj-evasion",
+    seed: Annotated[int | None, typer.Option(help="run seed (default: the scenario's)")] = None,
+) -> None:
+    """Play each defence against each attacker on the same episodes; print captures and holds.
+
+    A hold is an episode in which a defender of an hj defence held a tracked attacker clearly
+    inside its capture set (V below minus the grid's resolution; the episodes' column
+    hj_first_inside_s). The hj strategies play the cached table for the scenario's kinematics.
+    """
+    from uavintercept.config.scenario import ScenarioError, load_scenario
+    from uavintercept.hj.compare import compare
+    from uavintercept.strategies import strategy_info
+
+    sc = load_scenario(scenario)
+    sides = {"defenders": tuple(defenders.split(",")), "attackers": tuple(attackers.split(","))}
+    for team, names in sides.items():
+        for name in names:
+            try:
+                strategy_info(name, team)
+            except ScenarioError as err:
+                message = str(err).removeprefix(f"{team}.strategy: ")
+                raise ScenarioError(f"--{team}: {message}") from None
+    out(
+        f"{sc.name}: {episodes} episodes of each pairing\n"
+        f"{'defenders':<16} {'attacker':<12} {'captured':<13}  {'breached':>8}  held  "
+        "held_captured  captured_unheld  held_breached_after_s\n"
+    )
+
+    def row(c) -> None:
+        pct = 100 * c.captured / c.episodes
+        text = f"{c.defenders:<16} {c.attacker:<12} {c.captured:4d} ({pct:5.1f}%)  {c.breached:8d}"
+        if c.held is not None:
+            after = c.held_breach_after_s
+            span = "-" if after is None else f"{after[0]:.1f}-{after[1]:.1f}"
+            text += f"  {c.held:4d}  {c.held_captured:13d}  {c.captured_without_hold:15d}  {span}"
+        out(text + "\n")
+
+    compare(
+        sc,
+        episodes=episodes,
+        defenders=sides["defenders"],
+        attackers=sides["attackers"],
+        seed=seed,
+        on_cell=row,
+    )
