@@ -1,17 +1,17 @@
-"""The hj extra, quick: spec and cache keys, the table's interpolation, the names and
-refusals, the commands' help, and (with jax; skipped without it) a coarse solve, optimal play
-in the simulator and the commands. ``test_hj_kernels.py`` tests the strategy kernels against
-their NumPy reference.
+"""The hj extra, quick and without JAX: spec and cache keys, the table's interpolation, the
+names and refusals, the commands' help and options, hj compare's counts, and the strategies
+played by name from a table stored in the cache (no solve). ``test_hj_kernels.py`` tests the
+strategy kernels against their NumPy reference.
 
-The strategies play the batch path here (``fuse=False``: each kernel through its batch runner);
-the fused pairings, whose drivers take tens of seconds to compile, are ``test_hj_slow.py``'s.
+The strategies play the batch path here (``fuse=False``: each kernel through its batch runner).
+What needs a solve (JAX: seconds to import and compile) or a fused driver (tens of seconds to
+compile) is ``test_hj_slow.py``'s.
 """
 
 from __future__ import annotations
 
 import inspect
 import json
-import math
 import subprocess
 import sys
 from importlib import metadata
@@ -31,7 +31,6 @@ from uavintercept.strategies import build_strategy, known_strategies, register_s
 runner = CliRunner()
 STUDY = Kinematics(0.3063, 0.3063, 5.0, 5.0, 1.0)
 COARSE = SolveSpec(STUDY, horizon_s=12.0, grid=GridSpec((31, 31, 16), 6.0), accuracy="low")
-COARSE_CLI = ["--horizon", "12", "--grid", "31,31,16", "--box", "6", "--accuracy", "low"]
 HAS_EXTRA = spec.extra_installed()
 INSTALL = 'pip install "uavintercept[hj]"'
 
@@ -249,56 +248,24 @@ def test_compare_refuses_a_bad_name_in_one_line():
     assert len(res.output.strip().splitlines()) == 1
 
 
-# ---- with jax and hj_reachability: a coarse solve -------------------------------------------
-
-
-@pytest.fixture(scope="module")
-def coarse(tmp_path_factory):
-    """The study's game on a coarse grid, solved once into a module cache."""
-    pytest.importorskip("jax")
-    pytest.importorskip("hj_reachability")
-    root = tmp_path_factory.mktemp("hjcache")
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(cache, "cache_dir", lambda: root)
-        table, hit = cache.solve_cached(COARSE)
-    assert not hit
-    return root, table
+# ---- a table in the cache (no solve): the strategies by name -------------------------------
 
 
 @pytest.fixture
-def solved(coarse, monkeypatch):
-    root, table = coarse
-    monkeypatch.setattr(cache, "cache_dir", lambda: root)
+def stored(cache_at):
+    """The capture disk as a table (V = |r| - r_c at every psi: the tube at horizon 0, no
+    solve), stored in the test's cache for the installed packages, as a solve would be."""
+    if not HAS_EXTRA:
+        pytest.skip("needs the hj extra")
+    s = SolveSpec(STUDY, horizon_s=6.0, grid=GridSpec((17, 17, 8), 6.0), accuracy="low")
+    x = np.linspace(-6.0, 6.0, 17)
+    disk = np.broadcast_to(np.hypot(x[:, None], x[None, :])[..., None], (17, 17, 8)) - 1.0
+    table = ValueTable.from_slices(s, spec.package_versions(), 0.0, np.stack([disk, disk]))
+    cache.store(table)
     return table
 
 
-def test_coarse_solve_is_the_game_of_two_cars(solved):
-    t = solved
-    assert t.data.shape == (31, 31, 16, 8) and np.isfinite(t.data).all()
-    assert cache.load(COARSE).data.tobytes() == t.data.tobytes()  # (from the disk)
-    assert t.cores >= 1 and all(math.isfinite(v) for v in t.load_average)
-    f, _ = t.interpolate(
-        np.array([0.0, 2.0, 4.0, -3.0]), np.array([0.0, 0.0, 0.0, 0.0]), np.array([0, np.pi, 0, 0])
-    )
-    assert f[0, 0] == pytest.approx(-1.0, abs=0.1)  # in the capture disk
-    assert f[1, 0] < 0 and f[1, 4] < 12.0  # head-on at 2 km: captured, soon
-    assert f[2, 0] > 1.0 and f[3, 0] > 1.0  # equal speeds, same heading: never closer
-    x, y, p = np.meshgrid(*t.axes(), indexing="ij")
-    mirror, _ = t.interpolate(x, -y, -p)
-    np.testing.assert_allclose(mirror[..., 0], t.value, atol=0.05)  # (y, psi) -> (-y, -psi)
-    assert t.area_km2[-1] >= t.area_km2[0] > 0  # the tube only grows
-
-
-def test_optimal_play_in_the_simulator_agrees_with_the_value(solved, montecarlo):
-    from uavintercept.hj.crosscheck import StartGrid, crosscheck
-
-    a = crosscheck(solved, montecarlo, StartGrid(0.5, (-1.0, 4.0), 1.5, 4), fuse=False)
-    c = a.counts()
-    assert c["clear_inside"] >= 5 and c["clear_outside"] >= 50
-    assert a.rate() >= 0.97, c
-
-
-def test_hj_strategies_play_the_study_by_name(solved, montecarlo):
+def test_hj_strategies_play_the_study_by_name(stored, montecarlo):
     from uavintercept import simulate
 
     short = montecarlo.replace(t_max_s=400.0)
@@ -308,15 +275,4 @@ def test_hj_strategies_play_the_study_by_name(solved, montecarlo):
     modes = res.trajectories.data["defenders.hj_mode"]
     assert set(np.unique(modes)) <= {0, 1, 2, 3} and (modes == 0).any()
     assert res.scenario.defenders.strategy == "hj-pursuit"
-    assert res.extra["defenders"]["hj_grid"] == [31, 31, 16]
-
-
-def test_commands_solve_and_plot(solved, tmp_path):
-    res = runner.invoke(app, ["hj", "solve", *COARSE_CLI])
-    assert res.exit_code == 0, res.output
-    assert "cached (solved in" in res.output and "capture set" in res.output
-    assert "load average" in res.output
-    png = tmp_path / "s.png"
-    res = runner.invoke(app, ["hj", "plot", *COARSE_CLI, "--out", str(png), "--psi", "0,180"])
-    assert res.exit_code == 0, res.output
-    assert png.stat().st_size > 10_000
+    assert res.extra["defenders"]["hj_grid"] == [17, 17, 8]

@@ -1,6 +1,6 @@
 """The hj strategies' kernels against their NumPy reference (``tests/reference/hj_decide.py``),
 on a random table and random views: each kernel through ``StrategyBase.act`` (its batch
-runner), no JAX needed."""
+runner), no JAX needed. The finisher's test is slow (its batch runner compiles apart)."""
 
 from __future__ import annotations
 
@@ -127,6 +127,7 @@ def test_evasion_kernel_matches_the_numpy_reference(play_scenario):
         HJEvasion(table=table, margin_km=-1.0)
 
 
+@pytest.mark.slow  # (compiles hj-voronoi's batch runner: about 7 s, cold)
 def test_finisher_is_voronoi_defense_but_inside_the_capture_set(play_scenario):
     rng = np.random.default_rng(5)
     table = random_table(rng)
