@@ -1,5 +1,5 @@
 """The hj strategies' decisions in NumPy over the batch: the oracle their kernels are tested
-against (``tests/test_hj.py``), built on ``ValueTable.interpolate`` (itself tested against
+against (``tests/test_hj_kernels.py``), built on ``ValueTable.interpolate`` (itself tested against
 SciPy's ``RegularGridInterpolator``).
 
 These are the rules of ``uavintercept.hj.strategies`` (see its docstring), written with whole

@@ -4,7 +4,7 @@ Per-episode functions in the strategy kernel contract's style (``docs/writing-a-
 compiled with :data:`uavintercept.kernel`, no allocation, row ``b`` only). The table travels in
 the strategies' kernel options as a :class:`TableArrays`; the interpolation's work arrays are an
 :class:`HJScratch`. ``tests/reference/hj_decide.py`` is the NumPy oracle these are tested against
-(``tests/test_hj.py``), built on ``ValueTable.interpolate``.
+(``tests/test_hj_kernels.py``), built on ``ValueTable.interpolate``.
 
 The relative state of attacker a against defender d is (x, y, psi): a's position in d's frame
 (x along d's heading, y to its left, km) and psi = theta_a - theta_d (rad). With g the gradient
