@@ -79,6 +79,7 @@ from uavintercept.cli import (  # noqa: E402, F401, I001
     calibrate,
     scenario,
     cache,
+    hj,
     info,
 )
 # isort: on
