@@ -66,6 +66,8 @@ def _scenario(name: str, sets: list[str]):
             changes[key] = text
     try:
         return sc.replace(**changes) if changes else sc
+    except ScenarioError as e:  # the field, the value and what is allowed, named by --set
+        raise ScenarioError(f"--set: {e}") from None
     except (KeyError, TypeError):
         raise ScenarioError(f"--set: no such scenario field among {sorted(changes)}") from None
 
