@@ -77,3 +77,16 @@ def test_no_arguments_prints_the_help():
     )
     assert "Usage: uavintercept" in proc.stdout + proc.stderr
     assert "run" in proc.stdout + proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_a_compile_notice_is_one_line_at_once_in_a_log(capsys):
+    """Not on a terminal (a pipe, a CI log) the spinner cannot show: the notice is printed as
+    one line when the progress starts, before any compiling."""
+    from uavintercept.cli.display import LazyProgress
+
+    notice = "compiling the simulator for a against b: once " + "x" * 100
+    progress = LazyProgress("run", notice=notice)
+    assert capsys.readouterr().err == notice + "\n"
+    progress(1, 2)
+    progress.close()
+    assert LazyProgress("run").status is None and capsys.readouterr().err == ""

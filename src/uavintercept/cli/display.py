@@ -23,9 +23,11 @@ class LazyProgress:
         self.bar: Progress | None = None
         self.task = None
         self.status = None
-        if notice is not None:
+        if notice is not None and err_console.is_terminal:
             self.status = err_console.status(notice, spinner="dots")
             self.status.start()
+        elif notice is not None:  # a log or a pipe: the notice as one line, at once
+            err_console.print(notice, highlight=False, soft_wrap=True)
 
     def _stop_notice(self) -> None:
         if self.status is not None:

@@ -35,7 +35,7 @@ def compile_notice(sc) -> str | None:
         return None
     return (
         f"compiling the simulator for {sc.defenders.strategy} against {sc.attackers.strategy}: "
-        f"once, about a minute here; it is kept in {cache_dir()} for the next runs"
+        f"once (under a minute on two cores); it is kept in {cache_dir()} for the next runs"
     )
 
 
