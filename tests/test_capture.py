@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from uavintercept.rules.capture.segment import first_contact
@@ -15,14 +15,17 @@ SUB = 1000
 
 def substep_first(r0, dr, radius):
     s = np.linspace(0.0, 1.0, SUB + 1)
-    d = np.linalg.norm(r0[None, :] + s[:, None] * dr[None, :], axis=1)
-    hit = np.flatnonzero(d <= radius)
+    p = r0[None, :] + s[:, None] * dr[None, :]
+    # squares, as the rule compares them: a norm that rounds to the radius is not a contact
+    # when the squared distance exceeds the squared radius (x = 4, y = 6e-8, r = 4)
+    hit = np.flatnonzero((p * p).sum(axis=1) <= radius * radius)
     return s[hit[0]] if len(hit) else np.inf
 
 
 coord = st.floats(-10, 10, allow_nan=False)
 
 
+@example(x=4.0, y=5.960464477539063e-08, dx=0.0, dy=0.0, r=4.0)
 @settings(max_examples=400, deadline=None)
 @given(x=coord, y=coord, dx=st.floats(-25, 25), dy=st.floats(-25, 25), r=st.floats(0.1, 5))
 def test_segment_never_misses_substep_crossing(x, y, dx, dy, r):
