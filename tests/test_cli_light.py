@@ -87,6 +87,8 @@ def test_a_compile_notice_is_one_line_at_once_in_a_log(capsys):
     notice = "compiling the simulator for a against b: once " + "x" * 100
     progress = LazyProgress("run", notice=notice)
     assert capsys.readouterr().err == notice + "\n"
+    progress.start -= 10  # past the bar's delay: still no bar (it would leave blank lines)
     progress(1, 2)
     progress.close()
-    assert LazyProgress("run").status is None and capsys.readouterr().err == ""
+    assert progress.bar is None and capsys.readouterr().err == ""
+    assert LazyProgress("run").status is None

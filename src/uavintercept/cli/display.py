@@ -15,7 +15,8 @@ console = Console()
 class LazyProgress:
     """A progress bar that appears only once a run has lasted more than ``delay_s``; with a
     ``notice``, a spinner says it at once, until the run reports its first progress (the
-    notice of a first compilation, say)."""
+    notice of a first compilation, say). Where standard error is not a terminal, the notice
+    is one line and there is no bar."""
 
     def __init__(self, label: str, delay_s: float = 1.0, notice: str | None = None):
         self.label, self.delay_s = label, delay_s
@@ -36,6 +37,8 @@ class LazyProgress:
 
     def __call__(self, done: int, total: int) -> None:
         self._stop_notice()
+        if not err_console.is_terminal:  # a log or a pipe: a bar would leave blank lines
+            return
         if self.bar is None:
             if time.perf_counter() - self.start < self.delay_s:
                 return
