@@ -126,7 +126,34 @@ def started(engine: Engine) -> Iterator[Callable[..., None]]:
                 f"--scheduler {engine.scheduler}: no worker joined within "
                 f"{WORKER_WAIT_S:.0f} s (start some with `dask worker {engine.scheduler}`)"
             ) from None
+        _check_cluster_environment(client, engine.scheduler)
         yield partial(_submit_all, client)
+
+
+def _check_cluster_environment(client, address: str) -> None:
+    """Refuse a cluster whose scheduler or workers cannot import this uavintercept (both
+    unpickle the tasks): one line naming the process, instead of Dask's traceback."""
+    from uavintercept import __version__
+
+    probe = "__import__('uavintercept').__version__"  # eval: a builtin, importable anywhere
+    hint = (
+        "start `dask scheduler` and `dask worker` from the Python environment where "
+        f"uavintercept {__version__} is installed"
+    )
+    try:
+        found = {"the scheduler": client.run_on_scheduler(eval, probe)}
+        found |= {f"worker {w}": v for w, v in client.run(eval, probe).items()}
+    except Exception as err:  # the remote ImportError, or Dask's deserialisation error
+        raise SweepError(
+            f"--scheduler {address}: the cluster cannot import uavintercept "
+            f"({type(err).__name__}: {str(err).splitlines()[0] if str(err) else ''}); {hint}"
+        ) from None
+    for who, version in found.items():
+        if version != __version__:
+            raise SweepError(
+                f"--scheduler {address}: {who} has uavintercept {version}, this process "
+                f"{__version__}; {hint}"
+            )
 
 
 def _submit_all(client, jobs: Iterable[Job], *, key_prefix: str, on_result: OnResult) -> None:
