@@ -146,6 +146,18 @@ def test_markers_are_json_of_their_kind(tmp_path):
     assert [p.name for p in d.iterdir()] == [".uavintercept-run"]
 
 
+def test_a_directory_killed_while_marking_is_still_empty(tmp_path):
+    """SIGKILL between the marker's temporary file and its rename (found by test_kill): the
+    rerun takes the directory as new; a foreign file beside the temporary is still refused."""
+    d = tmp_path / "d"
+    d.mkdir()
+    (d / ".experiment-marker.4242.tmp").write_text("{")
+    output.check_output_dir(d, "experiment", {"manifest.json"})
+    (d / "notes.txt").write_text("mine")
+    with pytest.raises(output.OutputError, match="not written by uavintercept"):
+        output.check_output_dir(d, "experiment", {"manifest.json"})
+
+
 def test_replay_pages_are_signed_and_others_need_force(tmp_path):
     run_dir = tmp_path / "r"
     sc = load_scenario("seed-montecarlo").replace(t_max_s=60.0)

@@ -143,7 +143,8 @@ def check_output_dir(
         raise OutputError(f"--out {out}: exists and is not a directory")
     if not out.is_dir():
         return
-    entries = [p.name for p in out.iterdir()]
+    # a command killed while writing its marker leaves only a hidden temporary: still empty
+    entries = [p.name for p in out.iterdir() if not _ours_temporary(p.name)]
     if not entries:
         return
     found = directory_kind(out)
