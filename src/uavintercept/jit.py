@@ -53,7 +53,12 @@ from pathlib import Path
 import numba
 from numba.core import caching
 
-PACKAGE_DIR = Path(__file__).resolve().parent
+from uavintercept.cache_paths import (  # noqa: F401 (re-exported: the cache's places)
+    PACKAGE_DIR,
+    cache_dir,
+    checkout_key,
+    compiled_dir,
+)
 
 kernel = numba.njit(
     cache=True,
@@ -64,31 +69,6 @@ kernel = numba.njit(
     no_cfunc_wrapper=True,
 )
 helper = numba.njit(cache=True)
-
-
-def cache_dir() -> Path:
-    """Where uavintercept keeps compiled code and generated drivers.
-
-    ``UAVINTERCEPT_CACHE_DIR`` if set; else ``<NUMBA_CACHE_DIR>/uavintercept`` if Numba's own
-    cache directory is set; else ``$XDG_CACHE_HOME/uavintercept`` (``~/.cache/uavintercept``).
-    """
-    if os.environ.get("UAVINTERCEPT_CACHE_DIR"):
-        return Path(os.environ["UAVINTERCEPT_CACHE_DIR"])
-    if os.environ.get("NUMBA_CACHE_DIR"):
-        return Path(os.environ["NUMBA_CACHE_DIR"]) / "uavintercept"
-    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
-    return Path(base) / "uavintercept"
-
-
-def checkout_key() -> str:
-    """A short key of this installation's source directory: two checkouts of the project
-    (with different sources) keep their compiled code apart instead of overwriting it."""
-    return hashlib.sha1(str(PACKAGE_DIR).encode()).hexdigest()[:10]
-
-
-def compiled_dir() -> Path:
-    """The directory of this installation's compiled code."""
-    return cache_dir() / "compiled" / checkout_key()
 
 
 KERNEL_SOURCES = ("jit.py", "defaults.py", "config", "game", "rules", "strategies", "hj")

@@ -76,16 +76,30 @@ def run(
     replaces OUT only when the run has finished; an existing directory that uavintercept did
     not write is refused.
     """
+    from uavintercept.cache_paths import cache_dir, compiled_dir
     from uavintercept.cli.display import LazyProgress, console, summary_table
-    from uavintercept.cli.load import load_with_strategies
-    from uavintercept.game.simulate import simulate
-    from uavintercept.records.output import default_out, listing, staged, write_files
-    from uavintercept.records.store import TRAJECTORY_DIR
 
-    sc = load_with_strategies(scenario, attacker, defenders)
-    out = out or default_out(sc.name)
+    early = None
+    if not compiled_dir().is_dir():  # nothing compiled here yet: say so before the imports
+        early = LazyProgress(
+            str(scenario),
+            notice=f"first run of this installation: compiling the simulator once (under a "
+            f"minute on two cores); it is kept in {cache_dir()} for the next runs",
+        )
+    try:
+        from uavintercept.cli.load import load_with_strategies
+        from uavintercept.game.simulate import simulate
+        from uavintercept.records.output import default_out, listing, staged, write_files
+        from uavintercept.records.store import TRAJECTORY_DIR
+
+        sc = load_with_strategies(scenario, attacker, defenders)
+        out = out or default_out(sc.name)
+    except BaseException:
+        if early is not None:
+            early.close()
+        raise
     with staged(out) as tmp:
-        progress = LazyProgress(f"{sc.name}", notice=compile_notice(sc))
+        progress = early or LazyProgress(f"{sc.name}", notice=compile_notice(sc))
         try:
             results = simulate(
                 sc,
