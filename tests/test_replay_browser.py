@@ -2,7 +2,8 @@
 network request refused and recorded. Marked ``browser``: ``python3 -m pytest -m browser``.
 
 The page is the full seed-fig8 run, as ``uavintercept run`` writes it: search, first detection
-at 183 s, roles, three evasions, capture by d1 at 532 s.
+at 168 s, roles, three evasions, capture by d3 at 530.7 s (the times the tests need are read
+from the run itself, except the docs figure's step).
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ from uavintercept.viz.replay.events import role_name
 
 pytestmark = pytest.mark.browser
 DOCS_FIGURE = Path(__file__).parents[1] / "docs" / "figures" / "replay.png"
-DOCS_STEP = 520  # seed-fig8 at 520 s: a1 evades d1 and d4 at once (two threats)
+DOCS_STEP = 495  # seed-fig8 at 495 s: a1 evades d1 and d4 at once (two threats)
 
 
 @dataclass
@@ -61,6 +62,12 @@ def opened(chromium, fig8):
     page, log = open_offline(chromium, fig8.page)
     yield page, log
     page.context.close()
+
+
+def first_detection(fig8: Replay) -> int:
+    """The step at which the defenders first detect the attacker."""
+    events = fig8.payload["episodes"][0]["events"]
+    return next(ev["step"] for ev in events if ev["kind"] == "detect_by_defenders")
 
 
 def settle(page) -> None:
@@ -104,7 +111,10 @@ def test_loads_offline_with_no_error(opened, fig8):
     assert log.console_errors() == []
     assert log.requests == [(fig8.page.resolve().as_uri(), True)]  # the page itself, nothing else
     assert page.inner_text("#time") == "t = 0.0 s"
-    assert page.inner_text("#outcome") == "captured by d1 at 532.0 s"
+    (end,) = fig8.payload["episodes"][0]["attackers"]
+    assert end["outcome"] == "captured"
+    shown = f"captured by d{end['capturer'] + 1} at {end['time_s']:.1f} s"
+    assert page.inner_text("#outcome") == shown
     assert page.locator("#events li").count() == len(fig8.payload["episodes"][0]["events"])
     assert_shows_step(page, fig8.traj, 0)
     pixels = page.locator("#map").screenshot()
@@ -127,7 +137,7 @@ def test_play_advances_the_time_and_pause_stops_it(opened):
     page, _ = opened
     start = shown_step(page)
     page.click("#play")
-    expect(page.locator("#step")).not_to_have_text("step 0 / 533")
+    expect(page.locator("#step")).not_to_have_text(re.compile(r"^step 0 / "))
     page.wait_for_timeout(300)
     page.click("#play")  # pause
     paused = shown_step(page)
@@ -136,7 +146,7 @@ def test_play_advances_the_time_and_pause_stops_it(opened):
     page.wait_for_timeout(300)
     assert shown_step(page) == paused
     page.keyboard.press("Space")  # play again with the key
-    expect(page.locator("#step")).not_to_have_text(f"step {paused} / 533")
+    expect(page.locator("#step")).not_to_have_text(re.compile(rf"^step {paused} / "))
     page.keyboard.press("Space")
     assert shown_step(page) > paused
 
@@ -173,20 +183,21 @@ def test_buttons_keys_and_slider_step_through_time(opened, fig8):
     assert shown_step(page) == 0
     page.keyboard.press("End")
     assert shown_step(page) == last
+    detected = first_detection(fig8)
     page.click("#first")
     page.keyboard.press("n")  # the next event: the first detection
-    assert_shows_step(page, traj, 183)
+    assert_shows_step(page, traj, detected)
     page.keyboard.press("n")
-    assert shown_step(page) > 183
+    assert shown_step(page) > detected
     page.keyboard.press("p")
-    assert shown_step(page) == 183
+    assert shown_step(page) == detected
     page.locator("#scrub").fill("250")
     assert_shows_step(page, traj, 250)
 
 
 def test_each_layer_changes_what_is_drawn(opened, fig8):
     page, _ = opened
-    page.locator('#events button[data-kind="evasion"]').first.click()  # 183 s: everything shown
+    page.locator('#events button[data-kind="evasion"]').first.click()  # everything is shown
     base = page.locator("#map").screenshot()
     layers = page.eval_on_selector_all("#layers input", "boxes => boxes.map(b => b.dataset.layer)")
     assert set(layers) == {"trails", "fans", "cell", "vo", "division", "sweeps", "marks", "labels"}
@@ -203,10 +214,10 @@ def test_each_layer_changes_what_is_drawn(opened, fig8):
 
 def test_hover_and_click_an_agent_show_its_details(opened, fig8):
     page, _ = opened
-    page.keyboard.press("n")  # 183 s, the first detection; then on to 190 s
+    page.keyboard.press("n")  # the first detection; then seven steps on, a1 evading d1
     for _ in range(7):
         page.keyboard.press("ArrowRight")
-    k, traj = 190, fig8.traj
+    k, traj = first_detection(fig8) + 7, fig8.traj
     assert shown_step(page) == k
     box = page.locator("#map").bounding_box()
     x, y = page.evaluate("uavReplay.agentScreenXY('a1')")
