@@ -128,7 +128,12 @@ THREE = {
 
 
 @pytest.mark.parametrize(
-    "defenders,attacker", [("area-reduction", "cell-centroid"), ("pierson", "direct")]
+    "defenders,attacker",
+    [
+        # slow: a driver of its own to compile; the quick case has the same three attackers
+        pytest.param("area-reduction", "cell-centroid", marks=pytest.mark.slow),
+        ("pierson", "direct"),
+    ],
 )
 def test_three_attackers_end_to_end(defenders, attacker):
     """Several attackers ending in the same steps: finite tables on both paths, equal."""
