@@ -7,7 +7,8 @@ import pytest
 
 from uavintercept.config.scenario import load_scenario
 from uavintercept.game.simulate import simulate
-from uavintercept.records.output import OutputError, write_run
+from uavintercept.records.output import OutputError
+from uavintercept.records.run_files import write_run
 from uavintercept.records.store import open_trajectories
 from uavintercept.viz.animation import HOLD_S, MAX_FRAMES, animate, frame_steps
 

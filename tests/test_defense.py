@@ -13,7 +13,7 @@ from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario, ScenarioError
 from uavintercept.game.initial import initial_state
 from uavintercept.game.loop import rollout
-from uavintercept.records.trajectory import Recorder
+from uavintercept.records.recorder import Recorder
 from uavintercept.rules.voronoi.cell import MIN_EDGE_KM, area_rate, site_cell
 from uavintercept.strategies import build_strategy
 

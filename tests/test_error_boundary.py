@@ -12,15 +12,9 @@ from typer.testing import CliRunner
 from uavintercept import load_scenario
 from uavintercept.cli import app
 from uavintercept.cli import load as cli_load
-from uavintercept.records import output
-from uavintercept.records.output import (
-    OutputError,
-    carries_signature,
-    check_replaceable,
-    default_out,
-    safe_name,
-    signature,
-)
+from uavintercept.records import output, signed
+from uavintercept.records.output import OutputError, default_out, safe_name
+from uavintercept.records.signed import carries_signature, check_replaceable, signature
 
 runner = CliRunner()
 
@@ -113,7 +107,7 @@ def test_signed_files_may_be_replaced_others_need_force(tmp_path):
 
 def test_replacing_leaves_nothing_on_failure(tmp_path):
     target = tmp_path / "sub" / "a.gif"
-    with pytest.raises(RuntimeError), output.replacing(target, "animate") as tmp:
+    with pytest.raises(RuntimeError), signed.replacing(target, "animate") as tmp:
         tmp.write_bytes(b"half")
         raise RuntimeError
     assert not (tmp_path / "sub").exists()

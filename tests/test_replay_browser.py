@@ -18,7 +18,7 @@ from replay_runs import write_fig8
 
 from uavintercept.config.scenario import load_scenario
 from uavintercept.game.simulate import simulate
-from uavintercept.records.output import write_run
+from uavintercept.records.run_files import write_run
 from uavintercept.records.store import open_trajectories
 from uavintercept.records.trajectory import Trajectories
 from uavintercept.viz.replay import replay_payload, write_replay

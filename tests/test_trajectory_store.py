@@ -14,8 +14,10 @@ from typer.testing import CliRunner
 
 from uavintercept.cli import app
 from uavintercept.game.simulate import simulate
-from uavintercept.records.output import OutputError, write_run
-from uavintercept.records.store import ChunkWriter, TrajectoryStore, open_trajectories
+from uavintercept.records.chunk_writer import ChunkWriter
+from uavintercept.records.output import OutputError
+from uavintercept.records.run_files import write_run
+from uavintercept.records.store import TrajectoryStore, open_trajectories
 from uavintercept.records.trajectory import Trajectories, describe_episodes
 from uavintercept.viz.animation import animate
 
@@ -205,7 +207,7 @@ def test_cli_streams_into_the_output_directory(tmp_path, monkeypatch):
 def test_recorder_blocks_give_the_stacked_steps():
     from types import SimpleNamespace as Ns
 
-    from uavintercept.records.trajectory import BLOCK_STEPS, Recorder
+    from uavintercept.records.recorder import BLOCK_STEPS, Recorder
 
     rng = np.random.default_rng(0)
     B, N, M, T = 300, 3, 2, 2 * BLOCK_STEPS + 5  # blocks large enough to be memory maps

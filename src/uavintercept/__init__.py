@@ -45,7 +45,7 @@ _HOME = {
     "vo_heading": "uavintercept.rules.evasion.vo",
     "VOCase": "uavintercept.rules.evasion.cases",
     "voronoi_cell": "uavintercept.rules.geometry",
-    "write_run": "uavintercept.records.output",
+    "write_run": "uavintercept.records.run_files",
 }
 __all__ = list(_HOME)
 
@@ -58,8 +58,8 @@ if TYPE_CHECKING:  # (for type checkers: the names of __all__, as they resolve)
     from uavintercept.game.simulate import simulate  # noqa: F401
     from uavintercept.game.state import GameState, HeadingMemos, Outcome, TeamState  # noqa: F401
     from uavintercept.jit import kernel  # noqa: F401
-    from uavintercept.records.output import write_run  # noqa: F401
     from uavintercept.records.results import Results  # noqa: F401
+    from uavintercept.records.run_files import write_run  # noqa: F401
     from uavintercept.rules.evasion.cases import VOCase  # noqa: F401
     from uavintercept.rules.evasion.vo import vo_explain, vo_heading  # noqa: F401
     from uavintercept.rules.geometry import anchored_partition, sweep_path, voronoi_cell  # noqa: F401

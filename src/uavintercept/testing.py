@@ -22,7 +22,7 @@ from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario, load_scenario
 from uavintercept.game.fused import kernels
 from uavintercept.game.simulate import simulate
-from uavintercept.records.trajectory import memory_field
+from uavintercept.records.recorder import memory_field
 from uavintercept.strategies.base import TEAMS, StrategyKernel
 from uavintercept.strategies.registry import build_strategy
 

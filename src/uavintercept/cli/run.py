@@ -89,7 +89,8 @@ def run(
     try:
         from uavintercept.cli.load import load_with_strategies
         from uavintercept.game.simulate import simulate
-        from uavintercept.records.output import default_out, listing, staged, write_files
+        from uavintercept.records.output import default_out, listing, staged
+        from uavintercept.records.run_files import write_files
         from uavintercept.records.store import TRAJECTORY_DIR
 
         sc = load_with_strategies(scenario, attacker, defenders)

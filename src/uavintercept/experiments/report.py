@@ -13,7 +13,7 @@ from uavintercept.experiments.report_calibration import calibration_section
 from uavintercept.experiments.report_format import pct as _pct
 from uavintercept.experiments.report_format import sec as _s
 from uavintercept.experiments.report_requirements import requirements_section
-from uavintercept.records.output import replacing, signature
+from uavintercept.records.signed import replacing, signature
 
 MATCH_DISTANCE = 0.3  # sum of relative gaps under which a variant "comes close" to the study
 
@@ -185,7 +185,7 @@ def _verdict(f: dict) -> list[str]:
 
 
 def write_report(facts: dict, path: Path, force: bool = False) -> Path:
-    """Render the report and write it atomically (``records.output.replacing``: a file
+    """Render the report and write it atomically (``records.signed.replacing``: a file
     ``reproduce`` did not write is refused unless ``force``)."""
     lines = [
         f"<!-- {signature('reproduce')}: rerun the command below to regenerate it -->",

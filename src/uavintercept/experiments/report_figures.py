@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from uavintercept.config.scenario import Scenario
-from uavintercept.records.output import signature
+from uavintercept.records.signed import signature
 from uavintercept.records.trajectory import Trajectories
 from uavintercept.viz.labels import place_labels
 from uavintercept.viz.overlays import (

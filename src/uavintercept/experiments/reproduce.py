@@ -21,10 +21,11 @@ from uavintercept.experiments.paired import run_experiment
 from uavintercept.experiments.requirements import first_pass, kinematic_requirements, wide_pairs
 from uavintercept.experiments.stats import STUDY
 from uavintercept.game.simulate import simulate
-from uavintercept.records.output import check_replaceable, make_dirs, replacing, signature
+from uavintercept.records.output import make_dirs
 from uavintercept.records.results import to_json
+from uavintercept.records.signed import check_replaceable, replacing, signature
 
-COMMAND = "reproduce"  # what the report's files are signed with (``records.output``)
+COMMAND = "reproduce"  # what the report's files are signed with (``records.signed``)
 REPORT, FACTS, REPLAY = "reproduction.md", "reproduction.json", "fig8-replay.html"
 FIG8, DELTA_T = "fig8-panels.png", "delta-t.png"  # in ``figures/``
 
@@ -198,7 +199,7 @@ def reproduce(
     """
     from uavintercept.experiments.report import write_report
     from uavintercept.experiments.report_figures import delta_t_plot, fig8_panels
-    from uavintercept.records.output import write_run
+    from uavintercept.records.run_files import write_run
     from uavintercept.viz.replay import write_replay
 
     say = on_progress or (lambda msg: None)

@@ -30,7 +30,7 @@ from uavintercept.config.params import GameParams
 from uavintercept.game.atomic import pack_ranges
 from uavintercept.game.compose import compiled, fused_driver
 from uavintercept.game.state import GameState, HeadingMemos, TeamState
-from uavintercept.records.trajectory import Recorder
+from uavintercept.records.recorder import Recorder
 from uavintercept.rules.capture.log import EventLog, ResolveScratch
 from uavintercept.rules.sensing.knowledge import AttackerKnowledge, Detections, TrackState
 from uavintercept.rules.sensing.views import attacker_view, defender_view

@@ -18,7 +18,7 @@ import numpy as np
 from uavintercept.config.params import GameParams
 from uavintercept.game import fused
 from uavintercept.game.state import GameState, HeadingMemos, TeamState
-from uavintercept.records.trajectory import Recorder
+from uavintercept.records.recorder import Recorder
 from uavintercept.rules.capture.log import EventLog
 from uavintercept.rules.capture.resolve import resolve_batch
 from uavintercept.rules.motion import move_teams_batch

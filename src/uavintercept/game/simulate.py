@@ -16,10 +16,11 @@ from uavintercept.game.initial import initial_state
 from uavintercept.game.loop import rollout
 from uavintercept.game.state import GameState
 from uavintercept.jit import CompileClock
+from uavintercept.records.chunk_writer import ChunkWriter
 from uavintercept.records.integrity import scenario_digest
+from uavintercept.records.recorder import Recorder
 from uavintercept.records.results import Results, tables_from_rollout
-from uavintercept.records.store import ChunkWriter
-from uavintercept.records.trajectory import Recorder, Trajectories
+from uavintercept.records.trajectory import Trajectories
 from uavintercept.strategies import build_strategy, name_of
 from uavintercept.strategies.base import Strategy
 

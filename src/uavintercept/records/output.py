@@ -10,14 +10,13 @@ write:
   marker is refused, so ``run --out <an experiment>`` cannot wipe an experiment. (Directories
   written before markers had kinds hold ``.uavintercept``; their kind is read from their files.)
 - A **single file** in a shared directory (``reproduce``'s report and figures, ``animate``'s
-  GIF) carries the words ``written by uavintercept <command>`` in its bytes (a comment, a PNG
-  text chunk, GIF or MP4 metadata); an existing file without them is refused unless the user
-  passes ``--force`` (``check_replaceable``, ``replacing``).
+  GIF) carries the words ``written by uavintercept <command>`` in its bytes; an existing file
+  without them is refused unless the user passes ``--force`` (``records.signed``).
 - **Names** that come from a scenario become file names only through ``safe_name``, so no
   output lands outside the chosen folder (a scenario named ``"../../escaped"``).
 
 Files are written into a hidden sibling first and moved into place at the end (``staged``,
-``replacing``), so an interrupted or failed command never leaves output that looks complete.
+``signed.replacing``), so an interrupted or failed command never leaves output that looks complete.
 A directory that cannot be created or written is a ``PlaceError`` naming the path and the
 cause (exit status 1 on the command line).
 """
@@ -52,8 +51,6 @@ RUN_FILES = frozenset(
         "trajectories.npz",  # (written before trajectories were streamed)
     }
 )
-SIGNATURE = "written by uavintercept"  # the words a single file written by a command carries
-SIGNATURE_WINDOW = 1 << 20  # bytes searched for them at each end of a file
 MAX_NAME = 100  # characters of a name made from a scenario's name
 
 
@@ -229,7 +226,7 @@ def staged(out: Path, kind: str = "run", names: Collection[str] = RUN_FILES) -> 
         tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
         tmp.chmod(0o755)  # mkdtemp makes it private; a results directory is not
     except OSError as err:
-        _remove_made(made)
+        remove_made(made)
         raise PlaceError(
             err.errno, f"cannot write into {out.parent}: {err.strerror}", str(out)
         ) from None
@@ -242,11 +239,11 @@ def staged(out: Path, kind: str = "run", names: Collection[str] = RUN_FILES) -> 
         tmp.rename(out)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
-        _remove_made(made)
+        remove_made(made)
         raise
 
 
-def _remove_made(made: list[Path]) -> None:
+def remove_made(made: list[Path]) -> None:
     for parent in made:  # deepest first; one that something else filled meanwhile stays
         try:
             parent.rmdir()
@@ -254,132 +251,6 @@ def _remove_made(made: list[Path]) -> None:
             break
 
 
-def signature(command: str) -> str:
-    """The words a single file written by ``uavintercept <command>`` carries."""
-    return f"{SIGNATURE} {command}"
-
-
-def carries_signature(path: Path, command: str) -> bool:
-    """Whether the file holds ``signature(command)`` in its first or last ``SIGNATURE_WINDOW``
-    bytes (where a comment, a PNG text chunk or GIF and MP4 metadata sit)."""
-    words = signature(command).encode()
-    with open(path, "rb") as f:
-        head = f.read(SIGNATURE_WINDOW)
-        if words in head:
-            return True
-        size = f.seek(0, os.SEEK_END)
-        if size <= SIGNATURE_WINDOW:
-            return False
-        f.seek(max(0, size - SIGNATURE_WINDOW))
-        return words in f.read()
-
-
-def check_replaceable(path: Path, command: str, force: bool = False, option: str = "--out") -> None:
-    """Refuse to overwrite ``path`` unless it is absent, was written by ``uavintercept
-    <command>`` (``carries_signature``), or ``force``.
-
-    Raises:
-        OutputError: ``path`` is a directory or not a regular file, or a file of someone else.
-    """
-    path = Path(path)
-    if not os.path.lexists(path):
-        return
-    if path.is_dir():
-        raise OutputError(f"{option} {path}: is a directory, not a file")
-    if not path.is_file():
-        raise OutputError(f"{option} {path}: exists and is not a regular file")
-    if force:
-        return
-    try:
-        ours = carries_signature(path, command)
-    except OSError as err:
-        raise PlaceError(err.errno, f"cannot read it: {err.strerror}", str(path)) from None
-    if not ours:
-        raise OutputError(
-            f"{option} {path}: exists and was not written by uavintercept {command}; use "
-            "--force to overwrite it, or choose another place"
-        )
-
-
-@contextmanager
-def replacing(
-    path: Path, command: str, force: bool = False, option: str = "--out"
-) -> Iterator[Path]:
-    """A hidden temporary path beside ``path``, renamed to ``path`` if the block succeeds
-    (``check_replaceable`` first; the parent directory is made if needed)."""
-    path = Path(path)
-    check_replaceable(path, command, force, option)
-    made = make_dirs(path.parent, f"the directory of {option} {path}")
-    try:
-        fd, name = tempfile.mkstemp(
-            prefix=f".{path.name}.", suffix=f".tmp{path.suffix}", dir=path.parent
-        )
-    except OSError as err:
-        _remove_made(made)
-        raise PlaceError(
-            err.errno, f"cannot write into {path.parent}: {err.strerror}", str(path)
-        ) from None
-    os.close(fd)
-    tmp = Path(name)
-    try:
-        yield tmp
-        tmp.chmod(0o644)  # mkstemp makes it private; an output file is not
-        tmp.replace(path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        _remove_made(made)
-        raise
-
-
 def listing(out: Path) -> list[Path]:
     """The files and directories of a results directory (not the hidden ones), sorted."""
     return sorted(p for p in Path(out).iterdir() if not p.name.startswith("."))
-
-
-def write_files(results, directory: Path, snapshot: bool = True) -> None:
-    """Write a run's files into ``directory`` (normally the one ``staged`` yields).
-
-    The files: episodes.parquet, attackers.parquet, detections.parquet, scenario.toml,
-    summary.json, and if episodes were recorded ``trajectories/`` (``index.json`` and one
-    ``chunk-NNNNN.npz`` per simulated chunk, see ``trajectory_store``) and snapshot.png of the
-    first recorded episode. Trajectories already streamed into ``directory/trajectories`` stay
-    where they are; streamed elsewhere, they are copied file by file; in memory, they are
-    written as one chunk. (``staged`` adds the marker when the block ends.)
-    """
-    from uavintercept.records.results import to_json
-    from uavintercept.records.store import TRAJECTORY_DIR, ChunkWriter, TrajectoryStore
-
-    directory = Path(directory)
-    results.episodes.to_parquet(directory / "episodes.parquet", index=False)
-    results.attackers.to_parquet(directory / "attackers.parquet", index=False)
-    results.detections.to_parquet(directory / "detections.parquet", index=False)
-    (directory / "scenario.toml").write_text(results.scenario.to_toml())
-    traj = results.trajectories
-    if traj is not None:
-        dest = directory / TRAJECTORY_DIR
-        if isinstance(traj, TrajectoryStore):
-            if not (dest.exists() and dest.samefile(traj.directory)):
-                traj.copy_to(dest)
-        else:
-            writer = ChunkWriter(dest)
-            writer.write(traj)
-            writer.close()
-        if snapshot:
-            from uavintercept.viz.snapshot import snapshot as draw
-
-            episode = int(traj.episodes[0])
-            row = results.episodes.set_index("episode").loc[episode]
-            title = (
-                f"{results.scenario.name}, episode {episode}: {row['outcome']} at "
-                f"{row['end_time_s']:.1f} s"
-            )
-            path = directory / "snapshot.png"
-            draw(traj.episode(episode), results.scenario, episode, path, title)
-    (directory / "summary.json").write_text(to_json(results.summary()))
-
-
-def write_run(results, out: Path, snapshot: bool = True) -> list[Path]:
-    """Write a run's files (``write_files``) into ``out``, all or nothing; returns the paths."""
-    with staged(out) as tmp:
-        write_files(results, tmp, snapshot)
-    return listing(out)

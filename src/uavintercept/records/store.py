@@ -1,9 +1,9 @@
 """Trajectories streamed to disk by chunk, and a lazy view that reads one chunk at a time.
 
 ``simulate(..., trajectories_to=DIR)`` hands each finished chunk's recording to a
-``ChunkWriter``, which writes it at once and forgets it, so memory holds at most one chunk's
-recording whatever the number of episodes. The directory's layout (``uavintercept run`` writes
-it as ``<out>/trajectories/``)::
+``ChunkWriter`` (``records.chunk_writer``), which writes it at once and forgets it, so
+memory holds at most one chunk's recording whatever the number of episodes. The directory's
+layout (``uavintercept run`` writes it as ``<out>/trajectories/``)::
 
     index.json          which episodes each file holds, their lengths, and what identifies
                         the run and each file:
@@ -33,14 +33,12 @@ line). Directories of version 1 (no checksums) still read.
 from __future__ import annotations
 
 import json
-import os
 import re
 import shutil
 from pathlib import Path
 
 import numpy as np
 
-from uavintercept import __version__
 from uavintercept.errors import DamagedFileError
 from uavintercept.records.integrity import file_digest
 from uavintercept.records.trajectory import Trajectories, describe_episodes, load_arrays
@@ -52,79 +50,6 @@ FORMAT = "uavintercept-trajectories"
 FORMAT_VERSION = 2
 READABLE_VERSIONS = (1, 2)
 CHUNK_NAME = re.compile(r"chunk-\d{5,}\.npz")  # (a file name only: nothing outside the directory)
-
-
-class ChunkWriter:
-    """Writes each chunk's recording into ``directory`` as soon as it is handed over.
-
-    Args:
-        directory: where the files go; it must not exist or be empty. It is created with the
-            first chunk, so a run that records nothing leaves no directory.
-        identity: what identifies the run (``simulate`` gives the scenario's hash and the
-            seed), written into the index and every chunk file.
-
-    Raises:
-        FileExistsError: ``directory`` is a file or a non-empty directory.
-    """
-
-    def __init__(self, directory: Path | str, identity: dict | None = None):
-        self.identity = {**(identity or {}), "version": __version__}
-        self.directory = Path(directory)
-        if self.directory.exists() and (
-            not self.directory.is_dir() or any(self.directory.iterdir())
-        ):
-            raise FileExistsError(
-                f"{self.directory}: exists and is not an empty directory; trajectories are "
-                "streamed into a new or empty one"
-            )
-        self.chunks: list[dict] = []
-        self.keys: list[str] | None = None
-
-    def write(self, traj: Trajectories) -> Path:
-        """Write one chunk's recording (T, E_chunk, ...) and update the index; returns the file."""
-        keys = sorted(traj.data)
-        if self.keys is None:
-            self.keys = keys
-        elif keys != self.keys:
-            raise ValueError(f"chunk records {keys}, earlier chunks {self.keys}")
-        self.directory.mkdir(parents=True, exist_ok=True)
-        name = f"chunk-{len(self.chunks):05d}.npz"
-        tmp = self.directory / f".{name}.tmp"
-        with open(tmp, "wb") as f:
-            traj.save(f, identity={**self.identity, "chunk": len(self.chunks)})
-        os.replace(tmp, self.directory / name)
-        self.chunks.append(
-            {
-                "file": name,
-                "rows": int(len(traj.data["time_s"])),
-                "episodes": traj.episodes.astype(np.int64).tolist(),
-                "steps": traj.all_steps().tolist(),
-                "sha256": file_digest(self.directory / name),
-            }
-        )
-        self._write_index(complete=False)
-        return self.directory / name
-
-    def close(self) -> TrajectoryStore | None:
-        """Mark the index complete; the view over the directory, or None if nothing was
-        recorded."""
-        if not self.chunks:
-            return None
-        self._write_index(complete=True)
-        return TrajectoryStore.open(self.directory)
-
-    def _write_index(self, complete: bool) -> None:
-        index = {
-            "format": FORMAT,
-            "version": FORMAT_VERSION,
-            "complete": complete,
-            "keys": self.keys,
-            "identity": self.identity,
-            "chunks": self.chunks,
-        }
-        tmp = self.directory / f".{INDEX}.tmp"
-        tmp.write_text(json.dumps(index))
-        os.replace(tmp, self.directory / INDEX)
 
 
 class TrajectoryStore:

@@ -20,7 +20,8 @@ import numpy as np
 from uavintercept.config.scenario import Scenario, load_scenario
 from uavintercept.errors import DamagedFileError
 from uavintercept.records.integrity import scenario_digest
-from uavintercept.records.output import OutputError, check_replaceable, replacing, signature
+from uavintercept.records.output import OutputError
+from uavintercept.records.signed import check_replaceable, replacing, signature
 from uavintercept.records.store import INDEX, LEGACY_FILE, TRAJECTORY_DIR, open_trajectories
 from uavintercept.records.trajectory import Trajectories, describe_episodes
 from uavintercept.viz.frames import FIGSIZE_IN, frame_renderer
@@ -56,7 +57,7 @@ def animate(
     """Render recorded episode ``episode`` of ``results_dir`` to ``out`` (.gif or .mp4).
 
     Args:
-        results_dir: a directory written by ``uavintercept run`` (``output.write_run``).
+        results_dir: a directory written by ``uavintercept run`` (``records.run_files.write_run``).
         episode: the episode number (one of those recorded in ``trajectories/``, or in
             ``trajectories.npz`` in a directory written before trajectories were streamed);
             only the chunk file holding it is read.

@@ -16,7 +16,8 @@ import numpy as np
 
 from uavintercept import __version__
 from uavintercept.config.scenario import Scenario
-from uavintercept.records.output import OutputError, check_replaceable, replacing, signature
+from uavintercept.records.output import OutputError
+from uavintercept.records.signed import check_replaceable, replacing, signature
 from uavintercept.records.store import INDEX, LEGACY_FILE, TRAJECTORY_DIR, open_trajectories
 from uavintercept.records.trajectory import describe_episodes
 from uavintercept.strategies.base import RoleCode
