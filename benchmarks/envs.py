@@ -42,7 +42,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from throughput import measure_proxy  # noqa: E402
 
-from uavintercept.config.scenario import load_scenario  # noqa: E402
+from uavintercept.config.loading import load_scenario  # noqa: E402
 from uavintercept.game.simulate import simulate  # noqa: E402
 
 TARGET = 1e6  # agent-steps/s of the vector environment at B = 1024 (issue 15)

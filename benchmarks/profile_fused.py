@@ -26,8 +26,8 @@ os.environ["NUMBA_NUM_THREADS"] = "1"
 
 import numpy as np  # noqa: E402
 
+from uavintercept.config.loading import load_scenario  # noqa: E402
 from uavintercept.config.params import GameParams  # noqa: E402
-from uavintercept.config.scenario import load_scenario  # noqa: E402
 from uavintercept.game import compose, fused  # noqa: E402
 from uavintercept.game.simulate import simulate, with_strategies  # noqa: E402
 

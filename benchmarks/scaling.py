@@ -20,7 +20,7 @@ import json
 import math
 import sys
 
-from uavintercept.config.scenario import load_scenario
+from uavintercept.config.loading import load_scenario
 from uavintercept.game.simulate import simulate
 from uavintercept.rules.search import sweep
 from uavintercept.rules.search.partition import chord_anchors

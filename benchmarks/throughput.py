@@ -30,8 +30,8 @@ import numba
 import numpy as np
 from limit_proxy_kernel import pursuit_rollout
 
+from uavintercept.config.loading import load_scenario
 from uavintercept.config.params import GameParams
-from uavintercept.config.scenario import load_scenario
 from uavintercept.game.initial import initial_state
 from uavintercept.game.simulate import simulate
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from uavintercept.config.scenario import load_scenario
+from uavintercept.config.loading import load_scenario
 
 
 @pytest.fixture

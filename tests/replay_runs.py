@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from uavintercept.config.scenario import load_scenario
+from uavintercept.config.loading import load_scenario
 from uavintercept.game.simulate import simulate
 from uavintercept.records.run_files import write_run
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from uavintercept.config.scenario import load_scenario
+from uavintercept.config.loading import load_scenario
 from uavintercept.game.simulate import simulate
 from uavintercept.records.output import OutputError
 from uavintercept.records.run_files import write_run

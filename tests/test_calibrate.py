@@ -14,7 +14,8 @@ from calibrate_files import tiny_file
 from typer.testing import CliRunner
 
 from uavintercept.cli import app
-from uavintercept.config.scenario import ScenarioError, load_scenario
+from uavintercept.config.loading import load_scenario
+from uavintercept.config.scenario import ScenarioError
 from uavintercept.experiments.calibrate import space
 from uavintercept.experiments.calibrate.distance import LOG_FLOOR, MISSING_GAP, distance, gap
 from uavintercept.experiments.calibrate.evaluate import evaluate

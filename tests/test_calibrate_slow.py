@@ -93,7 +93,7 @@ def test_two_workers_share_one_study(tmp_path):
 
 
 def test_shipped_preset_plays_its_stored_figures():
-    from uavintercept.config.scenario import load_scenario
+    from uavintercept.config.loading import load_scenario
     from uavintercept.experiments.calibrate.rerun import rerun_preset
     from uavintercept.experiments.requirements import kinematic_requirements
 

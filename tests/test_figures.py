@@ -7,7 +7,7 @@ import itertools
 
 import pytest
 
-from uavintercept.config.scenario import load_scenario
+from uavintercept.config.loading import load_scenario
 from uavintercept.game.simulate import simulate
 from uavintercept.viz import style
 from uavintercept.viz.snapshot import plt, snapshot_figure

@@ -13,8 +13,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from uavintercept.config.loading import load_scenario
 from uavintercept.config.params import GameParams
-from uavintercept.config.scenario import load_scenario
 from uavintercept.game import fused
 from uavintercept.game.simulate import simulate
 from uavintercept.records.trajectory import STATE_KEYS

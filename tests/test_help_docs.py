@@ -11,7 +11,8 @@ from typer.testing import CliRunner
 from uavintercept.cli import app
 from uavintercept.cli.display import summary_table
 from uavintercept.cli.errors import user_errors
-from uavintercept.config.scenario import Scenario, load_scenario
+from uavintercept.config.loading import load_scenario
+from uavintercept.config.scenario import Scenario
 from uavintercept.defaults import ATTACKER_STRATEGIES, DEFENDER_STRATEGIES
 from uavintercept.records.output import OutputError
 from uavintercept.strategies.registry import _builtins

@@ -7,8 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from uavintercept.config.loading import load_scenario
 from uavintercept.config.params import GameParams
-from uavintercept.config.scenario import load_scenario
 from uavintercept.game.state import GameState, TeamState
 from uavintercept.hj import kernels as hk
 from uavintercept.hj.finisher import HJVoronoiDefense

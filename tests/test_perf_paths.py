@@ -19,9 +19,9 @@ import numpy as np
 import pytest
 from numba import njit
 
+from uavintercept.config.loading import load_scenario
 from uavintercept.config.options import OnBreach
 from uavintercept.config.params import GameParams
-from uavintercept.config.scenario import load_scenario
 from uavintercept.game import loop as sim
 from uavintercept.game.initial import initial_state
 from uavintercept.game.state import GameState, HeadingMemos, Outcome, TeamState

@@ -15,7 +15,7 @@ from replay_runs import unpack, write_fig8, write_two_attackers
 from typer.testing import CliRunner
 
 from uavintercept.cli import app
-from uavintercept.config.scenario import load_scenario
+from uavintercept.config.loading import load_scenario
 from uavintercept.records.store import open_trajectories
 from uavintercept.viz.overlays import attacker_cell, vo_cone
 from uavintercept.viz.replay import replay_payload, write_replay

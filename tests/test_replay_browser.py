@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from replay_runs import write_fig8
 
-from uavintercept.config.scenario import load_scenario
+from uavintercept.config.loading import load_scenario
 from uavintercept.game.simulate import simulate
 from uavintercept.records.run_files import write_run
 from uavintercept.records.store import open_trajectories

@@ -81,7 +81,7 @@ def test_unknown_variant_is_one_clear_line(tmp_path):
 def test_calibrated_preset_is_the_joint_calibrations_best():
     from pathlib import Path
 
-    from uavintercept.config.scenario import load_scenario
+    from uavintercept.config.loading import load_scenario
 
     data = json.loads((Path(__file__).parents[1] / "docs" / "calibration.json").read_text())
     changes = data["preset"]["changes"]

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from uavintercept.config.scenario import Scenario, ScenarioError, load_scenario, preset_names
+from uavintercept.config.loading import load_scenario, preset_names
+from uavintercept.config.scenario import Scenario, ScenarioError
 
 ISSUE_TOML = """
 name = "seed-fig8"

@@ -18,7 +18,7 @@ OUTPUTS = (Path(__file__).resolve().parents[1] / "docs" / "outputs.md").read_tex
 
 @pytest.fixture(scope="module")
 def three(request):
-    from uavintercept.config.scenario import load_scenario
+    from uavintercept.config.loading import load_scenario
 
     base = load_scenario("seed-fig8").replace(
         **{"attackers.count": 3, "attackers.start_km": SPREAD, "t_max_s": 900.0}

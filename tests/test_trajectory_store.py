@@ -28,7 +28,7 @@ RECORD = [0, 1, 3, 5, 6]  # chunks of 3: [0, 1 | 3, 5 | 6], every chunk recorded
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     """The same 7 episodes (3 chunks of 3), recorded in memory and streamed."""
-    from uavintercept.config.scenario import load_scenario
+    from uavintercept.config.loading import load_scenario
 
     sc = load_scenario("seed-montecarlo")
     where = tmp_path_factory.mktemp("stream") / "traj"

@@ -24,9 +24,9 @@ _HOME = {
     "GameState": "uavintercept.game.state",
     "HeadingMemos": "uavintercept.game.state",
     "kernel": "uavintercept.jit",
-    "load_scenario": "uavintercept.config.scenario",
+    "load_scenario": "uavintercept.config.loading",
     "Outcome": "uavintercept.game.state",
-    "preset_names": "uavintercept.config.scenario",
+    "preset_names": "uavintercept.config.loading",
     "register_strategy": "uavintercept.strategies.registry",
     "Results": "uavintercept.records.results",
     "RoleCode": "uavintercept.config.options",
@@ -50,9 +50,10 @@ _HOME = {
 __all__ = list(_HOME)
 
 if TYPE_CHECKING:  # (for type checkers: the names of __all__, as they resolve)
+    from uavintercept.config.loading import load_scenario, preset_names  # noqa: F401
     from uavintercept.config.options import RoleCode  # noqa: F401
     from uavintercept.config.params import GameParams, TeamParams  # noqa: F401
-    from uavintercept.config.scenario import Scenario, ScenarioError, load_scenario, preset_names  # noqa: F401
+    from uavintercept.config.scenario import Scenario, ScenarioError  # noqa: F401
     from uavintercept.experiments.paired import run_experiment  # noqa: F401
     from uavintercept.experiments.sweep import run_sweep  # noqa: F401
     from uavintercept.game.simulate import simulate  # noqa: F401

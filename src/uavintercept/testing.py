@@ -18,8 +18,9 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from uavintercept.config.loading import load_scenario
 from uavintercept.config.params import GameParams
-from uavintercept.config.scenario import Scenario, load_scenario
+from uavintercept.config.scenario import Scenario
 from uavintercept.game.fused import kernels
 from uavintercept.game.simulate import simulate
 from uavintercept.records.recorder import memory_field

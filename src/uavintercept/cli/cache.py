@@ -52,7 +52,7 @@ def cache_warmup(
     """Compile what runs of these scenarios need, ahead of time (for clusters and CI)."""
     import time
 
-    from uavintercept.config.scenario import load_scenario
+    from uavintercept.config.loading import load_scenario
     from uavintercept.game.simulate import simulate
 
     for name in scenarios or [DEFAULT_SCENARIO]:

@@ -52,7 +52,8 @@ def _spec(scenario: str, sets, horizon: float, grid: str, box: float, accuracy: 
 def _scenario(name: str, sets: list[str]):
     import tomllib
 
-    from uavintercept.config.scenario import ScenarioError, load_scenario
+    from uavintercept.config.loading import load_scenario
+    from uavintercept.config.scenario import ScenarioError
 
     sc = load_scenario(name)
     changes = {}
@@ -288,7 +289,8 @@ def hj_compare(
     inside its capture set (V below minus the grid's resolution; the episodes' column
     hj_first_inside_s). The hj strategies play the cached table for the scenario's kinematics.
     """
-    from uavintercept.config.scenario import ScenarioError, load_scenario
+    from uavintercept.config.loading import load_scenario
+    from uavintercept.config.scenario import ScenarioError
     from uavintercept.hj.compare import compare
     from uavintercept.strategies import strategy_info
 

@@ -3,8 +3,8 @@
 
 def scenario_source(name: str) -> str:
     """How errors name a scenario argument: the file, or ``preset NAME`` (as
-    ``config.scenario.scenario_source``: a path too long to look at is a file, not an error)."""
-    from uavintercept.config.scenario import scenario_source as source
+    ``config.loading.scenario_source``: a path too long to look at is a file, not an error)."""
+    from uavintercept.config.loading import scenario_source as source
 
     return source(name)
 
@@ -19,7 +19,8 @@ def load_with_strategies(name: str, attacker: str | None = None, defenders: str 
     Raises:
         ScenarioError: the scenario or a strategy is invalid; the message names its source.
     """
-    from uavintercept.config.scenario import ScenarioError, load_scenario
+    from uavintercept.config.loading import load_scenario
+    from uavintercept.config.scenario import ScenarioError
     from uavintercept.errors import shown
     from uavintercept.game.simulate import with_strategies
     from uavintercept.strategies import strategy_info

@@ -21,7 +21,7 @@ def scenario_show(name: Annotated[str, typer.Argument(help="preset name or TOML 
     Each field is printed with its value, defaults filled in; an optional field left unset
     is printed as a comment (# name: not set). The output loads back as the same scenario.
     """
-    from uavintercept.config.scenario import load_scenario
+    from uavintercept.config.loading import load_scenario
 
     sys.stdout.write(load_scenario(name).to_toml())
 
@@ -49,7 +49,7 @@ def scenario_schema(
 @scenario_app.command("list")
 def scenario_list() -> None:
     """List the built-in presets."""
-    from uavintercept.config.scenario import preset_names
+    from uavintercept.config.loading import preset_names
 
     for name in preset_names():
         print(name)

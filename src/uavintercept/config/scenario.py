@@ -8,18 +8,15 @@ starting inside, per-agent lists of the right length) run when the model is buil
 
 from __future__ import annotations
 
-import errno
 import json
 import math
-import os
-from importlib import resources
-from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from uavintercept.config import limits
+from uavintercept.config.describe import describe_error
 from uavintercept.config.options import (
     DefenseOptions,
     EvasionOptions,
@@ -29,10 +26,10 @@ from uavintercept.config.options import (
     SearchOptions,
     TrackingOptions,
 )
-from uavintercept.config.reading import parse_toml, plain_config, read_config_text
-from uavintercept.errors import ScenarioError, shown, shown_path
+from uavintercept.config.reading import parse_toml, plain_config
+from uavintercept.errors import ScenarioError, shown
 
-__all__ = ["Scenario", "ScenarioError", "checked_seed", "load_scenario", "preset_names"]
+__all__ = ["Scenario", "ScenarioError", "checked_seed"]
 
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 Finite = Annotated[float, Field(allow_inf_nan=False)]
@@ -276,121 +273,3 @@ class Scenario(Frozen):
                 node = node[key]
             node[leaf] = value
         return Scenario.from_dict(data, source=self.name)
-
-
-UNION_MEMBERS = {
-    "float": "a number",
-    "int": "an integer",
-    "str": "a string",
-    "bool": "true or false",
-}
-
-
-def _is_tag(part: object) -> bool:
-    """A part of pydantic's error location that names a union member or a validator
-    (``float``, ``list[float]``, ``function-after[...]``), not a key."""
-    return isinstance(part, str) and (
-        part in ("float", "int", "str", "bool", "list", "dict", "tuple", "none")
-        or "[" in part
-        or part.startswith(("function-", "literal", "json-or-python", "lax-or-strict"))
-    )
-
-
-def _data_loc(loc: tuple, data: object) -> list[str]:
-    """The parts of pydantic's error location that are keys or indices (the tags of union
-    members and validators left out; a missing key is kept: it is what the error names)."""
-    parts, node = [], data
-    for p in loc:
-        if isinstance(node, dict) and p in node:
-            parts.append(str(p))
-            node = node[p]
-        elif isinstance(node, list) and isinstance(p, int) and 0 <= p < len(node):
-            parts.append(f"[{p}]")
-            node = node[p]
-        elif not _is_tag(p):
-            parts.append(f"[{p}]" if isinstance(p, int) else str(p))
-            node = None
-    return parts
-
-
-def describe_error(err: ValidationError, data: object = None) -> str:
-    """One line naming the field, the value and what is allowed, from pydantic's first error
-    (for a value that fits none of a union's members: what each member takes)."""
-    errors = err.errors()
-    first = errors[0]
-    if isinstance(first.get("input"), list):  # a list in a union: the list member's error
-        first = next((e for e in errors if any("list" in str(p) for p in e["loc"])), first)
-    parts = _data_loc(first["loc"], data) if data is not None else [str(p) for p in first["loc"]]
-    loc = ".".join(parts).replace(".[", "[")
-    if first["type"] == "extra_forbidden":
-        return f"unknown key '{loc}' (check the spelling; see `uavintercept scenario schema`)"
-    msg = first["msg"].removeprefix("Value error, ")
-    same = [
-        e
-        for e in errors
-        if e.get("input") == first.get("input") and len(e["loc"]) == len(first["loc"])
-    ]
-    if len(same) > 1 and first["type"] != "finite_number":  # a union: say what it takes
-        kinds = [UNION_MEMBERS.get(str(e["loc"][-1]), "a list" if "list" in str(e["loc"][-1])
-                                   else str(e["loc"][-1])) for e in same]  # fmt: skip
-        msg = "must be " + " or ".join(dict.fromkeys(kinds))
-    value = first.get("input")
-    got = (
-        ""
-        if isinstance(value, dict) or first["type"] == "value_error"
-        else f" (got {shown(value)})"
-    )
-    return f"{loc}: {msg}{got}" if loc else f"{msg}{got}"
-
-
-PRESETS_PACKAGE = "uavintercept.config.presets"
-
-
-def _names_a_file(text: str) -> bool:
-    """``text`` is read as a path (not a preset name): it ends in .toml, has a directory part,
-    or something is there (a path too long to look at counts, and is then refused)."""
-    if text.endswith(".toml") or os.sep in text:
-        return True
-    try:
-        os.stat(text)
-    except OSError as err:
-        return err.errno not in (errno.ENOENT, errno.ENOTDIR, errno.EINVAL)
-    except ValueError:  # (a NUL byte)
-        return False
-    return True
-
-
-def preset_names() -> list[str]:
-    """Names of the built-in scenarios shipped with the package."""
-    files = resources.files(PRESETS_PACKAGE).iterdir()
-    return sorted(f.name.removesuffix(".toml") for f in files if f.name.endswith(".toml"))
-
-
-def scenario_source(name_or_path: str | Path) -> str:
-    """How messages name the scenario ``name_or_path``: the file's path, or ``preset NAME``."""
-    text = str(name_or_path)
-    return shown_path(text) if _names_a_file(text) else f"preset {text}"
-
-
-def load_scenario(name_or_path: str | Path) -> Scenario:
-    """Load a built-in preset by name (e.g. ``"seed-fig8"``) or a TOML file by path.
-
-    Raises:
-        ScenarioError: unknown preset, missing file, malformed TOML or an invalid field.
-    """
-    text = str(name_or_path)
-    if _names_a_file(text):
-        data = parse_toml(read_config_text(text), shown_path(text))
-        if not data:
-            raise ScenarioError(
-                f"{shown_path(text)}: holds no settings (empty, or only comments); write at "
-                'least one, such as name = "mine" (`uavintercept scenario show seed-fig8` prints '
-                "every field)"
-            )
-        return Scenario.from_dict(data, source=shown_path(text))
-    name = str(name_or_path)
-    if name not in preset_names():
-        choices = ", ".join(preset_names())
-        raise ScenarioError(f"unknown scenario '{name}': not a file, and the presets are {choices}")
-    text = resources.files(PRESETS_PACKAGE).joinpath(f"{name}.toml").read_text()
-    return Scenario.from_toml(text, source=f"preset {name}")

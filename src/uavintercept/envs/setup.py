@@ -15,8 +15,9 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from uavintercept.config.loading import load_scenario
 from uavintercept.config.params import GameParams
-from uavintercept.config.scenario import Scenario, ScenarioError, load_scenario
+from uavintercept.config.scenario import Scenario, ScenarioError
 from uavintercept.envs.rewards import DefaultReward, RewardFn
 from uavintercept.game.simulate import with_strategies
 from uavintercept.strategies.base import StrategyBase

@@ -16,7 +16,8 @@ from pathlib import Path
 import numpy as np
 
 from uavintercept import __version__
-from uavintercept.config.scenario import Scenario, ScenarioError, load_scenario
+from uavintercept.config.loading import load_scenario
+from uavintercept.config.scenario import Scenario, ScenarioError
 from uavintercept.experiments.paired import run_experiment
 from uavintercept.experiments.requirements import first_pass, kinematic_requirements, wide_pairs
 from uavintercept.experiments.stats import STUDY

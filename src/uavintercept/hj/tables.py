@@ -3,7 +3,8 @@ says how to get it (the extra to install, or the exact ``uavintercept hj solve``
 
 from __future__ import annotations
 
-from uavintercept.config.scenario import Scenario, load_scenario, preset_names
+from uavintercept.config.loading import load_scenario, preset_names
+from uavintercept.config.scenario import Scenario
 from uavintercept.defaults import DEFAULT_SCENARIO
 from uavintercept.hj import HJError
 from uavintercept.hj.spec import GridSpec, Kinematics, SolveSpec

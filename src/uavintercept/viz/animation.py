@@ -17,7 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from uavintercept.config.scenario import Scenario, load_scenario
+from uavintercept.config.loading import load_scenario
+from uavintercept.config.scenario import Scenario
 from uavintercept.errors import DamagedFileError
 from uavintercept.records.integrity import scenario_digest
 from uavintercept.records.output import OutputError

@@ -17,8 +17,10 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from uavintercept.config.describe import describe_error
+from uavintercept.config.loading import load_scenario
 from uavintercept.config.reading import parse_toml, plain_config, read_config_text
-from uavintercept.config.scenario import Scenario, ScenarioError, describe_error, load_scenario
+from uavintercept.config.scenario import Scenario, ScenarioError
 from uavintercept.experiments.calibrate.distance import STATISTICS
 from uavintercept.experiments.stats import STUDY
 

@@ -13,7 +13,7 @@ import warnings
 
 import numpy as np
 
-from uavintercept.config.scenario import load_scenario
+from uavintercept.config.loading import load_scenario
 from uavintercept.experiments.calibrate.evaluate import (
     fig8_statistics,
     paired_summary,

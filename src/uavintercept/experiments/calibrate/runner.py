@@ -15,7 +15,7 @@ import warnings
 from collections.abc import Callable
 from pathlib import Path
 
-from uavintercept.config.scenario import load_scenario
+from uavintercept.config.loading import load_scenario
 from uavintercept.experiments.calibrate import finish, results
 from uavintercept.experiments.calibrate.model import CalibrationError, load_calibration
 from uavintercept.experiments.calibrate.search import run_search

@@ -28,7 +28,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from uavintercept.config.scenario import Scenario, ScenarioError, load_scenario
+from uavintercept.config.loading import load_scenario
+from uavintercept.config.scenario import Scenario, ScenarioError
 from uavintercept.experiments.sweep.model import START_KEYS, Sweep, SweepError
 
 UNPAIRED_ARM = "run"

@@ -29,8 +29,9 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field, ValidationError, field_validator, model_validator
 
+from uavintercept.config.describe import describe_error
 from uavintercept.config.reading import parse_toml, plain_config, read_config_text
-from uavintercept.config.scenario import Frozen, ScenarioError, describe_error
+from uavintercept.config.scenario import Frozen, ScenarioError
 
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 Count = Annotated[int, Field(ge=1, le=1_000_000)]
