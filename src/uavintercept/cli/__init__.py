@@ -80,6 +80,7 @@ from uavintercept.cli import (  # noqa: E402, F401, I001
     scenario,
     cache,
     hj,
+    hj_play,
     info,
 )
 # isort: on
