@@ -25,13 +25,12 @@ from uavintercept.envs.outcomes import episode_columns
 from uavintercept.envs.rewards import StepEvents
 from uavintercept.envs.rows import check_batched, concat_rows, owned, put_rows, take_rows
 from uavintercept.envs.setup import Setup
-from uavintercept.game.compose import batch_runner
+from uavintercept.game.compose import played
 from uavintercept.game.initial import initial_state
 from uavintercept.game.loop import Play, Rollout
 from uavintercept.game.simulate import strategy_headings
 from uavintercept.game.state import Outcome
 from uavintercept.records.results import tables_from_rollout
-from uavintercept.strategies.base import StrategyBase
 
 CAPTURED, TIMEOUT = int(Outcome.CAPTURED), int(Outcome.TIMEOUT)
 
@@ -70,39 +69,6 @@ class _Chain(Sequence):
         return part[i]
 
 
-class _KernelAct:
-    """A kernel strategy's batch ``act`` with its runner and scratch looked up once (the
-    same numbers as ``StrategyBase.act``, without finding the runner again every step)."""
-
-    def __init__(self, strategy, game) -> None:
-        self.strategy = strategy
-        self.team, self.record = strategy.team, strategy.record
-        self.k = strategy.kernel(game)
-        self.run = batch_runner(self.k.decide)
-        self.scratch: dict[int, object] = {}
-
-    def init_memory(self, game, start, rngs):
-        return self.strategy.init_memory(game, start, rngs)
-
-    def episode_columns(self, memory):
-        return self.strategy.episode_columns(memory)
-
-    def act(self, game, view, memory):
-        heading = np.array(view.own.heading, dtype=np.float64, order="C", copy=True)
-        B = heading.shape[0]
-        if B not in self.scratch:
-            self.scratch[B] = self.k.make_scratch(game, B)
-        self.run(game, view, memory, self.k.options, self.scratch[B], heading)
-        return heading, memory
-
-
-def fast(strategy, game):
-    """``strategy`` itself, or :class:`_KernelAct` where its ``act`` is the kernel's."""
-    if type(strategy).act is StrategyBase.act and strategy.kernel(game) is not None:
-        return _KernelAct(strategy, game)
-    return strategy
-
-
 class Engine:
     """B episodes in play.
 
@@ -114,7 +80,7 @@ class Engine:
     def __init__(self, setup: Setup, batch: int) -> None:
         self.setup, self.B = setup, int(batch)
         game = setup.game
-        self.slots = {t: fast(s, game) for t, s in setup.slots.items()}
+        self.slots = {t: played(s, game) for t, s in setup.slots.items()}
         M = setup.count("attackers")
         self.play: Play | None = None
         self.k = np.zeros(self.B, np.int64)  # steps played in each row's episode

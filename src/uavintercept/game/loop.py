@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from uavintercept.config.params import GameParams
-from uavintercept.game import fused
+from uavintercept.game import compose, fused
 from uavintercept.game.state import GameState, HeadingMemos, TeamState
 from uavintercept.records.recorder import Recorder
 from uavintercept.rules.capture.log import EventLog
@@ -79,6 +79,11 @@ class Play:
         rngs: Sequence[np.random.Generator],
     ) -> None:
         self.game, self.defenders, self.attackers = game, defenders, attackers
+        # their kernels (if they play one) looked up once for the game, not at every step
+        self._act_d, self._act_a = (
+            compose.played(defenders, game).act,
+            compose.played(attackers, game).act,
+        )
         self.state = own_arrays(state)
         B, N = self.state.defenders.active.shape
         M = self.state.attackers.active.shape[1]
@@ -123,9 +128,9 @@ class Play:
         """
         d_view, a_view = self.views()
         if wish_d is None:
-            wish_d, self.mem_d = self.defenders.act(self.game, d_view, self.mem_d)
+            wish_d, self.mem_d = self._act_d(self.game, d_view, self.mem_d)
         if wish_a is None:
-            wish_a, self.mem_a = self.attackers.act(self.game, a_view, self.mem_a)
+            wish_a, self.mem_a = self._act_a(self.game, a_view, self.mem_a)
         if recorder is not None:
             recorder.record(self.state, self.seen, self.tracks, self.knowledge, self.mem_d,
                             self.mem_a)  # fmt: skip
