@@ -25,11 +25,9 @@ from uavintercept.viz.overlays import CASE_NAMES
 from uavintercept.viz.replay.episode import episode_arrays
 from uavintercept.viz.replay.events import episode_events
 from uavintercept.viz.replay.page import FORMAT, FORMAT_VERSION, render_page
-from uavintercept.viz.snapshot import ATTACKER_COLOR, ROLE_COLORS, ROLE_LABELS
+from uavintercept.viz.style import ATTACKER_COLORS, DEFENDER_COLOR, ROLE_COLORS, ROLE_LABELS
 
 DEFAULT_EPISODES = 10  # without --episode, the page holds at most this many recorded episodes
-ATTACKER_COLORS = (ATTACKER_COLOR, "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#637939")
-DEFENDER_COLOR = "#1f3b73"  # the snapshot's defender marker
 SUFFIXES = (".html", ".htm")
 
 
