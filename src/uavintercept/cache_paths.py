@@ -31,6 +31,11 @@ def checkout_key() -> str:
     return hashlib.sha1(str(PACKAGE_DIR).encode()).hexdigest()[:10]
 
 
+def compiled_root() -> Path:
+    """The compiled code of every installation (one directory each, see ``compiled_dir``)."""
+    return cache_dir() / "compiled"
+
+
 def compiled_dir() -> Path:
     """The directory of this installation's compiled code."""
-    return cache_dir() / "compiled" / checkout_key()
+    return compiled_root() / checkout_key()

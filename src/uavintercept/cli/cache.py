@@ -20,10 +20,10 @@ def _size(path) -> tuple[int, int]:
 @cache_app.command("info")
 def cache_info() -> None:
     """Print where compiled kernels and drivers are kept, and how much is there."""
-    from uavintercept.jit import cache_dir, compiled_dir
+    from uavintercept.cache_paths import cache_dir, compiled_dir, compiled_root
 
     root = cache_dir()
-    n, size = _size(root / "compiled")
+    n, size = _size(compiled_root())
     print(f"cache directory: {root} (UAVINTERCEPT_CACHE_DIR overrides it)")
     print(f"this installation's compiled code: {compiled_dir()}")
     print(f"compiled code of every installation: {n} files, {size / 1e6:.1f} MB")
@@ -34,9 +34,9 @@ def cache_clear() -> None:
     """Remove all compiled code (the next run compiles afresh)."""
     import shutil
 
-    from uavintercept.jit import cache_dir
+    from uavintercept.cache_paths import compiled_root
 
-    target = cache_dir() / "compiled"
+    target = compiled_root()
     n, size = _size(target)
     shutil.rmtree(target, ignore_errors=True)
     print(f"removed {n} files ({size / 1e6:.1f} MB) from {target}")

@@ -25,10 +25,10 @@ RECORD_HELP = (
 
 def compile_notice(sc) -> str | None:
     """What to say at once when the run's kernels have to be compiled first."""
+    from uavintercept.cache_paths import cache_dir
     from uavintercept.config.params import GameParams
     from uavintercept.game.fused import needs_compiling
     from uavintercept.game.simulate import with_strategies
-    from uavintercept.jit import cache_dir
 
     _, d, a = with_strategies(sc)
     if not needs_compiling(d, a, GameParams.from_scenario(sc)):
