@@ -45,6 +45,13 @@ class _Probe:
     record: tuple[str, ...]
     calls: int = 0  # (no kernel: the loop plays every call through here)
 
+    def __getattr__(self, name: str):
+        """The strategy's own optional hooks (``initial_headings``, ``describe``, ...), so the
+        probe plays the strategy's game; never its kernel: every call goes through ``act``."""
+        if name in ("kernel", "inner") or name.startswith("__"):
+            raise AttributeError(name)
+        return getattr(self.inner, name)
+
     def init_memory(self, game, start, rngs):
         memory = self.inner.init_memory(game, start, rngs)
         _check_memory(self.inner, memory, start, self.team, "init_memory")
@@ -204,7 +211,8 @@ def check_strategy(
 
     probe = _Probe(strategy, team, record)
     probe_sides = {team: probe, other: opponent}
-    simulate(scenario, episodes=episodes, seed=seed, record=0, fuse=False, **_kw(probe_sides))
+    # the probe has no kernel: this run is also the strategy's batch path (its ``act``)
+    probed = simulate(scenario, episodes=episodes, seed=seed, record=0, **_kw(probe_sides))
     passed.append(
         f"interface, memory and headings: shapes, dtypes, finite headings, the view left "
         f"alone ({probe.calls} calls of act)"
@@ -249,9 +257,7 @@ def check_strategy(
         if kernels(sides["defenders"], sides["attackers"], game) is None:
             passed.append("kernel: the opponent has none, so the fused driver was not tried")
         else:
-            loop = simulate(scenario, episodes=episodes, seed=seed, record=0, fuse=False,
-                            **_kw(sides))  # fmt: skip
-            _tables_equal(first, loop, "the fused driver and the batch path differ", name)
+            _tables_equal(first, probed, "the fused driver and the batch path differ", name)
             passed.append("kernel: the fused driver equals the batch path")
     return passed
 

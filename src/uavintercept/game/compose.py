@@ -174,6 +174,8 @@ class PlayedStrategy:
         self.strategy, self.player = strategy, player
 
     def __getattr__(self, name: str):
+        if name in ("strategy", "player") or name.startswith("__"):
+            raise AttributeError(name)
         return getattr(self.strategy, name)
 
     def act(self, game, view, memory):
