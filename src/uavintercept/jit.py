@@ -1,18 +1,14 @@
 """How uavintercept compiles its kernels, and where the compiled code is kept.
 
-Two flavours of ``numba.njit``, one per role:
-
-- :data:`kernel`: a per-episode function that a driver plays inside its loop (the strategy
-  kernel contract of ``docs/writing-a-strategy.md``, and every per-episode rule function).
-  Compiled without reference counting (``_nrt=False``: a call passes its arrays without
-  touching their counts, so it must not allocate; scratch arrays are passed in), without the
-  GIL, and marked ``forceinline`` (LLVM ``alwaysinline``): each array is passed as some ten
-  scalars, so an out-of-line call with dozens of arrays would spend hundreds of cycles on its
-  arguments.
-  A kernel gets no Python entry point (it is called from compiled code only), which saves
-  compile time.
-- :data:`helper`: a scalar building block called from kernels (LLVM inlines it where that
-  pays).
+:data:`kernel` is the flavour of ``numba.njit`` for a per-episode function that a driver
+plays inside its loop (the strategy kernel contract of ``docs/writing-a-strategy.md``, and
+every per-episode rule function). It is compiled without reference counting (``_nrt=False``:
+a call passes its arrays without touching their counts, so it must not allocate; scratch
+arrays are passed in), without the GIL, and marked ``forceinline`` (LLVM ``alwaysinline``):
+each array is passed as some ten scalars, so an out-of-line call with dozens of arrays would
+spend hundreds of cycles on its arguments. A kernel gets no Python entry point (it is called
+from compiled code only), which saves compile time. Scalar helpers are plain
+``numba.njit(cache=True)`` functions.
 
 Loops over the episodes of a batch are serial kernels: the fused driver runs one per core on
 threads of its own (``game.fused``), and a Numba parallel region could not take the
@@ -68,7 +64,6 @@ kernel = numba.njit(
     no_cpython_wrapper=True,  # (called from compiled code only: no Python entry is built)
     no_cfunc_wrapper=True,
 )
-helper = numba.njit(cache=True)
 
 
 KERNEL_SOURCES = ("jit.py", "defaults.py", "config", "game", "rules", "strategies", "hj")

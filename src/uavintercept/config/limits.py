@@ -9,7 +9,6 @@ its options' ranges.
 
 from __future__ import annotations
 
-import math
 import numbers
 import warnings
 
@@ -90,14 +89,6 @@ def check_record(record: object, episodes: int, name: str = "record") -> None:
         raise LimitError(
             f"{name}: at most {MAX_RECORD:,} distinct episode numbers (got {len(record):,}"
             f"{', with repeats' if len(set(record)) != len(record) else ''})"
-        )
-
-
-def check_number(value: float, name: str) -> None:
-    """A finite number of magnitude at most ``MAX_MAGNITUDE``."""
-    if not (math.isfinite(value) and abs(value) <= MAX_MAGNITUDE):
-        raise LimitError(
-            f"{name}: must be a finite number of magnitude at most 1e9 (got {shown(value)})"
         )
 
 
