@@ -21,6 +21,7 @@ from uavintercept import __version__
 from uavintercept.config.scenario import Scenario
 from uavintercept.game.state import Outcome
 from uavintercept.records.columns import ATTACKER_COLUMNS, EPISODE_COLUMNS, OUTCOMES  # noqa: F401
+from uavintercept.records.json_safe import finite
 from uavintercept.records.store import TrajectoryStore
 from uavintercept.records.trajectory import Trajectories
 
@@ -267,14 +268,4 @@ def _stats(col: pd.Series) -> dict:
 
 def to_json(data: dict) -> str:
     """JSON with NaN written as null."""
-
-    def clean(x):
-        if isinstance(x, float) and not math.isfinite(x):
-            return None
-        if isinstance(x, dict):
-            return {k: clean(v) for k, v in x.items()}
-        if isinstance(x, list | tuple):
-            return [clean(v) for v in x]
-        return x
-
-    return json.dumps(clean(data), indent=2)
+    return json.dumps(finite(data), indent=2)

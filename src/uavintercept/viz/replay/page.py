@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import html
 import json
-import math
 import re
 from importlib.resources import files
+
+from uavintercept.records.json_safe import finite
 
 FORMAT = "uavintercept-replay"
 FORMAT_VERSION = 1
@@ -22,17 +23,6 @@ _SLOT = re.compile(r"/\*@(TITLE|STYLE|SCRIPT|DATA)@\*/")
 def asset(name: str) -> str:
     """The text of one of the page's package data files."""
     return (files("uavintercept.viz.replay") / name).read_text(encoding="utf-8")
-
-
-def finite(value):
-    """``value`` with every non-finite float (NaN, inf) turned into None, for strict JSON."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: finite(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [finite(v) for v in value]
-    return value
 
 
 def render_page(payload: dict, *, title: str) -> str:
