@@ -21,6 +21,7 @@ import tomllib
 from datetime import date, datetime, time
 from enum import Enum
 from pathlib import Path
+from typing import Any
 
 from uavintercept.config.limits import (
     MAX_CONFIG_BYTES,
@@ -220,3 +221,16 @@ def plain_config(data: object, source: str) -> object:
         raise ScenarioError(f"{where}: not a value a scenario can hold (got {shown(value)})")
 
     return walk(data, "", 0)
+
+
+def flatten(table: dict, prefix: str = "") -> dict[str, Any]:
+    """Nested TOML tables as dotted keys: ``{"search": {"region": "whole"}}`` ->
+    ``{"search.region": "whole"}``."""
+    out = {}
+    for key, value in table.items():
+        path = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(flatten(value, f"{path}."))
+        else:
+            out[path] = value
+    return out

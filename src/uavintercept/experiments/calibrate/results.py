@@ -16,11 +16,12 @@ from pathlib import Path
 import numpy as np
 
 from uavintercept import __version__
+from uavintercept.config.reading import flatten
 from uavintercept.config.scenario import Scenario
 from uavintercept.experiments.calibrate.distance import gap
 from uavintercept.experiments.calibrate.model import CalibrationFile
 from uavintercept.experiments.calibrate.search import finished, optuna_module
-from uavintercept.experiments.calibrate.space import apply_changes, flatten
+from uavintercept.experiments.calibrate.space import apply_changes
 from uavintercept.records.results import to_json
 
 PRESET = "seed-calibrated"

@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
+from uavintercept.config.reading import flatten
 from uavintercept.config.scenario import Scenario, ScenarioError
 from uavintercept.experiments.calibrate.model import CalibrationError, Param
 from uavintercept.rules.search import partition
@@ -46,18 +47,6 @@ DERIVED: dict[str, Callable[[Scenario, float], dict]] = {
     "anchor_radius_km": _anchor_radius,
     "turn_step_deg": _turn_step,
 }
-
-
-def flatten(changes: dict, prefix: str = "") -> dict:
-    """Nested tables (TOML's unquoted dotted keys) as one level of dotted keys."""
-    out = {}
-    for key, value in changes.items():
-        path = f"{prefix}{key}"
-        if isinstance(value, dict):
-            out.update(flatten(value, f"{path}."))
-        else:
-            out[path] = value
-    return out
 
 
 def _label(choice: object) -> str:

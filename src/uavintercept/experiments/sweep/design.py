@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from uavintercept.config.loading import load_scenario
+from uavintercept.config.reading import flatten
 from uavintercept.config.scenario import Scenario, ScenarioError
 from uavintercept.experiments.sweep.model import START_KEYS, Sweep, SweepError
 
@@ -82,19 +83,6 @@ def cell_seed(sweep_seed: int, values: dict[str, Any]) -> int:
     canonical = json.dumps(values, sort_keys=True, separators=(",", ":"))
     digest = hashlib.sha256(f"uavintercept-sweep:{sweep_seed}:{canonical}".encode()).digest()
     return int.from_bytes(digest[:8], "big") >> 1
-
-
-def flatten(table: dict, prefix: str = "") -> dict[str, Any]:
-    """Nested TOML tables as dotted keys: ``{"search": {"region": "whole"}}`` ->
-    ``{"search.region": "whole"}``."""
-    out = {}
-    for key, value in table.items():
-        path = f"{prefix}{key}"
-        if isinstance(value, dict):
-            out.update(flatten(value, f"{path}."))
-        else:
-            out[path] = value
-    return out
 
 
 def check_key(fields: dict, key: str, where: str) -> None:

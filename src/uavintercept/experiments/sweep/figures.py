@@ -21,8 +21,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from uavintercept.config.reading import flatten  # noqa: E402
 from uavintercept.config.scenario import Scenario  # noqa: E402
-from uavintercept.experiments.sweep.design import Axis, axes_of, flatten  # noqa: E402
+from uavintercept.experiments.sweep.design import Axis, axes_of  # noqa: E402
 from uavintercept.experiments.sweep.model import START_KEYS, SweepError, parse_sweep  # noqa: E402
 from uavintercept.experiments.sweep.outputs import CELLS  # noqa: E402
 
