@@ -210,10 +210,6 @@ class Engine:
 
     # -- reading ------------------------------------------------------------------------
 
-    def views(self):
-        """(DefenderView, AttackerView) of the current state."""
-        return self.play.views()
-
     def results(self, rows: np.ndarray) -> dict[str, np.ndarray]:
         """The ``episodes.parquet`` columns (R,) of the episodes in ``rows``, as they stand
         (rows of ended episodes: their final results; ``envs.outcomes``)."""

@@ -44,7 +44,7 @@ class EventLog(NamedTuple):
             nan.copy(),
             np.full((B, M), -1, np.int64),
             nan.copy(),
-            np.minimum(np.full((B, M), np.inf), clearance),
+            clearance,
             np.zeros((B, M)),
         )
 
