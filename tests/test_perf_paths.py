@@ -2,9 +2,10 @@
 
 - ``game.loop.rollout``'s Python loop (sensing in one kernel with the heading memos, the
   move of both teams in one kernel, event resolution in one kernel) against a reference
-  loop made of unfused calls without memos (the fan test of each side, the track and
-  knowledge updates, one team's move at a time) and the NumPy event resolution below, on
-  several scenarios: every table, log and final array must be identical.
+  loop made of unfused calls without memos (the fan test of each side, one team's move at a
+  time) and the NumPy event resolution below, on several scenarios: every table, log and
+  final array must be identical. The track and knowledge updates are the same kernels on
+  both sides here (``tests/test_tracking.py`` checks them against hand-computed values).
 - The strategies' bookkeeping kernels against the NumPy expressions they replaced.
 - The fallback sampler's exact shortcuts against the plain 720-sample loop.
 - ``argsort_into`` against Numba's ``np.argsort``.

@@ -17,6 +17,7 @@ from reference.batches import minimal_game
 
 PERSISTENT, TRACK_LOSS = int(DefenderTracks.PERSISTENT), int(DefenderTracks.TRACK_LOSS)
 LAST_SEEN, VISIBLE_ONLY = int(AttackerMemory.LAST_SEEN), int(AttackerMemory.VISIBLE_ONLY)
+REMEMBERED = int(AttackerMemory.PERSISTENT)  # the attackers' mode (PERSISTENT is the defenders')
 EXACT, FINITE_DIFFERENCE = int(VelocityKnowledge.EXACT), int(VelocityKnowledge.FINITE_DIFFERENCE)
 
 
@@ -92,13 +93,13 @@ def attacker_step(mem, seen, def_pos, t, mode, share=True, velocity=EXACT):
 
 def test_attacker_memory_modes():
     pos0 = np.array([[[10.0, 0.0]]])
-    for mode in (PERSISTENT, LAST_SEEN, VISIBLE_ONLY):
+    for mode in (REMEMBERED, LAST_SEEN, VISIBLE_ONLY):
         mem = AttackerKnowledge.empty(1, 1, 1)
         attacker_step(mem, np.ones((1, 1, 1), bool), pos0, 0.0, mode)
         attacker_step(mem, np.zeros((1, 1, 1), bool), pos0 + 7.0, 2.0, mode)
         if mode == VISIBLE_ONLY:
             assert not mem.known[0, 0, 0]
-        elif mode == PERSISTENT:
+        elif mode == REMEMBERED:
             assert mem.known[0, 0, 0]
             np.testing.assert_allclose(mem.pos[0, 0, 0], [17.0, 7.0])
         else:  # last seen, extrapolated 2 s at 1 km/s along heading 0.5 rad
@@ -116,7 +117,7 @@ def test_sharing_between_attackers():
             np.array([[[True], [False]]]),
             np.array([[[1.0, 1.0]]]),
             0.0,
-            PERSISTENT,
+            REMEMBERED,
             share=share,
         )
         assert mem.known[0, 0, 0]
@@ -131,7 +132,7 @@ def test_finite_difference_heading():
         np.ones((1, 1, 1), bool),
         np.array([[[3.0, 4.0]]]),
         0.0,
-        PERSISTENT,
+        REMEMBERED,
         velocity=FINITE_DIFFERENCE,
     )
     # one observation: assumed to fly straight at the attacker at the origin
@@ -141,7 +142,7 @@ def test_finite_difference_heading():
         np.ones((1, 1, 1), bool),
         np.array([[[4.0, 5.0]]]),
         1.0,
-        PERSISTENT,
+        REMEMBERED,
         velocity=FINITE_DIFFERENCE,
     )
     assert math.isclose(mem.heading[0, 0, 0], math.pi / 4)
