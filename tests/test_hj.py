@@ -130,8 +130,8 @@ def test_the_names_are_listed_like_the_built_ins():
 def without_extra(monkeypatch):
     real = metadata.version
 
-    def missing(name):
-        if name == "jax":
+    def missing(name):  # none of the extra's packages, as on a plain install
+        if name in spec.PACKAGES:
             raise metadata.PackageNotFoundError(name)
         return real(name)
 
@@ -146,6 +146,19 @@ def no_extra(monkeypatch):
     spec._versions.cache_clear()
 
 
+@pytest.fixture
+def extra(monkeypatch):
+    """The hj extra as installed: its real versions, or without JAX stand-in versions (the
+    tests that take this fixture solve nothing: they read tables from the cache)."""
+    if not HAS_EXTRA:
+        real = metadata.version
+        stand_in = {name: "0.0-test" for name in spec.PACKAGES}
+        monkeypatch.setattr(metadata, "version", lambda name: stand_in.get(name) or real(name))
+        spec._versions.cache_clear()
+    yield
+    spec._versions.cache_clear()
+
+
 def test_without_the_extra_they_are_marked_and_refuse_in_one_line(
     montecarlo, no_extra, tmp_path, monkeypatch
 ):
@@ -155,7 +168,8 @@ def test_without_the_extra_they_are_marked_and_refuse_in_one_line(
     with pytest.raises(HJError) as err:
         build_strategy("hj-pursuit", "defenders", montecarlo)
     assert str(err.value) == (
-        f"defenders.strategy: 'hj-pursuit': needs the hj extra (jax is not installed): {INSTALL}"
+        "defenders.strategy: 'hj-pursuit': needs the hj extra (hj-reachability is not "
+        f"installed): {INSTALL}"
     )
     monkeypatch.chdir(tmp_path)
     res = runner.invoke(app, ["run", "seed-montecarlo", "--defenders", "hj-voronoi"])
@@ -163,8 +177,7 @@ def test_without_the_extra_they_are_marked_and_refuse_in_one_line(
     assert not (tmp_path / "results").exists()
 
 
-@pytest.mark.skipif(not HAS_EXTRA, reason="needs the hj extra")
-def test_without_a_solution_they_name_the_exact_solve(montecarlo, cache_at, monkeypatch):
+def test_without_a_solution_they_name_the_exact_solve(montecarlo, cache_at, extra, monkeypatch):
     command = (
         "uavintercept hj solve seed-montecarlo --horizon 60 --grid 61,61,36 --box 10 "
         "--accuracy high"
@@ -252,11 +265,9 @@ def test_compare_refuses_a_bad_name_in_one_line():
 
 
 @pytest.fixture
-def stored(cache_at):
+def stored(cache_at, extra):
     """The capture disk as a table (V = |r| - r_c at every psi: the tube at horizon 0, no
     solve), stored in the test's cache for the installed packages, as a solve would be."""
-    if not HAS_EXTRA:
-        pytest.skip("needs the hj extra")
     s = SolveSpec(STUDY, horizon_s=6.0, grid=GridSpec((17, 17, 8), 6.0), accuracy="low")
     x = np.linspace(-6.0, 6.0, 17)
     disk = np.broadcast_to(np.hypot(x[:, None], x[None, :])[..., None], (17, 17, 8)) - 1.0
