@@ -48,11 +48,16 @@ BEGIN = "<!-- figures: written by benchmarks/readme_figures.py -->"
 END = "<!-- figures: end -->"
 
 
+SOURCE_SUFFIXES = (".py", ".toml", ".js", ".html", ".css")  # the code, presets, the page
+
+
 def sources_hash(root: Path = ROOT) -> str:
-    """sha256 of every ``src/uavintercept`` Python file (by relative path), ``pyproject.toml``
-    and ``constraints.txt``: what the figures were measured on."""
+    """sha256 of every ``src/uavintercept`` file of ``SOURCE_SUFFIXES`` (by relative path:
+    the code, the preset scenarios the figures play, the replay page), ``pyproject.toml`` and
+    ``constraints.txt``: what the figures were measured on."""
     digest = hashlib.sha256()
-    files = sorted((root / "src" / "uavintercept").rglob("*.py"))
+    package = root / "src" / "uavintercept"
+    files = sorted(p for p in package.rglob("*") if p.suffix in SOURCE_SUFFIXES and p.is_file())
     files += [root / "pyproject.toml", root / "constraints.txt"]
     for path in files:
         digest.update(str(path.relative_to(root)).encode())
@@ -116,60 +121,60 @@ def measure(repeats: int, suite: bool) -> dict:
     return figures
 
 
-ROWS = [  # key, what, target (text, ok test), format, command
+ROWS = [  # key, what, target (comparison, threshold, unit), format, command
     (
         "throughput",
         "full stack, `seed-montecarlo`, B = 660 (agent-steps/s)",
-        ("≥ 1e7", lambda v: v >= 1e7),
+        (">=", 1e7, ""),
         "{:.2e}",
         "`python3 benchmarks/run.py`",
     ),
     (
         "proxy_ratio",
         "the same ÷ bare fused pure-pursuit kinematics (same run)",
-        ("≥ 0.2", lambda v: v >= 0.2),
+        (">=", 0.2, ""),
         "{:.2f}",
         "`python3 benchmarks/run.py`",
     ),
     (
         "warm_run_s",
         "`uavintercept run seed-montecarlo --episodes 660 --record 0`, warm cache",
-        ("< 2 s", lambda v: v < 2),
+        ("<", 2, " s"),
         "{:.2f} s",
         "`python3 benchmarks/run.py`",
     ),
     (
         "first_output_s",
         "`uavintercept run` from an empty cache: first output",
-        ("< 1 s", lambda v: v < 1),
+        ("<", 1, " s"),
         "{:.2f} s",
         "`python3 benchmarks/first_contact.py`",
     ),
     (
         "first_run_s",
         "`uavintercept run` from an empty cache: whole run (compiling included)",
-        ("< 20 s", lambda v: v < 20),
+        ("<", 20, " s"),
         "{:.1f} s",
         "`python3 benchmarks/first_contact.py`",
     ),
     (
         "help_s",
         "slowest `--help` of every command",
-        ("< 0.5 s", lambda v: v < 0.5),
+        ("<", 0.5, " s"),
         "{:.2f} s",
         "`python3 benchmarks/first_contact.py`",
     ),
     (
         "vector_env",
         "`InterceptVectorEnv`, B = 1024, random actions (agent-steps/s)",
-        ("≥ 1e6", lambda v: v >= 1e6),
+        (">=", 1e6, ""),
         "{:.2e}",
         "`python3 benchmarks/envs.py`",
     ),
     (
         "suite_s",
         "`python3 -m pytest` (the quick suite) from an empty cache",
-        ("< 180 s", lambda v: v < 180),
+        ("<", 180, " s"),
         "{:.0f} s",
         "`python3 benchmarks/readme_figures.py`",
     ),
@@ -187,10 +192,14 @@ def render(data: dict) -> str:
         "| figure | target | now | met | measured in detail by |",
         "| --- | --- | --- | --- | --- |",
     ]
-    for key, what, (target, ok), fmt, command in ROWS:
+    for key, what, (op, threshold, unit), fmt, command in ROWS:
         value = f.get(key)
-        shown, met = ("not measured", "-") if value is None else (fmt.format(value), ok(value))
-        met = met if met == "-" else ("yes" if met else "**no**")
+        target = f"{'≥' if op == '>=' else '<'} {f'{threshold:g}'.replace('e+0', 'e')}{unit}"
+        if value is None:
+            shown, met = "not measured", "-"
+        else:
+            ok = value >= threshold if op == ">=" else value < threshold
+            shown, met = fmt.format(value), "yes" if ok else "**no**"
         lines.append(f"| {what} | {target} | {shown} | {met} | {command} |")
     lines.append(END)
     return "\n".join(lines)

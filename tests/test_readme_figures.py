@@ -44,6 +44,10 @@ def test_the_sources_hash_follows_every_source_file(tmp_path):
         (tmp_path / name).write_text("x = 1\n")
     (tmp_path / "pyproject.toml").write_text("")
     (tmp_path / "constraints.txt").write_text("numba==0.68.1\n")
+    (tmp_path / "src/uavintercept/sub/preset.toml").write_text("name = 'a'\n")
     before = readme_figures.sources_hash(tmp_path)
     (tmp_path / "src/uavintercept/sub/b.py").write_text("x = 2\n")
     assert readme_figures.sources_hash(tmp_path) != before
+    edited = readme_figures.sources_hash(tmp_path)
+    (tmp_path / "src/uavintercept/sub/preset.toml").write_text("name = 'b'\n")  # a preset too
+    assert readme_figures.sources_hash(tmp_path) != edited
