@@ -21,7 +21,13 @@ import pandas as pd
 
 from uavintercept.errors import DamagedFileError
 from uavintercept.records.integrity import identity_of, read_table
-from uavintercept.records.output import OutputError, check_output_dir, make_dirs, mark_directory
+from uavintercept.records.output import (
+    OutputError,
+    check_output_dir,
+    make_dirs,
+    mark_directory,
+    write_text_atomically,
+)
 
 MANIFEST = "experiment.json"
 CHUNKS = "chunks"
@@ -100,9 +106,7 @@ def prepare(out: Path, manifest: dict, force: bool) -> None:
     # the marker, the manifest, then the chunks
     make_dirs(out, "the experiment's directory")
     mark_directory(out, KIND)
-    tmp = out / f".{MANIFEST}.tmp"
-    tmp.write_text(json.dumps(manifest, indent=2))
-    tmp.replace(out / MANIFEST)
+    write_text_atomically(out / MANIFEST, json.dumps(manifest, indent=2))
     make_dirs(out / CHUNKS, "the experiment's directory")
 
 

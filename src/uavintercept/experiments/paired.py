@@ -32,6 +32,7 @@ from uavintercept.experiments import directory
 from uavintercept.experiments.stats import paired_statistics
 from uavintercept.game.simulate import simulate, with_strategies
 from uavintercept.records.integrity import identity_of, scenario_digest, write_table
+from uavintercept.records.output import write_text_atomically
 from uavintercept.records.results import to_json
 
 
@@ -216,7 +217,5 @@ def collect(
     identity = identity_of(format="uavintercept-experiment-table", experiment=str(out.name))
     write_table(table, out / "episodes.parquet", identity)
     write_table(pairs, out / "pairs.parquet", identity)
-    tmp = out / ".statistics.json.tmp"
-    tmp.write_text(to_json(stats))
-    tmp.replace(out / "statistics.json")
+    write_text_atomically(out / "statistics.json", to_json(stats))
     return ExperimentResults(table, pairs, stats, out)

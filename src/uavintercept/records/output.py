@@ -251,6 +251,15 @@ def remove_made(made: list[Path]) -> None:
             break
 
 
+def write_text_atomically(path: Path, text: str) -> None:
+    """Write ``path`` through a hidden temporary beside it (``.<name>.tmp``), renamed when
+    complete: a killed command leaves the old file or the new one, never half of one."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
 def listing(out: Path) -> list[Path]:
     """The files and directories of a results directory (not the hidden ones), sorted."""
     return sorted(p for p in Path(out).iterdir() if not p.name.startswith("."))

@@ -10,7 +10,6 @@ the best trial's changes, named ``seed-calibrated``.
 from __future__ import annotations
 
 import itertools
-import os
 from pathlib import Path
 
 import numpy as np
@@ -22,6 +21,7 @@ from uavintercept.experiments.calibrate.distance import gap
 from uavintercept.experiments.calibrate.model import CalibrationFile
 from uavintercept.experiments.calibrate.search import finished, optuna_module
 from uavintercept.experiments.calibrate.space import apply_changes
+from uavintercept.records.output import write_text_atomically
 from uavintercept.records.results import to_json
 
 PRESET = "seed-calibrated"
@@ -204,7 +204,7 @@ def preset_scenario(base: Scenario, data: dict) -> Scenario:
 def write(out: Path, data: dict, preset: Scenario | None) -> Path:
     """Write ``calibration.json`` (and ``seed-calibrated.toml``) atomically into ``out``."""
     path = Path(out) / "calibration.json"
-    _atomic(path, to_json(data))
+    write_text_atomically(path, to_json(data))
     if preset is not None:
         best = data["best"][0]
         head = (
@@ -212,11 +212,5 @@ def write(out: Path, data: dict, preset: Scenario | None) -> Path:
             f"# calibration): trial {best['trial']} of `{data['command']}`,\n"
             f"# mean distance {best['mean_distance']:.3f} over seeds {best['seeds']}.\n"
         )
-        _atomic(Path(out) / f"{PRESET}.toml", head + preset.to_toml())
+        write_text_atomically(Path(out) / f"{PRESET}.toml", head + preset.to_toml())
     return path
-
-
-def _atomic(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)

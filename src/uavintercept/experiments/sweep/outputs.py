@@ -33,7 +33,13 @@ from uavintercept.errors import DamagedFileError
 from uavintercept.experiments.stats import paired_statistics, wilson_interval
 from uavintercept.experiments.sweep.design import UNPAIRED_ARM, Cell, Design
 from uavintercept.experiments.sweep.tasks import EPISODES_DIR, read_cell
-from uavintercept.records.output import OutputError, check_output_dir, make_dirs, mark_directory
+from uavintercept.records.output import (
+    OutputError,
+    check_output_dir,
+    make_dirs,
+    mark_directory,
+    write_text_atomically,
+)
 
 MANIFEST = "sweep.json"
 CELLS = "cells.parquet"
@@ -107,16 +113,9 @@ def prepare(out: Path, man: dict, sweep_text: str, design: Design, force: bool) 
                     p.unlink()
     make_dirs(out, "the sweep's directory")
     mark_directory(out, KIND)  # (first: a directory killed at any moment is resumable)
-    write_text(out / MANIFEST, json.dumps(man, indent=2) + "\n")
-    write_text(out / "sweep.toml", sweep_text)
-    write_text(out / "scenario.toml", design.base.to_toml())
-
-
-def write_text(path: Path, text: str) -> None:
-    """Write a text file atomically."""
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    write_text_atomically(out / MANIFEST, json.dumps(man, indent=2) + "\n")
+    write_text_atomically(out / "sweep.toml", sweep_text)
+    write_text_atomically(out / "scenario.toml", design.base.to_toml())
 
 
 def median_interval(times_s: np.ndarray, seed: int) -> tuple[float, float, float]:
