@@ -38,6 +38,12 @@ def _first_time(a: np.ndarray, axis: int) -> np.ndarray:
     return np.where(np.isinf(earliest), np.nan, earliest)
 
 
+def start_bearings_deg(params: GameParams, start_pos: np.ndarray) -> np.ndarray:
+    """(B, M) bearings of the attackers' starts from the protected area's centre, degrees."""
+    rel = start_pos - params.center
+    return np.degrees(np.arctan2(rel[..., 1], rel[..., 0]))
+
+
 def episode_columns(
     params: GameParams,
     out: Rollout,
@@ -67,8 +73,7 @@ def episode_columns(
     # the first detector of the attacker detected first (the lowest index on a tie)
     earliest = np.argmin(np.where(np.isnan(tracks.first_s), np.inf, tracks.first_s), axis=1)
     first_detector = np.where(np.isnan(t_det_d), -1, tracks.first_detector[rows, earliest])
-    rel = start_pos - params.center
-    start = np.degrees(np.arctan2(rel[..., 1], rel[..., 0]))  # (B, M)
+    start = start_bearings_deg(params, start_pos)
     columns = {
         "episode": episodes.astype(np.int64),
         "seed": np.full(B, seed, np.int64),
@@ -115,8 +120,7 @@ def tables_from_rollout(
     log, tracks, know = out.log, out.tracks, out.knowledge
     B, M = log.outcome.shape
     caught_s = np.where(log.outcome == Outcome.CAPTURED, log.end_s, np.nan)
-    rel = start_pos - params.center
-    start = np.degrees(np.arctan2(rel[..., 1], rel[..., 0]))  # (B, M)
+    start = start_bearings_deg(params, start_pos)
     att = pd.DataFrame(
         {
             "episode": np.repeat(episodes, M).astype(np.int64),

@@ -13,7 +13,7 @@ loop, and ``act`` (``StrategyBase``) plays it over a batch.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import ClassVar, NamedTuple
 
 import numpy as np
@@ -232,12 +232,7 @@ class UniformDefense(VoronoiDefense):
         """Search plan as usual; every defender gets ``behaviour`` after detection."""
         b = cls.behaviour
         opts = scenario.defense.model_copy(update={"roles": Roles(hunter=b, guard=b, others=b)})
-        return cls(
-            options=opts,
-            plan=SearchPlan.from_scenario(scenario),
-            pass_km=pass_radius_km(scenario),
-            randomize_phase=scenario.search.randomize_phase,
-        )
+        return replace(super().from_scenario(scenario), options=opts)
 
 
 @dataclass(frozen=True)
