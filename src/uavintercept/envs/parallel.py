@@ -137,7 +137,8 @@ class InterceptParallelEnv(ParallelEnv):
         self._engine.start(np.zeros(1, np.int64), run, k, total)
         self.agents = list(self.possible_agents)
         base = start_info(run, k, total)
-        infos = {a: {**base, **self._reference_info(a)} for a in self.agents}
+        references = self._reference_infos(self.agents)
+        infos = {a: {**base, **references[a]} for a in self.agents}
         if self._frames is not None:
             self._frames.clear()
             self._frames.add(self.play)
@@ -186,6 +187,7 @@ class InterceptParallelEnv(ParallelEnv):
         ended = bool(out.terminated[0] or out.truncated[0])
         log = self.play.log
         obs = self._observe(live)
+        references = self._reference_infos(live)
         rew, term, trunc, infos = {}, {}, {}, {}
         row = None
         if ended:
@@ -196,7 +198,7 @@ class InterceptParallelEnv(ParallelEnv):
             gone = team == "attackers" and bool(out.left[0, i])
             term[agent] = gone or bool(out.terminated[0])
             trunc[agent] = not term[agent] and bool(out.truncated[0])
-            info = self._reference_info(agent)
+            info = references[agent]
             if term[agent] or trunc[agent]:
                 own = LABELS[log.outcome[0, i]] if team == "attackers" else row["outcome"]
                 info["outcome"] = own
@@ -240,17 +242,26 @@ class InterceptParallelEnv(ParallelEnv):
         }
         return {a: rows[self._index[a][0]][self._index[a][1]].copy() for a in agents}
 
-    def _reference_info(self, agent: str) -> dict:
-        team, i = self._index[agent]
-        if team not in self._engine.reference:
-            return {}
-        desired = self._engine.reference[team]
-        heading = getattr(self.play.state, team).heading
-        a = act.action_of_heading(
-            self.setup.action, desired, heading, self._scale[team], self.setup.levels
-        )
-        value = a[0, i] if self.setup.action == "discrete" else a[0, i : i + 1]
-        return {"reference_heading": float(desired[0, i]), "reference_action": value}
+    def _reference_infos(self, agents) -> dict[str, dict]:
+        """Each agent's reference heading and action (empty for a team without a reference
+        strategy), the actions computed once per team."""
+        actions = {}
+        for team, desired in self._engine.reference.items():
+            heading = getattr(self.play.state, team).heading
+            actions[team] = act.action_of_heading(
+                self.setup.action, desired, heading, self._scale[team], self.setup.levels
+            )
+        infos = {}
+        for agent in agents:
+            team, i = self._index[agent]
+            if team not in actions:
+                infos[agent] = {}
+                continue
+            a = actions[team]
+            value = a[0, i] if self.setup.action == "discrete" else a[0, i : i + 1]
+            desired = self._engine.reference[team]
+            infos[agent] = {"reference_heading": float(desired[0, i]), "reference_action": value}
+        return infos
 
     def state(self) -> np.ndarray:
         """The true state (privileged, for centralised critics): every defender's, then
