@@ -175,36 +175,18 @@ ENCODINGS = (
 def scenario_cases() -> list[Case]:
     """Malformed scenario files, each checked by ``scenario validate`` (and a few by ``run``)."""
     cases = []
-    for key in NUMBER_FIELDS:
-        for value, words in NOT_NUMBERS:
-            cases.append(
-                Case(
-                    f"{key}={value}",
-                    ("scenario", "validate", "{f}"),
-                    words or key,
-                    f"{key} = {value}\n",
+    kinds = ((NUMBER_FIELDS, NOT_NUMBERS), (BOOL_FIELDS, NOT_BOOLS), (ENUM_FIELDS, NOT_ENUMS))
+    for fields, bad_values in kinds:
+        for key in fields:
+            for value, words in bad_values:
+                cases.append(
+                    Case(
+                        f"{key}={value}",
+                        ("scenario", "validate", "{f}"),
+                        words or key,
+                        f"{key} = {value}\n",
+                    )
                 )
-            )
-    for key in BOOL_FIELDS:
-        for value, words in NOT_BOOLS:
-            cases.append(
-                Case(
-                    f"{key}={value}",
-                    ("scenario", "validate", "{f}"),
-                    words or key,
-                    f"{key} = {value}\n",
-                )
-            )
-    for key in ENUM_FIELDS:
-        for value, words in NOT_ENUMS:
-            cases.append(
-                Case(
-                    f"{key}={value}",
-                    ("scenario", "validate", "{f}"),
-                    words or key,
-                    f"{key} = {value}\n",
-                )
-            )
     for key, value, words in SEMANTIC:
         code = 0 if words == "ok" else 2
         cases.append(
