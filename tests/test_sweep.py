@@ -248,16 +248,23 @@ def test_directory_of_another_sweep_or_a_run_is_refused(grid_file, tmp_path):
 
 
 def test_threaded_local_cluster_gives_the_same_tables(grid_file, tmp_path):
+    import dask
     from distributed import LocalCluster
 
+    from uavintercept.experiments.sweep.engines import LOCAL_WORKER_CONFIG
+
     alone = run_sweep(grid_file, out=tmp_path / "a", workers=1, figures=False)
-    with LocalCluster(
-        n_workers=2,
-        threads_per_worker=1,
-        processes=False,
-        dashboard_address=None,
-        silence_logs=logging.ERROR,
-    ) as cluster:
+    # configured as run_sweep's own cluster (no statistical profiler in the workers)
+    with (
+        dask.config.set(LOCAL_WORKER_CONFIG),
+        LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=False,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        ) as cluster,
+    ):
         res = run_sweep(
             grid_file, out=tmp_path / "c", scheduler=cluster.scheduler_address, figures=False
         )
