@@ -131,13 +131,14 @@ def test_worker_killed_mid_sweep_still_gives_the_same_tables(sweep_file, referen
     ):
 
         def kill_a_busy_worker(p):
-            if p.tasks_done != 2 or killed:
+            # From the second result on, kill the first worker found holding a task. No wait
+            # here: the sweep submits its next task only after this returns, so the tasks in
+            # flight can all finish while this waits, and then no worker would hold one.
+            if p.tasks_done < 2 or killed:
                 return
-            for _ in range(200):  # a worker holding a task that is running now
-                busy = {w: keys for w, keys in client.processing().items() if keys}
-                if busy:
-                    break
-                time.sleep(0.05)
+            busy = {w: keys for w, keys in client.processing().items() if keys}
+            if not busy:
+                return
             worker, keys = next(iter(busy.items()))
             pid = client.run(os.getpid, workers=[worker])[worker]
             os.kill(pid, signal.SIGKILL)
