@@ -29,7 +29,7 @@ from uavintercept.config.scenario import Scenario, ScenarioError, checked_seed
 from uavintercept.defaults import DEFAULT_CHUNK
 from uavintercept.errors import DamagedFileError
 from uavintercept.experiments import directory
-from uavintercept.experiments.stats import paired_statistics
+from uavintercept.experiments.stats import pair_arms, paired_statistics
 from uavintercept.game.simulate import simulate, with_strategies
 from uavintercept.records.integrity import identity_of, scenario_digest, write_table
 from uavintercept.records.output import write_text_atomically
@@ -202,17 +202,7 @@ def collect(
     table = pd.concat(parts, ignore_index=True)
     table = table.sort_values(["arm", "episode"], kind="stable").reset_index(drop=True)
     a, b = arms[0].name, arms[1].name
-    wide = table.pivot(index="episode", columns="arm")
-    pairs = pd.DataFrame(
-        {
-            "episode": wide.index.to_numpy(),
-            f"outcome_{a}": wide[("outcome", a)].to_numpy(),
-            f"outcome_{b}": wide[("outcome", b)].to_numpy(),
-            f"end_time_s_{a}": wide[("end_time_s", a)].to_numpy(),
-            f"end_time_s_{b}": wide[("end_time_s", b)].to_numpy(),
-            "attacker_start_bearing_deg": wide[("attacker_start_bearing_deg", a)].to_numpy(),
-        }
-    )
+    pairs = pair_arms(table, (a, b), shared=("attacker_start_bearing_deg",))
     stats = paired_statistics(pairs, a, b)
     identity = identity_of(format="uavintercept-experiment-table", experiment=str(out.name))
     write_table(table, out / "episodes.parquet", identity)

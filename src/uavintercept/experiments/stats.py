@@ -34,6 +34,33 @@ def wilson_interval(successes: int, n: int, z: float = 1.959963984540054) -> tup
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
+def pair_arms(
+    table: pd.DataFrame,
+    arms: tuple[str, str],
+    columns: tuple[str, ...] = ("outcome", "end_time_s"),
+    shared: tuple[str, ...] = (),
+) -> pd.DataFrame:
+    """The table of pairs of a paired design: one row per episode, its two arms side by side.
+
+    Args:
+        table: one row per episode and arm, with ``episode``, ``arm`` and the columns named.
+        arms: the two arm names, in the order of the columns made.
+        columns: the per-arm columns, each made into ``<column>_<arm>`` for both arms.
+        shared: columns that are the same in both arms (the start positions), kept once, as
+            the first arm has them.
+
+    Returns:
+        ``episode``, then ``<column>_<arm>`` column by column (both arms of each), then the
+        ``shared`` columns; rows in episode order: the ``pairs`` of
+        :func:`paired_statistics`.
+    """
+    wide = table.pivot(index="episode", columns="arm", values=[*columns, *shared])
+    out = {"episode": wide.index.to_numpy()}
+    out |= {f"{col}_{arm}": wide[(col, arm)].to_numpy() for col in columns for arm in arms}
+    out |= {col: wide[(col, arms[0])].to_numpy() for col in shared}
+    return pd.DataFrame(out)
+
+
 def paired_statistics(pairs: pd.DataFrame, a: str, b: str) -> dict:
     """Delta T = T(a) - T(b) over pairs captured in both arms, and the 2x2 outcome table.
 

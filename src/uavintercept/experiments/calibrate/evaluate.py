@@ -17,7 +17,7 @@ import pandas as pd
 
 from uavintercept.config.scenario import Scenario
 from uavintercept.experiments.paired import DESIGNS
-from uavintercept.experiments.stats import paired_statistics
+from uavintercept.experiments.stats import pair_arms, paired_statistics
 from uavintercept.game.simulate import simulate
 
 
@@ -52,22 +52,19 @@ def fig8_statistics(scenario: Scenario, *, attacker_range: bool = True) -> dict:
 
 def paired_tables(scenario: Scenario, *, pairs: int, seed: int) -> pd.DataFrame:
     """Both arms of the evasion design, one row per episode (``outcome_<arm>``, ...)."""
-    a, b = DESIGNS["evasion"]
-    ep = {
-        arm.name: simulate(scenario.replace(**arm.changes), episodes=pairs, seed=seed, record=0)
-        .episodes.sort_values("episode")
-        .reset_index(drop=True)
-        for arm in (a, b)
-    }
-    out = {"episode": ep[a.name]["episode"].to_numpy()}
-    for arm in (a.name, b.name):
-        e = ep[arm]
-        out[f"outcome_{arm}"] = e["outcome"].to_numpy()
-        out[f"end_time_s_{arm}"] = e["end_time_s"].to_numpy()
-        out[f"engagement_time_s_{arm}"] = e["engagement_time_s"].to_numpy()
-        out[f"detected_{arm}"] = e["first_detection_by_defenders_s"].notna().to_numpy()
-    out["attacker_start_bearing_deg"] = ep[a.name]["attacker_start_bearing_deg"].to_numpy()
-    return pd.DataFrame(out)
+    arms = DESIGNS["evasion"]
+    table = pd.concat(
+        simulate(
+            scenario.replace(**arm.changes), episodes=pairs, seed=seed, record=0
+        ).episodes.assign(arm=arm.name)
+        for arm in arms
+    )
+    names = (arms[0].name, arms[1].name)
+    per_arm = ("outcome", "end_time_s", "engagement_time_s", "first_detection_by_defenders_s")
+    out = pair_arms(table, names, per_arm, shared=("attacker_start_bearing_deg",))
+    for arm in names:
+        out[f"detected_{arm}"] = out.pop(f"first_detection_by_defenders_s_{arm}").notna()
+    return out
 
 
 def paired_summary(pairs: pd.DataFrame) -> dict:

@@ -30,7 +30,7 @@ import pandas as pd
 
 from uavintercept import __version__
 from uavintercept.errors import DamagedFileError
-from uavintercept.experiments.stats import paired_statistics, wilson_interval
+from uavintercept.experiments.stats import pair_arms, paired_statistics, wilson_interval
 from uavintercept.experiments.sweep.design import UNPAIRED_ARM, Cell, Design
 from uavintercept.experiments.sweep.tasks import EPISODES_DIR, read_cell
 from uavintercept.records.output import (
@@ -159,15 +159,7 @@ def delta_statistics(table: pd.DataFrame, arms: tuple[str, ...]) -> dict:
     """Delta-T statistics of a paired cell (SPEC 6(c)-4): T(first arm) - T(second arm) over
     the episodes captured in both."""
     a, b = arms
-    wide = table.pivot(index="episode", columns="arm")
-    pairs = pd.DataFrame(
-        {
-            f"{col}_{arm}": wide[(col, arm)].to_numpy()
-            for col in ("outcome", "end_time_s")
-            for arm in arms
-        }
-    )
-    st = paired_statistics(pairs, a, b)
+    st = paired_statistics(pair_arms(table, (a, b)), a, b)
     n = st["n_both_captured"]
     row = {"delta_t_pairs": n}
     get = (lambda k: st[k]) if n else (lambda k: math.nan)
