@@ -75,7 +75,7 @@ def test_interrupted_run_resumes_to_the_same_table(quick, tmp_path, monkeypatch)
 def test_refuses_other_experiment_unless_forced(quick, tmp_path):
     out = tmp_path / "x"
     run_experiment(quick, out=out, episodes=2)
-    with pytest.raises(OutputError, match="different experiment.*--force"):
+    with pytest.raises(OutputError, match="another experiment.*--force"):
         run_experiment(quick.replace(capture_radius_km=2.0), out=out, episodes=2)
     res = run_experiment(quick.replace(capture_radius_km=2.0), out=out, episodes=2, force=True)
     assert len(res.pairs) == 2

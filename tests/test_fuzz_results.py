@@ -106,7 +106,7 @@ EXPERIMENT_DAMAGE = {  # name: (damage(directory, made root), expected words)
         lambda d, r: (d / "experiment.json").write_text(
             json.dumps({**json.loads((d / "experiment.json").read_text()), "episodes": 9})
         ),
-        "holds results of a different experiment (differs in episodes)",
+        "holds another experiment (differs in episodes)",
     ),
     "chunk truncated": (lambda d, r: _truncate(d / C0), f"{C0}: not a readable Parquet file"),
     "chunk empty": (lambda d, r: (d / C2).write_bytes(b""), "Parquet file size is 0 bytes"),
@@ -389,6 +389,20 @@ SWEEP_DAMAGE = {
     "manifest garbage": (
         lambda d, r: (d / "sweep.json").write_text("{"),
         "sweep.json: not valid JSON",
+    ),
+    "manifest a directory": (
+        lambda d, r: _replace_dir(d / "sweep.json"),
+        "sweep.json: not a file, so not this sweep's manifest",
+    ),
+    "manifest a list": (
+        lambda d, r: (d / "sweep.json").write_text("[1, 2]"),
+        "sweep.json: not a sweep manifest",
+    ),
+    "manifest edited": (
+        lambda d, r: (d / "sweep.json").write_text(
+            json.dumps({**json.loads((d / "sweep.json").read_text()), "tasks": 9})
+        ),
+        "holds another sweep (differs in tasks)",
     ),
     "task truncated": (lambda d, r: _truncate(d / TASK), f"{TASK}: not a readable Parquet file"),
     "task empty": (lambda d, r: (d / TASK).write_bytes(b""), "Parquet file size is 0 bytes"),

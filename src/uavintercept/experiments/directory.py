@@ -12,7 +12,6 @@ started afresh (only the files an experiment writes are ever removed).
 
 from __future__ import annotations
 
-import json
 import os
 import shutil
 from pathlib import Path
@@ -20,14 +19,9 @@ from pathlib import Path
 import pandas as pd
 
 from uavintercept.errors import DamagedFileError
+from uavintercept.records import resumable
 from uavintercept.records.integrity import identity_of, read_table
-from uavintercept.records.output import (
-    OutputError,
-    check_output_dir,
-    make_dirs,
-    mark_directory,
-    write_text_atomically,
-)
+from uavintercept.records.output import make_dirs
 
 MANIFEST = "experiment.json"
 CHUNKS = "chunks"
@@ -44,29 +38,7 @@ def read_manifest(out: Path) -> dict | None:
     Raises:
         DamagedFileError: it is a directory, not JSON, or not an object.
     """
-    path = out / MANIFEST
-    if not os.path.lexists(path):
-        return None
-    what = "delete the directory or rerun with --force (which starts it afresh)"
-    if not path.is_file():
-        raise DamagedFileError(f"{path}: not a file, so not this experiment's manifest; {what}")
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (UnicodeDecodeError, ValueError):
-        raise DamagedFileError(f"{path}: not valid JSON (damaged or truncated); {what}") from None
-    if not isinstance(data, dict):
-        raise DamagedFileError(f"{path}: not an experiment manifest; {what}")
-    return data
-
-
-def clear(out: Path) -> None:
-    """Remove what ``experiment`` writes in ``out`` (never anything else)."""
-    for name in EXPERIMENT_FILES:
-        path = out / name
-        if path.is_dir() and not path.is_symlink():
-            shutil.rmtree(path)
-        elif os.path.lexists(path):
-            path.unlink()
+    return resumable.read_manifest(out / MANIFEST, KIND)
 
 
 def prepare(out: Path, manifest: dict, force: bool) -> None:
@@ -77,36 +49,15 @@ def prepare(out: Path, manifest: dict, force: bool) -> None:
             ``force`` another experiment).
         DamagedFileError: a damaged manifest or ``chunks`` (without ``force``).
     """
-    check_output_dir(out, KIND, EXPERIMENT_FILES)  # a file, another kind, a foreign file
-    if out.is_dir() and any(out.iterdir()):
-        try:
-            old = read_manifest(out)
-        except DamagedFileError:
-            if not force:
-                raise
-            old = {}
-        chunks = out / CHUNKS
-        if old is None and not (chunks.is_dir() and any(chunks.iterdir())):
-            old = manifest  # (killed before its manifest was written: nothing was computed)
-        old = old or {}
-        if os.path.lexists(chunks) and not chunks.is_dir() and old == manifest and not force:
-            raise DamagedFileError(
-                f"{chunks}: not a directory, so not this experiment's chunks; delete it or "
-                "rerun with --force (which starts it afresh)"
-            )
-        if old != manifest and not force:
-            diff = [k for k in manifest if old.get(k) != manifest[k]]
-            raise OutputError(
-                f"--out {out}: holds results of a different experiment (differs in "
-                f"{', '.join(diff)}); refusing to resume. Use --force to start it afresh"
-            )
-        if old != manifest or (os.path.lexists(chunks) and not chunks.is_dir()):
-            clear(out)
-    # in this order, so that a command killed at any moment leaves a directory it resumes:
-    # the marker, the manifest, then the chunks
-    make_dirs(out, "the experiment's directory")
-    mark_directory(out, KIND)
-    write_text_atomically(out / MANIFEST, json.dumps(manifest, indent=2))
+    resumable.prepare(
+        out,
+        kind=KIND,
+        names=EXPERIMENT_FILES,
+        manifest_name=MANIFEST,
+        manifest=manifest,
+        work=CHUNKS,
+        force=force,
+    )
     make_dirs(out / CHUNKS, "the experiment's directory")
 
 

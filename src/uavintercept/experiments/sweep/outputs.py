@@ -22,24 +22,17 @@ import hashlib
 import json
 import math
 import os
-import shutil
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from uavintercept import __version__
-from uavintercept.errors import DamagedFileError
 from uavintercept.experiments.stats import pair_arms, paired_statistics, wilson_interval
 from uavintercept.experiments.sweep.design import UNPAIRED_ARM, Cell, Design
 from uavintercept.experiments.sweep.tasks import EPISODES_DIR, read_cell
-from uavintercept.records.output import (
-    OutputError,
-    check_output_dir,
-    make_dirs,
-    mark_directory,
-    write_text_atomically,
-)
+from uavintercept.records import resumable
+from uavintercept.records.output import write_text_atomically
 
 MANIFEST = "sweep.json"
 CELLS = "cells.parquet"
@@ -79,41 +72,15 @@ def prepare(out: Path, man: dict, sweep_text: str, design: Design, force: bool) 
         DamagedFileError: ``sweep.json`` is not JSON (without ``force``).
     """
     out = Path(out)
-    check_output_dir(out, KIND, SWEEP_FILES)
-    if out.is_dir() and any(out.iterdir()):
-        path = out / MANIFEST
-        try:
-            old = json.loads(path.read_text(encoding="utf-8")) if path.is_file() else None
-        except (UnicodeDecodeError, ValueError):
-            if not force:
-                raise DamagedFileError(
-                    f"{path}: not valid JSON (damaged or truncated); delete the directory or "
-                    "rerun with --force (which starts it afresh)"
-                ) from None
-            old = {}
-        if old is None and not (out / EPISODES_DIR).exists():
-            old = man  # (killed before its manifest was written: nothing ran)
-        if not isinstance(old, dict) or old.get("kind") != man["kind"] and not force:
-            raise OutputError(
-                f"--out {out}: holds uavintercept results that are not a sweep (no {MANIFEST}); "
-                "choose another directory"
-            )
-        if old != man and not force:
-            diff = [k for k in man if old.get(k) != man[k]]
-            raise OutputError(
-                f"--out {out}: holds another sweep (differs in {', '.join(diff)}); refusing "
-                "to resume. Use --force to start it afresh"
-            )
-        if old != man:
-            for name in SWEEP_FILES:  # only what a sweep writes
-                p = out / name
-                if p.is_dir() and not p.is_symlink():
-                    shutil.rmtree(p)
-                elif os.path.lexists(p):
-                    p.unlink()
-    make_dirs(out, "the sweep's directory")
-    mark_directory(out, KIND)  # (first: a directory killed at any moment is resumable)
-    write_text_atomically(out / MANIFEST, json.dumps(man, indent=2) + "\n")
+    resumable.prepare(
+        out,
+        kind=KIND,
+        names=SWEEP_FILES,
+        manifest_name=MANIFEST,
+        manifest=man,
+        work=EPISODES_DIR,
+        force=force,
+    )
     write_text_atomically(out / "sweep.toml", sweep_text)
     write_text_atomically(out / "scenario.toml", design.base.to_toml())
 
