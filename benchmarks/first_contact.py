@@ -14,7 +14,8 @@ Rows:
 4. First run from an empty Numba cache: ``python -m uavintercept run`` (the README's first
    command) with ``NUMBA_CACHE_DIR`` pointing at a new empty directory, so every kernel it
    needs is compiled: the seconds until its first output and until it ends (targets: 1 s and
-   20 s). ``first_run_from_empty_cache`` is the hook for this row.
+   20 s). ``first_run_from_empty_cache`` is the hook for this row. Before it, the same run
+   with the compile helper off (``UAVINTERCEPT_COMPILE_HELPER=0``): the baseline.
 
 Timings are medians of fresh processes, wall time and (in brackets) the process's own CPU
 time, user + system: on a busy shared machine the wall time grows with the load while the CPU
@@ -143,15 +144,21 @@ def help_latency(repeats: int, env: dict, title: str = "this checkout") -> None:
             row(f"{script} --help", wall, cpu, HELP_TARGET_S, note)
 
 
-def first_run_from_empty_cache(env: dict, timeout: float = 600) -> tuple[float, float]:
+def first_run_from_empty_cache(
+    env: dict, timeout: float = 600, helper: bool = True
+) -> tuple[float, float]:
     """The README's first command, ``uavintercept run``, with an empty Numba cache.
 
     Returns (seconds until its first byte of output, seconds until it ended). It runs in a new
-    working directory (so it writes a new ``results/seed-fig8``) with ``NUMBA_CACHE_DIR`` set
-    to a new empty directory: every kernel the run needs is compiled, as on a fresh install.
+    working directory (so it writes a new ``results/seed-fig8``) with ``NUMBA_CACHE_DIR`` and
+    ``UAVINTERCEPT_CACHE_DIR`` set to a new empty directory: every kernel the run needs is
+    compiled, as on a fresh install. ``helper=False`` turns off the compile helper
+    (``UAVINTERCEPT_COMPILE_HELPER=0``, ``game.compile_helper``): the baseline it is
+    compared with.
     """
     with tempfile.TemporaryDirectory() as work, tempfile.TemporaryDirectory() as cache:
-        run_env = {**env, "NUMBA_CACHE_DIR": cache}
+        run_env = {**env, "NUMBA_CACHE_DIR": cache, "UAVINTERCEPT_CACHE_DIR": cache}
+        run_env["UAVINTERCEPT_COMPILE_HELPER"] = "1" if helper else "0"
         t0 = time.perf_counter()
         proc = subprocess.Popen(
             [sys.executable, "-m", "uavintercept", "run"],
@@ -182,7 +189,12 @@ def first_run_from_empty_cache(env: dict, timeout: float = 600) -> tuple[float, 
 
 def first_run(env: dict) -> None:
     print("\n== first run from an empty Numba cache: uavintercept run (seed-fig8) ==")
+    _, alone = first_run_from_empty_cache(env, helper=False)
     first, total = first_run_from_empty_cache(env)
+    print(
+        f"{'whole run, compiling in this process only (baseline)':58s} {alone:6.2f} s  "
+        f"(with the compile helper: {total / alone:.2f}x)"
+    )
     print(
         f"{'first output':58s} {first:6.2f} s  (target < {FIRST_OUTPUT_TARGET_S:.0f} s: "
         f"{met(first < FIRST_OUTPUT_TARGET_S)})"

@@ -17,6 +17,7 @@ step, where each episode is a sliver of work, is played on the calling thread.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import os
 import threading
@@ -28,6 +29,7 @@ import numpy as np
 
 from uavintercept.config.params import GameParams
 from uavintercept.game.atomic import pack_ranges
+from uavintercept.game.compile_helper import helped, kernel_signature
 from uavintercept.game.compose import compiled, fused_driver
 from uavintercept.game.state import GameState, HeadingMemos, TeamState
 from uavintercept.records.recorder import Recorder
@@ -53,9 +55,12 @@ def needs_compiling(defenders: Strategy, attackers: Strategy, game: GameParams) 
     if pair is None:
         return False
     driver = fused_driver(pair[0].decide, pair[1].decide)
-    if driver.overloads:
-        return False
-    return not driver._cache._cache_file._load_index()
+    return not compiled_before(driver)
+
+
+def compiled_before(dispatcher) -> bool:
+    """Whether a Numba function has been compiled in this process or is in the cache."""
+    return bool(dispatcher.overloads) or bool(dispatcher._cache._cache_file._load_index())
 
 
 def play(
@@ -108,26 +113,30 @@ def play(
     step = 0
     played = np.zeros(B, np.int64)
     pool = _pool(threads)
-    while step < game.steps and not state.done.all():
-        stop = min(step + window, game.steps)
-        before = _copy(state) if recorder is not None else None
-        ranges = pack_ranges(np.linspace(0, B, threads + 1).astype(np.int64))
-        args = (step, stop, 0, ranges, played)
-        if threads == 1:
-            compiled(functools.partial(play_batch, *args, *calls[0]), what)
-        else:
-            # (a first call compiles under Numba's compiler lock; the others then find it)
-            futures = [
-                pool.submit(play_batch, step, stop, t, ranges, played, *calls[t])
-                for t in range(threads)
-            ]
-            for f in futures:
-                compiled(f.result, what)
-        if recorder is not None:  # the state at t, with what both sides sensed and decided
-            recorder.record(before, seen, tracks, know, mem_d, mem_a)
-        step = stop
-        if on_step is not None:
-            on_step(step, state)
+    helper = contextlib.nullcontext()
+    if not compiled_before(play_batch):  # a first compilation: shared with a second process
+        helper = helped(k_a.decide, kernel_signature(game, calls[0][7], calls[0][8][1]))
+    with helper:
+        while step < game.steps and not state.done.all():
+            stop = min(step + window, game.steps)
+            before = _copy(state) if recorder is not None else None
+            ranges = pack_ranges(np.linspace(0, B, threads + 1).astype(np.int64))
+            args = (step, stop, 0, ranges, played)
+            if threads == 1:
+                compiled(functools.partial(play_batch, *args, *calls[0]), what)
+            else:
+                # (a first call compiles under Numba's compiler lock; the others then find it)
+                futures = [
+                    pool.submit(play_batch, step, stop, t, ranges, played, *calls[t])
+                    for t in range(threads)
+                ]
+                for f in futures:
+                    compiled(f.result, what)
+            if recorder is not None:  # the state at t, with what both sides sensed and decided
+                recorder.record(before, seen, tracks, know, mem_d, mem_a)
+            step = stop
+            if on_step is not None:
+                on_step(step, state)
     return int(played.max())
 
 
