@@ -25,6 +25,7 @@ import pickle
 import subprocess
 import sys
 from collections.abc import Iterator
+from pathlib import Path
 
 import numba
 
@@ -84,12 +85,21 @@ def helped(decide, sig: tuple) -> Iterator[None]:
     except Exception:  # a type that does not pickle: compile here
         yield
         return
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "uavintercept.game.compile_helper"],
-        stdin=subprocess.PIPE,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
+    # the helper imports this very package (and so compiles from the same sources)
+    root = str(Path(__file__).resolve().parents[2])
+    path = os.environ.get("PYTHONPATH", "")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in (root, path) if p)}
+    try:
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "uavintercept.game.compile_helper"],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            env=env,
+        )
+    except OSError:  # no interpreter to start: compile here
+        yield
+        return
     try:
         proc.stdin.write(payload)
         proc.stdin.close()
