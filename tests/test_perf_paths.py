@@ -265,7 +265,7 @@ def _engaged_and_combined(tracked, done, desired, wish, area, prev, steps, growt
     heading = np.empty_like(desired)
     recorded = np.empty_like(area)
     for b in range(B):
-        engaged[b] = ke.engaged_episode(b, tracked, done[b])
+        engaged[b] = ke.engaged_episode(b, tracked) and not done[b]
         ke.combine_episode(
             b, engaged[b], tracked, desired, wish, area, prev, steps, growth, heading, recorded
         )

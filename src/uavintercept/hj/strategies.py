@@ -83,7 +83,7 @@ def decide_pursuit(b, game, view, memory, options, scratch, heading):
     ``options`` PursuitOptions, ``scratch`` kernels.HJScratch, ``heading`` (B, N) out, rad.)
     """
     own = view.own
-    engaged = engaged_episode(b, view.tracked, False)
+    engaged = engaged_episode(b, view.tracked)
     if engaged:
         lowest = hk.pursue_episode(
             b, options.table, own, view.tracked, view.target_pos, view.target_heading,

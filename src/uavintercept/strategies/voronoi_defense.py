@@ -100,7 +100,7 @@ def decide(b, game, view, memory, options, scratch, heading):
     """
     own = view.own
     wish, desired, cells = scratch.wish, scratch.desired, scratch.cells
-    engaged = engaged_episode(b, view.tracked, False)
+    engaged = engaged_episode(b, view.tracked)
     for i in range(own.heading.shape[1]):
         wish[b, i] = own.heading[b, i]
     if not engaged:  # returning to the search after a lost track: the nearest waypoint first

@@ -10,12 +10,12 @@ from uavintercept.jit import kernel
 
 
 @kernel
-def engaged_episode(b: int, tracked: np.ndarray, done: bool) -> bool:
-    """Episode ``b`` defends: some attacker is tracked and the episode has not ended."""
+def engaged_episode(b: int, tracked: np.ndarray) -> bool:
+    """Episode ``b`` defends: some attacker is tracked (``tracked`` (B, M) bool)."""
     engaged = False
     for j in range(tracked.shape[1]):
         engaged = engaged or tracked[b, j]
-    return engaged and not done
+    return engaged
 
 
 @kernel

@@ -178,7 +178,7 @@ def defense_episode(
         desired[b, i] = def_heading[b, i]
         role[b, i] = SEARCH
         target[b, i] = -1
-    if not engaged_episode(b, tracked, False):
+    if not engaged_episode(b, tracked):
         return
     start_tracks(
         b, def_pos, def_active, tracked, first_detector, center, hunter_of, started, fixed_guard
