@@ -75,7 +75,7 @@ def test_no_helper_where_none_is_wanted(monkeypatch):
 
 def test_a_failed_helper_leaves_the_compilation_to_this_process(tmp_path):
     """The stand-in cache waits for the helper, then asks the real cache, whatever the helper
-    did (here it exits at once with an error)."""
+    did (here it exits at once with an error); a lookup of another signature never waits."""
 
     class Cache:
         asked = []
@@ -88,7 +88,15 @@ def test_a_failed_helper_leaves_the_compilation_to_this_process(tmp_path):
             return "flushed"
 
     proc = subprocess.Popen([sys.executable, "-c", "raise SystemExit(3)"])
-    stand_in = compile_helper._AwaitHelper(Cache(), proc)
+    stand_in = compile_helper._AwaitHelper(Cache(), ("sig",), proc)
     assert stand_in.load_overload(("sig",), None) is None
     assert proc.returncode == 3 and Cache.asked == [("sig",)]
     assert stand_in.flush() == "flushed"  # everything else is the real cache's
+    slow = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    try:
+        stand_in = compile_helper._AwaitHelper(Cache(), ("sig",), slow)
+        assert stand_in.load_overload(("other",), None) is None
+        assert slow.poll() is None  # it did not wait for the helper
+    finally:
+        slow.kill()
+        slow.wait()

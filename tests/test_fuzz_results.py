@@ -108,6 +108,10 @@ EXPERIMENT_DAMAGE = {  # name: (damage(directory, made root), expected words)
         ),
         "holds another experiment (differs in episodes)",
     ),
+    "manifest deleted": (
+        lambda d, r: (d / "experiment.json").unlink(),
+        "holds results in chunks/ without their experiment.json",
+    ),
     "chunk truncated": (lambda d, r: _truncate(d / C0), f"{C0}: not a readable Parquet file"),
     "chunk empty": (lambda d, r: (d / C2).write_bytes(b""), "Parquet file size is 0 bytes"),
     "chunk garbage": (lambda d, r: (d / C2).write_bytes(b"PAR1 garbage"), "not a readable"),
@@ -403,6 +407,10 @@ SWEEP_DAMAGE = {
             json.dumps({**json.loads((d / "sweep.json").read_text()), "tasks": 9})
         ),
         "holds another sweep (differs in tasks)",
+    ),
+    "manifest deleted": (
+        lambda d, r: (d / "sweep.json").unlink(),
+        "holds results in episodes/ without their sweep.json",
     ),
     "task truncated": (lambda d, r: _truncate(d / TASK), f"{TASK}: not a readable Parquet file"),
     "task empty": (lambda d, r: (d / TASK).write_bytes(b""), "Parquet file size is 0 bytes"),

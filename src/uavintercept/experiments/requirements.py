@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from uavintercept.config.scenario import Scenario
-from uavintercept.experiments.stats import STUDY
+from uavintercept.experiments.stats import STUDY, pair_arms
 from uavintercept.rules.search.partition import chord_anchors
 
 
@@ -99,8 +99,5 @@ def first_pass(pairs: pd.DataFrame, one_pass_s: float) -> dict:
 
 def wide_pairs(episodes: pd.DataFrame) -> pd.DataFrame:
     """``run_experiment``'s long table (one row per episode and arm) in ``first_pass``' form."""
-    cols = ["outcome", "end_time_s", "engagement_time_s"]
-    wide = episodes.pivot(index="episode", columns="arm", values=cols)
-    return pd.DataFrame(
-        {f"{c}_{arm}": wide[(c, arm)].to_numpy() for c in cols for arm in ("evasion", "no_evasion")}
-    )
+    columns = ("outcome", "end_time_s", "engagement_time_s")
+    return pair_arms(episodes, ("evasion", "no_evasion"), columns)

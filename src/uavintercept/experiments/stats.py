@@ -54,7 +54,8 @@ def pair_arms(
         ``shared`` columns; rows in episode order: the ``pairs`` of
         :func:`paired_statistics`.
     """
-    wide = table.pivot(index="episode", columns="arm", values=[*columns, *shared])
+    # (the columns chosen before pivoting: ``values=`` would make one object array of them all)
+    wide = table[["episode", "arm", *columns, *shared]].pivot(index="episode", columns="arm")
     out = {"episode": wide.index.to_numpy()}
     out |= {f"{col}_{arm}": wide[(col, arm)].to_numpy() for col in columns for arm in arms}
     out |= {col: wide[(col, arms[0])].to_numpy() for col in shared}

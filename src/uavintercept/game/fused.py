@@ -59,7 +59,8 @@ def needs_compiling(defenders: Strategy, attackers: Strategy, game: GameParams) 
 
 
 def compiled_before(dispatcher) -> bool:
-    """Whether a Numba function has been compiled in this process or is in the cache."""
+    """Whether a Numba function has been compiled in this process, or has an entry in the
+    cache (for any argument types: a driver is only ever compiled for one)."""
     return bool(dispatcher.overloads) or bool(dispatcher._cache._cache_file._load_index())
 
 

@@ -3,9 +3,9 @@ that refuse what does not belong to it.
 
 Such a directory holds a marker of its kind (``records.output``), a JSON manifest (what was
 asked: a rerun resumes only the same job) and a folder of finished pieces of work (chunks,
-tasks). :func:`prepare` makes it ready, in this order: the marker, the manifest, then the work,
-so that a job killed at any moment leaves a directory it resumes. Only the files the job
-writes are ever removed.
+tasks). :func:`prepare` writes the marker, then the manifest, and its caller then the work, so
+that a job killed at any moment leaves a directory it resumes. Only the files the job writes
+are ever removed.
 """
 
 from __future__ import annotations
@@ -104,7 +104,8 @@ def prepare(
             if not force:
                 raise
             old = {}
-        if old is None and not (work_dir.is_dir() and any(work_dir.iterdir())):
+        missing = old is None
+        if missing and not (work_dir.is_dir() and any(work_dir.iterdir())):
             old = manifest  # (killed before its manifest was written: nothing was computed)
         old = old or {}
         broken = os.path.lexists(work_dir) and not work_dir.is_dir()
@@ -113,10 +114,14 @@ def prepare(
                 f"{work_dir}: not a directory, so not this {kind}'s {work}; delete it or {AFRESH}"
             )
         if old != manifest and not force:
-            diff = [k for k in manifest if old.get(k) != manifest[k]]
+            if missing:
+                what = f"results in {work}/ without their {manifest_name}"
+            else:
+                keys = [*manifest, *(k for k in old if k not in manifest)]
+                diff = [k for k in keys if old.get(k) != manifest.get(k)]
+                what = f"another {kind} (differs in {', '.join(diff)})"
             raise OutputError(
-                f"--out {out}: holds another {kind} (differs in {', '.join(diff)}); refusing "
-                "to resume. Use --force to start it afresh"
+                f"--out {out}: holds {what}; refusing to resume. Use --force to start it afresh"
             )
         if old != manifest or broken:
             remove(out, names)

@@ -69,7 +69,8 @@ def prepare(out: Path, man: dict, sweep_text: str, design: Design, force: bool) 
     Raises:
         OutputError: ``out`` is a file, a directory uavintercept did not write, the
             directory of a run or an experiment, or (without ``force``) another sweep.
-        DamagedFileError: ``sweep.json`` is not JSON (without ``force``).
+        DamagedFileError: (without ``force``) ``sweep.json`` is not a file, not JSON or not
+            a JSON object, or ``episodes`` is not a directory.
     """
     out = Path(out)
     resumable.prepare(
