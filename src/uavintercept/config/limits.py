@@ -32,14 +32,14 @@ class LimitError(ScenarioError):
     """A value outside the documented limits."""
 
 
-def _is_int(value: object) -> bool:
+def is_int(value: object) -> bool:
     """An integer proper: int or NumPy integer, never a bool, float or string."""
     return isinstance(value, numbers.Integral) and not isinstance(value, bool)
 
 
 def check_int(value: object, name: str, low: int, high: int) -> int:
     """``value`` as an int if it is an integer in [low, high]; else LimitError naming ``name``."""
-    if not _is_int(value) or not low <= int(value) <= high:
+    if not is_int(value) or not low <= int(value) <= high:
         raise LimitError(
             f"{name}: must be an integer from {low:,} to {high:,} (got {shown(value)})"
         )
@@ -48,7 +48,7 @@ def check_int(value: object, name: str, low: int, high: int) -> int:
 
 def check_seed(value: object, name: str = "seed") -> int:
     """A seed: an integer in [0, 2**63)."""
-    if not _is_int(value) or not 0 <= int(value) < SEED_BOUND:
+    if not is_int(value) or not 0 <= int(value) < SEED_BOUND:
         raise LimitError(f"{name}: must be an integer in [0, 2**63) (got {shown(value)})")
     return int(value)
 
@@ -78,10 +78,10 @@ def check_record(record: object, episodes: int, name: str = "record") -> None:
     against the run's episodes)."""
     if record is None:
         return
-    if _is_int(record):
+    if is_int(record):
         check_int(record, name, 0, MAX_RECORD)  # (more than the run's episodes: all of them)
         return
-    if not isinstance(record, list | tuple) or not all(_is_int(k) for k in record):
+    if not isinstance(record, list | tuple) or not all(is_int(k) for k in record):
         raise LimitError(
             f"{name}: must be a count or a list of episode numbers (got {shown(record)})"
         )

@@ -140,10 +140,7 @@ class InterceptParallelEnv(ParallelEnv):
         references = self._reference_infos(self.agents)
         infos = {a: {**base, **references[a]} for a in self.agents}
         if self._frames is not None:
-            self._frames.clear()
-            self._frames.add(self.play)
-            if self.render_mode == "human":
-                self.render()
+            self._frames.after(self.play, new_episode=True)
         return self._observe(self.agents), infos
 
     def step(self, actions: dict):
@@ -208,9 +205,7 @@ class InterceptParallelEnv(ParallelEnv):
             infos[agent] = info
         self.agents = [a for a in live if not (term[a] or trunc[a])]
         if self._frames is not None:
-            self._frames.add(self.play)
-            if self.render_mode == "human":
-                self.render()
+            self._frames.after(self.play, new_episode=False)
         return obs, rew, term, trunc, infos
 
     def _team_actions(self, team: str, actions: dict, heading: np.ndarray) -> np.ndarray:
@@ -279,12 +274,7 @@ class InterceptParallelEnv(ParallelEnv):
 
     def render(self):
         """As ``InterceptEnv.render``."""
-        if self._frames is None:
-            return None
-        if self.render_mode == "human":
-            self._frames.show()
-            return None
-        return self._frames.rgb()
+        return None if self._frames is None else self._frames.render()
 
     def close(self) -> None:
         """Close the window of ``"human"`` rendering (if any)."""

@@ -61,6 +61,23 @@ class Frames:
         """Forget the episode (a new one starts)."""
         self.rows = []
 
+    def after(self, play, *, new_episode: bool) -> None:
+        """What an environment's ``reset`` (``new_episode``) or ``step`` does for its
+        rendering: record ``play``'s state, and in ``"human"`` mode draw it in the window."""
+        if new_episode:
+            self.clear()
+        self.add(play)
+        if self.mode == "human":
+            self.show()
+
+    def render(self) -> np.ndarray | None:
+        """An environment's ``render()``: the episode so far as an (H, W, 3) uint8 array
+        (``"rgb_array"``), or drawn in the window (``"human"``: None)."""
+        if self.mode == "human":
+            self.show()
+            return None
+        return self.rgb()
+
     def add(self, play, row: int = 0) -> None:
         """Record the current state of ``play``'s episode ``row`` with what was sensed."""
         s, b = play.state, row

@@ -22,12 +22,14 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from uavintercept.config.limits import is_int
+
 OPTIONS = ("episode", "total_episodes")
 SEED_BOUND = 2**32  # drawn run seeds are below this
 
 
 def _count(value, name: str, low: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < low:
+    if not is_int(value) or value < low:
         where = "reset" if name == "seed" else "reset options"
         raise ValueError(f"{where}: {name}: expected an integer >= {low} (got {value!r})")
     return int(value)

@@ -15,6 +15,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from uavintercept.config.limits import is_int
 from uavintercept.config.loading import load_scenario
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario, ScenarioError
@@ -179,7 +180,7 @@ def make_setup(
     teams = learner_teams(learners)
     if action not in ACTIONS:
         raise ValueError(f"action: expected one of {', '.join(ACTIONS)} (got {action!r})")
-    if isinstance(levels, bool) or not isinstance(levels, int | np.integer) or levels < 2:
+    if not is_int(levels) or levels < 2:
         raise ValueError(f"levels: expected an integer >= 2 (got {levels!r})")
     if observation not in OBSERVATIONS:
         raise ValueError(

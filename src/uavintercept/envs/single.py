@@ -112,10 +112,7 @@ class InterceptEnv(gym.Env):
         info = start_info(run, k, total)
         info.update(self._reference_info())
         if self._frames is not None:
-            self._frames.clear()
-            self._frames.add(self.play)
-            if self.render_mode == "human":
-                self.render()
+            self._frames.after(self.play, new_episode=True)
         return self._observe(), info
 
     def step(self, action):
@@ -145,9 +142,7 @@ class InterceptEnv(gym.Env):
             self._ended = True
             info.update(end_info(self._engine.results(np.zeros(1, np.int64)), 0))
         if self._frames is not None:
-            self._frames.add(self.play)
-            if self.render_mode == "human":
-                self.render()
+            self._frames.after(self.play, new_episode=False)
         return self._observe(), float(reward[0]), terminated, truncated, info
 
     def _observe(self) -> np.ndarray:
@@ -173,10 +168,7 @@ class InterceptEnv(gym.Env):
         if self._frames is None:
             gym.logger.warn("render() without a render_mode: pass render_mode='rgb_array'")
             return None
-        if self.render_mode == "human":
-            self._frames.show()
-            return None
-        return self._frames.rgb()
+        return self._frames.render()
 
     def close(self) -> None:
         """Close the window of ``"human"`` rendering (if any)."""

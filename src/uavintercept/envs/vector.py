@@ -24,6 +24,7 @@ import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from uavintercept.config.limits import is_int
 from uavintercept.config.scenario import Scenario
 from uavintercept.envs import actions as act
 from uavintercept.envs.engine import Engine
@@ -60,7 +61,7 @@ class InterceptVectorEnv(VectorEnv):
         reference: Any = None,
         render_mode: str | None = None,
     ) -> None:
-        if isinstance(num_envs, bool) or not isinstance(num_envs, int | np.integer) or num_envs < 1:
+        if not is_int(num_envs) or num_envs < 1:
             raise ValueError(f"num_envs: expected an integer >= 1 (got {num_envs!r})")
         if team not in OTHER:
             raise ValueError(f"team: expected 'defenders' or 'attackers' (got {team!r})")
@@ -193,10 +194,10 @@ def _first_and_total(options: dict | None, B: int) -> tuple[int, int]:
             f"reset options: unknown {unknown} (the options are first_episode and total_episodes)"
         )
     first = options.get("first_episode", 0)
-    if isinstance(first, bool) or not isinstance(first, int | np.integer) or first < 0:
+    if not is_int(first) or first < 0:
         raise ValueError(f"reset options: first_episode: expected an integer >= 0 (got {first!r})")
     total = options.get("total_episodes", int(first) + B)
-    if isinstance(total, bool) or not isinstance(total, int | np.integer) or total < first + B:
+    if not is_int(total) or total < first + B:
         raise ValueError(
             f"reset options: total_episodes: expected an integer >= first_episode + {B} "
             f"(the episodes {first}..{first + B - 1} are played) (got {total!r})"
