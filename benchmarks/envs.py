@@ -28,10 +28,8 @@ Each figure is the median of ``--repeats`` timed runs, after a warm-up run.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -40,7 +38,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from throughput import measure_proxy  # noqa: E402
+from throughput import measure_proxy, measure_vmas  # noqa: E402
 
 from uavintercept.config.loading import load_scenario  # noqa: E402
 from uavintercept.game.simulate import simulate  # noqa: E402
@@ -95,44 +93,6 @@ def measure_simulate(batch: int, repeats: int) -> dict:
         steps = r.agent_steps
     wall = statistics.median(walls)
     return {"wall_s": wall, "agent_steps": steps, "agent_steps_per_s": steps / wall}
-
-
-VMAS_SCRIPT = """
-import json, sys, time, statistics
-import torch, vmas
-B, steps, repeats = (int(x) for x in sys.argv[1:4])
-torch.set_num_threads(int(sys.argv[4]))
-env = vmas.make_env(scenario="simple_tag", num_envs=B, device="cpu", continuous_actions=True,
-                    seed=0, num_adversaries=4, num_good_agents=1)
-env.reset()
-n = len(env.agents)
-walls = []
-with torch.no_grad():
-    env.step(env.get_random_actions())
-    for _ in range(repeats):
-        acts = [env.get_random_actions() for _ in range(steps)]
-        t0 = time.perf_counter()
-        for a in acts:
-            env.step(a)
-        walls.append(time.perf_counter() - t0)
-wall = statistics.median(walls)
-print(json.dumps({"wall_s": wall, "agent_steps": steps * B * n,
-                  "agent_steps_per_s": steps * B * n / wall, "vmas": vmas.__version__}))
-"""
-
-
-def measure_vmas(python: str, batch: int, steps: int, repeats: int) -> dict:
-    """VMAS ``simple_tag`` run by another interpreter (a separate environment)."""
-    threads = str(os.cpu_count() or 1)
-    out = subprocess.run(
-        [python, "-c", VMAS_SCRIPT, str(batch), str(steps), str(repeats), threads],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
-    if out.returncode != 0:
-        raise RuntimeError(out.stderr.strip().splitlines()[-1] if out.stderr else "failed")
-    return json.loads(out.stdout.strip().splitlines()[-1])
 
 
 def episode_steps(repeats: int, seed: int = 2023) -> dict:
@@ -196,7 +156,7 @@ def report(args) -> list[str]:
     if args.vmas_python:
         try:
             rows.append(("VMAS simple_tag 4v1, CPU (separate env)", measure_vmas(
-                args.vmas_python, B, args.steps, args.repeats)))  # fmt: skip
+                B, args.steps, args.repeats, python=args.vmas_python)))  # fmt: skip
         except (RuntimeError, OSError, ValueError) as err:
             lines.append(f"VMAS simple_tag: not measured ({err})")
     else:

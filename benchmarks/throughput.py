@@ -21,7 +21,12 @@ An agent-step is one agent advanced by one time step (finished episodes do not c
 
 from __future__ import annotations
 
+import importlib.util
+import json
+import os
 import statistics
+import subprocess
+import sys
 import time
 import warnings
 from dataclasses import dataclass
@@ -113,36 +118,54 @@ def measure_simulate(
     return {"wall_s": wall, "agent_steps": agent_steps, "agent_steps_per_s": agent_steps / wall}
 
 
-def measure_vmas(episodes: int = 660, steps: int = 100, repeats: int = 3) -> dict | None:
-    """VMAS ``simple_tag`` (4 pursuers, 1 evader) on the CPU, random actions; None if absent."""
-    try:
-        import torch
-        import vmas
-    except ImportError:
-        return None
-    env = vmas.make_env(
-        scenario="simple_tag",
-        num_envs=episodes,
-        device="cpu",
-        continuous_actions=True,
-        seed=0,
-        num_adversaries=4,
-        num_good_agents=1,
+VMAS_SCRIPT = """
+import json, sys, time, statistics
+import torch, vmas
+B, steps, repeats = (int(x) for x in sys.argv[1:4])
+torch.set_num_threads(int(sys.argv[4]))
+env = vmas.make_env(scenario="simple_tag", num_envs=B, device="cpu", continuous_actions=True,
+                    seed=0, num_adversaries=4, num_good_agents=1)
+env.reset()
+n = len(env.agents)
+walls = []
+with torch.no_grad():
+    env.step(env.get_random_actions())
+    for _ in range(repeats):
+        acts = [env.get_random_actions() for _ in range(steps)]
+        t0 = time.perf_counter()
+        for a in acts:
+            env.step(a)
+        walls.append(time.perf_counter() - t0)
+wall = statistics.median(walls)
+print(json.dumps({"wall_s": wall, "agent_steps": steps * B * n,
+                  "agent_steps_per_s": steps * B * n / wall, "vmas": vmas.__version__}))
+"""
+
+
+def measure_vmas(
+    episodes: int = 660, steps: int = 100, repeats: int = 3, python: str | None = None
+) -> dict | None:
+    """VMAS ``simple_tag`` (4 pursuers, 1 evader) on the CPU, random actions, in a process of
+    ``python`` (a Python with ``vmas``: another environment's, or by default this one's when
+    ``vmas`` is importable here; else None).
+
+    Raises:
+        RuntimeError: the measuring process failed (its last line of error).
+    """
+    if python is None:
+        if importlib.util.find_spec("vmas") is None:
+            return None
+        python = sys.executable
+    threads = str(os.cpu_count() or 1)
+    out = subprocess.run(
+        [python, "-c", VMAS_SCRIPT, str(episodes), str(steps), str(repeats), threads],
+        capture_output=True,
+        text=True,
+        check=False,
     )
-    env.reset()
-    n_agents = len(env.agents)
-    with torch.no_grad():
-        env.step(env.get_random_actions())
-        walls = []
-        for _ in range(repeats):
-            actions = [env.get_random_actions() for _ in range(steps)]
-            t0 = time.perf_counter()
-            for act in actions:
-                env.step(act)
-            walls.append(time.perf_counter() - t0)
-    wall = statistics.median(walls)
-    agent_steps = steps * episodes * n_agents
-    return {"wall_s": wall, "agent_steps": agent_steps, "agent_steps_per_s": agent_steps / wall}
+    if out.returncode != 0:
+        raise RuntimeError(out.stderr.strip().splitlines()[-1] if out.stderr else "failed")
+    return json.loads(out.stdout.strip().splitlines()[-1])
 
 
 def run_bench(
