@@ -21,13 +21,13 @@ from typing import NamedTuple
 
 import numpy as np
 
-from uavintercept.envs.outcomes import episode_columns
+from uavintercept.envs.outcomes import episode_columns, rollout_of_rows
 from uavintercept.envs.rewards import StepEvents
 from uavintercept.envs.rows import check_batched, concat_rows, owned, put_rows, take_rows
 from uavintercept.envs.setup import Setup
 from uavintercept.game.compose import played
 from uavintercept.game.initial import initial_state
-from uavintercept.game.loop import Play, Rollout
+from uavintercept.game.loop import Play
 from uavintercept.game.simulate import strategy_headings
 from uavintercept.game.state import Outcome
 from uavintercept.records.results import tables_from_rollout
@@ -229,17 +229,8 @@ class Engine:
     def tables(self, rows: np.ndarray) -> dict:
         """``records.results.tables_from_rollout`` of the episodes in ``rows``: the episode,
         attacker and detection tables (DataFrames; slower than :meth:`results`)."""
-        p, rows = self.play, np.asarray(rows, np.int64)
-        out = Rollout(
-            take_rows(p.state, rows),
-            take_rows(p.log, rows),
-            take_rows(p.tracks, rows),
-            take_rows(p.knowledge, rows),
-            take_rows(p.mem_d, rows),
-            take_rows(p.mem_a, rows),
-            int(self.k[rows].max(initial=0)),
-            False,
-        )
+        rows = np.asarray(rows, np.int64)
+        out = rollout_of_rows(self.play, rows, int(self.k[rows].max(initial=0)))
         slots = self.setup.slots
         tables = tables_from_rollout(
             self.setup.game,

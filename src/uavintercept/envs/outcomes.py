@@ -37,17 +37,23 @@ def episode_columns(
         episodes, seeds: (R,) episode numbers and run seeds.
         strat_d, strat_a: the strategies in the play's slots (their ``episode_columns``).
     """
-    out = Rollout(
+    out = rollout_of_rows(play, rows)
+    columns = table_columns(game, out, start_attackers, np.asarray(episodes), 0, strat_d, strat_a)
+    columns["seed"] = np.asarray(seeds, np.int64)
+    columns["outcome"] = np.asarray(columns["outcome"], dtype=object)
+    return {k: np.asarray(v) for k, v in columns.items()}
+
+
+def rollout_of_rows(play, rows: np.ndarray, steps: int = 0) -> Rollout:
+    """The episodes ``rows`` ((R,) int) of a ``Play`` as a finished batch's ``Rollout``
+    (copies), for ``records.results``' tables; ``steps``: the steps it records as played."""
+    return Rollout(
         take_rows(play.state, rows),
         take_rows(play.log, rows),
         take_rows(play.tracks, rows),
         take_rows(play.knowledge, rows),
         take_rows(play.mem_d, rows),
         take_rows(play.mem_a, rows),
-        0,
+        steps,
         False,
     )
-    columns = table_columns(game, out, start_attackers, np.asarray(episodes), 0, strat_d, strat_a)
-    columns["seed"] = np.asarray(seeds, np.int64)
-    columns["outcome"] = np.asarray(columns["outcome"], dtype=object)
-    return {k: np.asarray(v) for k, v in columns.items()}
