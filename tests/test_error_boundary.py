@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import errno
 import json
+from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
@@ -113,13 +114,19 @@ def test_replacing_leaves_nothing_on_failure(tmp_path):
     assert not (tmp_path / "sub").exists()
 
 
-def test_animate_replaces_its_own_gif_and_refuses_others_unless_forced(tmp_path):
+def short_run(tmp_path: Path) -> Path:
+    """The directory ``tmp_path/r`` of a 60 s ``seed-montecarlo`` run (``uavintercept run``)."""
     run_dir = tmp_path / "r"
     sc = load_scenario("seed-montecarlo").replace(t_max_s=60.0)
     (tmp_path / "s.toml").write_text(sc.to_toml())
     assert (
         runner.invoke(app, ["run", str(tmp_path / "s.toml"), "--out", str(run_dir)]).exit_code == 0
     )
+    return run_dir
+
+
+def test_animate_replaces_its_own_gif_and_refuses_others_unless_forced(tmp_path):
+    run_dir = short_run(tmp_path)
     gif = tmp_path / "a.gif"
     args = ["animate", str(run_dir), "--out", str(gif), "--dpi", "20", "--step-stride", "20"]
     assert runner.invoke(app, args).exit_code == 0 and carries_signature(gif, "animate")
@@ -153,12 +160,7 @@ def test_a_directory_killed_while_marking_is_still_empty(tmp_path):
 
 
 def test_replay_pages_are_signed_and_others_need_force(tmp_path):
-    run_dir = tmp_path / "r"
-    sc = load_scenario("seed-montecarlo").replace(t_max_s=60.0)
-    (tmp_path / "s.toml").write_text(sc.to_toml())
-    assert (
-        runner.invoke(app, ["run", str(tmp_path / "s.toml"), "--out", str(run_dir)]).exit_code == 0
-    )
+    run_dir = short_run(tmp_path)
     page = tmp_path / "p.html"
     args = ["replay", str(run_dir), "--out", str(page)]
     assert runner.invoke(app, args).exit_code == 0

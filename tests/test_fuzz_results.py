@@ -82,36 +82,46 @@ def _replace_dir(p: Path) -> None:
     p.mkdir()
 
 
+def manifest_damage(name: str, kind: str, work: str, key: str, value) -> dict:
+    """The damaged-manifest cases of a resumable directory (``records.resumable``): its
+    manifest ``name`` garbled, emptied, a directory, a JSON list, not UTF-8, with ``key`` set
+    to ``value``, or deleted beside a non-empty ``work`` folder; each with the words of its
+    refusal."""
+    article = "an" if kind[0] in "aeiou" else "a"
+
+    def edit(d: Path) -> None:
+        (d / name).write_text(json.dumps({**json.loads((d / name).read_text()), key: value}))
+
+    return {
+        "manifest garbage": (
+            lambda d, r: (d / name).write_text("{garbage"),
+            f"{name}: not valid JSON",
+        ),
+        "manifest empty": (lambda d, r: (d / name).write_text(""), f"{name}: not valid JSON"),
+        "manifest a directory": (
+            lambda d, r: _replace_dir(d / name),
+            f"{name}: not a file, so not this {kind}'s manifest",
+        ),
+        "manifest a list": (
+            lambda d, r: (d / name).write_text("[1, 2]"),
+            f"{name}: not {article} {kind} manifest",
+        ),
+        "manifest not UTF-8": (
+            lambda d, r: (d / name).write_bytes(b"\xff\xfe"),
+            f"{name}: not valid JSON",
+        ),
+        "manifest edited": (lambda d, r: edit(d), f"holds another {kind} (differs in {key})"),
+        "manifest deleted": (
+            lambda d, r: (d / name).unlink(),
+            f"holds results in {work}/ without their {name}",
+        ),
+    }
+
+
 C0 = "chunks/evasion-000000.parquet"
 C2 = "chunks/evasion-000002.parquet"
 EXPERIMENT_DAMAGE = {  # name: (damage(directory, made root), expected words)
-    "manifest garbage": (
-        lambda d, r: (d / "experiment.json").write_text("{garbage"),
-        "experiment.json: not valid JSON",
-    ),
-    "manifest empty": (lambda d, r: (d / "experiment.json").write_text(""), "not valid JSON"),
-    "manifest a directory": (
-        lambda d, r: _replace_dir(d / "experiment.json"),
-        "experiment.json: not a file",
-    ),
-    "manifest a list": (
-        lambda d, r: (d / "experiment.json").write_text("[1, 2]"),
-        "not an experiment manifest",
-    ),
-    "manifest not UTF-8": (
-        lambda d, r: (d / "experiment.json").write_bytes(b"\xff\xfe"),
-        "not valid JSON",
-    ),
-    "manifest edited": (
-        lambda d, r: (d / "experiment.json").write_text(
-            json.dumps({**json.loads((d / "experiment.json").read_text()), "episodes": 9})
-        ),
-        "holds another experiment (differs in episodes)",
-    ),
-    "manifest deleted": (
-        lambda d, r: (d / "experiment.json").unlink(),
-        "holds results in chunks/ without their experiment.json",
-    ),
+    **manifest_damage("experiment.json", "experiment", "chunks", "episodes", 9),
     "chunk truncated": (lambda d, r: _truncate(d / C0), f"{C0}: not a readable Parquet file"),
     "chunk empty": (lambda d, r: (d / C2).write_bytes(b""), "Parquet file size is 0 bytes"),
     "chunk garbage": (lambda d, r: (d / C2).write_bytes(b"PAR1 garbage"), "not a readable"),
@@ -390,28 +400,7 @@ values = [1.0, 2.0]
 """  # 2 cells x 2 blocks = 4 tasks
 TASK = "episodes/cell=0/run-000000.parquet"
 SWEEP_DAMAGE = {
-    "manifest garbage": (
-        lambda d, r: (d / "sweep.json").write_text("{"),
-        "sweep.json: not valid JSON",
-    ),
-    "manifest a directory": (
-        lambda d, r: _replace_dir(d / "sweep.json"),
-        "sweep.json: not a file, so not this sweep's manifest",
-    ),
-    "manifest a list": (
-        lambda d, r: (d / "sweep.json").write_text("[1, 2]"),
-        "sweep.json: not a sweep manifest",
-    ),
-    "manifest edited": (
-        lambda d, r: (d / "sweep.json").write_text(
-            json.dumps({**json.loads((d / "sweep.json").read_text()), "tasks": 9})
-        ),
-        "holds another sweep (differs in tasks)",
-    ),
-    "manifest deleted": (
-        lambda d, r: (d / "sweep.json").unlink(),
-        "holds results in episodes/ without their sweep.json",
-    ),
+    **manifest_damage("sweep.json", "sweep", "episodes", "tasks", 9),
     "task truncated": (lambda d, r: _truncate(d / TASK), f"{TASK}: not a readable Parquet file"),
     "task empty": (lambda d, r: (d / TASK).write_bytes(b""), "Parquet file size is 0 bytes"),
     "task of another sweep": (
