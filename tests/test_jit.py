@@ -122,3 +122,48 @@ def test_tbb_loads_in_a_plain_virtual_environment(tmp_path):
     out = subprocess.run([str(py), "-c", code], env=env, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split()[-1] == "tbb"
+
+
+def test_quick_flags_answer_as_numbas():
+    """``jit._quick_flags``: Numba's compilation flags compare and hash as Numba's own methods
+    say, for flags set, unset, set to their defaults and set to other values."""
+    from numba.core.compiler import Flags
+    from numba.core.targetconfig import TargetConfig
+
+    eq, hash_ = TargetConfig.__eq__, TargetConfig.__hash__
+    assert eq is not getattr(eq, "numba", eq), "the quick comparison is not installed"
+    settings = [
+        {},
+        {"nrt": True},
+        {"nrt": False},
+        {"forceinline": True},
+        {"nrt": True, "error_model": "numpy"},
+        {"error_model": "python"},
+        {"boundscheck": True},
+    ]
+    configs = []
+    for values in settings:
+        flags = Flags()
+        for name, value in values.items():
+            setattr(flags, name, value)
+        configs.append(flags)
+    for a in configs:
+        for b in configs:
+            assert eq(a, b) == eq.numba(a, b), (a, b)
+        assert hash_(a) == hash_.numba(a)
+    assert eq(configs[0], configs[2])  # nrt=False is the default: equal to unset
+    assert not eq(configs[0], configs[1])
+
+
+def test_functions_imported_first_are_cached_under_the_source_stamp():
+    """A module of ``rules`` or ``game`` imported before anything else still has its
+    functions cached by the package's locator (keyed by the hash of every kernel source), not
+    by Numba's own (keyed by the file's time, in ``__pycache__`` beside it)."""
+    code = (
+        "from uavintercept.rules.voronoi.polygon import area_centroid\n"
+        "from uavintercept.game.atomic import claim_front\n"
+        "print(*(type(f._cache._impl.locator).__name__ for f in (area_centroid, claim_front)))"
+    )
+    run = [sys.executable, "-c", code]
+    out = subprocess.run(run, capture_output=True, text=True, check=True).stdout.split()
+    assert out == ["SourceTreeLocator", "SourceTreeLocator"]

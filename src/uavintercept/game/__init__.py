@@ -1,1 +1,4 @@
-"""game."""
+"""game: importing it installs ``uavintercept.jit``'s cache locator first, so that every
+function compiled here is cached under the package's source stamp."""
+
+import uavintercept.jit  # noqa: F401
