@@ -8,6 +8,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 
 import numba
 import pytest
@@ -19,6 +20,11 @@ import json, sys
 from numba.core import event
 from uavintercept.config.loading import load_scenario
 from uavintercept.game.simulate import simulate
+from uavintercept.rules.capture.resolve import resolve_episode
+from uavintercept.rules.geometry import voronoi_cell
+from uavintercept.rules.motion import move_episode
+from uavintercept.rules.sensing.tracks import sense_episode
+from uavintercept.strategies import voronoi_defense
 
 compiled = []
 class Seen(event.Listener):
@@ -28,8 +34,15 @@ class Seen(event.Listener):
     def on_end(self, ev):
         pass
 event.register("numba:compile", Seen())
-res = simulate(load_scenario("seed-fig8"), episodes=1)
-print(json.dumps({"compiled": compiled, "end_time_s": res.episodes["end_time_s"].tolist()}))
+res = simulate(load_scenario("seed-fig8"), episodes=1, record=1)
+cell = voronoi_cell([1.0, 1.0], [[3.0, 3.0]], [[0, 0], [10, 0], [10, 10], [0, 10]])
+callees = (voronoi_defense.decide, sense_episode, move_episode, resolve_episode)
+print(json.dumps({
+    "compiled": compiled,
+    "end_time_s": res.episodes["end_time_s"].tolist(),
+    "overloads": {f.py_func.__module__ + "." + f.__name__: len(f.overloads) for f in callees},
+    "cell": cell.tolist(),
+}))
 """
 
 
@@ -44,17 +57,28 @@ def first_run(cache, helper: str) -> dict:
 
 @pytest.mark.slow
 @pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="the helper runs only beside a free core")
-def test_the_helper_compiles_the_attackers_kernel_and_the_numbers_are_the_same(tmp_path):
+def test_the_helper_compiles_its_share_and_the_numbers_are_the_same(tmp_path):
+    """From an empty cache: the helper compiles the attackers' kernel and (for a recorded run)
+    the snapshot's Voronoi cells; this process compiles the rest, each callee of the driver
+    once (``fused.driver_callees`` types them as the driver calls them), and the numbers are
+    this process's."""
     from uavintercept.config.loading import load_scenario
     from uavintercept.game.simulate import simulate
+    from uavintercept.rules.geometry import voronoi_cell
 
     got = first_run(tmp_path / "cache", "1")
-    kernel = "uavintercept.strategies.vo_evasion.decide"
-    assert kernel not in got["compiled"], "this process compiled what the helper was to"
+    helpers = ("vo_evasion.decide", "cell.site_cell")
+    for name in helpers:
+        mine = [c for c in got["compiled"] if c.endswith(name)]
+        assert not mine, f"this process compiled {name}, the helper's to compile"
     assert "uavintercept.strategies.voronoi_defense.decide" in got["compiled"]
-    assert list((tmp_path / "cache").rglob("vo_evasion.decide-*.nbi"))  # the helper's work
+    assert set(got["overloads"].values()) == {1}, got["overloads"]
+    for stem in ("vo_evasion.decide-", "cell.site_cell-"):
+        assert list((tmp_path / "cache").rglob(f"{stem}*.nbi")), stem  # the helper's work
     here = simulate(load_scenario("seed-fig8"), episodes=1)
     assert got["end_time_s"] == here.episodes["end_time_s"].tolist()
+    cell = voronoi_cell([1.0, 1.0], [[3.0, 3.0]], [[0, 0], [10, 0], [10, 10], [0, 10]])
+    assert got["cell"] == cell.tolist()
 
 
 def test_no_helper_where_none_is_wanted(monkeypatch):
@@ -73,30 +97,71 @@ def test_no_helper_where_none_is_wanted(monkeypatch):
     assert started == []
 
 
-def test_a_failed_helper_leaves_the_compilation_to_this_process(tmp_path):
+class _Cache:
+    """A function's cache as the stand-in sees it."""
+
+    def __init__(self) -> None:
+        self.asked = []
+
+    def load_overload(self, sig, target_context):
+        self.asked.append(sig)
+        return None
+
+    def flush(self):
+        return "flushed"
+
+
+class _Func:
+    def __init__(self) -> None:
+        self._cache = _Cache()
+
+
+def test_a_failed_helper_leaves_the_compilation_to_this_process():
     """The stand-in cache waits for the helper, then asks the real cache, whatever the helper
-    did (here it exits at once with an error); a lookup of another signature never waits."""
-
-    class Cache:
-        asked = []
-
-        def load_overload(self, sig, target_context):
-            self.asked.append(sig)
-            return None
-
-        def flush(self):
-            return "flushed"
-
-    proc = subprocess.Popen([sys.executable, "-c", "raise SystemExit(3)"])
-    stand_in = compile_helper._AwaitHelper(Cache(), ("sig",), proc)
+    did (here it exits at once with an error), and puts the real cache back; a lookup of
+    another signature never waits."""
+    func = _Func()
+    cache = func._cache
+    proc = subprocess.Popen([sys.executable, "-c", "raise SystemExit(3)"], stdout=subprocess.PIPE)
+    helper = compile_helper._Helper(proc)
+    stand_in = compile_helper._AwaitHelper(func, ("sig",), helper)
+    func._cache = stand_in
+    helper.start_reading()
     assert stand_in.load_overload(("sig",), None) is None
-    assert proc.returncode == 3 and Cache.asked == [("sig",)]
+    assert proc.wait() == 3 and cache.asked == [("sig",)]
+    assert func._cache is cache  # the function has its own cache again
     assert stand_in.flush() == "flushed"  # everything else is the real cache's
-    slow = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    slow = subprocess.Popen(
+        [sys.executable, "-c", "import time; time.sleep(60)"], stdout=subprocess.PIPE
+    )
     try:
-        stand_in = compile_helper._AwaitHelper(Cache(), ("sig",), slow)
+        helper = compile_helper._Helper(slow)
+        helper.start_reading()
+        stand_in = compile_helper._AwaitHelper(_Func(), ("sig",), helper)
         assert stand_in.load_overload(("other",), None) is None
         assert slow.poll() is None  # it did not wait for the helper
     finally:
         slow.kill()
         slow.wait()
+
+
+def test_a_lookup_waits_for_its_own_job_only():
+    """The helper writes a line per job done: a function's lookup waits for its own job's
+    line (here the second), not for the helper's end; after its end nothing waits."""
+    script = "import time; print('a', flush=True); print('b', flush=True); time.sleep(60)"
+    proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE)
+    try:
+        helper = compile_helper._Helper(proc)
+        func = _Func()
+        cache = func._cache
+        func._cache = compile_helper._AwaitHelper(func, ("sig",), helper, job=1)
+        helper.start_reading()
+        t0 = time.perf_counter()
+        func._cache.load_overload(("sig",), None)
+        assert time.perf_counter() - t0 < 30 and proc.poll() is None
+        assert helper.done == 2 and func._cache is cache
+    finally:
+        proc.kill()
+        proc.wait()
+    helper.wait_for(5, timeout=30)  # it ended: no job is left to wait for
+    assert helper.done > 5

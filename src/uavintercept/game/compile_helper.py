@@ -4,21 +4,28 @@ Numba compiles a driver and every function it calls one after the other, under o
 one core. On its first compilation (nothing in the cache), :func:`helped` starts a second
 Python process that compiles one strategy kernel of the pairing, the attackers' when it is
 one of the package's (the largest part of the study's driver: the velocity-obstacle
-evasion), into the same cache, while this process compiles the rest; when this process's
-compilation reaches that kernel, it waits for the helper and loads the kernel from the
-cache instead of compiling it. The compiled code is the same (the kernel's optimised LLVM
-bitcode, inlined into the driver as when it is compiled here): only where the work happens
-changes.
+evasion), into the same cache, while this process compiles the rest (``game.fused`` first
+compiles the driver's other callees, then the driver). When this process's compilation
+reaches that kernel, it waits for the helper and loads the kernel from the cache instead of
+compiling it. The compiled code is the same (the kernel's optimised LLVM bitcode, inlined
+into the driver as when it is compiled here): only where the work happens changes.
+
+After the kernel the helper compiles the functions handed to it to do next (``then``): the
+ones this process calls from Python once the episodes are played, such as the snapshot's
+Voronoi cells (:func:`for_recorded_runs`), while this process does the driver's own LLVM
+work. A lookup of one of them here waits for the helper's word that it is done.
 
 Nothing depends on the helper: if it cannot start, fails or is slow (after
-:data:`WAIT_S`), this process compiles the kernel itself. It is used only where a second
+:data:`WAIT_S`), this process compiles what it needs itself. It is used only where a second
 core is there to run it (this process may run on two cores or more), and not at all with
-``UAVINTERCEPT_COMPILE_HELPER=0``; one helper at a time works on a kernel (concurrent
-drivers on threads, as on a threaded Dask worker, share it).
+``UAVINTERCEPT_COMPILE_HELPER=0``; one helper at a time works on a function (concurrent
+drivers on threads, as on a threaded Dask worker, share it). A helper still at work when
+this process exits is stopped.
 """
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import importlib
 import os
@@ -26,7 +33,7 @@ import pickle
 import subprocess
 import sys
 import threading
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 
 import numba
 
@@ -41,6 +48,18 @@ def kernel_signature(game, side: tuple, heading) -> tuple:
     return (numba.int64, *types)
 
 
+def for_recorded_runs() -> list[tuple]:
+    """What a run that records episodes calls from Python after it has played them, as
+    ``(dispatcher, signature)`` pairs: ``site_cell`` as ``rules.geometry.voronoi_cell``
+    calls it for the snapshot's Voronoi cells (``viz.overlays``)."""
+    from numba import types
+
+    from uavintercept.rules.voronoi.cell import site_cell
+
+    f1, f2 = types.float64[::1], types.float64[:, ::1]
+    return [(site_cell, (f1, f2, types.bool_[::1], f2, types.float64))]
+
+
 def _cores() -> int:
     """The cores this process may run on."""
     if hasattr(os, "sched_getaffinity"):
@@ -52,29 +71,71 @@ def _wanted() -> bool:
     return os.environ.get(ENV, "1") != "0" and _cores() >= 2
 
 
-def _in_cache(decide, sig: tuple) -> bool:
-    """Whether ``decide`` is compiled for ``sig``, here or in the cache (True for a function
+def _in_cache(func, sig: tuple) -> bool:
+    """Whether ``func`` is compiled for ``sig``, here or in the cache (True for a function
     without a cache: a helper could not give it its code)."""
-    if sig in decide.overloads:
+    if sig in func.overloads:
         return True
-    cache_file = getattr(decide._cache, "_cache_file", None)
+    cache_file = getattr(func._cache, "_cache_file", None)
     if cache_file is None:
         return True
     return any(key[0] == sig for key in cache_file._load_index())
 
 
-class _AwaitHelper:
-    """Stands for a kernel's Numba cache while the helper compiles the kernel for ``sig``: a
-    lookup of ``sig`` waits for the helper to finish; anything else is the cache's own."""
+class _Helper:
+    """A running helper process and how far it has got: it writes one line per job done."""
 
-    def __init__(self, cache, sig: tuple, proc: subprocess.Popen) -> None:
-        self._cache, self._sig, self._proc = cache, sig, proc
+    def __init__(self, proc: subprocess.Popen) -> None:
+        self.proc = proc
+        self.done = 0  # jobs done
+        self.stand_ins: list[_AwaitHelper] = []
+        self._progress = threading.Condition()
+
+    def start_reading(self) -> None:
+        threading.Thread(target=self._read, daemon=True).start()
+
+    def _read(self) -> None:
+        for _ in self.proc.stdout or ():
+            with self._progress:
+                self.done += 1
+                self._progress.notify_all()
+        self.proc.wait()
+        for stand_in in self.stand_ins:  # it ended: every function has its own cache again
+            stand_in.uninstall()
+        with self._progress:
+            self.done = sys.maxsize  # nothing more to wait for
+            self._progress.notify_all()
+
+    def wait_for(self, job: int, timeout: float = WAIT_S) -> None:
+        """Return once job ``job`` (0-based) is done, the helper ended, or after ``timeout``."""
+        with self._progress:
+            self._progress.wait_for(lambda: self.done > job, timeout=timeout)
+
+    def stop(self) -> None:
+        if self.proc.poll() is None:
+            self.proc.kill()
+        self.proc.wait()
+
+
+class _AwaitHelper:
+    """Stands for a function's Numba cache while the helper compiles it for ``sig`` (its job
+    ``job``): a lookup of ``sig`` waits for the helper to be done with it, then puts the
+    function's own cache back; anything else is the cache's own."""
+
+    def __init__(self, func, sig: tuple, helper: _Helper, job: int = 0) -> None:
+        self._func, self._cache = func, func._cache
+        self._sig, self._helper, self._job = sig, helper, job
 
     def load_overload(self, sig, target_context):
         if tuple(sig) == self._sig:
-            with contextlib.suppress(subprocess.TimeoutExpired):
-                self._proc.wait(timeout=WAIT_S)
+            self._helper.wait_for(self._job)
+            self.uninstall()
         return self._cache.load_overload(sig, target_context)
+
+    def uninstall(self) -> None:
+        with _LOCK:
+            if self._func._cache is self:
+                self._func._cache = self._cache
 
     def __getattr__(self, name: str):
         return getattr(self._cache, name)
@@ -87,62 +148,93 @@ BOOT = (
     "from uavintercept.game.compile_helper import main; main()"
 )
 _LOCK = threading.Lock()
+_RUNNING: list[_Helper] = []  # stopped at exit
 
 
-def _start(decide, sig: tuple) -> _AwaitHelper | None:
-    """Start the helper for ``decide`` and install its stand-in cache, or None where none is
-    wanted, one is already at work on ``decide`` (another thread's driver), ``decide`` is not
-    the package's, or it is already compiled."""
-    func = decide.py_func
-    if not (_wanted() and func.__module__.startswith("uavintercept.")):
+def _job(func, sig: tuple) -> tuple | None:
+    """``func``'s job for the helper, or None where the helper cannot or need not do it."""
+    py = getattr(func, "py_func", None)
+    if py is None or not py.__module__.startswith("uavintercept."):
         return None
-    if isinstance(decide._cache, _AwaitHelper) or _in_cache(decide, sig):
+    if isinstance(func._cache, _AwaitHelper) or _in_cache(func, sig):
         return None
+    return (py.__module__, py.__qualname__, sig)
+
+
+def _start(decide, sig: tuple, then: Sequence[tuple]) -> list[_AwaitHelper]:
+    """Start the helper for ``decide`` (then ``then``) and install its stand-in caches; none
+    where no helper is wanted, one is already at work on ``decide`` (another thread's
+    driver), ``decide`` is not the package's, or it is already compiled."""
+    first = _job(decide, sig) if _wanted() else None
+    if first is None:
+        return []
+    todo = [(decide, first)]  # (dispatcher, job)
+    for func, func_sig in then:
+        job = _job(func, tuple(func_sig))
+        if job is not None and all(func is not f for f, _ in todo):
+            todo.append((func, job))
     try:
-        job = pickle.dumps((func.__module__, func.__qualname__, sig))
+        payload = pickle.dumps(list(sys.path)) + pickle.dumps([job for _, job in todo])
     except Exception:  # a type that does not pickle: compile here
-        return None
+        return []
     try:
         proc = subprocess.Popen(
             [sys.executable, "-c", BOOT],
             stdin=subprocess.PIPE,
-            stdout=subprocess.DEVNULL,
+            stdout=subprocess.PIPE,
             stderr=subprocess.DEVNULL,
         )
     except OSError:  # no interpreter to start: compile here
-        return None
+        return []
     try:
-        proc.stdin.write(pickle.dumps(list(sys.path)) + job)
+        proc.stdin.write(payload)
         proc.stdin.close()
-    except OSError:  # (it died at once: the stand-in finds it ended)
+    except OSError:  # (it died at once: the stand-ins find it ended)
         pass
-    stand_in = _AwaitHelper(decide._cache, sig, proc)
-    decide._cache = stand_in
-    return stand_in
+    helper = _Helper(proc)
+    for i, (func, job) in enumerate(todo):
+        helper.stand_ins.append(_AwaitHelper(func, job[2], helper, i))
+        func._cache = helper.stand_ins[-1]
+    _RUNNING.append(helper)
+    helper.start_reading()
+    return helper.stand_ins
 
 
 @contextlib.contextmanager
-def helped(decide, sig: tuple) -> Iterator[None]:
+def helped(decide, sig: tuple, then: Sequence[tuple] = ()) -> Iterator[bool]:
     """Within this block, a compilation that reaches ``decide`` for ``sig`` finds it compiled
-    by a helper process (see the module's docstring); a no-op where none is wanted."""
-    sig = tuple(sig)
+    by a helper process (see the module's docstring); a no-op where none is wanted.
+
+    Args:
+        decide: the kernel's Numba dispatcher.
+        sig: its argument types (:func:`kernel_signature`).
+        then: ``(dispatcher, signature)`` pairs for the helper to compile after ``decide``
+            (the package's functions only; others are left out); lookups of them wait for
+            the helper after the block too.
+
+    Yields:
+        Whether a helper was started.
+    """
     with _LOCK:
-        stand_in = _start(decide, sig)
+        stand_ins = _start(decide, tuple(sig), then)
     try:
-        yield
+        yield bool(stand_ins)
     finally:
-        if stand_in is not None:
-            with _LOCK:
-                if decide._cache is stand_in:
-                    decide._cache = stand_in._cache
-            if stand_in._proc.poll() is None:
-                stand_in._proc.kill()
-            stand_in._proc.wait()
+        if stand_ins:
+            stand_ins[0].uninstall()  # (the driver has been compiled, or it failed)
+
+
+def _stop_helpers() -> None:
+    for helper in _RUNNING:
+        helper.stop()
+
+
+atexit.register(_stop_helpers)
 
 
 def main() -> None:
-    """The helper: compile the kernel named on standard input (after the import path that
-    :data:`BOOT` took) into the cache."""
-    module, qualname, sig = pickle.load(sys.stdin.buffer)
-    decide = getattr(importlib.import_module(module), qualname)
-    decide.compile(sig)
+    """The helper: compile the jobs named on standard input (after the import path that
+    :data:`BOOT` took) into the cache, one after the other, writing a line after each."""
+    for module, qualname, sig in pickle.load(sys.stdin.buffer):
+        getattr(importlib.import_module(module), qualname).compile(sig)
+        print(qualname, flush=True)

@@ -29,12 +29,15 @@ import numpy as np
 
 from uavintercept.config.params import GameParams
 from uavintercept.game.atomic import pack_ranges
-from uavintercept.game.compile_helper import helped, kernel_signature
+from uavintercept.game.compile_helper import for_recorded_runs, helped, kernel_signature
 from uavintercept.game.compose import compiled, fused_driver
 from uavintercept.game.state import GameState, HeadingMemos, TeamState
 from uavintercept.records.recorder import Recorder
 from uavintercept.rules.capture.log import EventLog, ResolveScratch
+from uavintercept.rules.capture.resolve import resolve_episode
+from uavintercept.rules.motion import move_episode
 from uavintercept.rules.sensing.knowledge import AttackerKnowledge, Detections, TrackState
+from uavintercept.rules.sensing.tracks import sense_episode
 from uavintercept.rules.sensing.views import attacker_view, defender_view
 from uavintercept.strategies.base import Memory, Strategy, StrategyKernel
 
@@ -116,8 +119,12 @@ def play(
     pool = _pool(threads)
     helper = contextlib.nullcontext()
     if not compiled_before(play_batch):  # a first compilation: shared with a second process
-        helper = helped(k_a.decide, kernel_signature(game, calls[0][7], calls[0][8][1]))
-    with helper:
+        then = for_recorded_runs() if recorder is not None else ()
+        helper = helped(k_a.decide, kernel_signature(game, calls[0][7], calls[0][8][1]), then)
+    with helper as helping:
+        if helping:  # this process's share, while the helper compiles the attackers' kernel
+            for func, sig in driver_callees(k_d, calls[0]):
+                compiled(functools.partial(func.compile, sig), what)
         while step < game.steps and not state.done.all():
             stop = min(step + window, game.steps)
             before = _copy(state) if recorder is not None else None
@@ -139,6 +146,38 @@ def play(
             if on_step is not None:
                 on_step(step, state)
     return int(played.max())
+
+
+def driver_callees(k_d: StrategyKernel, call: tuple) -> list[tuple]:
+    """The package's functions that a driver calls besides the attackers' kernel, with the
+    argument types of its calls (``fused_template.play_batch``, whose calls this mirrors), as
+    ``(dispatcher, signature)`` pairs, the largest first: what this process compiles ahead of
+    the driver while a helper compiles the attackers' kernel (``game.compile_helper``), so
+    that the driver's own compilation finds every callee compiled and need not wait for the
+    helper halfway through. On two cores the shares balance for the study's pairing
+    (``benchmarks/compile_profile.py``): the defenders' kernel, the sensing, the moves and the
+    events here, the attackers' kernel there, each some 15 s with the helper's start. The
+    defenders' kernel is left out where it is not the package's (the driver's own
+    compilation reports its errors best).
+
+    Args:
+        k_d: the defenders' kernel.
+        call: one thread's driver arguments after the step range
+            (game, state, tracks, know, log, seen, d_side, a_side, bufs).
+    """
+    game, state, tracks, know, log, seen, d_side, _, bufs = call
+    wish_d, _, moved_d, moved_a, memos, resolve_scratch = bufs
+    t, b = numba.typeof, numba.int64
+    move = (t(game), t(state.defenders), t(game.defenders), t(wish_d), t(moved_d))
+    out = [
+        (sense_episode, (b, t(game), t(state), t(memos), t(seen), t(tracks), t(know))),
+        (move_episode, (b, *move, t(memos.defenders))),
+        (resolve_episode, (b, t(game), t(state), t(moved_d), t(moved_a), t(seen.by_defenders),
+                           t(log), t(state), numba.boolean, t(resolve_scratch))),
+    ]  # fmt: skip
+    if k_d.decide.py_func.__module__.startswith("uavintercept."):
+        out.insert(0, (k_d.decide, kernel_signature(game, d_side, wish_d)))
+    return out
 
 
 def on_own_lines(value):
