@@ -129,15 +129,16 @@ def fresh_python(code: str) -> list[str]:
 
 def test_console_entry_point_runs_with_rare_collections():
     """The ``uavintercept`` script's entry (``__main__.main``): the same command, with the
-    garbage collector still on but collecting its youngest generation rarely."""
+    garbage collector still on but collecting its youngest generation rarely, and what is
+    alive at the end frozen (left out of the collections at exit)."""
     code = (
         "import gc, sys; from uavintercept.__main__ import main, GC_THRESHOLDS\n"
         "sys.argv = ['uavintercept', 'scenario', 'list']\n"
         "try:\n    main()\nexcept SystemExit as e:\n    assert not e.code, e.code\n"
-        "print(gc.isenabled(), gc.get_threshold() == GC_THRESHOLDS)"
+        "print(gc.isenabled(), gc.get_threshold() == GC_THRESHOLDS, gc.get_freeze_count() > 0)"
     )
     words = fresh_python(code)
-    assert "seed-fig8" in words and words[-2:] == ["True", "True"]
+    assert "seed-fig8" in words and words[-3:] == ["True", "True", "True"]
 
 
 def test_package_names_load_on_first_use():

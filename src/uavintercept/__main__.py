@@ -15,7 +15,14 @@ def main() -> None:
     gc.set_threshold(*GC_THRESHOLDS)
     from uavintercept.cli import app
 
-    app(prog_name="uavintercept")
+    try:
+        app(prog_name="uavintercept")
+    finally:
+        # At exit the interpreter collects every generation before it tears the modules
+        # down: after a first compilation, a scan of Numba's millions of objects (see
+        # benchmarks/compile_settings.py). Frozen objects are left out of that scan (the
+        # memory is the operating system's to take back either way).
+        gc.freeze()
 
 
 if __name__ == "__main__":
