@@ -10,10 +10,10 @@ of the run's processes (user + system, the compile helper's included):
 
 - as shipped (the compile helper on, ``game.compile_helper``);
 - the same in one process (``UAVINTERCEPT_COMPILE_HELPER=0``): the compile work itself;
-- in one process with ``uavintercept.jit``'s three compile settings undone: Numba's own flag
-  comparison (``jit._quick_flags``), LLVM's own token-factor limit (2048,
-  ``jit.TOKENFACTOR_LIMIT``) and Numba's two module rounds for kernels too
-  (``jit._one_pass_for_kernels``).
+- in one process with the three settings of ``uavintercept.compile_settings`` undone:
+  Numba's own flag comparison (``quick_flags``), LLVM's own token-factor limit (2048,
+  ``TOKENFACTOR_LIMIT``) and Numba's two module rounds for kernels too
+  (``one_pass_for_kernels``).
 
 With ``--each``, also each of the three undone alone (in one process), and the shipped run
 with the garbage collector's scan of every object at exit (``__main__.main`` freezes them,

@@ -125,8 +125,8 @@ def test_tbb_loads_in_a_plain_virtual_environment(tmp_path):
 
 
 def test_quick_flags_answer_as_numbas():
-    """``jit._quick_flags``: Numba's compilation flags compare and hash as Numba's own methods
-    say, for flags set, unset, set to their defaults and set to other values."""
+    """``compile_settings.quick_flags``: Numba's compilation flags compare and hash as Numba's
+    own methods say, for flags set, unset, set to their defaults and set to other values."""
     from numba.core.compiler import Flags
     from numba.core.targetconfig import TargetConfig
 
