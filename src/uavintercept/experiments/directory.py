@@ -13,7 +13,6 @@ started afresh (only the files an experiment writes are ever removed).
 from __future__ import annotations
 
 import os
-import shutil
 from pathlib import Path
 
 import pandas as pd
@@ -21,7 +20,7 @@ import pandas as pd
 from uavintercept.errors import DamagedFileError
 from uavintercept.records import resumable
 from uavintercept.records.integrity import identity_of, read_table
-from uavintercept.records.output import make_dirs
+from uavintercept.records.output import make_dirs, remove_path
 
 MANIFEST = "experiment.json"
 CHUNKS = "chunks"
@@ -98,10 +97,7 @@ def stored_chunk(path: Path, identity: dict, force: bool) -> pd.DataFrame | None
     except DamagedFileError:
         if not force:
             raise
-        if path.is_dir() and not path.is_symlink():
-            shutil.rmtree(path)
-        else:
-            path.unlink()
+        remove_path(path)
         return None
 
 
@@ -116,4 +112,4 @@ def check_chunk_names(chunks: Path, expected: set[str], force: bool) -> None:
                 f"{entry}: not a chunk of this experiment (its chunks are "
                 f"<arm>-<first episode>.parquet); delete it or rerun with --force"
             )
-        shutil.rmtree(entry) if entry.is_dir() and not entry.is_symlink() else entry.unlink()
+        remove_path(entry)

@@ -115,8 +115,17 @@ def _ours_temporary(name: str) -> bool:
     return name.startswith(".") and (name.endswith(".tmp") or ".tmp-" in name)
 
 
-def _a(kind: str) -> str:
-    return f"an {kind}" if kind[:1] in "aeiou" else f"a {kind}"
+def with_article(noun: str) -> str:
+    """``noun`` after its indefinite article: "an experiment", "a sweep"."""
+    return f"an {noun}" if noun[:1] in "aeiou" else f"a {noun}"
+
+
+def remove_path(path: Path) -> None:
+    """Remove a file or a link, or a folder with everything in it."""
+    if path.is_dir() and not path.is_symlink():
+        shutil.rmtree(path)
+    else:
+        path.unlink()
 
 
 def check_output_dir(
@@ -155,8 +164,8 @@ def check_output_dir(
         return
     if found != kind:
         raise OutputError(
-            f"--out {out}: holds a uavintercept {found}, not {_a(kind)}; `{kind}` does not "
-            "overwrite it: choose another --out"
+            f"--out {out}: holds a uavintercept {found}, not {with_article(kind)}; `{kind}` "
+            "does not overwrite it: choose another --out"
         )
     if names is None:
         return

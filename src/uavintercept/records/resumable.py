@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 from collections.abc import Collection
 from pathlib import Path
 
@@ -22,6 +21,8 @@ from uavintercept.records.output import (
     check_output_dir,
     make_dirs,
     mark_directory,
+    remove_path,
+    with_article,
     write_text_atomically,
 )
 
@@ -48,19 +49,15 @@ def read_manifest(path: Path, noun: str) -> dict | None:
     except (UnicodeDecodeError, ValueError):
         raise DamagedFileError(f"{path}: not valid JSON (damaged or truncated); {what}") from None
     if not isinstance(data, dict):
-        article = "an" if noun[0] in "aeiou" else "a"
-        raise DamagedFileError(f"{path}: not {article} {noun} manifest; {what}")
+        raise DamagedFileError(f"{path}: not {with_article(noun)} manifest; {what}")
     return data
 
 
 def remove(out: Path, names: Collection[str]) -> None:
     """Remove the files and folders ``names`` from ``out`` (never anything else)."""
     for name in names:
-        path = out / name
-        if path.is_dir() and not path.is_symlink():
-            shutil.rmtree(path)
-        elif os.path.lexists(path):
-            path.unlink()
+        if os.path.lexists(out / name):
+            remove_path(out / name)
 
 
 def prepare(

@@ -16,7 +16,6 @@ refuses by name a file that is truncated, altered or of another sweep, and any o
 from __future__ import annotations
 
 import os
-import shutil
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,6 +26,7 @@ from uavintercept.config.scenario import Scenario
 from uavintercept.errors import DamagedFileError
 from uavintercept.experiments.sweep.design import Design
 from uavintercept.records.integrity import identity_of, read_table, write_table
+from uavintercept.records.output import remove_path
 
 EPISODES_DIR = "episodes"
 
@@ -137,13 +137,6 @@ def write_task(out: Path, task: Task, table: pd.DataFrame, sweep_key: str) -> No
     write_table(table, path, task_identity(sweep_key, task))
 
 
-def _remove(path: Path) -> None:
-    if path.is_dir() and not path.is_symlink():
-        shutil.rmtree(path)
-    else:
-        path.unlink()
-
-
 def finished(out: Path, tasks: list[Task], sweep_key: str, force: bool = False) -> set[Task]:
     """The tasks whose files are already in ``out``, each verified (a rerun skips them).
 
@@ -157,7 +150,7 @@ def finished(out: Path, tasks: list[Task], sweep_key: str, force: bool = False) 
     if root.exists() and not root.is_dir():
         if not force:
             raise DamagedFileError(f"{root}: not a directory; delete it or rerun with --force")
-        _remove(root)
+        remove_path(root)
     for path in sorted(root.glob("*/*")) + sorted(p for p in root.glob("*") if p.is_file()):
         rel = path.relative_to(out).as_posix()
         if rel in expected or (path.name.startswith(".") and path.name.endswith(".tmp")):
@@ -167,7 +160,7 @@ def finished(out: Path, tasks: list[Task], sweep_key: str, force: bool = False) 
                 f"{path}: not a task of this sweep (its tasks are "
                 "episodes/cell=<k>/<arm>-<first episode>.parquet); delete it or rerun with --force"
             )
-        _remove(path)
+        remove_path(path)
     done = set()
     for rel, task in expected.items():
         path = Path(out) / rel
@@ -181,7 +174,7 @@ def finished(out: Path, tasks: list[Task], sweep_key: str, force: bool = False) 
         except DamagedFileError:
             if not force:
                 raise
-            _remove(path)
+            remove_path(path)
             continue
         done.add(task)
     return done
