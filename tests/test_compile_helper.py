@@ -79,8 +79,16 @@ def test_the_helper_compiles_its_share_and_the_numbers_are_the_same(tmp_path):
     assert got["end_time_s"] == here.episodes["end_time_s"].tolist()
     cell = voronoi_cell([1.0, 1.0], [[3.0, 3.0]], [[0, 0], [10, 0], [10, 10], [0, 10]])
     assert got["cell"] == cell.tolist()
+    alone = first_run(tmp_path / "alone", "0")  # everything compiled in one process
+    assert "uavintercept.strategies.vo_evasion.decide" in alone["compiled"]
+    assert (got["end_time_s"], got["cell"]) == (alone["end_time_s"], alone["cell"])
 
 
+def _users_kernel(b):
+    return b
+
+
+@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="below two cores none is ever wanted")
 def test_no_helper_where_none_is_wanted(monkeypatch):
     from uavintercept.strategies.vo_evasion import decide
 
@@ -91,10 +99,13 @@ def test_no_helper_where_none_is_wanted(monkeypatch):
     with compile_helper.helped(decide, sig):
         assert decide._cache.__class__.__name__ != "_AwaitHelper"
     monkeypatch.setenv(compile_helper.ENV, "1")
-    user_kernel = numba.njit(cache=False)(lambda b: b)  # not the package's: compiled here
+    user_kernel = numba.njit(cache=True)(_users_kernel)  # not the package's: compiled here
     with compile_helper.helped(user_kernel, sig):
         pass
     assert started == []
+
+
+SIG, OTHER = (numba.int64,), (numba.float64,)  # two signatures
 
 
 class _Cache:
@@ -124,11 +135,12 @@ def test_a_failed_helper_leaves_the_compilation_to_this_process():
     cache = func._cache
     proc = subprocess.Popen([sys.executable, "-c", "raise SystemExit(3)"], stdout=subprocess.PIPE)
     helper = compile_helper._Helper(proc)
-    stand_in = compile_helper._AwaitHelper(func, ("sig",), helper)
+    stand_in = compile_helper._AwaitHelper(func, SIG, helper)
     func._cache = stand_in
     helper.start_reading()
-    assert stand_in.load_overload(("sig",), None) is None
-    assert proc.wait() == 3 and cache.asked == [("sig",)]
+    assert stand_in.load_overload(SIG, None) is None
+    assert proc.poll() is not None  # it waited for the helper's end
+    assert proc.wait() == 3 and cache.asked == [SIG]
     assert func._cache is cache  # the function has its own cache again
     assert stand_in.flush() == "flushed"  # everything else is the real cache's
     slow = subprocess.Popen(
@@ -137,8 +149,8 @@ def test_a_failed_helper_leaves_the_compilation_to_this_process():
     try:
         helper = compile_helper._Helper(slow)
         helper.start_reading()
-        stand_in = compile_helper._AwaitHelper(_Func(), ("sig",), helper)
-        assert stand_in.load_overload(("other",), None) is None
+        stand_in = compile_helper._AwaitHelper(_Func(), SIG, helper)
+        assert stand_in.load_overload(OTHER, None) is None
         assert slow.poll() is None  # it did not wait for the helper
     finally:
         slow.kill()
@@ -154,10 +166,10 @@ def test_a_lookup_waits_for_its_own_job_only():
         helper = compile_helper._Helper(proc)
         func = _Func()
         cache = func._cache
-        func._cache = compile_helper._AwaitHelper(func, ("sig",), helper, job=1)
+        func._cache = compile_helper._AwaitHelper(func, SIG, helper, job=1)
         helper.start_reading()
         t0 = time.perf_counter()
-        func._cache.load_overload(("sig",), None)
+        func._cache.load_overload(SIG, None)
         assert time.perf_counter() - t0 < 30 and proc.poll() is None
         assert helper.done == 2 and func._cache is cache
     finally:

@@ -89,12 +89,16 @@ def quick_flags() -> None:
     cls.__eq__, cls.__hash__ = __eq__, __hash__
 
 
+ENTRY_PREFIXES = ("_ZN7cpython", "cfunc.", "__ufunc__.", "__gufunc__.")
+"""How Numba names the entry points it wraps a function in: the Python wrapper (the
+``cpython`` namespace, mangled), a ``@cfunc``'s and ``@vectorize``/``@guvectorize``'s."""
+
+
 def has_python_entry(module) -> bool:
-    """Whether an LLVM module defines a Python or C entry point (Numba's ``cpython.`` and
-    ``cfunc.`` wrappers, mangled ``_ZN7cpython`` and ``_ZN5cfunc``)."""
+    """Whether an LLVM module defines an entry point (:data:`ENTRY_PREFIXES`): code that runs
+    from outside compiled code, so its own machine code is run."""
     return any(
-        fn.name.startswith(("_ZN7cpython", "_ZN5cfunc")) and not fn.is_declaration
-        for fn in module.functions
+        fn.name.startswith(ENTRY_PREFIXES) and not fn.is_declaration for fn in module.functions
     )
 
 

@@ -36,6 +36,7 @@ import threading
 from collections.abc import Iterator, Sequence
 
 import numba
+from numba.core import sigutils
 
 WAIT_S = 300.0  # longest wait for the helper, s (it takes some 12 s here)
 ENV = "UAVINTERCEPT_COMPILE_HELPER"
@@ -99,9 +100,13 @@ class _Helper:
             with self._progress:
                 self.done += 1
                 self._progress.notify_all()
+        self.proc.stdout.close()
         self.proc.wait()
         for stand_in in self.stand_ins:  # it ended: every function has its own cache again
             stand_in.uninstall()
+        with _LOCK:
+            if self in _RUNNING:
+                _RUNNING.remove(self)
         with self._progress:
             self.done = sys.maxsize  # nothing more to wait for
             self._progress.notify_all()
@@ -127,7 +132,7 @@ class _AwaitHelper:
         self._sig, self._helper, self._job = sig, helper, job
 
     def load_overload(self, sig, target_context):
-        if tuple(sig) == self._sig:
+        if sigutils.normalize_signature(sig)[0] == self._sig:
             self._helper.wait_for(self._job)
             self.uninstall()
         return self._cache.load_overload(sig, target_context)
@@ -151,11 +156,17 @@ _LOCK = threading.Lock()
 _RUNNING: list[_Helper] = []  # stopped at exit
 
 
+def is_the_packages(func) -> bool:
+    """Whether a Numba dispatcher compiles a function of this package (not a user's)."""
+    py = getattr(func, "py_func", None)
+    return py is not None and py.__module__.startswith("uavintercept.")
+
+
 def _job(func, sig: tuple) -> tuple | None:
     """``func``'s job for the helper, or None where the helper cannot or need not do it."""
-    py = getattr(func, "py_func", None)
-    if py is None or not py.__module__.startswith("uavintercept."):
+    if not is_the_packages(func):
         return None
+    py = func.py_func
     if isinstance(func._cache, _AwaitHelper) or _in_cache(func, sig):
         return None
     return (py.__module__, py.__qualname__, sig)
@@ -225,11 +236,21 @@ def helped(decide, sig: tuple, then: Sequence[tuple] = ()) -> Iterator[bool]:
 
 
 def _stop_helpers() -> None:
-    for helper in _RUNNING:
+    for helper in list(_RUNNING):
         helper.stop()
 
 
+def _forget_helpers() -> None:
+    """In a forked child: the parent's helpers are not its own (no thread reads them), so
+    every function gets its own cache back and nothing waits for them or stops them."""
+    for helper in _RUNNING:
+        for stand_in in helper.stand_ins:
+            stand_in._func._cache = stand_in._cache
+    _RUNNING.clear()
+
+
 atexit.register(_stop_helpers)
+os.register_at_fork(after_in_child=_forget_helpers)
 
 
 def main() -> None:

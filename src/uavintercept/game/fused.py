@@ -29,7 +29,12 @@ import numpy as np
 
 from uavintercept.config.params import GameParams
 from uavintercept.game.atomic import pack_ranges
-from uavintercept.game.compile_helper import for_recorded_runs, helped, kernel_signature
+from uavintercept.game.compile_helper import (
+    for_recorded_runs,
+    helped,
+    is_the_packages,
+    kernel_signature,
+)
 from uavintercept.game.compose import compiled, fused_driver
 from uavintercept.game.state import GameState, HeadingMemos, TeamState
 from uavintercept.records.recorder import Recorder
@@ -119,8 +124,9 @@ def play(
     pool = _pool(threads)
     helper = contextlib.nullcontext()
     if not compiled_before(play_batch):  # a first compilation: shared with a second process
+        *_, a_side, bufs = calls[0]
         then = for_recorded_runs() if recorder is not None else ()
-        helper = helped(k_a.decide, kernel_signature(game, calls[0][7], calls[0][8][1]), then)
+        helper = helped(k_a.decide, kernel_signature(game, a_side, bufs[1]), then)
     with helper as helping:
         if helping:  # this process's share, while the helper compiles the attackers' kernel
             for func, sig in driver_callees(k_d, calls[0]):
@@ -175,7 +181,7 @@ def driver_callees(k_d: StrategyKernel, call: tuple) -> list[tuple]:
         (resolve_episode, (b, t(game), t(state), t(moved_d), t(moved_a), t(seen.by_defenders),
                            t(log), t(state), numba.boolean, t(resolve_scratch))),
     ]  # fmt: skip
-    if k_d.decide.py_func.__module__.startswith("uavintercept."):
+    if is_the_packages(k_d.decide):
         out.insert(0, (k_d.decide, kernel_signature(game, d_side, wish_d)))
     return out
 
