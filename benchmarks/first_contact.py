@@ -1,7 +1,8 @@
 """What a newcomer waits for (issue 13), each figure beside its target, measured in one run.
 
 Usage:
-    python benchmarks/first_contact.py [--repeats 5] [--skip-first-run]
+    python benchmarks/first_contact.py [--repeats 5] [--first-runs 3] [--skip-first-run]
+        [--baseline-src DIR]
 
 Rows:
 
@@ -14,15 +15,17 @@ Rows:
 4. First run from an empty Numba cache: ``python -m uavintercept run`` (the README's first
    command) with ``NUMBA_CACHE_DIR`` pointing at a new empty directory, so every kernel it
    needs is compiled: the seconds until its first output and until it ends (targets: 1 s and
-   20 s). ``first_run_from_empty_cache`` is the hook for this row. Before it, the same run
-   with the compile helper off (``UAVINTERCEPT_COMPILE_HELPER=0``): the baseline.
+   20 s), medians of ``--first-runs``. ``first_run_from_empty_cache`` is the hook for this
+   row. Before them, one such run with the compile helper off
+   (``UAVINTERCEPT_COMPILE_HELPER=0``); with ``--baseline-src``, the baseline checkout's first
+   runs taken in turn with this one's.
 
 Timings are medians of fresh processes, wall time and (in brackets) the process's own CPU
 time, user + system: on a busy shared machine the wall time grows with the load while the CPU
 time stays near what an idle machine's wall time would be (a help is one thread). Compare
 figures printed by the same run (the load average is printed first). ``--baseline-src DIR``
 also times the help of another checkout's ``src`` (e.g. an earlier commit's, from
-``git archive``) in the same run. Nothing here asserts: it reports.
+``git archive``) in the same run, and its first runs. Nothing here asserts: it reports.
 """
 
 from __future__ import annotations
@@ -187,21 +190,42 @@ def first_run_from_empty_cache(
         return (total if first is None else first), total
 
 
-def first_run(env: dict) -> None:
-    print("\n== first run from an empty Numba cache: uavintercept run (seed-fig8) ==")
-    _, alone = first_run_from_empty_cache(env, helper=False)
-    first, total = first_run_from_empty_cache(env)
+def first_runs(env: dict, runs: int) -> tuple[float, float]:
+    """Medians of ``runs`` first runs from an empty cache: (first output, whole run), s."""
+    times = [first_run_from_empty_cache(env) for _ in range(runs)]
+    return statistics.median(t[0] for t in times), statistics.median(t[1] for t in times)
+
+
+def first_run(env: dict, runs: int, other: dict | None = None) -> None:
     print(
-        f"{'whole run, compiling in this process only (baseline)':58s} {alone:6.2f} s  "
+        f"\n== first run from an empty Numba cache: uavintercept run (seed-fig8), median of "
+        f"{runs}{', in turn with the baseline checkout' if other else ''} =="
+    )
+    _, alone = first_run_from_empty_cache(env, helper=False)
+    mine, theirs = [], []
+    for _ in range(runs):  # in turn, so that both see the same changes of the machine's load
+        mine.append(first_run_from_empty_cache(env))
+        if other is not None:
+            theirs.append(first_run_from_empty_cache(other)[1])
+    first = statistics.median(t[0] for t in mine)
+    total = statistics.median(t[1] for t in mine)
+    print(
+        f"{'whole run, compiling in this process only (one run)':58s} {alone:6.2f} s  "
         f"(with the compile helper: {total / alone:.2f}x)"
     )
+    if theirs:
+        base = statistics.median(theirs)
+        print(
+            f"{'whole run, the baseline checkout':58s} {base:6.2f} s  (this checkout: "
+            f"{total / base:.2f}x; runs: {', '.join(f'{t:.1f}' for t in theirs)})"
+        )
     print(
         f"{'first output':58s} {first:6.2f} s  (target < {FIRST_OUTPUT_TARGET_S:.0f} s: "
         f"{met(first < FIRST_OUTPUT_TARGET_S)})"
     )
     print(
         f"{'whole run':58s} {total:6.2f} s  (target < {FIRST_RUN_TARGET_S:.0f} s: "
-        f"{met(total < FIRST_RUN_TARGET_S)})"
+        f"{met(total < FIRST_RUN_TARGET_S)}; runs: {', '.join(f'{t[1]:.1f}' for t in mine)})"
     )
 
 
@@ -211,6 +235,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument(
         "--skip-first-run", action="store_true", help="skip the ~1 min compile of the first run"
     )
+    ap.add_argument("--first-runs", type=int, default=3, help="first runs (median)")
     ap.add_argument("--baseline-src", type=Path, help="another checkout's src/ to time beside")
     args = ap.parse_args(argv)
     env = environment()
@@ -222,14 +247,15 @@ def main(argv: list[str] | None = None) -> None:
     baseline(args.repeats, env)
     cli_import(args.repeats, env)
     help_latency(args.repeats, env)
+    other = None
     if args.baseline_src:
         other = environment(args.baseline_src.resolve())
         subprocess.run([sys.executable, "-m", "uavintercept", "--help"], env=other,
                        capture_output=True)  # fmt: skip
         help_latency(args.repeats, other, f"baseline {args.baseline_src}")
-    print(f"\nload average {os.getloadavg()[0]:.2f} at the end")
     if not args.skip_first_run:
-        first_run(env)
+        first_run(env, args.first_runs, other)
+    print(f"\nload average {os.getloadavg()[0]:.2f} at the end")
 
 
 if __name__ == "__main__":

@@ -12,7 +12,8 @@ Rows (each beside its target; ratios are taken within this one run):
 2. ``uavintercept run seed-montecarlo --episodes 660 --record 0`` with a warm cache, a fresh
    process (median of ``--repeats``).
 3. The README's first command, ``uavintercept run``, from an empty cache: until its first
-   output and until it ends (``first_contact.first_run_from_empty_cache``).
+   output and until it ends, medians of ``FIRST_RUNS`` runs (``first_contact.first_runs``:
+   the machine's speed moves by some 20% between runs).
 4. Help latency: the slowest ``--help`` of every command and subcommand (medians).
 5. ``InterceptVectorEnv`` at B = 1024 with random actions, when ``gymnasium`` is installed.
 6. The README's test command, ``python3 -m pytest``, from an empty cache (``--skip-suite``
@@ -46,6 +47,7 @@ JSON = ROOT / "docs" / "performance.json"
 README = ROOT / "README.md"
 BEGIN = "<!-- figures: written by benchmarks/readme_figures.py -->"
 END = "<!-- figures: end -->"
+FIRST_RUNS = 3  # first runs from an empty cache (median)
 
 
 SOURCE_SUFFIXES = (".py", ".toml", ".js", ".html", ".css")  # the code, presets, the page
@@ -73,7 +75,7 @@ def _cli_s(args: list[str]) -> float:
 
 def measure(repeats: int, suite: bool) -> dict:
     """Every row's figure; a dict of name -> value (seconds, agent-steps/s or a ratio)."""
-    from first_contact import command_paths, environment, first_run_from_empty_cache, median_s
+    from first_contact import command_paths, environment, first_runs, median_s
     from throughput import run_bench
 
     figures: dict[str, float | None] = {}
@@ -89,8 +91,7 @@ def measure(repeats: int, suite: bool) -> dict:
         )
 
     env = environment()
-    first, total = first_run_from_empty_cache(env)
-    figures["first_output_s"], figures["first_run_s"] = first, total
+    figures["first_output_s"], figures["first_run_s"] = first_runs(env, FIRST_RUNS)
     figures["help_s"] = max(
         median_s([sys.executable, "-m", "uavintercept", *path, "--help"], repeats, env)[0]
         for path in command_paths()
@@ -145,14 +146,15 @@ ROWS = [  # key, what, target (comparison, threshold, unit), format, command
     ),
     (
         "first_output_s",
-        "`uavintercept run` from an empty cache: first output",
+        f"`uavintercept run` from an empty cache: first output (median of {FIRST_RUNS})",
         ("<", 1, " s"),
         "{:.2f} s",
         "`python3 benchmarks/first_contact.py`",
     ),
     (
         "first_run_s",
-        "`uavintercept run` from an empty cache: whole run (compiling included)",
+        f"`uavintercept run` from an empty cache: whole run, compiling included (median of "
+        f"{FIRST_RUNS})",
         ("<", 20, " s"),
         "{:.1f} s",
         "`python3 benchmarks/first_contact.py`",

@@ -58,22 +58,22 @@ def first_run(cache, helper: str) -> dict:
 @pytest.mark.slow
 @pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="the helper runs only beside a free core")
 def test_the_helper_compiles_its_share_and_the_numbers_are_the_same(tmp_path):
-    """From an empty cache: the helper compiles the attackers' kernel and (for a recorded run)
-    the snapshot's Voronoi cells; this process compiles the rest, each callee of the driver
-    once (``fused.driver_callees`` types them as the driver calls them), and the numbers are
-    this process's."""
+    """From an empty cache: the helper compiles the attackers' kernel, the moves and (for a
+    recorded run) the snapshot's Voronoi cells; this process compiles the rest, each callee
+    of the driver once (``fused.driver_callees`` types them as the driver calls them), and
+    the numbers are this process's."""
     from uavintercept.config.loading import load_scenario
     from uavintercept.game.simulate import simulate
     from uavintercept.rules.geometry import voronoi_cell
 
     got = first_run(tmp_path / "cache", "1")
-    helpers = ("vo_evasion.decide", "cell.site_cell")
+    helpers = ("vo_evasion.decide", "motion.move_episode", "cell.site_cell")
     for name in helpers:
         mine = [c for c in got["compiled"] if c.endswith(name)]
         assert not mine, f"this process compiled {name}, the helper's to compile"
     assert "uavintercept.strategies.voronoi_defense.decide" in got["compiled"]
     assert set(got["overloads"].values()) == {1}, got["overloads"]
-    for stem in ("vo_evasion.decide-", "cell.site_cell-"):
+    for stem in ("vo_evasion.decide-", "motion.move_episode-", "cell.site_cell-"):
         assert list((tmp_path / "cache").rglob(f"{stem}*.nbi")), stem  # the helper's work
     here = simulate(load_scenario("seed-fig8"), episodes=1)
     assert got["end_time_s"] == here.episodes["end_time_s"].tolist()
@@ -177,3 +177,71 @@ def test_a_lookup_waits_for_its_own_job_only():
         proc.wait()
     helper.wait_for(5, timeout=30)  # it ended: no job is left to wait for
     assert helper.done > 5
+
+
+EARLY = """
+import json, os, sys
+from numba import types
+from numba.core import event
+from uavintercept.game import compile_helper
+from uavintercept.rules.geom import closest_point_on_segment as func
+
+compiled = []
+class Seen(event.Listener):
+    def on_start(self, ev):
+        compiled.append(ev.data["dispatcher"].py_func.__qualname__)
+    def on_end(self, ev):
+        pass
+event.register("numba:compile", Seen())
+compile_helper.start_early()
+early = compile_helper._EARLY[0].pid
+if sys.argv[1] == "jobs":
+    with compile_helper.helped(func, (types.float64,) * 6) as helping:
+        took = [h.proc.pid for h in compile_helper._RUNNING]
+        assert helping and compile_helper._EARLY == []
+        func(0.0, 0.0, 1.0, 0.0, 1.0, 1.0)
+    print(json.dumps({"early": early, "took": took, "compiled": compiled}))
+else:
+    print(json.dumps({"early": early}))
+"""
+
+
+def early_run(cache, what: str) -> dict:
+    env = {**os.environ, "UAVINTERCEPT_CACHE_DIR": str(cache), compile_helper.ENV: "1"}
+    done = subprocess.run(
+        [sys.executable, "-c", EARLY, what], env=env, capture_output=True, text=True, timeout=300
+    )
+    assert done.returncode == 0, done.stderr[-3000:]
+    return json.loads(done.stdout.splitlines()[-1])
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
+@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="the helper runs only beside a free core")
+def test_an_early_helper_takes_the_next_jobs(tmp_path):
+    """``start_early`` starts the helper before its jobs are known: the next first compilation
+    hands its jobs to that process, which compiles them (not this one)."""
+    got = early_run(tmp_path / "cache", "jobs")
+    assert got["took"] == [got["early"]]
+    assert "closest_point_on_segment" not in got["compiled"]
+    assert list((tmp_path / "cache").rglob("geom.closest_point_on_segment-*.nbi"))
+    assert not _alive(got["early"])
+
+
+@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="the helper runs only beside a free core")
+def test_an_early_helper_never_given_jobs_is_stopped(tmp_path):
+    """A helper started early and never given jobs ends with this process; one whose input
+    ends (this process gone without stopping it) ends by itself, having done nothing."""
+    got = early_run(tmp_path / "cache", "none")
+    assert not _alive(got["early"])
+    proc = compile_helper._spawn()
+    proc.stdin.close()
+    assert proc.wait(timeout=120) == 0
+    assert proc.stdout.read() == b""
+    proc.stdout.close()

@@ -86,6 +86,9 @@ def run(
             notice=f"first run of this installation: compiling the simulator once (under a "
             f"minute on two cores); it is kept in {cache_dir()} for the next runs",
         )
+        from uavintercept.game.compile_helper import start_early
+
+        start_early()  # the helper's imports overlap the scenario's loading
     try:
         from uavintercept.cli.load import load_with_strategies
         from uavintercept.game.simulate import simulate

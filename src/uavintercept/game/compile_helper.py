@@ -10,10 +10,16 @@ reaches that kernel, it waits for the helper and loads the kernel from the cache
 compiling it. The compiled code is the same (the kernel's optimised LLVM bitcode, inlined
 into the driver as when it is compiled here): only where the work happens changes.
 
-After the kernel the helper compiles the functions handed to it to do next (``then``): the
+After the kernel the helper compiles the functions handed to it to do next (``then``): a
+callee of the driver that balances the two shares (``game.fused.HELPER_CALLEES``), then the
 ones this process calls from Python once the episodes are played, such as the snapshot's
 Voronoi cells (:func:`for_recorded_runs`), while this process does the driver's own LLVM
 work. A lookup of one of them here waits for the helper's word that it is done.
+
+A command that knows at once that it will compile (``uavintercept run`` on an installation
+with nothing compiled yet) starts the helper with :func:`start_early`, before it loads the
+scenario: the helper's imports (about a second here) then overlap this process's, and it
+waits for its jobs, which come once the game's types are known.
 
 Nothing depends on the helper: if it cannot start, fails or is slow (after
 :data:`WAIT_S`), this process compiles what it needs itself. It is used only where a second
@@ -154,6 +160,38 @@ BOOT = (
 )
 _LOCK = threading.Lock()
 _RUNNING: list[_Helper] = []  # stopped at exit
+_EARLY: list[subprocess.Popen] = []  # a helper started ahead of its jobs (at most one)
+
+
+def _spawn() -> subprocess.Popen | None:
+    """A new helper process, given this process's import path; None where none can start."""
+    try:
+        proc = subprocess.Popen(
+            [sys.executable, "-c", BOOT],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.DEVNULL,
+        )
+    except OSError:  # no interpreter to start: compile here
+        return None
+    try:
+        proc.stdin.write(pickle.dumps(list(sys.path)))
+        proc.stdin.flush()
+    except OSError:  # (it died at once: its jobs find it ended)
+        pass
+    return proc
+
+
+def start_early() -> None:
+    """Start a helper now, ahead of its jobs (the next first compilation's, :func:`helped`):
+    it imports the package while this process loads its scenario. A no-op where no helper
+    is wanted or one is waiting already; one never given jobs is stopped at exit."""
+    with _LOCK:
+        if _EARLY or not _wanted():
+            return
+        proc = _spawn()
+        if proc is not None:
+            _EARLY.append(proc)
 
 
 def is_the_packages(func) -> bool:
@@ -185,22 +223,16 @@ def _start(decide, sig: tuple, then: Sequence[tuple]) -> list[_AwaitHelper]:
         if job is not None and all(func is not f for f, _ in todo):
             todo.append((func, job))
     try:
-        payload = pickle.dumps(list(sys.path)) + pickle.dumps([job for _, job in todo])
+        payload = pickle.dumps([job for _, job in todo])
     except Exception:  # a type that does not pickle: compile here
         return []
-    try:
-        proc = subprocess.Popen(
-            [sys.executable, "-c", BOOT],
-            stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE,
-            stderr=subprocess.DEVNULL,
-        )
-    except OSError:  # no interpreter to start: compile here
+    proc = _EARLY.pop() if _EARLY else _spawn()
+    if proc is None:
         return []
     try:
         proc.stdin.write(payload)
         proc.stdin.close()
-    except OSError:  # (it died at once: the stand-ins find it ended)
+    except OSError:  # (it died: the stand-ins find it ended)
         pass
     helper = _Helper(proc)
     for i, (func, job) in enumerate(todo):
@@ -238,6 +270,10 @@ def helped(decide, sig: tuple, then: Sequence[tuple] = ()) -> Iterator[bool]:
 def _stop_helpers() -> None:
     for helper in list(_RUNNING):
         helper.stop()
+    while _EARLY:  # never given jobs
+        proc = _EARLY.pop()
+        proc.kill()
+        proc.wait()
 
 
 def _forget_helpers() -> None:
@@ -247,6 +283,7 @@ def _forget_helpers() -> None:
         for stand_in in helper.stand_ins:
             stand_in._func._cache = stand_in._cache
     _RUNNING.clear()
+    _EARLY.clear()
 
 
 atexit.register(_stop_helpers)
@@ -255,7 +292,14 @@ os.register_at_fork(after_in_child=_forget_helpers)
 
 def main() -> None:
     """The helper: compile the jobs named on standard input (after the import path that
-    :data:`BOOT` took) into the cache, one after the other, writing a line after each."""
-    for module, qualname, sig in pickle.load(sys.stdin.buffer):
+    :data:`BOOT` took) into the cache, one after the other, writing a line after each.
+    The driver's modules, which every kernel's calls use, are imported before the jobs
+    come (:func:`start_early` sends them later); no jobs at all (end of input): nothing."""
+    importlib.import_module("uavintercept.game.fused")
+    try:
+        jobs = pickle.load(sys.stdin.buffer)
+    except EOFError:
+        return
+    for module, qualname, sig in jobs:
         getattr(importlib.import_module(module), qualname).compile(sig)
         print(qualname, flush=True)

@@ -47,6 +47,8 @@ from uavintercept.rules.sensing.views import attacker_view, defender_view
 from uavintercept.strategies.base import Memory, Strategy, StrategyKernel
 
 PROGRESS_WINDOW = 64  # steps per kernel call when progress is reported
+# the driver's callees that a helper compiles after the attackers' kernel (driver_callees)
+HELPER_CALLEES = (move_episode,)
 CACHE_LINE = 64  # bytes
 
 
@@ -125,12 +127,15 @@ def play(
     helper = contextlib.nullcontext()
     if not compiled_before(play_batch):  # a first compilation: shared with a second process
         *_, a_side, bufs = calls[0]
-        then = for_recorded_runs() if recorder is not None else ()
+        callees = driver_callees(k_d, calls[0])
+        theirs = [c for c in callees if c[0] in HELPER_CALLEES]
+        then = theirs + (for_recorded_runs() if recorder is not None else [])
         helper = helped(k_a.decide, kernel_signature(game, a_side, bufs[1]), then)
     with helper as helping:
         if helping:  # this process's share, while the helper compiles the attackers' kernel
-            for func, sig in driver_callees(k_d, calls[0]):
-                compiled(functools.partial(func.compile, sig), what)
+            for func, sig in callees:
+                if func not in HELPER_CALLEES:
+                    compiled(functools.partial(func.compile, sig), what)
         while step < game.steps and not state.done.all():
             stop = min(step + window, game.steps)
             before = _copy(state) if recorder is not None else None
@@ -161,10 +166,10 @@ def driver_callees(k_d: StrategyKernel, call: tuple) -> list[tuple]:
     the driver while a helper compiles the attackers' kernel (``game.compile_helper``), so
     that the driver's own compilation finds every callee compiled and need not wait for the
     helper halfway through. On two cores the shares balance for the study's pairing
-    (``benchmarks/compile_profile.py``): the defenders' kernel, the sensing, the moves and the
-    events here, the attackers' kernel there, each some 15 s with the helper's start. The
-    defenders' kernel is left out where it is not the package's (the driver's own
-    compilation reports its errors best).
+    (``benchmarks/compile_profile.py``): the defenders' kernel, the sensing and the events
+    here, the attackers' kernel and then the moves (:data:`HELPER_CALLEES`, which ``play``
+    hands to the helper) there. The defenders' kernel is left out where it is not the
+    package's (the driver's own compilation reports its errors best).
 
     Args:
         k_d: the defenders' kernel.

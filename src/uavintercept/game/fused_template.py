@@ -20,7 +20,9 @@ wishes, moved teams, heading memos, resolution scratch and strategy scratch are 
 (``bufs`` and the sides' scratch), allocated by the caller, so the kernel allocates nothing
 and is compiled without reference counting (``_nrt=False``): with reference counting,
 every array passed in the step loop cost an atomic increment and decrement of its count per
-step, and the threads' atomics on the same counts slowed each other down.
+step, and the threads' atomics on the same counts slowed each other down. Nothing calls the
+kernel from C, so it has no C entry point (``no_cfunc_wrapper``: Numba would otherwise build
+one more wrapper over all its arguments, LLVM work on every first compilation).
 """
 
 from numba import njit
@@ -32,7 +34,7 @@ from uavintercept.rules.motion import move_episode
 from uavintercept.rules.sensing.tracks import sense_episode
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, nogil=True, _nrt=False, no_cfunc_wrapper=True)
 def play_batch(
     first_step, stop_step, segment, ranges, played, game, state, tracks, know, log, seen,
     d_side, a_side, bufs,
