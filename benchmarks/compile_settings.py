@@ -28,12 +28,11 @@ from __future__ import annotations
 
 import argparse
 import os
-import resource
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
+
+from first_contact import timed
 
 FLAGS = (
     "from numba.core import targetconfig as tc; c = tc.TargetConfig; "
@@ -68,22 +67,8 @@ def first_run(helper: str, undo: str) -> tuple[float, float]:
     with tempfile.TemporaryDirectory() as work, tempfile.TemporaryDirectory() as cache:
         env = {**os.environ, "UAVINTERCEPT_CACHE_DIR": cache, "NUMBA_CACHE_DIR": cache}
         env["UAVINTERCEPT_COMPILE_HELPER"] = helper
-        before = resource.getrusage(resource.RUSAGE_CHILDREN)
-        t0 = time.perf_counter()
-        done = subprocess.run(
-            [sys.executable, "-c", CHILD.format(undo=undo)],
-            cwd=work,
-            env=env,
-            capture_output=True,
-            text=True,
-            check=False,
-        )
-        wall = time.perf_counter() - t0
-        after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    if done.returncode != 0:
-        raise SystemExit(done.stderr[-3000:])
-    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    return wall, cpu
+        argv = [sys.executable, "-c", CHILD.format(undo=undo)]
+        return timed(argv, env, timeout=600, cwd=work)
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -61,11 +61,14 @@ def environment(src: Path = SRC) -> dict[str, str]:
     return {**env, "PYTHONPATH": os.pathsep.join(p for p in (str(src), path) if p)}
 
 
-def timed(argv: list[str], env: dict | None = None, timeout: float = 120) -> tuple[float, float]:
-    """(wall, CPU) seconds of one fresh process running ``argv`` (it must exit with 0)."""
+def timed(
+    argv: list[str], env: dict | None = None, timeout: float = 120, cwd: str | None = None
+) -> tuple[float, float]:
+    """(wall, CPU) seconds of one fresh process running ``argv`` (it must exit with 0); the
+    CPU time, user + system, includes its own children's (the compile helper's)."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    proc = subprocess.run(argv, capture_output=True, text=True, timeout=timeout, env=env)
+    proc = subprocess.run(argv, capture_output=True, text=True, timeout=timeout, env=env, cwd=cwd)
     took = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if proc.returncode != 0:

@@ -44,6 +44,8 @@ from collections.abc import Iterator, Sequence
 import numba
 from numba.core import sigutils
 
+from uavintercept.machine import cores
+
 WAIT_S = 300.0  # longest wait for the helper, s (it takes some 12 s here)
 ENV = "UAVINTERCEPT_COMPILE_HELPER"
 
@@ -67,26 +69,19 @@ def for_recorded_runs() -> list[tuple]:
     return [(site_cell, (f1, f2, types.bool_[::1], f2, types.float64))]
 
 
-def _cores() -> int:
-    """The cores this process may run on."""
-    if hasattr(os, "sched_getaffinity"):
-        return len(os.sched_getaffinity(0))
-    return os.cpu_count() or 1
-
-
 def _wanted() -> bool:
-    return os.environ.get(ENV, "1") != "0" and _cores() >= 2
+    return os.environ.get(ENV, "1") != "0" and cores() >= 2
 
 
-def _in_cache(func, sig: tuple) -> bool:
-    """Whether ``func`` is compiled for ``sig``, here or in the cache (True for a function
-    without a cache: a helper could not give it its code)."""
-    if sig in func.overloads:
+def compiled_or_cached(func, sig: tuple | None = None) -> bool:
+    """Whether a Numba function is compiled for ``sig`` (None: for any argument types, as a
+    driver is only ever compiled for one), in this process or in its cache."""
+    if bool(func.overloads) if sig is None else sig in func.overloads:
         return True
     cache_file = getattr(func._cache, "_cache_file", None)
     if cache_file is None:
-        return True
-    return any(key[0] == sig for key in cache_file._load_index())
+        return False
+    return any(sig is None or key[0] == sig for key in cache_file._load_index())
 
 
 class _Helper:
@@ -205,7 +200,9 @@ def _job(func, sig: tuple) -> tuple | None:
     if not is_the_packages(func):
         return None
     py = func.py_func
-    if isinstance(func._cache, _AwaitHelper) or _in_cache(func, sig):
+    if isinstance(func._cache, _AwaitHelper) or getattr(func._cache, "_cache_file", None) is None:
+        return None  # a helper at work on it already, or no cache to give it its code through
+    if compiled_or_cached(func, sig):
         return None
     return (py.__module__, py.__qualname__, sig)
 

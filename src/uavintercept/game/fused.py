@@ -30,6 +30,7 @@ import numpy as np
 from uavintercept.config.params import GameParams
 from uavintercept.game.atomic import pack_ranges
 from uavintercept.game.compile_helper import (
+    compiled_or_cached,
     for_recorded_runs,
     helped,
     is_the_packages,
@@ -65,13 +66,7 @@ def needs_compiling(defenders: Strategy, attackers: Strategy, game: GameParams) 
     if pair is None:
         return False
     driver = fused_driver(pair[0].decide, pair[1].decide)
-    return not compiled_before(driver)
-
-
-def compiled_before(dispatcher) -> bool:
-    """Whether a Numba function has been compiled in this process, or has an entry in the
-    cache (for any argument types: a driver is only ever compiled for one)."""
-    return bool(dispatcher.overloads) or bool(dispatcher._cache._cache_file._load_index())
+    return not compiled_or_cached(driver)
 
 
 def play(
@@ -125,7 +120,7 @@ def play(
     played = np.zeros(B, np.int64)
     pool = _pool(threads)
     helper = contextlib.nullcontext()
-    if not compiled_before(play_batch):  # a first compilation: shared with a second process
+    if not compiled_or_cached(play_batch):  # a first compilation: shared with a second process
         *_, a_side, bufs = calls[0]
         callees = driver_callees(k_d, calls[0])
         theirs = [c for c in callees if c[0] in HELPER_CALLEES]

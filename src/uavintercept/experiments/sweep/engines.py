@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import itertools
 import logging
-import os
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -27,20 +26,13 @@ import pandas as pd
 
 from uavintercept.experiments.sweep.model import SweepError
 from uavintercept.experiments.sweep.tasks import Job, run_job
+from uavintercept.machine import cores
 
 OnResult = Callable[[Job, pd.DataFrame, int], None]
 RETRIES = 2  # a task that raised is tried this many more times (then the sweep stops)
 WORKER_WAIT_S = 60.0  # how long an external cluster may take to show its first worker
 LOCAL_WORKER_CONFIG = {"distributed.worker.profile.enabled": False}
 CONNECT_S = 10  # how long connecting to a scheduler may take, s
-
-
-def cores() -> int:
-    """The cores this process may use."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # (not on Linux)
-        return os.cpu_count() or 1
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,7 @@ import numpy as np
 from uavintercept.config.params import GameParams
 from uavintercept.jit import kernel
 from uavintercept.rules.evasion.decide import NOT_DECIDED, _decide
-from uavintercept.rules.evasion.fallback import work_array
+from uavintercept.rules.evasion.fallback import new_work_array
 from uavintercept.rules.evasion.geometry import TABLE_COLS
 from uavintercept.rules.sensing.views import AttackerView
 
@@ -50,7 +50,7 @@ class VOScratch(NamedTuple):
     @classmethod
     def empty(cls, N: int) -> VOScratch:
         """Scratch for N defenders."""
-        return cls(np.empty((N, TABLE_COLS)), work_array(N), np.empty(N, np.bool_))
+        return cls(np.empty((N, TABLE_COLS)), new_work_array(N), np.empty(N, np.bool_))
 
 
 class VODecision(NamedTuple):
