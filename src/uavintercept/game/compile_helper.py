@@ -271,6 +271,8 @@ def _stop_helpers() -> None:
         proc = _EARLY.pop()
         proc.kill()
         proc.wait()
+        proc.stdin.close()
+        proc.stdout.close()
 
 
 def _forget_helpers() -> None:
