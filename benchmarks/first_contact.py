@@ -241,6 +241,8 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--first-runs", type=int, default=3, help="first runs (median)")
     ap.add_argument("--baseline-src", type=Path, help="another checkout's src/ to time beside")
     args = ap.parse_args(argv)
+    if args.first_runs < 1:
+        ap.error(f"--first-runs must be at least 1, got {args.first_runs}")
     env = environment()
     print(
         f"python {sys.version.split()[0]} ({sys.executable}), {os.cpu_count()} cores, "

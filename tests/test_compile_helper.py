@@ -14,6 +14,7 @@ import numba
 import pytest
 
 from uavintercept.game import compile_helper
+from uavintercept.machine import cores
 
 FIRST_RUN = """
 import json, sys
@@ -56,7 +57,7 @@ def first_run(cache, helper: str) -> dict:
 
 
 @pytest.mark.slow
-@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="the helper runs only beside a free core")
+@pytest.mark.skipif(cores() < 2, reason="the helper runs only beside a free core")
 def test_the_helper_compiles_its_share_and_the_numbers_are_the_same(tmp_path):
     """From an empty cache: the helper compiles the attackers' kernel, the moves and (for a
     recorded run) the snapshot's Voronoi cells; this process compiles the rest, each callee
@@ -88,7 +89,7 @@ def _users_kernel(b):
     return b
 
 
-@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="below two cores none is ever wanted")
+@pytest.mark.skipif(cores() < 2, reason="below two cores none is ever wanted")
 def test_no_helper_where_none_is_wanted(monkeypatch):
     from uavintercept.strategies.vo_evasion import decide
 
@@ -180,7 +181,7 @@ def test_a_lookup_waits_for_its_own_job_only():
 
 
 EARLY = """
-import json, os, sys
+import json, os, sys, time
 from numba import types
 from numba.core import event
 from uavintercept.game import compile_helper
@@ -195,7 +196,11 @@ class Seen(event.Listener):
 event.register("numba:compile", Seen())
 compile_helper.start_early()
 early = compile_helper._EARLY[0].pid
-if sys.argv[1] == "jobs":
+if sys.argv[1] in ("jobs", "dead"):
+    if sys.argv[1] == "dead":  # it died before its jobs came: a new helper takes them
+        compile_helper._EARLY[0].kill()
+        compile_helper._EARLY[0].wait()
+    time.sleep(3)  # the helper has imported what it imports early, and waits for its jobs
     with compile_helper.helped(func, (types.float64,) * 6) as helping:
         took = [h.proc.pid for h in compile_helper._RUNNING]
         assert helping and compile_helper._EARLY == []
@@ -223,18 +228,22 @@ def _alive(pid: int) -> bool:
     return True
 
 
-@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="the helper runs only beside a free core")
+@pytest.mark.skipif(cores() < 2, reason="the helper runs only beside a free core")
 def test_an_early_helper_takes_the_next_jobs(tmp_path):
     """``start_early`` starts the helper before its jobs are known: the next first compilation
-    hands its jobs to that process, which compiles them (not this one)."""
+    hands its jobs to that process, waiting for them, which compiles them (not this one);
+    where it died before they came, a new helper takes them."""
     got = early_run(tmp_path / "cache", "jobs")
     assert got["took"] == [got["early"]]
     assert "closest_point_on_segment" not in got["compiled"]
     assert list((tmp_path / "cache").rglob("geom.closest_point_on_segment-*.nbi"))
     assert not _alive(got["early"])
+    dead = early_run(tmp_path / "other", "dead")  # the early one died: another takes them
+    assert len(dead["took"]) == 1 and dead["took"] != [dead["early"]]
+    assert "closest_point_on_segment" not in dead["compiled"]
 
 
-@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="the helper runs only beside a free core")
+@pytest.mark.skipif(cores() < 2, reason="the helper runs only beside a free core")
 def test_an_early_helper_never_given_jobs_is_stopped(tmp_path):
     """A helper started early and never given jobs ends with this process; one whose input
     ends (this process gone without stopping it) ends by itself, having done nothing."""

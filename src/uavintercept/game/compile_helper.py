@@ -70,6 +70,8 @@ def for_recorded_runs() -> list[tuple]:
 
 
 def _wanted() -> bool:
+    if numba.config.DISABLE_JIT:  # nothing is compiled
+        return False
     return os.environ.get(ENV, "1") != "0" and cores() >= 2
 
 
@@ -223,14 +225,18 @@ def _start(decide, sig: tuple, then: Sequence[tuple]) -> list[_AwaitHelper]:
         payload = pickle.dumps([job for _, job in todo])
     except Exception:  # a type that does not pickle: compile here
         return []
-    proc = _EARLY.pop() if _EARLY else _spawn()
+    proc = _EARLY.pop() if _EARLY else None
+    if proc is not None and proc.poll() is not None:  # the early one died: a new one
+        _close_pipes(proc)
+        proc = None
     if proc is None:
-        return []
-    try:
+        proc = _spawn()
+        if proc is None:
+            return []
+    with contextlib.suppress(OSError):  # (it died: the stand-ins find it ended)
         proc.stdin.write(payload)
+    with contextlib.suppress(OSError):
         proc.stdin.close()
-    except OSError:  # (it died: the stand-ins find it ended)
-        pass
     helper = _Helper(proc)
     for i, (func, job) in enumerate(todo):
         helper.stand_ins.append(_AwaitHelper(func, job[2], helper, i))
@@ -271,18 +277,28 @@ def _stop_helpers() -> None:
         proc = _EARLY.pop()
         proc.kill()
         proc.wait()
-        proc.stdin.close()
-        proc.stdout.close()
+        _close_pipes(proc)
+
+
+def _close_pipes(proc: subprocess.Popen) -> None:
+    for pipe in (proc.stdin, proc.stdout):
+        with contextlib.suppress(OSError):
+            pipe.close()
 
 
 def _forget_helpers() -> None:
     """In a forked child: the parent's helpers are not its own (no thread reads them), so
-    every function gets its own cache back and nothing waits for them or stops them."""
+    every function gets its own cache back and nothing waits for them or stops them. The
+    child closes its copies of an early helper's pipes (that helper must see its input end
+    when the parent goes), and gets a lock of its own (another thread may have held it)."""
+    global _LOCK
+    _LOCK = threading.Lock()
     for helper in _RUNNING:
         for stand_in in helper.stand_ins:
             stand_in._func._cache = stand_in._cache
     _RUNNING.clear()
-    _EARLY.clear()
+    while _EARLY:
+        _close_pipes(_EARLY.pop())
 
 
 atexit.register(_stop_helpers)

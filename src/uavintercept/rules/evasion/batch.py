@@ -11,7 +11,7 @@ import numpy as np
 from uavintercept.config.params import GameParams
 from uavintercept.jit import kernel
 from uavintercept.rules.evasion.decide import NOT_DECIDED, _decide
-from uavintercept.rules.evasion.fallback import new_work_array
+from uavintercept.rules.evasion.fallback import WORK_ROWS
 from uavintercept.rules.evasion.geometry import TABLE_COLS
 from uavintercept.rules.sensing.views import AttackerView
 
@@ -49,8 +49,10 @@ class VOScratch(NamedTuple):
 
     @classmethod
     def empty(cls, N: int) -> VOScratch:
-        """Scratch for N defenders."""
-        return cls(np.empty((N, TABLE_COLS)), new_work_array(N), np.empty(N, np.bool_))
+        """Scratch for N defenders (``work`` is ``fallback.work_array(N)``'s array, made here
+        without compiling it: a scenario's loading calls this before any kernel)."""
+        work = np.empty((WORK_ROWS, max(N, 2)))
+        return cls(np.empty((N, TABLE_COLS)), work, np.empty(N, np.bool_))
 
 
 class VODecision(NamedTuple):

@@ -45,13 +45,10 @@ REPLAY_BAND_RAD = 2 * FALLBACK_SAMPLES * FALLBACK_TIE_TOL_RAD
 PROBE_STRIDE = 120  # samples between the probes of _probe_low (6 round the circle)
 
 
-def new_work_array(n_defenders: int) -> np.ndarray:
-    """Float scratch (WORK_ROWS, max(N, 2)) for one decision (``fallback_delta``), made in
-    Python (a scenario's loading calls it: nothing to compile before the kernels)."""
+@njit(cache=True)
+def work_array(n_defenders: int) -> np.ndarray:
+    """Float scratch (WORK_ROWS, max(N, 2)) for one decision (``fallback_delta``)."""
     return np.empty((WORK_ROWS, max(n_defenders, 2)))
-
-
-work_array = njit(cache=True)(new_work_array)  # the same, for compiled callers
 
 
 @njit(cache=True)
