@@ -1,4 +1,4 @@
-"""What this machine gives a process (no heavy imports: the command line's help uses it)."""
+"""What this machine gives a process (standard library only: any module may import it)."""
 
 from __future__ import annotations
 
