@@ -13,7 +13,7 @@ import time
 import numba
 import pytest
 
-from uavintercept.game import compile_helper
+from uavintercept.game import compile_helper, helper_process
 from uavintercept.machine import cores
 
 FIRST_RUN = """
@@ -48,7 +48,7 @@ print(json.dumps({
 
 
 def first_run(cache, helper: str) -> dict:
-    env = {**os.environ, "UAVINTERCEPT_CACHE_DIR": str(cache), compile_helper.ENV: helper}
+    env = {**os.environ, "UAVINTERCEPT_CACHE_DIR": str(cache), helper_process.ENV: helper}
     done = subprocess.run(
         [sys.executable, "-c", FIRST_RUN], env=env, capture_output=True, text=True, timeout=600
     )
@@ -96,10 +96,10 @@ def test_no_helper_where_none_is_wanted(monkeypatch):
     started = []
     monkeypatch.setattr(subprocess, "Popen", lambda *a, **k: started.append(a))
     sig = (numba.int64,)
-    monkeypatch.setenv(compile_helper.ENV, "0")
+    monkeypatch.setenv(helper_process.ENV, "0")
     with compile_helper.helped(decide, sig):
         assert decide._cache.__class__.__name__ != "_AwaitHelper"
-    monkeypatch.setenv(compile_helper.ENV, "1")
+    monkeypatch.setenv(helper_process.ENV, "1")
     user_kernel = numba.njit(cache=True)(_users_kernel)  # not the package's: compiled here
     with compile_helper.helped(user_kernel, sig):
         pass
@@ -184,7 +184,7 @@ EARLY = """
 import json, os, sys, time
 from numba import types
 from numba.core import event
-from uavintercept.game import compile_helper
+from uavintercept.game import compile_helper, helper_process
 from uavintercept.rules.geom import closest_point_on_segment as func
 
 compiled = []
@@ -194,16 +194,16 @@ class Seen(event.Listener):
     def on_end(self, ev):
         pass
 event.register("numba:compile", Seen())
-compile_helper.start_early()
-early = compile_helper._EARLY[0].pid
+helper_process.start_early()
+early = helper_process._EARLY[0].pid
 if sys.argv[1] in ("jobs", "dead"):
     if sys.argv[1] == "dead":  # it died before its jobs came: a new helper takes them
-        compile_helper._EARLY[0].kill()
-        compile_helper._EARLY[0].wait()
+        helper_process._EARLY[0].kill()
+        helper_process._EARLY[0].wait()
     time.sleep(3)  # the helper has imported what it imports early, and waits for its jobs
     with compile_helper.helped(func, (types.float64,) * 6) as helping:
         took = [h.proc.pid for h in compile_helper._RUNNING]
-        assert helping and compile_helper._EARLY == []
+        assert helping and helper_process._EARLY == []
         func(0.0, 0.0, 1.0, 0.0, 1.0, 1.0)
     print(json.dumps({"early": early, "took": took, "compiled": compiled}))
 else:
@@ -212,7 +212,7 @@ else:
 
 
 def early_run(cache, what: str) -> dict:
-    env = {**os.environ, "UAVINTERCEPT_CACHE_DIR": str(cache), compile_helper.ENV: "1"}
+    env = {**os.environ, "UAVINTERCEPT_CACHE_DIR": str(cache), helper_process.ENV: "1"}
     done = subprocess.run(
         [sys.executable, "-c", EARLY, what], env=env, capture_output=True, text=True, timeout=300
     )
@@ -249,7 +249,7 @@ def test_an_early_helper_never_given_jobs_is_stopped(tmp_path):
     ends (this process gone without stopping it) ends by itself, having done nothing."""
     got = early_run(tmp_path / "cache", "none")
     assert not _alive(got["early"])
-    proc = compile_helper._spawn()
+    proc = helper_process._spawn()
     proc.stdin.close()
     assert proc.wait(timeout=120) == 0
     assert proc.stdout.read() == b""

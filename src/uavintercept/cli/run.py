@@ -86,7 +86,7 @@ def run(
             notice=f"first run of this installation: compiling the simulator once (under a "
             f"minute on two cores); it is kept in {cache_dir()} for the next runs",
         )
-        from uavintercept.game.compile_helper import start_early
+        from uavintercept.game.helper_process import start_early
 
         start_early()  # the helper's imports overlap the scenario's loading
     try:

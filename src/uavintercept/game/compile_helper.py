@@ -17,23 +17,23 @@ Voronoi cells (:func:`for_recorded_runs`), while this process does the driver's 
 work. A lookup of one of them here waits for the helper's word that it is done.
 
 A command that knows at once that it will compile (``uavintercept run`` on an installation
-with nothing compiled yet) starts the helper with :func:`start_early`, before it loads the
-scenario: the helper's imports (about a second here) then overlap this process's, and it
-waits for its jobs, which come once the game's types are known.
+with nothing compiled yet) starts the helper before it loads the scenario
+(``game.helper_process.start_early``, where the process itself is started and stopped): the
+helper's imports (about a second here) then overlap this process's, and it waits for its
+jobs, which come once the game's types are known.
 
 Nothing depends on the helper: if it cannot start, fails or is slow (after
 :data:`WAIT_S`), this process compiles what it needs itself. It is used only where a second
 core is there to run it (this process may run on two cores or more), and not at all with
-``UAVINTERCEPT_COMPILE_HELPER=0``; one helper at a time works on a function (concurrent
-drivers on threads, as on a threaded Dask worker, share it). A helper still at work when
-this process exits is stopped.
+``UAVINTERCEPT_COMPILE_HELPER=0`` (``helper_process.wanted``); one helper at a time works on
+a function (concurrent drivers on threads, as on a threaded Dask worker, share it). A
+helper still at work when this process exits is stopped.
 """
 
 from __future__ import annotations
 
 import atexit
 import contextlib
-import importlib
 import os
 import pickle
 import subprocess
@@ -44,10 +44,9 @@ from collections.abc import Iterator, Sequence
 import numba
 from numba.core import sigutils
 
-from uavintercept.machine import cores
+from uavintercept.game import helper_process
 
 WAIT_S = 300.0  # longest wait for the helper, s (it takes some 12 s here)
-ENV = "UAVINTERCEPT_COMPILE_HELPER"
 
 
 def kernel_signature(game, side: tuple, heading) -> tuple:
@@ -67,12 +66,6 @@ def for_recorded_runs() -> list[tuple]:
 
     f1, f2 = types.float64[::1], types.float64[:, ::1]
     return [(site_cell, (f1, f2, types.bool_[::1], f2, types.float64))]
-
-
-def _wanted() -> bool:
-    if numba.config.DISABLE_JIT:  # nothing is compiled
-        return False
-    return os.environ.get(ENV, "1") != "0" and cores() >= 2
 
 
 def compiled_or_cached(func, sig: tuple | None = None) -> bool:
@@ -149,46 +142,8 @@ class _AwaitHelper:
         return getattr(self._cache, name)
 
 
-# The helper's first line: take this process's import path (so that it imports the same
-# package, from the same sources), then run :func:`main`.
-BOOT = (
-    "import pickle, sys; sys.path[:] = pickle.load(sys.stdin.buffer); "
-    "from uavintercept.game.compile_helper import main; main()"
-)
 _LOCK = threading.Lock()
 _RUNNING: list[_Helper] = []  # stopped at exit
-_EARLY: list[subprocess.Popen] = []  # a helper started ahead of its jobs (at most one)
-
-
-def _spawn() -> subprocess.Popen | None:
-    """A new helper process, given this process's import path; None where none can start."""
-    try:
-        proc = subprocess.Popen(
-            [sys.executable, "-c", BOOT],
-            stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE,
-            stderr=subprocess.DEVNULL,
-        )
-    except OSError:  # no interpreter to start: compile here
-        return None
-    try:
-        proc.stdin.write(pickle.dumps(list(sys.path)))
-        proc.stdin.flush()
-    except OSError:  # (it died at once: its jobs find it ended)
-        pass
-    return proc
-
-
-def start_early() -> None:
-    """Start a helper now, ahead of its jobs (the next first compilation's, :func:`helped`):
-    it imports the package while this process loads its scenario. A no-op where no helper
-    is wanted or one is waiting already; one never given jobs is stopped at exit."""
-    with _LOCK:
-        if _EARLY or not _wanted():
-            return
-        proc = _spawn()
-        if proc is not None:
-            _EARLY.append(proc)
 
 
 def is_the_packages(func) -> bool:
@@ -213,7 +168,7 @@ def _start(decide, sig: tuple, then: Sequence[tuple]) -> list[_AwaitHelper]:
     """Start the helper for ``decide`` (then ``then``) and install its stand-in caches; none
     where no helper is wanted, one is already at work on ``decide`` (another thread's
     driver), ``decide`` is not the package's, or it is already compiled."""
-    first = _job(decide, sig) if _wanted() else None
+    first = _job(decide, sig) if helper_process.wanted() else None
     if first is None:
         return []
     todo = [(decide, first)]  # (dispatcher, job)
@@ -225,18 +180,9 @@ def _start(decide, sig: tuple, then: Sequence[tuple]) -> list[_AwaitHelper]:
         payload = pickle.dumps([job for _, job in todo])
     except Exception:  # a type that does not pickle: compile here
         return []
-    proc = _EARLY.pop() if _EARLY else None
-    if proc is not None and proc.poll() is not None:  # the early one died: a new one
-        _close_pipes(proc)
-        proc = None
+    proc = helper_process.with_jobs(payload)
     if proc is None:
-        proc = _spawn()
-        if proc is None:
-            return []
-    with contextlib.suppress(OSError):  # (it died: the stand-ins find it ended)
-        proc.stdin.write(payload)
-    with contextlib.suppress(OSError):
-        proc.stdin.close()
+        return []
     helper = _Helper(proc)
     for i, (func, job) in enumerate(todo):
         helper.stand_ins.append(_AwaitHelper(func, job[2], helper, i))
@@ -273,48 +219,19 @@ def helped(decide, sig: tuple, then: Sequence[tuple] = ()) -> Iterator[bool]:
 def _stop_helpers() -> None:
     for helper in list(_RUNNING):
         helper.stop()
-    while _EARLY:  # never given jobs
-        proc = _EARLY.pop()
-        proc.kill()
-        proc.wait()
-        _close_pipes(proc)
-
-
-def _close_pipes(proc: subprocess.Popen) -> None:
-    for pipe in (proc.stdin, proc.stdout):
-        with contextlib.suppress(OSError):
-            pipe.close()
 
 
 def _forget_helpers() -> None:
     """In a forked child: the parent's helpers are not its own (no thread reads them), so
-    every function gets its own cache back and nothing waits for them or stops them. The
-    child closes its copies of an early helper's pipes (that helper must see its input end
-    when the parent goes), and gets a lock of its own (another thread may have held it)."""
+    every function gets its own cache back and nothing waits for them or stops them; the
+    child gets a lock of its own (another thread may have held it)."""
     global _LOCK
     _LOCK = threading.Lock()
     for helper in _RUNNING:
         for stand_in in helper.stand_ins:
             stand_in._func._cache = stand_in._cache
     _RUNNING.clear()
-    while _EARLY:
-        _close_pipes(_EARLY.pop())
 
 
 atexit.register(_stop_helpers)
 os.register_at_fork(after_in_child=_forget_helpers)
-
-
-def main() -> None:
-    """The helper: compile the jobs named on standard input (after the import path that
-    :data:`BOOT` took) into the cache, one after the other, writing a line after each.
-    The driver's modules, which every kernel's calls use, are imported before the jobs
-    come (:func:`start_early` sends them later); no jobs at all (end of input): nothing."""
-    importlib.import_module("uavintercept.game.fused")
-    try:
-        jobs = pickle.load(sys.stdin.buffer)
-    except EOFError:
-        return
-    for module, qualname, sig in jobs:
-        getattr(importlib.import_module(module), qualname).compile(sig)
-        print(qualname, flush=True)
