@@ -159,7 +159,7 @@ def first_run_from_empty_cache(
     working directory (so it writes a new ``results/seed-fig8``) with ``NUMBA_CACHE_DIR`` and
     ``UAVINTERCEPT_CACHE_DIR`` set to a new empty directory: every kernel the run needs is
     compiled, as on a fresh install. ``helper=False`` turns off the compile helper
-    (``UAVINTERCEPT_COMPILE_HELPER=0``, ``game.compile_helper``): the baseline it is
+    (``UAVINTERCEPT_COMPILE_HELPER=0``, ``compile.helper``): the baseline it is
     compared with.
     """
     with tempfile.TemporaryDirectory() as work, tempfile.TemporaryDirectory() as cache:

@@ -3,20 +3,19 @@
 Usage:
     python benchmarks/profile_fused.py [--scenario seed-montecarlo] [--episodes 660]
 
-Python profilers see one call into the composed ``play_batch``; this script composes the
+Python profilers see one call into the composed ``run_steps``; this script composes the
 driver of the scenario's strategies from ``game/fused_template.py`` with a cycle counter
 (LLVM ``readcyclecounter``) read after each stage of the step, plays the batch serially
 (``NUMBA_NUM_THREADS=1`` is set here) and prints each stage's share and cycles per
-episode-step. The stages are the loop's: sensing, the defenders' kernel, the attackers'
-kernel, the moves and the events. The counters cost a little themselves; compare shares, not
-absolute times, between runs.
+episode-step. The stages are the step's (``game.step``): sensing, the defenders' kernel,
+the attackers' kernel, and the moves with the events. The counters cost a little themselves;
+compare shares, not absolute times, between runs.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
-import re
 import sys
 import tempfile
 import time
@@ -26,12 +25,13 @@ os.environ["NUMBA_NUM_THREADS"] = "1"
 
 import numpy as np  # noqa: E402
 
+from uavintercept.compile import compose  # noqa: E402
 from uavintercept.config.loading import load_scenario  # noqa: E402
 from uavintercept.config.params import GameParams  # noqa: E402
-from uavintercept.game import compose, fused  # noqa: E402
+from uavintercept.game import fused  # noqa: E402
 from uavintercept.game.simulate import simulate, with_strategies  # noqa: E402
 
-STAGES = ("sense", "defenders' kernel", "attackers' kernel", "moves", "events")
+STAGES = ("sense", "defenders' kernel", "attackers' kernel", "moves and events")
 COUNTER = """
 from llvmlite import ir as _ir
 from numba.core import cgutils as _cg
@@ -52,20 +52,20 @@ def _cycles(typingctx):
 
 def instrumented_template(directory: Path) -> Path:
     """``game/fused_template.py`` with a counter after each stage, summed into ``cyc``
-    (B, 5), written into ``directory``."""
-    src = (compose.HERE / "fused_template.py").read_text()
-    src = src.replace("    d_side, a_side, bufs,\n):", "    d_side, a_side, bufs, cyc,\n):", 1)
-    src = src.replace("from numba import njit\n", "from numba import njit\n" + COUNTER, 1)
+    (B, 4), written into ``directory``."""
+    src = fused.TEMPLATE.read_text()
+    src = src.replace("d_side, a_side):", "d_side, a_side, cyc):", 1)
+    src = src.replace("from uavintercept.compile.jit import njit\n",
+                      "from uavintercept.compile.jit import njit\n" + COUNTER, 1)  # fmt: skip
     after = {
-        "sense_episode(b, game, state": 0,
+        "before_decisions(b, world)": 0,
         "decide_defenders(b, game": 1,
         "decide_attackers(b, game": 2,
-        "move_episode(b, game, a, game.attackers": 3,
-        "played[b] += 1": 4,
+        "after_decisions(b, world": 3,
     }
     out = []
     for line in src.split("\n"):
-        if re.match(r"^            # 1\. sense", line):
+        if line.strip().startswith("before_decisions(b, world)"):
             out.append("            _t0 = _cycles()")
         out.append(line)
         for start, slot in after.items():
@@ -91,14 +91,15 @@ def main() -> None:
     pair = fused.kernels(d, a, game)
     with tempfile.TemporaryDirectory() as tmp:
         slots = {"decide_defenders": pair[0].decide, "decide_attackers": pair[1].decide}
-        module = compose._compose(instrumented_template(Path(tmp)), slots)
+        module = compose.compose(instrumented_template(Path(tmp)), slots)
     total = np.zeros(len(STAGES), np.int64)
 
     def counted(*groups):
-        cyc = np.zeros((groups[4].shape[0], len(STAGES)), np.int64)  # (played is (B,))
-        module.play_batch(*groups, cyc)
+        cyc = np.zeros((groups[4].shape[0], len(STAGES)), np.int64)  # (steps_played is (B,))
+        module.run_steps(*groups, cyc)
         total[:] += cyc.sum(axis=0)
 
+    counted.signatures = ["(compiled on its first call)"]  # (run_driver compiles no other)
     fused.fused_driver = lambda *kernels: counted
     simulate(scenario, episodes=2, record=0)  # compile
     total[:] = 0

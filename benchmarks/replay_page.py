@@ -54,7 +54,7 @@ BLANK_RATE = """seconds => new Promise(done => {
 def build_page(directory: Path) -> tuple[Path, int, int]:
     """Simulate the episode, write its run directory and its page; (page, steps, agents)."""
     from uavintercept import load_scenario, simulate
-    from uavintercept.records.run_files import write_run
+    from uavintercept.run_files import write_run
     from uavintercept.viz.replay import write_replay
 
     scenario = load_scenario("seed-fig8").replace(dt_s=0.5, t_max_s=500.0)

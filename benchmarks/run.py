@@ -225,7 +225,7 @@ def main(argv: list[str] | None = None) -> None:
     args = ap.parse_args(argv)
     import numba
 
-    from uavintercept import __version__
+    from uavintercept.version import __version__
 
     print(
         f"uavintercept {__version__}, numba {numba.__version__}, {os.cpu_count()} cores, "

@@ -9,7 +9,7 @@ import numpy as np
 
 from uavintercept.config.loading import load_scenario
 from uavintercept.game.simulate import simulate
-from uavintercept.records.run_files import write_run
+from uavintercept.run_files import write_run
 
 TWO_ATTACKERS = {
     "name": "two-attackers",

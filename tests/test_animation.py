@@ -8,8 +8,8 @@ import pytest
 from uavintercept.config.loading import load_scenario
 from uavintercept.game.simulate import simulate
 from uavintercept.records.output import OutputError
-from uavintercept.records.run_files import write_run
 from uavintercept.records.store import open_trajectories
+from uavintercept.run_files import write_run
 from uavintercept.viz.animation import HOLD_S, MAX_FRAMES, animate, frame_steps
 
 SEARCH_BLUE = np.array([0x1F, 0x77, 0xB4])

@@ -1,5 +1,5 @@
-"""The first compilation of a fused driver shared with a helper process (game.compile_helper):
-the helper compiles the attackers' kernel into the cache, this process loads it, and the
+"""The first compilation of a fused driver shared with a helper process (compile.helper):
+the helper compiles its share into Numba's cache, this process loads it from there, and the
 numbers are the same."""
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import time
 import numba
 import pytest
 
-from uavintercept.game import compile_helper, helper_process
+from uavintercept.compile import helper
 from uavintercept.machine import cores
 
 FIRST_RUN = """
@@ -21,11 +21,7 @@ import json, sys
 from numba.core import event
 from uavintercept.config.loading import load_scenario
 from uavintercept.game.simulate import simulate
-from uavintercept.rules.capture.resolve import resolve_episode
-from uavintercept.rules.geometry import voronoi_cell
-from uavintercept.rules.motion import move_episode
-from uavintercept.rules.sensing.tracks import sense_episode
-from uavintercept.strategies import voronoi_defense
+from uavintercept.rules.checked_geometry import voronoi_cell
 
 compiled = []
 class Seen(event.Listener):
@@ -36,19 +32,29 @@ class Seen(event.Listener):
         pass
 event.register("numba:compile", Seen())
 res = simulate(load_scenario("seed-fig8"), episodes=1, record=1)
+from uavintercept.compile.helper import finish
+finish()  # (what run_files does before it draws the snapshot)
 cell = voronoi_cell([1.0, 1.0], [[3.0, 3.0]], [[0, 0], [10, 0], [10, 10], [0, 10]])
-callees = (voronoi_defense.decide, sense_episode, move_episode, resolve_episode)
 print(json.dumps({
     "compiled": compiled,
     "end_time_s": res.episodes["end_time_s"].tolist(),
-    "overloads": {f.py_func.__module__ + "." + f.__name__: len(f.overloads) for f in callees},
     "cell": cell.tolist(),
 }))
 """
 
 
-def first_run(cache, helper: str) -> dict:
-    env = {**os.environ, "UAVINTERCEPT_CACHE_DIR": str(cache), helper_process.ENV: helper}
+def empty_cache_env(tmp, helper_on: str) -> dict:
+    """A process environment with an empty Numba cache and uavintercept cache under ``tmp``."""
+    return {
+        **os.environ,
+        "NUMBA_CACHE_DIR": str(tmp / "numba"),
+        "UAVINTERCEPT_CACHE_DIR": str(tmp / "uavintercept"),
+        helper.ENV: helper_on,
+    }
+
+
+def first_run(tmp, helper_on: str) -> dict:
+    env = empty_cache_env(tmp, helper_on)
     done = subprocess.run(
         [sys.executable, "-c", FIRST_RUN], env=env, capture_output=True, text=True, timeout=600
     )
@@ -59,133 +65,70 @@ def first_run(cache, helper: str) -> dict:
 @pytest.mark.slow
 @pytest.mark.skipif(cores() < 2, reason="the helper runs only beside a free core")
 def test_the_helper_compiles_its_share_and_the_numbers_are_the_same(tmp_path):
-    """From an empty cache: the helper compiles the attackers' kernel, the moves and (for a
-    recorded run) the snapshot's Voronoi cells; this process compiles the rest, each callee
-    of the driver once (``fused.driver_callees`` types them as the driver calls them), and
-    the numbers are this process's."""
-    from uavintercept.config.loading import load_scenario
-    from uavintercept.game.simulate import simulate
-    from uavintercept.rules.geometry import voronoi_cell
-
-    got = first_run(tmp_path / "cache", "1")
-    helpers = ("vo_evasion.decide", "motion.move_episode", "cell.site_cell")
-    for name in helpers:
+    """From an empty cache: the helper compiles the attackers' kernel, the step's second
+    stage and (for a recorded run) the snapshot's Voronoi cells; this process compiles the
+    rest and loads those from the cache; the numbers are those of a first run compiled in
+    one process."""
+    got = first_run(tmp_path / "shared", "1")
+    theirs = ("vo_evasion.decide", "step.after_decisions", "cell.site_cell")
+    for name in theirs:
         mine = [c for c in got["compiled"] if c.endswith(name)]
         assert not mine, f"this process compiled {name}, the helper's to compile"
+        assert list((tmp_path / "shared" / "numba").rglob(f"*{name}-*.nbi")), name
     assert "uavintercept.strategies.voronoi_defense.decide" in got["compiled"]
-    assert set(got["overloads"].values()) == {1}, got["overloads"]
-    for stem in ("vo_evasion.decide-", "motion.move_episode-", "cell.site_cell-"):
-        assert list((tmp_path / "cache").rglob(f"{stem}*.nbi")), stem  # the helper's work
-    here = simulate(load_scenario("seed-fig8"), episodes=1)
-    assert got["end_time_s"] == here.episodes["end_time_s"].tolist()
-    cell = voronoi_cell([1.0, 1.0], [[3.0, 3.0]], [[0, 0], [10, 0], [10, 10], [0, 10]])
-    assert got["cell"] == cell.tolist()
+    assert "uavintercept.game.step.before_decisions" in got["compiled"]
     alone = first_run(tmp_path / "alone", "0")  # everything compiled in one process
     assert "uavintercept.strategies.vo_evasion.decide" in alone["compiled"]
     assert (got["end_time_s"], got["cell"]) == (alone["end_time_s"], alone["cell"])
 
 
-def _users_kernel(b):
+def _users_function(b):
     return b
 
 
-@pytest.mark.skipif(cores() < 2, reason="below two cores none is ever wanted")
 def test_no_helper_where_none_is_wanted(monkeypatch):
-    from uavintercept.strategies.vo_evasion import decide
+    """Turned off, or given only a user's functions (compiled here, where their errors are
+    reported best), no helper starts."""
+    from uavintercept.rules.primitives import wrap_angle
 
-    started = []
-    monkeypatch.setattr(subprocess, "Popen", lambda *a, **k: started.append(a))
-    sig = (numba.int64,)
-    monkeypatch.setenv(helper_process.ENV, "0")
-    with compile_helper.helped(decide, sig):
-        assert decide._cache.__class__.__name__ != "_AwaitHelper"
-    monkeypatch.setenv(helper_process.ENV, "1")
-    user_kernel = numba.njit(cache=True)(_users_kernel)  # not the package's: compiled here
-    with compile_helper.helped(user_kernel, sig):
-        pass
-    assert started == []
+    monkeypatch.setenv(helper.ENV, "0")
+    assert not helper.wanted()
+    assert helper.share([(wrap_angle, (numba.float64,))]) is None
+    monkeypatch.setenv(helper.ENV, "1")
+    user = numba.njit(cache=True)(_users_function)
+    assert helper.share([(user, (numba.int64,))]) is None
 
 
-SIG, OTHER = (numba.int64,), (numba.float64,)  # two signatures
-
-
-class _Cache:
-    """A function's cache as the stand-in sees it."""
-
-    def __init__(self) -> None:
-        self.asked = []
-
-    def load_overload(self, sig, target_context):
-        self.asked.append(sig)
-        return None
-
-    def flush(self):
-        return "flushed"
-
-
-class _Func:
-    def __init__(self) -> None:
-        self._cache = _Cache()
-
-
-def test_a_failed_helper_leaves_the_compilation_to_this_process():
-    """The stand-in cache waits for the helper, then asks the real cache, whatever the helper
-    did (here it exits at once with an error), and puts the real cache back; a lookup of
-    another signature never waits."""
-    func = _Func()
-    cache = func._cache
+def test_a_helper_that_fails_leaves_nothing_to_wait_for():
+    """A helper that exits at once (with an error) counts as done with every job: waiting
+    for it returns at once, and this process compiles what it needs itself."""
     proc = subprocess.Popen([sys.executable, "-c", "raise SystemExit(3)"], stdout=subprocess.PIPE)
-    helper = compile_helper._Helper(proc)
-    stand_in = compile_helper._AwaitHelper(func, SIG, helper)
-    func._cache = stand_in
-    helper.start_reading()
-    assert stand_in.load_overload(SIG, None) is None
-    assert proc.poll() is not None  # it waited for the helper's end
-    assert proc.wait() == 3 and cache.asked == [SIG]
-    assert func._cache is cache  # the function has its own cache again
-    assert stand_in.flush() == "flushed"  # everything else is the real cache's
-    slow = subprocess.Popen(
-        [sys.executable, "-c", "import time; time.sleep(60)"], stdout=subprocess.PIPE
-    )
-    try:
-        helper = compile_helper._Helper(slow)
-        helper.start_reading()
-        stand_in = compile_helper._AwaitHelper(_Func(), SIG, helper)
-        assert stand_in.load_overload(OTHER, None) is None
-        assert slow.poll() is None  # it did not wait for the helper
-    finally:
-        slow.kill()
-        slow.wait()
+    second = helper.Helper(proc, ["a", "b"])
+    t0 = time.perf_counter()
+    assert second.wait(timeout=60)
+    assert time.perf_counter() - t0 < 30 and proc.wait() == 3
 
 
-def test_a_lookup_waits_for_its_own_job_only():
-    """The helper writes a line per job done: a function's lookup waits for its own job's
-    line (here the second), not for the helper's end; after its end nothing waits."""
+def test_a_wait_is_for_the_jobs_asked_for():
+    """The helper writes a line per job done: a wait for its first two jobs returns when it
+    has written two lines, not at its end; a wait for all of them times out meanwhile."""
     script = "import time; print('a', flush=True); print('b', flush=True); time.sleep(60)"
     proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE)
     try:
-        helper = compile_helper._Helper(proc)
-        func = _Func()
-        cache = func._cache
-        func._cache = compile_helper._AwaitHelper(func, SIG, helper, job=1)
-        helper.start_reading()
-        t0 = time.perf_counter()
-        func._cache.load_overload(SIG, None)
-        assert time.perf_counter() - t0 < 30 and proc.poll() is None
-        assert helper.done == 2 and func._cache is cache
+        second = helper.Helper(proc, ["a", "b", "c"])
+        assert second.wait(2, timeout=30) and proc.poll() is None
+        assert not second.wait(timeout=0.5)
     finally:
-        proc.kill()
-        proc.wait()
-    helper.wait_for(5, timeout=30)  # it ended: no job is left to wait for
-    assert helper.done > 5
+        second.stop()
+    assert second.wait(timeout=30)  # it ended: nothing is left to wait for
 
 
 EARLY = """
-import json, os, sys, time
+import json, sys, time
 from numba import types
 from numba.core import event
-from uavintercept.game import compile_helper, helper_process
-from uavintercept.rules.geom import closest_point_on_segment as func
+from uavintercept.compile import helper
+from uavintercept.rules.primitives import closest_point_on_segment as func
 
 compiled = []
 class Seen(event.Listener):
@@ -194,25 +137,25 @@ class Seen(event.Listener):
     def on_end(self, ev):
         pass
 event.register("numba:compile", Seen())
-helper_process.start_early()
-early = helper_process._EARLY[0].pid
+helper.start_early()
+early = helper._EARLY[0].pid
 if sys.argv[1] in ("jobs", "dead"):
     if sys.argv[1] == "dead":  # it died before its jobs came: a new helper takes them
-        helper_process._EARLY[0].kill()
-        helper_process._EARLY[0].wait()
+        helper._EARLY[0].kill()
+        helper._EARLY[0].wait()
     time.sleep(3)  # the helper has imported what it imports early, and waits for its jobs
-    with compile_helper.helped(func, (types.float64,) * 6) as helping:
-        took = [h.proc.pid for h in compile_helper._RUNNING]
-        assert helping and helper_process._EARLY == []
-        func(0.0, 0.0, 1.0, 0.0, 1.0, 1.0)
+    second = helper.share([(func, (types.float64,) * 6)])
+    took = second.proc.pid
+    assert helper._EARLY == [] and second.wait(timeout=120)
+    func(0.0, 0.0, 1.0, 0.0, 1.0, 1.0)
     print(json.dumps({"early": early, "took": took, "compiled": compiled}))
 else:
     print(json.dumps({"early": early}))
 """
 
 
-def early_run(cache, what: str) -> dict:
-    env = {**os.environ, "UAVINTERCEPT_CACHE_DIR": str(cache), helper_process.ENV: "1"}
+def early_run(tmp, what: str) -> dict:
+    env = empty_cache_env(tmp, "1")
     done = subprocess.run(
         [sys.executable, "-c", EARLY, what], env=env, capture_output=True, text=True, timeout=300
     )
@@ -230,16 +173,16 @@ def _alive(pid: int) -> bool:
 
 @pytest.mark.skipif(cores() < 2, reason="the helper runs only beside a free core")
 def test_an_early_helper_takes_the_next_jobs(tmp_path):
-    """``start_early`` starts the helper before its jobs are known: the next first compilation
-    hands its jobs to that process, waiting for them, which compiles them (not this one);
+    """``start_early`` starts the helper before its jobs are known: the next ``share`` hands
+    its jobs to that process, which compiles them into the cache (this process loads them);
     where it died before they came, a new helper takes them."""
-    got = early_run(tmp_path / "cache", "jobs")
-    assert got["took"] == [got["early"]]
+    got = early_run(tmp_path / "a", "jobs")
+    assert got["took"] == got["early"]
     assert "closest_point_on_segment" not in got["compiled"]
-    assert list((tmp_path / "cache").rglob("geom.closest_point_on_segment-*.nbi"))
+    assert list((tmp_path / "a" / "numba").rglob("primitives.closest_point_on_segment-*.nbi"))
     assert not _alive(got["early"])
-    dead = early_run(tmp_path / "other", "dead")  # the early one died: another takes them
-    assert len(dead["took"]) == 1 and dead["took"] != [dead["early"]]
+    dead = early_run(tmp_path / "b", "dead")  # the early one died: another takes them
+    assert dead["took"] != dead["early"]
     assert "closest_point_on_segment" not in dead["compiled"]
 
 
@@ -247,9 +190,9 @@ def test_an_early_helper_takes_the_next_jobs(tmp_path):
 def test_an_early_helper_never_given_jobs_is_stopped(tmp_path):
     """A helper started early and never given jobs ends with this process; one whose input
     ends (this process gone without stopping it) ends by itself, having done nothing."""
-    got = early_run(tmp_path / "cache", "none")
+    got = early_run(tmp_path, "none")
     assert not _alive(got["early"])
-    proc = helper_process._spawn()
+    proc = helper._spawn()
     proc.stdin.close()
     assert proc.wait(timeout=120) == 0
     assert proc.stdout.read() == b""

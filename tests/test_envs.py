@@ -33,7 +33,7 @@ from uavintercept.envs import (  # noqa: E402
 from uavintercept.envs.engine import Engine  # noqa: E402
 from uavintercept.envs.observe import OPPONENT, OWN, feature_names  # noqa: E402
 from uavintercept.envs.setup import make_setup  # noqa: E402
-from uavintercept.game.state import Outcome  # noqa: E402
+from uavintercept.state import Outcome  # noqa: E402
 
 SHORT = {"t_max_s": 60.0}
 
@@ -256,7 +256,7 @@ def test_partial_observation_holds_only_what_the_team_knows():
     block = slice(held, held + len(OPPONENT))
     tracked_steps = 0
     while True:
-        tracked = bool(env.play.tracks.tracked[0, 0])
+        tracked = bool(env.play.world.tracks.tracked[0, 0])
         if not tracked:  # never detected (or dropped): nothing of the attacker at all
             assert (obs[:, block] == 0).all()
         else:
@@ -284,8 +284,8 @@ def test_observations_read_the_view_not_the_truth():
     p.state.attackers.pos[0, 0] = p.state.defenders.pos[0, 0] + [1.0, 0.0]  # truth moves
     after = team_observation(setup.game, "defenders", p.views(), p.state, "partial", 283.0)
     assert np.array_equal(before, after)  # not tracked: the truth does not show
-    p.tracks.tracked[0, 0] = True
-    p.tracks.pos[0, 0] = p.state.defenders.pos[0, 0] + [0.0, 10.0]  # the track: 10 km off
+    p.world.tracks.tracked[0, 0] = True
+    p.world.tracks.pos[0, 0] = p.state.defenders.pos[0, 0] + [0.0, 10.0]  # the track: 10 km off
     seen = team_observation(setup.game, "defenders", p.views(), p.state, "partial", 1.0)
     dist = seen[0, 0, len(OWN) + 18 + OPPONENT.index("distance")]
     assert dist == pytest.approx(4.0)  # 10 km / L = 1 km, clipped at 4: the track, not 1 km

@@ -7,13 +7,19 @@ import math
 
 import numpy as np
 import pytest
+from numba import njit
 
 from uavintercept import Scenario, load_scenario, simulate
 from uavintercept.config.options import OnBreach
 from uavintercept.config.params import GameParams
-from uavintercept.game.state import GameState, TeamState
-from uavintercept.rules.capture.log import EventLog
-from uavintercept.rules.capture.resolve import BREACHED, CAPTURED, TIMEOUT, resolve_batch
+from uavintercept.rules.capture.resolve import (
+    BREACHED,
+    CAPTURED,
+    TIMEOUT,
+    ResolveScratch,
+    resolve_episode,
+)
+from uavintercept.state import EventLog, GameState, TeamState
 
 IGNORE, END, CONTINUE = int(OnBreach.IGNORE), int(OnBreach.END), int(OnBreach.CONTINUE)
 
@@ -41,11 +47,25 @@ def one_step(att0, att1, def0, def1, *, t=0.0, dt=1.0, t_max=100.0, on_breach=EN
     )
     log = EventLog.start(att0, CENTER, AREA_R)
     seen = np.zeros((1, N, M), bool)
-    after = resolve_batch(
+    after = GameState(
+        TeamState(np.empty_like(def0), np.empty((1, N)), d_active),
+        TeamState(np.empty_like(att0), np.empty((1, M)), a_active.copy()),
+        before.time_s.copy(),
+        before.done.copy(),
+        before.outcome.copy(),
+    )
+    _resolve(
         game, before, TeamState(def1, np.zeros((1, N)), d_active),
-        TeamState(att1, np.zeros((1, M)), a_active), seen, log, last,
+        TeamState(att1, np.zeros((1, M)), a_active), seen, log, after, last,
+        ResolveScratch.empty(M),
     )  # fmt: skip
     return after, log
+
+
+@njit(cache=True)
+def _resolve(game, before, moved_d, moved_a, seen, log, after, last, scratch):
+    for b in range(before.done.shape[0]):
+        resolve_episode(b, game, before, moved_d, moved_a, seen, log, after, last, scratch)
 
 
 # attacker 0 enters the protected area at s = 0.3; attacker 1 meets the defender at s ~ 1;

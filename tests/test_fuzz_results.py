@@ -17,7 +17,7 @@ from typer.testing import CliRunner
 
 from uavintercept import load_scenario
 from uavintercept.cli import app
-from uavintercept.records.run_files import write_run
+from uavintercept.run_files import write_run
 
 runner = CliRunner()
 PAIRS, CHUNK = 4, 2

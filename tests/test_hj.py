@@ -21,11 +21,11 @@ import pytest
 from typer.testing import CliRunner
 
 from uavintercept.cli import app
+from uavintercept.compile.cache import cache_dir as root_cache_dir
 from uavintercept.hj import HJError, cache, spec
 from uavintercept.hj.spec import GridSpec, Kinematics, SolveSpec, cache_key
 from uavintercept.hj.strategies import HJPursuit
 from uavintercept.hj.table import ValueTable, time_to_reach
-from uavintercept.jit import cache_dir as root_cache_dir
 from uavintercept.strategies import build_strategy, known_strategies, register_strategy
 
 runner = CliRunner()

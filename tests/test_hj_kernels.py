@@ -9,13 +9,12 @@ import pytest
 
 from uavintercept.config.loading import load_scenario
 from uavintercept.config.params import GameParams
-from uavintercept.game.state import GameState, TeamState
 from uavintercept.hj import kernels as hk
 from uavintercept.hj.finisher import HJVoronoiDefense
 from uavintercept.hj.spec import GridSpec, Kinematics, SolveSpec
 from uavintercept.hj.strategies import HJEvasion, HJPursuit
 from uavintercept.hj.table import ValueTable
-from uavintercept.rules.sensing.views import AttackerView, DefenderView
+from uavintercept.state import AttackerView, DefenderView, GameState, TeamState
 from uavintercept.strategies.voronoi_defense import VoronoiDefense
 
 from reference.hj_decide import evasion_numpy, pursuit_numpy

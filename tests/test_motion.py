@@ -9,8 +9,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from uavintercept.config.options import Boundary
-from uavintercept.rules.geom import point_in_convex, wrap_angle
 from uavintercept.rules.motion import turn_toward
+from uavintercept.rules.primitives import point_in_convex, wrap_angle
 
 from reference.batches import move_batch
 from reference.voronoi_oracle import random_convex_region
@@ -108,7 +108,7 @@ def test_wrap_angle_is_the_modulo_definition_bit_for_bit():
 
 
 def test_farther_than_is_the_hypot_comparison():
-    from uavintercept.rules.geom import farther_than
+    from uavintercept.rules.primitives import farther_than
 
     rng = np.random.default_rng(3)
     for limit in (1e-9, 0.5, 2.0, 17.3, 0.0, 1e-200):
@@ -120,7 +120,7 @@ def test_farther_than_is_the_hypot_comparison():
 
 
 def test_cos_sin_memo_returns_the_libm_values_whatever_it_holds():
-    from uavintercept.rules.geom import cos_sin
+    from uavintercept.rules.primitives import cos_sin
 
     a = 0.7
     for memo in ([np.nan] * 3, [a, math.cos(a), math.sin(a)], [np.nextafter(a, 1.0), 5.0, 5.0]):

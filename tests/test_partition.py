@@ -9,8 +9,8 @@ import pytest
 import shapely
 from shapely.geometry import Point, Polygon
 
-from uavintercept.rules.geom import point_in_convex
-from uavintercept.rules.geometry import (
+from uavintercept.config.polygons import check_convex_polygon
+from uavintercept.rules.checked_geometry import (
     anchored_partition,
     chord_anchors,
     coverage,
@@ -18,7 +18,7 @@ from uavintercept.rules.geometry import (
     search_region,
     sweep_path,
 )
-from uavintercept.rules.search.partition import check_convex_polygon
+from uavintercept.rules.primitives import point_in_convex
 
 from reference.voronoi_oracle import random_convex_region
 

@@ -25,9 +25,7 @@ from uavintercept.config.options import OnBreach
 from uavintercept.config.params import GameParams
 from uavintercept.game import loop as sim
 from uavintercept.game.initial import initial_state
-from uavintercept.game.state import GameState, HeadingMemos, Outcome, TeamState
 from uavintercept.rules.capture import resolve
-from uavintercept.rules.capture.log import EventLog
 from uavintercept.rules.defense import engagement as ke
 from uavintercept.rules.defense.sort import SORT_STACK, argsort_into
 from uavintercept.rules.evasion import batch as vb
@@ -40,10 +38,21 @@ from uavintercept.rules.evasion.fallback import (
     fallback_delta,
     work_array,
 )
-from uavintercept.rules.evasion.geometry import TABLE_COLS, clearance_row, defender_table
+from uavintercept.rules.evasion.vo_geometry import TABLE_COLS, clearance_row, defender_table
 from uavintercept.rules.sensing import tracks
-from uavintercept.rules.sensing.knowledge import AttackerKnowledge, Detections, TrackState
-from uavintercept.rules.sensing.views import attacker_view, defender_view
+from uavintercept.state import (
+    AttackerKnowledge,
+    Detections,
+    EventLog,
+    GameState,
+    HeadingMemos,
+    Outcome,
+    TeamState,
+    TrackState,
+    World,
+    attacker_view,
+    defender_view,
+)
 from uavintercept.strategies import build_strategy
 
 from reference.batches import fan_detect_batch, move_team
@@ -151,8 +160,9 @@ def reference_rollout(params, defenders, attackers, state, rngs):
     while step < params.steps and not state.done.all():
         det = detect(params, state)
         _knowledge(params, state, det, no_memos.defenders, tracks_, know)
-        wish_d, mem_d = defenders.act(params, defender_view(state, no_memos, tracks_, det), mem_d)
-        wish_a, mem_a = attackers.act(params, attacker_view(state, no_memos, know, det), mem_a)
+        world = World(params, state, no_memos, det, tracks_, know, log)
+        wish_d, mem_d = defenders.act(params, defender_view(world), mem_d)
+        wish_a, mem_a = attackers.act(params, attacker_view(world), mem_a)
         moved_d = move_team(params, state.defenders, params.defenders, wish_d, state.done)
         moved_a = move_team(params, state.attackers, params.attackers, wish_a, state.done)
         in_fan = det.by_defenders.any(axis=1)

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from shapely.geometry import LineString, Point, Polygon
 from shapely.ops import nearest_points
 
-from uavintercept.rules.geom import point_in_convex
+from uavintercept.rules.primitives import point_in_convex
 from uavintercept.rules.voronoi.polygon import (
     area_centroid,
     clip_halfplane,

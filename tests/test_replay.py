@@ -171,7 +171,7 @@ def test_cli_writes_the_page(fig8_run, tmp_path):
 
 def test_default_episodes_are_capped(tmp_path):
     from uavintercept.game.simulate import simulate
-    from uavintercept.records.run_files import write_run
+    from uavintercept.run_files import write_run
 
     scenario = load_scenario("seed-fig8").replace(t_max_s=20.0)
     run = tmp_path / "run"

@@ -18,9 +18,9 @@ from replay_runs import write_fig8
 
 from uavintercept.config.loading import load_scenario
 from uavintercept.game.simulate import simulate
-from uavintercept.records.run_files import write_run
 from uavintercept.records.store import open_trajectories
 from uavintercept.records.trajectory import Trajectories
+from uavintercept.run_files import write_run
 from uavintercept.viz.replay import replay_payload, write_replay
 from uavintercept.viz.replay.browser import launch_chromium, open_offline
 from uavintercept.viz.replay.events import role_name

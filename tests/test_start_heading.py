@@ -9,7 +9,7 @@ import pytest
 from uavintercept import load_scenario, simulate
 from uavintercept.config.params import GameParams
 from uavintercept.game.initial import initial_state
-from uavintercept.game.loop import Play
+from uavintercept.game.loop import Stepper
 from uavintercept.game.simulate import strategy_headings
 from uavintercept.strategies import build_strategy
 
@@ -44,7 +44,7 @@ def test_first_search_command_is_within_90_deg_of_the_start_heading(changes):
     pos, heading = state.defenders.pos, state.defenders.heading
     anchors = defense.plan.anchors
     assert np.linalg.norm(pos[0] - anchors, axis=1).max() < 0.01  # starting on the anchors
-    play = Play(params, defense, attack, state, rngs)
+    play = Stepper(params, defense, attack, state, rngs)
     view, _ = play.views()
     assert not view.tracked.any()  # the defenders search: the first command is the sweep's
     desired, memory = defense.act(params, view, play.mem_d)

@@ -22,7 +22,7 @@ from uavintercept import (
     register_strategy,
     simulate,
 )
-from uavintercept.game.compose import KernelError
+from uavintercept.compile.compose import KernelError
 from uavintercept.strategies import known_strategies, registry, strategy_info
 from uavintercept.testing import StrategyCheckError, check_strategy
 
@@ -247,7 +247,7 @@ def test_a_kernel_that_does_not_compile_is_named(short):
 
 
 def test_a_kernel_must_be_defined_at_module_level():
-    from uavintercept.game.compose import kernel_reference
+    from uavintercept.compile.compose import kernel_reference
 
     @kernel
     def local(b, game, view, memory, options, scratch, heading):

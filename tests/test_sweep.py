@@ -24,7 +24,7 @@ from uavintercept.experiments.stats import paired_statistics
 from uavintercept.experiments.sweep import SweepError, load_design, parse_sweep
 from uavintercept.experiments.sweep.design import cell_seed
 from uavintercept.records.output import OutputError
-from uavintercept.records.run_files import write_run
+from uavintercept.run_files import write_run
 
 runner = CliRunner()
 

@@ -9,9 +9,8 @@ from numba import njit
 
 from uavintercept.config.options import AttackerMemory, DefenderTracks, VelocityKnowledge
 from uavintercept.config.params import TeamParams
-from uavintercept.game.state import GameState, TeamState
 from uavintercept.rules.sensing import tracks as tk
-from uavintercept.rules.sensing.knowledge import AttackerKnowledge, TrackState
+from uavintercept.state import AttackerKnowledge, GameState, TeamState, TrackState
 
 from reference.batches import minimal_game
 

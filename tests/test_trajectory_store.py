@@ -16,9 +16,9 @@ from uavintercept.cli import app
 from uavintercept.game.simulate import simulate
 from uavintercept.records.chunk_writer import ChunkWriter
 from uavintercept.records.output import OutputError
-from uavintercept.records.run_files import write_run
 from uavintercept.records.store import TrajectoryStore, open_trajectories
 from uavintercept.records.trajectory import Trajectories, describe_episodes
+from uavintercept.run_files import write_run
 from uavintercept.viz.animation import animate
 
 FAST = dict(defenders="pure-pursuit", attacker="direct", seed=11)

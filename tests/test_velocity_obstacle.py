@@ -678,7 +678,7 @@ def test_vo_heading_accepts_per_defender_speeds_and_no_defenders():
 
 def test_clearance_below_is_the_clearance_comparison_bit_for_bit():
     """The sin-form shortcut never disagrees with alpha - gamma < limit, tangents included."""
-    from uavintercept.rules.evasion import geometry as vg
+    from uavintercept.rules.evasion import vo_geometry as vg
 
     rng = np.random.default_rng(11)
     checked = 0
@@ -718,7 +718,7 @@ def test_clearance_below_is_the_clearance_comparison_bit_for_bit():
 
 def _tangent_heading(table, i, slot):
     """Candidate heading ``slot`` of row ``i`` (a tangent ray's root, or theta_i), and if any."""
-    from uavintercept.rules.evasion import geometry as vg
+    from uavintercept.rules.evasion import vo_geometry as vg
     from uavintercept.rules.evasion.tangents import candidate_heading
 
     return candidate_heading(

@@ -10,12 +10,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
-from uavintercept.game.state import TeamState
-from uavintercept.rules.geom import point_in_convex, project_to_convex
-from uavintercept.rules.geometry import voronoi_cell
+from uavintercept.rules.checked_geometry import voronoi_cell
+from uavintercept.rules.primitives import point_in_convex, project_to_convex
 from uavintercept.rules.voronoi.cell import MIN_EDGE_KM, area_gradients, area_rate, site_cell
 from uavintercept.rules.voronoi.cells import attacker_cells_batch
 from uavintercept.rules.voronoi.polygon import area_centroid, closest_point_convex
+from uavintercept.state import TeamState
 
 from reference.voronoi_oracle import (
     random_convex_region,

@@ -14,18 +14,18 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING
 
-__version__ = "0.1.0"
+from uavintercept.version import __version__  # noqa: F401 (the public name)
 
 _HOME = {
-    "anchored_partition": "uavintercept.rules.geometry",
-    "AttackerView": "uavintercept.rules.sensing.views",
-    "DefenderView": "uavintercept.rules.sensing.views",
+    "anchored_partition": "uavintercept.rules.checked_geometry",
+    "AttackerView": "uavintercept.state",
+    "DefenderView": "uavintercept.state",
     "GameParams": "uavintercept.config.params",
-    "GameState": "uavintercept.game.state",
-    "HeadingMemos": "uavintercept.game.state",
-    "kernel": "uavintercept.jit",
+    "GameState": "uavintercept.state",
+    "HeadingMemos": "uavintercept.state",
+    "kernel": "uavintercept.compile.jit",
     "load_scenario": "uavintercept.config.loading",
-    "Outcome": "uavintercept.game.state",
+    "Outcome": "uavintercept.state",
     "preset_names": "uavintercept.config.loading",
     "register_strategy": "uavintercept.strategies.registry",
     "Results": "uavintercept.records.results",
@@ -38,18 +38,19 @@ _HOME = {
     "Strategy": "uavintercept.strategies.base",
     "StrategyBase": "uavintercept.strategies.base",
     "StrategyKernel": "uavintercept.strategies.base",
-    "sweep_path": "uavintercept.rules.geometry",
+    "sweep_path": "uavintercept.rules.checked_geometry",
     "TeamParams": "uavintercept.config.params",
-    "TeamState": "uavintercept.game.state",
+    "TeamState": "uavintercept.state",
     "vo_explain": "uavintercept.rules.evasion.vo",
     "vo_heading": "uavintercept.rules.evasion.vo",
     "VOCase": "uavintercept.rules.evasion.cases",
-    "voronoi_cell": "uavintercept.rules.geometry",
-    "write_run": "uavintercept.records.run_files",
+    "voronoi_cell": "uavintercept.rules.checked_geometry",
+    "write_run": "uavintercept.run_files",
 }
 __all__ = list(_HOME)
 
 if TYPE_CHECKING:  # (for type checkers: the names of __all__, as they resolve)
+    from uavintercept.compile.jit import kernel  # noqa: F401
     from uavintercept.config.loading import load_scenario, preset_names  # noqa: F401
     from uavintercept.config.options import RoleCode  # noqa: F401
     from uavintercept.config.params import GameParams, TeamParams  # noqa: F401
@@ -57,14 +58,19 @@ if TYPE_CHECKING:  # (for type checkers: the names of __all__, as they resolve)
     from uavintercept.experiments.paired import run_experiment  # noqa: F401
     from uavintercept.experiments.sweep import run_sweep  # noqa: F401
     from uavintercept.game.simulate import simulate  # noqa: F401
-    from uavintercept.game.state import GameState, HeadingMemos, Outcome, TeamState  # noqa: F401
-    from uavintercept.jit import kernel  # noqa: F401
     from uavintercept.records.results import Results  # noqa: F401
-    from uavintercept.records.run_files import write_run  # noqa: F401
+    from uavintercept.rules.checked_geometry import anchored_partition, sweep_path, voronoi_cell  # noqa: F401
     from uavintercept.rules.evasion.cases import VOCase  # noqa: F401
     from uavintercept.rules.evasion.vo import vo_explain, vo_heading  # noqa: F401
-    from uavintercept.rules.geometry import anchored_partition, sweep_path, voronoi_cell  # noqa: F401
-    from uavintercept.rules.sensing.views import AttackerView, DefenderView  # noqa: F401
+    from uavintercept.run_files import write_run  # noqa: F401
+    from uavintercept.state import (  # noqa: F401  # noqa: F401
+        AttackerView,
+        DefenderView,
+        GameState,
+        HeadingMemos,
+        Outcome,
+        TeamState,
+    )
     from uavintercept.strategies.base import Strategy, StrategyBase, StrategyKernel  # noqa: F401
     from uavintercept.strategies.registry import register_strategy  # noqa: F401
 

@@ -20,7 +20,7 @@ def main() -> None:
     finally:
         # At exit the interpreter collects every generation before it tears the modules
         # down: after a first compilation, a scan of Numba's millions of objects (see
-        # benchmarks/compile_settings.py). Frozen objects are left out of that scan (the
+        # docs/performance.md). Frozen objects are left out of that scan (the
         # memory is the operating system's to take back either way).
         gc.freeze()
 

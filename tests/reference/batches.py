@@ -9,11 +9,10 @@ import numpy as np
 from numba import njit
 
 from uavintercept.config.params import GameParams, TeamParams
-from uavintercept.game.state import TeamState
 from uavintercept.rules.evasion.batch import VODecision, VOOptions, VOScratch, vo_episode
 from uavintercept.rules.motion import move_episode
 from uavintercept.rules.sensing.fan import fan_detect_episode
-from uavintercept.rules.sensing.views import AttackerView
+from uavintercept.state import AttackerView, TeamState
 
 
 def sensor(range_km, half_angle) -> TeamParams:

@@ -20,13 +20,15 @@ def _size(path) -> tuple[int, int]:
 @cache_app.command("info")
 def cache_info() -> None:
     """Print where compiled kernels and drivers are kept, and how much is there."""
-    from uavintercept.cache_paths import cache_dir, compiled_dir, compiled_root
+    from uavintercept.compile.cache import cache_dir, compiled_root, installation_dir, places
 
-    root = cache_dir()
     n, size = _size(compiled_root())
-    print(f"cache directory: {root} (UAVINTERCEPT_CACHE_DIR overrides it)")
-    print(f"this installation's compiled code: {compiled_dir()}")
-    print(f"compiled code of every installation: {n} files, {size / 1e6:.1f} MB")
+    print(f"cache directory: {cache_dir()} (UAVINTERCEPT_CACHE_DIR overrides it)")
+    print(f"this installation's drivers: {installation_dir()}")
+    print(f"drivers of every installation: {n} files, {size / 1e6:.1f} MB")
+    for where in places():
+        n, size = _numba_files(where)
+        print(f"the package's compiled functions: {where} ({n} files, {size / 1e6:.1f} MB)")
 
 
 @cache_app.command("clear")
@@ -34,12 +36,26 @@ def cache_clear() -> None:
     """Remove all compiled code (the next run compiles afresh)."""
     import shutil
 
-    from uavintercept.cache_paths import compiled_root
+    from uavintercept.compile.cache import NUMBA_FILES, compiled_root, places
 
+    n, size = 0, 0
+    for where in places():  # (the package's functions, where Numba keeps them)
+        count, nbytes = _numba_files(where)
+        for pattern in NUMBA_FILES:
+            for path in where.glob(pattern):
+                path.unlink(missing_ok=True)
+        n, size = n + count, size + nbytes
     target = compiled_root()
-    n, size = _size(target)
+    count, nbytes = _size(target)
     shutil.rmtree(target, ignore_errors=True)
-    print(f"removed {n} files ({size / 1e6:.1f} MB) from {target}")
+    print(f"removed {n + count} files ({(size + nbytes) / 1e6:.1f} MB) of compiled code")
+
+
+def _numba_files(where) -> tuple[int, int]:
+    from uavintercept.compile.cache import NUMBA_FILES
+
+    files = [p for pattern in NUMBA_FILES for p in where.glob(pattern)]
+    return len(files), sum(p.stat().st_size for p in files)
 
 
 @cache_app.command("warmup")

@@ -85,7 +85,7 @@ def user_errors(func):
 
 def bug(err: BaseException) -> None:
     """Say that ``err`` is a bug of uavintercept, how to report it, and show its traceback."""
-    from uavintercept import __version__
+    from uavintercept.version import __version__
 
     report(
         f"internal error in uavintercept {__version__}, a bug rather than a mistake in your "

@@ -23,6 +23,6 @@ def strategies() -> None:
 @app.command()
 def version() -> None:
     """Print the package version."""
-    from uavintercept import __version__
+    from uavintercept.version import __version__
 
     print(f"uavintercept {__version__}")

@@ -25,7 +25,7 @@ RECORD_HELP = (
 
 def compile_notice(sc) -> str | None:
     """What to say at once when the run's kernels have to be compiled first."""
-    from uavintercept.cache_paths import cache_dir
+    from uavintercept.compile.cache import cache_dir
     from uavintercept.config.params import GameParams
     from uavintercept.game.fused import needs_compiling
     from uavintercept.game.simulate import with_strategies
@@ -76,25 +76,25 @@ def run(
     replaces OUT only when the run has finished; an existing directory that uavintercept did
     not write is refused.
     """
-    from uavintercept.cache_paths import cache_dir, compiled_dir
     from uavintercept.cli.display import LazyProgress, console, summary_table
+    from uavintercept.compile.cache import anything_compiled, cache_dir
 
     early = None
-    if not compiled_dir().is_dir():  # nothing compiled here yet: say so before the imports
+    if not anything_compiled():  # nothing compiled here yet: say so before the imports
         early = LazyProgress(
             str(scenario),
             notice=f"first run of this installation: compiling the simulator once (under a "
             f"minute on two cores); it is kept in {cache_dir()} for the next runs",
         )
-        from uavintercept.game.helper_process import start_early
+        from uavintercept.compile.helper import start_early
 
         start_early()  # the helper's imports overlap the scenario's loading
     try:
         from uavintercept.cli.load import load_with_strategies
         from uavintercept.game.simulate import simulate
         from uavintercept.records.output import default_out, listing, staged
-        from uavintercept.records.run_files import write_files
         from uavintercept.records.store import TRAJECTORY_DIR
+        from uavintercept.run_files import write_files
 
         sc = load_with_strategies(scenario, attacker, defenders)
         out = out or default_out(sc.name)

@@ -64,7 +64,7 @@ class Region(Frozen):
     @field_validator("vertices_km")
     @classmethod
     def _convex_ccw(cls, v: list[Point]) -> list[Point]:
-        from uavintercept.rules.search.partition import check_convex_polygon
+        from uavintercept.config.polygons import check_convex_polygon
 
         check_convex_polygon(v, "the region")
         return v

@@ -94,6 +94,6 @@ def action_of_heading(
 
 
 def _wrap(angle: np.ndarray) -> np.ndarray:
-    """Angles into (-pi, pi] (as ``rules.geom.wrap_angle``, on arrays)."""
+    """Angles into (-pi, pi] (as ``rules.primitives.wrap_angle``, on arrays)."""
     out = np.mod(angle + math.pi, 2.0 * math.pi) - math.pi
     return np.where(out <= -math.pi, out + 2.0 * math.pi, out)

@@ -1,17 +1,16 @@
 """B episodes of one :class:`~uavintercept.envs.setup.Setup` in play, stepped together.
 
-The step is ``game.loop.Play``'s (sense -> decide -> move -> resolve, SPEC §0): the learning
-team's desired headings are passed to ``Play.step``, the scripted team's strategy decides.
+The step is ``game.loop.Stepper``'s (sense -> decide -> move -> resolve, SPEC §0): the
+learning team's desired headings are passed to ``Stepper.step``, the scripted team's strategy
+decides.
 The engine adds what an environment needs on top: episodes that start and end at different
 times in one batch (the rows of an ended episode are replaced by a fresh episode's,
 ``rows.put_rows``), each episode's step count, what a step did (:class:`StepEvents`), the
 rewards, the reference strategies' headings, and the episodes' result rows.
 
-Each row's step count replaces the batch's: ``Play`` times out running episodes on the
-batch's last step (``resolve_batch``'s ``last_step``), which for rows started at different
-times is each row's own last step; the engine plays every step with ``last_step`` off and
-times out itself the rows that reach their last step still running, exactly as
-``rules.capture.resolve`` does (SPEC §0: the episode ends at ``t_max_s``).
+Each row keeps its own step count: rows started at different times reach their last step
+(where a running episode times out, SPEC §0) at different steps of the batch, so each step
+passes every row's own last-step flag (``Stepper.step``'s ``last``).
 """
 
 from __future__ import annotations
@@ -25,12 +24,12 @@ from uavintercept.envs.outcomes import episode_columns, rollout_of_rows
 from uavintercept.envs.rewards import StepEvents
 from uavintercept.envs.rows import check_batched, concat_rows, owned, put_rows, take_rows
 from uavintercept.envs.setup import Setup
-from uavintercept.game.compose import played
 from uavintercept.game.initial import initial_state
-from uavintercept.game.loop import Play
+from uavintercept.game.loop import Stepper, decider
 from uavintercept.game.simulate import strategy_headings
-from uavintercept.game.state import Outcome
+from uavintercept.game.step import StepScratch
 from uavintercept.records.results import tables_from_rollout
+from uavintercept.state import Outcome
 
 CAPTURED, TIMEOUT = int(Outcome.CAPTURED), int(Outcome.TIMEOUT)
 
@@ -80,9 +79,9 @@ class Engine:
     def __init__(self, setup: Setup, batch: int) -> None:
         self.setup, self.B = setup, int(batch)
         game = setup.game
-        self.slots = {t: played(s, game) for t, s in setup.slots.items()}
+        self.decide = {t: decider(s, game) for t, s in setup.slots.items()}
         M = setup.count("attackers")
-        self.play: Play | None = None
+        self.play: Stepper | None = None
         self.k = np.zeros(self.B, np.int64)  # steps played in each row's episode
         self.seed = np.zeros(self.B, np.int64)
         self.episode = np.zeros(self.B, np.int64)
@@ -112,7 +111,8 @@ class Engine:
         state = concat_rows(states)
         starts = self.setup.starts
         state = strategy_headings(s, game, state, starts["defenders"], starts["attackers"])
-        fresh = Play(game, self.slots["defenders"], self.slots["attackers"], state, _Chain(rngs))
+        slots = self.setup.slots
+        fresh = Stepper(game, slots["defenders"], slots["attackers"], state, _Chain(rngs))
         refs = self._reference_act(fresh)
         if self.play is None:
             if not np.array_equal(np.sort(rows), np.arange(self.B)):
@@ -125,17 +125,11 @@ class Engine:
                 self._permute(np.argsort(rows))
         else:
             p = self.play
-            for mine, theirs in (
-                (p.state, fresh.state),
-                (p.memos, fresh.memos),
-                (p.tracks, fresh.tracks),
-                (p.knowledge, fresh.knowledge),
-                (p.log, fresh.log),
-                (p.seen, fresh.seen),
-                (p.mem_d, fresh.mem_d),
-                (p.mem_a, fresh.mem_a),
-            ):
-                put_rows(mine, theirs, rows)
+            mine, theirs = (
+                (*p.world.batched(), p.mem_d, p.mem_a),
+                (*fresh.world.batched(), fresh.mem_d, fresh.mem_a),
+            )
+            put_rows(mine, theirs, rows)
         for team, heading in refs.items():  # (rows[i] is fresh's row i)
             self.reference[team][rows] = heading
         self.k[rows] = 0
@@ -145,11 +139,12 @@ class Engine:
     def _permute(self, order: np.ndarray) -> None:
         """Reorder the rows of a play just made (``order``: new row -> old row)."""
         p = self.play
-        p.state, p.memos, p.tracks = (take_rows(x, order) for x in (p.state, p.memos, p.tracks))
-        p.knowledge, p.log, p.seen = (take_rows(x, order) for x in (p.knowledge, p.log, p.seen))
+        w = p.world
+        p.world = w._make((w.game, *take_rows(w.batched(), order)))
+        p.scratch = StepScratch.empty(p.world.state)
         p.mem_d, p.mem_a = take_rows(p.mem_d, order), take_rows(p.mem_a, order)
 
-    def _reference_act(self, play: Play) -> dict[str, np.ndarray]:
+    def _reference_act(self, play: Stepper) -> dict[str, np.ndarray]:
         """The reference strategies' desired headings (B, count) on the current state of
         ``play``; called once per state, it advances their memory as playing would."""
         out = {}
@@ -157,9 +152,9 @@ class Engine:
         for team in self.reference:
             game = self.setup.game
             if team == "defenders":
-                heading, play.mem_d = self.slots[team].act(game, views[0], play.mem_d)
+                heading, play.mem_d = self.decide[team](game, views[0], play.mem_d)
             else:
-                heading, play.mem_a = self.slots[team].act(game, views[1], play.mem_a)
+                heading, play.mem_a = self.decide[team](game, views[1], play.mem_a)
             out[team] = np.array(heading, np.float64)
         return out
 
@@ -169,17 +164,16 @@ class Engine:
         """Play one step of every running episode with the learners' desired headings
         ``wishes`` (team -> (B, count) rad); ended episodes stay frozen."""
         p, game = self.play, self.setup.game
-        before = p.state
+        before = owned(p.state)  # (the step updates the state in place)
         running = ~before.done
-        active = before.attackers.active.copy()
-        outcome0 = p.log.outcome.copy()
-        breach0 = np.isnan(p.log.breach_s)
-        p.steps = 0  # the engine keeps each row's step count (module docstring)
-        p.step(wish_d=wishes.get("defenders"), wish_a=wishes.get("attackers"))
+        active = before.attackers.active
+        outcome0 = p.world.log.outcome.copy()
+        breach0 = np.isnan(p.world.log.breach_s)
+        last = self.k + 1 >= game.steps  # each row's own last step (module docstring)
+        p.step(wish_d=wishes.get("defenders"), wish_a=wishes.get("attackers"), last=last)
         after = p.state
         self.k[running] += 1
-        self._time_out(running & ~after.done & (self.k >= game.steps))
-        log = p.log
+        log = p.world.log
         ended = running & after.done
         events = StepEvents(
             game=game,
@@ -197,16 +191,6 @@ class Engine:
         for team, heading in self._reference_act(p).items():
             self.reference[team][running] = heading[running]
         return step
-
-    def _time_out(self, rows: np.ndarray) -> None:
-        """Running episodes at their last step: as ``resolve_episode`` with ``last_step``."""
-        if not rows.any():
-            return
-        p = self.play
-        p.state.outcome[rows] = TIMEOUT
-        p.state.done[rows] = True
-        still = rows[:, None] & p.state.attackers.active
-        p.log.outcome[still] = TIMEOUT
 
     # -- reading ------------------------------------------------------------------------
 

@@ -13,7 +13,7 @@ region's bounding-box diagonal L):
   sees it now, and where the team holds it, the unit vector, distance, relative heading and
   its clearance from the protected area (|x - O| - R_E) / L; all zero where it is not held.
 
-The information limits are those of the views (``rules.sensing.views``): an agent never
+The information limits are those of the views (``state.views``): an agent never
 observes an opponent its team has not detected or no longer tracks, and sees the estimate
 its team holds (coasting tracks, remembered or extrapolated defenders), not the truth. The
 ``"full-debug"`` mode replaces the held opponents by the true ones (every opponent in play,
@@ -26,10 +26,10 @@ import math
 
 import numpy as np
 from gymnasium import spaces
-from numba import njit
 
+from uavintercept.compile.jit import njit
 from uavintercept.config.params import GameParams
-from uavintercept.game.state import GameState, TeamState
+from uavintercept.state import GameState, TeamState
 
 OWN = (
     "active",

@@ -13,8 +13,8 @@ import numpy as np
 
 from uavintercept.config.params import GameParams
 from uavintercept.envs.rows import take_rows
-from uavintercept.game.loop import Rollout
 from uavintercept.records.results import episode_columns as table_columns
+from uavintercept.state import Rollout
 
 
 def episode_columns(
@@ -27,11 +27,11 @@ def episode_columns(
     strat_d,
     strat_a,
 ) -> dict[str, np.ndarray]:
-    """The columns of ``episodes.parquet`` for ``rows`` of a ``Play`` (each (R,)).
+    """The columns of ``episodes.parquet`` for ``rows`` of a ``Stepper`` (each (R,)).
 
     Args:
         game: the compiled scenario.
-        play: the ``game.loop.Play`` of the batch.
+        play: the ``game.loop.Stepper`` of the batch.
         rows: (R,) rows to read.
         start_attackers: (R, M, 2) the attackers' start positions, km.
         episodes, seeds: (R,) episode numbers and run seeds.
@@ -45,13 +45,14 @@ def episode_columns(
 
 
 def rollout_of_rows(play, rows: np.ndarray, steps: int = 0) -> Rollout:
-    """The episodes ``rows`` ((R,) int) of a ``Play`` as a finished batch's ``Rollout``
+    """The episodes ``rows`` ((R,) int) of a ``Stepper`` as a finished batch's ``Rollout``
     (copies), for ``records.results``' tables; ``steps``: the steps it records as played."""
+    w = play.world
     return Rollout(
-        take_rows(play.state, rows),
-        take_rows(play.log, rows),
-        take_rows(play.tracks, rows),
-        take_rows(play.knowledge, rows),
+        take_rows(w.state, rows),
+        take_rows(w.log, rows),
+        take_rows(w.tracks, rows),
+        take_rows(w.know, rows),
         take_rows(play.mem_d, rows),
         take_rows(play.mem_a, rows),
         steps,

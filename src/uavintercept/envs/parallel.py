@@ -27,7 +27,7 @@ from uavintercept.envs.observe import observation_space, team_observation
 from uavintercept.envs.rewards import RewardFn, per_agent
 from uavintercept.envs.seeding import choose_episode
 from uavintercept.envs.setup import DEFAULT_SCENARIO, OTHER, make_setup
-from uavintercept.game.state import Outcome
+from uavintercept.state import Outcome
 
 PREFIX = {"defenders": "defender", "attackers": "attacker"}
 LABELS = [o.label for o in Outcome]
@@ -120,7 +120,7 @@ class InterceptParallelEnv(ParallelEnv):
 
     @property
     def play(self):
-        """The ``game.loop.Play`` of the episode (None before the first reset)."""
+        """The ``game.loop.Stepper`` of the episode (None before the first reset)."""
         return self._engine.play
 
     def reset(self, seed: int | None = None, options: dict | None = None):
@@ -182,7 +182,7 @@ class InterceptParallelEnv(ParallelEnv):
             for t in self.teams
         }
         ended = bool(out.terminated[0] or out.truncated[0])
-        log = self.play.log
+        log = self.play.world.log
         obs = self._observe(live)
         references = self._reference_infos(live)
         rew, term, trunc, infos = {}, {}, {}, {}

@@ -14,7 +14,7 @@ import os
 import numpy as np
 
 from uavintercept.config.scenario import Scenario
-from uavintercept.game.state import Outcome
+from uavintercept.state import Outcome
 
 MODES = ("rgb_array", "human")
 FPS = 10
@@ -91,10 +91,10 @@ class Frames:
                 "att_pos": s.attackers.pos[b].astype(np.float32),
                 "att_heading": s.attackers.heading[b].astype(np.float32),
                 "att_active": s.attackers.active[b].copy(),
-                "seen_by_defenders": play.seen.by_defenders[b].copy(),
-                "seen_by_attackers": play.seen.by_attackers[b].copy(),
-                "tracked": play.tracks.tracked[b].copy(),
-                "known": play.knowledge.known[b].copy(),
+                "seen_by_defenders": play.world.seen.by_defenders[b].copy(),
+                "seen_by_attackers": play.world.seen.by_attackers[b].copy(),
+                "tracked": play.world.tracks.tracked[b].copy(),
+                "known": play.world.know.known[b].copy(),
                 "outcome": np.int8(s.outcome[b]),
             }
         )

@@ -15,7 +15,7 @@ from typing import NamedTuple
 import numpy as np
 
 from uavintercept.config.params import GameParams
-from uavintercept.game.state import GameState
+from uavintercept.state import GameState
 
 
 class StepEvents(NamedTuple):

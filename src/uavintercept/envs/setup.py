@@ -33,7 +33,7 @@ DEFAULT_SCENARIO = "seed-montecarlo"
 
 class LearnerSlot(StrategyBase):
     """The place of a team played by a learner: it has no memory and never decides (the
-    environment passes that team's desired headings to ``Play.step``)."""
+    environment passes that team's desired headings to ``Stepper.step``)."""
 
     team: ClassVar[str]
 
@@ -66,7 +66,7 @@ class Setup:
             and for a learning team its reference or the scenario's own strategy).
         game: the scenario compiled.
         learners: the team(s) played by actions, in ("defenders", "attackers") order.
-        slots: team -> the strategy ``Play`` holds: the scripted opponent, a learning team's
+        slots: team -> the strategy the ``Stepper`` holds: the scripted opponent, a learning team's
             reference strategy, or a :class:`LearnerSlot`.
         references: learning team -> its reference strategy (its headings are reported in
             ``info`` every step), for the teams that have one.

@@ -2,7 +2,7 @@
 
 The learner controls every agent of its team at once (actions (count,), observations
 (count, F): one egocentric row per agent, ``envs.observe``); the other team is a scripted
-strategy. One step of the environment is one time step of the game (``game.loop.Play``).
+strategy. One step of the environment is one time step of the game (``game.loop.Stepper``).
 See ``docs/environments.md``.
 """
 
@@ -94,7 +94,7 @@ class InterceptEnv(gym.Env):
 
     @property
     def play(self):
-        """The ``game.loop.Play`` of the episode (None before the first reset)."""
+        """The ``game.loop.Stepper`` of the episode (None before the first reset)."""
         return self._engine.play
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):

@@ -1,6 +1,6 @@
 """``InterceptVectorEnv``: B episodes stepped together by the batch kernels (Gymnasium).
 
-One ``Play`` of B rows plays every sub-environment at once (``envs.engine``): one call of
+One ``Stepper`` of B rows plays every sub-environment at once (``envs.engine``): one call of
 each batch kernel per step for all B episodes, and (B, ...) arrays in and out. Each row is
 the episode an :class:`~uavintercept.envs.single.InterceptEnv` would play with the same
 seed, episode number and actions (the same observations, rewards, flags and infos,
@@ -94,7 +94,7 @@ class InterceptVectorEnv(VectorEnv):
 
     @property
     def play(self):
-        """The ``game.loop.Play`` of the B episodes (None before the first reset)."""
+        """The ``game.loop.Stepper`` of the B episodes (None before the first reset)."""
         return self._engine.play
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):

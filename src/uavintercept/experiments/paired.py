@@ -23,7 +23,6 @@ from pathlib import Path
 
 import pandas as pd
 
-from uavintercept import __version__
 from uavintercept.config import limits
 from uavintercept.config.scenario import Scenario, ScenarioError, checked_seed
 from uavintercept.defaults import DEFAULT_CHUNK
@@ -34,6 +33,7 @@ from uavintercept.game.simulate import simulate, with_strategies
 from uavintercept.records.integrity import identity_of, scenario_digest, write_table
 from uavintercept.records.output import write_text_atomically
 from uavintercept.records.results import to_json
+from uavintercept.version import __version__
 
 
 @dataclass(frozen=True)

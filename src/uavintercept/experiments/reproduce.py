@@ -15,7 +15,6 @@ from pathlib import Path
 
 import numpy as np
 
-from uavintercept import __version__
 from uavintercept.config.loading import load_scenario
 from uavintercept.config.scenario import Scenario, ScenarioError
 from uavintercept.experiments.paired import run_experiment
@@ -25,6 +24,7 @@ from uavintercept.game.simulate import simulate
 from uavintercept.records.output import make_dirs
 from uavintercept.records.results import to_json
 from uavintercept.records.signed import check_replaceable, replacing, signature
+from uavintercept.version import __version__
 
 COMMAND = "reproduce"  # what the report's files are signed with (``records.signed``)
 REPORT, FACTS, REPLAY = "reproduction.md", "reproduction.json", "fig8-replay.html"
@@ -200,7 +200,7 @@ def reproduce(
     """
     from uavintercept.experiments.report import write_report
     from uavintercept.experiments.report_figures import delta_t_plot, fig8_panels
-    from uavintercept.records.run_files import write_run
+    from uavintercept.run_files import write_run
     from uavintercept.viz.replay import write_replay
 
     say = on_progress or (lambda msg: None)

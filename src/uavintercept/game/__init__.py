@@ -1,4 +1,2 @@
-"""game: importing it installs ``uavintercept.jit``'s cache locator first, so that every
-function compiled here is cached under the package's source stamp."""
-
-import uavintercept.jit  # noqa: F401
+"""The game: initial draws and seeding, the step (``game.step``), the Python loop and the
+compiled driver that play it, and ``simulate``."""

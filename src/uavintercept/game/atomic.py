@@ -15,9 +15,11 @@ from __future__ import annotations
 import threading
 
 import numpy as np
-from numba import config, njit, types
+from numba import config, types
 from numba.core import cgutils
 from numba.extending import intrinsic
+
+from uavintercept.compile.jit import njit
 
 
 @intrinsic

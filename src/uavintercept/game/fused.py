@@ -1,56 +1,58 @@
-"""The fused path of ``game.loop.rollout``: the whole step in one kernel, for any pairing of
-strategies that both provide a per-episode kernel (``Strategy.kernel``).
+"""The fused path of ``game.loop.rollout``: whole episodes in one compiled driver, for any
+pairing of strategies that both provide a per-episode kernel (``Strategy.kernel``).
 
-The driver is composed for the pairing (``game.compose.fused_driver``, the template
-``game/fused_template.py``); the numbers are the loop's, bit for bit (``tests/test_fused.py``).
+The driver is the template ``game/fused_template.py`` composed for the pairing
+(``compile.compose``); the numbers are the loop's, bit for bit (``tests/test_fused.py``).
 A pairing where either strategy has no kernel plays the Python loop; ``simulate(...,
 fuse=False)`` forces the loop.
 
-A recorder needs the state of every step, so with one the kernel is called one step at a
+A recorder needs the state of every step, so with one the driver is called one step at a
 time; with a progress callback it is called for windows of ``PROGRESS_WINDOW`` steps;
-otherwise once for the whole batch. The kernel is serial and releases the GIL; each window
+otherwise once for the whole batch. The driver is serial and releases the GIL; each window
 is played by ``numba.get_num_threads()`` Python threads calling it, each on its own
 contiguous segment of the batch first, one episode at a time from the front, then on what
 is left of the others, from their backs (so long and short episodes balance). A single
 step, where each episode is a sliver of work, is played on the calling thread.
+
+A driver's first compilation is shared with a second process (``compile.helper``): it
+compiles the attackers' kernel and the step's second stage while this process compiles the
+defenders' kernel and the first stage; then this process compiles the driver, which finds
+them all in the cache.
 """
 
 from __future__ import annotations
 
-import contextlib
 import functools
 import os
 import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 
 import numba
 import numpy as np
 
+from uavintercept.compile import cache, helper
+from uavintercept.compile.compose import compiled, compose, module_key
+from uavintercept.compile.jit import is_the_packages
 from uavintercept.config.params import GameParams
 from uavintercept.game.atomic import pack_ranges
-from uavintercept.game.compile_helper import (
-    compiled_or_cached,
-    for_recorded_runs,
-    helped,
-    is_the_packages,
-    kernel_signature,
-)
-from uavintercept.game.compose import compiled, fused_driver
-from uavintercept.game.state import GameState, HeadingMemos, TeamState
+from uavintercept.game.step import StepScratch, after_decisions, before_decisions
 from uavintercept.records.recorder import Recorder
-from uavintercept.rules.capture.log import EventLog, ResolveScratch
-from uavintercept.rules.capture.resolve import resolve_episode
-from uavintercept.rules.motion import move_episode
-from uavintercept.rules.sensing.knowledge import AttackerKnowledge, Detections, TrackState
-from uavintercept.rules.sensing.tracks import sense_episode
-from uavintercept.rules.sensing.views import attacker_view, defender_view
+from uavintercept.rules.checked_geometry import SITE_CELL_CALL
+from uavintercept.state import (
+    GameState,
+    HeadingMemos,
+    TeamState,
+    World,
+    attacker_view,
+    defender_view,
+)
 from uavintercept.strategies.base import Memory, Strategy, StrategyKernel
 
-PROGRESS_WINDOW = 64  # steps per kernel call when progress is reported
-# the driver's callees that a helper compiles after the attackers' kernel (driver_callees)
-HELPER_CALLEES = (move_episode,)
+PROGRESS_WINDOW = 64  # steps per driver call when progress is reported
 CACHE_LINE = 64  # bytes
+TEMPLATE = Path(__file__).resolve().parent / "fused_template.py"
 
 
 def kernels(defenders: Strategy, attackers: Strategy, game: GameParams):
@@ -60,130 +62,112 @@ def kernels(defenders: Strategy, attackers: Strategy, game: GameParams):
     return (k_d, k_a) if k_d is not None and k_a is not None else None
 
 
+def fused_driver(decide_defenders, decide_attackers):
+    """The fused driver's ``run_steps`` for one pairing of strategy kernels."""
+    slots = {"decide_defenders": decide_defenders, "decide_attackers": decide_attackers}
+    return compose(TEMPLATE, slots).run_steps
+
+
 def needs_compiling(defenders: Strategy, attackers: Strategy, game: GameParams) -> bool:
-    """Whether this pairing's fused driver has yet to be compiled (it is not in the cache)."""
+    """Whether this pairing's fused driver has yet to be compiled here (it is neither in this
+    process nor marked compiled in the cache, ``compile.cache.mark_compiled``)."""
     pair = kernels(defenders, attackers, game)
-    if pair is None:
-        return False
-    driver = fused_driver(pair[0].decide, pair[1].decide)
-    return not compiled_or_cached(driver)
+    return pair is not None and not _compiled(fused_driver(pair[0].decide, pair[1].decide))
 
 
-def play(
-    game: GameParams,
+def run_driver(
     pair: tuple[StrategyKernel, StrategyKernel],
-    state: GameState,
-    memos: HeadingMemos,
-    tracks: TrackState,
-    know: AttackerKnowledge,
-    log: EventLog,
+    world: World,
     mem_d: Memory,
     mem_a: Memory,
     recorder: Recorder | None,
     on_step: Callable[[int, GameState], None] | None,
 ) -> int:
-    """Play ``state``'s episodes to the end, updating every array in place.
+    """Play the episodes of ``world`` to the end, updating every array in place.
 
     Returns:
         The number of steps played (the longest episode).
     """
     k_d, k_a = pair
-    play_batch = fused_driver(k_d.decide, k_a.decide)
-    B, N = state.defenders.active.shape
-    M = state.attackers.active.shape[1]
-    seen = Detections.empty(B, N, M)
+    game, state = world.game, world.state
+    driver = fused_driver(k_d.decide, k_a.decide)
+    B = state.done.shape[0]
     window = 1 if recorder is not None else PROGRESS_WINDOW if on_step else game.steps
     threads = min(numba.get_num_threads(), B) if window > 1 else 1
-    # each thread's own wishes, moves, memos and scratch: rows that threads write at every
-    # step must not share cache lines (one shared set of outputs cost some 10% on 2 threads)
+    # each thread's own memos and scratch: rows that threads write at every step must not
+    # share cache lines (one shared set of outputs cost some 10% on 2 threads)
     calls = []
     for t in range(threads):
-        own = memos if t == 0 else HeadingMemos(memos.defenders.copy(), memos.attackers.copy())
-        d_side = (defender_view(state, own, tracks, seen), mem_d, k_d.options,
-                  on_own_lines(k_d.make_scratch(game, B)))  # fmt: skip
-        a_side = (attacker_view(state, own, know, seen), mem_a, k_a.options,
-                  on_own_lines(k_a.make_scratch(game, B)))  # fmt: skip
-        bufs = (
-            np.empty((B, N)),
-            np.empty((B, M)),
-            TeamState(np.empty((B, N, 2)), np.empty((B, N)), state.defenders.active),
-            TeamState(np.empty((B, M, 2)), np.empty((B, M)), state.attackers.active),
-            own,
-            on_own_lines(ResolveScratch.empty(M)),
-        )
-        calls.append((game, state, tracks, know, log, seen, d_side, a_side, bufs))
+        memos = world.memos if t == 0 else HeadingMemos(*(m.copy() for m in world.memos))
+        own_world = world._replace(memos=memos)
+        d_side = (mem_d, k_d.options, on_own_lines(k_d.make_scratch(game, B)))
+        a_side = (mem_a, k_a.options, on_own_lines(k_a.make_scratch(game, B)))
+        calls.append((own_world, on_own_lines(StepScratch.empty(state)), d_side, a_side))
     what = (
         f"the pairing {k_d.decide.py_func.__qualname__} (defenders) and "
         f"{k_a.decide.py_func.__qualname__} (attackers)"
     )
+    if not _compiled(driver):
+        _first_compilation(driver, pair, calls[0], recorder is not None, what)
     step = 0
-    played = np.zeros(B, np.int64)
+    steps_played = np.zeros(B, np.int64)
     pool = _pool(threads)
-    helper = contextlib.nullcontext()
-    if not compiled_or_cached(play_batch):  # a first compilation: shared with a second process
-        *_, a_side, bufs = calls[0]
-        callees = driver_callees(k_d, calls[0])
-        theirs = [c for c in callees if c[0] in HELPER_CALLEES]
-        then = theirs + (for_recorded_runs() if recorder is not None else [])
-        helper = helped(k_a.decide, kernel_signature(game, a_side, bufs[1]), then)
-    with helper as helping:
-        if helping:  # this process's share, while the helper compiles the attackers' kernel
-            for func, sig in callees:
-                if func not in HELPER_CALLEES:
-                    compiled(functools.partial(func.compile, sig), what)
-        while step < game.steps and not state.done.all():
-            stop = min(step + window, game.steps)
-            before = _copy(state) if recorder is not None else None
-            ranges = pack_ranges(np.linspace(0, B, threads + 1).astype(np.int64))
-            args = (step, stop, 0, ranges, played)
-            if threads == 1:
-                compiled(functools.partial(play_batch, *args, *calls[0]), what)
-            else:
-                # (a first call compiles under Numba's compiler lock; the others then find it)
-                futures = [
-                    pool.submit(play_batch, step, stop, t, ranges, played, *calls[t])
-                    for t in range(threads)
-                ]
-                for f in futures:
-                    compiled(f.result, what)
-            if recorder is not None:  # the state at t, with what both sides sensed and decided
-                recorder.record(before, seen, tracks, know, mem_d, mem_a)
-            step = stop
-            if on_step is not None:
-                on_step(step, state)
-    return int(played.max())
+    while step < game.steps and not state.done.all():
+        stop = min(step + window, game.steps)
+        before = _copy(state) if recorder is not None else None
+        ranges = pack_ranges(np.linspace(0, B, threads + 1).astype(np.int64))
+        if threads == 1:
+            compiled(functools.partial(driver, step, stop, 0, ranges, steps_played, *calls[0]),
+                     what)  # fmt: skip
+        else:
+            futures = [
+                pool.submit(driver, step, stop, t, ranges, steps_played, *calls[t])
+                for t in range(threads)
+            ]
+            for f in futures:
+                compiled(f.result, what)
+        if recorder is not None:  # the state at t, with what both sides sensed and decided
+            recorder.record(before, world.seen, world.tracks, world.know, mem_d, mem_a)
+        step = stop
+        if on_step is not None:
+            on_step(step, state)
+    return int(steps_played.max())
 
 
-def driver_callees(k_d: StrategyKernel, call: tuple) -> list[tuple]:
-    """The package's functions that a driver calls besides the attackers' kernel, with the
-    argument types of its calls (``fused_template.play_batch``, whose calls this mirrors), as
-    ``(dispatcher, signature)`` pairs, the largest first: what this process compiles ahead of
-    the driver while a helper compiles the attackers' kernel (``game.compile_helper``), so
-    that the driver's own compilation finds every callee compiled and need not wait for the
-    helper halfway through. On two cores the shares balance for the study's pairing
-    (``benchmarks/compile_profile.py``): the defenders' kernel, the sensing and the events
-    here, the attackers' kernel and then the moves (:data:`HELPER_CALLEES`, which ``play``
-    hands to the helper) there. The defenders' kernel is left out where it is not the
-    package's (the driver's own compilation reports its errors best).
+def _first_compilation(driver, pair, call: tuple, recording: bool, what: str) -> None:
+    """Compile ``driver`` (nothing of it is compiled yet), sharing the work with a helper.
 
-    Args:
-        k_d: the defenders' kernel.
-        call: one thread's driver arguments after the step range
-            (game, state, tracks, know, log, seen, d_side, a_side, bufs).
+    The helper compiles the attackers' kernel and the step's second stage (and then, for a
+    run that records, the snapshot's Voronoi cells); this process the defenders' kernel and
+    the first stage, waits for the helper's share, and compiles the driver, which then finds
+    every callee in this process or in the cache. Each signature is the one of the
+    template's call (``fused_template.run_steps``).
     """
-    game, state, tracks, know, log, seen, d_side, _, bufs = call
-    wish_d, _, moved_d, moved_a, memos, resolve_scratch = bufs
+    k_d, k_a = pair
+    world, scratch, d_side, a_side = call
     t, b = numba.typeof, numba.int64
-    move = (t(game), t(state.defenders), t(game.defenders), t(wish_d), t(moved_d))
-    out = [
-        (sense_episode, (b, t(game), t(state), t(memos), t(seen), t(tracks), t(know))),
-        (move_episode, (b, *move, t(memos.defenders))),
-        (resolve_episode, (b, t(game), t(state), t(moved_d), t(moved_a), t(seen.by_defenders),
-                           t(log), t(state), numba.boolean, t(resolve_scratch))),
-    ]  # fmt: skip
-    if is_the_packages(k_d.decide):
-        out.insert(0, (k_d.decide, kernel_signature(game, d_side, wish_d)))
-    return out
+    game = world.game
+    theirs = [
+        (k_a.decide, (b, t(game), t(attacker_view(world)), *map(t, a_side), t(scratch.wish_a))),
+        (after_decisions, (b, t(world), t(scratch), numba.boolean)),
+    ]
+    mine = [(before_decisions, (b, t(world)))]
+    if is_the_packages(k_d.decide):  # (a user's kernel: the driver reports its errors best)
+        d_sig = (b, t(game), t(defender_view(world)), *map(t, d_side), t(scratch.wish_d))
+        mine.insert(0, (k_d.decide, d_sig))
+    second = helper.share(theirs + ([SITE_CELL_CALL] if recording else []))
+    if second is not None:
+        for func, sig in mine:
+            compiled(functools.partial(func.compile, sig), what)
+        second.wait(len(theirs))
+    args = (0, 0, 0, pack_ranges(np.array([0, 0], np.int64)), np.zeros(0, np.int64), *call)
+    compiled(lambda: driver.compile(tuple(t(x) for x in args)), what)
+    cache.mark_compiled(module_key(driver))
+
+
+def _compiled(driver) -> bool:
+    """Whether ``driver`` is compiled in this process or marked compiled in the cache."""
+    return bool(driver.signatures) or cache.was_compiled(module_key(driver))
 
 
 def on_own_lines(value):

@@ -15,8 +15,8 @@ import numpy as np
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
 from uavintercept.game.seeding import first_uniforms
-from uavintercept.game.state import GameState, Outcome, TeamState
 from uavintercept.rules.search.partition import chord_anchors
+from uavintercept.state import GameState, Outcome, TeamState
 
 
 def episode_rng(seed: int, k: int) -> np.random.Generator:

@@ -1,73 +1,65 @@
-"""The game loop on one screen: sense -> decide -> move -> resolve events (SPEC §0).
+"""The game played step by step from Python: sense -> decide -> move -> resolve (SPEC §0).
 
-Every agent's command is computed from the state at time t, then everyone moves (decide, then
-integrate). :class:`Play` is one batch of episodes played one step per call, in plain Python
-calling batch-wide kernels and the strategies' ``act`` (the learning environments drive it
-with a learner's headings for one team). Where both strategies provide a per-episode kernel,
-:func:`rollout` plays the same steps inside one composed kernel instead (``game.fused``),
-with the same numbers; ``rollout(..., fuse=False)`` keeps this loop.
+:class:`Stepper` is one batch of episodes in play, one step per :meth:`Stepper.step`: the
+stages of ``game.step`` for every episode of the batch, with each team's decisions between
+them (its strategy's ``act``, its kernel over the batch, or a learner's headings, as the
+learning environments give them). Where both strategies provide a per-episode kernel,
+:func:`rollout` plays the same steps in the compiled driver instead (``game.fused``), with
+the same numbers; ``rollout(..., fuse=False)`` keeps this loop.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 
 import numpy as np
 
+from uavintercept.compile.runner import KernelRunner
 from uavintercept.config.params import GameParams
-from uavintercept.game import compose, fused
-from uavintercept.game.state import GameState, HeadingMemos, TeamState
+from uavintercept.game import fused
+from uavintercept.game.step import StepScratch, advance_batch, sense_batch
 from uavintercept.records.recorder import Recorder
-from uavintercept.rules.capture.log import EventLog
-from uavintercept.rules.capture.resolve import resolve_batch
-from uavintercept.rules.motion import move_teams_batch
-from uavintercept.rules.sensing.knowledge import AttackerKnowledge, Detections, TrackState
-from uavintercept.rules.sensing.tracks import sense_batch
-from uavintercept.rules.sensing.views import (
+from uavintercept.state import (
     AttackerView,
     DefenderView,
+    GameState,
+    Rollout,
+    TeamState,
+    World,
     attacker_view,
     defender_view,
 )
-from uavintercept.strategies.base import Memory, Strategy
+from uavintercept.strategies.base import Memory, Strategy, StrategyBase, View
+
+Decide = Callable[[GameParams, View, Memory], tuple[np.ndarray, Memory]]
 
 
-@dataclass
-class Rollout:
-    """What one batch of episodes leaves behind.
-
-    Attributes:
-        final: the GameState when every episode had ended.
-        log: per-attacker events (EventLog, (B, M) arrays).
-        tracks: the defenders' tracks (first detections, first detectors).
-        knowledge: the attackers' known sets (first sightings).
-        defender_memory, attacker_memory: the strategies' final memories.
-        steps: number of steps played (the longest episode).
-        fused: whether the fused driver played it.
-    """
-
-    final: GameState
-    log: EventLog
-    tracks: TrackState
-    knowledge: AttackerKnowledge
-    defender_memory: Memory
-    attacker_memory: Memory
-    steps: int
-    fused: bool
+def decider(strategy: Strategy, game: GameParams) -> Decide:
+    """How the loop asks ``strategy`` for its desired headings in ``game``: its own ``act``
+    where it has one, else its kernel over the batch (``compile.runner``; its runner and
+    scratch made once, not at every step)."""
+    own = getattr(type(strategy), "act", None)
+    if own is not None and own is not StrategyBase.act:
+        return strategy.act
+    kernel = strategy.kernel(game) if callable(getattr(strategy, "kernel", None)) else None
+    if kernel is None:
+        return strategy.act  # (StrategyBase.act says what is missing)
+    runner = KernelRunner(kernel, game)
+    return lambda _game, view, memory: runner.act(view, memory)
 
 
-class Play:
+class Stepper:
     """A batch of episodes in play, one step per :meth:`step`.
 
-    On creation (and after every step) the teams have sensed the current state: ``seen``
-    holds this step's detections and :meth:`views` what each side knows now.
+    On creation (and after every step) both sides have sensed the current state: the
+    world's ``seen`` holds this step's detections and :meth:`views` what each side knows.
 
     Args:
         game: the compiled scenario.
         defenders, attackers: the two strategies.
         state: the initial state (B episodes); copied, never changed.
         rngs: one generator per episode (strategies may draw from them at init).
+        sense: sense the start (the fused driver senses within its own steps).
     """
 
     def __init__(
@@ -77,27 +69,22 @@ class Play:
         attackers: Strategy,
         state: GameState,
         rngs: Sequence[np.random.Generator],
+        sense: bool = True,
     ) -> None:
         self.game, self.defenders, self.attackers = game, defenders, attackers
-        # their kernels (if they play one) looked up once for the game, not at every step
-        self._act_d, self._act_a = (
-            compose.played(defenders, game).act,
-            compose.played(attackers, game).act,
-        )
-        self.state = own_arrays(state)
-        B, N = self.state.defenders.active.shape
-        M = self.state.attackers.active.shape[1]
-        self.memos = HeadingMemos.empty(B, N, M)
-        self.tracks = TrackState.empty(B, N, M)
-        self.knowledge = AttackerKnowledge.empty(B, M, N)
-        self.log = EventLog.start(self.state.attackers.pos, game.center, game.radius)
-        self.mem_d = defenders.init_memory(game, self.state, rngs)
-        self.mem_a = attackers.init_memory(game, self.state, rngs)
+        self.world = World.start(game, own_arrays(state))
+        self.scratch = StepScratch.empty(self.world.state)
+        self.mem_d = defenders.init_memory(game, self.world.state, rngs)
+        self.mem_a = attackers.init_memory(game, self.world.state, rngs)
         self.steps = 0
-        self.seen = self._sense()
+        self._decide_d = self._decide_a = None
+        if sense:
+            sense_batch(self.world)
 
-    def _sense(self) -> Detections:
-        return sense_batch(self.game, self.state, self.memos, self.tracks, self.knowledge)
+    @property
+    def state(self) -> GameState:
+        """The game at the current time (the batch's arrays, updated in place)."""
+        return self.world.state
 
     @property
     def over(self) -> bool:
@@ -105,50 +92,58 @@ class Play:
         return self.steps >= self.game.steps or bool(self.state.done.all())
 
     def views(self) -> tuple[DefenderView, AttackerView]:
-        """What each team knows at the current time."""
-        s, m = self.state, self.memos
-        return (
-            defender_view(s, m, self.tracks, self.seen),
-            attacker_view(s, m, self.knowledge, self.seen),
-        )
+        """What each team knows at the current time (the batch's arrays, not copies)."""
+        return defender_view(self.world), attacker_view(self.world)
+
+    def decide(self, team: str, view: View, memory: Memory) -> tuple[np.ndarray, Memory]:
+        """``team``'s strategy's desired headings for ``view`` (:func:`decider`)."""
+        if team == "defenders":
+            if self._decide_d is None:
+                self._decide_d = decider(self.defenders, self.game)
+            return self._decide_d(self.game, view, memory)
+        if team == "attackers":
+            if self._decide_a is None:
+                self._decide_a = decider(self.attackers, self.game)
+            return self._decide_a(self.game, view, memory)
+        raise ValueError(f"team must be 'defenders' or 'attackers', got {team!r}")
 
     def step(
         self,
         wish_d: np.ndarray | None = None,
         wish_a: np.ndarray | None = None,
         recorder: Recorder | None = None,
+        last: np.ndarray | None = None,
     ) -> None:
-        """Decide, move and resolve one step, then sense the new state.
+        """Decide, move and resolve one step of every running episode, then sense.
 
         Args:
             wish_d, wish_a: desired headings (B, N), (B, M) rad of a team that is not played
                 by its strategy (a learner's); None: the team's strategy decides.
             recorder: optional; records the state at t with what both sides sensed and
                 decided.
+            last: (B,) bool, each episode's last step (a running episode then times out);
+                default: every episode's, at the batch's step count ``game.steps``.
         """
         d_view, a_view = self.views()
         if wish_d is None:
-            wish_d, self.mem_d = self._act_d(self.game, d_view, self.mem_d)
+            wish_d, self.mem_d = self.decide("defenders", d_view, self.mem_d)
         if wish_a is None:
-            wish_a, self.mem_a = self._act_a(self.game, a_view, self.mem_a)
+            wish_a, self.mem_a = self.decide("attackers", a_view, self.mem_a)
         if recorder is not None:
-            recorder.record(self.state, self.seen, self.tracks, self.knowledge, self.mem_d,
-                            self.mem_a)  # fmt: skip
-        game, state = self.game, self.state
-        moved_d, moved_a = move_teams_batch(
-            game, state, _headings(wish_d), _headings(wish_a), self.memos
-        )
-        last = self.steps + 1 >= game.steps
-        self.state = resolve_batch(
-            game, state, moved_d, moved_a, self.seen.by_defenders, self.log, last
-        )
+            w = self.world
+            recorder.record(w.state, w.seen, w.tracks, w.know, self.mem_d, self.mem_a)
+        if last is None:
+            last = np.full(self.state.done.shape, self.steps + 1 >= self.game.steps)
+        scratch = self.scratch._replace(wish_d=_headings(wish_d), wish_a=_headings(wish_a))
+        advance_batch(self.world, scratch, np.ascontiguousarray(last, np.bool_))
         self.steps += 1
-        self.seen = self._sense()
+        sense_batch(self.world)
 
     def result(self, fused_: bool = False) -> Rollout:
         """The Rollout of the batch as it stands."""
-        return Rollout(self.state, self.log, self.tracks, self.knowledge, self.mem_d,
-                       self.mem_a, self.steps, fused_)  # fmt: skip
+        w = self.world
+        return Rollout(w.state, w.log, w.tracks, w.know, self.mem_d, self.mem_a, self.steps,
+                       fused_)  # fmt: skip
 
 
 def rollout(
@@ -175,29 +170,19 @@ def rollout(
             numbers, faster.
     """
     pair = fused.kernels(defenders, attackers, game) if fuse else None
+    stepper = Stepper(game, defenders, attackers, state, rngs, sense=pair is None)
     if pair is not None:
-        play = _Fused(game, defenders, attackers, state, rngs)
-        play.steps = fused.play(
-            game, pair, play.state, play.memos, play.tracks, play.knowledge, play.log,
-            play.mem_d, play.mem_a, recorder, on_step,
-        )  # fmt: skip
+        stepper.steps = fused.run_driver(
+            pair, stepper.world, stepper.mem_d, stepper.mem_a, recorder, on_step
+        )
     else:
-        play = Play(game, defenders, attackers, state, rngs)
-        while not play.over:
-            play.step(recorder=recorder)
+        while not stepper.over:
+            stepper.step(recorder=recorder)
             if on_step is not None:
-                on_step(play.steps, play.state)
+                on_step(stepper.steps, stepper.state)
     if recorder is not None:
-        recorder.finish(play.state)
-    return play.result(pair is not None)
-
-
-class _Fused(Play):
-    """The batch set up for the fused driver, which senses within its own steps."""
-
-    def _sense(self) -> Detections:
-        B, N = self.state.defenders.active.shape
-        return Detections.empty(B, N, self.state.attackers.active.shape[1])
+        recorder.finish(stepper.state)
+    return stepper.result(pair is not None)
 
 
 def _headings(wish) -> np.ndarray:
@@ -207,9 +192,9 @@ def _headings(wish) -> np.ndarray:
 def own_arrays(state: GameState) -> GameState:
     """A copy of the state in C-contiguous, writeable arrays of its own.
 
-    The fused path updates the state in place: the caller's start is never touched. (A
-    broadcast start, one episode, is a read-only view; a read-only argument is another type
-    to Numba, which would compile every kernel a second time.)
+    The step updates the state in place: the caller's start is never touched. (A broadcast
+    start, one episode, is a read-only view; a read-only argument is another type to Numba,
+    which would compile every kernel a second time.)
     """
 
     def own(x: np.ndarray) -> np.ndarray:

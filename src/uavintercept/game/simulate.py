@@ -8,19 +8,19 @@ from pathlib import Path
 
 import numpy as np
 
+from uavintercept.compile.clock import CompileClock
 from uavintercept.config import limits
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario, ScenarioError, checked_seed
 from uavintercept.defaults import DEFAULT_BATCH
 from uavintercept.game.initial import initial_state
 from uavintercept.game.loop import rollout
-from uavintercept.game.state import GameState
-from uavintercept.jit import CompileClock
 from uavintercept.records.chunk_writer import ChunkWriter
 from uavintercept.records.integrity import scenario_digest
 from uavintercept.records.recorder import Recorder
 from uavintercept.records.results import Results, tables_from_rollout
 from uavintercept.records.trajectory import Trajectories
+from uavintercept.state import GameState
 from uavintercept.strategies import build_strategy, name_of
 from uavintercept.strategies.base import Strategy
 
@@ -199,7 +199,7 @@ def _batches(ids: np.ndarray, wanted: np.ndarray, batch_size: int) -> list[np.nd
     """Chunks of ``batch_size`` episodes, each split into its recorded and other episodes.
 
     A recording needs the state of every step, which the fused kernel gives one step per
-    call (``fused.play``); the other episodes of the chunk run at full speed apart. Batch
+    call (``fused.run_driver``); the other episodes of the chunk run at full speed apart. Batch
     composition changes no number.
     """
     out = []

@@ -1,6 +1,6 @@
 """Solved tables on disk, one ``<key>.npz`` per solve, keyed by everything it depends on.
 
-The directory is ``<cache_dir>/hj``, beside the compiled code (``uavintercept.jit.cache_dir``:
+The directory is ``<cache_dir>/hj``, beside the drivers (``compile.cache.cache_dir``:
 ``$UAVINTERCEPT_CACHE_DIR``, else ``$NUMBA_CACHE_DIR/uavintercept``, else
 ``$XDG_CACHE_HOME/uavintercept``, else ``~/.cache/uavintercept``); ``uavintercept cache clear``
 leaves it alone. The key (:func:`~uavintercept.hj.spec.cache_key`) hashes the speeds, turn
@@ -16,13 +16,13 @@ import json
 from functools import lru_cache
 from pathlib import Path
 
+from uavintercept.compile.cache import cache_dir as _cache_root
 from uavintercept.hj.spec import Kinematics, SolveSpec, cache_key, package_versions
 from uavintercept.hj.table import ValueTable
-from uavintercept.jit import cache_dir as _cache_root
 
 
 def cache_dir() -> Path:
-    """Where solved tables live: ``<uavintercept.jit.cache_dir()>/hj`` (not created here)."""
+    """Where solved tables live: ``<compile.cache.cache_dir()>/hj`` (not created here)."""
     return _cache_root() / "hj"
 
 

@@ -24,8 +24,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from uavintercept.compile.jit import kernel
 from uavintercept.hj.table import ValueTable
-from uavintercept.jit import kernel
 
 MODE_IDLE, MODE_CHASE, MODE_OUTSIDE, MODE_INSIDE = 0, 1, 2, 3  # recorded ``hj_mode`` codes
 FAR = 1e12  # score offset of a target outside the box (after every one inside it)

@@ -31,15 +31,15 @@ from typing import ClassVar, NamedTuple
 
 import numpy as np
 
+from uavintercept.compile.jit import kernel
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
-from uavintercept.game.state import GameState
 from uavintercept.hj import kernels as hk
 from uavintercept.hj.table import ValueTable
 from uavintercept.hj.tables import find_table
-from uavintercept.jit import kernel
 from uavintercept.rules.defense.engagement import engaged_episode
 from uavintercept.rules.search.follow import SearchProgress, Waypoints, search_episode
+from uavintercept.state import GameState
 from uavintercept.strategies.base import StrategyBase, StrategyKernel
 from uavintercept.strategies.voronoi_defense import VoronoiDefense
 

@@ -9,10 +9,10 @@ from pathlib import Path
 
 import numpy as np
 
-from uavintercept import __version__
 from uavintercept.records.integrity import file_digest
 from uavintercept.records.store import FORMAT, FORMAT_VERSION, INDEX, TrajectoryStore
 from uavintercept.records.trajectory import Trajectories
+from uavintercept.version import __version__
 
 
 class ChunkWriter:

@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from uavintercept import __version__
 from uavintercept.errors import DamagedFileError, shown
+from uavintercept.version import __version__
 
 META_KEY = b"uavintercept"
 HASH_BLOCK = 1 << 20  # bytes read at a time when hashing a file

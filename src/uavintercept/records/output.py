@@ -33,8 +33,8 @@ from collections.abc import Collection, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-from uavintercept import __version__
 from uavintercept.errors import PlaceError, UserError, shown_path
+from uavintercept.version import __version__
 
 LEGACY_MARKER = ".uavintercept"  # written by uavintercept 0.1.0 into runs and experiments alike
 MARKER = LEGACY_MARKER  # (the old name, for code that still imports it)

@@ -17,17 +17,17 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pandas as pd
 
-from uavintercept import __version__
 from uavintercept.config.scenario import Scenario
-from uavintercept.game.state import Outcome
 from uavintercept.records.columns import ATTACKER_COLUMNS, EPISODE_COLUMNS, OUTCOMES  # noqa: F401
 from uavintercept.records.json_safe import finite
 from uavintercept.records.store import TrajectoryStore
 from uavintercept.records.trajectory import Trajectories
+from uavintercept.state import Outcome
+from uavintercept.version import __version__
 
 if TYPE_CHECKING:
     from uavintercept.config.params import GameParams
-    from uavintercept.game.loop import Rollout
+    from uavintercept.state import Rollout
 
 LABELS = np.array([o.label for o in Outcome])
 

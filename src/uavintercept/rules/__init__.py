@@ -1,4 +1,2 @@
-"""rules: importing it installs ``uavintercept.jit``'s cache locator first, so that every
-function compiled here is cached under the package's source stamp."""
-
-import uavintercept.jit  # noqa: F401
+"""The rules of the game (SPEC §0-§12), one folder or file per rule, each with its Numba
+kernels beside it."""

@@ -5,14 +5,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from uavintercept.compile.jit import kernel, njit
 from uavintercept.config.options import Boundary
 from uavintercept.config.params import GameParams, TeamParams
-from uavintercept.game.state import GameState, HeadingMemos, TeamState
-from uavintercept.jit import kernel
-from uavintercept.rules.geom import point_in_convex, wrap_angle
+from uavintercept.rules.primitives import point_in_convex, wrap_angle
 from uavintercept.rules.voronoi.polygon import project_into
+from uavintercept.state import TeamState
 
 FORBID_SAMPLES = 32  # candidate headings per side tried by the "forbid" boundary rule
 
@@ -100,33 +99,3 @@ def move_episode(
         moved.pos[b, i, 1] = ny
         moved.heading[b, i] = th
         memo[b, i, 0], memo[b, i, 1], memo[b, i, 2] = th, c, s
-
-
-@njit(cache=True)  # (serial: a parallel region cannot take NamedTuples of arrays)
-def move_teams_batch(
-    game: GameParams,
-    state: GameState,
-    wish_d: np.ndarray,
-    wish_a: np.ndarray,
-    memos: HeadingMemos,
-) -> tuple[TeamState, TeamState]:
-    """:func:`move_episode` of both teams of every running episode (ended ones are copied).
-
-    Args:
-        game: the compiled scenario.
-        state: the game at time t.
-        wish_d, wish_a: (B, N), (B, M) desired headings, rad.
-        memos: HeadingMemos, updated in place.
-
-    Returns:
-        The defenders' and the attackers' TeamState after the move (new arrays; ``active``
-        is the state's own).
-    """
-    d, a = state.defenders, state.attackers
-    moved_d = TeamState(d.pos.copy(), d.heading.copy(), d.active)
-    moved_a = TeamState(a.pos.copy(), a.heading.copy(), a.active)
-    for b in range(d.heading.shape[0]):
-        if not state.done[b]:
-            move_episode(b, game, d, game.defenders, wish_d, moved_d, memos.defenders)
-            move_episode(b, game, a, game.attackers, wish_a, moved_a, memos.attackers)
-    return moved_d, moved_a

@@ -26,10 +26,10 @@ from typing import Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
+from uavintercept.compile.runner import KernelRunner
 from uavintercept.config.options import RoleCode
 from uavintercept.config.params import GameParams
-from uavintercept.game.state import GameState
-from uavintercept.rules.sensing.views import AttackerView, DefenderView
+from uavintercept.state import AttackerView, DefenderView, GameState
 
 __all__ = [
     "AttackerView",
@@ -108,7 +108,9 @@ class StrategyBase:
 
     A subclass either overrides ``act`` (NumPy over the batch) or provides ``kernel``;
     then ``act`` plays that kernel for every running episode of the batch
-    (``game.compose.batch_runner``), with the same numbers as the fused driver.
+    (``compile.runner``), with the same numbers as the fused driver (the simulator itself
+    plays the kernel, in its driver or over the batch, and calls ``act`` only where a
+    strategy has its own).
     """
 
     team: ClassVar[str]
@@ -138,11 +140,7 @@ class StrategyBase:
                 f"{type(self).__name__} provides neither act() nor kernel(): a strategy must "
                 "implement one of them (see docs/writing-a-strategy.md)"
             )
-        from uavintercept.game.compose import play_kernel_batch
-
-        heading = np.array(view.own.heading, dtype=np.float64, order="C", copy=True)
-        play_kernel_batch(k, game, view, memory, heading)
-        return heading, memory
+        return KernelRunner(k, game).act(view, memory)
 
     def episode_columns(self, memory: Memory) -> dict[str, np.ndarray]:
         """No extra columns."""

@@ -8,12 +8,12 @@ from typing import ClassVar, NamedTuple
 
 import numpy as np
 
+from uavintercept.compile.jit import kernel
 from uavintercept.config.options import RoleCode
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
-from uavintercept.game.state import GameState
-from uavintercept.jit import kernel
-from uavintercept.rules.geom import bearing_to
+from uavintercept.rules.primitives import bearing_to
+from uavintercept.state import GameState
 from uavintercept.strategies.base import StrategyBase, StrategyKernel
 
 LOITER = int(RoleCode.LOITER)

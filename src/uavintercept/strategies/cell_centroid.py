@@ -14,12 +14,12 @@ from typing import ClassVar, NamedTuple
 
 import numpy as np
 
+from uavintercept.compile.jit import kernel
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
-from uavintercept.game.state import TeamState
-from uavintercept.jit import kernel
 from uavintercept.rules.voronoi.cells import Cells, CellScratch, cells_episode
 from uavintercept.rules.voronoi.polygon import area_centroid
+from uavintercept.state import TeamState
 from uavintercept.strategies.base import StrategyBase, StrategyKernel
 
 

@@ -12,15 +12,20 @@ A factory is a class with ``from_scenario(scenario, **options)``, or a callable
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import importlib
 import inspect
+import re
 from dataclasses import dataclass
+from importlib import metadata
 from importlib.metadata import entry_points
 from typing import Any
 
 from uavintercept.config.scenario import Scenario, ScenarioError
 
 GROUP = "uavintercept.strategies"
+DISTRIBUTION = "uavintercept"  # this package: its own entry points name its extras' strategies
 TEAMS = ("defenders", "attackers")
 
 
@@ -102,12 +107,49 @@ def _builtins() -> dict[str, StrategyInfo]:
 
 
 def _extras() -> dict[str, StrategyInfo]:
-    """The strategies of the package's extras (``uavintercept.hj``, extra ``hj``), named like
-    the built-ins; their origin says whether the extra is installed."""
-    from uavintercept.hj.names import extra_strategies, origin
+    """The strategies of the package's extras (``hj-*``), named like the built-ins: this
+    package's own entry points in the group (``pyproject.toml``), each marked with the extra
+    it needs (``[hj]``); their origin says whether that extra is installed (importing one
+    imports none of the extra's packages)."""
+    out = {}
+    for ep in _own_entry_points():
+        extra = (ep.extras or ["?"])[0]
+        if extra_installed(ep.dist, extra):
+            origin = f"built-in (extra {extra})"
+        else:
+            origin = f'needs the {extra} extra: pip install "{DISTRIBUTION}[{extra}]"'
+        out[ep.name] = dataclasses.replace(_own_strategy(ep.name), origin=origin)
+    return out
 
-    where = origin()
-    return {n: StrategyInfo(n, t, s, f, where) for n, t, s, f in extra_strategies()}
+
+@functools.cache
+def _own_entry_points() -> tuple:
+    found = []
+    for ep in entry_points(group=GROUP):
+        dist = getattr(ep, "dist", None)
+        if dist is not None and dist.name == DISTRIBUTION:
+            found.append(ep)
+    return tuple(found)
+
+
+@functools.cache
+def _own_strategy(name: str) -> StrategyInfo:
+    ep = next(ep for ep in _own_entry_points() if ep.name == name)
+    return _load_plugin(name, ep, "built-in")
+
+
+def extra_installed(dist, extra: str) -> bool:
+    """Whether every requirement of ``dist``'s extra ``extra`` is installed (read from the
+    packages' metadata: nothing is imported)."""
+    for line in dist.requires or ():
+        name, _, marker = line.partition(";")
+        if not re.search(rf"""extra\s*==\s*["']{re.escape(extra)}["']""", marker):
+            continue
+        try:
+            metadata.version(re.match(r"[A-Za-z0-9._-]+", name.strip()).group(0))
+        except metadata.PackageNotFoundError:
+            return False
+    return True
 
 
 def _describe(factory: Any) -> tuple[str | None, str]:
@@ -159,6 +201,8 @@ def _plugins() -> dict[str, StrategyInfo]:
     found = {}
     for ep in entry_points(group=GROUP):
         dist = getattr(ep, "dist", None)
+        if dist is not None and dist.name == DISTRIBUTION:
+            continue  # the extras' (``_extras``)
         origin = f"plug-in {dist.name} {dist.version}" if dist is not None else "plug-in"
         found[ep.name] = (ep, origin)
     return found

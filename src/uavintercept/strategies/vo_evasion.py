@@ -15,11 +15,10 @@ from typing import ClassVar, NamedTuple
 
 import numpy as np
 
+from uavintercept.compile.jit import kernel
 from uavintercept.config.options import EvasionOptions
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
-from uavintercept.game.state import GameState
-from uavintercept.jit import kernel
 from uavintercept.rules.evasion.batch import (
     VODecision,
     VOOptions,
@@ -28,7 +27,8 @@ from uavintercept.rules.evasion.batch import (
     vo_episode,
 )
 from uavintercept.rules.evasion.cases import VOCase
-from uavintercept.rules.geom import bearing_to
+from uavintercept.rules.primitives import bearing_to
+from uavintercept.state import GameState
 from uavintercept.strategies.base import StrategyBase, StrategyKernel
 
 

@@ -18,17 +18,16 @@ from typing import ClassVar, NamedTuple
 
 import numpy as np
 
+from uavintercept.compile.jit import kernel
 from uavintercept.config.options import DefenseOptions, RoleCode, Roles
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
-from uavintercept.game.state import GameState
-from uavintercept.jit import kernel
 from uavintercept.rules.defense.engagement import combine_episode, engaged_episode
 from uavintercept.rules.defense.roles import RoleBook, RoleOptions, RoleScratch, defense_episode
 from uavintercept.rules.search.follow import SearchProgress, Waypoints, search_episode
 from uavintercept.rules.search.plan import SearchPlan, pass_radius_km
-from uavintercept.rules.sensing.views import DefenderView
 from uavintercept.rules.voronoi.cells import Cells, CellScratch, cells_episode
+from uavintercept.state import DefenderView, GameState
 from uavintercept.strategies.base import StrategyBase, StrategyKernel
 
 

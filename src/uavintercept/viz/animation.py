@@ -58,7 +58,7 @@ def animate(
     """Render recorded episode ``episode`` of ``results_dir`` to ``out`` (.gif or .mp4).
 
     Args:
-        results_dir: a directory written by ``uavintercept run`` (``records.run_files.write_run``).
+        results_dir: a directory written by ``uavintercept run`` (``run_files.write_run``).
         episode: the episode number (one of those recorded in ``trajectories/``, or in
             ``trajectories.npz`` in a directory written before trajectories were streamed);
             only the chunk file holding it is read.

@@ -12,7 +12,7 @@ from matplotlib.patches import Circle, Polygon
 
 from uavintercept.config.scenario import Scenario
 from uavintercept.records.trajectory import Trajectories
-from uavintercept.rules.geometry import voronoi_cell
+from uavintercept.rules.checked_geometry import voronoi_cell
 from uavintercept.viz.style import (
     CELL_EDGE,
     CELL_FILL,

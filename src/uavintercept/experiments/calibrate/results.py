@@ -14,7 +14,6 @@ from pathlib import Path
 
 import numpy as np
 
-from uavintercept import __version__
 from uavintercept.config.reading import flatten
 from uavintercept.config.scenario import Scenario
 from uavintercept.experiments.calibrate.distance import gap
@@ -23,6 +22,7 @@ from uavintercept.experiments.calibrate.search import finished, optuna_module
 from uavintercept.experiments.calibrate.space import apply_changes
 from uavintercept.records.output import write_text_atomically
 from uavintercept.records.results import to_json
+from uavintercept.version import __version__
 
 PRESET = "seed-calibrated"
 

@@ -125,7 +125,7 @@ def started(engine: Engine) -> Iterator[Callable[..., None]]:
 def _check_cluster_environment(client, address: str) -> None:
     """Refuse a cluster whose scheduler or workers cannot import this uavintercept (both
     unpickle the tasks): one line naming the process, instead of Dask's traceback."""
-    from uavintercept import __version__
+    from uavintercept.version import __version__
 
     probe = "__import__('uavintercept').__version__"  # eval: a builtin, importable anywhere
     hint = (

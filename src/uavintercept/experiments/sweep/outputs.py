@@ -27,12 +27,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from uavintercept import __version__
 from uavintercept.experiments.stats import pair_arms, paired_statistics, wilson_interval
 from uavintercept.experiments.sweep.design import UNPAIRED_ARM, Cell, Design
 from uavintercept.experiments.sweep.tasks import EPISODES_DIR, read_cell
 from uavintercept.records import resumable
 from uavintercept.records.output import write_text_atomically
+from uavintercept.version import __version__
 
 MANIFEST = "sweep.json"
 CELLS = "cells.parquet"

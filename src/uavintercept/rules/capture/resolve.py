@@ -17,23 +17,22 @@ clipped there (a capture or breach after it does not count, and a running episod
 at exactly ``t_max_s``); and no capture counts after the breach that ended the episode.
 Finished episodes stay frozen.
 
-:func:`resolve_episode` applies the rule to one episode (the fused driver's), and
-:func:`resolve_batch` to every episode of a batch (the loop's).
+:func:`resolve_episode` applies the rule to one episode: the last stage of the step
+(``game.step``).
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
+from uavintercept.compile.jit import kernel
 from uavintercept.config.options import OnBreach
 from uavintercept.config.params import GameParams
-from uavintercept.game.state import GameState, Outcome, TeamState
-from uavintercept.jit import kernel
-from uavintercept.rules.capture.log import EventLog, ResolveScratch
 from uavintercept.rules.capture.segment import attacker_events
+from uavintercept.state import EventLog, GameState, Outcome, TeamState
 
 # the Outcome values the kernel writes (plain ints, for int8 arrays), and the OnBreach codes
 CAPTURED = int(Outcome.CAPTURED)
@@ -43,46 +42,21 @@ IGNORE = int(OnBreach.IGNORE)
 END = int(OnBreach.END)
 
 
-@njit(cache=True)  # serial: cheap per episode; a parallel region costs compile time
-def resolve_batch(
-    game: GameParams,
-    before: GameState,
-    moved_d: TeamState,
-    moved_a: TeamState,
-    seen_by_defenders: np.ndarray,
-    log: EventLog,
-    last_step: bool,
-) -> GameState:
-    """One step's events, the log and the state at t + dt, for every episode.
+class ResolveScratch(NamedTuple):
+    """Scratch of ``resolve_episode`` (one episode at a time), each (M,)."""
 
-    Args:
-        game: the compiled scenario.
-        before: the state at t.
-        moved_d, moved_a: the teams after moving (t + dt), before events.
-        seen_by_defenders: (B, N, M) bool, this step's fan detections of the defenders.
-        log: the per-attacker EventLog, updated in place.
-        last_step: this is the run's last step (``ceil(t_max / dt)``): running episodes time
-            out whatever rounding the accumulated time carries.
+    event: np.ndarray
+    capture: np.ndarray
+    breach: np.ndarray
+    hit: np.ndarray
+    was_active: np.ndarray
+    capturer: np.ndarray
 
-    Returns:
-        The GameState at t + dt (new arrays).
-    """
-    d, a = before.defenders, before.attackers
-    after = GameState(
-        TeamState(np.empty_like(d.pos), np.empty_like(d.heading), d.active),
-        TeamState(np.empty_like(a.pos), np.empty_like(a.heading), a.active.copy()),
-        before.time_s.copy(),
-        before.done.copy(),
-        before.outcome.copy(),
-    )
-    M = a.active.shape[1]
-    f = np.empty
-    scratch = ResolveScratch(f(M), f(M), f(M), f(M, np.bool_), f(M, np.bool_), f(M, np.int64))
-    for b in range(d.heading.shape[0]):
-        resolve_episode(
-            b, game, before, moved_d, moved_a, seen_by_defenders, log, after, last_step, scratch
-        )
-    return after
+    @classmethod
+    def empty(cls, M: int) -> ResolveScratch:
+        """Uninitialised scratch for M attackers (every call writes before it reads)."""
+        f = np.empty
+        return cls(f(M), f(M), f(M), f(M, np.bool_), f(M, np.bool_), f(M, np.int64))
 
 
 @kernel

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from uavintercept.jit import kernel
+from uavintercept.compile.jit import kernel
 
 
 @kernel

@@ -7,8 +7,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from uavintercept.compile.jit import njit
 from uavintercept.config.options import GuardRule
 from uavintercept.rules.voronoi.cells import edge_normal
 

@@ -12,18 +12,17 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
+from uavintercept.compile.jit import kernel, njit
 from uavintercept.config.options import GuardMode, RoleCode
-from uavintercept.jit import kernel
 from uavintercept.rules.defense.engagement import engaged_episode
 from uavintercept.rules.defense.guards import distance as _dist
 from uavintercept.rules.defense.guards import pick_guard, start_tracks
 from uavintercept.rules.defense.sort import SORT_STACK, argsort_into
-from uavintercept.rules.geom import farther_than
-from uavintercept.rules.sensing.views import DefenderView
+from uavintercept.rules.primitives import farther_than
 from uavintercept.rules.voronoi.cells import Cells, edge_normal
 from uavintercept.rules.voronoi.polygon import clip_segment_to_disk
+from uavintercept.state import DefenderView
 
 # the RoleCode values the kernels assign (plain ints: a variable keeps one Numba type)
 SEARCH = int(RoleCode.SEARCH)

@@ -6,7 +6,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from uavintercept.compile.jit import njit
 
 SMALL_QUICKSORT = 15  # numba.misc.quicksort's cut-off to insertion sort
 SORT_STACK = 100  # numba.misc.quicksort.MAX_STACK

@@ -8,12 +8,12 @@ from typing import NamedTuple
 
 import numpy as np
 
+from uavintercept.compile.jit import kernel
 from uavintercept.config.params import GameParams
-from uavintercept.jit import kernel
 from uavintercept.rules.evasion.decide import NOT_DECIDED, _decide
 from uavintercept.rules.evasion.fallback import WORK_ROWS
-from uavintercept.rules.evasion.geometry import TABLE_COLS
-from uavintercept.rules.sensing.views import AttackerView
+from uavintercept.rules.evasion.vo_geometry import TABLE_COLS
+from uavintercept.state import AttackerView
 
 
 class VOOptions(NamedTuple):

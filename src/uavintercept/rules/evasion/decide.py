@@ -2,7 +2,7 @@
 
 One attacker, its known defenders, one desired heading theta* *before* the turn limit (the
 simulator applies the rate limit of §0). Geometry (threat test, tangents, margins) is in
-:mod:`uavintercept.rules.evasion.geometry`.
+:mod:`uavintercept.rules.evasion.vo_geometry`.
 
 Options (all off by default, SPEC §0.5 / 1(c)):
 
@@ -33,25 +33,25 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from uavintercept.compile.jit import njit
 from uavintercept.config.options import MultiThreat
 from uavintercept.rules.evasion.cases import VOCase
 from uavintercept.rules.evasion.escape import choose_side, nearest_safe_extent, union_extents
 from uavintercept.rules.evasion.fallback import fallback_delta, work_array
-from uavintercept.rules.evasion.geometry import (
+from uavintercept.rules.evasion.threats import (
+    goal_heading,
+    multi_threat_rule,
+    threat_mask_table,
+)
+from uavintercept.rules.evasion.vo_geometry import (
     TABLE_COLS,
     THREAT_LINE,
     THREAT_RAY,
     defender_table,
     fill_phi,
 )
-from uavintercept.rules.evasion.threats import (
-    goal_heading,
-    multi_threat_rule,
-    threat_mask_table,
-)
-from uavintercept.rules.geom import wrap_angle
+from uavintercept.rules.primitives import wrap_angle
 
 __all__ = [
     "MIDPOINT",

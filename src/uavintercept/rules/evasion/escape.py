@@ -12,9 +12,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
-from uavintercept.rules.evasion.geometry import (
+from uavintercept.compile.jit import njit
+from uavintercept.rules.evasion.tangents import candidate_heading, one_sided_extents
+from uavintercept.rules.evasion.vo_geometry import (
     EPS_D_KM,
     N_CANDIDATE_SLOTS,
     T_DIST,
@@ -24,8 +25,7 @@ from uavintercept.rules.evasion.geometry import (
     clearance_below,
     gamma_of,
 )
-from uavintercept.rules.evasion.tangents import candidate_heading, one_sided_extents
-from uavintercept.rules.geom import TWO_PI, cos_sin, wrap_angle
+from uavintercept.rules.primitives import TWO_PI, cos_sin, wrap_angle
 
 TIE_TOL_RAD = 1e-12  # Delta+ vs |Delta-| tie (1(c)-9), immune to rounding drift
 SAFE_TOL_RAD = 1e-9  # a tangent heading (alpha = gamma) counts as safe

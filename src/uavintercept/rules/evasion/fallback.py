@@ -28,10 +28,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
-from uavintercept.rules.evasion.geometry import EPS_D_KM, T_DIST, T_HEADING, T_RHO, clearance_row
-from uavintercept.rules.geom import TWO_PI
+from uavintercept.compile.jit import njit
+from uavintercept.rules.evasion.vo_geometry import EPS_D_KM, T_DIST, T_HEADING, T_RHO, clearance_row
+from uavintercept.rules.primitives import TWO_PI
 
 FALLBACK_SAMPLES = 720  # sampler of 1(c)-4 / 1.8: 0.5 degree steps
 FALLBACK_TIE_TOL_RAD = 1e-12  # clearances this close tie: the smaller |Delta| wins

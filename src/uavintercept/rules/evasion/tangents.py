@@ -2,7 +2,7 @@
 
 The candidate arc endpoints of one defender (roots of the tangent-ray equation for any speed
 ratio rho, with explicit root selection) and the one-sided margins Delta+/- they give. The
-threat test and the defender table are in :mod:`uavintercept.rules.evasion.geometry`, whose
+threat test and the defender table are in :mod:`uavintercept.rules.evasion.vo_geometry`, whose
 conventions (km, km/s, rad, headings CCW from +x) hold here.
 """
 
@@ -11,15 +11,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
-from uavintercept.rules.evasion.geometry import (
+from uavintercept.compile.jit import njit
+from uavintercept.rules.evasion.vo_geometry import (
     EPS_D_KM,
     N_CANDIDATE_SLOTS,
     THREAT_LINE,
     los_angles,
 )
-from uavintercept.rules.geom import TWO_PI, wrap_angle
+from uavintercept.rules.primitives import TWO_PI, wrap_angle
 
 
 @njit(cache=True)

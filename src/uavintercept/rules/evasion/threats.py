@@ -9,9 +9,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
-from uavintercept.rules.evasion.geometry import (
+from uavintercept.compile.jit import njit
+from uavintercept.rules.evasion.vo_geometry import (
     T_DVX,
     T_DVY,
     T_PX,
@@ -19,7 +19,7 @@ from uavintercept.rules.evasion.geometry import (
     THREAT_RAY,
     clearance_below,
 )
-from uavintercept.rules.geom import cos_sin, wrap_angle
+from uavintercept.rules.primitives import cos_sin, wrap_angle
 
 DIST_TIE_TOL_KM = 1e-9  # nearest / farthest-pair ties: lowest index wins
 

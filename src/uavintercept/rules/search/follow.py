@@ -13,11 +13,10 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
-from uavintercept.game.state import TeamState
-from uavintercept.jit import kernel
-from uavintercept.rules.geom import farther_than
+from uavintercept.compile.jit import kernel, njit
+from uavintercept.rules.primitives import farther_than
+from uavintercept.state import TeamState
 
 
 @njit(cache=True)

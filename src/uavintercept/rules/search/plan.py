@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from uavintercept.config.options import AnchorSource, SearchRegion
+from uavintercept.config.polygons import check_convex_polygon
 from uavintercept.config.scenario import Scenario, ScenarioError
 from uavintercept.config.validation import search_swaths
 from uavintercept.rules.search import partition, sweep
@@ -125,7 +126,7 @@ def search_polygon(s: Scenario) -> np.ndarray:
     if opt.region == SearchRegion.WHOLE:
         return s.region.as_array()
     if opt.region == SearchRegion.POLYGON:
-        return partition.check_convex_polygon(opt.polygon_km, "search.polygon_km")
+        return check_convex_polygon(opt.polygon_km, "search.polygon_km")
     raise ScenarioError(f"search.region = {opt.region!r} is not handled")
 
 

@@ -7,13 +7,8 @@ import math
 import numpy as np
 
 from uavintercept.config.options import TrackDirection
-from uavintercept.rules.search.partition import (
-    check_convex_polygon,
-    check_points,
-    check_positive,
-    clip_polygon,
-    unit_vector,
-)
+from uavintercept.config.polygons import check_convex_polygon, check_points, check_positive
+from uavintercept.rules.search.partition import clip_polygon, unit_vector
 from uavintercept.rules.voronoi.polygon import area_centroid
 
 

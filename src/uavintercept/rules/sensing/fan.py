@@ -5,12 +5,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from uavintercept.compile.jit import kernel, njit
 from uavintercept.config.params import TeamParams
-from uavintercept.game.state import TeamState
-from uavintercept.jit import kernel
-from uavintercept.rules.geom import wrap_angle
+from uavintercept.rules.primitives import wrap_angle
+from uavintercept.state import TeamState
 
 SURE_COS = 1e-9  # a cosine gap that rounding cannot close (see in_fan)
 

@@ -1,8 +1,8 @@
 """Track keeping after fan detection (SPEC 5(b)): what each side believes about the other.
 
 :func:`sense_episode` is one episode's sensing step (both sides' fan tests, then the
-defenders' tracks and the attackers' known sets, updated in place); :func:`sense_batch`
-plays it for every running episode of a batch. Modes are the ``Choice`` codes of
+defenders' tracks and the attackers' known sets, updated in place), the first stage of the
+step (``game.step``). Modes are the ``Choice`` codes of
 ``config.options`` (``DefenderTracks``, ``AttackerMemory``, ``VelocityKnowledge``), read
 from ``GameParams``.
 """
@@ -12,14 +12,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from uavintercept.compile.jit import kernel, njit
 from uavintercept.config.options import AttackerMemory, DefenderTracks, VelocityKnowledge
 from uavintercept.config.params import GameParams
-from uavintercept.game.state import GameState, HeadingMemos
-from uavintercept.jit import kernel
 from uavintercept.rules.sensing.fan import fan_detect_episode
-from uavintercept.rules.sensing.knowledge import AttackerKnowledge, Detections, TrackState
+from uavintercept.state import AttackerKnowledge, Detections, GameState, HeadingMemos, TrackState
 
 
 @njit(cache=True)
@@ -199,25 +197,3 @@ def sense_episode(
     fan_detect_episode(b, a, game.attackers, memos.attackers, d, seen.by_attackers)
     defender_tracks_episode(b, game, state, seen.by_defenders, tracks)
     attacker_memory_episode(b, game, state, seen.by_attackers, memos.defenders, know)
-
-
-@njit(cache=True)  # (serial: a parallel region cannot take NamedTuples of arrays)
-def sense_batch(
-    game: GameParams,
-    state: GameState,
-    memos: HeadingMemos,
-    tracks: TrackState,
-    know: AttackerKnowledge,
-) -> Detections:
-    """:func:`sense_episode` for every running episode of the batch.
-
-    Returns:
-        This step's Detections (ended episodes see nothing).
-    """
-    B, N = state.defenders.heading.shape
-    M = state.attackers.heading.shape[1]
-    seen = Detections(np.zeros((B, N, M), np.bool_), np.zeros((B, M, N), np.bool_))
-    for b in range(B):
-        if not state.done[b]:
-            sense_episode(b, game, state, memos, seen, tracks, know)
-    return seen

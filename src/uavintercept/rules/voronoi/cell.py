@@ -16,9 +16,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
-from uavintercept.rules.geom import project_to_convex
+from uavintercept.compile.jit import njit
+from uavintercept.rules.primitives import project_to_convex
 from uavintercept.rules.voronoi.polygon import (
     clip_halfplane_norm,
 )

@@ -11,12 +11,11 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
-from uavintercept.game.state import TeamState
-from uavintercept.jit import kernel
+from uavintercept.compile.jit import kernel, njit
 from uavintercept.rules.voronoi.cell import clip_cell_into, shared_edge_d
 from uavintercept.rules.voronoi.polygon import area_centroid, closest_point_convex, project_into
+from uavintercept.state import TeamState
 
 
 @njit(cache=True)

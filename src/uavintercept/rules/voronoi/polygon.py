@@ -10,9 +10,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
-from uavintercept.rules.geom import (
+from uavintercept.compile.jit import njit
+from uavintercept.rules.primitives import (
     closest_point_on_boundary,
     closest_point_on_segment,
     cross2,

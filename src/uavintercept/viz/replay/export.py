@@ -14,13 +14,13 @@ from pathlib import Path
 
 import numpy as np
 
-from uavintercept import __version__
 from uavintercept.config.scenario import Scenario
 from uavintercept.records.output import OutputError
 from uavintercept.records.signed import check_replaceable, replacing, signature
 from uavintercept.records.store import INDEX, LEGACY_FILE, TRAJECTORY_DIR, open_trajectories
 from uavintercept.records.trajectory import describe_episodes
 from uavintercept.strategies.base import RoleCode
+from uavintercept.version import __version__
 from uavintercept.viz.overlays import CASE_NAMES
 from uavintercept.viz.replay.episode import episode_arrays
 from uavintercept.viz.replay.events import episode_events

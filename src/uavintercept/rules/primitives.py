@@ -11,7 +11,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from uavintercept.compile.jit import njit
 
 TWO_PI = 2.0 * math.pi
 

@@ -10,16 +10,27 @@ from __future__ import annotations
 import numpy as np
 
 from uavintercept.config.options import TrackDirection
+from uavintercept.config.polygons import check_convex_polygon, check_points
 from uavintercept.rules.search.partition import (
     anchored_partition,
-    check_convex_polygon,
-    check_points,
     chord_anchors,
     project_to_boundary,
     search_region,
 )
 from uavintercept.rules.search.sweep import coverage, sweep_path
 from uavintercept.rules.voronoi.cell import MIN_EDGE_KM, site_cell
+
+
+def _site_cell_call() -> tuple:
+    """``site_cell`` and the argument types :func:`voronoi_cell` calls it with (so that a
+    first compilation can hand it to ``compile.helper`` ahead of its use)."""
+    from numba import types
+
+    f1, f2 = types.float64[::1], types.float64[:, ::1]
+    return site_cell, (f1, f2, types.bool_[::1], f2, types.float64)
+
+
+SITE_CELL_CALL = _site_cell_call()
 
 __all__ = [
     "TrackDirection",

@@ -21,10 +21,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from uavintercept.compile.jit import njit
 from uavintercept.config.options import ThreatTest
-from uavintercept.rules.geom import cos_sin, cross2
+from uavintercept.rules.primitives import cos_sin, cross2
 
 THREAT_RAY = int(ThreatTest.RAY)  # forward-cone test, SPEC 1.2 (default)
 THREAT_LINE = int(ThreatTest.LINE)  # the seed literally: d_min < d on the whole line, 1(c)-1

@@ -12,8 +12,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from uavintercept.game.state import GameState, HeadingMemos, TeamState
-from uavintercept.rules.sensing.knowledge import AttackerKnowledge, Detections, TrackState
+from uavintercept.state.game import TeamState
+from uavintercept.state.world import World
 
 
 class DefenderView(NamedTuple):
@@ -66,35 +66,33 @@ class AttackerView(NamedTuple):
     seen: np.ndarray
 
 
-def defender_view(
-    state: GameState, memos: HeadingMemos, tracks: TrackState, seen: Detections
-) -> DefenderView:
-    """The defenders' view at time t (the same arrays, not copies)."""
+def defender_view(world: World) -> DefenderView:
+    """The defenders' view at time t (the world's arrays, not copies)."""
+    state, tracks = world.state, world.tracks
     return DefenderView(
         state.defenders,
-        memos.defenders,
+        world.memos.defenders,
         state.time_s,
         state.done,
         tracks.tracked,
         tracks.pos,
         tracks.heading,
         tracks.first_detector,
-        seen.by_defenders,
+        world.seen.by_defenders,
     )
 
 
-def attacker_view(
-    state: GameState, memos: HeadingMemos, know: AttackerKnowledge, seen: Detections
-) -> AttackerView:
-    """The attackers' view at time t (the same arrays, not copies)."""
+def attacker_view(world: World) -> AttackerView:
+    """The attackers' view at time t (the world's arrays, not copies)."""
+    state, know = world.state, world.know
     return AttackerView(
         state.attackers,
-        memos.attackers,
+        world.memos.attackers,
         state.time_s,
         state.done,
         know.known,
         know.pos,
         know.heading,
         know.memo,
-        seen.by_attackers,
+        world.seen.by_attackers,
     )

@@ -1,4 +1,4 @@
-"""Batch-first game state: every array has the episode axis B first (a single episode is B = 1)."""
+"""The game state at one time, and the heading memos (SPEC §0): batch first (B episodes)."""
 
 from __future__ import annotations
 
@@ -62,7 +62,7 @@ class GameState(NamedTuple):
 class HeadingMemos(NamedTuple):
     """Each agent's (heading, cos, sin) as its last move computed them (NaN rows: none yet).
 
-    An exact cache: ``rules.geom.cos_sin(memo_row, angle)`` returns the cosine and sine of
+    An exact cache: ``rules.primitives.cos_sin(memo_row, angle)`` returns the cosine and sine of
     ``angle`` itself whatever the row holds, and skips the two calls when the row's angle is
     ``angle`` (the fan test and the velocity-obstacle table read them). Every row is NaN or a
     true (angle, cos, sin) triple.

@@ -1,5 +1,5 @@
-"""A run's files: what ``uavintercept run`` (and ``simulate``'s callers) write into a run
-directory, staged so that it appears complete or not at all (``records.output.staged``)."""
+"""A run's directory: what ``uavintercept run`` (and ``simulate``'s callers) write into it, the
+snapshot drawn, staged so that it appears complete or not at all (``records.output.staged``)."""
 
 from __future__ import annotations
 

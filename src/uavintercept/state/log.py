@@ -1,4 +1,4 @@
-"""The per-attacker event log of a batch (SPEC §0, 6(b), 10.1), and the scratch of its rule."""
+"""The per-attacker event log of a batch (SPEC §0, 6(b), 10.1)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from uavintercept.game.state import Outcome
+from uavintercept.state.game import Outcome
 
 
 class EventLog(NamedTuple):
@@ -47,20 +47,3 @@ class EventLog(NamedTuple):
             clearance,
             np.zeros((B, M)),
         )
-
-
-class ResolveScratch(NamedTuple):
-    """Scratch of ``resolve_episode`` (one episode at a time), each (M,)."""
-
-    event: np.ndarray
-    capture: np.ndarray
-    breach: np.ndarray
-    hit: np.ndarray
-    was_active: np.ndarray
-    capturer: np.ndarray
-
-    @classmethod
-    def empty(cls, M: int) -> ResolveScratch:
-        """Uninitialised scratch for M attackers (every call writes before it reads)."""
-        f = np.empty
-        return cls(f(M), f(M), f(M), f(M, np.bool_), f(M, np.bool_), f(M, np.int64))

@@ -1,0 +1,54 @@
+"""The world of a batch of episodes: every array the step is played on (``game.step``)."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, NamedTuple
+
+from uavintercept.state.game import GameState, HeadingMemos
+from uavintercept.state.knowledge import AttackerKnowledge, Detections, TrackState
+from uavintercept.state.log import EventLog
+
+if TYPE_CHECKING:
+    from uavintercept.config.params import GameParams
+
+
+class World(NamedTuple):
+    """Everything one batch of episodes is played on, (B, ...) arrays updated in place.
+
+    Attributes:
+        game: the compiled scenario.
+        state: the game at the current time.
+        memos: the agents' heading memos (each thread of the fused driver has its own).
+        seen: this step's fan detections (an ended episode's are zeros).
+        tracks: the defenders' tracks of the attackers.
+        know: the attackers' known sets.
+        log: the per-attacker event log.
+    """
+
+    game: GameParams
+    state: GameState
+    memos: HeadingMemos
+    seen: Detections
+    tracks: TrackState
+    know: AttackerKnowledge
+    log: EventLog
+
+    @classmethod
+    def start(cls, game: GameParams, state: GameState) -> World:
+        """The world of ``state`` (whose arrays it takes as they are) before anything was
+        sensed: no memos, detections, tracks, sightings or events yet."""
+        B, N = state.defenders.active.shape
+        M = state.attackers.active.shape[1]
+        return cls(
+            game,
+            state,
+            HeadingMemos.empty(B, N, M),
+            Detections.empty(B, N, M),
+            TrackState.empty(B, N, M),
+            AttackerKnowledge.empty(B, M, N),
+            EventLog.start(state.attackers.pos, game.center, game.radius),
+        )
+
+    def batched(self) -> tuple:
+        """Every field but the game: the values with the episode axis first."""
+        return tuple(self)[1:]
