@@ -38,7 +38,10 @@ def write_files(results, directory: Path, snapshot: bool = True) -> None:
             writer.write(traj)
             writer.close()
         if snapshot:
+            from uavintercept.compile.helper import finish
             from uavintercept.viz.snapshot import snapshot as draw
+
+            finish()  # a first run's helper may still be compiling the snapshot's cells
 
             episode = int(traj.episodes[0])
             row = results.episodes.set_index("episode").loc[episode]

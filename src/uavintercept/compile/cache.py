@@ -29,6 +29,8 @@ import sys
 import threading
 from pathlib import Path
 
+from uavintercept.files import write_atomically
+
 PACKAGE_DIR = Path(__file__).resolve().parents[1]
 KERNEL_SOURCES = ("compile", "config", "state", "rules", "strategies", "game", "hj", "defaults.py")
 """What kernels are compiled from: an edit of any of these starts the cache afresh."""
@@ -116,7 +118,7 @@ def check_sources(cache_path: str | os.PathLike | None) -> None:
             for pattern in NUMBA_FILES:
                 for path in directory.glob(pattern):
                     path.unlink(missing_ok=True)
-            _write(mark, stamp + "\n")
+            write_atomically(mark, stamp + "\n")
             _remember(directory)
 
 
@@ -159,12 +161,6 @@ def _read(path: Path) -> str:
         return path.read_text(encoding="utf-8").strip()
     except (OSError, UnicodeDecodeError):
         return ""
-
-
-def _write(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
 
 
 def _remember(directory: Path) -> None:

@@ -14,7 +14,6 @@ from __future__ import annotations
 import hashlib
 import importlib.util
 import inspect
-import os
 import sys
 import threading
 from pathlib import Path
@@ -23,6 +22,7 @@ from types import ModuleType
 from numba.core.errors import NumbaError
 
 from uavintercept.compile.cache import drivers_dir, package_stamp
+from uavintercept.files import write_atomically
 
 SLOT_LINE = "from uavintercept.compile.slots import"
 _MODULES: dict[str, ModuleType] = {}
@@ -92,9 +92,7 @@ def compose(path: Path, slots: dict[str, object]) -> ModuleType:
         directory.mkdir(parents=True, exist_ok=True)
         path = directory / f"{key}.py"
         if not path.exists() or path.read_text(encoding="utf-8") != text:
-            tmp = directory / f".{key}.{os.getpid()}.tmp"
-            tmp.write_text(text, encoding="utf-8")
-            os.replace(tmp, path)
+            write_atomically(path, text)
         spec = importlib.util.spec_from_file_location(f"uavintercept_composed.{key}", path)
         module = importlib.util.module_from_spec(spec)
         sys.modules[spec.name] = module

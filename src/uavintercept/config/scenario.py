@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import json
 import math
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
@@ -106,7 +106,6 @@ class Sensor(Frozen):
 
 
 PerAgent = float | list[float]
-TurnRate = PositiveFloat | Literal["inf"] | list[PositiveFloat]
 
 
 class Team(Frozen):

@@ -18,6 +18,7 @@ from pathlib import Path
 import pandas as pd
 
 from uavintercept.errors import DamagedFileError
+from uavintercept.files import is_temporary
 from uavintercept.records import resumable
 from uavintercept.records.integrity import identity_of, read_table
 from uavintercept.records.output import make_dirs, remove_path
@@ -105,7 +106,7 @@ def check_chunk_names(chunks: Path, expected: set[str], force: bool) -> None:
     """Refuse (or with ``force`` delete) anything in ``chunks/`` that is not one of this
     experiment's chunk files (a file copied in, a chunk of another chunk size)."""
     for entry in sorted(chunks.iterdir()):
-        if entry.name in expected or (entry.name.startswith(".") and entry.name.endswith(".tmp")):
+        if entry.name in expected or is_temporary(entry.name):
             continue
         if not force:
             raise DamagedFileError(

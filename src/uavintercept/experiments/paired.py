@@ -29,9 +29,9 @@ from uavintercept.defaults import DEFAULT_CHUNK
 from uavintercept.errors import DamagedFileError
 from uavintercept.experiments import directory
 from uavintercept.experiments.stats import pair_arms, paired_statistics
+from uavintercept.files import write_atomically
 from uavintercept.game.simulate import simulate, with_strategies
 from uavintercept.records.integrity import identity_of, scenario_digest, write_table
-from uavintercept.records.output import write_text_atomically
 from uavintercept.records.results import to_json
 from uavintercept.version import __version__
 
@@ -207,5 +207,5 @@ def collect(
     identity = identity_of(format="uavintercept-experiment-table", experiment=str(out.name))
     write_table(table, out / "episodes.parquet", identity)
     write_table(pairs, out / "pairs.parquet", identity)
-    write_text_atomically(out / "statistics.json", to_json(stats))
+    write_atomically(out / "statistics.json", to_json(stats))
     return ExperimentResults(table, pairs, stats, out)

@@ -17,6 +17,7 @@ from functools import lru_cache
 from pathlib import Path
 
 from uavintercept.compile.cache import cache_dir as _cache_root
+from uavintercept.files import write_atomically
 from uavintercept.hj.spec import Kinematics, SolveSpec, cache_key, package_versions
 from uavintercept.hj.table import ValueTable
 
@@ -46,9 +47,7 @@ def store(table: ValueTable) -> Path:
         "cores": table.cores,
         "file": path.name,
     }
-    tmp = path.with_suffix(".json.part")
-    tmp.write_text(json.dumps(meta, indent=2) + "\n")
-    tmp.replace(path.with_suffix(".json"))
+    write_atomically(path.with_suffix(".json"), json.dumps(meta, indent=2) + "\n")
     return path
 
 

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from uavintercept.files import replacing
 from uavintercept.hj.spec import SolveSpec
 
 FIELDS = ("value", "dv_dx", "dv_dy", "dv_dpsi", "ttr", "dr_dx", "dr_dy", "dr_dpsi")
@@ -162,8 +163,7 @@ class ValueTable:
             "load_average": list(self.load_average),
             "cores": self.cores,
         }
-        tmp = path.with_name(path.name + ".part")
-        with open(tmp, "wb") as fh:
+        with replacing(path) as tmp, open(tmp, "wb") as fh:
             np.savez_compressed(
                 fh,
                 data=self.data,
@@ -171,7 +171,6 @@ class ValueTable:
                 times_s=self.times_s,
                 meta=np.array(json.dumps(meta)),
             )
-        tmp.replace(path)
 
     @classmethod
     def load(cls, path: Path) -> ValueTable:

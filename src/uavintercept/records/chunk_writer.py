@@ -4,11 +4,11 @@ docstring has the files, the index and what reading verifies)."""
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
 import numpy as np
 
+from uavintercept.files import replacing, write_atomically
 from uavintercept.records.integrity import file_digest
 from uavintercept.records.store import FORMAT, FORMAT_VERSION, INDEX, TrajectoryStore
 from uavintercept.records.trajectory import Trajectories
@@ -50,10 +50,8 @@ class ChunkWriter:
             raise ValueError(f"chunk records {keys}, earlier chunks {self.keys}")
         self.directory.mkdir(parents=True, exist_ok=True)
         name = f"chunk-{len(self.chunks):05d}.npz"
-        tmp = self.directory / f".{name}.tmp"
-        with open(tmp, "wb") as f:
+        with replacing(self.directory / name) as tmp, open(tmp, "wb") as f:
             traj.save(f, identity={**self.identity, "chunk": len(self.chunks)})
-        os.replace(tmp, self.directory / name)
         self.chunks.append(
             {
                 "file": name,
@@ -83,6 +81,4 @@ class ChunkWriter:
             "identity": self.identity,
             "chunks": self.chunks,
         }
-        tmp = self.directory / f".{INDEX}.tmp"
-        tmp.write_text(json.dumps(index))
-        os.replace(tmp, self.directory / INDEX)
+        write_atomically(self.directory / INDEX, json.dumps(index))

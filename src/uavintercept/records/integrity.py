@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from uavintercept.errors import DamagedFileError, shown
+from uavintercept.files import replacing
 from uavintercept.version import __version__
 
 META_KEY = b"uavintercept"
@@ -82,9 +83,8 @@ def write_table(df, path: Path, identity: dict) -> None:
     table = pa.Table.from_pandas(df, preserve_index=False)
     meta = dict(table.schema.metadata or {})
     meta[META_KEY] = json.dumps({**identity, "rows_sha256": table_digest(df)}).encode()
-    tmp = path.with_name(f".{path.name}.tmp")
-    pq.write_table(table.replace_schema_metadata(meta), tmp)
-    tmp.replace(path)
+    with replacing(path) as tmp:
+        pq.write_table(table.replace_schema_metadata(meta), tmp)
 
 
 def read_table(path: Path, identity: dict, force_means: str = ""):

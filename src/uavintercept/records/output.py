@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import errno
 import json
-import os
 import re
 import shutil
 import tempfile
@@ -34,10 +33,10 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from uavintercept.errors import PlaceError, UserError, shown_path
+from uavintercept.files import is_temporary, write_atomically
 from uavintercept.version import __version__
 
 LEGACY_MARKER = ".uavintercept"  # written by uavintercept 0.1.0 into runs and experiments alike
-MARKER = LEGACY_MARKER  # (the old name, for code that still imports it)
 MARKER_PREFIX = ".uavintercept-"
 RUN_FILES = frozenset(
     {
@@ -86,7 +85,7 @@ def directory_kind(out: Path) -> str | None:
     """
     out = Path(out)
     markers = sorted(
-        p for p in out.iterdir() if p.name.startswith(MARKER_PREFIX) and not _ours_temporary(p.name)
+        p for p in out.iterdir() if p.name.startswith(MARKER_PREFIX) and not is_temporary(p.name)
     )
     if len(markers) > 1:
         names = ", ".join(p.name for p in markers)
@@ -107,12 +106,6 @@ def directory_kind(out: Path) -> str | None:
     if (out / LEGACY_MARKER).is_file():
         return "experiment" if (out / "experiment.json").exists() else "run"
     return None
-
-
-def _ours_temporary(name: str) -> bool:
-    """A hidden temporary file or directory the project makes while writing (``.<name>.tmp``,
-    or ``staged``'s ``.<out>.XXXXXX``), which an interrupted command can leave behind."""
-    return name.startswith(".") and (name.endswith(".tmp") or ".tmp-" in name)
 
 
 def with_article(noun: str) -> str:
@@ -150,7 +143,7 @@ def check_output_dir(
     if not out.is_dir():
         return
     # a command killed while writing its marker leaves only a hidden temporary: still empty
-    entries = [p.name for p in out.iterdir() if not _ours_temporary(p.name)]
+    entries = [p.name for p in out.iterdir() if not is_temporary(p.name)]
     if not entries:
         return
     found = directory_kind(out)
@@ -171,7 +164,7 @@ def check_output_dir(
         return
     marks = {marker_name(kind), LEGACY_MARKER}
     foreign = sorted(
-        n for n in entries if n not in names and n not in marks and not _ours_temporary(n)
+        n for n in entries if n not in names and n not in marks and not is_temporary(n)
     )
     if foreign:
         raise OutputError(
@@ -186,9 +179,7 @@ def mark_directory(directory: Path, kind: str) -> None:
     data = {"format": "uavintercept-output", "kind": kind, "version": __version__}
     # atomic (a killed command leaves no half marker), and per process (two workers of one
     # calibration may mark its directory at once)
-    tmp = directory / f".{kind}-marker.{os.getpid()}.tmp"
-    tmp.write_text(json.dumps(data) + "\n")
-    tmp.replace(directory / marker_name(kind))
+    write_atomically(directory / marker_name(kind), json.dumps(data) + "\n")
     (directory / LEGACY_MARKER).unlink(missing_ok=True)
 
 
@@ -258,15 +249,6 @@ def remove_made(made: list[Path]) -> None:
             parent.rmdir()
         except OSError:
             break
-
-
-def write_text_atomically(path: Path, text: str) -> None:
-    """Write ``path`` through a hidden temporary beside it (``.<name>.tmp``), renamed when
-    complete: a killed command leaves the old file or the new one, never half of one."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
 
 
 def listing(out: Path) -> list[Path]:

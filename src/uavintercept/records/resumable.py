@@ -16,6 +16,7 @@ from collections.abc import Collection
 from pathlib import Path
 
 from uavintercept.errors import DamagedFileError
+from uavintercept.files import write_atomically
 from uavintercept.records.output import (
     OutputError,
     check_output_dir,
@@ -23,7 +24,6 @@ from uavintercept.records.output import (
     mark_directory,
     remove_path,
     with_article,
-    write_text_atomically,
 )
 
 AFRESH = "rerun with --force (which starts it afresh)"
@@ -124,4 +124,4 @@ def prepare(
             remove(out, names)
     make_dirs(out, f"the {kind}'s directory")
     mark_directory(out, kind)
-    write_text_atomically(out / manifest_name, json.dumps(manifest, indent=2) + "\n")
+    write_atomically(out / manifest_name, json.dumps(manifest, indent=2) + "\n")

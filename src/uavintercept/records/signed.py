@@ -11,11 +11,11 @@ Result directories are ``records.output``'s.
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
+from uavintercept import files
 from uavintercept.errors import PlaceError
 from uavintercept.records.output import OutputError, make_dirs, remove_made
 
@@ -80,21 +80,14 @@ def replacing(
     check_replaceable(path, command, force, option)
     made = make_dirs(path.parent, f"the directory of {option} {path}")
     try:
-        fd, name = tempfile.mkstemp(
-            prefix=f".{path.name}.", suffix=f".tmp{path.suffix}", dir=path.parent
-        )
-    except OSError as err:
-        remove_made(made)
-        raise PlaceError(
-            err.errno, f"cannot write into {path.parent}: {err.strerror}", str(path)
-        ) from None
-    os.close(fd)
-    tmp = Path(name)
-    try:
-        yield tmp
-        tmp.chmod(0o644)  # mkstemp makes it private; an output file is not
-        tmp.replace(path)
+        with files.replacing(path, keep_suffix=True) as tmp:  # (writers pick by the suffix)
+            try:
+                tmp.touch()
+            except OSError as err:
+                raise PlaceError(
+                    err.errno, f"cannot write into {path.parent}: {err.strerror}", str(path)
+                ) from None
+            yield tmp
     except BaseException:
-        tmp.unlink(missing_ok=True)
         remove_made(made)
         raise

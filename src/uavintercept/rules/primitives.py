@@ -76,16 +76,6 @@ def cross2(ax: float, ay: float, bx: float, by: float) -> float:
 
 
 @njit(cache=True)
-def polygon_signed_area(verts: np.ndarray, n: int) -> float:
-    """Signed area (km^2) of the first ``n`` vertices of ``verts`` (positive when CCW)."""
-    s = 0.0
-    for k in range(n):
-        j = k + 1 if k + 1 < n else 0  # (k + 1) % n without a division
-        s += verts[k, 0] * verts[j, 1] - verts[j, 0] * verts[k, 1]
-    return 0.5 * s
-
-
-@njit(cache=True)
 def point_in_convex(px: float, py: float, verts: np.ndarray, tol: float) -> bool:
     """True when (px, py) lies in the convex CCW polygon ``verts`` (K, 2), boundary included.
 
@@ -155,14 +145,3 @@ def project_to_convex(px: float, py: float, verts: np.ndarray) -> tuple[float, f
 def bearing_to(px: float, py: float, tx: float, ty: float) -> float:
     """Heading (rad) from (px, py) to (tx, ty), km (``math.atan2``)."""
     return math.atan2(ty - py, tx - px)
-
-
-@njit(cache=True)
-def bearing_to_batch(pos: np.ndarray, target: np.ndarray) -> np.ndarray:
-    """:func:`bearing_to` from every point of ``pos`` (B, P, 2) to ``target`` (2,), km."""
-    B, P = pos.shape[0], pos.shape[1]
-    out = np.empty((B, P))
-    for b in range(B):
-        for p in range(P):
-            out[b, p] = bearing_to(pos[b, p, 0], pos[b, p, 1], target[0], target[1])
-    return out

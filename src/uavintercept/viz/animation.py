@@ -17,14 +17,10 @@ from pathlib import Path
 
 import numpy as np
 
-from uavintercept.config.loading import load_scenario
-from uavintercept.config.scenario import Scenario
-from uavintercept.errors import DamagedFileError
-from uavintercept.records.integrity import scenario_digest
 from uavintercept.records.output import OutputError
+from uavintercept.records.run_reader import RecordedRun, open_run
 from uavintercept.records.signed import check_replaceable, replacing, signature
-from uavintercept.records.store import INDEX, LEGACY_FILE, TRAJECTORY_DIR, open_trajectories
-from uavintercept.records.trajectory import Trajectories, describe_episodes
+from uavintercept.records.trajectory import Trajectories
 from uavintercept.viz.frames import FIGSIZE_IN, frame_renderer
 from uavintercept.viz.overlays import (
     evasion_moments,
@@ -84,13 +80,14 @@ def animate(
     _check_options(out, fps, duration_s, step_stride, dpi)
     check_replaceable(out, COMMAND, force)
     gif = out.suffix.lower() == ".gif"
-    traj, scenario = _load(results_dir, episode)
+    run = open_run(results_dir)
+    traj, scenario = run.episode(episode), run.scenario
     if find_spec("imageio") is None or (not gif and find_spec("imageio_ffmpeg") is None):
         raise OutputError(f"--out {out}: needs imageio and, for MP4, imageio-ffmpeg: "
                           "pip install 'uavintercept[anim]'")  # fmt: skip
     last = traj.steps(episode) - 1
     steps = frame_steps(last, fps=fps, duration_s=duration_s, step_stride=step_stride)
-    caption = _outcome_caption(results_dir, episode, traj)
+    caption = _outcome_caption(run, episode, traj)
     fig = plt.figure(figsize=FIGSIZE_IN, dpi=dpi)
     try:
         render = frame_renderer(fig, traj, scenario, episode)
@@ -147,62 +144,14 @@ def _check_options(
             raise OutputError(message)
 
 
-def _load(results_dir: Path, episode: int) -> tuple[Trajectories, Scenario]:
-    """Episode ``episode`` alone (E = 1, read from the one chunk file that holds it) and the
-    scenario, checking that the episode was recorded."""
-    scen_path = results_dir / "scenario.toml"
-    if not results_dir.is_dir():
-        what = "does not exist" if not results_dir.exists() else "is not a directory"
-        raise OutputError(f"{results_dir}: {what}; give a directory written by `uavintercept run`")
-    try:
-        store = open_trajectories(results_dir)
-    except FileNotFoundError:
-        store = None
-    if store is None:
-        raise OutputError(
-            f"{results_dir}: no {TRAJECTORY_DIR}/{INDEX} nor {LEGACY_FILE} (not a results "
-            "directory, or nothing was recorded); `uavintercept run --record N` keeps the "
-            "trajectories of N episodes"
-        )
-    if not scen_path.is_file():
-        raise OutputError(f"{results_dir}: no scenario.toml beside the trajectories")
-    if episode not in store.episodes:
-        raise OutputError(
-            f"--episode: episode {episode} was not recorded in {results_dir}; recorded: "
-            f"{describe_episodes(store.episodes)} (`uavintercept run --record N` keeps more)"
-        )
-    scenario = load_scenario(scen_path)
-    recorded_for = getattr(store, "identity", {}).get("scenario_sha256")
-    if recorded_for is not None and recorded_for != scenario_digest(scenario):
-        raise DamagedFileError(
-            f"{results_dir}: its trajectories were recorded for another scenario than its "
-            "scenario.toml (copied from another run?); rerun `uavintercept run`"
-        )
-    traj = store.episode(episode)
-    return traj, scenario
-
-
-def _outcome_caption(results_dir: Path, episode: int, traj: Trajectories) -> str:
+def _outcome_caption(run: RecordedRun, episode: int, traj: Trajectories) -> str:
     """'captured by d1 at 532.0 s', from episodes.parquet when it has the episode."""
     e, last = traj.column(episode), traj.steps(episode) - 1
-    path = results_dir / "episodes.parquet"
-    if path.is_file():
-        import pandas as pd
-        import pyarrow as pa
-
-        try:
-            rows = pd.read_parquet(path).set_index("episode")
-            rows[["outcome", "end_time_s"]]
-        except (pa.ArrowException, OSError, ValueError, KeyError) as err:
-            raise DamagedFileError(
-                f"{path}: not a readable episode table ({type(err).__name__}); rerun "
-                "`uavintercept run`"
-            ) from None
-        if episode in rows.index:
-            row = rows.loc[episode]
-            who = int(row.get("capturing_defender", -1))
-            by = f" by d{who + 1}" if row["outcome"] == "captured" and who >= 0 else ""
-            return f"{row['outcome']}{by} at {row['end_time_s']:.1f} s"
+    row = run.episode_row(episode)
+    if row:
+        who = int(row.get("capturing_defender", -1))
+        by = f" by d{who + 1}" if row["outcome"] == "captured" and who >= 0 else ""
+        return f"{row['outcome']}{by} at {row['end_time_s']:.1f} s"
     return f"ended at {traj['time_s'][last, e]:.1f} s"
 
 

@@ -20,7 +20,7 @@ from uavintercept.experiments.calibrate.distance import gap
 from uavintercept.experiments.calibrate.model import CalibrationFile
 from uavintercept.experiments.calibrate.search import finished, optuna_module
 from uavintercept.experiments.calibrate.space import apply_changes
-from uavintercept.records.output import write_text_atomically
+from uavintercept.files import write_atomically
 from uavintercept.records.results import to_json
 from uavintercept.version import __version__
 
@@ -204,7 +204,7 @@ def preset_scenario(base: Scenario, data: dict) -> Scenario:
 def write(out: Path, data: dict, preset: Scenario | None) -> Path:
     """Write ``calibration.json`` (and ``seed-calibrated.toml``) atomically into ``out``."""
     path = Path(out) / "calibration.json"
-    write_text_atomically(path, to_json(data))
+    write_atomically(path, to_json(data))
     if preset is not None:
         best = data["best"][0]
         head = (
@@ -212,5 +212,5 @@ def write(out: Path, data: dict, preset: Scenario | None) -> Path:
             f"# calibration): trial {best['trial']} of `{data['command']}`,\n"
             f"# mean distance {best['mean_distance']:.3f} over seeds {best['seeds']}.\n"
         )
-        write_text_atomically(Path(out) / f"{PRESET}.toml", head + preset.to_toml())
+        write_atomically(Path(out) / f"{PRESET}.toml", head + preset.to_toml())
     return path

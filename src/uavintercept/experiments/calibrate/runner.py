@@ -10,7 +10,6 @@ holds a finished calibration.
 
 from __future__ import annotations
 
-import os
 import warnings
 from collections.abc import Callable
 from pathlib import Path
@@ -19,6 +18,7 @@ from uavintercept.config.loading import load_scenario
 from uavintercept.experiments.calibrate import finish, results
 from uavintercept.experiments.calibrate.model import CalibrationError, load_calibration
 from uavintercept.experiments.calibrate.search import run_search
+from uavintercept.files import is_temporary, write_atomically
 from uavintercept.records.output import (
     LEGACY_MARKER,
     check_output_dir,
@@ -56,7 +56,7 @@ def prepare(out: Path, text: str, identity: str, force: bool) -> None:
     ident = out / IDENTITY
     contents = {p.name for p in out.iterdir()} if out.is_dir() else set()
     marks = {LEGACY_MARKER, marker_name(KIND)}
-    started = {n for n in contents if n not in marks and not n.endswith(".tmp")}
+    started = {n for n in contents if n not in marks and not is_temporary(n)}
     if started and (not ident.exists() or ident.read_text() != identity):
         if not force:
             raise CalibrationError(
@@ -69,9 +69,7 @@ def prepare(out: Path, text: str, identity: str, force: bool) -> None:
     make_dirs(out, "the calibration's directory")
     mark_directory(out, KIND)
     for name, body in ((IDENTITY, identity), (COPY, text)):
-        tmp = out / f".{name}.{os.getpid()}.tmp"
-        tmp.write_text(body)
-        os.replace(tmp, out / name)
+        write_atomically(out / name, body)
 
 
 def calibrate(

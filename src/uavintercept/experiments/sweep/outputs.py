@@ -21,7 +21,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
 from pathlib import Path
 
 import numpy as np
@@ -30,8 +29,8 @@ import pandas as pd
 from uavintercept.experiments.stats import pair_arms, paired_statistics, wilson_interval
 from uavintercept.experiments.sweep.design import UNPAIRED_ARM, Cell, Design
 from uavintercept.experiments.sweep.tasks import EPISODES_DIR, read_cell
+from uavintercept.files import replacing, write_atomically
 from uavintercept.records import resumable
-from uavintercept.records.output import write_text_atomically
 from uavintercept.version import __version__
 
 MANIFEST = "sweep.json"
@@ -82,8 +81,8 @@ def prepare(out: Path, man: dict, sweep_text: str, design: Design, force: bool) 
         work=EPISODES_DIR,
         force=force,
     )
-    write_text_atomically(out / "sweep.toml", sweep_text)
-    write_text_atomically(out / "scenario.toml", design.base.to_toml())
+    write_atomically(out / "sweep.toml", sweep_text)
+    write_atomically(out / "scenario.toml", design.base.to_toml())
 
 
 def median_interval(times_s: np.ndarray, seed: int) -> tuple[float, float, float]:
@@ -162,7 +161,6 @@ def cell_row(out: Path, cell: Cell, design: Design) -> dict:
 def write_cells(out: Path, design: Design) -> pd.DataFrame:
     """Compute and write ``cells.parquet`` (atomically), reading one cell at a time."""
     cells = pd.DataFrame([cell_row(out, c, design) for c in design.cells])
-    tmp = Path(out) / f".{CELLS}.tmp"
-    cells.to_parquet(tmp, index=False)
-    os.replace(tmp, Path(out) / CELLS)
+    with replacing(Path(out) / CELLS) as tmp:
+        cells.to_parquet(tmp, index=False)
     return cells

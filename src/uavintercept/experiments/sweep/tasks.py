@@ -25,6 +25,7 @@ import pandas as pd
 from uavintercept.config.scenario import Scenario
 from uavintercept.errors import DamagedFileError
 from uavintercept.experiments.sweep.design import Design
+from uavintercept.files import is_temporary
 from uavintercept.records.integrity import identity_of, read_table, write_table
 from uavintercept.records.output import remove_path
 
@@ -153,7 +154,7 @@ def finished(out: Path, tasks: list[Task], sweep_key: str, force: bool = False) 
         remove_path(root)
     for path in sorted(root.glob("*/*")) + sorted(p for p in root.glob("*") if p.is_file()):
         rel = path.relative_to(out).as_posix()
-        if rel in expected or (path.name.startswith(".") and path.name.endswith(".tmp")):
+        if rel in expected or is_temporary(path.name):
             continue
         if not force:
             raise DamagedFileError(
@@ -189,5 +190,6 @@ def read_cell(out: Path, cell: int) -> pd.DataFrame:
 
 def remove_stale(out: Path) -> None:
     """Delete the hidden half-written files a killed client left (once every task is done)."""
-    for tmp in (Path(out) / EPISODES_DIR).glob("*/.*.tmp"):
-        tmp.unlink(missing_ok=True)
+    for tmp in (Path(out) / EPISODES_DIR).glob("*/.*"):
+        if is_temporary(tmp.name):
+            tmp.unlink(missing_ok=True)

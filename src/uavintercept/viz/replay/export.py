@@ -16,9 +16,8 @@ import numpy as np
 
 from uavintercept.config.scenario import Scenario
 from uavintercept.records.output import OutputError
+from uavintercept.records.run_reader import RecordedRun, open_run
 from uavintercept.records.signed import check_replaceable, replacing, signature
-from uavintercept.records.store import INDEX, LEGACY_FILE, TRAJECTORY_DIR, open_trajectories
-from uavintercept.records.trajectory import describe_episodes
 from uavintercept.strategies.base import RoleCode
 from uavintercept.version import __version__
 from uavintercept.viz.overlays import CASE_NAMES
@@ -83,15 +82,15 @@ def replay_payload(results_dir: Path | str, *, episodes: Sequence[int] | None = 
     Raises:
         OutputError: as ``write_replay``.
     """
-    results_dir = Path(results_dir)
-    store, scenario = _open(results_dir)
-    chosen = _choose(store.episodes, episodes, results_dir)
-    tables = _tables(results_dir)
+    run = open_run(results_dir)
+    scenario = run.scenario
+    chosen = _choose(run, episodes)
+    attackers = run.table("attackers")
     parts, searched = [], False
     for k in chosen:
-        traj = store.episode(k)
-        row = _episode_row(tables, k)
-        outcomes = _outcomes(tables, k, traj["att_active"].shape[2])
+        traj = run.episode(k)
+        row = run.episode_row(k)
+        outcomes = _outcomes(attackers, k, traj["att_active"].shape[2])
         part = {
             "episode": k,
             "seed": row.get("seed"),
@@ -120,74 +119,26 @@ def replay_payload(results_dir: Path | str, *, episodes: Sequence[int] | None = 
     }
 
 
-def _open(results_dir: Path):
-    """The trajectory store and the scenario of a results directory, or OutputError."""
-    try:
-        store = open_trajectories(results_dir) if results_dir.is_dir() else None
-    except FileNotFoundError:
-        store = None
-    except ValueError as err:  # an index of another format, or not JSON
-        raise OutputError(str(err)) from None
-    if store is None:
-        raise OutputError(
-            f"{results_dir}: no {TRAJECTORY_DIR}/{INDEX} nor {LEGACY_FILE} (not a results "
-            "directory, or nothing was recorded); `uavintercept run --record N` keeps the "
-            "trajectories of N episodes"
-        )
-    path = results_dir / "scenario.toml"
-    if not path.is_file():
-        raise OutputError(f"{results_dir}: no scenario.toml beside the trajectories")
-    return store, Scenario.from_toml(path.read_text(), source=str(path))
-
-
-def _choose(recorded: np.ndarray, episodes: Sequence[int] | None, results_dir: Path) -> list[int]:
+def _choose(run: RecordedRun, episodes: Sequence[int] | None) -> list[int]:
     """The episodes to export, in the order given (duplicates once), or the default."""
-    recorded = [int(k) for k in recorded]
+    recorded = [int(k) for k in run.store.episodes]
     if episodes is None:
         if len(recorded) > DEFAULT_EPISODES:
             warnings.warn(
-                f"{results_dir}: {len(recorded)} episodes recorded; the page holds the first "
-                f"{DEFAULT_EPISODES} (choose others with --episode K)",
+                f"{run.directory}: {len(recorded)} episodes recorded; the page holds the "
+                f"first {DEFAULT_EPISODES} (choose others with --episode K)",
                 stacklevel=3,
             )
         return recorded[:DEFAULT_EPISODES]
-    missing = [int(k) for k in episodes if int(k) not in recorded]
-    if missing:
-        raise OutputError(
-            f"--episode: episode {missing[0]} was not recorded in {results_dir}; recorded: "
-            f"{describe_episodes(np.asarray(recorded))} (`uavintercept run --record N` keeps more)"
-        )
+    run.check_recorded(episodes)
     return list(dict.fromkeys(int(k) for k in episodes))
 
 
-def _tables(results_dir: Path) -> dict:
-    """``episodes.parquet`` and ``attackers.parquet`` indexed by episode, those present."""
-    import pandas as pd
-
-    tables = {}
-    for name in ("episodes", "attackers"):
-        path = results_dir / f"{name}.parquet"
-        if path.is_file():
-            tables[name] = pd.read_parquet(path)
-    return tables
-
-
-def _episode_row(tables: dict, episode: int) -> dict:
-    """Episode ``episode``'s row of episodes.parquet as plain values ({} if not there)."""
-    ep = tables.get("episodes")
-    if ep is None or episode not in set(ep["episode"]):
-        return {}
-    row = ep[ep["episode"] == episode].iloc[0]
-    keys = ("seed", "outcome", "end_time_s", "capturing_defender")
-    return {k: _plain(row[k]) for k in keys if k in row.index}
-
-
-def _outcomes(tables: dict, episode: int, M: int) -> list[dict] | None:
+def _outcomes(attackers, episode: int, M: int) -> list[dict] | None:
     """Per attacker ``{"outcome", "time_s", "capturer"}`` from attackers.parquet, or None."""
-    at = tables.get("attackers")
-    if at is None:
+    if attackers is None:
         return None
-    rows = at[at["episode"] == episode].set_index("attacker")
+    rows = attackers[attackers["episode"] == episode].set_index("attacker")
     if sorted(rows.index) != list(range(M)):
         return None
     return [
@@ -198,11 +149,6 @@ def _outcomes(tables: dict, episode: int, M: int) -> list[dict] | None:
         }
         for j in range(M)
     ]
-
-
-def _plain(value):
-    """A NumPy scalar as a Python one."""
-    return value.item() if hasattr(value, "item") else value
 
 
 def _scenario(s: Scenario) -> dict:
