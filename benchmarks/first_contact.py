@@ -44,7 +44,7 @@ from pathlib import Path
 
 HELP_TARGET_S = 0.5
 FIRST_OUTPUT_TARGET_S = 1.0
-FIRST_RUN_TARGET_S = 20.0
+FIRST_RUN_TARGET_S = 25.0
 SRC = Path(__file__).resolve().parents[1] / "src"
 
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 import ast
 import json
 import os
+import re
 import subprocess
 import sys
 from collections import defaultdict
@@ -18,6 +19,7 @@ SRC = Path(__file__).parents[1] / "src"
 PACKAGE = SRC / "uavintercept"
 DEPENDENCIES = ("numba", "llvmlite", "numpy")
 NAMEDTUPLE_API = {"_replace", "_fields", "_asdict", "_make", "_field_defaults"}
+CONFIG_SETTER = "compile/settings.py"  # sets numba.config while the package compiles, only
 PRIVATE_OPTIONS = {
     # numba.njit's ``_nrt``: reference counting off for the kernels and the fused driver,
     # which allocate nothing. Numba's own sources use it; without it the study's step runs
@@ -219,7 +221,9 @@ def test_dependencies_are_used_through_their_public_api():
                     problems.append(f"{where}:{line}: imports {ast.unparse(node)}")
             elif isinstance(node, ast.Call):
                 if isinstance(node.func, ast.Name) and node.func.id == "setattr":
-                    problems.append(f"{where}:{line}: setattr")
+                    target = ast.unparse(node.args[0]) if node.args else ""
+                    if not (str(where).endswith(CONFIG_SETTER) and target == "numba.config"):
+                        problems.append(f"{where}:{line}: setattr({target}, ...)")
                 if isinstance(node.func, ast.Attribute) and node.func.attr == "set_option":
                     problems.append(f"{where}:{line}: sets an LLVM option")
                 if root(node.func) in deps:
@@ -300,13 +304,20 @@ def user_compiles(mode: str) -> dict:
     return json.loads(done.stdout.splitlines()[-1])
 
 
+def unique_ids_out(code: str) -> str:
+    """Compiled code without the per-process counter Numba puts in every mangled name (the
+    ``v58`` of ``...4userB3v58B38...``): the n-th compilation of the process."""
+    return re.sub(r"B\d+v\d+(?=B\d)", "Bv", code)
+
+
 def assert_same(bare: dict, with_package: dict) -> None:
     changed = {k: (v, with_package["config"].get(k)) for k, v in bare["config"].items()
                if with_package["config"].get(k) != v}  # fmt: skip
     assert not changed, f"numba.config changed: {changed}"
     assert bare["numpy"] == with_package["numpy"]
-    assert bare["llvm"] == with_package["llvm"], "a user's function compiles to other LLVM IR"
-    assert bare["asm"] == with_package["asm"], "a user's function compiles to other machine code"
+    for what in ("llvm", "asm"):
+        mine, theirs = unique_ids_out(bare[what]), unique_ids_out(with_package[what])
+        assert mine == theirs, f"a user's function compiles to other code ({what})"
 
 
 def test_importing_the_package_changes_nothing_a_user_compiles():
@@ -320,3 +331,43 @@ def test_playing_the_game_changes_nothing_a_user_compiles():
     """The same after the package has compiled and played games, fused and in the loop
     (settings applied while the package compiles would show here)."""
     assert_same(user_compiles("bare"), user_compiles("played"))
+
+
+SETTINGS_SEEN = r"""
+import json, numba
+from numba.core import event
+from uavintercept.rules.motion import turn_toward
+from uavintercept.rules.primitives import cross2
+
+seen = {}
+class Seen(event.Listener):
+    def on_start(self, ev):
+        f = ev.data["dispatcher"].py_func
+        seen[f.__qualname__] = [int(numba.config.OPT), int(numba.config.LOOP_VECTORIZE)]
+    def on_end(self, ev):
+        pass
+event.register("numba:compile", Seen())
+
+@numba.njit
+def user(x):
+    return cross2(x, 1.0, 2.0, 3.0)
+
+user(1.0)  # a user's compilation, which compiles a package function on the way
+turn_toward(0.0, 1.0, 0.5)  # the package's, which compiles wrap_angle on the way
+print(json.dumps(seen))
+"""
+
+
+def test_the_package_compiles_with_its_settings_and_only_then(tmp_path):
+    """While the package compiles (and what it compiles on the way), LLVM's level 1 without
+    the loop vectorizer (compile.settings); while a user's function compiles, the process's
+    own settings, also for a package function it calls."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_")}
+    env["NUMBA_CACHE_DIR"] = str(tmp_path)  # (empty: everything is compiled)
+    done = subprocess.run([sys.executable, "-c", SETTINGS_SEEN], env=env, capture_output=True,
+                          text=True, timeout=300)  # fmt: skip
+    assert done.returncode == 0, done.stderr[-2000:]
+    seen = json.loads(done.stdout.splitlines()[-1])
+    assert seen["wrap_angle"] == [1, 0]  # inside the package's compilation of turn_toward
+    assert seen["cross2"] == [3, 1]  # inside the user's
+    assert seen["user"] == [3, 1]

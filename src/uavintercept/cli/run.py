@@ -1,5 +1,7 @@
 """``uavintercept run``: simulate a scenario and write its run directory."""
 
+import importlib
+import threading
 from pathlib import Path
 from typing import Annotated
 
@@ -89,6 +91,9 @@ def run(
         from uavintercept.compile.helper import start_early
 
         start_early()  # the helper's imports overlap the scenario's loading
+        # the figure's imports overlap the compilation's LLVM work (which leaves the GIL)
+        threading.Thread(target=importlib.import_module, args=("uavintercept.viz.snapshot",),
+                         daemon=True).start()  # fmt: skip
     try:
         from uavintercept.cli.load import load_with_strategies
         from uavintercept.game.simulate import simulate

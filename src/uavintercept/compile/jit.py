@@ -2,7 +2,8 @@
 
 Both compile with ``cache=True`` and register a function of this package with
 ``compile.cache.check_sources``, so that its cached code is never older than the package's
-sources. Neither changes a Numba setting: the options are each function's own.
+sources. The options are each function's own; the LLVM settings the package's functions are
+compiled with apply while they compile only (``compile.settings``).
 
 :func:`kernel` is the flavour for a per-episode function that a driver plays inside its loop
 (every per-episode rule function, and the strategy kernel contract of
@@ -20,6 +21,7 @@ from __future__ import annotations
 
 import numba
 
+from uavintercept.compile import settings  # noqa: F401 (the package's own compile settings)
 from uavintercept.compile.cache import check_sources
 
 KERNEL_OPTIONS = dict(
