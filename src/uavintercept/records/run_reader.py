@@ -77,7 +77,7 @@ class RecordedRun:
             table = pd.read_parquet(path)
         except (pa.ArrowException, OSError, ValueError) as err:
             raise DamagedFileError(
-                f"{path}: not a readable table ({type(err).__name__}); {RERUN}"
+                f"{path}: not a readable {name[:-1]} table ({type(err).__name__}); {RERUN}"
             ) from None
         missing = [c for c in TABLE_COLUMNS[name] if c not in table.columns]
         if missing:
