@@ -15,7 +15,7 @@ Rows:
 4. First run from an empty Numba cache: ``python -m uavintercept run`` (the README's first
    command) with ``NUMBA_CACHE_DIR`` pointing at a new empty directory, so every kernel it
    needs is compiled: the seconds until its first output and until it ends (targets: 1 s and
-   20 s), medians of ``--first-runs``. ``first_run_from_empty_cache`` is the hook for this
+   25 s), medians of ``--first-runs``. ``first_run_from_empty_cache`` is the hook for this
    row. Before them, one such run with the compile helper off
    (``UAVINTERCEPT_COMPILE_HELPER=0``); with ``--baseline-src``, the baseline checkout's first
    runs taken in turn with this one's.

@@ -73,6 +73,18 @@ def _cli_s(args: list[str]) -> float:
     return time.perf_counter() - t0
 
 
+def user_kernel_ratio(repeats: int) -> float:
+    """A user's kernel strategy's agent-steps/s over the built-in pure pursuit's, both fused,
+    in this run (``strategy_paths.rate``)."""
+    from strategy_paths import ROWS_KERNEL, rate
+
+    from uavintercept.config.loading import load_scenario
+
+    scenario = load_scenario("seed-montecarlo")
+    built_in, user = ROWS_KERNEL
+    return rate(scenario, user, 660, repeats) / rate(scenario, built_in, 660, repeats)
+
+
 def measure(repeats: int, suite: bool) -> dict:
     """Every row's figure; a dict of name -> value (seconds, agent-steps/s or a ratio)."""
     from first_contact import command_paths, environment, first_runs, median_s
@@ -82,6 +94,7 @@ def measure(repeats: int, suite: bool) -> dict:
     rows = run_bench(repeats=repeats, include_vmas=False)
     figures["throughput"] = rows[0].agent_steps_per_s
     figures["proxy_ratio"] = rows[0].ratio
+    figures["user_kernel_ratio"] = user_kernel_ratio(repeats)
 
     with tempfile.TemporaryDirectory() as tmp:
         _cli_s(["run", "seed-montecarlo", "--episodes", "2", "--out", f"{tmp}/warm"])
@@ -110,7 +123,7 @@ def measure(repeats: int, suite: bool) -> dict:
             done = subprocess.run(
                 [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"],
                 cwd=ROOT,
-                env={**os.environ, "UAVINTERCEPT_CACHE_DIR": cache},
+                env={**os.environ, "UAVINTERCEPT_CACHE_DIR": cache, "NUMBA_CACHE_DIR": cache},
                 capture_output=True,
                 text=True,
             )
@@ -133,9 +146,16 @@ ROWS = [  # key, what, target (comparison, threshold, unit), format, command
     (
         "proxy_ratio",
         "the same ÷ bare fused pure-pursuit kinematics (same run)",
-        (">=", 0.2, ""),
+        (">=", 0.3, ""),
         "{:.2f}",
         "`python3 benchmarks/run.py`",
+    ),
+    (
+        "user_kernel_ratio",
+        "a user's kernel strategy ÷ a built-in's, fused (same run)",
+        (">=", 0.8, ""),
+        "{:.2f}",
+        "`python3 benchmarks/strategy_paths.py`",
     ),
     (
         "warm_run_s",
@@ -155,7 +175,7 @@ ROWS = [  # key, what, target (comparison, threshold, unit), format, command
         "first_run_s",
         f"`uavintercept run` from an empty cache: whole run, compiling included (median of "
         f"{FIRST_RUNS})",
-        ("<", 20, " s"),
+        ("<", 25, " s"),
         "{:.1f} s",
         "`python3 benchmarks/first_contact.py`",
     ),

@@ -30,6 +30,8 @@ from intercept_point import InterceptPointKernel, InterceptPointNumpy  # noqa: E
 
 from uavintercept import load_scenario, simulate  # noqa: E402
 
+ROWS_KERNEL = ("pure-pursuit", InterceptPointKernel())  # the built-in, the user's of like work
+
 
 def _spin(stop) -> None:
     x = 0
@@ -56,8 +58,8 @@ def main(argv: list[str] | None = None) -> None:
     sc = load_scenario("seed-montecarlo")
     n, r = args.episodes, args.repeats
     study = rate(sc, "voronoi-defense", n, r)
-    builtin = rate(sc, "pure-pursuit", n, r)
-    user = rate(sc, InterceptPointKernel(), n, r)
+    builtin = rate(sc, ROWS_KERNEL[0], n, r)
+    user = rate(sc, ROWS_KERNEL[1], n, r)
     ctx = multiprocessing.get_context("spawn")
     stop = ctx.Event()
     busy = ctx.Process(target=_spin, args=(stop,), daemon=True)

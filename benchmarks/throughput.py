@@ -40,7 +40,7 @@ from uavintercept.config.params import GameParams
 from uavintercept.game.initial import initial_state
 from uavintercept.game.simulate import simulate
 
-RATIO_TARGET = 0.2  # the full stack's agent-steps/s over the limit proxy's (the issue's target)
+RATIO_TARGET = 0.3  # the full stack's agent-steps/s over the limit proxy's (issue 24's target)
 THROUGHPUT_TARGET = 1e7  # agent-steps/s of the full stack at B = 660
 
 
@@ -191,8 +191,8 @@ def run_bench(
     loop = measure_simulate(scenario, episodes, n, fuse=False)
     base = measure_simulate(scenario, episodes, n, attacker="direct", defenders="pure-pursuit")
     layer = (
-        f"{numba.get_num_threads()} threads: Python threads for the fused kernel, Numba's "
-        f"{numba.threading_layer()} layer for the loops"
+        f"{numba.get_num_threads()} threads: Python threads for the fused driver, Numba's "
+        f"{numba.threading_layer()} layer for the limit proxy's parallel loop"
     )
     note = f"B = {episodes}, median of {n}, {layer}"
 
