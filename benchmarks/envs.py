@@ -69,7 +69,7 @@ def measure_vector(
         running = 0
         t0 = time.perf_counter()
         for a in acts:
-            running += int((~env.play.state.done).sum())
+            running += int((~env.stepper.state.done).sum())
             env.step(a)
         walls.append(time.perf_counter() - t0)
         counts.append(running * agents)

@@ -80,7 +80,7 @@ def play(
     steps = 0
     while not first.all() and (max_steps is None or steps < max_steps):
         steps += 1
-        state = env.play.state
+        state = env.stepper.state
         gap = np.linalg.norm(state.defenders.pos - state.attackers.pos[:, :1], axis=-1)
         closest = np.where(first, closest, np.minimum(closest, gap.min(axis=1)))
         obs, _, term, trunc, info = env.step(act(weights, features(obs, held_col)))

@@ -224,7 +224,7 @@ def test_several_attackers_leave_the_parallel_env_as_in_simulate():
     while env.agents:
         acts = {a: np.array([infos[a]["reference_heading"]]) for a in env.agents}
         obs, rew, term, trunc, infos = env.step(acts)
-        t = float(env.play.state.time_s[0])
+        t = float(env.stepper.state.time_s[0])
         for a in term:
             if (term[a] or trunc[a]) and a.startswith("attacker"):
                 left_at[a] = (infos[a]["outcome"], t)
@@ -256,7 +256,7 @@ def test_partial_observation_holds_only_what_the_team_knows():
     block = slice(held, held + len(OPPONENT))
     tracked_steps = 0
     while True:
-        tracked = bool(env.play.world.tracks.tracked[0, 0])
+        tracked = bool(env.stepper.world.tracks.tracked[0, 0])
         if not tracked:  # never detected (or dropped): nothing of the attacker at all
             assert (obs[:, block] == 0).all()
         else:
@@ -279,7 +279,7 @@ def test_observations_read_the_view_not_the_truth():
     eng.start(np.zeros(1, np.int64), 0, 0, 1)
     from uavintercept.envs.observe import team_observation
 
-    p = eng.play
+    p = eng.stepper
     before = team_observation(setup.game, "defenders", p.views(), p.state, "partial", 283.0)
     p.state.attackers.pos[0, 0] = p.state.defenders.pos[0, 0] + [1.0, 0.0]  # truth moves
     after = team_observation(setup.game, "defenders", p.views(), p.state, "partial", 283.0)
@@ -294,15 +294,15 @@ def test_observations_read_the_view_not_the_truth():
 def test_turn_action_scales_to_the_turn_limit():
     env = InterceptEnv(overrides=SHORT)
     env.reset(seed=0)
-    h0 = env.play.state.defenders.heading[0].copy()
+    h0 = env.stepper.state.defenders.heading[0].copy()
     step = env.game.defenders.turn_step
     env.step(np.array([1.0, -1.0, 0.5, 7.0], np.float32))  # 7: as 1 (the turn limit)
-    turned = np.angle(np.exp(1j * (env.play.state.defenders.heading[0] - h0)))
+    turned = np.angle(np.exp(1j * (env.stepper.state.defenders.heading[0] - h0)))
     np.testing.assert_allclose(turned, [1.0, -1.0, 0.5, 1.0] * step, atol=1e-6)
     disc = InterceptEnv(overrides=SHORT, action="discrete", levels=5)
     disc.reset(seed=0)
     disc.step(np.array([0, 1, 2, 4]))
-    turned = np.angle(np.exp(1j * (disc.play.state.defenders.heading[0] - h0)))
+    turned = np.angle(np.exp(1j * (disc.stepper.state.defenders.heading[0] - h0)))
     np.testing.assert_allclose(turned, [-1.0, -0.5, 0.0, 1.0] * step, atol=1e-9)
     with pytest.raises(ValueError, match=r"action: expected actions of shape \(1, 4\)"):
         env.step(np.zeros(3))
@@ -427,8 +427,8 @@ def test_engine_results_are_the_episode_table():
         eng = Engine(setup, 6)
         eng.start(np.arange(6), 2, np.arange(6), 6)
         rng = np.random.default_rng(0)
-        while not eng.play.state.done.all():
-            h = eng.play.state.defenders.heading
+        while not eng.stepper.state.done.all():
+            h = eng.stepper.state.defenders.heading
             eng.step({"defenders": h + rng.uniform(-0.1, 0.1, h.shape)})
         cols = eng.results(np.arange(6))
         table = eng.tables(np.arange(6))["episodes"]

@@ -81,7 +81,7 @@ class Engine:
         game = setup.game
         self.decide = {t: decider(s, game) for t, s in setup.slots.items()}
         M = setup.count("attackers")
-        self.play: Stepper | None = None
+        self.stepper: Stepper | None = None
         self.k = np.zeros(self.B, np.int64)  # steps played in each row's episode
         self.seed = np.zeros(self.B, np.int64)
         self.episode = np.zeros(self.B, np.int64)
@@ -114,17 +114,17 @@ class Engine:
         slots = self.setup.slots
         fresh = Stepper(game, slots["defenders"], slots["attackers"], state, _Chain(rngs))
         refs = self._reference_act(fresh)
-        if self.play is None:
+        if self.stepper is None:
             if not np.array_equal(np.sort(rows), np.arange(self.B)):
                 raise ValueError("the first start must fill every row")
             fresh.mem_d, fresh.mem_a = owned(fresh.mem_d), owned(fresh.mem_a)
             check_batched(fresh.mem_d, self.B, "defenders' strategy memory")
             check_batched(fresh.mem_a, self.B, "attackers' strategy memory")
-            self.play = fresh
+            self.stepper = fresh
             if not np.array_equal(rows, np.arange(self.B)):
                 self._permute(np.argsort(rows))
         else:
-            p = self.play
+            p = self.stepper
             mine, theirs = (
                 (*p.world.batched(), p.mem_d, p.mem_a),
                 (*fresh.world.batched(), fresh.mem_d, fresh.mem_a),
@@ -138,7 +138,7 @@ class Engine:
 
     def _permute(self, order: np.ndarray) -> None:
         """Reorder the rows of a play just made (``order``: new row -> old row)."""
-        p = self.play
+        p = self.stepper
         w = p.world
         p.world = w._make((w.game, *take_rows(w.batched(), order)))
         p.scratch = StepScratch.empty(p.world.state)
@@ -163,7 +163,7 @@ class Engine:
     def step(self, wishes: dict[str, np.ndarray]) -> Step:
         """Play one step of every running episode with the learners' desired headings
         ``wishes`` (team -> (B, count) rad); ended episodes stay frozen."""
-        p, game = self.play, self.setup.game
+        p, game = self.stepper, self.setup.game
         before = owned(p.state)  # (the step updates the state in place)
         running = ~before.done
         active = before.attackers.active
@@ -201,7 +201,7 @@ class Engine:
         slots = self.setup.slots
         return episode_columns(
             self.setup.game,
-            self.play,
+            self.stepper,
             rows,
             self.start_attackers[rows],
             self.episode[rows],
@@ -214,7 +214,7 @@ class Engine:
         """``records.results.tables_from_rollout`` of the episodes in ``rows``: the episode,
         attacker and detection tables (DataFrames; slower than :meth:`results`)."""
         rows = np.asarray(rows, np.int64)
-        out = rollout_of_rows(self.play, rows, int(self.k[rows].max(initial=0)))
+        out = rollout_of_rows(self.stepper, rows, int(self.k[rows].max(initial=0)))
         slots = self.setup.slots
         tables = tables_from_rollout(
             self.setup.game,

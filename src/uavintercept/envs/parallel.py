@@ -119,9 +119,9 @@ class InterceptParallelEnv(ParallelEnv):
         return self._index[agent][0]
 
     @property
-    def play(self):
+    def stepper(self):
         """The ``game.loop.Stepper`` of the episode (None before the first reset)."""
-        return self._engine.play
+        return self._engine.stepper
 
     def reset(self, seed: int | None = None, options: dict | None = None):
         """Start an episode (``envs.seeding``); every possible agent is in play.
@@ -140,7 +140,7 @@ class InterceptParallelEnv(ParallelEnv):
         references = self._reference_infos(self.agents)
         infos = {a: {**base, **references[a]} for a in self.agents}
         if self._frames is not None:
-            self._frames.after(self.play, new_episode=True)
+            self._frames.after(self.stepper, new_episode=True)
         return self._observe(self.agents), infos
 
     def step(self, actions: dict):
@@ -167,7 +167,7 @@ class InterceptParallelEnv(ParallelEnv):
                 f"actions: expected one per agent in play ({', '.join(self.agents)}); "
                 f"missing {missing}, not in play {unknown}"
             )
-        state, setup = self.play.state, self.setup
+        state, setup = self.stepper.state, self.setup
         wishes = {}
         for team in self.teams:
             heading = getattr(state, team).heading
@@ -182,7 +182,7 @@ class InterceptParallelEnv(ParallelEnv):
             for t in self.teams
         }
         ended = bool(out.terminated[0] or out.truncated[0])
-        log = self.play.world.log
+        log = self.stepper.world.log
         obs = self._observe(live)
         references = self._reference_infos(live)
         rew, term, trunc, infos = {}, {}, {}, {}
@@ -205,7 +205,7 @@ class InterceptParallelEnv(ParallelEnv):
             infos[agent] = info
         self.agents = [a for a in live if not (term[a] or trunc[a])]
         if self._frames is not None:
-            self._frames.after(self.play, new_episode=False)
+            self._frames.after(self.stepper, new_episode=False)
         return obs, rew, term, trunc, infos
 
     def _team_actions(self, team: str, actions: dict, heading: np.ndarray) -> np.ndarray:
@@ -230,7 +230,7 @@ class InterceptParallelEnv(ParallelEnv):
         return out
 
     def _observe(self, agents: list[str]) -> dict:
-        s, views, state = self.setup, self.play.views(), self.play.state
+        s, views, state = self.setup, self.stepper.views(), self.stepper.state
         rows = {
             t: team_observation(s.game, t, views, state, s.observation, s.length_km)[0]
             for t in self.teams
@@ -242,7 +242,7 @@ class InterceptParallelEnv(ParallelEnv):
         strategy), the actions computed once per team."""
         actions = {}
         for team, desired in self._engine.reference.items():
-            heading = getattr(self.play.state, team).heading
+            heading = getattr(self.stepper.state, team).heading
             actions[team] = act.action_of_heading(
                 self.setup.action, desired, heading, self._scale[team], self.setup.levels
             )
@@ -261,7 +261,7 @@ class InterceptParallelEnv(ParallelEnv):
     def state(self) -> np.ndarray:
         """The true state (privileged, for centralised critics): every defender's, then
         every attacker's in-play flag, position / L and heading (cos, sin), float32."""
-        s = self.play.state
+        s = self.stepper.state
         parts = []
         for team in (s.defenders, s.attackers):
             rel = (team.pos[0] - self.game.center) / self.setup.length_km

@@ -93,9 +93,9 @@ class InterceptEnv(gym.Env):
         self._frames = None if render_mode is None else render.Frames(self.scenario, render_mode)
 
     @property
-    def play(self):
+    def stepper(self):
         """The ``game.loop.Stepper`` of the episode (None before the first reset)."""
-        return self._engine.play
+        return self._engine.stepper
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         """Start an episode (``envs.seeding``: which one ``seed`` and ``options`` choose).
@@ -112,7 +112,7 @@ class InterceptEnv(gym.Env):
         info = start_info(run, k, total)
         info.update(self._reference_info())
         if self._frames is not None:
-            self._frames.after(self.play, new_episode=True)
+            self._frames.after(self.stepper, new_episode=True)
         return self._observe(), info
 
     def step(self, action):
@@ -126,10 +126,10 @@ class InterceptEnv(gym.Env):
             RuntimeError: no episode in play (call ``reset``).
             ValueError: an action of the wrong shape or value.
         """
-        if self.play is None or self._ended:
+        if self.stepper is None or self._ended:
             raise RuntimeError("no episode in play: call reset() first")
         setup, team = self.setup, self.team
-        heading = getattr(self.play.state, team).heading
+        heading = getattr(self.stepper.state, team).heading
         wish = act.desired_headings(
             setup.action, np.asarray(action)[None], heading, self._scale, setup.levels, "action"
         )
@@ -142,13 +142,13 @@ class InterceptEnv(gym.Env):
             self._ended = True
             info.update(end_info(self._engine.results(np.zeros(1, np.int64)), 0))
         if self._frames is not None:
-            self._frames.after(self.play, new_episode=False)
+            self._frames.after(self.stepper, new_episode=False)
         return self._observe(), float(reward[0]), terminated, truncated, info
 
     def _observe(self) -> np.ndarray:
         s = self.setup
         obs = team_observation(
-            s.game, self.team, self.play.views(), self.play.state, s.observation, s.length_km
+            s.game, self.team, self.stepper.views(), self.stepper.state, s.observation, s.length_km
         )
         return obs[0]
 
@@ -156,7 +156,7 @@ class InterceptEnv(gym.Env):
         if self.team not in self._engine.reference:
             return {}
         desired = self._engine.reference[self.team]
-        heading = getattr(self.play.state, self.team).heading
+        heading = getattr(self.stepper.state, self.team).heading
         a = act.action_of_heading(
             self.setup.action, desired, heading, self._scale, self.setup.levels
         )

@@ -93,9 +93,9 @@ class InterceptVectorEnv(VectorEnv):
         self._pending = np.zeros(0, np.int64)
 
     @property
-    def play(self):
+    def stepper(self):
         """The ``game.loop.Stepper`` of the B episodes (None before the first reset)."""
-        return self._engine.play
+        return self._engine.stepper
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         """Start an episode in every sub-environment: row i plays episode
@@ -136,10 +136,10 @@ class InterceptVectorEnv(VectorEnv):
             ended, ``seed``/``episode``/``total_episodes`` for the rows that restarted, each
             with its ``_key`` mask).
         """
-        if self.play is None:
+        if self.stepper is None:
             raise RuntimeError("no episodes in play: call reset() first")
         s, team, B = self.setup, self.team, self.num_envs
-        heading = getattr(self.play.state, team).heading
+        heading = getattr(self.stepper.state, team).heading
         wish = act.desired_headings(s.action, actions, heading, self._scale, s.levels, "actions")
         out = self._engine.step({team: wish})
         rewards = team_total(s.reward(out.events, team), B, s.count(team), "reward")
@@ -163,14 +163,14 @@ class InterceptVectorEnv(VectorEnv):
     def _observe(self) -> np.ndarray:
         s = self.setup
         return team_observation(
-            s.game, self.team, self.play.views(), self.play.state, s.observation, s.length_km
+            s.game, self.team, self.stepper.views(), self.stepper.state, s.observation, s.length_km
         )
 
     def _reference_info(self) -> dict:
         if self.team not in self._engine.reference:
             return {}
         desired = self._engine.reference[self.team].copy()
-        heading = getattr(self.play.state, self.team).heading
+        heading = getattr(self.stepper.state, self.team).heading
         s = self.setup
         a = act.action_of_heading(s.action, desired, heading, self._scale, s.levels)
         every = np.ones(self.num_envs, np.bool_)
