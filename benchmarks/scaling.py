@@ -5,10 +5,6 @@ the protected area's chord, searching the whole region from their starts project
 boundary) and M attackers, and returns the wall time per step of the batch. Called by
 ``benchmarks/run.py``, one fresh process per point.
 
-With N = 1000 the search plan's coverage report (``sweep.coverage``, a figure of the plan,
-not used by the game) finds no grid point in some of the thin pieces and raises; here it is
-reported as nan instead, so the game itself can be timed.
-
 Usage:
     python benchmarks/scaling.py N M [--episodes 64]
 """
@@ -17,22 +13,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
-import sys
 
 from uavintercept.config.loading import load_scenario
 from uavintercept.game.simulate import simulate
-from uavintercept.rules.search import sweep
 from uavintercept.rules.search.partition import chord_anchors
-
-_coverage = sweep.coverage
-
-
-def _coverage_or_nan(*args, **kwargs) -> float:
-    try:
-        return _coverage(*args, **kwargs)
-    except ValueError:
-        return math.nan
 
 
 def scenario_for(n: int, m: int):
@@ -53,8 +37,6 @@ def scenario_for(n: int, m: int):
 
 def per_step_cost(n: int, m: int, episodes: int = 64, repeats: int = 3) -> dict:
     """Median wall time per step (ms) of a batch of ``episodes`` with n defenders, m attackers."""
-    sys.setrecursionlimit(max(sys.getrecursionlimit(), 20000))  # anchored division of 1000
-    sweep.coverage = _coverage_or_nan
     sc = scenario_for(n, m)
     simulate(sc, episodes=2, record=0)  # cache load and first-call costs
     rows = []

@@ -146,7 +146,8 @@ class VoronoiDefense(StrategyBase):
         )
 
     def describe(self) -> dict:
-        """The search plan: piece areas (km^2), swaths (km), waypoints and grid coverage."""
+        """The search plan: piece areas (km^2), swaths (km) and waypoints (its grid coverage,
+        a slower figure, is ``plan.coverage``)."""
         from uavintercept.rules.search.partition import polygon_area
 
         return {
@@ -154,7 +155,6 @@ class VoronoiDefense(StrategyBase):
             "piece_area_km2": [polygon_area(p) for p in self.plan.pieces],
             "swath_km": self.plan.swath_km.tolist(),
             "waypoints": self.plan.counts.tolist(),
-            "coverage_per_cycle": self.plan.coverage.tolist(),
         }
 
     def kernel(self, game: GameParams) -> StrategyKernel:

@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+from uavintercept.compile.jit import njit
 from uavintercept.config.polygons import check_convex_polygon, check_points, check_positive
 from uavintercept.rules.primitives import closest_point_on_boundary
 from uavintercept.rules.voronoi.polygon import area_centroid, clip_halfplane
@@ -119,18 +120,34 @@ def _at(P: np.ndarray, t: float) -> np.ndarray:
     return P[k % len(P)] + (t - k) * (P[(k + 1) % len(P)] - P[k % len(P)])
 
 
-def _param(P: np.ndarray, x: np.ndarray) -> float:
-    e = np.roll(P, -1, axis=0) - P
-    f = np.clip(np.sum((x - P) * e, axis=1) / np.sum(e * e, axis=1), 0.0, 1.0)
-    k = int(np.argmin(np.hypot(*(P + f[:, None] * e - x).T)))
-    return (k + float(f[k])) % len(P)
+@njit(cache=True)
+def _params(P: np.ndarray, X: np.ndarray) -> np.ndarray:
+    """The boundary positions t of the points X (n, 2) nearest the boundary of P, (n,): on
+    each edge k the nearest point's fraction f, and the edge of the smallest distance (the
+    first of equals)."""
+    K = P.shape[0]
+    out = np.empty(X.shape[0])
+    for s in range(X.shape[0]):
+        best, best_k, best_f = np.inf, 0, 0.0
+        for k in range(K):
+            ex, ey = P[(k + 1) % K, 0] - P[k, 0], P[(k + 1) % K, 1] - P[k, 1]
+            f = ((X[s, 0] - P[k, 0]) * ex + (X[s, 1] - P[k, 1]) * ey) / (ex * ex + ey * ey)
+            f = min(max(f, 0.0), 1.0)
+            d = math.hypot(P[k, 0] + f * ex - X[s, 0], P[k, 1] + f * ey - X[s, 1])
+            if d < best:
+                best, best_k, best_f = d, k, f
+        out[s] = (best_k + best_f) % K
+    return out
 
 
 def _arc(P: np.ndarray, ta: float, tb: float) -> np.ndarray:
     """Polygon of the CCW boundary arc ta -> tb closed by the chord (the region of F)."""
-    ts = [ta, *range(math.floor(ta) + 1, math.ceil(tb)), tb]
-    Q = np.array([_at(P, t) for t in ts])
-    keep = np.hypot(*(Q - np.roll(Q, 1, axis=0)).T) > 1e-12 * (1.0 + np.abs(Q).max())
+    ts = np.array([ta, *range(math.floor(ta) + 1, math.ceil(tb)), tb], dtype=float)
+    k = np.floor(ts).astype(np.int64)
+    start = P[k % len(P)]
+    Q = start + (ts - k)[:, None] * (P[(k + 1) % len(P)] - start)  # _at of every t
+    step = Q - np.concatenate([Q[-1:], Q[:-1]])
+    keep = np.hypot(step[:, 0], step[:, 1]) > 1e-12 * (1.0 + np.abs(Q).max())
     return Q[keep] if keep.sum() >= 3 else Q
 
 
@@ -150,10 +167,29 @@ def _solve(P: np.ndarray, ta: float, lo: float, hi: float, req: float) -> float:
 
 
 def _divide(P: np.ndarray, sites: np.ndarray, areas: np.ndarray) -> list[np.ndarray]:
+    """The pieces of ``P`` for ``sites`` (in their order): SPEC 4.3's cuts, each cut leaving
+    two smaller problems, solved one after the other from a stack (no recursion: a cut may
+    carve out one site at a time)."""
+    pieces: list[np.ndarray] = [P] * len(sites)
+    todo = [(P, np.arange(len(sites)), np.asarray(areas, float))]
+    while todo:
+        poly, idx, share = todo.pop()
+        for part, sub in _cut(poly, sites[idx], share):
+            if len(sub) == 1:
+                pieces[idx[sub[0]]] = part
+            else:
+                todo.append((part, idx[sub], share[sub]))
+    return pieces
+
+
+def _cut(
+    P: np.ndarray, sites: np.ndarray, areas: np.ndarray
+) -> list[tuple[np.ndarray, np.ndarray]]:
+    """One cut of SPEC 4.3: the two parts of ``P`` and the indices of the sites of each."""
     n, K, total = len(sites), len(P), polygon_area(P)
     if n == 1:
-        return [P]
-    params = np.array([_param(P, s) for s in sites])
+        return [(P, np.arange(1))]
+    params = _params(np.ascontiguousarray(P), np.ascontiguousarray(sites))
     order = np.argsort(params, kind="stable")  # CCW from vertex 0; s_1 = order[0]
     areas = areas.copy()
     areas[order[-1]] = total - areas[order[:-1]].sum()  # renormalise: kills round-off drift
@@ -161,15 +197,9 @@ def _divide(P: np.ndarray, sites: np.ndarray, areas: np.ndarray) -> list[np.ndar
     if total - _enclosed(P, t[0], t[-1]) <= a[-1]:  # case A: cut from s_1
         k = next((k for k in range(1, n) if _enclosed(P, t[0], t[k]) >= a[:k].sum()), n - 1)
         y = _solve(P, t[0], t[k - 1], t[k], a[:k].sum())
-        parts = [(_arc(P, t[0], y), order[:k]), (_arc(P, y, t[0] + K), order[k:])]
-    else:  # case B: carve out the last site alone
-        z = _solve(P, t[-1], t[-1], t[0] + K, a[-1])
-        parts = [(_arc(P, t[-1], z), order[-1:]), (_arc(P, z, t[-1] + K), order[:-1])]
-    pieces: list[np.ndarray] = [P] * n
-    for poly, idx in parts:
-        for j, piece in zip(idx, _divide(poly, sites[idx], areas[idx]), strict=True):
-            pieces[j] = piece
-    return pieces
+        return [(_arc(P, t[0], y), order[:k]), (_arc(P, y, t[0] + K), order[k:])]
+    z = _solve(P, t[-1], t[-1], t[0] + K, a[-1])  # case B: carve out the last site alone
+    return [(_arc(P, t[-1], z), order[-1:]), (_arc(P, z, t[-1] + K), order[:-1])]
 
 
 def _tidy(P: np.ndarray) -> np.ndarray:

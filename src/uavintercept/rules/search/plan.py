@@ -5,6 +5,7 @@ Built once per scenario; the per-step waypoint follower is ``rules.search.follow
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -36,7 +37,6 @@ class SearchPlan:
         swath_km: (N,) swath widths W, km.
         waypoints: (N, W_max, 2) padded waypoint lists, km.
         counts: (N,) waypoint counts.
-        coverage: (N,) fraction of each piece within W/2 of its path (one cycle), on a grid.
     """
 
     region: np.ndarray
@@ -45,7 +45,6 @@ class SearchPlan:
     swath_km: np.ndarray
     waypoints: np.ndarray
     counts: np.ndarray
-    coverage: np.ndarray
 
     @classmethod
     def from_scenario(cls, s: Scenario) -> SearchPlan:
@@ -84,19 +83,35 @@ class SearchPlan:
             )
         areas = _areas(s, region, swath)
         pieces = partition.anchored_partition(region, anchors, areas)
+        center = s.protected_area.center_km
         paths = [
-            sweep.sweep_path(p, a, w, opt.track_direction, center_xy=s.protected_area.center_km)
-            for p, a, w in zip(pieces, anchors, swath, strict=True)
+            sweep.piece_sweep(p, a, float(w), opt.track_direction, center_xy=center)
+            for p, a, w in zip(pieces, np.asarray(anchors, float), swath, strict=True)
         ]
         counts = np.array([len(p) for p in paths], np.int64)
         wps = np.zeros((len(paths), counts.max(), 2))
         for i, p in enumerate(paths):
             wps[i, : len(p)] = p
-        grid = max(0.5, math.sqrt(partition.polygon_area(region)) / 200)
-        cov = np.array(
-            [sweep.coverage(p, w, sw, grid) for p, w, sw in zip(pieces, paths, swath, strict=True)]
-        )
-        return cls(region, anchors, pieces, swath, wps, counts, cov)
+        return cls(region, anchors, pieces, swath, wps, counts)
+
+    @functools.cached_property
+    def coverage(self) -> np.ndarray:
+        """(N,) fraction of each piece within W/2 of its path (one cycle), on a grid of
+        sqrt(|S|)/200 km (at least 0.5 km), finer for a piece that grid misses (a sliver:
+        sqrt(area)/20 km). Computed when first asked for (it is a figure of the plan, not
+        used by the game)."""
+        grid = max(0.5, math.sqrt(partition.polygon_area(self.region)) / 200)
+        out = np.empty(len(self.pieces))
+        for i, (piece, sw) in enumerate(zip(self.pieces, self.swath_km, strict=True)):
+            path = self.waypoints[i, : self.counts[i]]
+            fine = min(grid, math.sqrt(partition.polygon_area(piece)) / 20)
+            for step in (grid, fine):
+                try:
+                    out[i] = sweep.piece_coverage(piece, path, float(sw), step)
+                    break
+                except ValueError:  # no grid point in the piece: the finer grid
+                    out[i] = np.nan
+        return out
 
 
 def _areas(s: Scenario, region: np.ndarray, swath: np.ndarray) -> np.ndarray:

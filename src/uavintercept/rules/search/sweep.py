@@ -85,6 +85,19 @@ def sweep_path(
     except ValueError:
         valid = list(TrackDirection.configurable())
         raise ValueError(f"direction={direction!r} is not valid; choose one of {valid}") from None
+    return piece_sweep(Q, anchor, W, mode, center_xy, threat_axis_deg)
+
+
+def piece_sweep(
+    Q: np.ndarray,
+    anchor: np.ndarray,
+    W: float,
+    mode: TrackDirection,
+    center_xy: object | None = None,
+    threat_axis_deg: float | None = None,
+) -> np.ndarray:
+    """:func:`sweep_path` of a piece already checked (the search plan's pieces come from
+    the partition): (K, 2) float64 CCW ``Q``, (2,) ``anchor``, ``W`` > 0 km, a parsed mode."""
     if mode is TrackDirection.CROSS_THREAT_AXIS:
         if (center_xy is None) == (threat_axis_deg is None):
             raise ValueError("cross_threat_axis needs exactly one of center_xy, threat_axis_deg")
@@ -130,6 +143,11 @@ def coverage(piece_vertices: object, path_xy: object, swath_km: float, grid_km: 
     g = check_positive(grid_km, "grid_km")
     if len(path) == 0:
         raise ValueError("path_xy must hold at least one waypoint")
+    return piece_coverage(Q, path, W, g)
+
+
+def piece_coverage(Q: np.ndarray, path: np.ndarray, W: float, g: float) -> float:
+    """:func:`coverage` of arguments already checked (the search plan's own pieces)."""
     lo, hi = Q.min(axis=0), Q.max(axis=0)
     gx, gy = np.meshgrid(np.arange(lo[0] + g / 2, hi[0], g), np.arange(lo[1] + g / 2, hi[1], g))
     pts = np.column_stack([gx.ravel(), gy.ravel()])
@@ -137,7 +155,7 @@ def coverage(piece_vertices: object, path_xy: object, swath_km: float, grid_km: 
     side = e[:, 0] * (pts[:, 1, None] - Q[:, 1]) - e[:, 1] * (pts[:, 0, None] - Q[:, 0])
     pts = pts[np.all(side >= 0.0, axis=1)]
     if len(pts) == 0:
-        raise ValueError(f"grid_km={grid_km!r} is too coarse: no grid point lies in the piece")
+        raise ValueError(f"grid_km={g!r} is too coarse: no grid point lies in the piece")
     a, b = path[:-1], path[1:]
     if len(path) == 1:
         a, b = path, path
