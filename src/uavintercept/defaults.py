@@ -9,4 +9,4 @@ RECORD_ALL_UP_TO = 10  # without ``record``, runs of at most this many episodes 
 # the built-in strategy names, for the command line's help (``strategies.registry`` is the
 # table; tests/test_help_docs.py checks that these lists name exactly its built-ins)
 DEFENDER_STRATEGIES = ("voronoi-defense", "pierson", "area-reduction", "pure-pursuit")
-ATTACKER_STRATEGIES = ("vo-evasion", "direct", "cell-centroid")
+ATTACKER_STRATEGIES = ("vo-evasion", "direct", "cell-centroid", "saturation")

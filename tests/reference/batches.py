@@ -23,6 +23,9 @@ def sensor(range_km, half_angle) -> TeamParams:
     return TeamParams(nan, nan, np.asarray(range_km, np.float64), half, cos_half)
 
 
+_NO_GOALS = np.zeros((1, 1, 2))
+
+
 @njit(cache=True)
 def _fan_loop(observers, params, memo, targets, skip, seen):
     for b in range(seen.shape[0]):
@@ -78,6 +81,7 @@ def minimal_game(region, *, dt: float = 1.0, boundary: int = 0, center=(0.0, 0.0
         defender_tracks=0,
         coast_s=0.0,
         attacker_memory=0,
+        launch_s=np.zeros(0),
         velocity=0,
         share_knowledge=True,
         defenders=none,
@@ -100,7 +104,7 @@ def move_batch(pos, heading, active, desired, speed, turn_step, dt, region, boun
 def _vo_loop(game, view, opt, prev_side, prev_threats, scratch, out, skip):
     for b in range(skip.shape[0]):
         if not skip[b]:
-            vo_episode(b, game, view, opt, prev_side, prev_threats, scratch, out)
+            vo_episode(b, game, view, opt, prev_side, prev_threats, scratch, out, False, _NO_GOALS)
 
 
 def vo_decide_batch(att_pos, att_heading, att_speed, att_active, def_pos, def_heading, def_speed,

@@ -87,6 +87,14 @@ def summary_table(summary: dict) -> Table:
                 else f"median {st['median']:.2f} (min {st['min']:.2f}, max {st['max']:.2f})"
             )
             t.add_row(label, value)
+    if summary.get("scenario", {}).get("attackers", {}).get("count", 1) > 1:  # a swarm (SPEC 11.5)
+        for key in ("attackers_breached", "attackers_captured"):
+            st = summary[key]
+            lo, hi = st["ci95"]
+            t.add_row(
+                f"{key.replace('_', ' ')} per episode",
+                f"mean {st['mean']:.2f} [{lo:.2f}, {hi:.2f}] (95%)",
+            )
     t.add_row("wall time (s)", f"{summary['wall_s']:.2f}")
     if summary.get("compile_s", 0.0) >= 0.05:
         t.add_row("compiling kernels, once (s)", f"{summary['compile_s']:.2f}")

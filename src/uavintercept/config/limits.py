@@ -19,7 +19,7 @@ MAX_EPISODES = 10_000_000  # episodes of one run, pairs of one experiment
 MAX_BATCH_SIZE = 100_000  # episodes simulated at once
 MAX_RECORD = 10_000  # episodes whose trajectories one run records
 MAX_STEPS = 10_000_000  # t_max_s / dt_s: time steps of one episode
-MAX_AGENTS = 100_000  # agents of one team
+MAX_AGENTS = 4_096  # agents of one team (SPEC 11.5)
 MAX_MAGNITUDE = 1e9  # every number of a scenario: |x| <= 1e9 (km, s, deg, ...)
 MAX_CONFIG_BYTES = 1 << 20  # a scenario (or any TOML the project reads): at most 1 MiB
 MAX_CONFIG_DEPTH = 16  # tables and arrays nested at most this deep

@@ -182,6 +182,23 @@ class OnBreach(Choice):
     CONTINUE = 2  # the breached attacker leaves the game and the others play on
 
 
+class Spread(Choice):
+    """How several attackers' start bearings are drawn when no ``start_km`` is given (SPEC
+    11.1)."""
+
+    INDEPENDENT = 0  # attacker 0 stratified (6(c)), the others uniform on the arc
+    EVEN = 1  # evenly spaced on the arc, all shifted by one jitter per episode
+
+
+class Assignment(Choice):
+    """Which defender takes which attacker (SPEC 11.3)."""
+
+    ROLES = 0  # the roles of SPEC 10.1
+    NEAREST = 1
+    HUNGARIAN = 2  # least total predicted intercept time
+    MATCHING = 3  # most attackers stopped (maximum matching on dominating pairs)
+
+
 class Boundary(Choice):
     """What happens at the edge of the region (SPEC 1(c)-12)."""
 
@@ -226,6 +243,16 @@ class DefenseOptions(_Options):
     guard_hysteresis_km: NonNegative = 5.0
     min_edge_km: Positive = 1e-6  # Voronoi neighbour test (SPEC 2.1, geometry.min_edge_km)
     loiter_offset_km: Positive = 30.0  # pure-pursuit baseline: station beyond the protected area
+    assignment: Assignment = Assignment.ROLES  # SPEC 11.3
+    reassign_s: Positive | None = None  # recompute the assignment this often, s (None: every step)
+    reassign_margin: NonNegative = 0.1  # hysteresis: a new one must cost this fraction less
+
+
+class SaturationOptions(_Options):
+    """The ``saturation`` attackers' dogleg (SPEC 11.4)."""
+
+    leg_s: Positive = 60.0  # the dogleg switches sides this often, s
+    max_offset_deg: Annotated[float, Field(gt=0, lt=90)] = 60.0  # the largest dogleg offset
 
 
 class SearchOptions(_Options):

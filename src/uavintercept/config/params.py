@@ -96,6 +96,7 @@ class GameParams(NamedTuple):
     attacker_memory: int
     velocity: int
     share_knowledge: bool
+    launch_s: np.ndarray
     defenders: TeamParams
     attackers: TeamParams
 
@@ -119,6 +120,7 @@ class GameParams(NamedTuple):
             attacker_memory=int(s.tracking.attacker_memory),
             velocity=int(s.tracking.velocity),
             share_knowledge=bool(s.attackers.share_knowledge),
+            launch_s=np.ascontiguousarray(s.attackers.per_agent("launch_s"), np.float64),
             defenders=TeamParams.from_team(s.defenders, s.dt_s),
             attackers=TeamParams.from_team(s.attackers, s.dt_s),
         )

@@ -23,7 +23,9 @@ from uavintercept.config.options import (
     ExperimentOptions,
     MotionOptions,
     OnBreach,
+    SaturationOptions,
     SearchOptions,
+    Spread,
     TrackingOptions,
 )
 from uavintercept.config.reading import parse_toml, plain_config
@@ -142,8 +144,14 @@ class Team(Frozen):
 
     @model_validator(mode="after")
     def _per_agent_lengths(self) -> Team:
-        for name in ("speed_km_s", "max_turn_rate_deg_s", "start_km", "start_heading_deg"):
-            value = getattr(self, name)
+        for name in (
+            "speed_km_s",
+            "max_turn_rate_deg_s",
+            "start_km",
+            "start_heading_deg",
+            "launch_s",
+        ):
+            value = getattr(self, name, None)  # (launch_s: the attackers' only)
             if isinstance(value, list) and len(value) != self.count:
                 raise ValueError(
                     f"{name} lists {len(value)} values but count = {self.count}; "
@@ -175,6 +183,18 @@ class Attackers(Team):
     approach_bearing_deg: Pair = (15.0, 75.0)
     start_radius_km: PositiveFloat = 145.60
     share_knowledge: bool = True  # attackers pool what they know (SPEC 10.1)
+    launch_s: PerAgent = 0.0  # SPEC 11.1: in play from this time, s
+    spread: Spread = Spread.INDEPENDENT  # SPEC 11.1: the start bearings of several attackers
+
+    @field_validator("launch_s")
+    @classmethod
+    def _launch_times(cls, v: PerAgent) -> PerAgent:
+        for t in v if isinstance(v, list) else [v]:
+            if not (math.isfinite(t) and t >= 0):
+                raise ValueError(
+                    f"must be a launch time >= 0 s, one value or one per attacker (got {shown(t)})"
+                )
+        return v
 
     @field_validator("approach_bearing_deg")
     @classmethod
@@ -200,6 +220,7 @@ class Scenario(Frozen):
     defenders: Defenders = Defenders()
     attackers: Attackers = Attackers()
     evasion: EvasionOptions = EvasionOptions()
+    saturation: SaturationOptions = SaturationOptions()
     defense: DefenseOptions = DefenseOptions()
     search: SearchOptions = SearchOptions()
     tracking: TrackingOptions = TrackingOptions()

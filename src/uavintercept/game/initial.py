@@ -12,9 +12,11 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from uavintercept.config.options import Spread
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
 from uavintercept.game.seeding import first_uniforms
+from uavintercept.rules.launch import launched_at_start
 from uavintercept.rules.search.partition import chord_anchors
 from uavintercept.state import GameState, Outcome, TeamState
 
@@ -48,11 +50,22 @@ class EpisodeRngs(Sequence):
 
 
 def attacker_bearings(scenario: Scenario, episodes: np.ndarray, total: int, u: np.ndarray):
-    """Start bearings (B, M), rad: attacker 0 stratified and jittered (SPEC 6(c)-1),
+    """Start bearings (B, M), rad, on the approach arc [lo, hi].
+
+    ``attackers.spread = "independent"``: attacker 0 stratified and jittered (SPEC 6(c)-1),
     beta_k = lo + (hi - lo)(k + U_k)/total; further attackers uniform on [lo, hi].
+    ``"even"`` (SPEC 11.1): the M bearings evenly spaced, lo + (hi - lo)(j + 1/2)/M, all
+    turned by one jitter per episode and wrapped into the arc: the fraction of attacker j is
+    (j + 1/2)/M + s - 1/2 modulo 1, with s = (k + U_k)/total the stratified draw of attacker
+    0 (so one attacker starts exactly where ``independent`` starts it) [INTERP].
 
     ``u``: (B, M) each episode's first M uniform draws."""
     lo, hi = np.radians(scenario.attackers.approach_bearing_deg)
+    if scenario.attackers.spread == Spread.EVEN:
+        M = u.shape[1]
+        first = (episodes + u[:, 0]) / total
+        frac = np.mod((np.arange(M) + 0.5) / M + first[:, None] - 0.5, 1.0)
+        return lo + (hi - lo) * frac
     beta = lo + (hi - lo) * u
     beta[:, 0] = lo + (hi - lo) * (episodes + u[:, 0]) / total
     return beta
@@ -93,12 +106,18 @@ def initial_state(
     d_heading = _headings(s.defenders.start_heading_deg, d_pos, game.center, toward=False)
     state = GameState(
         defenders=TeamState(d_pos, d_heading, np.ones(d_pos.shape[:2], np.bool_)),
-        attackers=TeamState(a_pos, a_heading, np.ones(a_pos.shape[:2], np.bool_)),
+        attackers=TeamState(a_pos, a_heading, _in_play(game, B)),
         time_s=np.zeros(B),
         done=np.zeros(B, np.bool_),
         outcome=np.full(B, Outcome.RUNNING, np.int8),
     )
     return state, EpisodeRngs(seed, episodes, drawn)
+
+
+def _in_play(game: GameParams, B: int) -> np.ndarray:
+    """(B, M) bool: the attackers in play at t = 0 (the others wait for their launch)."""
+    at_start = launched_at_start(game.launch_s, game.time_tol)
+    return np.ascontiguousarray(np.broadcast_to(at_start, (B, len(at_start))))
 
 
 def _headings(given_deg, pos: np.ndarray, center: np.ndarray, toward: bool) -> np.ndarray:

@@ -25,6 +25,7 @@ import numpy as np
 
 from uavintercept.compile.jit import kernel, njit
 from uavintercept.rules.capture.resolve import ResolveScratch, resolve_episode
+from uavintercept.rules.launch import launch_episode
 from uavintercept.rules.motion import move_episode
 from uavintercept.rules.sensing.tracks import sense_episode
 from uavintercept.state import GameState, TeamState, World, attacker_view, defender_view
@@ -88,7 +89,9 @@ def hold_headings(b: int, world: World, scratch: StepScratch) -> None:
 @kernel
 def after_decisions(b: int, world: World, scratch: StepScratch, last: bool) -> None:
     """Step 3 of running episode ``b``: both teams turn toward their wishes and move, then
-    the step's events give the state at t + dt, written in place.
+    the step's events give the state at t + dt, written in place, in which the attackers
+    whose launch time has come enter play if the episode goes on (SPEC 11.1; those
+    launched at t = 0 are in play from the start, ``game.initial``).
 
     Args:
         b: the episode's row.
@@ -106,6 +109,8 @@ def after_decisions(b: int, world: World, scratch: StepScratch, last: bool) -> N
         b, game, state, scratch.moved_d, scratch.moved_a, world.seen.by_defenders, world.log,
         state, last, scratch.resolve,
     )  # fmt: skip
+    if not state.done[b]:
+        launch_episode(b, world)
 
 
 defender_view_of = njit(defender_view)  # (the same views, built inside compiled code)

@@ -21,6 +21,7 @@ from typing import ClassVar, NamedTuple
 import numpy as np
 
 from uavintercept.compile.jit import kernel
+from uavintercept.config.options import Assignment
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
 from uavintercept.hj import kernels as hk
@@ -37,6 +38,8 @@ from uavintercept.strategies.voronoi_defense import (
     voronoi_scratch,
 )
 from uavintercept.strategies.voronoi_defense import decide as voronoi_decide
+
+ROLES = int(Assignment.ROLES)
 
 
 class FinisherOptions(NamedTuple):
@@ -59,11 +62,11 @@ class FinisherScratch(NamedTuple):
     value: np.ndarray
 
 
-def finisher_scratch(game: GameParams, batch: int) -> FinisherScratch:
-    """Scratch for a batch of ``batch`` episodes of ``game``."""
+def finisher_scratch(game: GameParams, batch: int, method: int = 0) -> FinisherScratch:
+    """Scratch for a batch of ``batch`` episodes of ``game`` (assignment ``method``)."""
     N = game.defenders.count
     return FinisherScratch(
-        voronoi_scratch(game, batch),
+        voronoi_scratch(game, batch, method),
         hk.HJScratch.empty(),
         np.empty((batch, N)),
         np.empty((batch, N), np.int8),
@@ -96,6 +99,12 @@ class FinisherMemory(NamedTuple):
         """(B, M) km^2 each attacker's cell on the tracks (nan when untracked)."""
         return self.voronoi.cell_area
 
+    @property
+    def matched(self) -> np.ndarray:
+        """(B, N) bool: the defender stops its attacker by the assignment's prediction (SPEC
+        11.3; their sum is the matching's size with ``matching``; False with ``roles``)."""
+        return self.voronoi.matched
+
 
 @kernel
 def decide_finisher(b, game, view, memory, options, scratch, heading):
@@ -114,7 +123,8 @@ def decide_finisher(b, game, view, memory, options, scratch, heading):
     lowest = hk.pursue_episode(
         b, options.table, view.own, view.tracked, view.target_pos, view.target_heading,
         game.defenders.turn_step, scratch.hj, scratch.optimal, scratch.mode, scratch.target,
-        scratch.value,
+        scratch.value, options.voronoi.assign.method != ROLES and view.tracked.shape[1] > 1,
+        memory.voronoi.assign.target,
     )  # fmt: skip
     for i in range(N):
         if scratch.mode[b, i] == hk.MODE_INSIDE:
@@ -140,7 +150,7 @@ class HJVoronoiDefense(StrategyBase):
     """
 
     team: ClassVar[str] = "defenders"
-    record: ClassVar[tuple[str, ...]] = ("role", "target", "cell_area", "hj_mode")
+    record: ClassVar[tuple[str, ...]] = ("role", "target", "cell_area", "matched", "hj_mode")
     voronoi: VoronoiDefense = field(default=None, repr=False)  # type: ignore[assignment]
     table: ValueTable = field(default=None, repr=False)  # type: ignore[assignment]
 
@@ -165,7 +175,10 @@ class HJVoronoiDefense(StrategyBase):
             hk.TableArrays.of(self.table),
             float(self.table.spec.grid.resolution_km),
         )
-        return StrategyKernel(decide_finisher, options, finisher_scratch)
+        method = int(self.voronoi.options.assignment)
+        return StrategyKernel(
+            decide_finisher, options, lambda game, batch: finisher_scratch(game, batch, method)
+        )
 
     def initial_headings(self, game: GameParams, start: GameState) -> np.ndarray:
         """As ``voronoi-defense``: at the first waypoint."""

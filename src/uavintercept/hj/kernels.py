@@ -101,11 +101,12 @@ def _sign(v: float) -> float:
 
 @kernel
 def pursue_episode(
-    b, t, own, tracked, target_pos, target_heading, turn_step, scratch, out, mode, target, value
-) -> float:
+    b, t, own, tracked, target_pos, target_heading, turn_step, scratch, out, mode, target, value,
+    grouped, assigned,
+) -> float:  # fmt: skip
     """Episode ``b``'s active defenders: each plays the optimal 1v1 pursuit of its tracked
     attacker of lowest value V (attackers outside the box after those inside, nearest first,
-    chased by pure pursuit).
+    chased by pure pursuit); with ``grouped``, of the attacker it is ``assigned`` (SPEC 11.3).
 
     Args:
         b: the episode's row.
@@ -117,6 +118,7 @@ def pursue_episode(
         out: (B, N) desired headings, rad, out (the current heading where nothing is pursued).
         mode: (B, N) int8 ``MODE_*`` out; target: (B, N) int64 attacker pursued (-1: none);
             value: (B, N) its V, km (nan: none, or outside the box).
+        grouped: each defender pursues only ``assigned`` (B, N) int64 (-1: none).
 
     Returns:
         The lowest V of any defender against its target, km (inf: none in the box).
@@ -134,7 +136,7 @@ def pursue_episode(
         cos_h, sin_h = math.cos(h), math.sin(h)
         score, bj, bx, by, bbox = math.inf, -1, 0.0, 0.0, False
         for j in range(tracked.shape[1]):
-            if not tracked[b, j]:
+            if not tracked[b, j] or (grouped and assigned[b, i] != j):
                 continue
             dx = target_pos[b, j, 0] - own.pos[b, i, 0]
             dy = target_pos[b, j, 1] - own.pos[b, i, 1]

@@ -32,11 +32,19 @@ from typing import ClassVar, NamedTuple
 import numpy as np
 
 from uavintercept.compile.jit import kernel
+from uavintercept.config.options import Assignment
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
 from uavintercept.hj import kernels as hk
 from uavintercept.hj.table import ValueTable
 from uavintercept.hj.tables import find_table
+from uavintercept.rules.assignment.assign import (
+    AssignmentMemory,
+    AssignOptions,
+    AssignScratch,
+    assign_episode,
+    matching_columns,
+)
 from uavintercept.rules.defense.engagement import engaged_episode
 from uavintercept.rules.search.follow import SearchProgress, Waypoints, search_episode
 from uavintercept.state import GameState
@@ -51,6 +59,7 @@ class PursuitOptions(NamedTuple):
     plan: Waypoints
     table: hk.TableArrays
     hold_km: float
+    assign: AssignOptions
 
 
 class PursuitMemory(NamedTuple):
@@ -65,6 +74,7 @@ class PursuitMemory(NamedTuple):
             box; recorded).
         first_inside_s: (B,) the first time a defender held its target clearly inside its
             capture set (V < -hold_km), s (nan: never).
+        assign: the AssignmentMemory of SPEC 11.3 (``matched`` (B,) recorded).
     """
 
     progress: SearchProgress
@@ -73,6 +83,23 @@ class PursuitMemory(NamedTuple):
     target: np.ndarray
     value: np.ndarray
     first_inside_s: np.ndarray
+    assign: AssignmentMemory
+
+    @property
+    def matched(self) -> np.ndarray:
+        """(B, N) bool: the defender stops its attacker by the assignment's prediction (SPEC
+        11.3; their sum is the matching's size with ``matching``; False with ``roles``)."""
+        return self.assign.stops
+
+
+ROLES = int(Assignment.ROLES)
+
+
+class PursuitScratch(NamedTuple):
+    """``hj-pursuit``'s scratch: the interpolation's and the assignment's."""
+
+    hj: hk.HJScratch
+    assign: AssignScratch
 
 
 @kernel
@@ -80,15 +107,23 @@ def decide_pursuit(b, game, view, memory, options, scratch, heading):
     """Episode ``b``: the search where nothing is tracked, the optimal pursuit elsewhere.
 
     (The strategy kernel contract: ``view`` DefenderView, ``memory`` PursuitMemory,
-    ``options`` PursuitOptions, ``scratch`` kernels.HJScratch, ``heading`` (B, N) out, rad.)
+    ``options`` PursuitOptions, ``scratch`` PursuitScratch, ``heading`` (B, N) out, rad.)
     """
     own = view.own
     engaged = engaged_episode(b, view.tracked)
     if engaged:
+        grouped = False
+        if options.assign.method != ROLES:  # SPEC 11.3 (one attacker: every defender on it)
+            assign_episode(
+                b, view.time_s[b], own, view.tracked, view.target_pos, view.target_heading,
+                game.defenders, game.attackers.speed, game.center, game.radius, game.dt,
+                options.assign, memory.assign, scratch.assign,
+            )  # fmt: skip
+            grouped = view.tracked.shape[1] > 1
         lowest = hk.pursue_episode(
             b, options.table, own, view.tracked, view.target_pos, view.target_heading,
-            game.defenders.turn_step, scratch, heading, memory.hj_mode, memory.target,
-            memory.value,
+            game.defenders.turn_step, scratch.hj, heading, memory.hj_mode, memory.target,
+            memory.value, grouped, memory.assign.target,
         )  # fmt: skip
         if lowest < -options.hold_km and math.isnan(memory.first_inside_s[b]):
             memory.first_inside_s[b] = view.time_s[b]
@@ -131,7 +166,7 @@ class HJPursuit(StrategyBase):
     """
 
     team: ClassVar[str] = "defenders"
-    record: ClassVar[tuple[str, ...]] = ("hj_mode", "target", "value")
+    record: ClassVar[tuple[str, ...]] = ("hj_mode", "target", "value", "matched")
     table: ValueTable = field(default=None, repr=False)  # type: ignore[assignment]
     search: VoronoiDefense = field(default=None, repr=False)  # type: ignore[assignment]
 
@@ -155,8 +190,17 @@ class HJPursuit(StrategyBase):
             self.search.kernel(game).options.plan,
             hk.TableArrays.of(self.table),
             float(self.table.spec.grid.resolution_km),
+            AssignOptions.of(self.search.options, game.capture_radius),
         )
-        return StrategyKernel(decide_pursuit, options, _scratch)
+        method = int(self.search.options.assignment)
+        return StrategyKernel(
+            decide_pursuit,
+            options,
+            lambda game, batch: PursuitScratch(
+                hk.HJScratch.empty(),
+                AssignScratch.empty(game.defenders.count, game.attackers.count, method),
+            ),
+        )
 
     def initial_headings(self, game: GameParams, start: GameState) -> np.ndarray:
         """As ``voronoi-defense``: at the first waypoint beyond the follower's reach."""
@@ -172,12 +216,16 @@ class HJPursuit(StrategyBase):
             np.full((B, N), -1, np.int64),
             np.full((B, N), np.nan),
             np.full(B, np.nan),
+            AssignmentMemory.empty(B, N, start.attackers.active.shape[1]),
         )
 
     def episode_columns(self, memory: PursuitMemory) -> dict[str, np.ndarray]:
         """``hj_first_inside_s``: when a defender first held its target clearly inside its
         capture set (V below minus the grid's resolution; nan: never)."""
-        return {"hj_first_inside_s": memory.first_inside_s}
+        return {
+            "hj_first_inside_s": memory.first_inside_s,
+            **matching_columns(int(self.search.options.assignment), memory.assign),
+        }
 
 
 class EvasionOptions(NamedTuple):

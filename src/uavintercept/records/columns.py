@@ -41,6 +41,10 @@ EPISODE_COLUMNS = {
     "protected area's edge, km (negative: inside)",
     "attacker_start_bearing_deg": "bearing of attacker 0's start from the protected area's "
     "centre, deg counter-clockwise from +x",
+    "attackers_launched": "attackers whose launch time (attackers.launch_s, SPEC 11.1) came "
+    "before the episode ended",
+    "first_breach_s": "earliest over the attackers of the first time inside the protected "
+    "area, s (NaN: none breached)",
 }
 
 ATTACKER_COLUMNS = {
@@ -57,4 +61,5 @@ ATTACKER_COLUMNS = {
     "in_fan_time_s": "its time inside at least one defender fan (tau_FOV), s",
     "min_clearance_km": "its smallest distance to the protected area's edge, km",
     "start_bearing_deg": "bearing of its start from the protected area's centre, deg",
+    "launch_s": "its launch time: not in play before it (SPEC 11.1), s",
 }

@@ -90,6 +90,10 @@ def episode_columns(
         "first_detector": first_detector.astype(np.int64),
         "min_clearance_km": log.min_clearance_km.min(axis=1),
         "attacker_start_bearing_deg": start[:, 0],
+        "attackers_launched": (params.launch_s[None, :] <= end[:, None] + params.time_tol)
+        .sum(axis=1)
+        .astype(np.int64),
+        "first_breach_s": _first_time(log.breach_s, axis=1),
     }
     for strat, memory in ((strat_d, out.defender_memory), (strat_a, out.attacker_memory)):
         columns.update(strat.episode_columns(memory))
@@ -137,6 +141,7 @@ def tables_from_rollout(
             "in_fan_time_s": log.in_fan_s.ravel(),
             "min_clearance_km": log.min_clearance_km.ravel(),
             "start_bearing_deg": start.ravel(),
+            "launch_s": np.tile(params.launch_s, B),
         }
     )
     det = _detections(episodes, tracks.pair_first_s, know.pair_first_s)
@@ -242,6 +247,8 @@ class Results:
             "outcomes": counts,
             "capture_rate": counts["captured"] / len(ep),
             "breach_rate": counts["breached"] / len(ep),
+            "attackers_breached": _mean_interval(ep["attackers_breached"]),
+            "attackers_captured": _mean_interval(ep["attackers_captured"]),
             "end_time_s": _stats(ep["end_time_s"]),
             "interception_time_s": _stats(ep["interception_time_s"]),
             "first_detection_by_defenders_s": _stats(ep["first_detection_by_defenders_s"]),
@@ -254,6 +261,20 @@ class Results:
             "strategies": self.extra,
             "scenario": self.scenario.model_dump(mode="json", exclude_none=True),
         }
+
+
+def _mean_interval(col: pd.Series) -> dict:
+    """Mean per episode with its 95% interval (normal approximation, mean +- 1.96 s/sqrt(n);
+    SPEC 11.5), and the largest."""
+    values = col.to_numpy(dtype=float)
+    n = len(values)
+    mean = float(values.mean()) if n else math.nan
+    half = 1.959963984540054 * float(values.std(ddof=1)) / math.sqrt(n) if n > 1 else math.nan
+    return {
+        "mean": mean,
+        "ci95": [mean - half, mean + half],
+        "max": float(values.max()) if n else math.nan,
+    }
 
 
 def _stats(col: pd.Series) -> dict:

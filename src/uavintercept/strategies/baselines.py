@@ -9,15 +9,23 @@ from typing import ClassVar, NamedTuple
 import numpy as np
 
 from uavintercept.compile.jit import kernel
-from uavintercept.config.options import RoleCode
+from uavintercept.config.options import Assignment, DefenseOptions, RoleCode
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
+from uavintercept.rules.assignment.assign import (
+    AssignmentMemory,
+    AssignOptions,
+    AssignScratch,
+    assign_episode,
+    matching_columns,
+)
 from uavintercept.rules.primitives import bearing_to
 from uavintercept.state import GameState
 from uavintercept.strategies.base import StrategyBase, StrategyKernel
 
 LOITER = int(RoleCode.LOITER)
 PURE_PURSUIT = int(RoleCode.PURE_PURSUIT)
+ROLES = int(Assignment.ROLES)
 
 
 @kernel
@@ -48,27 +56,57 @@ class DirectAttacker(StrategyBase):
 
 class PursuitMemory(NamedTuple):
     """Pure pursuit's memory: ``station`` (B, N, 2) km and ``orbit_km`` (B, N) of the loiter
-    pattern, and the ``role`` (B, N) int8 executed (recorded)."""
+    pattern, the ``role`` (B, N) int8 executed and the ``target`` (B, N) int64 pursued (-1:
+    none), and the AssignmentMemory of SPEC 11.3 (``matched`` (B,) int64; all three
+    recorded)."""
 
     station: np.ndarray
     orbit_km: np.ndarray
     role: np.ndarray
+    target: np.ndarray
+    assign: AssignmentMemory
+
+    @property
+    def matched(self) -> np.ndarray:
+        """(B, N) bool: the defender stops its attacker by the assignment's prediction (SPEC
+        11.3; their sum is the matching's size with ``matching``; False with ``roles``)."""
+        return self.assign.stops
+
+
+class PursuitScratch(NamedTuple):
+    """Pure pursuit's scratch: the assignment's."""
+
+    assign: AssignScratch
 
 
 @kernel
 def pursue(b, game, view, memory, options, scratch, heading):
-    """Episode ``b``: straight at the nearest tracked attacker, else the loiter pattern."""
+    """Episode ``b``: straight at the nearest tracked attacker (with ``defense.assignment``
+    other than ``roles``, at the one assigned, SPEC 11.3), else the loiter pattern.
+
+    (``options``: AssignOptions; ``scratch``: PursuitScratch.)"""
     own = view.own
     M = view.tracked.shape[1]
+    grouped = options.method != ROLES
+    if grouped:
+        assign_episode(
+            b, view.time_s[b], own, view.tracked, view.target_pos, view.target_heading,
+            game.defenders, game.attackers.speed, game.center, game.radius, game.dt,
+            options, memory.assign, scratch.assign,
+        )  # fmt: skip
     for i in range(own.heading.shape[1]):
         x, y = own.pos[b, i, 0], own.pos[b, i, 1]
         best, best_d = -1, np.inf
-        for j in range(M):
-            if view.tracked[b, j]:
-                dx, dy = x - view.target_pos[b, j, 0], y - view.target_pos[b, j, 1]
-                d = math.sqrt(dx * dx + dy * dy)
-                if d < best_d:
-                    best, best_d = j, d
+        if grouped:
+            best = memory.assign.target[b, i]
+        else:
+            for j in range(M):
+                if view.tracked[b, j]:
+                    dx, dy = x - view.target_pos[b, j, 0], y - view.target_pos[b, j, 1]
+                    d = math.sqrt(dx * dx + dy * dy)
+                    if d < best_d:
+                        best, best_d = j, d
+        memory.target[b, i] = best
         if best >= 0:
             tx, ty = view.target_pos[b, best, 0], view.target_pos[b, best, 1]
             heading[b, i] = math.atan2(ty - y, tx - x)
@@ -97,17 +135,30 @@ class PurePursuitDefenders(StrategyBase):
     """
 
     team: ClassVar[str] = "defenders"
-    record: ClassVar[tuple[str, ...]] = ("role",)
+    record: ClassVar[tuple[str, ...]] = ("role", "target", "matched")
     loiter_offset_km: float = 30.0
+    options: DefenseOptions = DefenseOptions()
 
     @classmethod
     def from_scenario(cls, scenario: Scenario) -> PurePursuitDefenders:
-        """Read ``defense.loiter_offset_km``."""
-        return cls(loiter_offset_km=scenario.defense.loiter_offset_km)
+        """Read ``defense.loiter_offset_km`` and the assignment of ``[defense]``."""
+        d = scenario.defense
+        return cls(loiter_offset_km=d.loiter_offset_km, options=d)
 
     def kernel(self, game: GameParams) -> StrategyKernel:
-        """:func:`pursue`."""
-        return StrategyKernel(pursue)
+        """:func:`pursue` with the assignment's options."""
+        method = int(self.options.assignment)
+        return StrategyKernel(
+            pursue,
+            AssignOptions.of(self.options, game.capture_radius),
+            lambda game, batch: PursuitScratch(
+                AssignScratch.empty(game.defenders.count, game.attackers.count, method)
+            ),
+        )
+
+    def episode_columns(self, memory: PursuitMemory) -> dict[str, np.ndarray]:
+        """With ``defense.assignment = "matching"``, the matching's columns (SPEC 11.5)."""
+        return matching_columns(int(self.options.assignment), memory.assign)
 
     def init_memory(self, game: GameParams, start: GameState, rngs) -> PursuitMemory:
         """Stations (B, N, 2) from the start positions, and roles (B, N)."""
@@ -121,4 +172,11 @@ class PurePursuitDefenders(StrategyBase):
         turn_radius = game.defenders.speed * game.dt / game.defenders.turn_step
         orbit = np.maximum(5.0, 2.0 * np.nan_to_num(turn_radius, nan=0.0))
         role = np.full(pos.shape[:2], RoleCode.LOITER, dtype=np.int8)
-        return PursuitMemory(station, np.broadcast_to(orbit, role.shape).copy(), role)
+        B, N = role.shape
+        return PursuitMemory(
+            station,
+            np.broadcast_to(orbit, role.shape).copy(),
+            role,
+            np.full((B, N), -1, np.int64),
+            AssignmentMemory.empty(B, N, start.attackers.active.shape[1]),
+        )

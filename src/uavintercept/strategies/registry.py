@@ -81,6 +81,7 @@ _REGISTERED: dict[str, StrategyInfo] = {}
 def _builtins() -> dict[str, StrategyInfo]:
     from uavintercept.strategies.baselines import DirectAttacker, PurePursuitDefenders
     from uavintercept.strategies.cell_centroid import CellCentroidAttacker
+    from uavintercept.strategies.saturation import SaturationAttacker
     from uavintercept.strategies.vo_evasion import VOEvasionAttacker
     from uavintercept.strategies.voronoi_defense import (
         AreaReductionDefense,
@@ -94,6 +95,8 @@ def _builtins() -> dict[str, StrategyInfo]:
          "defenders by velocity obstacles", VOEvasionAttacker),
         ("cell-centroid", "attackers", "Pierson's evader: to its Voronoi cell's centroid, or "
          "away from the nearest defender", CellCentroidAttacker),
+        ("saturation", "attackers", "arrive together from the spread of bearings (doglegs); "
+         "evade threatening known defenders by velocity obstacles", SaturationAttacker),
         ("voronoi-defense", "defenders", "search the anchored pieces, then hunter AR, guard DR, "
          "others Pierson pursuit", VoronoiDefense),
         ("pierson", "defenders", "search, then Pierson et al.'s pursuit for every defender",
@@ -101,7 +104,7 @@ def _builtins() -> dict[str, StrategyInfo]:
         ("area-reduction", "defenders", "search, then area reduction (shared-edge midpoint) for "
          "every defender", AreaReductionDefense),
         ("pure-pursuit", "defenders", "loiter beyond the protected area, then fly straight at "
-         "the tracked attacker", PurePursuitDefenders),
+         "the tracked (or assigned) attacker", PurePursuitDefenders),
     ]  # fmt: skip
     return {n: StrategyInfo(n, t, s, f, "built-in") for n, t, s, f in table}
 

@@ -40,6 +40,9 @@ class EvasionKernelOptions(NamedTuple):
     vo: VOOptions
 
 
+NO_GOALS = np.zeros((1, 1, 2))  # the goal of every attacker is O (``vo_episode``'s goals)
+
+
 class EvasionMemory(NamedTuple):
     """What the attacker keeps between steps, (B, ...) each.
 
@@ -90,11 +93,21 @@ def decide(b, game, view, memory, options, scratch, heading):
     (The strategy kernel contract: ``view`` AttackerView, ``memory`` EvasionMemory,
     ``options`` EvasionKernelOptions, ``scratch`` VOScratch, ``heading`` (B, M) out, rad.)
     """
+    evade_episode(b, game, view, memory, options, scratch, heading, False, NO_GOALS)
+
+
+@kernel
+def evade_episode(b, game, view, memory, options, scratch, heading, use_goals, goals) -> None:
+    """:func:`decide`, each attacker heading for its point of ``goals`` (B, M, 2) km with
+    ``use_goals`` (else for O)."""
     own = view.own
     M = own.heading.shape[1]
     if options.enabled:
         d = memory.decision
-        vo_episode(b, game, view, options.vo, memory.prev_side, memory.prev_threats, scratch, d)
+        vo_episode(
+            b, game, view, options.vo, memory.prev_side, memory.prev_threats, scratch, d,
+            use_goals, goals,
+        )  # fmt: skip
         for j in range(M):
             heading[b, j] = d.heading[b, j]
             memory.prev_side[b, j] = d.side[b, j]
@@ -105,10 +118,11 @@ def decide(b, game, view, memory, options, scratch, heading):
             memory.steps_threat_3, memory.first_evasion_s,
         )  # fmt: skip
     else:
-        for j in range(M):  # straight at O
-            heading[b, j] = bearing_to(
-                own.pos[b, j, 0], own.pos[b, j, 1], game.center[0], game.center[1]
-            )
+        for j in range(M):  # straight at O (or the goal)
+            gx, gy = game.center[0], game.center[1]
+            if use_goals:
+                gx, gy = goals[b, j, 0], goals[b, j, 1]
+            heading[b, j] = bearing_to(own.pos[b, j, 0], own.pos[b, j, 1], gx, gy)
     for j in range(M):
         memory.desired[b, j] = heading[b, j]
 

@@ -19,9 +19,16 @@ from typing import ClassVar, NamedTuple
 import numpy as np
 
 from uavintercept.compile.jit import kernel
-from uavintercept.config.options import DefenseOptions, RoleCode, Roles
+from uavintercept.config.options import Assignment, DefenseOptions, RoleCode, Roles
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
+from uavintercept.rules.assignment.assign import (
+    AssignmentMemory,
+    AssignOptions,
+    AssignScratch,
+    assign_episode,
+    matching_columns,
+)
 from uavintercept.rules.defense.engagement import combine_episode, engaged_episode
 from uavintercept.rules.defense.roles import RoleBook, RoleOptions, RoleScratch, defense_episode
 from uavintercept.rules.search.follow import SearchProgress, Waypoints, search_episode
@@ -33,11 +40,12 @@ from uavintercept.strategies.base import StrategyBase, StrategyKernel
 
 class VoronoiOptions(NamedTuple):
     """The defence's constants: the search plan, the Voronoi neighbour threshold eps_len
-    (km) and the role map."""
+    (km), the role map and the assignment of defenders to attackers (SPEC 11.3)."""
 
     plan: Waypoints
     min_edge_km: float
     roles: RoleOptions
+    assign: AssignOptions
 
 
 class VoronoiMemory(NamedTuple):
@@ -54,6 +62,8 @@ class VoronoiMemory(NamedTuple):
             recorded).
         area_steps, area_growth_steps: (B,) int64 steps with a cell area at both ends, and
             those in which some attacker's area grew (SPEC 2.2 under turn limits).
+        assign: the AssignmentMemory of SPEC 11.3 (``defense.assignment`` other than
+            ``roles``); ``matched`` (B, N): the defenders it predicts stop their attackers.
     """
 
     progress: SearchProgress
@@ -64,21 +74,29 @@ class VoronoiMemory(NamedTuple):
     cell_area: np.ndarray
     area_steps: np.ndarray
     area_growth_steps: np.ndarray
+    assign: AssignmentMemory
+
+    @property
+    def matched(self) -> np.ndarray:
+        """(B, N) bool: the defender stops its attacker by the assignment's prediction (SPEC
+        11.3; their sum is the matching's size with ``matching``; False with ``roles``)."""
+        return self.assign.stops
 
 
 class VoronoiScratch(NamedTuple):
     """One thread's scratch: the search and defence headings (B, N), the attackers' Cells
-    and the cells' and roles' own scratch."""
+    and the cells', roles' and assignment's own scratch."""
 
     wish: np.ndarray
     desired: np.ndarray
     cells: Cells
     cell: CellScratch
     roles: RoleScratch
+    assign: AssignScratch
 
 
-def voronoi_scratch(game: GameParams, batch: int) -> VoronoiScratch:
-    """Scratch for a batch of ``batch`` episodes of ``game``."""
+def voronoi_scratch(game: GameParams, batch: int, method: int = 0) -> VoronoiScratch:
+    """Scratch for a batch of ``batch`` episodes of ``game`` (assignment ``method``)."""
     N, M, K = game.defenders.count, game.attackers.count, game.region.shape[0]
     return VoronoiScratch(
         np.empty((batch, N)),
@@ -86,7 +104,16 @@ def voronoi_scratch(game: GameParams, batch: int) -> VoronoiScratch:
         Cells.empty(batch, M, N, K),
         CellScratch.empty(M, N, K),
         RoleScratch.empty(N, M),
+        AssignScratch.empty(N, M, method),
     )
+
+
+def _scratch_for(method: int):
+    """The scratch factory (game, batch) -> VoronoiScratch of an assignment method."""
+    return lambda game, batch: voronoi_scratch(game, batch, method)
+
+
+ROLES = int(Assignment.ROLES)
 
 
 @kernel
@@ -109,9 +136,17 @@ def decide(b, game, view, memory, options, scratch, heading):
             b, view.target_pos, view.tracked, own, game.region, game.center,
             options.min_edge_km, cells, scratch.cell,
         )  # fmt: skip
+    grouped = False
+    if options.assign.method != ROLES:  # SPEC 11.3 (with one attacker: the roles, 10.1)
+        assign_episode(
+            b, view.time_s[b], own, view.tracked, view.target_pos, view.target_heading,
+            game.defenders, game.attackers.speed, game.center, game.radius, game.dt,
+            options.assign, memory.assign, scratch.assign,
+        )  # fmt: skip
+        grouped = view.tracked.shape[1] > 1
     defense_episode(
         b, view, cells, game.center, game.radius, options.roles, memory.book, scratch.roles,
-        desired, memory.role, memory.target,
+        desired, memory.role, memory.target, grouped, memory.assign.target, memory.assign.rank,
     )  # fmt: skip
     combine_episode(
         b, engaged, view.tracked, desired, wish, cells.area, memory.cell_area,
@@ -122,14 +157,16 @@ def decide(b, game, view, memory, options, scratch, heading):
 
 @dataclass(frozen=True)
 class VoronoiDefense(StrategyBase):
-    """Search, then the role map ``roles`` (hunter, guard, others) of SPEC 2.6.
+    """Search, then the role map ``roles`` (hunter, guard, others) of SPEC 2.6, played by
+    the defenders each ``defense.assignment`` gives an attacker (SPEC 11.3).
 
     Recorded per step: ``role`` (RoleCode per defender), ``target`` (attacker index),
-    ``cell_area`` (km^2 of each attacker's cell on the tracks, nan when untracked).
+    ``cell_area`` (km^2 of each attacker's cell on the tracks, nan when untracked),
+    ``matched`` (the defenders the assignment predicts stop their attackers, SPEC 11.3).
     """
 
     team: ClassVar[str] = "defenders"
-    record: ClassVar[tuple[str, ...]] = ("role", "target", "cell_area")
+    record: ClassVar[tuple[str, ...]] = ("role", "target", "cell_area", "matched")
     options: DefenseOptions = DefenseOptions()
     plan: SearchPlan = field(default=None, repr=False)  # type: ignore[assignment]
     pass_km: np.ndarray = field(default=None, repr=False)  # type: ignore[assignment]
@@ -176,8 +213,9 @@ class VoronoiDefense(StrategyBase):
                 float(o.guard_band_km),
                 float(o.guard_hysteresis_km),
             ),
+            AssignOptions.of(o, game.capture_radius),
         )
-        return StrategyKernel(decide, options, voronoi_scratch)
+        return StrategyKernel(decide, options, _scratch_for(int(o.assignment)))
 
     def initial_headings(self, game: GameParams, start: GameState) -> np.ndarray:
         """Each defender starts heading at its first waypoint (SPEC 6(b)) beyond the follower's
@@ -210,13 +248,17 @@ class VoronoiDefense(StrategyBase):
             np.full((B, M), np.nan),
             np.zeros(B, np.int64),
             np.zeros(B, np.int64),
+            AssignmentMemory.empty(B, N, M),
         )
 
     def episode_columns(self, memory: VoronoiMemory) -> dict[str, np.ndarray]:
-        """Steps with a tracked cell and steps in which its area grew (SPEC 2.2 under turns)."""
+        """Steps with a tracked cell and steps in which its area grew (SPEC 2.2 under turns);
+        with ``defense.assignment = "matching"`` the matching's size at the first detection
+        and its largest (SPEC 11.3, 11.5)."""
         return {
             "cell_area_steps": memory.area_steps,
             "cell_area_growth_steps": memory.area_growth_steps,
+            **matching_columns(int(self.options.assignment), memory.assign),
         }
 
 

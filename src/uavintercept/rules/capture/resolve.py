@@ -35,6 +35,7 @@ from uavintercept.rules.capture.segment import attacker_events
 from uavintercept.state import EventLog, GameState, Outcome, TeamState
 
 # the Outcome values the kernel writes (plain ints, for int8 arrays), and the OnBreach codes
+RUNNING = int(Outcome.RUNNING)
 CAPTURED = int(Outcome.CAPTURED)
 BREACHED = int(Outcome.BREACHED)
 TIMEOUT = int(Outcome.TIMEOUT)
@@ -100,6 +101,7 @@ def resolve_episode(
     episode_breach = False  # a breach in this step ends the episode
     any_breached = False  # an attacker has breached, in this step or before
     any_left = False  # an attacker still active at t + dt
+    pending = False  # an attacker not launched yet (SPEC 11.1): the episode goes on
     limit = math.inf  # an episode-ending breach: nothing after it happens
     for j in range(M):
         caps[j] = math.inf
@@ -140,7 +142,8 @@ def resolve_episode(
         episode_breach = episode_breach or (breached and on_breach == END)
         any_breached = any_breached or log.outcome[b, j] == BREACHED
         any_left = any_left or active[b, j]
-    all_captured = running and not any_left  # (with CONTINUE: every attacker gone)
+        pending = pending or (not active[b, j] and log.outcome[b, j] == RUNNING)
+    all_captured = running and not any_left and not pending  # (CONTINUE: every one gone)
     timeout = (
         running and not episode_breach and not all_captured
         and (last_step or t + dt >= game.t_max - game.time_tol)
@@ -182,9 +185,9 @@ def resolve_episode(
         after.outcome[b] = CAPTURED
     elif timeout:
         after.outcome[b] = TIMEOUT
-    if timeout:
+    if timeout:  # (an attacker still to launch times out too, SPEC 11.1)
         for j in range(M):
-            if active[b, j]:
+            if active[b, j] or log.outcome[b, j] == RUNNING:
                 log.outcome[b, j] = TIMEOUT
     if running:
         after.time_s[b] = game.t_max if timeout and horizon < 1.0 else t + played * dt

@@ -149,8 +149,16 @@ def defense_episode(
     desired: np.ndarray,
     role: np.ndarray,
     target: np.ndarray,
+    grouped: bool,
+    assigned: np.ndarray,
+    rank: np.ndarray,
 ) -> None:
     """Roles and desired headings of episode ``b``'s defenders after detection (SPEC 2.6).
+
+    With ``grouped`` (an assignment method of SPEC 11.3 other than ``roles``, and several
+    attackers), the defenders ``assigned`` to attacker j play its roles by their ``rank``:
+    the first the hunter law, the second the guard law, the others the others' law, each
+    on j's cell V_j; otherwise the roles of SPEC 2.6 and 10.1.
 
     Args:
         b: the episode's row.
@@ -164,6 +172,9 @@ def defense_episode(
             is tracked, or at the aim point).
         role: (B, N) int8 ``RoleCode`` executed, out (SEARCH where not engaged).
         target: (B, N) int64 attacker each defender acts on, out (-1).
+        grouped: play the assignment (above); assigned, rank: (B, N) int64 each defender's
+            attacker (-1: none) and its place among that attacker's defenders
+            (``rules.assignment.assign.AssignmentMemory``).
     """
     def_pos, def_heading, def_active = view.own
     tgt_pos, tracked, first_detector = view.target_pos, view.tracked, view.first_detector
@@ -182,6 +193,15 @@ def defense_episode(
     start_tracks(
         b, def_pos, def_active, tracked, first_detector, center, hunter_of, started, fixed_guard
     )
+    if grouped:
+        for i in range(N):
+            j = assigned[b, i]
+            if def_active[b, i] and j >= 0 and tracked[b, j]:
+                k = min(rank[b, i], 2)
+                behaviour[i], target[b, i] = roles[k], j
+        _aim_all(b, behaviour, target, guard_mode, band_km, def_pos, tgt_pos, center, radius,
+                 critical, edge_mid, edge_len, role, desired)  # fmt: skip
+        return
     for i in range(N):
         behaviour[i] = -1
         free[i] = def_active[b, i]
@@ -240,7 +260,16 @@ def defense_episode(
                     best_nb, d_nb = j, d
         use_nb = best_nb >= 0 and roles[2] != PURE_PURSUIT
         behaviour[i], target[b, i] = roles[2], best_nb if use_nb else best
-    for i in range(N):
+    _aim_all(b, behaviour, target, guard_mode, band_km, def_pos, tgt_pos, center, radius,
+             critical, edge_mid, edge_len, role, desired)  # fmt: skip
+
+
+@njit(cache=True)
+def _aim_all(b, behaviour, target, guard_mode, band_km, def_pos, tgt_pos, center, radius,
+             critical, edge_mid, edge_len, role, desired) -> None:  # fmt: skip
+    """Every defender with a target: its aim point by its behaviour, its role code executed
+    and its desired heading."""
+    for i in range(target.shape[1]):
         j = target[b, i]
         if j < 0:
             continue

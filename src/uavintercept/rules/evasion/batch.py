@@ -84,6 +84,8 @@ def vo_episode(
     prev_threats: np.ndarray,
     scratch: VOScratch,
     out: VODecision,
+    use_goals: bool,
+    goals: np.ndarray,
 ) -> None:
     """The velocity-obstacle decision of each active attacker of episode ``b`` (SPEC 1.6),
     written into row ``b`` of ``out`` (reset first).
@@ -99,6 +101,8 @@ def vo_episode(
             ``out.threats``).
         scratch: VOScratch.
         out: VODecision, written at row ``b``.
+        use_goals: each attacker heads for its own point of ``goals`` (B, M, 2) km (the
+            ``saturation`` strategy, SPEC 11.4) instead of O.
     """
     own = view.own
     for j in range(own.heading.shape[1]):
@@ -111,11 +115,14 @@ def vo_episode(
             out.threats[b, j, i] = False
         if not own.active[b, j]:
             continue
+        gx, gy = game.center[0], game.center[1]
+        if use_goals:
+            gx, gy = goals[b, j, 0], goals[b, j, 1]
         h, c, dp, dm, s = _decide(
             scratch.table, scratch.work, scratch.flags, own.pos[b, j, 0], own.pos[b, j, 1],
             own.heading[b, j], game.attackers.speed[j], view.threat_pos[b, j],
             view.threat_heading[b, j], game.defenders.speed, view.known[b, j],
-            opt.threat_radius_km, game.center[0], game.center[1], game.attackers.turn_step[j],
+            opt.threat_radius_km, gx, gy, game.attackers.turn_step[j],
             opt.threat_test, opt.horizon_s, opt.multi_mode, opt.multi_factor,
             opt.clear_margin_rad, opt.side_switch_rad, opt.lookahead, opt.avoid_all_known,
             prev_side[b, j], prev_threats[b, j], out.threats[b, j], view.heading_memo[b, j],
