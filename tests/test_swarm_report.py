@@ -1,0 +1,56 @@
+"""docs/swarms.md is what the code produces (issue 25), and its sentences follow its figures."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from uavintercept.experiments import swarm_report
+
+DOCS = Path(__file__).resolve().parents[1] / "docs"
+
+
+@pytest.mark.slow
+def test_committed_swarm_report_is_the_codes(tmp_path):
+    recorded = json.loads((DOCS / "swarms.json").read_text())
+    swarm_report.write(tmp_path, recorded["episodes"])
+    again = json.loads((tmp_path / "swarms.json").read_text())
+    assert again == recorded, f"docs/swarms.md is stale: rerun `{recorded['command']} --out docs`"
+    assert (tmp_path / "swarms.md").read_text() == (DOCS / "swarms.md").read_text()
+
+
+def _cell(breached, ci, alone, paired=0.9, median=500.0, predicted=None, captured=None):
+    c = {
+        "breached_mean": breached,
+        "breached_ci95": list(ci),
+        "captured_mean": 4.0 - breached if captured is None else captured,
+        "median_interception_s": median,
+        "attackers": 4,
+        "alone": alone,
+        "paired": paired,
+    }
+    if predicted is not None:
+        c["predicted_at_detection"], c["predicted_max"] = 1.0, predicted
+    return c
+
+
+def test_the_verdict_and_the_reasons_follow_the_figures():
+    cells = {
+        "roles": _cell(1.0, (0.8, 1.2), 0.0),
+        "nearest": _cell(2.0, (1.8, 2.2), 0.1, median=400.0, predicted=2.0),
+        "hungarian": _cell(1.1, (0.9, 1.3), 0.01, median=600.0, predicted=3.0),
+        "matching": _cell(3.0, (2.8, 3.2), 0.2, predicted=3.9),
+    }
+    facts = {"a": {"vo-evasion": cells, "saturation": cells}}
+    verdict = swarm_report.verdict(facts)
+    assert verdict[0].startswith("- `a` against `vo-evasion`: `roles` breaches least (1.00 of 4)")
+    assert "within the intervals of `hungarian`" in verdict[0] and "`matching` most" in verdict[0]
+    why = "\n".join(swarm_report.why(facts))
+    assert "gives attackers up" in why and "20% of its steps" in why  # matching alone > hungarian
+    assert "above the number captured in `a` against `vo-evasion`" in why  # 3.9 > 1.0 + 0.5
+    assert "travel decides" not in why  # nearest breaches more than hungarian here
+    assert "the roles hold" in why
+    cells["matching"]["alone"] = 0.0  # no longer true: the sentence goes
+    assert "gives attackers up" not in "\n".join(swarm_report.why(facts))
