@@ -22,6 +22,9 @@ theme:
         icon: material/weather-sunny
         name: Light mode
 
+extra_css:
+  - stylesheets/extra.css
+
 # every link is checked: a broken one, a missing page or anchor fails `mkdocs build --strict`
 validation:
   omitted_files: warn
@@ -50,6 +53,7 @@ plugins:
   - mkdocs-jupyter:
       execute: false  # rendered with the outputs stored in the notebook
       include: ["*.ipynb"]
+      ignore_h1_titles: true  # the nav's title, "Tutorial"
       cache: false  # (one notebook: converted in a second, no .cache/ folder)
       include_source: true
   - mkdocstrings:

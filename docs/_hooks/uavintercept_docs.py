@@ -23,6 +23,7 @@ It does three things, each at build time from the repository as it is:
 from __future__ import annotations
 
 import html
+import logging
 import posixpath
 import re
 from pathlib import Path
@@ -41,6 +42,7 @@ NOTEBOOKS = (ROOT / "examples" / "tutorial.ipynb",)  # pages of the site, at the
 # "[Huang 2011] [MEM]" are text, not the cross-references mkdocs-autorefs would take them for
 PLAIN_PAGES = {"SPEC.md"}
 
+log = logging.getLogger("mkdocs.hooks.uavintercept_docs")  # (a warning fails a strict build)
 CLI_MARKER = "<!-- the command line's reference: generated here by the docs hook -->"
 
 _state: dict = {"page": None, "docs_dir": None, "source_url": None}
@@ -109,6 +111,15 @@ def cli_markdown(prog_name: str = "uavintercept") -> str:
     return "\n".join(_command_markdown(command, ctx, 2))
 
 
+def _resolve(base: Path, url: str) -> tuple[Path, str] | None:
+    """The path a relative link written in a file of folder ``base`` names, and its anchor;
+    None for a link with a scheme (``https:``, ``data:``), an absolute one or an anchor alone."""
+    scheme, netloc, path, _query, anchor = urlsplit(url)
+    if scheme or netloc or not path or path.startswith(("/", "\\")):
+        return None
+    return (base / unquote(path)).resolve(), anchor
+
+
 def outside_target(page_src: str, url: str, docs_dir: Path) -> tuple[Path, str] | None:
     """The repository file or directory a page's relative link points to outside docs/.
 
@@ -121,10 +132,14 @@ def outside_target(page_src: str, url: str, docs_dir: Path) -> tuple[Path, str] 
         (the target's path relative to the repository, the link's anchor), or None for a link
         that is not relative, that stays inside docs/, or whose target does not exist.
     """
-    scheme, netloc, path, _query, anchor = urlsplit(url)
-    if scheme or netloc or not path or path.startswith(("/", "\\")):
+    found = _resolve(docs_dir / posixpath.dirname(page_src), url)
+    return _outside(found, docs_dir)
+
+
+def _outside(found: tuple[Path, str] | None, docs_dir: Path) -> tuple[Path, str] | None:
+    if found is None:
         return None
-    target = (docs_dir / posixpath.dirname(page_src) / unquote(path)).resolve()
+    target, anchor = found
     root = docs_dir.resolve().parent
     if target.is_relative_to(docs_dir.resolve()) or not target.is_relative_to(root):
         return None
@@ -133,27 +148,74 @@ def outside_target(page_src: str, url: str, docs_dir: Path) -> tuple[Path, str] 
     return target.relative_to(root), anchor
 
 
+def _site_uri(rel: Path) -> str | None:
+    """Where the site serves repository file ``rel`` (a path inside docs/, as MkDocs's files
+    are named), or None where the link must go to ``extra.source_url``."""
+    for notebook in NOTEBOOKS:  # the tutorial is a page of the site
+        if ROOT / rel == notebook:
+            return notebook.name
+    if _state["source_url"]:
+        return None
+    return posixpath.join(SOURCE_DIR, rel.as_posix())
+
+
+def _source_url(rel: Path, anchor: str) -> str:
+    return urlunsplit(("", "", f"{_state['source_url'].rstrip('/')}/{rel.as_posix()}", "", anchor))
+
+
 def rewritten(page_src: str, url: str) -> str:
     """The link ``url`` of page ``page_src`` as the site serves it (unchanged unless outside)."""
-    docs_dir, source_url = _state["docs_dir"], _state["source_url"]
-    found = outside_target(page_src, url, docs_dir)
+    found = outside_target(page_src, url, _state["docs_dir"])
     if found is None:
         return url
     rel, anchor = found
-    for notebook in NOTEBOOKS:  # the tutorial is a page of the site
-        if ROOT / rel == notebook:
-            here = posixpath.dirname(page_src) or "."
-            return urlunsplit(("", "", posixpath.relpath(notebook.name, here), "", anchor))
-    if source_url:
-        return urlunsplit(("", "", f"{source_url.rstrip('/')}/{rel.as_posix()}", "", anchor))
-    if (ROOT / rel).is_dir():
+    if (ROOT / rel).is_dir() and not _state["source_url"]:
         raise ValueError(
             f"{page_src}: the link {url!r} names a directory outside docs/; set extra.source_url "
             "in mkdocs.yml to link to the repository, or link to a file"
         )
-    # a docs-relative link to the copy, which MkDocs then resolves and checks like any other
-    copy = posixpath.join(SOURCE_DIR, rel.as_posix())
-    return urlunsplit(("", "", posixpath.relpath(copy, posixpath.dirname(page_src) or "."), "", anchor))
+    uri = _site_uri(rel)
+    if uri is None:
+        return _source_url(rel, anchor)
+    # a docs-relative link to the page or the copy, which MkDocs then resolves and checks
+    here = posixpath.dirname(page_src) or "."
+    return urlunsplit(("", "", posixpath.relpath(uri, here), "", anchor))
+
+
+def notebook_links(content: str, notebook: Path, page, files) -> str:
+    """A notebook page's HTML with its links made the site's.
+
+    The notebook's Markdown links are written from ``examples/`` (``../docs/model.md``), so that
+    they work where the notebook is read on its own; mkdocs-jupyter's HTML leaves them alone,
+    and MkDocs does not check them. Each relative link becomes the URL of the page or file it
+    names, and one that names nothing is a warning (an error of the strict build).
+    """
+    docs_dir = _state["docs_dir"].resolve()
+
+    def replace(found: re.Match) -> str:
+        attribute, url = found.group(1), html.unescape(found.group(2))
+        target = _resolve(notebook.parent, url)
+        if target is None:
+            return found.group(0)
+        path, anchor = target
+        if path.is_relative_to(docs_dir):
+            uri, rel = path.relative_to(docs_dir).as_posix(), None
+        elif path.is_relative_to(ROOT) and path.exists():
+            rel = path.relative_to(ROOT)
+            uri = _site_uri(rel)
+        else:
+            uri, rel = None, None
+        if uri is None and rel is not None:
+            new = _source_url(rel, anchor)
+        else:
+            file = files.get_file_from_path(uri) if uri else None
+            if file is None:
+                log.warning(f"{notebook.relative_to(ROOT)}: the link {url!r} names no page or file")
+                return found.group(0)
+            new = urlunsplit(("", "", file.url_relative_to(page.file), "", anchor))
+        return f'{attribute}="{html.escape(new)}"'
+
+    return re.sub(r'\b(href|src)="([^"]*)"', replace, content)
 
 
 class _OutsideLinks(Treeprocessor):
@@ -200,15 +262,21 @@ def on_files(files, config):
     if _state["source_url"]:
         return files
     # the copies the rewritten links point to (a generous scan: a path only shown in a code
-    # block is copied too, which is harmless)
+    # block is copied too, which is harmless); the pages' links, and the notebooks'
     docs_dir = Path(config.docs_dir)
+    sources = [
+        (Path(f.abs_src_path).parent, Path(f.abs_src_path))
+        for f in files
+        if f.src_uri.endswith(".md") and f.abs_src_path is not None
+    ]
+    sources += [(path.parent, path) for path in NOTEBOOKS]
     copied = set()
-    for file in list(files):
-        if not file.src_uri.endswith(".md") or file.abs_src_path is None:
-            continue
-        for url in _LINK.findall(Path(file.abs_src_path).read_text(encoding="utf-8")):
-            found = outside_target(file.src_uri, url, docs_dir)
+    for base, source in sources:
+        for url in _LINK.findall(source.read_text(encoding="utf-8")):
+            found = _outside(_resolve(base, url), docs_dir)
             if found is None or (ROOT / found[0]).is_dir() or found[0] in copied:
+                continue
+            if ROOT / found[0] in NOTEBOOKS:
                 continue
             copied.add(found[0])
             files.append(
@@ -227,3 +295,11 @@ def on_page_markdown(markdown, page, config, files):
     if CLI_MARKER in markdown:
         markdown = markdown.replace(CLI_MARKER, cli_markdown())
     return markdown
+
+
+def on_page_content(html_text, page, config, files):
+    source = page.file.abs_src_path
+    for notebook in NOTEBOOKS:
+        if source is not None and Path(source).resolve() == notebook.resolve():
+            return notebook_links(html_text, notebook, page, files)
+    return html_text
