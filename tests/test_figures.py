@@ -4,13 +4,15 @@ attacker named and coloured apart, a legend naming every mark, labels that do no
 from __future__ import annotations
 
 import itertools
+import subprocess
+import sys
 
 import pytest
 
 from uavintercept.config.loading import load_scenario
 from uavintercept.game.simulate import simulate
 from uavintercept.viz import style
-from uavintercept.viz.snapshot import plt, snapshot_figure
+from uavintercept.viz.snapshot import snapshot_figure
 
 
 def test_no_colour_has_two_meanings():
@@ -39,8 +41,7 @@ def figure(request):
     scenario = load_scenario("seed-fig8").replace(**changes)
     res = simulate(scenario, record=1)
     fig = snapshot_figure(res.trajectories, scenario, 0, "title")
-    yield m, fig
-    plt.close(fig)
+    return m, fig
 
 
 def test_the_legend_names_every_attacker_and_mark(figure):
@@ -78,3 +79,27 @@ def test_labels_do_not_overlap(figure):
             assert {"d1", "d2", "d3", "d4"} <= set(names)
         for (a, na), (b, nb) in itertools.combinations(zip(boxes, names, strict=True), 2):
             assert not a.overlaps(b), (na, nb)
+
+
+def test_drawing_figures_leaves_the_process_backend_alone(tmp_path):
+    """The figure modules select no Matplotlib backend, on import or when they write a file:
+    a notebook's inline figures (or a window) go on working beside them. (A fresh process,
+    with a backend other than Agg chosen first, as ``%matplotlib inline`` does.)"""
+    png = tmp_path / "figure.png"
+    code = f"""
+import matplotlib
+matplotlib.use("pdf")
+import matplotlib.pyplot as plt
+import uavintercept.envs.render, uavintercept.experiments.report_figures
+import uavintercept.experiments.sweep.figures, uavintercept.experiments.sweep.maps
+import uavintercept.hj.slices, uavintercept.viz.animation, uavintercept.viz.snapshot
+print(matplotlib.get_backend())
+from uavintercept.viz.style import figure
+fig = figure(figsize=(2, 2))
+fig.subplots().plot([0, 1], [1, 0])
+fig.savefig({str(png)!r})
+print(matplotlib.get_backend(), plt.get_fignums())
+"""
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.split() == ["pdf", "pdf", "[]"], done.stdout
+    assert png.read_bytes().startswith(b"\x89PNG")

@@ -17,8 +17,8 @@ from uavintercept.viz.overlays import (
     evasion_moments,
     first_tracked_step,
 )
-from uavintercept.viz.snapshot import draw_frame, plt, roles_used
-from uavintercept.viz.style import legend_items, note_role
+from uavintercept.viz.snapshot import draw_frame, roles_used
+from uavintercept.viz.style import figure, legend_items, note_role
 
 PANEL_TITLES = (
     "(a) start",
@@ -55,7 +55,8 @@ def fig8_panels(traj: Trajectories, scenario: Scenario, path: Path, episode: int
     protected area; each attacker's cell while tracked and its threat cones while it evades),
     with one legend beside the panels naming every mark drawn in any of them."""
     moments = fig8_moments(traj, episode)
-    fig, axes = plt.subplots(2, 2, figsize=(15, 12), dpi=100)
+    fig = figure(figsize=(15, 12), dpi=100)
+    axes = fig.subplots(2, 2)
     fig.subplots_adjust(left=0.05, right=0.74, bottom=0.05, top=0.96, wspace=0.2, hspace=0.18)
     e = traj.column(episode)
     evading = traj.data.get("attackers.threats")
@@ -88,13 +89,13 @@ def fig8_panels(traj: Trajectories, scenario: Scenario, path: Path, episode: int
     for ax, todo in names.items():
         place_labels(ax, todo)
     fig.savefig(path, metadata=PNG_METADATA)
-    plt.close(fig)
     return path
 
 
 def delta_t_plot(delta_s: np.ndarray, path: Path, study_max_s: float, study_p: float) -> Path:
     """Empirical CDF and histogram of Delta T = T(evasion) - T(no evasion), s."""
-    fig, (cdf, hist) = plt.subplots(1, 2, figsize=(11, 4.2), dpi=100)
+    fig = figure(figsize=(11, 4.2), dpi=100)
+    cdf, hist = fig.subplots(1, 2)
     d = np.sort(np.asarray(delta_s, float))
     if len(d):
         cdf.step(d, np.arange(1, len(d) + 1) / len(d), where="post", color="#1f77b4", label="ours")
@@ -115,5 +116,4 @@ def delta_t_plot(delta_s: np.ndarray, path: Path, study_max_s: float, study_p: f
     hist.set_title("histogram", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, metadata=PNG_METADATA)
-    plt.close(fig)
     return path

@@ -57,15 +57,13 @@ def plot_slices(
         psi_deg: relative headings of the columns, deg.
         extent_km: half-width of the plotted window, km (default: each table's box).
     """
-    import matplotlib
+    from matplotlib.patches import Circle
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from uavintercept.viz.style import figure
 
     rows, cols = len(tables), len(psi_deg)
-    fig, axes = plt.subplots(
-        rows, cols, figsize=(2.6 * cols, 2.7 * rows + 0.6), squeeze=False, sharex="row"
-    )
+    fig = figure(figsize=(2.6 * cols, 2.7 * rows + 0.6))
+    axes = fig.subplots(rows, cols, squeeze=False, sharex="row")
     for r, (label, table) in enumerate(tables):
         k = table.spec.kinematics
         half = extent_km or table.spec.grid.box_km
@@ -76,7 +74,7 @@ def plot_slices(
             ax.contour(xs, ys, v.T, levels=[0.0], colors="#b2182b", linewidths=1.2)
             ax.contour(xs, ys, v.T, levels=np.arange(1, 20) * 1.0, colors="0.75", linewidths=0.5)
             ax.add_patch(
-                plt.Circle((0, 0), k.capture_radius_km, fill=False, ls="--", color="k", lw=0.8)
+                Circle((0, 0), k.capture_radius_km, fill=False, ls="--", color="k", lw=0.8)
             )
             ax.annotate(
                 "", xy=(0.25 * half, 0), xytext=(0, 0),
@@ -108,5 +106,4 @@ def plot_slices(
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)
-    plt.close(fig)
     return path

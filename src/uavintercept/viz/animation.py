@@ -26,8 +26,7 @@ from uavintercept.viz.overlays import (
     evasion_moments,
     first_tracked_step,
 )
-from uavintercept.viz.snapshot import plt
-from uavintercept.viz.style import ATTACKER_COLORS, CELL_EDGE, DEFENDER_COLOR, ROLE_COLORS
+from uavintercept.viz.style import ATTACKER_COLORS, CELL_EDGE, DEFENDER_COLOR, ROLE_COLORS, figure
 
 MAX_FRAMES = 300  # default frame budget: the smallest stride that fits the episode in it
 HOLD_S = 1.0  # the final frame (with the outcome) stays this long, s
@@ -88,19 +87,16 @@ def animate(
     last = traj.steps(episode) - 1
     steps = frame_steps(last, fps=fps, duration_s=duration_s, step_stride=step_stride)
     caption = _outcome_caption(run, episode, traj)
-    fig = plt.figure(figsize=FIGSIZE_IN, dpi=dpi)
-    try:
-        render = frame_renderer(fig, traj, scenario, episode)
-        palette = _gif_palette(traj, episode, render, caption) if gif else None
-        with replacing(out, COMMAND, force) as tmp, _writer(tmp, fps, palette) as write:
-            for n, k in enumerate(steps):
-                frame = render(k, caption if k == last else "")
-                for _ in range(max(1, round(HOLD_S * fps)) if k == last else 1):
-                    write(frame)  # a GIF merges the repeats into one long frame
-                if on_frame is not None:
-                    on_frame(n + 1, len(steps))
-    finally:
-        plt.close(fig)
+    fig = figure(figsize=FIGSIZE_IN, dpi=dpi)
+    render = frame_renderer(fig, traj, scenario, episode)
+    palette = _gif_palette(traj, episode, render, caption) if gif else None
+    with replacing(out, COMMAND, force) as tmp, _writer(tmp, fps, palette) as write:
+        for n, k in enumerate(steps):
+            frame = render(k, caption if k == last else "")
+            for _ in range(max(1, round(HOLD_S * fps)) if k == last else 1):
+                write(frame)  # a GIF merges the repeats into one long frame
+            if on_frame is not None:
+                on_frame(n + 1, len(steps))
     return out
 
 

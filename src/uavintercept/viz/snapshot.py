@@ -1,7 +1,8 @@
 """Figures from recorded trajectories: region, protected area, tracks coloured by role, fans.
 
 Plotting is downstream: it reads a ``Trajectories`` and a ``Scenario`` and never runs the
-simulation. The Agg backend is used, so no display is needed. Colours and the legend come from
+simulation. Its figures are drawn on their own Agg canvas (:func:`uavintercept.viz.style.figure`):
+no display is needed, and pyplot's backend is left as it is. Colours and the legend come from
 :mod:`uavintercept.viz.style`; labels are placed apart by :mod:`uavintercept.viz.labels`.
 """
 
@@ -9,19 +10,15 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.collections import LineCollection
+from matplotlib.patches import Circle, Polygon, Wedge
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.collections import LineCollection  # noqa: E402
-from matplotlib.patches import Circle, Polygon, Wedge  # noqa: E402
-
-from uavintercept.config.scenario import Scenario  # noqa: E402
-from uavintercept.records.trajectory import Trajectories  # noqa: E402
-from uavintercept.strategies.base import RoleCode  # noqa: E402
-from uavintercept.viz.labels import Label, place_labels  # noqa: E402
-from uavintercept.viz.overlays import (  # noqa: E402
+from uavintercept.config.scenario import Scenario
+from uavintercept.records.trajectory import Trajectories
+from uavintercept.strategies.base import RoleCode
+from uavintercept.viz.labels import Label, place_labels
+from uavintercept.viz.overlays import (
     CASE_NAMES,
     draw_attacker_cell,
     draw_division,
@@ -30,7 +27,7 @@ from uavintercept.viz.overlays import (  # noqa: E402
     first_evader,
     first_tracked,
 )
-from uavintercept.viz.style import (  # noqa: E402, F401  (ROLE_* and ATTACKER_COLOR: re-exported)
+from uavintercept.viz.style import (  # noqa: F401  (ROLE_* and ATTACKER_COLOR: re-exported)
     ATTACKER_COLOR,
     DEFENDER_COLOR,
     PROTECTED_EDGE,
@@ -41,6 +38,7 @@ from uavintercept.viz.style import (  # noqa: E402, F401  (ROLE_* and ATTACKER_C
     attacker_color,
     attacker_name,
     defender_name,
+    figure,
     legend_items,
     note,
     note_attacker,
@@ -231,7 +229,6 @@ def snapshot(
     """Write the whole-episode figure (``snapshot_figure``) as PNG."""
     fig = snapshot_figure(traj, scenario, episode, title)
     fig.savefig(path)
-    plt.close(fig)
     return path
 
 
@@ -248,7 +245,7 @@ def snapshot_figure(traj: Trajectories, scenario: Scenario, episode: int, title:
     # a fixed layout (inches): map, its legend, the close-up with its legend below; no layout
     # engine, so the labels are placed on the final positions and the figure is drawn once
     width = MAP_IN[0] + LEGEND_IN + (ZOOM_IN[0] if moments else 0.0)
-    fig = plt.figure(figsize=(width, HEIGHT_IN), dpi=110)
+    fig = figure(figsize=(width, HEIGHT_IN), dpi=110)
 
     def rect(x0: float, y0: float, w: float, h: float) -> tuple:
         return (x0 / width, y0 / HEIGHT_IN, w / width, h / HEIGHT_IN)

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
@@ -45,6 +47,19 @@ DIVISION_COLOR = "#a0a0a0"  # the search division, dotted light grey
 SWEEP_COLOR = "#6baed6"  # the planned sweeps, thin dashed
 CELL_FILL, CELL_EDGE = "#c7eae5", "#35978f"  # an attacker's Voronoi cell
 NEUTRAL = "#555555"  # a legend entry that stands for marks in several attackers' colours
+
+
+def figure(**kwargs) -> Figure:
+    """A figure of its own on Matplotlib's Agg canvas, for a file or its pixels (``kwargs``:
+    ``matplotlib.figure.Figure``'s, e.g. ``figsize``, ``dpi``).
+
+    Not a pyplot figure: no backend is selected and pyplot never sees it, so drawing a file
+    leaves the process's backend alone (a notebook's inline figures, a window's), needs no
+    display, and the figure is freed with its last reference (no ``plt.close``).
+    """
+    fig = Figure(**kwargs)
+    FigureCanvasAgg(fig)
+    return fig
 
 
 def attacker_color(j: int) -> str:

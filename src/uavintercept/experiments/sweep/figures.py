@@ -14,18 +14,15 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+import pandas as pd
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-
-from uavintercept.config.reading import flatten  # noqa: E402
-from uavintercept.config.scenario import Scenario  # noqa: E402
-from uavintercept.experiments.sweep.design import Axis, axes_of  # noqa: E402
-from uavintercept.experiments.sweep.model import START_KEYS, SweepError, parse_sweep  # noqa: E402
-from uavintercept.experiments.sweep.outputs import CELLS  # noqa: E402
+from uavintercept.config.reading import flatten
+from uavintercept.config.scenario import Scenario
+from uavintercept.experiments.sweep.design import Axis, axes_of
+from uavintercept.experiments.sweep.model import START_KEYS, SweepError, parse_sweep
+from uavintercept.experiments.sweep.outputs import CELLS
+from uavintercept.viz.style import figure
 
 FIGURES = "figures"
 OUTCOME_COLORS = {"capture": "#2ca02c", "breach": "#d62728", "timeout": "#7f7f7f"}
@@ -109,7 +106,8 @@ def line_plot(cells: pd.DataFrame, dim: tuple[Axis, ...], title: str, path: Path
     axis = dim[0]
     arms = arms_of(cells)
     paired = len(arms) > 1
-    fig, axs = plt.subplots(1, 3 if paired else 2, figsize=(13.5 if paired else 10, 4))
+    fig = figure(figsize=(13.5 if paired else 10, 4))
+    axs = fig.subplots(1, 3 if paired else 2)
     cells = cells.sort_values(axis.key) if axis.values is None else cells
     x, names = positions(cells, axis)
     for (arm, sfx), style in zip(arms, ARM_STYLES, strict=False):
@@ -142,7 +140,6 @@ def line_plot(cells: pd.DataFrame, dim: tuple[Axis, ...], title: str, path: Path
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
@@ -162,7 +159,8 @@ def heatmap(
         panels.append(
             ("median interception time (s)", "interception_time_median_s", "viridis", None)
         )
-    fig, axs = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 4.4), squeeze=False)
+    fig = figure(figsize=(5.2 * len(panels), 4.4))
+    axs = fig.subplots(1, len(panels), squeeze=False)
     rows, cols = grid_index(cells[b.key], b), grid_index(cells[a.key], a)
     for ax, (name, col, cmap, lim) in zip(axs[0], panels, strict=True):
         grid = np.full((len(b.values), len(a.values)), np.nan)
@@ -190,13 +188,13 @@ def heatmap(
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
 def scatter(cells: pd.DataFrame, axes: tuple[Axis, ...], title: str, path: Path) -> Path:
     """The capture share of each cell against each swept key (samples, or 3+ axes)."""
-    fig, axs = plt.subplots(1, len(axes), figsize=(4.2 * len(axes), 3.8), squeeze=False)
+    fig = figure(figsize=(4.2 * len(axes), 3.8))
+    axs = fig.subplots(1, len(axes), squeeze=False)
     for ax, axis in zip(axs[0], axes, strict=True):
         x, names = (
             positions(cells, axis)
@@ -221,7 +219,6 @@ def scatter(cells: pd.DataFrame, axes: tuple[Axis, ...], title: str, path: Path)
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 

@@ -16,9 +16,9 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from matplotlib import colormaps
 from matplotlib.collections import PolyCollection
 from matplotlib.colors import to_rgb
 from matplotlib.lines import Line2D
@@ -29,6 +29,7 @@ from uavintercept.experiments.sweep.design import Axis
 from uavintercept.experiments.sweep.figures import OUTCOME_COLORS, arms_of, norm
 from uavintercept.experiments.sweep.model import START_KEYS, START_XY
 from uavintercept.rules.search.partition import chord_anchors
+from uavintercept.viz.style import figure
 
 ARC_POINTS = 8  # points per arc of a bearing x distance patch
 
@@ -131,7 +132,7 @@ def _panel(ax, polys, points, colors=None, values=None, cmap=None, lim=None):
         return ax.add_collection(
             PolyCollection(polys, facecolors=colors, edgecolors="face", lw=0.3)
         )
-    cm = plt.get_cmap(cmap).with_extremes(bad="#eeeeee")
+    cm = colormaps[cmap].with_extremes(bad="#eeeeee")
     coll = PolyCollection(
         polys, array=np.ma.masked_invalid(values), cmap=cm, edgecolors="face", lw=0.3
     )
@@ -154,7 +155,8 @@ def outcome_map(
     )
     arms = arms_of(cells)
     paired = len(arms) > 1
-    fig, axs = plt.subplots(1, len(arms) + 1, figsize=(5.6 * (len(arms) + 1), 5.2), squeeze=False)
+    fig = figure(figsize=(5.6 * (len(arms) + 1), 5.2))
+    axs = fig.subplots(1, len(arms) + 1, squeeze=False)
     axs = axs[0]
     for ax, (arm, sfx) in zip(axs, arms, strict=False):
         _panel(ax, polys, points, colors=outcome_mix(cells, sfx))
@@ -175,7 +177,6 @@ def outcome_map(
     fig.suptitle(title)
     fig.tight_layout(rect=(0, 0.05, 1, 1))
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
