@@ -22,10 +22,11 @@ class DefenderView(NamedTuple):
     Attributes:
         own: the defenders' TeamState: pos (B, N, 2) km, heading (B, N) rad, active (B, N).
         heading_memo: (B, N, 3) their ``HeadingMemos`` rows (an exact cos/sin cache).
-        time_s, done: (B,) time, s, and whether the episode has ended.
+        time_s: (B,) time, s.
+        done: (B,) bool, the episode has ended.
         tracked: (B, M) bool, the network holds a track of attacker j.
-        target_pos, target_heading: (B, M, 2) km, (B, M) rad: the tracks (valid where
-            tracked).
+        target_pos: (B, M, 2) km, the tracks' positions (valid where tracked).
+        target_heading: (B, M) rad, the tracks' headings (valid where tracked).
         first_detector: (B, M) int64, the defender that first detected j (-1: not yet).
         seen: (B, N, M) bool, this step's fan detections.
     """
@@ -47,10 +48,12 @@ class AttackerView(NamedTuple):
     Attributes:
         own: the attackers' TeamState: pos (B, M, 2) km, heading (B, M) rad, active (B, M).
         heading_memo: (B, M, 3) their ``HeadingMemos`` rows (an exact cos/sin cache).
-        time_s, done: (B,).
+        time_s: (B,) time, s.
+        done: (B,) bool, the episode has ended.
         known: (B, M, N) bool, defender i is in attacker j's known set K_j.
-        threat_pos, threat_heading: (B, M, N, 2) km, (B, M, N) rad: j's estimates (valid
+        threat_pos: (B, M, N, 2) km, j's estimates of the defenders' positions (valid
             where known).
+        threat_heading: (B, M, N) rad, j's estimates of their headings (valid where known).
         threat_memo: (B, M, N, 3) ``HeadingMemos`` rows of the estimated headings.
         seen: (B, M, N) bool, this step's fan detections.
     """
