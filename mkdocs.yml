@@ -4,9 +4,13 @@ site_description: >-
   UAV swarm active interception in 2D: fan sensing, Voronoi defence, velocity-obstacle
   evasion, batched Monte Carlo.
 copyright: uavintercept, MIT licence
+# pages as files (reference/running.html, not reference/running/): the site works opened from
+# disk (site/index.html), where a link to a folder shows the folder, as well as served
+use_directory_urls: false
 
 theme:
   name: material
+  font: false  # the system's fonts: the site loads nothing from outside it
   features:
     - navigation.sections
     - navigation.top

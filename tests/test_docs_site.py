@@ -168,22 +168,31 @@ def test_the_site_builds_strictly_and_shows_the_api(tmp_path):
         timeout=300,
     )
     assert done.returncode == 0, done.stderr[-4000:]
-    running = (site / "reference/running/index.html").read_text()
+    running = (site / "reference/running.html").read_text()
     # simulate's parameters, with their types, defaults and the units the docstring gives
     assert 'id="uavintercept.simulate"' in running
     for word in ("episodes", "batch_size", "trajectories_to", "SeedSequence", "Raises"):
         assert word in running, word
-    views = (site / "reference/views/index.html").read_text()
+    views = (site / "reference/views.html").read_text()
     assert "(B, N, 2) km" in views and "(B, M) bool" in views  # shapes and units
-    geometry = (site / "reference/geometry/index.html").read_text()
+    geometry = (site / "reference/geometry.html").read_text()
     assert 'id="uavintercept.vo_heading"' in geometry and "km/s" in geometry
-    cli = (site / "reference/cli/index.html").read_text()
+    cli = (site / "reference/cli.html").read_text()
     assert "uavintercept sweep" in cli and "--episodes" in cli
-    tutorial = (site / "tutorial/index.html").read_text()
+    tutorial = (site / "tutorial.html").read_text()
     assert tutorial.count("data:image/png;base64") >= 5  # the stored figures
     assert 'href="../docs/' not in tutorial  # its links are the site's
-    spec = (site / "SPEC/index.html").read_text()
+    spec = (site / "SPEC.html").read_text()
     assert "[Huang 2011; Zhou 2016] [MEM]" in spec  # rendered as written
+    # opened from disk (site/index.html): every link names a file, not a folder, and the pages
+    # load nothing from outside the site
+    for page in site.rglob("*.html"):
+        if page.name == "404.html":  # (served only: its links are from the site's root)
+            continue
+        text = page.read_text()
+        folders = [u for u in re.findall(r'href="([^"#:]*/)"', text) if not u.startswith("//")]
+        assert not folders, f"{page.relative_to(site)}: links to folders {folders[:3]}"
+        assert "fonts.googleapis.com" not in text, page.relative_to(site)
 
 
 def _env() -> dict:

@@ -69,15 +69,13 @@ def test_the_tutorial_runs_from_top_to_bottom(tmp_path):
     pytest.importorskip("gymnasium")
     pytest.importorskip("distributed")
     nb = nbformat.read(NOTEBOOK, as_version=4)
-    env_path = os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")]).strip(
-        os.pathsep
-    )
-    os.environ["PYTHONPATH"] = env_path  # the kernel imports this checkout's package
+    path = os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])
+    env = {**os.environ, "PYTHONPATH": path.strip(os.pathsep)}  # the kernel: this checkout's
     client = nbclient.NotebookClient(
         nb, timeout=LIMIT_S, kernel_name="python3", resources={"metadata": {"path": tmp_path}}
     )
     began = time.perf_counter()
-    client.execute()  # raises CellExecutionError, naming the cell, if any cell fails
+    client.execute(env=env)  # raises CellExecutionError, naming the cell, if any cell fails
     took = time.perf_counter() - began
     code = [c for c in nb.cells if c.cell_type == "code"]
     for cell in code:
