@@ -58,6 +58,7 @@ def test_the_notebook_does_what_the_issue_lists():
         "run_sweep(",
         'gym.make("uavintercept/Intercept-v0"',
         "env.step(",
+        "env.render()",  # a figure module, then an inline figure (no backend switched)
     ):
         assert step in source, step
 
