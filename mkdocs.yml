@@ -96,6 +96,7 @@ nav:
       - Environments: environments.md
       - Replay: replay.md
       - Optimal play: optimal-play.md
+      - Swarm against swarm: swarms.md
       - Performance: performance.md
       - Reproduction: reproduction.md
       - Architecture: architecture.md
