@@ -1,7 +1,10 @@
-"""The replay page's size and playback frame rate, against the targets (2 MB, 60 frames/s).
+"""The replay page's size and playback frame rate, against the targets (2 MB, 60 frames/s;
+30 frames/s for a swarm).
 
-The episode: seed-fig8 at dt = 0.5 s cut at 500 s, so 1,000 steps of 5 agents (4 defenders, 1
-attacker) with search, detection, roles and evasions. It is simulated, written as a run
+The episodes: seed-fig8 at dt = 0.5 s cut at 500 s, so 1,000 steps of 5 agents (4 defenders, 1
+attacker) with search, detection, roles and evasions; and episode 0 of ``swarm-32v16-waves``
+(SPEC 11: 32 defenders, 16 attackers launched in four waves, the assignment lines drawn), its
+whole length at dt = 1 s. It is simulated, written as a run
 directory and exported with ``write_replay`` into a temporary directory. Then, in headless
 Chromium (Debian's ``chromium`` driven by Playwright, network refused):
 
@@ -37,6 +40,7 @@ from pathlib import Path
 
 TARGET_MB = 2.0
 TARGET_FPS = 60.0
+SWARM_TARGET_FPS = 30.0  # issue 25: the replay stays smooth for swarm-32v16-waves
 SPEED = "60"  # simulated seconds per second: 120 steps/s at dt = 0.5 s
 
 BLANK_RATE = """seconds => new Promise(done => {
@@ -51,18 +55,23 @@ BLANK_RATE = """seconds => new Promise(done => {
 })"""
 
 
-def build_page(directory: Path) -> tuple[Path, int, int]:
-    """Simulate the episode, write its run directory and its page; (page, steps, agents)."""
+def build_page(directory: Path, swarm: bool = False) -> tuple[Path, int, int]:
+    """Simulate the episode (``swarm``: swarm-32v16-waves'), write its run directory and its
+    page; (page, steps, agents)."""
     from uavintercept import load_scenario, simulate
     from uavintercept.run_files import write_run
     from uavintercept.viz.replay import write_replay
 
-    scenario = load_scenario("seed-fig8").replace(dt_s=0.5, t_max_s=500.0)
-    results = simulate(scenario)
-    write_run(results, directory / "run", snapshot=False)
+    if swarm:
+        scenario = load_scenario("swarm-32v16-waves")
+    else:
+        scenario = load_scenario("seed-fig8").replace(dt_s=0.5, t_max_s=500.0)
+    results = simulate(scenario, episodes=1, record=1)
+    name = "swarm" if swarm else "fig8"
+    write_run(results, directory / name, snapshot=False)
     steps = results.trajectories.steps(0) - 1
     agents = scenario.defenders.count + scenario.attackers.count
-    return write_replay(directory / "run", directory / "replay.html"), steps, agents
+    return write_replay(directory / name, directory / f"{name}.html"), steps, agents
 
 
 def measure_playback(browser, page_path: Path, seconds: float, repeats: int):
@@ -135,33 +144,46 @@ def main() -> None:
     from uavintercept.viz.replay.browser import launch_chromium
 
     with tempfile.TemporaryDirectory() as tmp:
-        page, steps, agents = build_page(Path(tmp))
-        size_mb = page.stat().st_size / 1e6
+        pages = [build_page(Path(tmp)), build_page(Path(tmp), swarm=True)]
         load = os.getloadavg()[0]
+        results = []
         with sync_playwright() as p:
             browser = launch_chromium(p)
             try:
-                baseline, stats = measure_playback(browser, page, args.seconds, args.repeats)
-                cpu, traced = cpu_per_frame(browser, page, args.seconds)
+                for page, _, _ in pages:
+                    baseline, stats = measure_playback(browser, page, args.seconds, args.repeats)
+                    cpu, traced = cpu_per_frame(browser, page, args.seconds)
+                    results.append((page.stat().st_size / 1e6, baseline, stats, cpu, traced))
             finally:
                 browser.close()
         load = max(load, os.getloadavg()[0])
-    print(f"replay page of seed-fig8 at dt 0.5 s: {steps} steps, {agents} agents")
     print(f"headless Chromium, medians of {args.repeats} runs of {args.seconds:g} s; "
           f"load average (1 min) up to {load:.1f} on {os.cpu_count()} cores")  # fmt: skip
+    names = ("seed-fig8 at dt 0.5 s", "swarm-32v16-waves, episode 0")
+    targets = ((TARGET_FPS, f"< {TARGET_MB}"), (SWARM_TARGET_FPS, ""))
+    rows = zip(pages, names, targets, results, strict=True)
+    for (_, steps, agents), name, target, result in rows:
+        report(f"replay page of {name}: {steps} steps, {agents} agents", *target, *result)
+
+
+def report(title, fps_target, size_target, size_mb, baseline, stats, cpu, traced) -> None:
+    """One page's table (the size target is the study's page's)."""
+    print()
+    print(title)
     print(f"{'quantity':<44}{'measured':>12}{'target':>14}")
-    print(f"{'page size (MB)':<44}{size_mb:>12.3f}{'< ' + str(TARGET_MB):>14}")
+    print(f"{'page size (MB)':<44}{size_mb:>12.3f}{size_target:>14}")
     print(f"{'blank page, frames/s (baseline)':<44}{baseline:>12.1f}{'':>14}")
     fps_label = f"playback at x{SPEED}, frames drawn/s"
-    print(f"{fps_label:<44}{stats['fps']:>12.1f}{'>= ' + str(TARGET_FPS):>14}")
+    print(f"{fps_label:<44}{stats['fps']:>12.1f}{'>= ' + str(fps_target):>14}")
     print(f"{'  frames measured, over s':<44}{stats['frames']:>7.0f} / {stats['seconds']:.1f}")
+    budget = f"< {1000 / fps_target:.1f}"
     for key, label in (("draw_ms_mean", "mean"), ("draw_ms_p95", "95th percentile"),
                        ("draw_ms_max", "max")):  # fmt: skip
-        print(f"{'  script draw time, ' + label + ' (ms)':<44}{stats[key]:>12.2f}{'< 16.7':>14}")
+        print(f"{'  script draw time, ' + label + ' (ms)':<44}{stats[key]:>12.2f}{budget:>14}")
     print(f"browser CPU per frame drawn, traced over {traced} frames (ms):")
     for thread, ms in cpu.items():
         print(f"{'  ' + thread:<44}{ms:>12.2f}")
-    print(f"{'  all three':<44}{sum(cpu.values()):>12.2f}{'< 16.7':>14}")
+    print(f"{'  all three':<44}{sum(cpu.values()):>12.2f}{budget:>14}")
 
 
 if __name__ == "__main__":

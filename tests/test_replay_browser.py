@@ -200,7 +200,9 @@ def test_each_layer_changes_what_is_drawn(opened, fig8):
     page.locator('#events button[data-kind="evasion"]').first.click()  # everything is shown
     base = page.locator("#map").screenshot()
     layers = page.eval_on_selector_all("#layers input", "boxes => boxes.map(b => b.dataset.layer)")
-    assert set(layers) == {"trails", "fans", "cell", "vo", "division", "sweeps", "marks", "labels"}
+    assert set(layers) == {
+        *("trails", "fans", "cell", "assign", "vo", "division", "sweeps", "marks", "labels")
+    }
     for layer in layers:
         box = page.locator(f'input[data-layer="{layer}"]')
         box.uncheck()
@@ -308,3 +310,35 @@ def test_the_benchmark_measures_playback(chromium, fig8):
     assert 0 < stats["draw_ms_mean"] <= stats["draw_ms_max"]
     cpu, frames = cpu_per_frame(chromium, fig8.page, 0.5)
     assert frames > 2 and cpu["renderer main thread"] > 0 and cpu["display compositor"] > 0
+
+
+@pytest.fixture(scope="module")
+def waves(tmp_path_factory):
+    """swarm-32v16-waves cut at 400 s: launches at 120, 240 and 360 s, assignment lines."""
+    scenario = load_scenario("swarm-32v16-waves").replace(t_max_s=400.0)
+    run = tmp_path_factory.mktemp("waves") / "run"
+    write_run(simulate(scenario, episodes=1, record=1), run, snapshot=False)
+    return write_replay(run, run.parent / "replay.html"), replay_payload(run)
+
+
+def test_a_swarm_page_shows_launches_and_assignments(chromium, waves):
+    path, payload = waves
+    launches = [ev for ev in payload["episodes"][0]["events"] if ev["kind"] == "launch"]
+    assert [ev["attacker"] for ev in launches] == list(range(4, 16))
+    assert {round(ev["time_s"]) for ev in launches} == {120, 240, 360}
+    page, log = open_offline(chromium, path)
+    try:
+        buttons = page.locator('#events button[data-kind="launch"]')
+        assert buttons.count() == 12 and "a5 launched at 120.0 s" in buttons.first.inner_text()
+        buttons.last.click()  # the last wave enters: every attacker assigned a defender
+        assert shown_step(page) == launches[-1]["step"]
+        base = page.locator("#map").screenshot()
+        box = page.locator('input[data-layer="assign"]')
+        box.uncheck()
+        assert page.locator("#map").screenshot() != base
+        assert "off" in page.locator('#legend li[data-layer="assign"]').get_attribute("class")
+        box.check()
+        assert page.locator("#map").screenshot() == base
+        assert not log.console_errors() and all(ok for _, ok in log.requests)
+    finally:
+        page.context.close()

@@ -140,3 +140,19 @@ def test_the_summary_gives_the_mean_breached_with_its_interval(swarm, tmp_path):
     half = 1.959963984540054 * ep["attackers_breached"].std(ddof=1) / np.sqrt(len(ep))
     assert st["ci95"] == pytest.approx([st["mean"] - half, st["mean"] + half])
     assert {"first_breach_s", "attackers_launched", "matched_at_detection"} <= set(ep.columns)
+
+
+def test_the_snapshot_draws_the_assignment_of_a_swarm(swarm):
+    from uavintercept.viz.snapshot import assignment_step, snapshot_figure
+    from uavintercept.viz.style import legend_items
+
+    s = swarm.replace(**{"defense.assignment": "hungarian", "t_max_s": 500.0})
+    traj = simulate(s, episodes=1, record=1).trajectories
+    k = assignment_step(traj, 0)
+    target, active = traj["defenders.target"][k, 0], traj["att_active"][k, 0]
+    assert k is not None and {int(j) for j in target if j >= 0} == set(np.flatnonzero(active))
+    fig = snapshot_figure(traj, s, 0)
+    labels = legend_items(fig.axes[0])[1]
+    assert any(lab.startswith("defender to its assigned attacker, t = ") for lab in labels)
+    one = simulate(load_scenario("seed-fig8"), record=1).trajectories
+    assert assignment_step(one, 0) is None  # one attacker: no lines

@@ -97,6 +97,7 @@ MARKS: dict[str, tuple[str, Callable]] = {
     "detected": ("first seen by a defender", _line(ls="", marker="*", ms=9, mfc="none")),
     "detects": ("attacker first saw a defender", _line(ls="", marker="D", ms=5, mfc="none")),
     "cell": ("attacker's Voronoi cell", lambda c: Patch(fc=CELL_FILL, ec=c, alpha=0.6)),
+    "assignment": ("defender to its assigned attacker", _line(lw=0.7, alpha=0.7)),
     "threat": ("threat circle (radius d)", _line(ls=":", lw=1.0)),
     "cone": ("velocity-obstacle cone edges", _line(lw=0.7)),
     "heading": ("attacker's heading", _line(lw=1.1, marker=">", ms=4)),

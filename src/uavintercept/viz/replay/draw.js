@@ -230,6 +230,25 @@ function agents(ctx, ep, k, layers, picked) {
   }
 }
 
+// A thin line from each defender to the attacker it acts on at step k (defenders.target),
+// in that attacker's colour; one path per attacker.
+function assignments(ctx, ep, k) {
+  ctx.lineWidth = 0.8; ctx.globalAlpha = 0.7;
+  for (let j = 0; j < M; j++) {
+    if (!attActive(ep, k, j)) continue;
+    const q = attXY(ep, k, j), qx = sx(q[0]), qy = sy(q[1]);
+    ctx.beginPath();
+    let any = false;
+    for (let i = 0; i < N; i++) {
+      if (ep.a.target[k * N + i] !== j) continue;
+      const p = defXY(ep, k, i);
+      ctx.moveTo(sx(p[0]), sy(p[1])); ctx.lineTo(qx, qy); any = true;
+    }
+    if (any) { ctx.strokeStyle = attColor(j); ctx.stroke(); }
+  }
+  ctx.globalAlpha = 1;
+}
+
 function timeStamp(ctx, ep, k) {
   const text = "t = " + ep.a.time_s[k].toFixed(1) + " s";
   ctx.font = "bold 15px sans-serif";
@@ -251,6 +270,7 @@ function drawMap(canvas, ep, k, layers, selected, hovered) {
     for (let j = 0; j < M; j++) if (attActive(ep, k, j)) fan(ctx, attXY(ep, k, j), attHeading(ep, k, j), SC.sensors.attackers, COLORS.attFan);
   }
   if (layers.trails) trails(ctx, ep, k);
+  if (layers.assign && ep.a.target) assignments(ctx, ep, k);
   if (layers.vo) evasionOverlay(ctx, ep, k);
   if (layers.marks) marksLayer(ctx, ep, k);
   agents(ctx, ep, k, layers, [[selected, 2.5], [hovered, 1]]);

@@ -3,6 +3,8 @@
 An event is a dict ``{"step", "time_s", "kind", "text"}`` (plus ``"attacker"`` where one
 attacker is concerned). Kinds, in the order they are listed within a step:
 
+- ``launch``: attacker j enters play at its launch time (``attackers.launch_s`` > 0, SPEC
+  11.1);
 - ``detect_by_defenders``: the first step a defender's fan holds attacker j (SPEC 5(b));
 - ``detect_by_attacker``: the first step attacker j's fan holds a defender;
 - ``roles``: one or more defenders change role (``defenders.role``, SPEC 2.6);
@@ -26,6 +28,7 @@ from uavintercept.viz.snapshot import ROLE_LABELS
 
 EVASION_GAP_S = 10.0  # threat-free gaps shorter than this join two evasions into one
 KIND_ORDER = (
+    "launch",
     "detect_by_defenders",
     "detect_by_attacker",
     "roles",
@@ -78,6 +81,10 @@ def episode_events(
     M = get["att_active"].shape[1]
     for j in range(M):
         a = f"a{j + 1}"
+        active = get["att_active"][:, j]
+        entered = np.flatnonzero(~active[:-1] & active[1:]) + 1
+        if len(entered) and not active[0]:  # (in play from the start: no launch event)
+            add(entered[0], "launch", f"{a} launched at {time[entered[0]]:.1f} s", j)
         for key, kind, verb in (
             ("seen_by_defenders", "detect_by_defenders", "first detected by"),
             ("seen_by_attackers", "detect_by_attacker", "first detects"),

@@ -4,6 +4,7 @@ const LAYERS = [
   ["trails", "trajectories, coloured by role"],
   ["fans", "sensor fans"],
   ["cell", "attacker's Voronoi cell (while tracked)"],
+  ["assign", "each defender's attacker (assignment lines)"],
   ["vo", "threat circles and velocity-obstacle cones (while evading)"],
   ["division", "search division"],
   ["sweeps", "planned sweeps"],
@@ -128,6 +129,7 @@ function buildLayers(box, layers, onToggle) {
   for (const [key, label] of LAYERS) {
     if ((key === "division" || key === "sweeps") && !PAYLOAD.search) continue;
     if (key === "vo" && !PAYLOAD.episodes.some((part) => "threats" in part.arrays)) continue;
+    if (key === "assign" && !PAYLOAD.episodes.some((part) => "target" in part.arrays)) continue;
     const input = el("input", { type: "checkbox", "data-layer": key, id: "layer-" + key });
     input.checked = layers[key];
     input.addEventListener("change", () => onToggle(key, input.checked));
@@ -161,6 +163,7 @@ function legendEntries(ep) {
   L.push(["fans", '<path d="M4 8L26 1A14 14 0 0 1 26 15Z" fill="rgba(31,119,180,0.12)" stroke="#1f77b4" stroke-width="0.6"/>', "defender sensor fan"]);
   L.push(["fans", '<path d="M4 8L26 1A14 14 0 0 1 26 15Z" fill="rgba(214,39,40,0.12)" stroke="#d62728" stroke-width="0.6"/>', "attacker sensor fan"]);
   L.push(["cell", '<path d="M3 13L8 2L26 4L24 14Z" fill="rgba(253,174,107,0.25)" stroke="#e6550d"/>', "attacker's Voronoi cell (while tracked)"]);
+  if (ep.a.target) L.push(["assign", '<path d="M3 8H27" stroke="#555" stroke-width="0.8" stroke-opacity="0.7"/>', "defender to the attacker it acts on (assignment)"]);
   if (ep.a.threats) {
     L.push(["vo", '<circle cx="15" cy="8" r="6.5" fill="none" stroke="#d62728" stroke-dasharray="2 3"/>', "threat circle (radius " + SC.threat_radius_km + " km) of a threatening defender"]);
     L.push(["vo", '<path d="M2 8L28 2M2 8L28 14" stroke="#d62728" stroke-width="0.8"/>', "velocity-obstacle cone (tangent rays)"]);

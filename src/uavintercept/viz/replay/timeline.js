@@ -2,7 +2,7 @@
 // (in the game, tracked, evading); a cursor at step k. Click or drag to move in time.
 const TL = { left: 26, top: 16, row: 8, gap: 2, W: 1, H: 1, dpr: 1, canvas: null, key: "" };
 const EVENT_COLORS = {
-  detect_by_defenders: "#e6550d", detect_by_attacker: "#e6550d", roles: "#2ca02c",
+  launch: "#1f77b4", detect_by_defenders: "#e6550d", detect_by_attacker: "#e6550d", roles: "#2ca02c",
   evasion: "#d62728", track_lost: "#7f7f7f", track_regained: "#7f7f7f",
   capture: "#d62728", breach: "#6a3d9a", leaves: "#6a3d9a", timeout: "#333333",
 };
