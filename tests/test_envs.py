@@ -492,3 +492,45 @@ def test_benchmark_report_prints_every_row():
     for name in ("InterceptVectorEnv", "limit proxy", "VMAS simple_tag: not measured",
                  "InterceptEnv.step", "simulate, fused"):  # fmt: skip
         assert name in text
+
+
+def test_attackers_appear_in_the_parallel_env_at_their_launch():
+    """SPEC 11.1: an attacker launched at 30 s is not an agent before; it enters ``agents``
+    at the step it enters play, with its first observation; PettingZoo's own test passes."""
+    s = load_scenario("seed-montecarlo").replace(
+        t_max_s=80.0,
+        **{
+            "attackers.count": 2,
+            "attackers.launch_s": [0.0, 30.0],
+            "protected_area.on_breach": "continue",
+        },
+    )
+    env = InterceptParallelEnv(s)
+    obs, _ = env.reset(seed=3)
+    assert "attacker_1" not in env.agents and "attacker_1" not in obs
+    assert "attacker_0" in env.agents
+    seen_at = None
+    while env.agents:
+        acts = {a: env.action_space(a).sample() for a in env.agents}
+        obs, rew, term, trunc, infos = env.step(acts)
+        if seen_at is None and "attacker_1" in env.agents:
+            seen_at = float(env.stepper.state.time_s[0])
+            assert "attacker_1" in obs and rew["attacker_1"] == 0.0
+            assert not term["attacker_1"] and not trunc["attacker_1"]
+            assert env.observation_space("attacker_1").contains(obs["attacker_1"])
+    assert seen_at == 30.0
+    parallel_api_test(InterceptParallelEnv(s), num_cycles=100)
+
+
+@pytest.mark.parametrize("preset", ["swarm-8v4", "swarm-32v16-waves"])
+def test_the_vector_env_runs_the_swarm_presets(preset):
+    env = InterceptVectorEnv(num_envs=2, scenario=preset, overrides={"t_max_s": 50.0})
+    s = load_scenario(preset)
+    obs, _ = env.reset(seed=0)
+    assert obs.shape[:2] == (2, s.defenders.count)
+    ended = 0
+    for _ in range(60):
+        obs, rew, term, trunc, info = env.step(env.action_space.sample())
+        assert env.observation_space.contains(obs) and np.isfinite(rew).all()
+        ended += int((term | trunc).sum())
+    assert ended == 2  # each row's episode ran to its time limit, then the next began

@@ -124,7 +124,9 @@ class InterceptParallelEnv(ParallelEnv):
         return self._engine.stepper
 
     def reset(self, seed: int | None = None, options: dict | None = None):
-        """Start an episode (``envs.seeding``); every possible agent is in play.
+        """Start an episode (``envs.seeding``); every possible agent is in play but the
+        attackers still to launch (``attackers.launch_s``, SPEC 11.1), which appear in
+        ``agents`` at the step they enter.
 
         Returns:
             observations and infos, one per agent (infos: ``seed``, ``episode``,
@@ -135,7 +137,7 @@ class InterceptParallelEnv(ParallelEnv):
         run, k, total = choose_episode(seed, options, self._run_seed, self._np_random, strict=False)
         self._run_seed = run
         self._engine.start(np.zeros(1, np.int64), run, k, total)
-        self.agents = list(self.possible_agents)
+        self.agents = [a for a in self.possible_agents if self._in_play(a)]
         base = start_info(run, k, total)
         references = self._reference_infos(self.agents)
         infos = {a: {**base, **references[a]} for a in self.agents}
@@ -152,7 +154,8 @@ class InterceptParallelEnv(ParallelEnv):
             removed from ``agents``; its info then has ``outcome`` (its own: an attacker's
             ``captured``/``breached``/``timeout``, a defender's the episode's) and, where the
             episode ended, ``episode_outcome`` and ``episodes_row`` (never-happened times
-            are None).
+            are None). An attacker launched by this step (SPEC 11.1) enters ``agents`` and
+            gets its first observation here (reward 0, neither terminated nor truncated).
 
         Raises:
             RuntimeError: no agent in play (call ``reset``).
@@ -204,9 +207,22 @@ class InterceptParallelEnv(ParallelEnv):
                 info["episodes_row"] = dict(row["episodes_row"])
             infos[agent] = info
         self.agents = [a for a in live if not (term[a] or trunc[a])]
+        if not ended:  # the attackers launched by this step enter
+            entered = [a for a in self.possible_agents if a not in live and self._in_play(a)]
+            obs.update(self._observe(entered))
+            references = self._reference_infos(entered)
+            for agent in entered:
+                rew[agent], term[agent], trunc[agent] = 0.0, False, False
+                infos[agent] = references[agent]
+            self.agents += entered
         if self._frames is not None:
             self._frames.after(self.stepper, new_episode=False)
         return obs, rew, term, trunc, infos
+
+    def _in_play(self, agent: str) -> bool:
+        """The agent is in play now (an attacker launched and not yet out of the game)."""
+        team, i = self._index[agent]
+        return bool(getattr(self.stepper.state, team).active[0, i])
 
     def _team_actions(self, team: str, actions: dict, heading: np.ndarray) -> np.ndarray:
         """(1, count) actions of a team; agents out of play keep flying straight."""
