@@ -95,6 +95,11 @@ def measure(repeats: int, suite: bool) -> dict:
     figures["throughput"] = rows[0].agent_steps_per_s
     figures["proxy_ratio"] = rows[0].ratio
     figures["user_kernel_ratio"] = user_kernel_ratio(repeats)
+    from swarms import rate
+
+    from uavintercept.config.loading import load_scenario
+
+    figures["swarm_throughput"] = rate(load_scenario("swarm-32v16-waves"), 660, repeats)
 
     with tempfile.TemporaryDirectory() as tmp:
         _cli_s(["run", "seed-montecarlo", "--episodes", "2", "--out", f"{tmp}/warm"])
@@ -156,6 +161,13 @@ ROWS = [  # key, what, target (comparison, threshold, unit), format, command
         (">=", 0.8, ""),
         "{:.2f}",
         "`python3 benchmarks/strategy_paths.py`",
+    ),
+    (
+        "swarm_throughput",
+        "full stack, `swarm-32v16-waves` (32 v 16, SPEC 11), B = 660 (agent-steps/s)",
+        (">=", 1e6, ""),
+        "{:.2e}",
+        "`python3 benchmarks/swarms.py`",
     ),
     (
         "warm_run_s",
