@@ -522,7 +522,9 @@ def test_attackers_appear_in_the_parallel_env_at_their_launch():
     parallel_api_test(InterceptParallelEnv(s), num_cycles=100)
 
 
-@pytest.mark.parametrize("preset", ["swarm-8v4", "swarm-32v16-waves"])
+@pytest.mark.parametrize(
+    "preset", [pytest.param("swarm-8v4", marks=pytest.mark.slow), "swarm-32v16-waves"]
+)
 def test_the_vector_env_runs_the_swarm_presets(preset):
     env = InterceptVectorEnv(num_envs=2, scenario=preset, overrides={"t_max_s": 50.0})
     s = load_scenario(preset)

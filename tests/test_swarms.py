@@ -22,6 +22,13 @@ def swarm():
     return load_scenario("swarm-8v4").replace(**{"attackers.launch_s": WAVES})
 
 
+@pytest.fixture(scope="module")
+def evading(swarm):
+    """The same against vo-evasion attackers (a pairing the quick suite compiles anyway: the
+    saturation pairings' drivers compile in the slow part)."""
+    return swarm.replace(**{"attackers.strategy": "vo-evasion"})
+
+
 def _same(fast, loop) -> None:
     for table in ("episodes", "attackers", "detections"):
         pd.testing.assert_frame_equal(getattr(fast, table), getattr(loop, table))
@@ -30,9 +37,14 @@ def _same(fast, loop) -> None:
         np.testing.assert_array_equal(fast.trajectories.data[key], value, err_msg=key)
 
 
+@pytest.mark.parametrize(
+    "attacker", ["vo-evasion", pytest.param("saturation", marks=pytest.mark.slow)]
+)
 @pytest.mark.parametrize("method", ["nearest", "hungarian", "matching"])
-def test_the_fused_driver_plays_the_swarm_as_the_loop(swarm, method):
-    s = swarm.replace(**{"defense.assignment": method, "t_max_s": 700.0})
+def test_the_fused_driver_plays_the_swarm_as_the_loop(swarm, method, attacker):
+    s = swarm.replace(
+        **{"defense.assignment": method, "t_max_s": 700.0, "attackers.strategy": attacker}
+    )
     args = dict(episodes=5, record=[0, 3], batch_size=2)
     _same(simulate(s, fuse=True, **args), simulate(s, fuse=False, **args))
 
@@ -54,8 +66,8 @@ def test_with_one_attacker_every_method_is_the_roles(method):
     assert other.trajectories["defenders.matched"].any()  # the prediction is recorded
 
 
-def test_attackers_enter_play_at_their_launch(swarm):
-    res = simulate(swarm.replace(**{"t_max_s": 400.0}), episodes=3, record=[0, 1, 2])
+def test_attackers_enter_play_at_their_launch(evading):
+    res = simulate(evading.replace(**{"t_max_s": 400.0}), episodes=3, record=[0, 1, 2])
     tr = res.trajectories
     active, time_s = tr["att_active"], tr["time_s"][:, 0]
     pos = tr["att_pos"]
@@ -89,7 +101,8 @@ def test_an_episode_waits_for_its_launches():
     assert (late["outcome"] == "timeout").all()
 
 
-def test_an_even_spread_spaces_the_bearings_evenly(swarm):
+def test_an_even_spread_spaces_the_bearings_evenly(evading):
+    swarm = evading
     res = simulate(swarm, episodes=5, record=0)
     bearing = res.attackers.pivot(index="episode", columns="attacker", values="start_bearing_deg")
     lo, hi = swarm.attackers.approach_bearing_deg
@@ -101,6 +114,7 @@ def test_an_even_spread_spaces_the_bearings_evenly(swarm):
     assert len(set(np.round(first, 9))) == 5  # one jitter per episode
 
 
+@pytest.mark.slow
 def test_saturation_attackers_arrive_together(swarm):
     """Unopposed (one defender loitering far away, that never comes near), launched 40 s
     apart, they breach within a few steps of the planned T*, the early ones on doglegs
@@ -123,13 +137,13 @@ def test_saturation_attackers_arrive_together(swarm):
     assert (np.abs(offset[:, 0]) > 0.1).any() and not offset[:, 3].any()  # the last is late
 
 
-def test_the_summary_gives_the_mean_breached_with_its_interval(swarm, tmp_path):
+def test_the_summary_gives_the_mean_breached_with_its_interval(tmp_path):
     from typer.testing import CliRunner
 
     from uavintercept.cli import app
 
     res = CliRunner().invoke(
-        app, ["run", "swarm-8v4", "--episodes", "6", "--out", str(tmp_path / "r")]
+        app, ["run", "swarm-32v16-waves", "--episodes", "4", "--out", str(tmp_path / "r")]
     )
     assert res.exit_code == 0, res.output
     assert "attackers breached per episode" in res.output
@@ -142,11 +156,11 @@ def test_the_summary_gives_the_mean_breached_with_its_interval(swarm, tmp_path):
     assert {"first_breach_s", "attackers_launched", "matched_at_detection"} <= set(ep.columns)
 
 
-def test_the_snapshot_draws_the_assignment_of_a_swarm(swarm):
+def test_the_snapshot_draws_the_assignment_of_a_swarm(evading):
     from uavintercept.viz.snapshot import assignment_step, snapshot_figure
     from uavintercept.viz.style import legend_items
 
-    s = swarm.replace(**{"defense.assignment": "hungarian", "t_max_s": 500.0})
+    s = evading.replace(**{"defense.assignment": "hungarian", "t_max_s": 500.0})
     traj = simulate(s, episodes=1, record=1).trajectories
     k = assignment_step(traj, 0)
     target, active = traj["defenders.target"][k, 0], traj["att_active"][k, 0]
