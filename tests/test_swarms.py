@@ -164,7 +164,8 @@ def test_the_snapshot_draws_the_assignment_of_a_swarm(evading):
     traj = simulate(s, episodes=1, record=1).trajectories
     k = assignment_step(traj, 0)
     target, active = traj["defenders.target"][k, 0], traj["att_active"][k, 0]
-    assert k is not None and {int(j) for j in target if j >= 0} == set(np.flatnonzero(active))
+    tracked = traj["tracked"][k, 0] & active  # hungarian: every tracked attacker gets one
+    assert k is not None and {int(j) for j in target if j >= 0} == set(np.flatnonzero(tracked))
     fig = snapshot_figure(traj, s, 0)
     labels = legend_items(fig.axes[0])[1]
     assert any(lab.startswith("defender to its assigned attacker, t = ") for lab in labels)
