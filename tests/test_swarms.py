@@ -171,3 +171,16 @@ def test_the_snapshot_draws_the_assignment_of_a_swarm(evading):
     assert any(lab.startswith("defender to its assigned attacker, t = ") for lab in labels)
     one = simulate(load_scenario("seed-fig8"), record=1).trajectories
     assert assignment_step(one, 0) is None  # one attacker: no lines
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method", ["hungarian", "matching"])
+def test_pure_pursuit_plays_its_assignment_in_the_fused_driver_as_in_the_loop(evading, method):
+    s = evading.replace(
+        **{"defenders.strategy": "pure-pursuit", "defense.assignment": method, "t_max_s": 600.0}
+    )
+    args = dict(episodes=4, record=[0, 3], batch_size=2)
+    fast, loop = simulate(s, fuse=True, **args), simulate(s, fuse=False, **args)
+    _same(fast, loop)
+    target = fast.trajectories["defenders.target"]
+    assert (target >= 0).any() and "matched_at_detection" in fast.episodes
