@@ -331,7 +331,7 @@ def output_cases() -> list[Case]:
             ("run", "--out", "{f}/sub"),
             "is a file, not a directory",
             text="x",
-            code=1,
+            code=2,  # (a path of the wrong kind: the input)
         ),
         Case("run --out /proc", ("run", "--out", "/proc/uavintercept-test"), "/proc", code=1),
         Case(
@@ -345,7 +345,7 @@ def output_cases() -> list[Case]:
             ("experiment", "seed-montecarlo", "--episodes", "2", "--out", "{f}/e"),
             "is a file, not a directory",
             text="x",
-            code=1,
+            code=2,  # (a path of the wrong kind: the input)
         ),
         Case(
             "reproduce --out /proc",
@@ -358,7 +358,7 @@ def output_cases() -> list[Case]:
             ("reproduce", "--episodes", "2", "--out", "{tmp}/d", "--work", "{f}/w"),
             "is a file, not a directory",
             text="x",
-            code=1,
+            code=2,  # (a path of the wrong kind: the input)
         ),
         Case(
             "run --out foreign",
@@ -514,7 +514,7 @@ def issue_examples() -> list[Case]:
             ("run", "--out", "{f}/out"),
             "is a file, not a directory",
             "x",
-            code=1,
+            code=2,  # (a path of the wrong kind: the input)
         ),
         Case("issue: --out in /proc", ("run", "--out", "/proc/out"), "/proc", code=1),
         Case("issue: lone CR", ("run", "{f}"), "carriage return", b'name = "cr"\rseed = 3\r'),

@@ -27,6 +27,20 @@ TRACEBACK_FRAMES = 40  # a bug's traceback shows at most this many innermost fra
 # click's exception base, whether typer vendors click (typer >= 0.26) or uses it
 ClickException = next(c for c in typer.BadParameter.__mro__ if c.__name__ == "ClickException")
 PASSED_ON = (typer.Exit, typer.Abort, ClickException)  # typer's own signals and usage errors
+MEMORY_ADVICE = {  # what to ask for less of, by command (its function's name)
+    "run": "fewer --episodes, a smaller --batch-size or --record",
+    "experiment": "fewer --episodes or a smaller --chunk-size",
+    "reproduce": "fewer --episodes",
+    "sweep": "fewer cells, a smaller sweep.block or fewer --workers",
+    "sweep_plot": "a sweep of fewer cells",
+    "calibrate": "smaller budget.rungs or budget.final_pairs",
+    "hj_solve": "a smaller --grid or --horizon",
+    "hj_plot": "a smaller --grid or --horizon, fewer --compare rows",
+    "hj_crosscheck": "a smaller --grid, fewer starts (a larger --step)",
+    "hj_compare": "fewer --episodes",
+    "replay": "fewer --episode",
+    "animate": "a smaller --dpi or fewer frames (a larger --step-stride)",
+}
 
 
 def printable(text: str) -> str:
@@ -65,10 +79,9 @@ def user_errors(func):
             report(str(err))
             raise typer.Exit(EXIT_USER) from None
         except MemoryError:
-            report(
-                "out of memory: ask for less at once (fewer --episodes, a smaller --batch-size "
-                "or --record; the limits are in docs/model.md)"
-            )
+            advice = MEMORY_ADVICE.get(func.__name__, MEMORY_ADVICE["run"])
+            report(f"out of memory: ask for less at once ({advice}; the limits are in "
+                   "docs/model.md#limits)")  # fmt: skip
             raise typer.Exit(EXIT_ENVIRONMENT) from None
         except OSError as err:
             report(describe_os_error(err))

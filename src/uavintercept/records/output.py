@@ -23,8 +23,8 @@ cause (exit status 1 on the command line).
 
 from __future__ import annotations
 
-import errno
 import json
+import os
 import re
 import shutil
 import tempfile
@@ -187,14 +187,15 @@ def make_dirs(path: Path, what: str = "the output directory") -> list[Path]:
     """``mkdir -p path``; returns the directories made (deepest first).
 
     Raises:
-        PlaceError: it cannot be made (a file in the way, no permission, a read-only system).
+        OutputError: a file is in the way (the path given is of the wrong kind).
+        PlaceError: the system refuses (no permission, a read-only system, a full disk).
     """
     path = Path(path)
     made = [p for p in [path, *path.absolute().parents] if not p.exists()]
     blocker = next((p for p in [path, *path.parents] if p.exists() and not p.is_dir()), None)
-    if blocker is not None:
-        raise PlaceError(
-            errno.ENOTDIR, f"cannot create {what}: {blocker} is a file, not a directory", str(path)
+    if blocker is not None:  # (a path of the wrong kind is the user's input: exit status 2)
+        raise OutputError(
+            f"{shown_path(path)}: cannot create {what}: {blocker} is a file, not a directory"
         )
     try:
         path.mkdir(parents=True, exist_ok=True)
@@ -232,15 +233,45 @@ def staged(out: Path, kind: str = "run", names: Collection[str] = RUN_FILES) -> 
         ) from None
     try:
         yield tmp
-        mark_directory(tmp, kind)
-        if out.exists():
-            check_output_dir(out, kind, names)
-            shutil.rmtree(out)
-        tmp.rename(out)
+        with writing_into(out, f"cannot write the {kind} into it"):
+            mark_directory(tmp, kind)
+            if out.exists():
+                check_output_dir(out, kind, names)
+            replace_directory(tmp, out)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         remove_made(made)
         raise
+
+
+def replace_directory(new: Path, out: Path) -> None:
+    """Move the directory ``new`` to ``out``; a directory already at ``out`` is first moved
+    aside (so a refusal of the system leaves it whole) and deleted once ``new`` is in place."""
+    if not out.exists():
+        new.rename(out)
+        return
+    old = out.with_name(f".{out.name}.tmp-old-{os.getpid()}")
+    out.rename(old)
+    try:
+        new.rename(out)
+    except BaseException:
+        old.rename(out)
+        raise
+    shutil.rmtree(old, ignore_errors=True)
+
+
+@contextmanager
+def writing_into(directory: Path, what: str) -> Iterator[None]:
+    """The system's refusal to write inside ``directory`` (no permission, an immutable or
+    read-only directory, a full disk) as a ``PlaceError`` naming ``directory`` as the user
+    gave it, not a file of the package's inside it (its marker, its manifest)."""
+    try:
+        yield
+    except (PlaceError, UserError):
+        raise
+    except OSError as err:
+        cause = err.strerror or str(err) or type(err).__name__
+        raise PlaceError(err.errno, f"{what}: {cause}", shown_path(directory)) from None
 
 
 def remove_made(made: list[Path]) -> None:

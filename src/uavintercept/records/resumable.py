@@ -24,6 +24,7 @@ from uavintercept.records.output import (
     mark_directory,
     remove_path,
     with_article,
+    writing_into,
 )
 
 AFRESH = "rerun with --force (which starts it afresh)"
@@ -121,7 +122,9 @@ def prepare(
                 f"--out {out}: holds {what}; refusing to resume. Use --force to start it afresh"
             )
         if old != manifest or broken:
-            remove(out, names)
+            with writing_into(out, f"cannot start the {kind} afresh in it"):
+                remove(out, names)
     make_dirs(out, f"the {kind}'s directory")
-    mark_directory(out, kind)
-    write_atomically(out / manifest_name, json.dumps(manifest, indent=2) + "\n")
+    with writing_into(out, f"cannot write the {kind} into it"):
+        mark_directory(out, kind)
+        write_atomically(out / manifest_name, json.dumps(manifest, indent=2) + "\n")

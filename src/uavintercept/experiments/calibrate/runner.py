@@ -25,6 +25,7 @@ from uavintercept.records.output import (
     make_dirs,
     mark_directory,
     marker_name,
+    writing_into,
 )
 
 COPY = "calibration.toml"  # the latest file that worked on the study
@@ -64,12 +65,14 @@ def prepare(out: Path, text: str, identity: str, force: bool) -> None:
                 "base scenarios, seed or rungs differ); refusing to resume. Use --force to "
                 "start it afresh"
             )
-        for name in CALIBRATION_FILES:  # only what a calibration writes
-            (out / name).unlink(missing_ok=True)
+        with writing_into(out, "cannot start the calibration afresh in it"):
+            for name in CALIBRATION_FILES:  # only what a calibration writes
+                (out / name).unlink(missing_ok=True)
     make_dirs(out, "the calibration's directory")
-    mark_directory(out, KIND)
-    for name, body in ((IDENTITY, identity), (COPY, text)):
-        write_atomically(out / name, body)
+    with writing_into(out, "cannot write the calibration into it"):
+        mark_directory(out, KIND)
+        for name, body in ((IDENTITY, identity), (COPY, text)):
+            write_atomically(out / name, body)
 
 
 def calibrate(
