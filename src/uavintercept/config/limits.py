@@ -25,6 +25,18 @@ MAX_CONFIG_BYTES = 1 << 20  # a scenario (or any TOML the project reads): at mos
 MAX_CONFIG_DEPTH = 16  # tables and arrays nested at most this deep
 MAX_CONFIG_VALUES = 100_000  # numbers, strings and booleans in one file
 LARGE_WORK_AGENT_STEPS = 1e10  # above this, a run warns with its estimate of the work
+# the other commands' sizes (docs/model.md#limits), each checked before any work starts
+MAX_SWEEP_CELLS = 100_000  # cells of a sweep: grid points times sample points
+MAX_CELL_EPISODES = 1_000_000  # sweep.episodes (per cell and arm), sweep.block, linspace n
+MAX_SWEEP_TASKS = 1_000_000  # tasks (files) of a sweep: cells x arms x blocks
+MAX_SWEEP_EPISODES = 100_000_000  # episodes of a whole sweep: cells x arms x episodes
+WORKERS_PER_CORE = 4  # --workers: at most this many local worker processes per core
+MAX_TRIALS = 100_000  # calibrate --trials, budget.trials, budget.startup_trials
+MAX_FINAL = 1_000  # calibrate budget.final_top, and the number of budget.final_seeds
+MAX_HJ_BYTES = 8 << 30  # memory an HJ solve may need (estimated from --grid and --horizon)
+MAX_HJ_STARTS = 100_000  # starts of `hj crosscheck` (x by y by psi), each one episode
+MAX_PAIRINGS = 100  # defences x attackers of `hj compare`
+MAX_REPLAY_EPISODES = 100  # episodes of one replay page
 REFERENCE_AGENT_STEPS_PER_S = 1e7  # README's throughput benchmark (full stack, 2 cores)
 
 

@@ -32,6 +32,7 @@ from uavintercept.config.loading import load_scenario
 from uavintercept.config.reading import flatten
 from uavintercept.config.scenario import Scenario, ScenarioError
 from uavintercept.experiments.sweep.model import START_KEYS, Sweep, SweepError
+from uavintercept.experiments.sweep.size import check_size
 
 UNPAIRED_ARM = "run"
 
@@ -166,11 +167,13 @@ def expand(sweep: Sweep, base: Scenario, source: str) -> Design:
     """Every cell of the sweep, validated in every arm.
 
     Raises:
-        SweepError: a key that is not a scenario field, or the first cell whose scenario is
-            invalid (its index, values and the field), before anything has run.
+        SweepError: more cells, tasks or episodes than the limits (``size``), a key that is
+            not a scenario field, or the first cell whose scenario is invalid (its index,
+            values and the field), before anything has run.
     """
     from uavintercept.experiments.paired import DESIGN_ATTACKERS, DESIGNS
 
+    check_size(sweep, source)  # (before a single point is made)
     fields = base.model_dump(mode="python")
     fixed = flatten(sweep.set)
     for key in fixed:

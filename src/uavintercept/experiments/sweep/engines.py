@@ -24,6 +24,9 @@ from functools import partial
 
 import pandas as pd
 
+from uavintercept.config.limits import WORKERS_PER_CORE, is_int
+from uavintercept.errors import shown
+from uavintercept.experiments.sweep import address
 from uavintercept.experiments.sweep.model import SweepError
 from uavintercept.experiments.sweep.tasks import Job, run_job
 from uavintercept.machine import cores
@@ -43,10 +46,17 @@ class Engine:
     scheduler: str | None = None
 
     def __post_init__(self) -> None:
-        if self.workers is not None and self.workers < 1:
-            raise SweepError(f"--workers {self.workers}: must be at least 1")
+        if self.workers is not None and not (
+            is_int(self.workers) and 1 <= self.workers <= max_workers()
+        ):
+            raise SweepError(
+                f"--workers: must be from 1 to {max_workers()} here ({WORKERS_PER_CORE} per "
+                f"core, {cores()} cores) (got {shown(self.workers)})"
+            )
         if self.workers is not None and self.scheduler is not None:
             raise SweepError("--workers and --scheduler: give one (a cluster has its workers)")
+        if self.scheduler is not None:
+            address.parse(self.scheduler)
 
     @property
     def in_process(self) -> bool:
@@ -67,6 +77,11 @@ class Engine:
         return f"LocalCluster, {self.local_workers} workers"
 
 
+def max_workers() -> int:
+    """The most local worker processes a sweep may start: ``WORKERS_PER_CORE`` per core."""
+    return WORKERS_PER_CORE * cores()
+
+
 @contextmanager
 def started(engine: Engine) -> Iterator[Callable[..., None]]:
     """Start (or connect to) the engine; yields ``run(jobs, key_prefix=, on_result=)``, which
@@ -77,7 +92,8 @@ def started(engine: Engine) -> Iterator[Callable[..., None]]:
     this process.
 
     Raises:
-        SweepError: the scheduler cannot be reached, or shows no worker in time.
+        SweepError: nothing listens at the scheduler's address, what answers is not a Dask
+            scheduler, or it shows no worker in time.
     """
     if engine.in_process:
 
@@ -106,10 +122,16 @@ def started(engine: Engine) -> Iterator[Callable[..., None]]:
             with cluster, Client(cluster) as client:
                 yield partial(_submit_all, client)
         return
+    address.look_for(engine.scheduler)  # (nothing there: said at once, not after CONNECT_S)
     try:
         client = Client(engine.scheduler, timeout=CONNECT_S)
     except (OSError, TimeoutError) as err:
         raise SweepError(f"--scheduler {engine.scheduler}: cannot connect ({err})") from None
+    except Exception as err:  # (a server that is not Dask's: its bytes are no Dask message)
+        raise SweepError(
+            f"--scheduler {engine.scheduler}: what answers there is not a Dask scheduler "
+            f"({type(err).__name__}); give the address `dask scheduler` prints"
+        ) from None
     with client:
         try:
             client.wait_for_workers(1, timeout=WORKER_WAIT_S)

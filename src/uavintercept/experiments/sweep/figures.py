@@ -12,6 +12,7 @@
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import matplotlib
@@ -22,10 +23,9 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from uavintercept.config.reading import flatten  # noqa: E402
-from uavintercept.config.scenario import Scenario  # noqa: E402
-from uavintercept.experiments.sweep.design import Axis, axes_of  # noqa: E402
-from uavintercept.experiments.sweep.model import START_KEYS, SweepError, parse_sweep  # noqa: E402
-from uavintercept.experiments.sweep.outputs import CELLS  # noqa: E402
+from uavintercept.experiments.sweep.design import Axis  # noqa: E402
+from uavintercept.experiments.sweep.model import START_KEYS  # noqa: E402
+from uavintercept.records.output import OutputError, writing_into  # noqa: E402
 
 FIGURES = "figures"
 OUTCOME_COLORS = {"capture": "#2ca02c", "breach": "#d62728", "timeout": "#7f7f7f"}
@@ -233,22 +233,19 @@ def draw_figures(out: str | Path) -> list[Path]:
     """Draw (or redraw) the figures of a finished sweep directory into ``out/figures``.
 
     Raises:
-        SweepError: ``out`` holds no finished sweep.
+        OutputError: ``out`` is not a finished sweep's directory (``reader``).
+        DamagedFileError: a file of the sweep is damaged, foreign or altered.
     """
-    out = Path(out)
-    if not (out / CELLS).is_file() or not (out / "sweep.toml").is_file():
-        raise SweepError(
-            f"{out}: no {CELLS} (not a finished sweep; run `uavintercept sweep` first)"
-        )
-    sweep = parse_sweep((out / "sweep.toml").read_text(), source=str(out / "sweep.toml")).sweep
-    base = Scenario.from_toml(
-        (out / "scenario.toml").read_text(), source=str(out / "scenario.toml")
-    )
-    scenario = base.replace(**flatten(sweep.set))
-    cells = pd.read_parquet(out / CELLS)
-    axes = axes_of(sweep)
-    figures = out / FIGURES
-    figures.mkdir(exist_ok=True)
+    from uavintercept.experiments.sweep.reader import open_sweep
+
+    found = open_sweep(out)
+    sweep, cells, axes = found.sweep, found.cells, found.axes
+    scenario = found.base.replace(**flatten(sweep.set))
+    figures = Path(out) / FIGURES
+    if os.path.lexists(figures) and not figures.is_dir():
+        raise OutputError(f"{figures}: not a directory (the sweep's figures/); delete it")
+    with writing_into(Path(out), "cannot write the figures into it"):
+        figures.mkdir(exist_ok=True)
     paired = f", paired {sweep.paired}" if sweep.paired else ""
     each = f"{sweep.episodes} episode{'s' if sweep.episodes > 1 else ''}{paired}"
     title = f"{scenario.name}: {len(cells)} cells x {each}"

@@ -30,11 +30,12 @@ import numpy as np
 from pydantic import Field, ValidationError, field_validator, model_validator
 
 from uavintercept.config.describe import describe_error
+from uavintercept.config.limits import MAX_CELL_EPISODES
 from uavintercept.config.reading import parse_toml, plain_config, read_config_text
 from uavintercept.config.scenario import Frozen, ScenarioError
 
 Finite = Annotated[float, Field(allow_inf_nan=False)]
-Count = Annotated[int, Field(ge=1, le=1_000_000)]
+Count = Annotated[int, Field(ge=1, le=MAX_CELL_EPISODES)]
 
 # keys that are not scenario fields: the attackers' start, for outcome maps (docs/sweeps.md)
 START_XY = ("attacker_start.x_km", "attacker_start.y_km")

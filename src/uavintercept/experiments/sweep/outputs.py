@@ -29,12 +29,14 @@ import pandas as pd
 from uavintercept.experiments.stats import pair_arms, paired_statistics, wilson_interval
 from uavintercept.experiments.sweep.design import UNPAIRED_ARM, Cell, Design
 from uavintercept.experiments.sweep.tasks import EPISODES_DIR, read_cell
-from uavintercept.files import replacing, write_atomically
+from uavintercept.files import write_atomically
 from uavintercept.records import resumable
+from uavintercept.records.integrity import identity_of, write_table
 from uavintercept.version import __version__
 
 MANIFEST = "sweep.json"
 CELLS = "cells.parquet"
+CELLS_FORMAT = "uavintercept-sweep-cells"
 KIND = "sweep"  # the kind of result directory (``records.output``)
 SWEEP_FILES = frozenset({MANIFEST, "sweep.toml", "scenario.toml", EPISODES_DIR, CELLS, "figures"})
 BOOTSTRAP_STREAM = 2**63 - 1
@@ -54,6 +56,12 @@ def manifest(design: Design, tasks: int) -> dict:
         "cells": len(design.cells),
         "tasks": tasks,
     }
+
+
+def cells_identity(man: dict) -> dict:
+    """What identifies a sweep's ``cells.parquet`` (in its metadata, with a checksum of its
+    rows): the sweep, by its manifest's key."""
+    return identity_of(format=CELLS_FORMAT, sweep=key_prefix(man))
 
 
 def key_prefix(man: dict) -> str:
@@ -158,9 +166,9 @@ def cell_row(out: Path, cell: Cell, design: Design) -> dict:
     return row | delta_statistics(table, design.arms)
 
 
-def write_cells(out: Path, design: Design) -> pd.DataFrame:
-    """Compute and write ``cells.parquet`` (atomically), reading one cell at a time."""
+def write_cells(out: Path, design: Design, man: dict) -> pd.DataFrame:
+    """Compute and write ``cells.parquet`` (atomically, with its identity and checksum),
+    reading one cell at a time."""
     cells = pd.DataFrame([cell_row(out, c, design) for c in design.cells])
-    with replacing(Path(out) / CELLS) as tmp:
-        cells.to_parquet(tmp, index=False)
+    write_table(cells, Path(out) / CELLS, cells_identity(man))
     return cells

@@ -16,6 +16,7 @@ from pathlib import Path
 import pandas as pd
 import tomli_w
 
+from uavintercept.experiments.sweep import size
 from uavintercept.experiments.sweep.design import Design, expand, resolve_base
 from uavintercept.experiments.sweep.engines import Engine, started
 from uavintercept.experiments.sweep.model import SweepFile, read_sweep
@@ -157,6 +158,7 @@ def run_sweep(
     began = time.perf_counter()
     engine = Engine(workers=workers, scheduler=scheduler)
     design, text = load_design(sweep)
+    size.warn_if_large(design)
     out = Path(out)
     tasks = plan(design)
     man = manifest(design, len(tasks))
@@ -169,7 +171,7 @@ def run_sweep(
         jobs = (job_for(design, t, threads) for t in tasks if t not in tally.skipped)
         execute(jobs, key_prefix=key_prefix(man), on_result=tally.record)
     remove_stale(out)
-    cells = write_cells(out, design)
+    cells = write_cells(out, design, man)
     drawn = []
     if figures:
         from uavintercept.experiments.sweep.figures import draw_figures
