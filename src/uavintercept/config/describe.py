@@ -46,17 +46,23 @@ def _data_loc(loc: tuple, data: object) -> list[str]:
     return parts
 
 
-def describe_error(err: ValidationError, data: object = None) -> str:
+def describe_error(
+    err: ValidationError, data: object = None, schema: str = "uavintercept scenario schema"
+) -> str:
     """One line naming the field, the value and what is allowed, from pydantic's first error
-    (for a value that fits none of a union's members: what each member takes)."""
+    (for a value that fits none of a union's members: what each member takes; for missing
+    keys: every key missing beside the first). ``schema`` is the command printing the file's
+    schema, named after an unknown key."""
     errors = err.errors()
     first = errors[0]
+    if first["type"] == "missing":
+        return _missing(errors, first, data)
     if isinstance(first.get("input"), list):  # a list in a union: the list member's error
         first = next((e for e in errors if any("list" in str(p) for p in e["loc"])), first)
     parts = _data_loc(first["loc"], data) if data is not None else [str(p) for p in first["loc"]]
     loc = ".".join(parts).replace(".[", "[")
     if first["type"] == "extra_forbidden":
-        return f"unknown key '{loc}' (check the spelling; see `uavintercept scenario schema`)"
+        return f"unknown key '{loc}' (check the spelling; see `{schema}`)"
     msg = first["msg"].removeprefix("Value error, ")
     same = [
         e
@@ -74,3 +80,46 @@ def describe_error(err: ValidationError, data: object = None) -> str:
         else f" (got {shown(value)})"
     )
     return f"{loc}: {msg}{got}" if loc else f"{msg}{got}"
+
+
+def _missing(errors: list, first: dict, data: object) -> str:
+    """``<table>: missing <key>, <key> and <key>`` for the keys missing beside ``first``."""
+    parent = first["loc"][:-1]
+    names = [
+        str(e["loc"][-1]) for e in errors if e["type"] == "missing" and e["loc"][:-1] == parent
+    ]
+    where = ".".join(_data_loc(parent, data)).replace(".[", "[") if data is not None else ""
+    keys = [f"'{n}'" for n in dict.fromkeys(names)]
+    listed = keys[0] if len(keys) == 1 else f"{', '.join(keys[:-1])} and {keys[-1]}"
+    what = "a required key" if len(keys) == 1 else "required keys"
+    return f"{where + ': ' if where else ''}missing {what}: {listed}"
+
+
+FILE_KINDS = {  # the kinds of TOML file the project reads: a key only it has at the top
+    "sweep file": ("sweep",),
+    "calibration file": ("target", "param", "budget", "fig8"),
+    "scenario file": ("defenders", "attackers", "region", "protected_area", "dt_s", "t_max_s"),
+}
+RUN_WITH = {
+    "sweep file": "uavintercept sweep FILE",
+    "calibration file": "uavintercept calibrate FILE",
+    "scenario file": "uavintercept run FILE",
+}
+
+
+def other_kind(data: object, expected: str) -> str | None:
+    """When ``data`` (a file's top-level table) has the keys of another kind of file than
+    ``expected`` and none of ``expected``'s: a sentence saying which and how to use it."""
+    if not isinstance(data, dict):
+        return None
+    keys = set(data)
+    if keys & set(FILE_KINDS.get(expected, ())):
+        return None
+    for kind, marks in FILE_KINDS.items():
+        found = sorted(keys & set(marks))
+        if kind != expected and found:
+            return (
+                f"this looks like a {kind} (it has {found[0]!r}), not a {expected}; run it "
+                f"with `{RUN_WITH[kind]}`"
+            )
+    return None

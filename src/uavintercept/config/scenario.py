@@ -16,7 +16,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from uavintercept.config import limits
-from uavintercept.config.describe import describe_error
+from uavintercept.config.describe import describe_error, other_kind
 from uavintercept.config.options import (
     DefenseOptions,
     EvasionOptions,
@@ -255,6 +255,9 @@ class Scenario(Frozen):
         try:
             return cls.model_validate_json(json.dumps(plain))
         except ValidationError as err:
+            kind = other_kind(plain, "scenario file")
+            if kind is not None:  # (a sweep or a calibration file given by mistake)
+                raise ScenarioError(f"{source}: {kind}") from None
             raise ScenarioError(f"{source}: {describe_error(err, plain)}") from None
 
     def replace(self, **changes: object) -> Scenario:

@@ -29,7 +29,7 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field, ValidationError, field_validator, model_validator
 
-from uavintercept.config.describe import describe_error
+from uavintercept.config.describe import describe_error, other_kind
 from uavintercept.config.limits import MAX_CELL_EPISODES
 from uavintercept.config.reading import parse_toml, plain_config, read_config_text
 from uavintercept.config.scenario import Frozen, ScenarioError
@@ -220,7 +220,15 @@ def parse_sweep(text: str, source: str = "<string>") -> SweepFile:
     try:
         return SweepFile.model_validate_json(json.dumps(plain))
     except ValidationError as err:
-        raise SweepError(f"{source}: {describe_error(err, plain)}") from None
+        kind = other_kind(plain, "sweep file")
+        if kind is not None:  # (a scenario or a calibration file given by mistake)
+            raise SweepError(
+                f"{source}: {kind}; a sweep file is one [sweep] table (see examples/sweeps/, "
+                "or `uavintercept sweep-schema`)"
+            ) from None
+        raise SweepError(
+            f"{source}: {describe_error(err, plain, 'uavintercept sweep-schema')}"
+        ) from None
 
 
 def read_sweep(path: str | Path) -> tuple[SweepFile, str]:
