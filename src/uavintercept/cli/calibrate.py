@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import time
+import warnings
 from pathlib import Path
 from typing import Annotated
 
@@ -12,6 +13,7 @@ import typer
 from uavintercept.cli import app
 from uavintercept.cli.errors import out as write_out
 from uavintercept.cli.errors import user_errors
+from uavintercept.config.limits import MAX_TRIALS
 
 
 @app.command()
@@ -19,7 +21,8 @@ from uavintercept.cli.errors import user_errors
 def calibrate(
     file: Annotated[Path | None, typer.Argument(help="calibration TOML file")] = None,
     trials: Annotated[
-        int | None, typer.Option(min=1, help="finished trials the study should hold")
+        int | None,
+        typer.Option(min=1, max=MAX_TRIALS, help="finished trials the study should hold"),
     ] = None,
     out: Annotated[
         Path | None, typer.Option(help="calibration directory [default: results/calibrate-NAME]")
@@ -43,17 +46,26 @@ def calibrate(
         raise CalibrationError(
             "calibrate: give a calibration file (e.g. examples/calibrate-study.toml)"
         )
-    cal, _, _ = load_calibration(file)
+    if not check:  # (the run loads it again, and warns then)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            cal, mc, _ = load_calibration(file)
+    else:
+        cal, mc, _ = load_calibration(file)
+    n = trials or cal.budget.trials
     if check:
+        from uavintercept.experiments.calibrate.size import check_size
+
+        bound = check_size(cal, n, mc, str(file))
         write_out(
-            f"ok: {file} ({cal.name}: {len(cal.target)} targets, {len(cal.param)} parameters)\n"
+            f"ok: {file} ({cal.name}: {len(cal.target)} targets, {len(cal.param)} parameters; "
+            f"{n:,} trials, up to {bound:,} episodes)\n"
         )
         return
     from uavintercept.cli.display import console, err_console
     from uavintercept.experiments.calibrate.runner import calibrate as run_calibration
 
     out = out or Path("results") / f"calibrate-{cal.name}"
-    n = trials or cal.budget.trials
     command = f"uavintercept calibrate {file} --trials {n} --out {out}"
 
     def on_trial(trial, done: int) -> None:

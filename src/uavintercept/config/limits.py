@@ -33,10 +33,16 @@ MAX_SWEEP_EPISODES = 100_000_000  # episodes of a whole sweep: cells x arms x ep
 WORKERS_PER_CORE = 4  # --workers: at most this many local worker processes per core
 MAX_TRIALS = 100_000  # calibrate --trials, budget.trials, budget.startup_trials
 MAX_FINAL = 1_000  # calibrate budget.final_top, and the number of budget.final_seeds
+MAX_RUNGS = 16  # calibrate budget.rungs: at most this many rungs (each at most MAX_EPISODES)
+MAX_PARAMS = 1_000  # calibrate: [[param]] and [[target]] tables of one file
+MAX_CALIBRATION_EPISODES = 100_000_000  # a calibration's episodes at most (its estimate)
 MAX_HJ_BYTES = 8 << 30  # memory an HJ solve may need (estimated from --grid and --horizon)
+MAX_HJ_SOLVES = 8  # tables one `hj plot` (rows) or `hj crosscheck` (--grid) may solve
+MAX_HJ_SLICES = 36  # columns (--psi headings) of `hj plot`
 MAX_HJ_STARTS = 100_000  # starts of `hj crosscheck` (x by y by psi), each one episode
 MAX_PAIRINGS = 100  # defences x attackers of `hj compare`
 MAX_REPLAY_EPISODES = 100  # episodes of one replay page
+MAX_REPLAY_AGENT_STEPS = 2_000_000  # agents x steps of a replay page's episodes (~150 B each)
 REFERENCE_AGENT_STEPS_PER_S = 1e7  # README's throughput benchmark (full stack, 2 cores)
 
 

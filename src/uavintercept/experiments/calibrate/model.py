@@ -17,7 +17,8 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from uavintercept.config.describe import describe_error
+from uavintercept.config import limits
+from uavintercept.config.describe import describe_error, other_kind
 from uavintercept.config.loading import load_scenario
 from uavintercept.config.reading import parse_toml, plain_config, read_config_text
 from uavintercept.config.scenario import Scenario, ScenarioError
@@ -27,6 +28,15 @@ from uavintercept.experiments.stats import STUDY
 Scalar = bool | int | float | str
 Choice = Scalar | dict[str, object]
 PositiveInt = Annotated[int, Field(ge=1)]
+Trials = Annotated[int, Field(ge=1, le=limits.MAX_TRIALS)]
+Pairs = Annotated[int, Field(ge=1, le=limits.MAX_EPISODES)]
+Final = Annotated[int, Field(ge=1, le=limits.MAX_FINAL)]
+Seed = Annotated[int, Field(ge=0, lt=limits.SEED_BOUND)]
+NEEDS = (
+    'a calibration file needs name = "...", at least one [[target]] and one [[param]] '
+    "table (see examples/calibrate-study.toml, or `uavintercept calibrate --schema`)"
+)
+SCHEMA = "uavintercept calibrate --schema"
 
 
 class CalibrationError(ScenarioError):
@@ -137,13 +147,13 @@ class Param(_Frozen):
 class Budget(_Frozen):
     """How many episodes each stage spends (SPEC 6(c) pairs)."""
 
-    trials: PositiveInt = 300
-    rungs: list[PositiveInt] = [66, 330]
-    reduction_factor: Annotated[int, Field(ge=2)] = 3
-    startup_trials: Annotated[int, Field(ge=0)] = 20
-    final_top: PositiveInt = 5
-    final_pairs: PositiveInt = 330
-    final_seeds: list[Annotated[int, Field(ge=0)]] = [2023, 2024, 2025]
+    trials: Trials = 300
+    rungs: Annotated[list[Pairs], Field(max_length=limits.MAX_RUNGS)] = [66, 330]
+    reduction_factor: Annotated[int, Field(ge=2, le=1000)] = 3
+    startup_trials: Annotated[int, Field(ge=0, le=limits.MAX_TRIALS)] = 20
+    final_top: Final = 5
+    final_pairs: Pairs = 330
+    final_seeds: Annotated[list[Seed], Field(max_length=limits.MAX_FINAL)] = [2023, 2024, 2025]
     sensitivity: bool = True
     sensitivity_step: Annotated[float, Field(gt=0, lt=1)] = 0.1
 
@@ -168,12 +178,14 @@ class CalibrationFile(_Frozen):
     name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_.-]+$")]
     scenario: str = "seed-montecarlo"
     fig8: str = "seed-fig8"
-    sampler_seed: Annotated[int, Field(ge=0)] = 0
+    sampler_seed: Seed = 0
     fixed: dict[str, object] = {}
     budget: Budget = Budget()
-    target: Annotated[list[Target], Field(min_length=1)]
-    check: list[Target] = Field([], description="figures counted in the report, not searched")
-    param: Annotated[list[Param], Field(min_length=1)]
+    target: Annotated[list[Target], Field(min_length=1, max_length=limits.MAX_PARAMS)]
+    check: Annotated[list[Target], Field(max_length=limits.MAX_PARAMS)] = Field(
+        [], description="figures counted in the report, not searched"
+    )
+    param: Annotated[list[Param], Field(min_length=1, max_length=limits.MAX_PARAMS)]
 
     @model_validator(mode="after")
     def _distinct_names(self) -> CalibrationFile:
@@ -221,10 +233,19 @@ def load_calibration(path: Path) -> tuple[CalibrationFile, Scenario, Scenario]:
         )
     except ScenarioError as err:
         raise CalibrationError(str(err)) from None
+    kind = other_kind(plain, "calibration file")
+    if kind is not None:
+        raise CalibrationError(f"{path}: {kind}; {NEEDS}")
     try:
         cal = CalibrationFile.model_validate_json(json.dumps(plain))
     except ValidationError as err:
-        raise CalibrationError(f"{path}: {describe_error(err, plain)}") from None
+        text = describe_error(err, plain, SCHEMA)
+        need = (
+            f"; {NEEDS}"
+            if err.errors()[0]["type"] == "missing" and len(err.errors()[0]["loc"]) == 1
+            else ""
+        )
+        raise CalibrationError(f"{path}: {text}{need}") from None
     bases = []
     for field in ("scenario", "fig8"):
         ref = getattr(cal, field)

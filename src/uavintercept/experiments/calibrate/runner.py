@@ -18,6 +18,7 @@ from uavintercept.config.loading import load_scenario
 from uavintercept.experiments.calibrate import finish, results
 from uavintercept.experiments.calibrate.model import CalibrationError, load_calibration
 from uavintercept.experiments.calibrate.search import run_search
+from uavintercept.experiments.calibrate.size import check_size
 from uavintercept.files import is_temporary, write_atomically
 from uavintercept.records.output import (
     LEGACY_MARKER,
@@ -103,8 +104,9 @@ def calibrate(
     """
     say = on_progress or (lambda msg: None)
     cal, mc, fig8 = load_calibration(file)
-    prepare(out, Path(file).read_text(encoding="utf-8"), cal.search_identity(), force)
     n = trials or cal.budget.trials
+    check_size(cal, n, mc, str(file))  # (before the directory is made)
+    prepare(out, Path(file).read_text(encoding="utf-8"), cal.search_identity(), force)
     study = run_search(cal, mc, fig8, out, trials=n, on_trial=on_trial)
     if search_only:
         return None
