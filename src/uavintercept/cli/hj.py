@@ -5,6 +5,7 @@ Needs the extra uavintercept[hj] (hj-reachability, jax); JAX is imported only in
 commands that solve, and nothing heavy is imported to answer --help.
 """
 
+import math
 from pathlib import Path
 from typing import Annotated
 
@@ -12,7 +13,9 @@ import typer
 
 from uavintercept.cli import app, light_app
 from uavintercept.cli.errors import out, user_errors
+from uavintercept.config.limits import MAX_HJ_SLICES, MAX_HJ_SOLVES
 from uavintercept.defaults import DEFAULT_SCENARIO
+from uavintercept.errors import ScenarioError
 
 # the solve's defaults (``hj.spec``: DEFAULT_HORIZON_S, DEFAULT_SHAPE, DEFAULT_BOX_KM,
 # DEFAULT_ACCURACY; tests/test_hj.py checks that they agree), here so --help stays light
@@ -43,16 +46,31 @@ def solve_spec(scenario: str, sets, horizon: float, grid: str, box: float, accur
     from uavintercept.hj.spec import GridSpec, Kinematics, SolveSpec
 
     sc = _scenario(scenario, sets or [])
-    return sc, SolveSpec(
-        Kinematics.from_scenario(sc), horizon, GridSpec(_shape(grid), box), accuracy
-    )
+    kinematics = Kinematics.from_scenario(sc)
+    try:
+        return sc, SolveSpec(kinematics, horizon, GridSpec(_shape(grid), box), accuracy)
+    except ScenarioError as err:  # (named by the spec's fields: say the options)
+        text = str(err)
+        for field, option in SPEC_OPTIONS.items():
+            if text.startswith(field):
+                text = option + text[len(field) :]
+                break
+        raise ScenarioError(text) from None
+
+
+SPEC_OPTIONS = {  # the SolveSpec's fields (its messages' first words), as options
+    "grid: ": "--grid: ",
+    "grid ": "--grid, --horizon: grid ",
+    "horizon_s: ": "--horizon: ",
+    "box_km: ": "--box: ",
+    "accuracy: ": "--accuracy: ",
+}
 
 
 def _scenario(name: str, sets: list[str]):
     import tomllib
 
     from uavintercept.config.loading import load_scenario
-    from uavintercept.config.scenario import ScenarioError
 
     sc = load_scenario(name)
     changes = {}
@@ -71,8 +89,6 @@ def _scenario(name: str, sets: list[str]):
 
 
 def _shape(grid: str) -> tuple[int, int, int]:
-    from uavintercept.config.scenario import ScenarioError
-
     try:
         shape = tuple(int(v) for v in grid.split(","))
     except ValueError:
@@ -159,20 +175,66 @@ def hj_plot(
     ] = None,
 ) -> None:
     """Draw capture-set slices at fixed relative headings, boundary marked (solves if needed)."""
-    from uavintercept.config.scenario import ScenarioError
     from uavintercept.hj.slices import plot_slices
 
+    angles = _angles(psi)
+    if extent is not None and not (math.isfinite(extent) and extent > 0):
+        raise ScenarioError(f"--extent: must be a positive number of km (got {extent:g})")
+    figure_path(out_path)
+    extras = [None, *(compare or [])]
+    if len(extras) > MAX_HJ_SOLVES:
+        raise ScenarioError(
+            f"--compare: at most {MAX_HJ_SOLVES - 1} further rows, each a solve (got "
+            f"{len(extras) - 1})"
+        )
+    specs = []  # every row checked (its scenario, its changes, its grid) before any solve
+    for extra in extras:
+        more = [] if extra is None else [m for m in extra.split(";") if m.strip()]
+        if extra is not None and not more:
+            raise ScenarioError(f"--compare: expected KEY=VALUE[;KEY=VALUE] (got {extra!r})")
+        try:
+            _, spec = solve_spec(scenario, [*(sets or []), *more], horizon, grid, box, accuracy)
+        except ScenarioError as err:
+            if extra is None:
+                raise
+            raise ScenarioError(
+                f"--compare {extra!r}: {str(err).removeprefix('--set: ')}"
+            ) from None
+        specs.append(spec)
+    rows = [(_label(spec.kinematics), cached_table(spec)) for spec in specs]
+    path = plot_slices(rows, out_path, psi_deg=angles, extent_km=extent)
+    out(f"wrote {path}\n")
+
+
+def _angles(psi: str) -> tuple[float, ...]:
+    """``--psi``: comma-separated finite degrees, at most ``MAX_HJ_SLICES`` of them."""
     try:
         angles = tuple(float(v) for v in psi.split(","))
     except ValueError:
         raise ScenarioError(f"--psi: comma-separated degrees (got {psi!r})") from None
-    rows = []
-    for extra in [None, *(compare or [])]:
-        more = [] if extra is None else extra.split(";")
-        _, spec = solve_spec(scenario, [*(sets or []), *more], horizon, grid, box, accuracy)
-        rows.append((_label(spec.kinematics), cached_table(spec)))
-    path = plot_slices(rows, out_path, psi_deg=angles, extent_km=extent)
-    out(f"wrote {path}\n")
+    if not all(math.isfinite(a) for a in angles):
+        raise ScenarioError(f"--psi: finite degrees (got {psi!r})")
+    if len(angles) > MAX_HJ_SLICES:
+        raise ScenarioError(f"--psi: at most {MAX_HJ_SLICES} headings (got {len(angles)})")
+    return angles
+
+
+FIGURE_SUFFIXES = (".png", ".pdf", ".svg")
+
+
+def figure_path(path: Path) -> None:
+    """Refuse a figure path of the wrong kind before any work: a suffix matplotlib would not
+    write, a directory, or a file where its parent directory should be."""
+    if path.suffix.lower() not in FIGURE_SUFFIXES:
+        raise ScenarioError(
+            f"--out {path}: the figure must end in {', '.join(FIGURE_SUFFIXES)} "
+            f"(got {path.suffix or 'no suffix'!r})"
+        )
+    if path.is_dir():
+        raise ScenarioError(f"--out {path}: is a directory; give a file name ending in .png")
+    blocker = next((p for p in path.parents if p.exists() and not p.is_dir()), None)
+    if blocker is not None:
+        raise ScenarioError(f"--out {path}: {blocker} is a file, not a directory")
 
 
 def _label(k) -> str:

@@ -21,7 +21,9 @@ from uavintercept.cli.hj import (
     hj_app,
     solve_spec,
 )
+from uavintercept.config.limits import MAX_EPISODES, MAX_HJ_SOLVES, MAX_PAIRINGS, check_seed
 from uavintercept.defaults import DEFAULT_SCENARIO
+from uavintercept.errors import ScenarioError
 
 
 def _played(label: str, run, *args, **kwargs):
@@ -66,13 +68,22 @@ def hj_crosscheck(
     from uavintercept.hj.crosscheck import StartGrid, crosscheck, heuristic_pairs
 
     starts = StartGrid(step_km=step, x_km=(x_from, x_to), y_km=y_to, psi_count=psi_count)
+    grids = grid or [GRID]
+    if len(grids) > MAX_HJ_SOLVES:
+        raise ScenarioError(f"--grid: at most {MAX_HJ_SOLVES}, each a solve (got {len(grids)})")
+    if not 0 <= min_agreement <= 100:
+        raise ScenarioError(f"--min-agreement: a percentage from 0 to 100 (got {min_agreement:g})")
+    if not (math.isfinite(heuristics_band) and heuristics_band > 0):
+        raise ScenarioError(
+            f"--heuristics-band: must be a positive number of km (got {heuristics_band:g})"
+        )
+    specs = [(g, *solve_spec(scenario, sets, horizon, g, box, accuracy)) for g in grids]
     worst = 100.0
     out(
         "grid        res_km  states  clear_in  clear_out  agree_%  escaped_in  captured_out  "
         "near0  near0_agree\n"
     )
-    for g in grid or [GRID]:
-        sc, spec = solve_spec(scenario, sets, horizon, g, box, accuracy)
+    for g, sc, spec in specs:  # (every grid checked before the first solve)
         table = cached_table(spec)
         a = _played(f"cross-check {g}", crosscheck, table, sc, starts)
         c, rate = a.counts(), 100 * a.rate()
@@ -113,7 +124,9 @@ def hj_crosscheck(
 @user_errors
 def hj_compare(
     scenario: Annotated[str, typer.Argument(help="preset name or TOML file")] = "seed-montecarlo",
-    episodes: Annotated[int, typer.Option(min=1, help="episodes of each pairing")] = 660,
+    episodes: Annotated[
+        int, typer.Option(min=1, max=MAX_EPISODES, help="episodes of each pairing")
+    ] = 660,
     defenders: Annotated[
         str, typer.Option(help="defences, comma-separated")
     ] = "voronoi-defense,hj-voronoi,hj-pursuit,pure-pursuit",
@@ -128,13 +141,27 @@ def hj_compare(
     inside its capture set (V below minus the grid's resolution; the episodes' column
     hj_first_inside_s). The hj strategies play the cached table for the scenario's kinematics.
     """
+    from uavintercept.config import limits
     from uavintercept.config.loading import load_scenario
-    from uavintercept.config.scenario import ScenarioError
     from uavintercept.hj.compare import compare
     from uavintercept.strategies import strategy_info
 
     sc = load_scenario(scenario)
+    if seed is not None:
+        check_seed(seed, "--seed")
     sides = {"defenders": tuple(defenders.split(",")), "attackers": tuple(attackers.split(","))}
+    pairings = len(sides["defenders"]) * len(sides["attackers"])
+    if pairings > MAX_PAIRINGS:
+        raise ScenarioError(
+            f"--defenders, --attackers: {pairings} pairings; at most {MAX_PAIRINGS} "
+            "(docs/model.md#limits)"
+        )
+    limits.warn_if_large(
+        episodes=pairings * episodes,
+        steps=sc.steps,
+        agents=sc.defenders.count + sc.attackers.count,
+        what="this comparison",
+    )
     for team, names in sides.items():
         for name in names:
             try:

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from uavintercept.config.limits import MAX_HJ_STARTS
 from uavintercept.config.scenario import Scenario
 from uavintercept.hj import HJError
 from uavintercept.hj.spec import Kinematics
@@ -52,11 +53,41 @@ class StartGrid:
     y_km: float = 6.0
     psi_count: int = 8
 
+    def __post_init__(self) -> None:
+        lo, hi = self.x_km
+        if not (math.isfinite(self.step_km) and self.step_km > 0):
+            raise HJError(f"--step: must be a positive number of km (got {self.step_km:g})")
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+            raise HJError(f"--x-from, --x-to: finite km with x-from < x-to (got {lo:g}, {hi:g})")
+        if not (math.isfinite(self.y_km) and self.y_km >= 0):
+            raise HJError(f"--y-to: must be a number of km >= 0 (got {self.y_km:g})")
+        if not 1 <= self.psi_count <= 360:
+            raise HJError(f"--psi-count: must be from 1 to 360 (got {self.psi_count})")
+        nx, ny = (hi - lo) / self.step_km + 1, self.y_km / self.step_km + 1  # (floats: inf)
+        if nx * ny * self.psi_count > MAX_HJ_STARTS:
+            raise HJError(
+                f"--step {self.step_km:g}: {nx * ny * self.psi_count:,.3g} starts ({nx:,.0f} x "
+                f"by {ny:,.0f} y by {self.psi_count} psi), each an episode; at most "
+                f"{MAX_HJ_STARTS:,} (docs/model.md#limits): a larger --step, a smaller box of "
+                "starts or fewer --psi-count"
+            )
+
+    def sizes(self) -> tuple[int, int]:
+        """Starts along x and along y (before those inside the capture disk are left out)."""
+        lo, hi = self.x_km
+        return int(round((hi - lo) / self.step_km)) + 1, int(round(self.y_km / self.step_km)) + 1
+
+    def count(self) -> int:
+        """The starts of the grid, at most (x by y by psi)."""
+        nx, ny = self.sizes()
+        return nx * ny * self.psi_count
+
     def states(self, capture_radius_km: float) -> np.ndarray:
         """(S, 3) states (x km, y km, psi rad), those inside the capture disk left out."""
-        lo, hi = self.x_km
-        xs = lo + self.step_km * np.arange(int(round((hi - lo) / self.step_km)) + 1)
-        ys = self.step_km * np.arange(int(round(self.y_km / self.step_km)) + 1)
+        lo, _ = self.x_km
+        nx, ny = self.sizes()
+        xs = lo + self.step_km * np.arange(nx)
+        ys = self.step_km * np.arange(ny)
         ps = -math.pi + 2 * math.pi * np.arange(self.psi_count) / self.psi_count
         X, Y, P = np.meshgrid(xs, ys, ps, indexing="ij")
         s = np.stack([X.ravel(), Y.ravel(), P.ravel()], axis=1)

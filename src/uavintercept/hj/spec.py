@@ -15,6 +15,7 @@ from dataclasses import asdict, dataclass, field
 from functools import lru_cache
 from importlib import metadata
 
+from uavintercept.config.limits import MAX_HJ_BYTES
 from uavintercept.config.scenario import Scenario
 from uavintercept.hj import INSTALL_HINT, HJError
 
@@ -26,6 +27,12 @@ DEFAULT_BOX_KM = 10.0
 DEFAULT_ACCURACY = "high"
 DEFAULT_SLICE_S = 1.0
 PACKAGES = ("hj-reachability", "jax", "jaxlib")
+# a solve's memory, measured (peak RSS above JAX's own, grids of 0.24 and 0.97 million nodes,
+# 6 to 41 slices): about 290 bytes a node (the solver's work arrays, the table and its
+# gradients) and 13 a node and kept slice (float32, and the float64 copy the table is built
+# from); the estimate rounds both up
+SOLVE_BYTES_PER_NODE = 320
+SOLVE_BYTES_PER_NODE_SLICE = 16
 
 
 @dataclass(frozen=True)
@@ -140,6 +147,20 @@ class SolveSpec:
             raise HJError(f"accuracy: must be one of {', '.join(ACCURACIES)} (got {self.accuracy})")
         if not (self.slice_s > 0 and self.slice_s <= self.horizon_s):
             raise HJError(f"slice_s: must be in (0, horizon_s] (got {self.slice_s})")
+        need = self.memory_bytes()
+        if need > MAX_HJ_BYTES:
+            nx, ny, npsi = self.grid.shape
+            raise HJError(
+                f"grid {nx:,}x{ny:,}x{npsi:,} with T = {self.horizon_s:g} s: the solve would need "
+                f"about {need / 2**30:,.3g} GiB ({nx * ny * npsi:,} nodes x {self.slices + 1:,} "
+                f"slices); at most {MAX_HJ_BYTES / 2**30:g} GiB (docs/model.md#limits): a "
+                "coarser --grid or a shorter --horizon"
+            )
+
+    def memory_bytes(self) -> int:
+        """The memory a solve of this spec needs, estimated (``SOLVE_BYTES_PER_NODE``)."""
+        nodes = self.grid.shape[0] * self.grid.shape[1] * self.grid.shape[2]
+        return nodes * (SOLVE_BYTES_PER_NODE + SOLVE_BYTES_PER_NODE_SLICE * (self.slices + 1))
 
     @property
     def slices(self) -> int:
