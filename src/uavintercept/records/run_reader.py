@@ -16,7 +16,7 @@ from uavintercept.config.loading import load_scenario
 from uavintercept.config.scenario import Scenario
 from uavintercept.errors import DamagedFileError, ScenarioError
 from uavintercept.records.integrity import scenario_digest
-from uavintercept.records.output import OutputError
+from uavintercept.records.output import OutputError, directory_kind
 from uavintercept.records.store import INDEX, LEGACY_FILE, TRAJECTORY_DIR, open_trajectories
 from uavintercept.records.trajectory import Trajectories, describe_episodes
 
@@ -84,6 +84,13 @@ class RecordedRun:
             raise DamagedFileError(
                 f"{path}: not a table of `uavintercept run` (no column {missing[0]!r}); {RERUN}"
             )
+        for column in TABLE_COLUMNS[name]:  # (a table rewritten by hand: its types changed)
+            numeric = pd.api.types.is_numeric_dtype(table[column])
+            if numeric == (column == "outcome"):
+                raise DamagedFileError(
+                    f"{path}: column {column!r} holds {table[column].dtype} values, not "
+                    f"{'names' if column == 'outcome' else 'numbers'}; {RERUN}"
+                )
         return table
 
     def episode_row(self, k: int) -> dict:
@@ -108,6 +115,12 @@ def open_run(directory: Path | str) -> RecordedRun:
     if not directory.is_dir():
         what = "does not exist" if not directory.exists() else "is not a directory"
         raise OutputError(f"{directory}: {what}; give a directory written by `uavintercept run`")
+    kind = directory_kind(directory)
+    if kind not in (None, "run"):
+        raise OutputError(
+            f"{directory}: holds a uavintercept {kind}, not a run; give a directory written by "
+            "`uavintercept run` (with --record)"
+        )
     try:
         store = open_trajectories(directory)
     except FileNotFoundError:

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from uavintercept.config.limits import MAX_REPLAY_AGENT_STEPS, MAX_REPLAY_EPISODES
 from uavintercept.config.scenario import Scenario
 from uavintercept.records.output import OutputError
 from uavintercept.records.run_reader import RecordedRun, open_run
@@ -85,6 +86,7 @@ def replay_payload(results_dir: Path | str, *, episodes: Sequence[int] | None = 
     run = open_run(results_dir)
     scenario = run.scenario
     chosen = _choose(run, episodes)
+    _check_size(run, chosen)
     attackers = run.table("attackers")
     parts, searched = [], False
     for k in chosen:
@@ -130,8 +132,28 @@ def _choose(run: RecordedRun, episodes: Sequence[int] | None) -> list[int]:
                 stacklevel=3,
             )
         return recorded[:DEFAULT_EPISODES]
-    run.check_recorded(episodes)
-    return list(dict.fromkeys(int(k) for k in episodes))
+    chosen = list(dict.fromkeys(int(k) for k in episodes))
+    if len(chosen) > MAX_REPLAY_EPISODES:
+        raise OutputError(
+            f"--episode: at most {MAX_REPLAY_EPISODES} episodes a page (got {len(chosen)}); "
+            "write several pages"
+        )
+    run.check_recorded(chosen)
+    return chosen
+
+
+def _check_size(run: RecordedRun, chosen: list[int]) -> None:
+    """Refuse a page whose episodes hold more than ``MAX_REPLAY_AGENT_STEPS`` agent-steps
+    (the page would be too large for a browser), before any episode is read."""
+    sc = run.scenario
+    agents = sc.defenders.count + sc.attackers.count
+    steps = sum(int(run.store.steps(k)) for k in chosen)
+    if steps * agents > MAX_REPLAY_AGENT_STEPS:
+        raise OutputError(
+            f"--episode: {len(chosen)} episodes of {steps:,} steps in all x {agents:,} agents "
+            f"= {steps * agents:,} agent-steps; a page holds at most {MAX_REPLAY_AGENT_STEPS:,} "
+            "(docs/model.md#limits): choose fewer episodes with --episode"
+        )
 
 
 def _outcomes(attackers, episode: int, M: int) -> list[dict] | None:
