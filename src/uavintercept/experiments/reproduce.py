@@ -20,8 +20,15 @@ from uavintercept.config.scenario import Scenario, ScenarioError
 from uavintercept.experiments.paired import run_experiment
 from uavintercept.experiments.requirements import first_pass, kinematic_requirements, wide_pairs
 from uavintercept.experiments.stats import STUDY
+from uavintercept.files import is_temporary
 from uavintercept.game.simulate import simulate
-from uavintercept.records.output import make_dirs
+from uavintercept.records.output import (
+    OutputError,
+    directory_kind,
+    make_dirs,
+    mark_directory,
+    writing_into,
+)
 from uavintercept.records.results import to_json
 from uavintercept.records.signed import check_replaceable, replacing, signature
 from uavintercept.version import __version__
@@ -88,6 +95,45 @@ VARIANTS = (  # SPEC 6(c)-5 and the issue's grid
         {"search.swath_km": SEAM_FREE_SWATH_KM},
     ),
 )
+
+
+WORK_KIND = "reproduction"  # the kind of the work directory (``records.output``)
+
+
+def work_names() -> set[str]:
+    """What ``reproduce`` writes at the top of its work directory."""
+    return {"fig8", "montecarlo", *(f"variant-{v.name}" for v in VARIANTS)}
+
+
+def prepare_work(work: Path) -> None:
+    """Create (or check) the work directory: absent, empty, or one that ``reproduce`` wrote
+    (its marker, or, written before it had one, nothing but its own directories).
+
+    Raises:
+        OutputError: a directory of another kind, or one holding what reproduce did not
+            write; a file where the directory should be.
+        PlaceError: the system refuses to create it or to write into it.
+    """
+    if work.is_dir():
+        kind = directory_kind(work)
+        if kind is not None and kind != WORK_KIND:
+            raise OutputError(
+                f"--work {work}: holds a uavintercept {kind}, not a reproduction's work "
+                "directory; choose another --work"
+            )
+        foreign = sorted(
+            n
+            for n in (p.name for p in work.iterdir())
+            if n not in work_names() and not n.startswith(".") and not is_temporary(n)
+        )
+        if kind is None and foreign:
+            raise OutputError(
+                f"--work {work}: holds {foreign[0]!r}, which uavintercept reproduce did not "
+                "write; choose another --work or empty it"
+            )
+    make_dirs(work, "the work directory")
+    with writing_into(work, "cannot write into the work directory"):
+        mark_directory(work, WORK_KIND)
 
 
 def variant_by_name(names: list[str] | None) -> list[Variant]:
@@ -213,7 +259,7 @@ def reproduce(
     for path in written:  # refuse a user's file, or a place that cannot be made, up front
         check_replaceable(path, COMMAND, force)
     make_dirs(figures, "the report's directory")
-    make_dirs(work, "the work directory")
+    prepare_work(Path(work))
     say("Fig. 8 case")
     f8, f8_res = fig8_facts(fig8)
     with replacing(figures / FIG8, COMMAND, force) as tmp:
