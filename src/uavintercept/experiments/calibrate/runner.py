@@ -17,7 +17,7 @@ from pathlib import Path
 from uavintercept.config.loading import load_scenario
 from uavintercept.experiments.calibrate import finish, results
 from uavintercept.experiments.calibrate.model import CalibrationError, load_calibration
-from uavintercept.experiments.calibrate.search import run_search
+from uavintercept.experiments.calibrate.search import run_search, study_errors
 from uavintercept.experiments.calibrate.size import check_size
 from uavintercept.files import is_temporary, write_atomically
 from uavintercept.records.output import (
@@ -107,25 +107,26 @@ def calibrate(
     n = trials or cal.budget.trials
     check_size(cal, n, mc, str(file))  # (before the directory is made)
     prepare(out, Path(file).read_text(encoding="utf-8"), cal.search_identity(), force)
-    study = run_search(cal, mc, fig8, out, trials=n, on_trial=on_trial)
-    if search_only:
-        return None
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)  # the scenarios' kinematics notes
-        best = finish.reevaluate(study, cal, mc, fig8, say)
-        sens = None
-        if best and cal.budget.sensitivity:
-            sens = finish.sensitivity(study, cal, mc, fig8, best[0], say)
-    imp = finish.importances(study, cal)
-    command = command or f"uavintercept calibrate {file} --trials {n} --out {out}"
-    data = results.build(
-        study, cal, mc, file=str(file), command=command, best=best, sens=sens, imp=imp
-    )
-    preset = None
-    if best:
-        ref = cal.scenario
+    with study_errors(out):  # (a damaged study.db: one line naming it)
+        study = run_search(cal, mc, fig8, out, trials=n, on_trial=on_trial)
+        if search_only:
+            return None
         with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)
-            base = load_scenario(Path(file).parent / ref if ref.endswith(".toml") else ref)
-            preset = results.preset_scenario(base, data)
+            warnings.simplefilter("ignore", UserWarning)  # the scenarios' kinematics notes
+            best = finish.reevaluate(study, cal, mc, fig8, say)
+            sens = None
+            if best and cal.budget.sensitivity:
+                sens = finish.sensitivity(study, cal, mc, fig8, best[0], say)
+        imp = finish.importances(study, cal)
+        command = command or f"uavintercept calibrate {file} --trials {n} --out {out}"
+        data = results.build(
+            study, cal, mc, file=str(file), command=command, best=best, sens=sens, imp=imp
+        )
+        preset = None
+        if best:
+            ref = cal.scenario
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", UserWarning)
+                base = load_scenario(Path(file).parent / ref if ref.endswith(".toml") else ref)
+                preset = results.preset_scenario(base, data)
     return results.write(out, data, preset)

@@ -21,14 +21,17 @@ killed process's trial stays RUNNING until its heartbeat is ``GRACE_S`` old, the
 
 from __future__ import annotations
 
+import errno
 import math
 import os
 import time
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 from uavintercept.config.scenario import Scenario, ScenarioError
+from uavintercept.errors import DamagedFileError, PlaceError
 from uavintercept.experiments.calibrate import space
 from uavintercept.experiments.calibrate.distance import distance
 from uavintercept.experiments.calibrate.evaluate import evaluate
@@ -75,6 +78,34 @@ class RungPruner:
         ]
         better = sum(v < mine for v in values)
         return not better < max(1, len(values) // self.eta)
+
+
+@contextmanager
+def study_errors(out: Path) -> Iterator[None]:
+    """The study's database refusing as one line naming ``out/study.db``: a file that is not
+    a readable SQLite database (truncated, overwritten, of another program) is a damaged file
+    (``DamagedFileError``, exit status 2); one the system will not open, lock or write
+    (``OperationalError``: permissions, a read-only or full disk) a ``PlaceError``."""
+    optuna_module()  # (says how to install Optuna, and so SQLAlchemy, when it is missing)
+    from sqlalchemy.exc import DatabaseError, OperationalError
+
+    path = Path(out) / DB
+    try:
+        yield
+    except OperationalError as err:
+        if path.exists() and not path.is_file():  # (a path of the wrong kind: the input)
+            raise DamagedFileError(
+                f"{path}: is not a file (the calibration's study); move it away"
+            ) from None
+        cause = str(getattr(err, "orig", None) or err).splitlines()[0]
+        message = f"the calibration's study cannot be used: {cause}"
+        raise PlaceError(errno.EIO, message, str(path)) from None
+    except DatabaseError as err:
+        cause = str(getattr(err, "orig", None) or err).splitlines()[0]
+        raise DamagedFileError(
+            f"{path}: not a readable Optuna study ({cause}); move it away to start the "
+            "calibration afresh (its trials are lost), or give another --out"
+        ) from None
 
 
 def open_study(cal: CalibrationFile, out: Path):
