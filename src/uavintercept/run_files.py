@@ -19,6 +19,7 @@ def write_files(results, directory: Path, snapshot: bool = True) -> None:
     written as one chunk. (``staged`` adds the marker when the block ends.)
     """
     from uavintercept.records.chunk_writer import ChunkWriter
+    from uavintercept.records.integrity import scenario_digest
     from uavintercept.records.results import to_json
     from uavintercept.records.store import TRAJECTORY_DIR, TrajectoryStore
 
@@ -33,8 +34,10 @@ def write_files(results, directory: Path, snapshot: bool = True) -> None:
         if isinstance(traj, TrajectoryStore):
             if not (dest.exists() and dest.samefile(traj.directory)):
                 traj.copy_to(dest)
-        else:
-            writer = ChunkWriter(dest)
+        else:  # (with the identity a streamed run carries: the readers check it)
+            writer = ChunkWriter(
+                dest, identity={"scenario_sha256": scenario_digest(results.scenario)}
+            )
             writer.write(traj)
             writer.close()
         if snapshot:

@@ -77,8 +77,9 @@ def check_sweep_directory(out: Path) -> None:
 
 
 def read_cells(out: Path, man: dict) -> pd.DataFrame:
-    """``cells.parquet``, readable and (when it carries one) matching its identity and
-    checksum; tables written before they carried one are read as they are."""
+    """``cells.parquet``, readable and matching its identity and checksum (a table without
+    them, rewritten by another program or written before tables carried them, is refused:
+    rerunning the sweep writes it again from its tasks' files)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
@@ -91,12 +92,10 @@ def read_cells(out: Path, man: dict) -> pd.DataFrame:
     except (pa.ArrowException, OSError, ValueError) as err:
         reason = " ".join(str(err).split()).split(": ")[-1].split(". ")[0][:80]
         raise DamagedFileError(f"{path}: not a readable Parquet file ({reason}); {AGAIN}") from None
-    stored = (table.schema.metadata or {}).get(META_KEY)
-    if stored is None:
-        return cells
+    stored = (table.schema.metadata or {}).get(META_KEY)  # (None: copied in, or rewritten)
     try:
         stored = json.loads(stored)
-    except ValueError:
+    except (TypeError, ValueError):
         stored = None
     expected = cells_identity(man)
     if not isinstance(stored, dict) or any(stored.get(k) != v for k, v in expected.items()):
