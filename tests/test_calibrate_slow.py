@@ -107,3 +107,49 @@ def test_shipped_preset_plays_its_stored_figures():
             a, b = mine[key], theirs[key]
             assert (a is None or math.isnan(a)) if b is None else a == pytest.approx(b, abs=1e-9)
     assert rerun["reproduces"]
+
+
+def _running(out: Path) -> list[int]:
+    """Numbers of the trials RUNNING in the study (none while its tables are not made)."""
+    try:
+        with sqlite3.connect(out / "study.db", timeout=30) as con:
+            rows = con.execute("SELECT number FROM trials WHERE state = 'RUNNING'").fetchall()
+    except sqlite3.OperationalError:
+        return []
+    return [int(r[0]) for r in rows]
+
+
+def test_sigkill_during_a_trial_then_resume_counts_no_trial_twice(tmp_path):
+    """Killed while a trial is being played (after 2 finished ones): the rerun plays only the
+    missing trials, the interrupted one never counts (left RUNNING, or failed once stale), and
+    the study ends with exactly ``trials`` finished trials, each number once."""
+    file, out = tiny_file(tmp_path, trials=6), tmp_path / "out"
+    proc = subprocess.Popen(
+        _command(file, out), env=_env(), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+    deadline, interrupted = time.monotonic() + 600, []
+    while proc.poll() is None and time.monotonic() < deadline:
+        interrupted = _running(out) if _finished(out) >= 2 else []
+        if interrupted:
+            break
+        time.sleep(0.02)
+    assert proc.poll() is None and interrupted, "no trial was running when it could be killed"
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    killed_at = _finished(out)
+    assert 2 <= killed_at < 6
+    assert not (out / "calibration.json").exists()
+    res = subprocess.run(
+        _command(file, out, "--search-only"), env=_env(), capture_output=True, text=True
+    )
+    assert res.returncode == 0, res.stderr
+    played = [line for line in res.stderr.splitlines() if line.startswith("trial ")]
+    assert len(played) == 6 - killed_at  # the interrupted trial is not played again as itself
+    trials = _study(out).trials
+    done = [t for t in trials if t.state.is_finished() and t.state.name in ("COMPLETE", "PRUNED")]
+    assert len(done) == 6
+    numbers = [t.number for t in trials]
+    assert len(set(numbers)) == len(numbers)
+    for number in interrupted:  # the trial the kill interrupted: never counted
+        state = trials[number].state
+        assert state in (optuna.trial.TrialState.RUNNING, optuna.trial.TrialState.FAIL), state

@@ -4,6 +4,7 @@ twice. Slow: each round starts a real process."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import subprocess
@@ -114,6 +115,57 @@ def test_sweep_sigkill_at_random_moments_then_resume(tmp_path):
         assert proc.returncode in (0, -signal.SIGKILL)
     assert kills >= 1
     subprocess.run([*args, "--out", str(out)], check=True, capture_output=True)
+    pd.testing.assert_frame_equal(pd.read_parquet(out / "cells.parquet"), whole.cells)
+    episodes = pd.read_parquet(out / "episodes")
+    episodes["cell"] = episodes["cell"].astype("int64")
+    episodes = episodes.sort_values(["cell", "arm", "episode"], kind="stable")
+    pd.testing.assert_frame_equal(episodes.reset_index(drop=True), whole.episodes())
+    assert not episodes.duplicated(["cell", "arm", "episode"]).any()
+
+
+def _kill_with_children(proc: subprocess.Popen) -> None:
+    """SIGKILL the client and then the local cluster's processes it started (a killed
+    client's workers would outlive it)."""
+    import psutil
+
+    try:
+        children = psutil.Process(proc.pid).children(recursive=True)
+    except psutil.NoSuchProcess:
+        children = []
+    os.kill(proc.pid, signal.SIGKILL)
+    for child in children:
+        with contextlib.suppress(psutil.NoSuchProcess):
+            child.send_signal(signal.SIGKILL)
+
+
+@pytest.mark.slow
+def test_sweep_on_a_local_cluster_sigkill_at_random_moments_then_resume(tmp_path):
+    """``uavintercept sweep --workers 2`` (a Dask LocalCluster of two worker processes),
+    killed with its cluster at random moments, then run to the end: the tables of an
+    uninterrupted sweep, every episode once."""
+    from uavintercept import run_sweep
+
+    f = tmp_path / "grid.toml"
+    f.write_text(SWEEP)
+    whole = run_sweep(f, out=tmp_path / "whole", workers=1, figures=False)
+    args = [sys.executable, "-m", "uavintercept", "sweep", str(f), "--workers", "2", "--no-figures"]
+    started = time.perf_counter()
+    subprocess.run([*args, "--out", str(tmp_path / "timing")], check=True, capture_output=True)
+    span = time.perf_counter() - started
+    out, kills = tmp_path / "killed", 0
+    for delay in sorted(np.random.default_rng(5).uniform(0.4, 1.0, 4) * span):
+        proc = subprocess.Popen(
+            [*args, "--out", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+        )
+        time.sleep(delay)
+        if proc.poll() is None:
+            _kill_with_children(proc)
+            kills += 1
+        proc.wait(timeout=60)
+        assert proc.returncode in (0, -signal.SIGKILL)
+    assert kills >= 1
+    final = subprocess.run([*args, "--out", str(out)], capture_output=True, text=True)
+    assert final.returncode == 0, final.stderr[-2000:]
     pd.testing.assert_frame_equal(pd.read_parquet(out / "cells.parquet"), whole.cells)
     episodes = pd.read_parquet(out / "episodes")
     episodes["cell"] = episodes["cell"].astype("int64")
