@@ -287,3 +287,26 @@ def test_hj_strategies_play_the_study_by_name(stored, montecarlo):
     assert set(np.unique(modes)) <= {0, 1, 2, 3} and (modes == 0).any()
     assert res.scenario.defenders.strategy == "hj-pursuit"
     assert res.extra["defenders"]["hj_grid"] == [17, 17, 8]
+
+
+def test_a_damaged_cached_table_is_named_and_solved_again(montecarlo, tmp_path, monkeypatch):
+    """A truncated or overwritten table in the cache: ``ValueTable.load`` names the file
+    (``DamagedFileError``), and the cache treats it as absent with a warning naming it, so
+    ``hj solve`` solves it again and a strategy says which solve to run."""
+    from uavintercept.errors import DamagedFileError
+    from uavintercept.hj import cache
+    from uavintercept.hj.spec import Kinematics, SolveSpec, extra_installed
+    from uavintercept.hj.table import ValueTable
+
+    if not extra_installed():
+        pytest.skip("needs the hj extra's package versions (the cache key)")
+    monkeypatch.setenv("UAVINTERCEPT_CACHE_DIR", str(tmp_path))
+    spec = SolveSpec(Kinematics.from_scenario(montecarlo))
+    path = cache.table_path(spec)
+    path.parent.mkdir(parents=True)
+    for junk in (b"junk", b"PK\x03\x04" + bytes(300)):
+        path.write_bytes(junk)
+        with pytest.raises(DamagedFileError, match=f"{path.name}: not a solved HJ table"):
+            ValueTable.load(path)
+        with pytest.warns(UserWarning, match="not a solved HJ table.*solving again replaces it"):
+            assert cache.load(spec) is None

@@ -13,10 +13,12 @@ stale table. A ``<key>.json`` beside each table states what it holds, for people
 from __future__ import annotations
 
 import json
+import warnings
 from functools import lru_cache
 from pathlib import Path
 
 from uavintercept.compile.cache import cache_dir as _cache_root
+from uavintercept.errors import DamagedFileError
 from uavintercept.files import write_atomically
 from uavintercept.hj.spec import Kinematics, SolveSpec, cache_key, package_versions
 from uavintercept.hj.table import ValueTable
@@ -52,9 +54,18 @@ def store(table: ValueTable) -> Path:
 
 
 def load(spec: SolveSpec) -> ValueTable | None:
-    """The cached table of ``spec`` for the installed packages, or None."""
+    """The cached table of ``spec`` for the installed packages, or None (a damaged one is
+    not a solution: a warning names it, and solving again replaces it)."""
     path = table_path(spec)
-    return _read(str(path), path.stat().st_mtime_ns) if path.is_file() else None
+    return _read_or_none(path) if path.is_file() else None
+
+
+def _read_or_none(path: Path) -> ValueTable | None:
+    try:
+        return _read(str(path), path.stat().st_mtime_ns)
+    except DamagedFileError as err:
+        warnings.warn(f"{err}; ignored (solving again replaces it)", UserWarning, stacklevel=3)
+        return None
 
 
 def solve_cached(spec: SolveSpec, *, refresh: bool = False) -> tuple[ValueTable, bool]:
@@ -102,7 +113,7 @@ def find(kinematics: Kinematics, prefer: SolveSpec | None = None) -> ValueTable 
         rank = (nodes, spec.horizon_s)
         if best_rank is None or rank > best_rank:
             best, best_rank = path, rank
-    return None if best is None else _read(str(best), best.stat().st_mtime_ns)
+    return None if best is None else _read_or_none(best)
 
 
 @lru_cache(maxsize=8)

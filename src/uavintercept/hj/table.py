@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from uavintercept.errors import DamagedFileError
 from uavintercept.files import replacing
 from uavintercept.hj.spec import SolveSpec
 
@@ -174,20 +175,39 @@ class ValueTable:
 
     @classmethod
     def load(cls, path: Path) -> ValueTable:
-        """Read a table written by :meth:`save`."""
-        with np.load(path) as z:
-            meta = json.loads(str(z["meta"]))
-            return cls(
-                SolveSpec.from_dict(meta["spec"]),
-                meta["versions"],
-                float(meta["solve_s"]),
-                z["data"],
-                z["area_km2"],
-                z["times_s"],
-                float(meta.get("cpu_s", "nan")),
-                tuple(meta.get("load_average", (float("nan"),) * 2)),
-                int(meta.get("cores", 0)),
+        """Read a table written by :meth:`save`.
+
+        Raises:
+            DamagedFileError: not such a table (truncated, overwritten, arrays of the wrong
+                shape); the message names the file.
+        """
+        import zipfile
+
+        try:
+            with np.load(path) as z:  # (allow_pickle stays False: no object arrays)
+                meta = json.loads(str(z["meta"]))
+                table = cls(
+                    SolveSpec.from_dict(meta["spec"]),
+                    meta["versions"],
+                    float(meta["solve_s"]),
+                    z["data"],
+                    z["area_km2"],
+                    z["times_s"],
+                    float(meta.get("cpu_s", "nan")),
+                    tuple(meta.get("load_average", (float("nan"),) * 2)),
+                    int(meta.get("cores", 0)),
+                )
+        except FileNotFoundError:
+            raise
+        except (zipfile.BadZipFile, OSError, EOFError, ValueError, KeyError, TypeError) as err:
+            raise DamagedFileError(
+                f"{path}: not a solved HJ table ({type(err).__name__})"
+            ) from None
+        if table.data.shape != (*table.spec.grid.shape, len(FIELDS)):
+            raise DamagedFileError(
+                f"{path}: its values do not fit its grid {table.spec.grid.shape}"
             )
+        return table
 
 
 def time_to_reach(slices: np.ndarray, times: np.ndarray) -> np.ndarray:
