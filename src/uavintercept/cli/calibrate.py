@@ -46,11 +46,9 @@ def calibrate(
         raise CalibrationError(
             "calibrate: give a calibration file (e.g. examples/calibrate-study.toml)"
         )
-    if not check:  # (the run loads it again, and warns then)
-        with warnings.catch_warnings():
+    with warnings.catch_warnings():
+        if not check:  # (the run loads it again, and warns then: once)
             warnings.simplefilter("ignore", UserWarning)
-            cal, mc, _ = load_calibration(file)
-    else:
         cal, mc, _ = load_calibration(file)
     n = trials or cal.budget.trials
     if check:
