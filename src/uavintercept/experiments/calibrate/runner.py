@@ -17,7 +17,8 @@ from pathlib import Path
 from uavintercept.config.loading import load_scenario
 from uavintercept.experiments.calibrate import finish, results
 from uavintercept.experiments.calibrate.model import CalibrationError, load_calibration
-from uavintercept.experiments.calibrate.search import run_search
+from uavintercept.experiments.calibrate.search import run_search, study_errors
+from uavintercept.experiments.calibrate.size import check_size
 from uavintercept.files import is_temporary, write_atomically
 from uavintercept.records.output import (
     LEGACY_MARKER,
@@ -25,6 +26,7 @@ from uavintercept.records.output import (
     make_dirs,
     mark_directory,
     marker_name,
+    writing_into,
 )
 
 COPY = "calibration.toml"  # the latest file that worked on the study
@@ -64,12 +66,14 @@ def prepare(out: Path, text: str, identity: str, force: bool) -> None:
                 "base scenarios, seed or rungs differ); refusing to resume. Use --force to "
                 "start it afresh"
             )
-        for name in CALIBRATION_FILES:  # only what a calibration writes
-            (out / name).unlink(missing_ok=True)
+        with writing_into(out, "cannot start the calibration afresh in it"):
+            for name in CALIBRATION_FILES:  # only what a calibration writes
+                (out / name).unlink(missing_ok=True)
     make_dirs(out, "the calibration's directory")
-    mark_directory(out, KIND)
-    for name, body in ((IDENTITY, identity), (COPY, text)):
-        write_atomically(out / name, body)
+    with writing_into(out, "cannot write the calibration into it"):
+        mark_directory(out, KIND)
+        for name, body in ((IDENTITY, identity), (COPY, text)):
+            write_atomically(out / name, body)
 
 
 def calibrate(
@@ -100,27 +104,29 @@ def calibrate(
     """
     say = on_progress or (lambda msg: None)
     cal, mc, fig8 = load_calibration(file)
-    prepare(out, Path(file).read_text(encoding="utf-8"), cal.search_identity(), force)
     n = trials or cal.budget.trials
-    study = run_search(cal, mc, fig8, out, trials=n, on_trial=on_trial)
-    if search_only:
-        return None
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)  # the scenarios' kinematics notes
-        best = finish.reevaluate(study, cal, mc, fig8, say)
-        sens = None
-        if best and cal.budget.sensitivity:
-            sens = finish.sensitivity(study, cal, mc, fig8, best[0], say)
-    imp = finish.importances(study, cal)
-    command = command or f"uavintercept calibrate {file} --trials {n} --out {out}"
-    data = results.build(
-        study, cal, mc, file=str(file), command=command, best=best, sens=sens, imp=imp
-    )
-    preset = None
-    if best:
-        ref = cal.scenario
+    check_size(cal, n, mc, str(file))  # (before the directory is made)
+    prepare(out, Path(file).read_text(encoding="utf-8"), cal.search_identity(), force)
+    with study_errors(out):  # (a damaged study.db: one line naming it)
+        study = run_search(cal, mc, fig8, out, trials=n, on_trial=on_trial)
+        if search_only:
+            return None
         with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)
-            base = load_scenario(Path(file).parent / ref if ref.endswith(".toml") else ref)
-            preset = results.preset_scenario(base, data)
+            warnings.simplefilter("ignore", UserWarning)  # the scenarios' kinematics notes
+            best = finish.reevaluate(study, cal, mc, fig8, say)
+            sens = None
+            if best and cal.budget.sensitivity:
+                sens = finish.sensitivity(study, cal, mc, fig8, best[0], say)
+        imp = finish.importances(study, cal)
+        command = command or f"uavintercept calibrate {file} --trials {n} --out {out}"
+        data = results.build(
+            study, cal, mc, file=str(file), command=command, best=best, sens=sens, imp=imp
+        )
+        preset = None
+        if best:
+            ref = cal.scenario
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", UserWarning)
+                base = load_scenario(Path(file).parent / ref if ref.endswith(".toml") else ref)
+                preset = results.preset_scenario(base, data)
     return results.write(out, data, preset)

@@ -29,12 +29,13 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field, ValidationError, field_validator, model_validator
 
-from uavintercept.config.describe import describe_error
+from uavintercept.config.describe import describe_error, other_kind
+from uavintercept.config.limits import MAX_CELL_EPISODES
 from uavintercept.config.reading import parse_toml, plain_config, read_config_text
 from uavintercept.config.scenario import Frozen, ScenarioError
 
 Finite = Annotated[float, Field(allow_inf_nan=False)]
-Count = Annotated[int, Field(ge=1, le=1_000_000)]
+Count = Annotated[int, Field(ge=1, le=MAX_CELL_EPISODES)]
 
 # keys that are not scenario fields: the attackers' start, for outcome maps (docs/sweeps.md)
 START_XY = ("attacker_start.x_km", "attacker_start.y_km")
@@ -219,7 +220,15 @@ def parse_sweep(text: str, source: str = "<string>") -> SweepFile:
     try:
         return SweepFile.model_validate_json(json.dumps(plain))
     except ValidationError as err:
-        raise SweepError(f"{source}: {describe_error(err, plain)}") from None
+        kind = other_kind(plain, "sweep file")
+        if kind is not None:  # (a scenario or a calibration file given by mistake)
+            raise SweepError(
+                f"{source}: {kind}; a sweep file is one [sweep] table (see examples/sweeps/, "
+                "or `uavintercept sweep-schema`)"
+            ) from None
+        raise SweepError(
+            f"{source}: {describe_error(err, plain, 'uavintercept sweep-schema')}"
+        ) from None
 
 
 def read_sweep(path: str | Path) -> tuple[SweepFile, str]:
