@@ -16,7 +16,10 @@ The setting is ``seed-montecarlo`` with one change (``--setting``, default ``fas
 
 Usage:
     python3 examples/train_cem.py [--setting fast-attacker] [--generations 40]
-        [--population 48] [--episodes 20] [--eval-episodes 330] [--seed 0]
+        [--population 48] [--episodes 20] [--eval-episodes 330] [--seed 0] [--save FILE]
+
+``--save FILE`` writes the trained policy as a policy file (``strategies.learned.policy``),
+which plays as a strategy anywhere a strategy name goes: ``--defenders learned:FILE``.
 
 It prints the learning curve (per generation: the mean and best fitness, the elite's
 capture rate, the wall time) and the final comparison on fresh episodes (the learned
@@ -35,6 +38,9 @@ import numpy as np
 
 from uavintercept import load_scenario, simulate
 from uavintercept.envs import InterceptVectorEnv
+from uavintercept.strategies.learned import Policy, save_policy
+from uavintercept.strategies.learned.policy import gated_features, linear_tanh
+from uavintercept.version import __version__
 
 SETTINGS = {
     "fast-attacker": {"attackers.speed_km_s": 0.36},
@@ -45,15 +51,14 @@ EVAL_SEED = 777  # fresh episodes: training draws its runs from --seed's generat
 
 def features(obs: np.ndarray, held_col: int) -> np.ndarray:
     """(B, N, 2F + 1) policy inputs: the observation, the observation gated by the
-    "attacker held" flag (so that searching and pursuing get their own weights), a bias."""
-    held = obs[..., held_col : held_col + 1]
-    ones = np.ones(obs.shape[:-1] + (1,), obs.dtype)
-    return np.concatenate([obs, obs * held, ones], axis=-1)
+    "attacker held" flag (so that searching and pursuing get their own weights), a bias
+    (``gated_features``: the inputs a saved policy computes when it plays)."""
+    return gated_features(obs, held_col)
 
 
 def act(weights: np.ndarray, x: np.ndarray) -> np.ndarray:
     """Turns (B, N) in [-1, 1]: tanh of the linear layer; ``weights`` (B, D) per row."""
-    return np.tanh(np.einsum("bnd,bd->bn", x, weights)).astype(np.float32)
+    return linear_tanh(x, weights)
 
 
 def play(
@@ -192,6 +197,31 @@ def draw_episode(args, weights: np.ndarray, path: str) -> None:
           f"{info['episodes_row']['end_time_s']:.0f} s")  # fmt: skip
 
 
+def save(args, weights: np.ndarray, argv: list[str] | None) -> None:
+    """Write the policy file: the weights, the layout, the training scenario."""
+    import sys
+
+    overrides = SETTINGS[args.setting]
+    scenario = load_scenario("seed-montecarlo").replace(**overrides)
+    words = sys.argv[1:] if argv is None else argv
+    policy = Policy(
+        team="defenders",
+        weights=weights,
+        own_count=scenario.defenders.count,
+        opponent_count=scenario.attackers.count,
+        start_strategy=scenario.defenders.strategy,  # (it chose the start headings)
+        scenario={
+            "name": "seed-montecarlo",
+            "overrides": overrides,
+            "keys": scenario.model_dump(mode="json"),
+        },
+        package_version=__version__,
+        trained_by="examples/train_cem.py " + " ".join(words),
+    )
+    path = save_policy(policy, args.save)
+    print(f"wrote {path}: play it with --defenders learned:{path}")
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--setting", choices=sorted(SETTINGS), default="fast-attacker")
@@ -205,6 +235,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--eval-episodes", type=int, default=330)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--figure", default=None, help="PNG of one fresh episode, learned policy")
+    ap.add_argument("--save", default=None, help="write the trained policy to this .npz file")
     args = ap.parse_args(argv)
     # (the faster attacker makes the scenario warn that the Voronoi laws lose their
     # guarantee, SPEC 10.2: said once here instead of at every environment)
@@ -213,6 +244,8 @@ def main(argv: list[str] | None = None) -> None:
         print("note: the attacker is faster than the defenders (SPEC 10.2: no capture guarantee)")
     started = time.perf_counter()
     weights = train(args)
+    if args.save:
+        save(args, weights, argv)
     evaluate(args, weights)
     if args.figure:
         draw_episode(args, weights, args.figure)

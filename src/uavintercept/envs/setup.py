@@ -13,8 +13,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ClassVar
 
-import numpy as np
-
 from uavintercept.config.limits import is_int
 from uavintercept.config.loading import load_scenario
 from uavintercept.config.params import GameParams
@@ -22,6 +20,7 @@ from uavintercept.config.scenario import Scenario, ScenarioError
 from uavintercept.envs.rewards import DefaultReward, RewardFn
 from uavintercept.game.simulate import with_strategies
 from uavintercept.strategies.base import StrategyBase
+from uavintercept.strategies.learned.observation import length_scale_km
 
 TEAMS = ("defenders", "attackers")
 OTHER = {"defenders": "attackers", "attackers": "defenders"}
@@ -201,7 +200,6 @@ def make_setup(
     built = {"defenders": strat_d, "attackers": strat_a}
     slots = {t: (built[t] if (t in scripted or t in refs) else LEARNER[t]()) for t in TEAMS}
     game = GameParams.from_scenario(s)
-    lo, hi = game.region.min(axis=0), game.region.max(axis=0)
     return Setup(
         scenario=s,
         game=game,
@@ -213,7 +211,7 @@ def make_setup(
         levels=int(levels),
         observation=observation,
         reward=DefaultReward() if reward is None else reward,
-        length_km=float(np.hypot(*(hi - lo))),
+        length_km=length_scale_km(game.region),
     )
 
 

@@ -4,7 +4,8 @@ A name is resolved once, at the CLI/TOML boundary, through one table: the built-
 strategies (with those of the package's extras, ``hj-*``), then those registered in this
 process (:func:`register_strategy`), then those installed packages declare under the
 entry-point group ``uavintercept.strategies`` (``name = "package.module:factory"``), and last
-a ``"package.module:attribute"`` reference.
+a ``"package.module:attribute"`` reference. A name ``learned:PATH`` is a trained policy's file
+(``strategies.learned``), played as a strategy of the team it was trained for.
 A factory is a class with ``from_scenario(scenario, **options)``, or a callable
 ``factory(scenario, **options)`` returning a strategy; ``options`` come from the scenario's
 ``<team>.strategy_options`` table.
@@ -27,6 +28,7 @@ from uavintercept.config.scenario import Scenario, ScenarioError
 GROUP = "uavintercept.strategies"
 DISTRIBUTION = "uavintercept"  # this package: its own entry points name its extras' strategies
 TEAMS = ("defenders", "attackers")
+LEARNED_PREFIX = "learned:"  # a policy file's strategy (``strategies.learned``)
 
 
 @dataclass(frozen=True)
@@ -245,6 +247,8 @@ def strategy_info(name: str, team: str) -> StrategyInfo:
         ScenarioError: unknown name (listing the team's strategies), a strategy of the
             other team, or a reference that does not import.
     """
+    if name.startswith(LEARNED_PREFIX):
+        return _learned(name, team)
     info = _builtins().get(name) or _extras().get(name) or _REGISTERED.get(name)
     if info is None:
         plugin = _plugins().get(name)
@@ -263,6 +267,21 @@ def strategy_info(name: str, team: str) -> StrategyInfo:
             f"{team}.strategy: '{name}' is a strategy for the {info.team}, not the {team}"
         )
     return info
+
+
+def _learned(name: str, team: str) -> StrategyInfo:
+    """``learned:PATH``: the policy file's strategy, for the team it was trained for."""
+    from uavintercept.strategies.learned.strategy import learned_factory
+
+    try:
+        factory = learned_factory(name)
+    except ScenarioError as err:
+        raise ScenarioError(f"{team}.strategy: {err}") from None
+    if factory.team != team:
+        raise ScenarioError(
+            f"{team}.strategy: '{name}' is a policy trained for the {factory.team}, not the {team}"
+        )
+    return StrategyInfo(name, team, "a trained policy (policy file)", factory, "policy file")
 
 
 def _reference(name: str, team: str) -> StrategyInfo:
@@ -292,6 +311,10 @@ def build_strategy(name: str, team: str, scenario: Scenario, options: dict | Non
 def name_of(strategy: Any) -> str:
     """The name a strategy object is known by (for the ``scenario.toml`` a run writes): its
     registered or plug-in name, else a ``"module:Class"`` reference."""
+    from uavintercept.strategies.learned.strategy import LearnedStrategy
+
+    if isinstance(strategy, LearnedStrategy):
+        return strategy.name
     cls = type(strategy)
     own = (*_builtins().values(), *_extras().values(), *_REGISTERED.values())
     for info in own:  # (first without the plug-ins' entry points: a scan of every package)
