@@ -76,6 +76,7 @@ from uavintercept.cli import (  # noqa: E402, F401, I001
     replay,
     experiment,
     sweep,
+    leaderboard,
     calibrate,
     scenario,
     cache,
