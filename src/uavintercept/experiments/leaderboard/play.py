@@ -125,9 +125,9 @@ def make_plan(
         played = 0
         for task in chosen:
             try:
-                sc = task.scenario_for(side, strategy)
-                with warnings.catch_warnings():
+                with warnings.catch_warnings():  # (each task's warnings: said in its docs)
                     warnings.simplefilter("ignore", UserWarning)
+                    sc = task.scenario_for(side, strategy)
                     build_strategy(strategy, side, sc, getattr(sc, side).strategy_options)
                     build_strategy(getattr(task.spec, OTHER[side]), OTHER[side], sc)
             except ScenarioError as err:
