@@ -7,7 +7,7 @@ holds it. This is the second multi-defender rule of ``docs/optimal-play.md``: th
 the attacker away from the protected area, and the HJ solution closes each capture it can
 force.
 
-The kernel is composed: ``voronoi-defense``'s own kernel (``strategies.voronoi_defense.decide``,
+The kernel is composed: ``voronoi-defense``'s own kernel (``voronoi_defense.decide_assigned``,
 with its memory, options and scratch nested in this strategy's), then the pursuit of
 ``hj.kernels`` over the defence's headings.
 """
@@ -37,7 +37,7 @@ from uavintercept.strategies.voronoi_defense import (
     VoronoiScratch,
     voronoi_scratch,
 )
-from uavintercept.strategies.voronoi_defense import decide as voronoi_decide
+from uavintercept.strategies.voronoi_defense import decide_assigned as voronoi_decide
 
 ROLES = int(Assignment.ROLES)
 

@@ -81,19 +81,32 @@ class PursuitScratch(NamedTuple):
 
 @kernel
 def pursue(b, game, view, memory, options, scratch, heading):
-    """Episode ``b``: straight at the nearest tracked attacker (with ``defense.assignment``
-    other than ``roles``, at the one assigned, SPEC 11.3), else the loiter pattern.
+    """Episode ``b``: straight at the nearest tracked attacker, else the loiter pattern.
 
-    (``options``: AssignOptions; ``scratch``: PursuitScratch.)"""
+    (``options``: AssignOptions; ``scratch``: PursuitScratch.) :func:`pursue_assigned`
+    plays ``defense.assignment`` other than ``roles`` (SPEC 11.3): two kernels, so that a
+    driver compiles the assignment's solvers only where it plays them."""
+    pursue_targets(b, game, view, memory, heading, False)
+
+
+@kernel
+def pursue_assigned(b, game, view, memory, options, scratch, heading):
+    """Episode ``b``: straight at the attacker assigned to each defender (SPEC 11.3), else
+    the loiter pattern."""
+    assign_episode(
+        b, view.time_s[b], view.own, view.tracked, view.target_pos, view.target_heading,
+        game.defenders, game.attackers.speed, game.center, game.radius, game.dt,
+        options, memory.assign, scratch.assign,
+    )  # fmt: skip
+    pursue_targets(b, game, view, memory, heading, True)
+
+
+@kernel
+def pursue_targets(b, game, view, memory, heading, grouped) -> None:
+    """Each defender at its attacker (``grouped``: the one assigned, else the nearest
+    tracked), else on its loiter pattern."""
     own = view.own
     M = view.tracked.shape[1]
-    grouped = options.method != ROLES
-    if grouped:
-        assign_episode(
-            b, view.time_s[b], own, view.tracked, view.target_pos, view.target_heading,
-            game.defenders, game.attackers.speed, game.center, game.radius, game.dt,
-            options, memory.assign, scratch.assign,
-        )  # fmt: skip
     for i in range(own.heading.shape[1]):
         x, y = own.pos[b, i, 0], own.pos[b, i, 1]
         best, best_d = -1, np.inf
@@ -149,7 +162,7 @@ class PurePursuitDefenders(StrategyBase):
         """:func:`pursue` with the assignment's options."""
         method = int(self.options.assignment)
         return StrategyKernel(
-            pursue,
+            pursue if method == ROLES else pursue_assigned,
             AssignOptions.of(self.options, game.capture_radius),
             lambda game, batch: PursuitScratch(
                 AssignScratch.empty(game.defenders.count, game.attackers.count, method)

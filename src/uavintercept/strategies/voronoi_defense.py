@@ -122,10 +122,35 @@ def decide(b, game, view, memory, options, scratch, heading):
 
     (The strategy kernel contract: ``game`` GameParams, ``view`` DefenderView, ``memory``
     VoronoiMemory, ``options`` VoronoiOptions, ``scratch`` VoronoiScratch, ``heading``
-    (B, N) out, rad.)
+    (B, N) out, rad.) The roles of SPEC 2.6 and 10.1 (``defense.assignment = "roles"``);
+    :func:`decide_assigned` plays the other methods: two kernels, so that a driver compiles
+    the assignment's solvers only where it plays them.
     """
+    engaged = search_or_cells(b, game, view, memory, options, scratch)
+    roles_and_headings(b, game, view, memory, options, scratch, heading, engaged, False)
+
+
+@kernel
+def decide_assigned(b, game, view, memory, options, scratch, heading):
+    """:func:`decide` with ``defense.assignment`` (SPEC 11.3): each attacker's roles played
+    by the defenders assigned to it (with one attacker, the roles of 10.1)."""
+    engaged = search_or_cells(b, game, view, memory, options, scratch)
+    if options.assign.method != ROLES:
+        assign_episode(
+            b, view.time_s[b], view.own, view.tracked, view.target_pos, view.target_heading,
+            game.defenders, game.attackers.speed, game.center, game.radius, game.dt,
+            options.assign, memory.assign, scratch.assign,
+        )  # fmt: skip
+    grouped = options.assign.method != ROLES and view.tracked.shape[1] > 1
+    roles_and_headings(b, game, view, memory, options, scratch, heading, engaged, grouped)
+
+
+@kernel
+def search_or_cells(b, game, view, memory, options, scratch) -> bool:
+    """The search's headings where no attacker is tracked, else the attackers' cells; returns
+    whether the episode defends."""
     own = view.own
-    wish, desired, cells = scratch.wish, scratch.desired, scratch.cells
+    wish, cells = scratch.wish, scratch.cells
     engaged = engaged_episode(b, view.tracked)
     for i in range(own.heading.shape[1]):
         wish[b, i] = own.heading[b, i]
@@ -136,20 +161,19 @@ def decide(b, game, view, memory, options, scratch, heading):
             b, view.target_pos, view.tracked, own, game.region, game.center,
             options.min_edge_km, cells, scratch.cell,
         )  # fmt: skip
-    grouped = False
-    if options.assign.method != ROLES:  # SPEC 11.3 (with one attacker: the roles, 10.1)
-        assign_episode(
-            b, view.time_s[b], own, view.tracked, view.target_pos, view.target_heading,
-            game.defenders, game.attackers.speed, game.center, game.radius, game.dt,
-            options.assign, memory.assign, scratch.assign,
-        )  # fmt: skip
-        grouped = view.tracked.shape[1] > 1
+    return engaged
+
+
+@kernel
+def roles_and_headings(b, game, view, memory, options, scratch, heading, engaged, grouped):
+    """The roles' desired headings (``grouped``: by the assignment), merged with the search's."""
+    desired, cells = scratch.desired, scratch.cells
     defense_episode(
         b, view, cells, game.center, game.radius, options.roles, memory.book, scratch.roles,
         desired, memory.role, memory.target, grouped, memory.assign.target, memory.assign.rank,
     )  # fmt: skip
     combine_episode(
-        b, engaged, view.tracked, desired, wish, cells.area, memory.cell_area,
+        b, engaged, view.tracked, desired, scratch.wish, cells.area, memory.cell_area,
         memory.area_steps, memory.area_growth_steps, heading, memory.cell_area,
     )  # fmt: skip
     memory.engaged[b] = engaged
@@ -215,7 +239,8 @@ class VoronoiDefense(StrategyBase):
             ),
             AssignOptions.of(o, game.capture_radius),
         )
-        return StrategyKernel(decide, options, _scratch_for(int(o.assignment)))
+        play = decide if o.assignment == Assignment.ROLES else decide_assigned
+        return StrategyKernel(play, options, _scratch_for(int(o.assignment)))
 
     def initial_headings(self, game: GameParams, start: GameState) -> np.ndarray:
         """Each defender starts heading at its first waypoint (SPEC 6(b)) beyond the follower's
