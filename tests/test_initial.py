@@ -8,7 +8,7 @@ import pytest
 from uavintercept import load_scenario, simulate
 from uavintercept.config.params import GameParams
 from uavintercept.game.initial import EpisodeRngs, episode_rng, initial_state
-from uavintercept.game.seeding import first_uniforms, int_words
+from uavintercept.game.seeding import first_uniforms, int_words, stream_keys
 
 SEEDS = [0, 1, 2023, 2**31 - 1, 2**32, 2**32 + 5, 2**40 + 3, 2**64 - 1, 2**64, 2**130 + 17]
 EPISODES = [0, 1, 2, 659, 10**6, 2**32 - 1, 2**32, 2**32 + 7, 2**40, 2**63 - 1]
@@ -30,6 +30,19 @@ def test_first_uniforms_on_many_episodes_and_no_episode():
     want = np.stack([episode_rng(77, k).random(2) for k in ks])
     assert np.array_equal(got, want)
     assert first_uniforms(77, ks[:0], 3).shape == (0, 3)
+
+
+def test_stream_keys_are_the_episodes_seed_sequences():
+    """Episode k's sensing key (SPEC 12.1) is SeedSequence([seed, k, 1])'s first 64-bit word,
+    for episode numbers of one and of two entropy words."""
+    episodes = np.array([0, 1, 9, 2**32 - 1, 2**32, 2**40 + 3])
+    for seed in (0, 2023, 2**63 - 1):
+        want = [np.random.SeedSequence([seed, int(k), 1]).generate_state(1, np.uint64)[0]
+                for k in episodes]  # fmt: skip
+        np.testing.assert_array_equal(stream_keys(seed, episodes, 1), want)
+        rngs = EpisodeRngs(seed, episodes, 0)
+        np.testing.assert_array_equal(rngs.sense_keys, want)
+    assert stream_keys(5, np.zeros(0, np.int64), 1).shape == (0,)
 
 
 def test_int_words_match_numpys_entropy_and_refuse_negatives():

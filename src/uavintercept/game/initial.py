@@ -15,7 +15,7 @@ import numpy as np
 from uavintercept.config.options import Spread
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
-from uavintercept.game.seeding import first_uniforms
+from uavintercept.game.seeding import first_uniforms, stream_keys
 from uavintercept.rules.launch import launched_at_start
 from uavintercept.rules.search.partition import chord_anchors
 from uavintercept.state import GameState, Outcome, TeamState
@@ -26,13 +26,25 @@ def episode_rng(seed: int, k: int) -> np.random.Generator:
     return np.random.default_rng(np.random.SeedSequence([seed, int(k)]))
 
 
+SENSING_STREAM = 1  # episode k's sensing stream: SeedSequence([seed, k, 1]) (SPEC 12.1)
+
+
 class EpisodeRngs(Sequence):
     """Each episode's generator, made on first use, past the ``drawn`` doubles that the
-    initial state took from it: the same stream as one generator used throughout."""
+    initial state took from it: the same stream as one generator used throughout.
+
+    Its ``sense_keys`` are the episodes' sensing streams: (B,) uint64, the first word of
+    ``SeedSequence([seed, k, 1])``, which keys the counter-based draws of detection and
+    measurement (``rules.sensing.draws``), apart from the start draws."""
 
     def __init__(self, seed: int, episodes: np.ndarray, drawn: int) -> None:
         self.seed, self.episodes, self.drawn = seed, episodes, drawn
         self._made: dict[int, np.random.Generator] = {}
+
+    @property
+    def sense_keys(self) -> np.ndarray:
+        """(B,) uint64: each episode's sensing stream key."""
+        return stream_keys(self.seed, np.asarray(self.episodes), SENSING_STREAM)
 
     def __len__(self) -> int:
         return len(self.episodes)

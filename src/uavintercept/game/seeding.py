@@ -88,16 +88,21 @@ def _step(hi, lo, inc_hi, inc_lo):
     return new_hi + inc_hi + (out_lo < new_lo), out_lo
 
 
-def _uniforms(entropy: list[np.ndarray], count: int) -> np.ndarray:
-    """(B, count) draws of the generators of equally long entropy words (each (B,))."""
-    pool = _pool(entropy)
-    h = INIT_B  # SeedSequence.generate_state(4, uint64): eight 32-bit words
+def _state_words(pool: list[np.ndarray], n: int) -> list[np.ndarray]:
+    """SeedSequence.generate_state(n, uint32) of the pool: n 32-bit words, each (B,)."""
+    h = INIT_B
     words = []
-    for i in range(8):
+    for i in range(n):
         v = pool[i % POOL_SIZE] ^ h
         h = (h * MULT_B) & U32
         v = (v * h) & U32
         words.append(v ^ (v >> XSHIFT))
+    return words
+
+
+def _uniforms(entropy: list[np.ndarray], count: int) -> np.ndarray:
+    """(B, count) draws of the generators of equally long entropy words (each (B,))."""
+    words = _state_words(_pool(entropy), 8)  # generate_state(4, uint64)
     seed_hi = words[0] | (words[1] << S32)  # PCG64: state from words 0-3, stream from 4-7
     seed_lo = words[2] | (words[3] << S32)
     seq_hi = words[4] | (words[5] << S32)
@@ -118,6 +123,43 @@ def _uniforms(entropy: list[np.ndarray], count: int) -> np.ndarray:
     return out
 
 
+def _by_entropy(seed: int, episodes: np.ndarray, tail: list[int], make, out: np.ndarray):
+    """``out[b] = make(entropy words of [seed, k_b, *tail])`` for every episode, in two
+    groups: k takes one entropy word below 2^32, else two (separate hash sequences)."""
+    k = np.asarray(episodes, np.int64).astype(np.uint64)
+    seed_words = [np.full(k.shape, w, np.uint64) for w in int_words(int(seed))]
+    tail_words = [w for t in tail for w in int_words(t)]
+    short = k <= U32
+    for rows, extra in ((short, []), (~short, [k[~short] >> S32])):
+        if rows.any():
+            entropy = [w[rows] for w in seed_words] + [k[rows] & U32] + extra
+            entropy += [np.full(int(rows.sum()), w, np.uint64) for w in tail_words]
+            out[rows] = make(entropy)
+    return out
+
+
+def stream_keys(seed: int, episodes: np.ndarray, stream: int) -> np.ndarray:
+    """``SeedSequence([seed, k, stream]).generate_state(1, uint64)[0]`` for every episode k:
+    the 64-bit key of episode k's stream number ``stream`` (1: sensing, SPEC 12.1),
+    independent of its start draws (``SeedSequence([seed, k])``).
+
+    Args:
+        seed: the run's seed, a non-negative int of any size.
+        episodes: (B,) episode indices k, 0 <= k < 2^63.
+        stream: the stream's number, a non-negative int.
+
+    Returns:
+        (B,) uint64.
+    """
+
+    def key(entropy: list[np.ndarray]) -> np.ndarray:
+        lo, hi = _state_words(_pool(entropy), 2)
+        return lo | (hi << S32)
+
+    out = np.empty(len(episodes), np.uint64)
+    return _by_entropy(seed, episodes, [stream], key, out)
+
+
 def first_uniforms(seed: int, episodes: np.ndarray, count: int) -> np.ndarray:
     """``default_rng(SeedSequence([seed, k])).random(count)`` for every episode k.
 
@@ -129,12 +171,5 @@ def first_uniforms(seed: int, episodes: np.ndarray, count: int) -> np.ndarray:
     Returns:
         (B, count) float64 in [0, 1).
     """
-    k = np.asarray(episodes, np.int64).astype(np.uint64)
-    seed_words = [np.full(k.shape, w, np.uint64) for w in int_words(int(seed))]
-    out = np.empty((k.shape[0], count))
-    short = k <= U32  # k takes one entropy word, else two: separate hash sequences
-    for rows, extra in ((short, []), (~short, [k[~short] >> S32])):
-        if rows.any():
-            entropy = [w[rows] for w in seed_words] + [k[rows] & U32] + extra
-            out[rows] = _uniforms(entropy, count)
-    return out
+    out = np.empty((len(episodes), count))
+    return _by_entropy(seed, episodes, [], lambda entropy: _uniforms(entropy, count), out)
