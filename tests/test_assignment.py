@@ -247,7 +247,7 @@ def play_assignment(method, pos, heading, tgt, tgt_heading, tracked, time_s, mem
     own = TeamState(np.asarray(pos, float)[None], np.asarray(heading, float)[None],
                     np.ones((1, n), np.bool_))  # fmt: skip
     params = TeamParams(np.full(n, 0.3), np.full(n, math.radians(5.0)), np.zeros(n),
-                        np.zeros(n), np.zeros(n))  # fmt: skip
+                        np.zeros(n), np.zeros(n), np.ones(n), np.ones(n), np.zeros(n))  # fmt: skip
     opt = opt or assign.AssignOptions(method, 0.0, 0.1, 1.0)
     _assign_one(0, time_s, own, np.asarray(tracked)[None], np.asarray(tgt, float)[None],
                           np.asarray(tgt_heading, float)[None], params, np.full(m, 0.3),

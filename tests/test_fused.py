@@ -58,6 +58,30 @@ CONFIGS = {
             "defense.guard_mode": "switching",
         },
     ),
+    "imperfect sensing, Kalman tracks, noisy last-seen attackers": (
+        "seed-montecarlo",
+        {
+            "defenders.sensor.p_detect": 0.8,
+            "defenders.sensor.p_detect_far": 0.4,
+            "defenders.sensor.noise_km": [0.5, 1.0, 0.0, 2.0],
+            "tracking.filter": "kalman",
+            "attackers.sensor.p_detect": 0.7,
+            "attackers.sensor.noise_km": 0.3,
+            "tracking.attacker_memory": "last_seen",
+            "tracking.velocity": "finite_difference",
+        },
+    ),
+    "Kalman tracks with track loss, two attackers": (
+        "seed-montecarlo",
+        {
+            "attackers.count": 2,
+            "defenders.sensor.p_detect": 0.5,
+            "defenders.sensor.noise_km": 1.0,
+            "tracking.filter": "kalman",
+            "tracking.defenders": "track_loss",
+            "tracking.coast_s": 10.0,
+        },
+    ),
     "fig8, short time limit": ("seed-fig8", {"t_max_s": 400.0}),
     "pure pursuit against direct": (
         "seed-montecarlo",

@@ -132,7 +132,8 @@ def _knowledge(game, state, seen, memo, tracks_, know):
     for b in range(state.done.shape[0]):
         if not state.done[b]:
             tracks.defender_tracks_episode(b, game, state, seen.by_defenders, tracks_)
-            tracks.attacker_memory_episode(b, game, state, seen.by_attackers, memo, know)
+            tracks.attacker_memory_episode(b, game, state, seen.by_attackers, memo, know,
+                                           np.uint64(0), 0)  # fmt: skip
 
 
 def detect(params, state) -> Detections:
@@ -143,7 +144,7 @@ def detect(params, state) -> Detections:
                             a.pos, a.active, state.done)  # fmt: skip
     by_a = fan_detect_batch(a.pos, a.heading, a.active, pa.sensor_range, pa.sensor_half_angle,
                             d.pos, d.active, state.done)  # fmt: skip
-    return Detections(by_d, by_a)
+    return Detections(by_d, by_a, np.zeros(len(state.done), np.uint64))
 
 
 def reference_rollout(params, defenders, attackers, state, rngs):

@@ -22,7 +22,10 @@ EXACT, FINITE_DIFFERENCE = int(VelocityKnowledge.EXACT), int(VelocityKnowledge.F
 
 def teams(N, M, speed=1.0):
     z = np.zeros(0)
-    return TeamParams(np.full(N, speed), z, z, z, z), TeamParams(np.full(M, speed), z, z, z, z)
+    return (
+        TeamParams(np.full(N, speed), z, z, z, z, z, z, np.zeros(N)),
+        TeamParams(np.full(M, speed), z, z, z, z, z, z, np.zeros(M)),
+    )
 
 
 def state(def_pos, def_heading, att_pos, t):
@@ -46,7 +49,7 @@ def _defenders(game, st, seen, tracks):
 @njit(cache=True)
 def _attackers(game, st, seen, memo, know):
     for b in range(seen.shape[0]):
-        tk.attacker_memory_episode(b, game, st, seen, memo, know)
+        tk.attacker_memory_episode(b, game, st, seen, memo, know, np.uint64(0), 0)
 
 
 def defender_step(tracks, seen, att_pos, t, mode, coast=30.0):

@@ -20,7 +20,9 @@ def sensor(range_km, half_angle) -> TeamParams:
     half = np.asarray(half_angle, np.float64)
     cos_half = np.where(half < math.pi, np.cos(half), np.nan)
     nan = np.full(half.shape, np.nan)
-    return TeamParams(nan, nan, np.asarray(range_km, np.float64), half, cos_half)
+    one = np.ones(half.shape)
+    return TeamParams(nan, nan, np.asarray(range_km, np.float64), half, cos_half, one, one,
+                      np.zeros(half.shape))  # fmt: skip
 
 
 _NO_GOALS = np.zeros((1, 1, 2))
@@ -65,7 +67,7 @@ def move_team(game: GameParams, team: TeamState, params: TeamParams, desired, sk
 def minimal_game(region, *, dt: float = 1.0, boundary: int = 0, center=(0.0, 0.0),
                  radius: float = 1.0) -> GameParams:  # fmt: skip
     """GameParams with the fields a single rule reads; the rest are placeholders (no team)."""
-    none = TeamParams(*(np.zeros(0) for _ in range(5)))
+    none = TeamParams(*(np.zeros(0) for _ in range(8)))
     return GameParams(
         region=np.ascontiguousarray(region, np.float64),
         center=np.asarray(center, np.float64),
@@ -84,6 +86,8 @@ def minimal_game(region, *, dt: float = 1.0, boundary: int = 0, center=(0.0, 0.0
         launch_s=np.zeros(0),
         velocity=0,
         share_knowledge=True,
+        track_filter=0,
+        process_noise=1e-4,
         defenders=none,
         attackers=none,
     )
@@ -94,7 +98,7 @@ def move_batch(pos, heading, active, desired, speed, turn_step, dt, region, boun
     game = minimal_game(region, dt=dt, boundary=boundary)
     n = np.shape(heading)[1]
     params = TeamParams(np.asarray(speed, float), np.asarray(turn_step, float), np.zeros(n),
-                        np.zeros(n), np.zeros(n))  # fmt: skip
+                        np.zeros(n), np.zeros(n), np.ones(n), np.ones(n), np.zeros(n))  # fmt: skip
     team = TeamState(np.asarray(pos, float), np.asarray(heading, float), np.asarray(active, bool))
     moved = move_team(game, team, params, desired, np.asarray(skip, bool))
     return moved.pos, moved.heading
@@ -117,8 +121,8 @@ def vo_decide_batch(att_pos, att_heading, att_speed, att_active, def_pos, def_he
     N = len(def_speed)
     zeros = np.zeros(0)
     attackers = TeamParams(np.asarray(att_speed, float), np.asarray(max_turn_step_rad, float),
-                           zeros, zeros, zeros)  # fmt: skip
-    defenders = TeamParams(np.asarray(def_speed, float), zeros, zeros, zeros, zeros)
+                           zeros, zeros, zeros, zeros, zeros, zeros)  # fmt: skip
+    defenders = TeamParams(np.asarray(def_speed, float), *([zeros] * 7))
     game = minimal_game(np.zeros((3, 2)), center=goal_xy)._replace(
         attackers=attackers, defenders=defenders
     )

@@ -174,6 +174,13 @@ class VelocityKnowledge(Choice):
     FINITE_DIFFERENCE = 1
 
 
+class TrackFilter(Choice):
+    """How the defenders' network track estimates a tracked attacker (SPEC 12.2)."""
+
+    EXACT = 0  # the true position and velocity (SPEC 5(b))
+    KALMAN = 1  # a constant-velocity Kalman filter on the measurements
+
+
 class OnBreach(Choice):
     """What a breach of the protected area does (SPEC §0, 10.1)."""
 
@@ -268,12 +275,14 @@ class SearchOptions(_Options):
 
 
 class TrackingOptions(_Options):
-    """Information model (SPEC §5(b))."""
+    """Information model (SPEC §5(b)) and the defenders' track filter (SPEC 12.2)."""
 
     defenders: DefenderTracks = DefenderTracks.PERSISTENT
     attacker_memory: AttackerMemory = AttackerMemory.PERSISTENT
     velocity: VelocityKnowledge = VelocityKnowledge.EXACT
     coast_s: NonNegative = 30.0
+    filter: TrackFilter = TrackFilter.EXACT  # SPEC 12.2
+    process_noise: NonNegative = 1e-4  # q of the Kalman filter's Q, km^2/s^3 (SPEC 12.2)
 
 
 class MotionOptions(_Options):

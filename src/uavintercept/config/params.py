@@ -30,6 +30,9 @@ class TeamParams(NamedTuple):
         sensor_half_angle: fan half-angle, rad.
         sensor_cos_half: cos(half-angle), NaN for a half-angle of pi or more (the fan test's
             shortcut, ``rules.sensing.fan.in_fan``).
+        p_detect, p_detect_far: probability of detecting a target in the fan at range 0 and
+            at the fan's range, linear in between (SPEC 12.1).
+        noise_km: σ of a detection's measured position, km (SPEC 12.1).
     """
 
     speed: np.ndarray
@@ -37,6 +40,9 @@ class TeamParams(NamedTuple):
     sensor_range: np.ndarray
     sensor_half_angle: np.ndarray
     sensor_cos_half: np.ndarray
+    p_detect: np.ndarray
+    p_detect_far: np.ndarray
+    noise_km: np.ndarray
 
     @classmethod
     def from_team(cls, team: Team, dt_s: float) -> TeamParams:
@@ -49,6 +55,9 @@ class TeamParams(NamedTuple):
             sensor_range=np.full(n, float(team.sensor.range_km)),
             sensor_half_angle=half,
             sensor_cos_half=np.where(half < math.pi, np.cos(half), np.nan),
+            p_detect=team.sensor.per_agent("p_detect", n),
+            p_detect_far=team.sensor.per_agent("p_detect_far", n),
+            noise_km=team.sensor.per_agent("noise_km", n),
         )
 
     @property
@@ -77,6 +86,8 @@ class GameParams(NamedTuple):
         defender_tracks: ``DefenderTracks`` code; coast_s: coasting time of track loss, s.
         attacker_memory: ``AttackerMemory`` code; velocity: ``VelocityKnowledge`` code.
         share_knowledge: attackers pool what they see (SPEC 10.1).
+        track_filter: ``TrackFilter`` code of the defenders' network track (SPEC 12.2);
+            process_noise: the Kalman filter's q, km^2/s^3.
         defenders, attackers: TeamParams.
     """
 
@@ -96,6 +107,8 @@ class GameParams(NamedTuple):
     attacker_memory: int
     velocity: int
     share_knowledge: bool
+    track_filter: int
+    process_noise: float
     launch_s: np.ndarray
     defenders: TeamParams
     attackers: TeamParams
@@ -120,6 +133,8 @@ class GameParams(NamedTuple):
             attacker_memory=int(s.tracking.attacker_memory),
             velocity=int(s.tracking.velocity),
             share_knowledge=bool(s.attackers.share_knowledge),
+            track_filter=int(s.tracking.filter),
+            process_noise=float(s.tracking.process_noise),
             launch_s=np.ascontiguousarray(s.attackers.per_agent("launch_s"), np.float64),
             defenders=TeamParams.from_team(s.defenders, s.dt_s),
             attackers=TeamParams.from_team(s.attackers, s.dt_s),

@@ -100,14 +100,52 @@ class ProtectedArea(Frozen):
         return data
 
 
+PerAgent = float | list[float]
+
+
+def _values(v: PerAgent) -> list[float]:
+    return v if isinstance(v, list) else [v]
+
+
 class Sensor(Frozen):
-    """A fan sensor: range and half-angle about the heading (SPEC §5)."""
+    """A fan sensor: range and half-angle about the heading (SPEC §5), and how well it sees
+    what is inside the fan (SPEC 12.1).
+
+    ``p_detect``: the probability that a target inside the fan is detected in a step, at
+    range 0; ``p_detect_far`` (default ``p_detect``): the probability at the fan's range,
+    linear in between; ``noise_km``: σ of the measured position, z = x + w with
+    w ~ N(0, σ² I₂), km. Each is one value for the team or one per agent.
+    """
 
     range_km: PositiveFloat = 20.0
     half_angle_deg: Annotated[float, Field(gt=0, le=180)] = 60.0
+    p_detect: PerAgent = 1.0
+    p_detect_far: PerAgent | None = None
+    noise_km: PerAgent = 0.0
 
+    @field_validator("p_detect", "p_detect_far")
+    @classmethod
+    def _probability(cls, v: PerAgent | None) -> PerAgent | None:
+        for p in [] if v is None else _values(v):
+            if not 0.0 <= p <= 1.0:  # (NaN fails too)
+                raise ValueError(f"must be a probability in [0, 1] (got {shown(p)})")
+        return v
 
-PerAgent = float | list[float]
+    @field_validator("noise_km")
+    @classmethod
+    def _noise(cls, v: PerAgent) -> PerAgent:
+        for s in _values(v):
+            if not (math.isfinite(s) and s >= 0):
+                raise ValueError(f"must be a finite standard deviation >= 0 km (got {shown(s)})")
+        return v
+
+    def per_agent(self, name: str, count: int) -> np.ndarray:
+        """``p_detect``, ``p_detect_far`` (``p_detect`` where not given) or ``noise_km`` as a
+        (count,) float64 array."""
+        value = getattr(self, name)
+        if name == "p_detect_far" and value is None:
+            value = self.p_detect
+        return np.broadcast_to(np.asarray(value, dtype=float), (count,)).copy()
 
 
 class Team(Frozen):
@@ -155,6 +193,13 @@ class Team(Frozen):
             if isinstance(value, list) and len(value) != self.count:
                 raise ValueError(
                     f"{name} lists {len(value)} values but count = {self.count}; "
+                    f"give one value per agent or a single value"
+                )
+        for name in ("p_detect", "p_detect_far", "noise_km"):
+            value = getattr(self.sensor, name)
+            if isinstance(value, list) and len(value) != self.count:
+                raise ValueError(
+                    f"sensor.{name} lists {len(value)} values but count = {self.count}; "
                     f"give one value per agent or a single value"
                 )
         return self
@@ -232,6 +277,13 @@ class Scenario(Frozen):
         limits.check_steps(self.t_max_s, self.dt_s)
         limits.check_seed(self.experiment.seed, "experiment.seed")
         limits.check_int(self.experiment.pairs, "experiment.pairs", 1, limits.MAX_EPISODES)
+        return self
+
+    @model_validator(mode="after")
+    def _sensing(self) -> Scenario:
+        from uavintercept.config.validation import check_sensing
+
+        check_sensing(self)
         return self
 
     @model_validator(mode="after")

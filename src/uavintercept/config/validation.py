@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from uavintercept.config.options import SearchRegion
+from uavintercept.config.options import AttackerMemory, SearchRegion, TrackFilter
 
 if TYPE_CHECKING:
     from uavintercept.config.scenario import Scenario
@@ -145,3 +145,23 @@ def _check_inside(region: np.ndarray, points: np.ndarray, field: str) -> None:
                 f"{field}[{k}] = {points[k].tolist()} is outside the region by {-d:.3f} km; "
                 f"agents must start inside region.vertices_km"
             )
+
+
+def check_sensing(s: Scenario) -> None:
+    """Raise ValueError where a measurement noise would have no meaning (SPEC 12.1-12.2).
+
+    The exact filter knows a tracked attacker's true state, and a persistent known set the
+    true state of a seen defender (SPEC 5(b)), so a noise there would be silently unused.
+    """
+    d_noise = s.defenders.sensor.per_agent("noise_km", s.defenders.count)
+    if d_noise.max() > 0 and s.tracking.filter == TrackFilter.EXACT:
+        raise ValueError(
+            'defenders.sensor.noise_km > 0 needs tracking.filter = "kalman": the exact '
+            "filter knows the true state (SPEC 12.2)"
+        )
+    a_noise = s.attackers.sensor.per_agent("noise_km", s.attackers.count)
+    if a_noise.max() > 0 and s.tracking.attacker_memory == AttackerMemory.PERSISTENT:
+        raise ValueError(
+            'attackers.sensor.noise_km > 0 needs tracking.attacker_memory = "last_seen" '
+            'or "visible_only": a persistent known set holds the true state (SPEC 5(b))'
+        )

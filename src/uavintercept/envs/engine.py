@@ -112,7 +112,9 @@ class Engine:
         starts = self.setup.starts
         state = strategy_headings(s, game, state, starts["defenders"], starts["attackers"])
         slots = self.setup.slots
-        fresh = Stepper(game, slots["defenders"], slots["attackers"], state, _Chain(rngs))
+        keys = np.concatenate([r.sense_keys for r in rngs])  # (each episode's, SPEC 12.1)
+        fresh = Stepper(game, slots["defenders"], slots["attackers"], state, _Chain(rngs),
+                        sense_keys=keys)  # fmt: skip
         refs = self._reference_act(fresh)
         if self.stepper is None:
             if not np.array_equal(np.sort(rows), np.arange(self.B)):

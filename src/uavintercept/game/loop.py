@@ -17,8 +17,10 @@ import numpy as np
 from uavintercept.compile.runner import KernelRunner
 from uavintercept.config.params import GameParams
 from uavintercept.game import fused
+from uavintercept.game.initial import EpisodeRngs
 from uavintercept.game.step import StepScratch, advance_batch, sense_batch
 from uavintercept.records.recorder import Recorder
+from uavintercept.rules.sensing.detect import perfect_sensors
 from uavintercept.state import (
     AttackerView,
     DefenderView,
@@ -60,6 +62,12 @@ class Stepper:
         state: the initial state (B episodes); copied, never changed.
         rngs: one generator per episode (strategies may draw from them at init).
         sense: sense the start (the fused driver senses within its own steps).
+        sense_keys: (B,) uint64, each episode's sensing stream (SPEC 12.1); default: the
+            ``sense_keys`` of ``rngs`` where they are ``EpisodeRngs``, else zeros, which
+            only perfect sensors may use (they draw nothing).
+
+    Raises:
+        ValueError: imperfect sensors and no sensing keys.
     """
 
     def __init__(
@@ -70,9 +78,17 @@ class Stepper:
         state: GameState,
         rngs: Sequence[np.random.Generator],
         sense: bool = True,
+        sense_keys: np.ndarray | None = None,
     ) -> None:
         self.game, self.defenders, self.attackers = game, defenders, attackers
-        self.world = World.start(game, own_arrays(state))
+        if sense_keys is None and isinstance(rngs, EpisodeRngs):
+            sense_keys = rngs.sense_keys
+        if sense_keys is None and not perfect_sensors(game):
+            raise ValueError(
+                "imperfect sensors (SPEC 12.1) draw from each episode's sensing stream: "
+                "give sense_keys, or the EpisodeRngs of game.initial.initial_state"
+            )
+        self.world = World.start(game, own_arrays(state), sense_key=sense_keys)
         self.scratch = StepScratch.empty(self.world.state)
         self.mem_d = defenders.init_memory(game, self.world.state, rngs)
         self.mem_a = attackers.init_memory(game, self.world.state, rngs)

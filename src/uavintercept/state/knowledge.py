@@ -9,15 +9,23 @@ import numpy as np
 
 
 class Detections(NamedTuple):
-    """One step's fan detections: ``by_defenders`` (B, N, M), ``by_attackers`` (B, M, N)."""
+    """One step's detections: ``by_defenders`` (B, N, M), ``by_attackers`` (B, M, N) bool,
+    and ``key`` (B,) uint64, each episode's sensing stream (SPEC 12.1): the detection draws
+    and the measurement noise of a step are counter-based functions of it
+    (``rules.sensing.draws``), so they depend on the episode alone."""
 
     by_defenders: np.ndarray
     by_attackers: np.ndarray
+    key: np.ndarray
 
     @classmethod
-    def empty(cls, B: int, N: int, M: int) -> Detections:
-        """Nobody sees anybody."""
-        return cls(np.zeros((B, N, M), np.bool_), np.zeros((B, M, N), np.bool_))
+    def empty(cls, B: int, N: int, M: int, key: np.ndarray | None = None) -> Detections:
+        """Nobody sees anybody; ``key`` (B,) uint64 (default zeros: for perfect sensors,
+        which draw nothing)."""
+        key = np.zeros(B, np.uint64) if key is None else np.array(key, np.uint64, order="C")
+        if key.shape != (B,):
+            raise ValueError(f"expected {B} sensing keys, got shape {key.shape}")
+        return cls(np.zeros((B, N, M), np.bool_), np.zeros((B, M, N), np.bool_), key)
 
 
 class TrackState(NamedTuple):
@@ -30,6 +38,10 @@ class TrackState(NamedTuple):
         first_s: (B, M) first detection time t_det,D of j, s (nan: not yet).
         first_detector: (B, M) int64, the nearest defender among j's first detectors (-1).
         pair_first_s: (B, N, M) first time defender i saw attacker j, s (nan: never).
+        est: (B, M, 4) the Kalman filter's mean (x, y, vx, vy), km and km/s (SPEC 12.2;
+            with ``tracking.filter = "kalman"`` only).
+        cov: (B, M, 4, 4) its covariance, km^2, km^2/s, km^2/s^2.
+        est_s: (B, M) time of the estimate, s (nan: no filter running for j).
     """
 
     tracked: np.ndarray
@@ -39,6 +51,9 @@ class TrackState(NamedTuple):
     first_s: np.ndarray
     first_detector: np.ndarray
     pair_first_s: np.ndarray
+    est: np.ndarray
+    cov: np.ndarray
+    est_s: np.ndarray
 
     @classmethod
     def empty(cls, B: int, N: int, M: int) -> TrackState:
@@ -52,6 +67,9 @@ class TrackState(NamedTuple):
             nan.copy(),
             np.full((B, M), -1, np.int64),
             np.full((B, N, M), np.nan),
+            np.zeros((B, M, 4)),
+            np.zeros((B, M, 4, 4)),
+            nan.copy(),
         )
 
 

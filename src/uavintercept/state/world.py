@@ -34,16 +34,23 @@ class World(NamedTuple):
     log: EventLog
 
     @classmethod
-    def start(cls, game: GameParams, state: GameState) -> World:
+    def start(cls, game: GameParams, state: GameState, sense_key=None) -> World:
         """The world of ``state`` (whose arrays it takes as they are) before anything was
-        sensed: no memos, detections, tracks, sightings or events yet."""
+        sensed: no memos, detections, tracks, sightings or events yet.
+
+        Args:
+            game: the compiled scenario.
+            state: the game at t = 0 (B episodes).
+            sense_key: (B,) uint64, each episode's sensing stream key
+                (``game.initial.EpisodeRngs.sense_keys``); None: zeros.
+        """
         B, N = state.defenders.active.shape
         M = state.attackers.active.shape[1]
         return cls(
             game,
             state,
             HeadingMemos.empty(B, N, M),
-            Detections.empty(B, N, M),
+            Detections.empty(B, N, M, sense_key),
             TrackState.empty(B, N, M),
             AttackerKnowledge.empty(B, M, N),
             EventLog.start(state.attackers.pos, game.center, game.radius),

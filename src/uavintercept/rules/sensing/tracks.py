@@ -14,9 +14,22 @@ import math
 import numpy as np
 
 from uavintercept.compile.jit import kernel, njit
-from uavintercept.config.options import AttackerMemory, DefenderTracks, VelocityKnowledge
+from uavintercept.config.options import (
+    AttackerMemory,
+    DefenderTracks,
+    TrackFilter,
+    VelocityKnowledge,
+)
 from uavintercept.config.params import GameParams
+from uavintercept.rules.sensing.detect import measured, thin_episode
+from uavintercept.rules.sensing.draws import (
+    DETECT_BY_ATTACKERS,
+    DETECT_BY_DEFENDERS,
+    NOISE_BY_ATTACKERS,
+    step_index,
+)
 from uavintercept.rules.sensing.fan import fan_detect_episode
+from uavintercept.rules.sensing.kalman import kalman_tracks_episode
 from uavintercept.state import AttackerKnowledge, Detections, GameState, HeadingMemos, TrackState
 
 
@@ -95,6 +108,8 @@ def attacker_memory_episode(
     seen: np.ndarray,
     memo: np.ndarray,
     know: AttackerKnowledge,
+    key,
+    step: int,
 ) -> None:
     """The known sets K_j of episode ``b``'s attackers and their estimates, updated in place.
 
@@ -112,7 +127,10 @@ def attacker_memory_episode(
             ``finite_difference`` velocity the heading comes from the last two positions of
             the track (with a single observation the defender is assumed to fly straight at
             the attacker, the worst case). With shared knowledge the attackers pool what
-            they see (SPEC 10.1).
+            they see (SPEC 10.1). A visible defender's position is the one measured
+            (SPEC 12.1: with shared knowledge, the lowest-numbered seeing attacker's).
+        key: the episode's sensing key (uint64); step: the step number (the draws of the
+            measurement noise, ``detect.measured``).
     """
     d = state.defenders
     a_pos = state.attackers.pos
@@ -120,14 +138,16 @@ def attacker_memory_episode(
     t = state.time_s[b]
     mode = game.attacker_memory
     for i in range(N):
-        any_seen = False
+        first_seer = -1
         for j in range(M):
             if seen[b, j, i]:
-                any_seen = True
+                if first_seer < 0:
+                    first_seer = j
                 if math.isnan(know.pair_first_s[b, j, i]):
                     know.pair_first_s[b, j, i] = t
         for j in range(M):
-            visible = any_seen if game.share_knowledge else seen[b, j, i]
+            seer = first_seer if game.share_knowledge else (j if seen[b, j, i] else -1)
+            visible = seer >= 0
             was_known = know.known[b, j, i]
             if visible:
                 know.known[b, j, i] = True
@@ -148,28 +168,27 @@ def attacker_memory_episode(
                 know.heading[b, j, i] = know.seen_heading[b, j, i]
                 _no_memo(b, j, i, know.memo)
                 continue
-            # a persistent track, or visible now: the true position (SPEC 5(b))
+            # a persistent track: the true position (SPEC 5(b)); visible now: the measured
+            px, py = d.pos[b, i, 0], d.pos[b, i, 1]
+            if visible:
+                sigma = game.attackers.noise_km[seer]
+                px, py = measured(key, step, NOISE_BY_ATTACKERS, seer, i, sigma, px, py)
             heading = d.heading[b, i]
             if game.velocity == VelocityKnowledge.FINITE_DIFFERENCE:
                 if was_known:  # from the last two positions of the track
-                    heading = math.atan2(
-                        d.pos[b, i, 1] - know.pos[b, j, i, 1],
-                        d.pos[b, i, 0] - know.pos[b, j, i, 0],
-                    )
+                    heading = math.atan2(py - know.pos[b, j, i, 1], px - know.pos[b, j, i, 0])
                 else:  # one observation only: assume it flies straight at the attacker
-                    heading = math.atan2(
-                        a_pos[b, j, 1] - d.pos[b, i, 1], a_pos[b, j, 0] - d.pos[b, i, 0]
-                    )
+                    heading = math.atan2(a_pos[b, j, 1] - py, a_pos[b, j, 0] - px)
                 _no_memo(b, j, i, know.memo)
             else:
                 for k in range(3):
                     know.memo[b, j, i, k] = memo[b, i, k]
-            know.pos[b, j, i, 0] = d.pos[b, i, 0]
-            know.pos[b, j, i, 1] = d.pos[b, i, 1]
+            know.pos[b, j, i, 0] = px
+            know.pos[b, j, i, 1] = py
             know.heading[b, j, i] = heading
             if visible:
-                know.seen_pos[b, j, i, 0] = d.pos[b, i, 0]
-                know.seen_pos[b, j, i, 1] = d.pos[b, i, 1]
+                know.seen_pos[b, j, i, 0] = px
+                know.seen_pos[b, j, i, 1] = py
                 know.seen_heading[b, j, i] = heading
                 know.seen_s[b, j, i] = t
 
@@ -191,9 +210,16 @@ def sense_episode(
     know: AttackerKnowledge,
 ) -> None:
     """Episode ``b``'s sensing step at time t: both sides' fan tests (into ``seen``, whose
-    row holds zeros on entry), then the defenders' tracks and the attackers' known sets."""
+    row holds zeros on entry), each detection kept with its probability (SPEC 12.1), then
+    the defenders' tracks (with ``tracking.filter = "kalman"`` their filters, SPEC 12.2) and
+    the attackers' known sets."""
     d, a = state.defenders, state.attackers
+    key, step = seen.key[b], step_index(state.time_s[b], game.dt)
     fan_detect_episode(b, d, game.defenders, memos.defenders, a, seen.by_defenders)
     fan_detect_episode(b, a, game.attackers, memos.attackers, d, seen.by_attackers)
+    thin_episode(b, step, key, DETECT_BY_DEFENDERS, d, game.defenders, a, seen.by_defenders)
+    thin_episode(b, step, key, DETECT_BY_ATTACKERS, a, game.attackers, d, seen.by_attackers)
     defender_tracks_episode(b, game, state, seen.by_defenders, tracks)
-    attacker_memory_episode(b, game, state, seen.by_attackers, memos.defenders, know)
+    if game.track_filter == TrackFilter.KALMAN:
+        kalman_tracks_episode(b, game, state, seen.by_defenders, key, step, tracks)
+    attacker_memory_episode(b, game, state, seen.by_attackers, memos.defenders, know, key, step)
