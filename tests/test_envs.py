@@ -194,8 +194,17 @@ def test_reset_seed_gives_simulates_episode(kind):
             assert abs(row["end_time_s"] - want["end_time_s"]) < 1.0
 
 
-def test_vector_reset_seed_is_simulates_run():
-    s = load_scenario("seed-montecarlo").replace(t_max_s=450.0)
+IMPERFECT = {  # SPEC 12.1-12.2: the sensing draws are each episode's own in the env too
+    "defenders.sensor.p_detect": 0.7,
+    "defenders.sensor.noise_km": 1.0,
+    "tracking.filter": "kalman",
+    "attackers.sensor.p_detect": 0.6,
+}
+
+
+@pytest.mark.parametrize("changes", [{}, IMPERFECT], ids=["perfect", "imperfect sensing"])
+def test_vector_reset_seed_is_simulates_run(changes):
+    s = load_scenario("seed-montecarlo").replace(t_max_s=450.0, **changes)
     B, seed = 3, 11
     sim = simulate(s, episodes=B, seed=seed, record=0).episodes
     env = InterceptVectorEnv(B, s, reference="voronoi-defense", action="heading")
