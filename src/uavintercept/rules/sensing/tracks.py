@@ -1,8 +1,9 @@
 """Track keeping after fan detection (SPEC 5(b)): what each side believes about the other.
 
-:func:`sense_episode` is one episode's sensing step (both sides' fan tests, then the
-defenders' tracks and the attackers' known sets, updated in place), the first stage of the
-step (``game.step``). Modes are the ``Choice`` codes of
+:func:`sense_episode` is one episode's sensing step (both sides' fan tests and their
+detection draws, ``detect``, then the defenders' tracks, with the Kalman filters of
+``kalman`` where ``tracking.filter = "kalman"``, and the attackers' known sets, updated in
+place), the first stage of the step (``game.step``). Modes are the ``Choice`` codes of
 ``config.options`` (``DefenderTracks``, ``AttackerMemory``, ``VelocityKnowledge``), read
 from ``GameParams``.
 """
