@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, NamedTuple
 
+import numpy as np
+
 from uavintercept.state.game import GameState, HeadingMemos
 from uavintercept.state.knowledge import AttackerKnowledge, Detections, TrackState
 from uavintercept.state.log import EventLog
@@ -34,7 +36,9 @@ class World(NamedTuple):
     log: EventLog
 
     @classmethod
-    def start(cls, game: GameParams, state: GameState, sense_key=None) -> World:
+    def start(
+        cls, game: GameParams, state: GameState, sense_key: np.ndarray | None = None
+    ) -> World:
         """The world of ``state`` (whose arrays it takes as they are) before anything was
         sensed: no memos, detections, tracks, sightings or events yet.
 

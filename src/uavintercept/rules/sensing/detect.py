@@ -39,7 +39,7 @@ def detection_probability(p_near: float, p_far: float, range_km: float, r_km: fl
 def thin_episode(
     b: int,
     step: int,
-    key,
+    key: np.uint64,
     kind: int,
     observers: TeamState,
     sensor: TeamParams,
@@ -77,7 +77,7 @@ def thin_episode(
 
 @njit(cache=True)
 def measured(
-    key, step: int, kind: int, i: int, j: int, sigma: float, x: float, y: float
+    key: np.uint64, step: int, kind: int, i: int, j: int, sigma: float, x: float, y: float
 ) -> tuple[float, float]:
     """Observer ``i``'s measurement (km) of target ``j`` at (x, y): z = x + σ n, n two
     standard normals of the draw ``kind`` (``draws.NOISE_BY_*``); exactly (x, y) for σ = 0."""

@@ -33,7 +33,7 @@ NOISE_BY_ATTACKERS = 4  # (and 5)
 
 
 @njit(cache=True)
-def mix64(z):
+def mix64(z: np.uint64) -> np.uint64:
     """SplitMix64's finaliser: a bijection of the uint64 ``z`` that mixes every bit."""
     z = (z ^ (z >> S30)) * MIX_1
     z = (z ^ (z >> S27)) * MIX_2
@@ -41,7 +41,7 @@ def mix64(z):
 
 
 @njit(cache=True)
-def counter_uniform(key, step: int, kind: int, i: int, j: int) -> float:
+def counter_uniform(key: np.uint64, step: int, kind: int, i: int, j: int) -> float:
     """The uniform in [0, 1) of draw ``kind`` (0 .. KINDS - 1) for the pair (observer ``i``,
     target ``j``, each < 2^32) at step ``step`` (>= 0) of the stream ``key`` (uint64)."""
     counter = (np.uint64(step) << S3) | np.uint64(kind)
@@ -51,7 +51,7 @@ def counter_uniform(key, step: int, kind: int, i: int, j: int) -> float:
 
 
 @njit(cache=True)
-def counter_normals(key, step: int, kind: int, i: int, j: int) -> tuple[float, float]:
+def counter_normals(key: np.uint64, step: int, kind: int, i: int, j: int) -> tuple[float, float]:
     """Two independent standard normals from the uniforms of kinds ``kind`` and
     ``kind + 1`` (Box-Muller: r = sqrt(-2 ln(1 - u1)), angle 2 pi u2)."""
     u1 = counter_uniform(key, step, kind, i, j)

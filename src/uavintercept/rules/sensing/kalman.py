@@ -107,7 +107,7 @@ def kf_update(s: np.ndarray, P: np.ndarray, zx: float, zy: float, r: float) -> N
 
 @kernel
 def kalman_tracks_episode(
-    b: int, game: GameParams, state: GameState, seen: np.ndarray, key, step: int,
+    b: int, game: GameParams, state: GameState, seen: np.ndarray, key: np.uint64, step: int,
     tracks: TrackState,
 ) -> None:  # fmt: skip
     """The Kalman filters of episode ``b``'s network tracks at time t, in place, after the

@@ -109,7 +109,7 @@ def attacker_memory_episode(
     seen: np.ndarray,
     memo: np.ndarray,
     know: AttackerKnowledge,
-    key,
+    key: np.uint64,
     step: int,
 ) -> None:
     """The known sets K_j of episode ``b``'s attackers and their estimates, updated in place.
