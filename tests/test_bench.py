@@ -32,5 +32,5 @@ def test_table_has_every_row_and_the_targets():
         assert r.agent_steps_per_s > 0 and r.wall_s > 0
         assert abs(r.ratio - r.agent_steps_per_s / proxy.agent_steps_per_s) < 1e-12
     table = format_table(rows)
-    assert "target >= 0.2" in table and "target >= 1e+07" in table
+    assert "target >= 0.3" in table and "target >= 1e+07" in table  # (issue 24: 0.3)
     assert "B = 4, median of 1" in table
