@@ -97,6 +97,7 @@ nav:
       - Replay: replay.md
       - Optimal play: optimal-play.md
       - Swarm against swarm: swarms.md
+      - Imperfect sensing and links: sensing.md
       - The standard benchmark: leaderboard.md
       - Performance: performance.md
       - Reproduction: reproduction.md

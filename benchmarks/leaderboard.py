@@ -1,10 +1,11 @@
 """The standard suite for the built-in defences: wall time on 1 and on 2 Dask workers.
 
-Runs ``uavintercept leaderboard`` (``experiments.leaderboard``) over standard-v1 at its own
-episode counts for the built-in defences, on a warm ``distributed.LocalCluster`` of one
-worker and then of two (one thread each; the same run, the cache warmed by a first small
-play), and prints each wall time beside the one-worker baseline. Targets (issue 27): under
-10 minutes, and at least 1.5x faster on two workers than on one.
+Runs ``uavintercept leaderboard`` (``experiments.leaderboard``) over the standard suite
+(standard-v2) at its own episode counts for the built-in defences, on a warm
+``distributed.LocalCluster`` of one worker and then of two (one thread each; the same run,
+the cache warmed by a first small play), and prints each wall time beside the one-worker
+baseline. Targets (issue 27): under 10 minutes, and at least 1.5x faster on two workers
+than on one.
 
 Usage: python3 benchmarks/leaderboard.py [--episodes N]
 """
@@ -17,7 +18,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from uavintercept.experiments.leaderboard import load_suite, make_plan, play
+from uavintercept.experiments.leaderboard import STANDARD, load_suite, make_plan, play
 
 
 def timed(plan, out: Path, workers: int) -> float:
@@ -36,8 +37,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--episodes", type=int, default=None, help="episodes per task")
     args = ap.parse_args()
-    plan = make_plan(load_suite("standard-v1"), "defenders", None, None, args.episodes)
-    print(f"standard-v1, {', '.join(plan.entries)}: {len(plan.cells)} cells, "
+    plan = make_plan(load_suite(STANDARD), "defenders", None, None, args.episodes)
+    print(f"{STANDARD}, {', '.join(plan.entries)}: {len(plan.cells)} cells, "
           f"{len(plan.blocks())} blocks; load average {os.getloadavg()[0]:.1f}")  # fmt: skip
     with tempfile.TemporaryDirectory() as tmp:
         one = timed(plan, Path(tmp), 1)

@@ -14,7 +14,7 @@ The setting is ``seed-montecarlo`` with one change (``--setting``, default ``fas
   the rest breach the protected area.
 - ``short-time``: the time limit is 700 s instead of 3000 s: capture in time, not at last.
 
-Usage:
+Usage (it needs the rl extra, ``pip install ".[rl]"`` from the checkout):
     python3 examples/train_cem.py [--setting fast-attacker] [--generations 40]
         [--population 48] [--episodes 20] [--eval-episodes 330] [--seed 0] [--save FILE]
 

@@ -34,6 +34,12 @@ statistic = "paired.both_captured_share"
 study = 1.0
 gap = "absolute"
 
+[[target]]
+statistic = "paired.p_positive"
+study = "p_positive"
+gap = "z"
+range = [0.891, 0.948]
+
 [[param]]
 key = "capture_radius_km"
 range = [0.5, 8.0]

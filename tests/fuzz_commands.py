@@ -257,6 +257,46 @@ def calibrate_cases() -> list[Case]:
             "budget.trials: Input should be less than or equal to 100000",
         ),
         ("trials 0", _calibration("trials = 3", "trials = 0"), "budget.trials"),
+        (
+            "z gap without a standard error",
+            _calibration('study = "max_gain_s"\ngap = "log"', 'study = "max_gain_s"\ngap = "z"'),
+            "gap = 'z' for 'paired.max' (not a proportion) needs a standard error",
+        ),
+        (
+            "z gap at a share of 1",
+            _calibration('study = 1.0\ngap = "absolute"', 'study = 1.0\ngap = "z"'),
+            "(a proportion at the study's value 1) needs a standard error",
+        ),
+        (
+            "range without the study's value",
+            _calibration("range = [0.891, 0.948]", "range = [0.5, 0.9]"),
+            "range = [0.5, 0.9] must hold the study's value 0.924242",
+        ),
+        (
+            "range reversed",
+            _calibration("range = [0.891, 0.948]", "range = [0.948, 0.891]"),
+            "must be [low, high] with low < high",
+        ),
+        (
+            "range of one number",
+            _calibration("range = [0.891, 0.948]", "range = [0.9]"),
+            "target[3].range",
+        ),
+        (
+            "range not numbers",
+            _calibration("range = [0.891, 0.948]", 'range = ["a", "b"]'),
+            "target[3].range",
+        ),
+        (
+            "se negative",
+            _calibration("range = [0.891, 0.948]", "se = -0.1"),
+            "target[3].se",
+        ),
+        (
+            "se on a log gap",
+            _calibration('gap = "log"', 'gap = "log"\nse = 0.5'),
+            "se applies to gap = 'z' only",
+        ),
         ("rungs decreasing", _calibration("rungs = [3, 6]", "rungs = [6, 3]"), "strictly"),
         ("rungs empty", _calibration("rungs = [3, 6]", "rungs = []"), "budget.rungs"),
         (

@@ -14,9 +14,10 @@ from scipy.optimize import linear_sum_assignment
 
 from uavintercept.compile.jit import njit
 from uavintercept.config.options import Assignment
-from uavintercept.rules.assignment import assign
+from uavintercept.rules.assignment import assign, methods
 from uavintercept.rules.assignment.hungarian import HungarianScratch, solve
 from uavintercept.rules.assignment.predict import breach_time, intercept_time
+from uavintercept.rules.assignment.rank import rank_rows
 
 SHAPES = [(1, 1), (1, 5), (3, 3), (4, 7), (6, 6), (5, 12), (12, 12), (16, 30)]
 
@@ -51,7 +52,7 @@ def test_the_solver_reaches_scipys_total_with_ties_and_huge_costs(shape):
     rng = np.random.default_rng(7 + sum(shape))
     for _ in range(30):
         cost = rng.integers(0, 4, shape).astype(float)
-        cost[rng.random(shape) < 0.2] = assign.NEVER_S
+        cost[rng.random(shape) < 0.2] = methods.NEVER_S
         cols, total = run_solve(cost)
         r, c = linear_sum_assignment(cost)
         assert total == cost[r, c].sum()
@@ -62,8 +63,8 @@ def test_the_solver_reaches_scipys_total_with_ties_and_huge_costs(shape):
 def rounds_oracle(method: int, tau: np.ndarray, breach: np.ndarray) -> float:
     """SPEC 11.3 ``hungarian``: rounds of scipy's rectangular assignment, each column once a
     round, until every row has a column; the total cost."""
-    cost = np.where(np.isfinite(tau), tau, assign.NEVER_S) + np.where(
-        tau < breach, 0.0, assign.PENALTY_S
+    cost = np.where(np.isfinite(tau), tau, methods.NEVER_S) + np.where(
+        tau < breach, 0.0, methods.PENALTY_S
     )
     free = list(range(tau.shape[0]))
     total = 0.0
@@ -85,8 +86,8 @@ def run_rounds(method: int, tau: np.ndarray, breach: np.ndarray) -> np.ndarray:
     n, m = tau.shape
     S = max(n, m)
     out = np.full(n, -1, np.int64)
-    big = assign._above_any_sum(tau, breach, n, m) if method == assign.MATCHING else 0.0
-    assign._solve_rounds(method, tau, breach, big, n, m, np.zeros((S, S)),
+    big = methods.above_any_sum(tau, breach, n, m) if method == methods.MATCHING else 0.0
+    methods.solve_rounds(method, tau, breach, big, n, m, np.zeros((S, S)),
                          np.zeros(S, np.int64), np.zeros(n, np.bool_), out,
                          HungarianScratch.empty(S))  # fmt: skip
     return out
@@ -98,13 +99,13 @@ def test_hungarian_rounds_are_scipys(n, m):
     rng = np.random.default_rng(n * 100 + m)
     for _ in range(15):
         tau, breach = random_times(rng, n, m)
-        out = run_rounds(assign.HUNGARIAN, tau, breach)
+        out = run_rounds(methods.HUNGARIAN, tau, breach)
         assert (out >= 0).all()
-        cost = np.where(np.isfinite(tau), tau, assign.NEVER_S) + np.where(
-            tau < breach, 0.0, assign.PENALTY_S
+        cost = np.where(np.isfinite(tau), tau, methods.NEVER_S) + np.where(
+            tau < breach, 0.0, methods.PENALTY_S
         )
         assert cost[np.arange(n), out].sum() == pytest.approx(
-            rounds_oracle(assign.HUNGARIAN, tau, breach), rel=1e-12
+            rounds_oracle(methods.HUNGARIAN, tau, breach), rel=1e-12
         )
         counts = np.bincount(out, minlength=m)  # rounds: the columns evenly used
         assert counts.max() - counts.min() <= 1 or n < m
@@ -125,16 +126,18 @@ def matching_oracle(tau: np.ndarray, breach: np.ndarray) -> tuple[int, float]:
 
 
 def run_matching(tau: np.ndarray, breach: np.ndarray, pos, tgt):
-    """``assign._matching`` on defenders at ``pos`` (n, 2) and attackers at ``tgt`` (m, 2)."""
+    """``methods.matching_assignment`` on defenders at ``pos`` (n, 2) and attackers at ``tgt``
+    (m, 2)."""
     from uavintercept.state import TeamState
 
     n, m = tau.shape
     S = max(n, m)
     own = TeamState(pos[None], np.zeros((1, n)), np.ones((1, n), np.bool_))
     out = np.full(n, -1, np.int64)
-    size = assign._matching(0, own, tgt[None], tau, breach, n, m, np.arange(n), np.arange(m),
-                            np.zeros((S, S)), np.zeros(S, np.int64), np.zeros(n, np.bool_),
-                            out, HungarianScratch.empty(S))  # fmt: skip
+    size = methods.matching_assignment(
+        0, own, tgt[None], tau, breach, n, m, np.arange(n), np.arange(m), np.zeros((S, S)),
+        np.zeros(S, np.int64), np.zeros(n, np.bool_), out, HungarianScratch.empty(S),
+    )  # fmt: skip
     return size, out
 
 
@@ -168,7 +171,7 @@ def test_matching_is_networkxs(n, m):
 
 def run_pairs(tau, breach) -> list[tuple[int, int]]:
     """The matched (dominating) pairs of the solver's round alone."""
-    out = run_rounds(assign.MATCHING, tau, breach)
+    out = run_rounds(methods.MATCHING, tau, breach)
     return [(i, int(j)) for i, j in enumerate(out) if j >= 0 and tau[i, j] < breach[j]]
 
 
@@ -209,7 +212,7 @@ def test_intercept_time_adds_the_turn_and_breach_time_the_straight_flight():
 
 def test_the_methods_are_the_configs_choices():
     assert {m.label for m in Assignment} == {"roles", "nearest", "hungarian", "matching"}
-    assert (assign.NEAREST, assign.HUNGARIAN, assign.MATCHING) == (1, 2, 3)
+    assert (methods.NEAREST, methods.HUNGARIAN, methods.MATCHING) == (1, 2, 3)
 
 
 @pytest.mark.parametrize("n,m", [(1, 1), (7, 1), (9, 3), (40, 6), (33, 33)])
@@ -222,7 +225,7 @@ def test_the_rank_is_a_stable_sort_by_attacker_then_time(n, m):
         tau = rng.integers(0, 5, (n, m)).astype(float)  # many ties
         rows = rng.permutation(n + 3)[:n].astype(np.int64)  # compact rows -> defender index
         rank = np.full((1, n + 3), -1, np.int64)
-        assign._rank(0, tau, n, rows, col_of, np.empty(n, np.int64), np.empty(n, np.int64), rank)
+        rank_rows(0, tau, n, rows, col_of, np.empty(n, np.int64), np.empty(n, np.int64), rank)
         key = tau[np.arange(n), col_of]
         order = np.lexsort((np.arange(n), key, col_of))
         want = np.empty(n, np.int64)
@@ -264,35 +267,37 @@ def test_an_episode_assigns_stops_and_keeps_its_assignment_by_the_margin():
     pos = [[0.0, 95.0], [95.0, 0.0], [60.0, 60.0]]  # d0 beside A1, d1 beside A0, d2 between
     heading = [0.0, math.pi / 2, 0.0]
     mem = assign.AssignmentMemory.empty(1, 3, 2)
-    play_assignment(assign.MATCHING, pos, heading, tgt, tgt_heading, [True, True], 0.0, mem)
+    play_assignment(methods.MATCHING, pos, heading, tgt, tgt_heading, [True, True], 0.0, mem)
     assert mem.target[0, :2].tolist() == [1, 0]
     assert mem.stops[0, :2].all() and not mem.stops[0, 2]  # d2 is second on its attacker
     assert mem.matched[0] == 2 == mem.matched_max[0] and mem.matched_at_detection[0] == 2
     assert sorted(mem.rank[0].tolist()) == [0, 0, 1]
     before = mem.target.copy()
     pos2 = [[1.0, 95.0], [95.0, 1.0], [60.0, 60.0]]
-    play_assignment(assign.MATCHING, pos2, heading, tgt, tgt_heading, [True, True], 1.0, mem)
+    play_assignment(methods.MATCHING, pos2, heading, tgt, tgt_heading, [True, True], 1.0, mem)
     assert np.array_equal(mem.target, before) and mem.last_s[0] == 1.0
     # an attacker lost: its defenders are reassigned at once, whatever the margin
-    play_assignment(assign.MATCHING, pos2, heading, tgt, tgt_heading, [True, False], 2.0, mem)
+    play_assignment(methods.MATCHING, pos2, heading, tgt, tgt_heading, [True, False], 2.0, mem)
     assert mem.target[0].tolist() == [0, 0, 0]
     # nothing tracked: nobody is assigned
-    play_assignment(assign.MATCHING, pos2, heading, tgt, tgt_heading, [False, False], 3.0, mem)
+    play_assignment(methods.MATCHING, pos2, heading, tgt, tgt_heading, [False, False], 3.0, mem)
     assert mem.target[0].tolist() == [-1, -1, -1] and mem.matched[0] == 0
 
 
 def test_reassign_s_waits_between_recomputations():
     tgt, tgt_heading = [[100.0, 0.0], [0.0, 100.0]], [math.pi, -math.pi / 2]
     heading = [0.0, 0.0]
-    opt = assign.AssignOptions(assign.NEAREST, 10.0, 0.0, 1.0)
+    opt = assign.AssignOptions(methods.NEAREST, 10.0, 0.0, 1.0)
     mem = assign.AssignmentMemory.empty(1, 2, 2)
-    play_assignment(assign.NEAREST, [[90.0, 0.0], [0.0, 90.0]], heading, tgt, tgt_heading,
+    play_assignment(methods.NEAREST, [[90.0, 0.0], [0.0, 90.0]], heading, tgt, tgt_heading,
                     [True, True], 0.0, mem, opt)  # fmt: skip
     assert mem.target[0].tolist() == [0, 1]
     swapped = [[0.0, 90.0], [90.0, 0.0]]  # each now nearest the other attacker
-    play_assignment(assign.NEAREST, swapped, heading, tgt, tgt_heading, [True, True], 5.0, mem, opt)
+    play_assignment(
+        methods.NEAREST, swapped, heading, tgt, tgt_heading, [True, True], 5.0, mem, opt
+    )
     assert mem.target[0].tolist() == [0, 1]  # not due before 10 s
     play_assignment(
-        assign.NEAREST, swapped, heading, tgt, tgt_heading, [True, True], 10.0, mem, opt
+        methods.NEAREST, swapped, heading, tgt, tgt_heading, [True, True], 10.0, mem, opt
     )
     assert mem.target[0].tolist() == [1, 0]

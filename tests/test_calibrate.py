@@ -17,7 +17,15 @@ from uavintercept.cli import app
 from uavintercept.config.loading import load_scenario
 from uavintercept.config.scenario import ScenarioError
 from uavintercept.experiments.calibrate import space
-from uavintercept.experiments.calibrate.distance import LOG_FLOOR, MISSING_GAP, distance, gap
+from uavintercept.experiments.calibrate.distance import (
+    LOG_FLOOR,
+    MISSING_GAP,
+    distance,
+    gap,
+    met,
+    outside,
+    standard_error,
+)
 from uavintercept.experiments.calibrate.evaluate import evaluate
 from uavintercept.experiments.calibrate.model import (
     CalibrationError,
@@ -51,6 +59,21 @@ BAD_FILES = {
     "same name twice": (HEAD + PARAM + PARAM, "appear twice"),
     "unknown field": (HEAD + PARAM + "[budget]\nrung = [3]\n", "unknown key 'budget.rung'"),
     "rungs not increasing": (HEAD + PARAM + "[budget]\nrungs = [6, 3]\n", "strictly increasing"),
+    "z gap without a standard error": (
+        HEAD + 'gap = "z"\n' + PARAM, "gap = 'z' for 'paired.max' (not a proportion) needs"
+    ),
+    "z gap at a proportion of 1": (
+        HEAD.replace("paired.max", "paired.both_captured_share").replace('"max_gain_s"', "1.0")
+        + 'gap = "z"\n' + PARAM,
+        "(a proportion at the study's value 1) needs a standard error",
+    ),
+    "range without the study's value": (
+        HEAD + "range = [6.0, 7.0]\n" + PARAM, "must hold the study's value 5.84"
+    ),
+    "range reversed": (HEAD + "range = [7.0, 5.0]\n" + PARAM, "low < high"),
+    "se off a z gap": (HEAD + "se = 0.5\n" + PARAM, "se applies to gap = 'z' only"),
+    "se not positive": (HEAD + 'gap = "z"\nse = 0\n' + PARAM, "target[0].se"),
+    "unknown gap": (HEAD + 'gap = "zz"\n' + PARAM, "target[0].gap"),
 }  # fmt: skip
 
 
@@ -72,8 +95,21 @@ def test_the_example_file_loads():
         "paired.p_positive",
         "paired.max",
     ]
-    assert mc.allow_capture_radius_above_threat and fig8.attackers.start_km == [(180.0, 80.0)]
+    assert not mc.allow_capture_radius_above_threat and fig8.attackers.start_km == [(180.0, 80.0)]
     assert len(cal.param) >= 15
+    # the capture radius is searched inside the threat radius, every target by its z-score
+    radius = next(p for p in cal.param if p.key == "capture_radius_km")
+    assert radius.range[1] < mc.threat_radius_km
+    assert {t.gap for t in cal.target} == {"z"} and all(t.range for t in cal.target)
+
+
+def test_the_example_file_without_the_opt_in_refuses_a_range_past_the_threat_radius(tmp_path):
+    text = (ROOT / "examples" / "calibrate-study.toml").read_text()
+    path = tmp_path / "study.toml"
+    path.write_text(text.replace("range = [0.5, 4.99]", "range = [0.5, 8.0]"))
+    with pytest.raises(CalibrationError, match="allow_capture_radius_above_threat") as err:
+        load_calibration(path)
+    assert "capture_radius_km = 8.0" in str(err.value) and "\n" not in str(err.value)
 
 
 def test_schema_lists_the_sections():
@@ -96,6 +132,36 @@ def test_gaps():
     ]
     d, gaps = distance({"paired.max": 5.84 * math.e, "paired.p_positive": 0.75}, targets)
     assert gaps == pytest.approx({"paired.max": 2.0, "p": 0.5}) and d == pytest.approx(2.5)
+
+
+def test_z_gaps_count_standard_errors_of_the_pairs_played():
+    p = Target(statistic="paired.p_positive", study="p_positive", gap="z", range=(0.891, 0.948))
+    played = {"paired.pairs": 330.0, "paired.both_captured_share": 326 / 330}
+    # binomial at the study's 305/330 over the 326 pairs captured in both arms
+    se = math.sqrt((305 / 330) * (25 / 330) / 326)
+    assert standard_error(p, played) == pytest.approx(se)
+    stats = {**played, "paired.p_positive": 0.847}
+    _, gaps = distance(stats, [p])
+    assert gaps["P(dT > 0)" if p.label else p.statistic] == pytest.approx((305 / 330 - 0.847) / se)
+    assert gaps[p.name] > 5  # 8 points on 330 pairs: more than 5 standard errors
+    # fewer pairs, a larger standard error; never below the floor (a quarter of the range)
+    few = {"paired.pairs": 66.0, "paired.both_captured_share": 1.0}
+    assert standard_error(p, few) == pytest.approx(math.sqrt((305 / 330) * (25 / 330) / 66))
+    many = {"paired.pairs": 1e6, "paired.both_captured_share": 1.0}
+    assert standard_error(p, many) == pytest.approx((0.948 - 0.891) / 4)
+    # a deterministic figure, or one without a binomial model: the floor alone
+    share = Target(statistic="fig8.engagement_share", study=0.225, gap="z", range=(0.205, 0.245))
+    assert standard_error(share, played) == pytest.approx(0.01)
+    top = Target(statistic="paired.max", study=5.84, gap="z", se=0.5)
+    assert distance({"paired.max": 6.84}, [top])[0] == pytest.approx(2.0)
+    assert distance({"paired.max": math.nan}, [top])[0] == MISSING_GAP
+    # met: inside the range where there is one, else a gap at most near
+    assert met(p, {**played, "paired.p_positive": 0.9}) and not met(p, stats)
+    assert outside([p, share, top], {**stats, "fig8.engagement_share": 0.25}) == [
+        "paired.p_positive",
+        "fig8.engagement_share",
+    ]
+    assert met(top, {"paired.max": 5.84 + 0.25 * 0.5}) and not met(top, {"paired.max": 9.0})
 
 
 def test_derived_anchor_radius_moves_the_starts_and_the_search_sector(fig8):
@@ -195,9 +261,12 @@ def test_tiny_calibration_writes_its_report_data(tiny_run):
     best = data["best"][0]
     assert len(best["per_seed"]) == 2 and best["seeds"] == [1, 2]
     assert best["mean_distance"] == pytest.approx(np.mean(best["distances"]))
-    assert [r["mean_distance"] for r in data["best"]] == sorted(
-        r["mean_distance"] for r in data["best"]
+    assert [(r["misses"], r["mean_distance"]) for r in data["best"]] == sorted(
+        (r["misses"], r["mean_distance"]) for r in data["best"]
     )
+    # misses: the figures outside the targets' ranges, seed by seed
+    p = [s["paired.p_positive"] for s in best["per_seed"]]
+    assert best["misses"] == sum(x is None or not 0.891 <= x <= 0.948 for x in p)
     assert data["sensitivity"]["trial"] == best["trial"] and data["sensitivity"]["rows"]
     assert data["costs"]["trial_cpu_s"] > 0
     assert data["feasibility"]["trials"] == data["trials"]["complete"]
@@ -262,6 +331,14 @@ def test_the_report_renders_the_joint_calibration(tiny_run, tmp_path):
     ):
         assert heading in text
     assert f"| {best['trial']} | {best['mean_distance']:.2f} (" in text
+    # the z target's range: the preset's figures against it seed by seed, the verdict on
+    # them, and the trade-off figure of P(Delta T > 0) against max Delta T
+    assert "Against the study's precision (each target's range; the re-evaluation chose" in text
+    assert "| paired.p_positive | 92.4% | 89.1% to 94.8% |" in text
+    assert "does not reach the study's precision" in text or "inside the study's" in text
+    assert "![P(ΔT > 0) against max ΔT](figures/calibration-tradeoff.png)" in text
+    assert (docs / "figures" / "calibration-tradeoff.png").stat().st_size > 0
+    assert {"trial", "values", "met"} <= set(data["feasibility"]["points"][0])
     facts = json.loads((docs / "reproduction.json").read_text())
     assert facts["joint"]["rerun"]["seeds"] == [1, 2]
     # the shipped preset is not this tiny calibration's best, and the report says so

@@ -163,6 +163,20 @@ def test_strategies_and_schema():
     assert res.exit_code == 0 and "ok" in res.output
 
 
+def test_strategies_prints_brackets_as_they_are(monkeypatch):
+    """The table's cells are text, not markup: where the hj extra is not installed, its
+    strategies' 'from' says pip install "uavintercept[hj]" with the [hj] (rich dropped it)."""
+    import uavintercept.strategies as strategies
+    from uavintercept.strategies.registry import StrategyInfo
+
+    origin = 'needs the hj extra: pip install "uavintercept[hj]"'
+    info = StrategyInfo("hj-x", "defenders", "a [bold]summary[/bold]", None, origin)
+    monkeypatch.setattr(strategies, "known_strategies", lambda: {"hj-x": info})
+    res = runner.invoke(app, ["strategies"])
+    assert res.exit_code == 0, res.output
+    assert '"uavintercept[hj]"' in res.output and "[bold]summary[/bold]" in res.output
+
+
 def test_animate_command(tmp_path):
     out = tmp_path / "r"
     assert runner.invoke(app, ["run", "--out", str(out)]).exit_code == 0

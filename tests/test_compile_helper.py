@@ -75,7 +75,7 @@ def test_the_helper_compiles_its_share_and_the_numbers_are_the_same(tmp_path):
         mine = [c for c in got["compiled"] if c.endswith(name)]
         assert not mine, f"this process compiled {name}, the helper's to compile"
         assert list((tmp_path / "shared" / "numba").rglob(f"*{name}-*.nbi")), name
-    assert "uavintercept.strategies.voronoi_defense.decide" in got["compiled"]
+    assert "uavintercept.strategies.voronoi_kernels.decide" in got["compiled"]
     assert "uavintercept.game.step.before_decisions" in got["compiled"]
     alone = first_run(tmp_path / "alone", "0")  # everything compiled in one process
     assert "uavintercept.strategies.vo_evasion.decide" in alone["compiled"]
@@ -121,6 +121,36 @@ def test_a_wait_is_for_the_jobs_asked_for():
     finally:
         second.stop()
     assert second.wait(timeout=30)  # it ended: nothing is left to wait for
+
+
+def test_a_wait_counts_only_the_jobs_handed_on(monkeypatch):
+    """``share`` leaves a user's function out (a plug-in's kernel): a wait for the first two
+    jobs given (the driver's share: the attackers' kernel, the second stage) waits for the
+    one handed on, not for a second that never comes (it waited WAIT_S, 300 s, for a
+    plug-in attacker's first run)."""
+    from uavintercept.rules.primitives import wrap_angle
+
+    monkeypatch.setenv(helper.ENV, "1")
+    user = numba.njit(cache=True)(_users_function)
+    t0 = time.perf_counter()
+    second = helper.share([(user, (numba.int64,)), (wrap_angle, (numba.float64,))])
+    if second is None:
+        pytest.skip("no helper here (fewer than two cores)")
+    try:
+        assert (second.jobs, second.given) == (["wrap_angle"], [1])
+        assert second.wait(2, timeout=120)
+        assert second.wait(1, timeout=0)  # (the user's job: nothing of it to wait for)
+    finally:
+        second.stop()
+    assert time.perf_counter() - t0 < 100
+    script = "import time; print('b', flush=True); time.sleep(60)"
+    proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE)
+    try:
+        alive = helper.Helper(proc, ["b", "c"], given=[1, 3])  # jobs 0 and 2 left out
+        assert alive.wait(2, timeout=30) and proc.poll() is None
+        assert not alive.wait(4, timeout=0.5)
+    finally:
+        alive.stop()
 
 
 EARLY = """

@@ -15,10 +15,14 @@ import pytest
 
 from uavintercept.config.loading import load_scenario
 from uavintercept.config.params import GameParams
+from uavintercept.experiments.leaderboard import load_suite
 from uavintercept.game import fused
 from uavintercept.game.simulate import simulate
 from uavintercept.records.trajectory import STATE_KEYS
 from uavintercept.strategies import build_strategy
+
+(_TASK,) = load_suite("standard-v2").select(["sensing-links"])
+SENSING_LINKS = dict(_TASK.spec.set)  # issue 26's settings, as the standard suite plays them
 
 CONFIGS = {
     "study": ("seed-montecarlo", {}),
@@ -81,6 +85,25 @@ CONFIGS = {
             "tracking.defenders": "track_loss",
             "tracking.coast_s": 10.0,
         },
+    ),
+    "limited links, noise, Kalman, loss, delay (SPEC 12.3)": ("seed-montecarlo", SENSING_LINKS),
+    "short links, exact tracks with track loss, two attackers sharing in range": (
+        "seed-montecarlo",
+        {
+            "attackers.count": 2,
+            "tracking.defenders": "track_loss",
+            "tracking.coast_s": 10.0,
+            "comms.range_km": 25.0,
+            "comms.attackers_range_km": 10.0,
+        },
+    ),
+    "a swarm on short links, matching on each picture": (
+        "swarm-8v4",
+        {"comms.range_km": 40.0, "comms.delay_s": 1.0, "t_max_s": 900.0},
+    ),
+    "pure pursuit on short links": (
+        "seed-montecarlo",
+        {"defenders.strategy": "pure-pursuit", "comms.range_km": 30.0, "comms.loss": 0.3},
     ),
     "fig8, short time limit": ("seed-fig8", {"t_max_s": 400.0}),
     "pure pursuit against direct": (

@@ -10,9 +10,10 @@ import pytest
 from uavintercept.config.loading import load_scenario
 from uavintercept.config.params import GameParams
 from uavintercept.hj import kernels as hk
+from uavintercept.hj.evasion import HJEvasion
 from uavintercept.hj.finisher import HJVoronoiDefense
 from uavintercept.hj.spec import GridSpec, Kinematics, SolveSpec
-from uavintercept.hj.strategies import HJEvasion, HJPursuit
+from uavintercept.hj.strategies import HJPursuit
 from uavintercept.hj.table import ValueTable
 from uavintercept.state import AttackerView, DefenderView, GameState, TeamState
 from uavintercept.strategies.voronoi_defense import VoronoiDefense
@@ -48,8 +49,42 @@ def random_defender_view(rng, B, N, M) -> DefenderView:
     return DefenderView(
         own, np.full((B, N, 3), np.nan), rng.uniform(0, 500, B), np.zeros(B, np.bool_),
         tracked, rng.uniform(92, 108, (B, M, 2)), rng.uniform(-4, 4, (B, M)), first,
-        np.zeros((B, N, M), np.bool_),
+        np.zeros((B, N, M), np.bool_), *network_pictures(tracked, N),
     )  # fmt: skip
+
+
+def network_pictures(tracked: np.ndarray, N: int) -> tuple:
+    """The own-picture fields of a view with perfect links (each picture the network's)."""
+    B, M = tracked.shape
+    return (np.repeat(tracked[:, None], N, 1), np.zeros((B, N, M, 2)), np.zeros((B, N, M, 2)),
+            np.zeros((B, N, M, 2, 2)), np.ones(B, np.bool_))  # fmt: skip
+
+
+def with_own_pictures(rng, view: DefenderView) -> DefenderView:
+    """``view`` under limited links (SPEC 12.3): each defender its own picture, defenders 2
+    and 3 sharing one; in four episodes no picture holds an attacker, in four more defender 0
+    has heard of none."""
+    B, N, M = view.own_tracked.shape
+    tracked = rng.random((B, N, M)) < 0.6
+    pos, vel = rng.uniform(92, 108, (B, N, M, 2)), rng.normal(0.0, 0.3, (B, N, M, 2))
+    for a in (tracked, pos, vel):
+        a[:, 3] = a[:, 2]
+    tracked[:4], tracked[4:8, 0] = False, False
+    return view._replace(own_tracked=tracked, own_target_pos=pos, own_target_vel=vel,
+                         pictures_shared=np.zeros(B, np.bool_))  # fmt: skip
+
+
+def picture_reference(table, game, view, i):
+    """``pursuit_numpy`` for defender ``i`` on its own picture: (heading, mode, target, value)
+    (B,) each, and whether its picture holds an attacker (B,)."""
+    tr, tp, vel = view.own_tracked[:, i], view.own_target_pos[:, i], view.own_target_vel[:, i]
+    engaged = tr.any(axis=1)
+    play = np.zeros(view.own.active.shape, np.bool_)
+    play[:, i] = engaged & view.own.active[:, i]
+    th = np.arctan2(vel[..., 1], vel[..., 0])
+    ref = pursuit_numpy(table, view.own.pos, view.own.heading, play, tp, th, tr,
+                        game.defenders.turn_step)  # fmt: skip
+    return tuple(r[:, i] for r in ref), engaged
 
 
 def start_of(view_d: DefenderView, M: int) -> GameState:
@@ -89,6 +124,37 @@ def test_pursuit_kernel_matches_the_numpy_reference(play_scenario):
     want, _ = search.act(game, view, search.init_memory(game, start_of(view, M), rngs_for(B)))
     np.testing.assert_array_equal(heading[~e], want[~e])
     assert (memory.hj_mode[~e] == 0).all() and (memory.target[~e] == -1).all()
+
+
+def test_pursuit_on_own_pictures_is_each_defender_on_its_own(play_scenario):
+    """Limited links (SPEC 12.3): each defender plays the optimal pursuit on the attackers its
+    own picture tracks, and one whose picture holds none flies the search."""
+    rng = np.random.default_rng(11)
+    table = random_table(rng)
+    game = GameParams.from_scenario(play_scenario)
+    B, N, M = 40, 4, 3
+    view = with_own_pictures(rng, random_defender_view(rng, B, N, M))
+    strategy = HJPursuit.for_table(play_scenario, table)
+    heading, memory = strategy.act(game, view, strategy.init_memory(game, start_of(view, M),
+                                                                     rngs_for(B)))  # fmt: skip
+    search = VoronoiDefense.from_scenario(play_scenario)
+    nothing = view._replace(tracked=np.zeros((B, M), np.bool_), pictures_shared=np.ones(B, bool))
+    wander, _ = search.act(game, nothing, search.init_memory(game, start_of(view, M), rngs_for(B)))
+    lowest = np.full(B, np.inf)
+    for i in range(N):
+        ref, e = picture_reference(table, game, view, i)
+        assert e.any() and not e.all()
+        np.testing.assert_allclose(heading[e, i], ref[0][e], atol=1e-9)
+        got = (memory.hj_mode[:, i], memory.target[:, i], memory.value[:, i])
+        for g, w in zip(got, ref[1:], strict=True):
+            np.testing.assert_allclose(g[e], w[e], atol=1e-9)
+        np.testing.assert_array_equal(heading[~e, i], wander[~e, i])
+        assert (memory.hj_mode[~e, i] == 0).all() and (memory.target[~e, i] == -1).all()
+        lowest = np.fmin(lowest, np.where(e, ref[3], np.inf))
+    held = lowest < -table.spec.grid.resolution_km
+    assert held.any() and not held.all()
+    np.testing.assert_array_equal(memory.first_inside_s, np.where(held, view.time_s, np.nan))
+    np.testing.assert_array_equal(memory.engaged, view.own_tracked.any(axis=(1, 2)))
 
 
 def test_evasion_kernel_matches_the_numpy_reference(play_scenario):
@@ -150,3 +216,29 @@ def test_finisher_is_voronoi_defense_but_inside_the_capture_set(play_scenario):
         np.testing.assert_array_equal(getattr(memory, key), getattr(vmem, key))
     held = np.nanmin(np.where(play, ref[3], np.inf), axis=1) < -table.spec.grid.resolution_km
     np.testing.assert_array_equal(memory.first_inside_s, np.where(held, view.time_s, np.nan))
+
+
+@pytest.mark.slow  # (compiles hj-voronoi's batch runner)
+def test_finisher_on_own_pictures_judges_each_capture_set_on_its_own(play_scenario):
+    """Limited links (SPEC 12.3): the defence planned on each picture, and a defender finishes
+    where its own picture puts its target in its capture set."""
+    rng = np.random.default_rng(13)
+    table = random_table(rng)
+    game = GameParams.from_scenario(play_scenario)
+    B, N, M = 40, 4, 3
+    view = with_own_pictures(rng, random_defender_view(rng, B, N, M))
+    strategy = HJVoronoiDefense.for_table(play_scenario, table)
+    memory = strategy.init_memory(game, start_of(view, M), rngs_for(B))
+    heading, memory = strategy.act(game, view, memory)
+    defence = strategy.voronoi
+    want, vmem = defence.act(game, view, defence.init_memory(game, start_of(view, M), rngs_for(B)))
+    finished = np.zeros((B, N), np.bool_)
+    for i in range(N):
+        ref, _ = picture_reference(table, game, view, i)
+        finish = (ref[1] == hk.MODE_INSIDE) & vmem.engaged
+        finished[:, i] = finish
+        np.testing.assert_allclose(heading[:, i], np.where(finish, ref[0], want[:, i]), atol=1e-9)
+    assert finished.any() and (~finished & view.own.active).any()
+    np.testing.assert_array_equal(memory.hj_mode, np.where(finished, 3, 0))
+    for key in ("role", "target", "cell_area"):
+        np.testing.assert_array_equal(getattr(memory, key), getattr(vmem, key))

@@ -15,9 +15,10 @@ from typer.testing import CliRunner
 
 from uavintercept.cli import app
 from uavintercept.hj import cache
+from uavintercept.hj.evasion import HJEvasion
 from uavintercept.hj.finisher import HJVoronoiDefense
 from uavintercept.hj.spec import GridSpec, Kinematics, SolveSpec
-from uavintercept.hj.strategies import HJEvasion, HJPursuit
+from uavintercept.hj.strategies import HJPursuit
 from uavintercept.testing import check_strategy
 
 pytestmark = pytest.mark.slow
@@ -82,7 +83,7 @@ def test_commands_solve_and_plot(coarse, tmp_path):
     assert png.stat().st_size > 10_000
 
 
-FUSED = "kernel: the fused driver equals the batch path"
+FUSED = "kernel: the fused driver equals the batch path (also on SPEC 12)"
 
 
 @pytest.mark.parametrize("name", ["hj-pursuit", "hj-voronoi", "hj-evasion"])

@@ -3,6 +3,7 @@ resuming, the engines, bad input, and the page in Chromium."""
 
 from __future__ import annotations
 
+import hashlib
 import os
 import subprocess
 import sys
@@ -14,6 +15,7 @@ import pytest
 from uavintercept import simulate
 from uavintercept.errors import DamagedFileError
 from uavintercept.experiments.leaderboard import load_suite, make_plan, play, write_board
+from uavintercept.experiments.leaderboard.scores import commit
 from uavintercept.experiments.leaderboard.suite import SuiteError
 from uavintercept.experiments.stats import wilson_interval
 from uavintercept.strategies.learned import Policy, save_policy
@@ -57,6 +59,23 @@ def test_the_suite_has_its_tasks():
     assert any("sensing" in why for why in suite.head.left_out)
 
 
+def test_version_two_is_version_one_with_the_sensing_task():
+    """standard-v2 (the default) adds SPEC 12's task to standard-v1's, which it leaves as
+    they were (a task never changes within a version)."""
+    from uavintercept.cli.leaderboard import STANDARD as CLI_DEFAULT
+    from uavintercept.experiments.leaderboard import STANDARD
+
+    assert CLI_DEFAULT == STANDARD
+    one, two = load_suite("standard-v1"), load_suite("standard-v2")
+    assert STANDARD == "standard-v2" and two.head.left_out == []
+    assert [t.spec for t in two.tasks[: len(one.tasks)]] == [t.spec for t in one.tasks]
+    (sensing,) = two.tasks[len(one.tasks) :]
+    sc = sensing.scenario
+    assert sensing.name == "sensing-links" and sc.tracking.filter.label == "kalman"
+    assert (sc.comms.range_km, sc.comms.delay_s, sc.comms.loss) == (60.0, 2.0, 0.1)
+    assert sc.defenders.sensor.p_detect == 0.8 and sc.defenders.sensor.noise_km == 0.5
+
+
 def test_scores_are_those_of_the_episodes(board):
     plan, out, data, done, learned = board
     assert done.blocks_run == len(plan.blocks()) and done.blocks_skipped == 0
@@ -83,9 +102,33 @@ def test_scores_are_those_of_the_episodes(board):
         assert a["overlaps_next"] == (a["mean_score_lo"] <= b["mean_score_hi"])
     for key in ("python", "numba", "numpy", "package_version", "commit"):
         assert key in data["environment"]
+    entries = {e["entry"]: e for e in data["entries"]}
+    assert list(entries) == list(plan.entries)
+    assert entries["pure-pursuit"]["origin"] == "built-in"
+    assert entries["pure-pursuit"]["factory"].startswith("uavintercept.strategies.")
+    path = Path(learned.removeprefix("learned:"))
+    assert entries[learned]["origin"] == "policy file"
+    assert entries[learned]["policy_sha256"] == hashlib.sha256(path.read_bytes()).hexdigest()
+    assert entries["voronoi-defense"]["policy_sha256"] is None
     text = (out / "leaderboard.md").read_text()
     assert text.startswith("<!-- written by `uavintercept leaderboard`")
     assert "not played" in text
+
+
+def test_the_commit_is_the_packages_checkouts_only(tmp_path):
+    """The commit recorded is the checkout's the package runs from; a package installed in a
+    virtual environment inside another repository (a user's project) records none."""
+    git = ["git", "-c", "user.name=t", "-c", "user.email=t@t", "-C", str(tmp_path)]
+    subprocess.run([*git, "init", "-q"], check=True)
+    (tmp_path / "tracked.py").write_text("")
+    subprocess.run([*git, "add", "tracked.py"], check=True)
+    subprocess.run([*git, "commit", "-q", "-m", "x"], check=True)
+    head = subprocess.run([*git, "rev-parse", "HEAD"], capture_output=True, text=True).stdout
+    (tmp_path / ".venv" / "lib").mkdir(parents=True)
+    (tmp_path / ".venv" / "lib" / "scores.py").write_text("")
+    assert commit(tmp_path / "tracked.py") == head.strip()
+    assert commit(tmp_path / ".venv" / "lib" / "scores.py") is None
+    assert commit(Path("/") / "no-such" / "scores.py") is None
 
 
 def test_rerun_resumes_and_refuses_a_damaged_block(board):
@@ -109,8 +152,12 @@ def test_bad_entries_and_tasks_are_refused():
         load_suite("standard-v9")
     with pytest.raises(SuiteError, match="unknown task 'nope'"):
         make_plan(suite, "defenders", ["pierson"], ["nope"])
-    with pytest.raises(SuiteError, match="--defenders: entry 'vo-evasion'.*for the attackers"):
+    with pytest.raises(SuiteError, match="--defenders: entry 'vo-evasion'.*for the attackers.*"
+                       r"\(rank it with --attackers: each side is its own board\)"):  # fmt: skip
         make_plan(suite, "defenders", ["vo-evasion"], ["literal"])
+    with pytest.raises(SuiteError, match="for the defenders, not the attackers .rank it with "
+                       "--defenders"):  # fmt: skip
+        make_plan(suite, "attackers", ["pierson"], ["literal"])
     with pytest.raises(SuiteError, match="unknown strategy 'no-such'"):
         make_plan(suite, "defenders", ["no-such"], ["literal"])
 
@@ -129,7 +176,10 @@ def test_cli_bad_input_is_one_line_exit_2(tmp_path):
         (["--suite", "nope"], "--suite: unknown suite 'nope'"),
         (["--defenders", "voronoi-defense,nope"], "unknown strategy 'nope'"),
         (["--tasks", "literal,bogus"], "--tasks: unknown task 'bogus'"),
-        (["--defenders", "learned:att.npz"], "trained for the attackers, not the defenders"),
+        (
+            ["--defenders", "learned:att.npz"],
+            "trained for the attackers, not the defenders (rank it with --attackers",
+        ),
         (["--defenders", "learned:def.npz", "--tasks", "swarm-8v4"], "can play no task"),
         (["--defenders", "learned:missing.npz"], "no such file"),
     ]:
@@ -141,6 +191,36 @@ def test_cli_bad_input_is_one_line_exit_2(tmp_path):
     (tmp_path / "busy" / "mine.txt").write_text("x")
     res = cli("--out", "busy", "--tasks", "literal", "--episodes", "2", cwd=tmp_path)
     assert res.returncode == 2 and "busy" in res.stderr and len(res.stderr.splitlines()) == 1
+
+
+def test_a_missing_sweep_extra_is_said_before_anything_is_played(tmp_path, monkeypatch):
+    """Without the sweep extra, one line names it (Dask: a traceback at the cluster's start;
+    SciPy: one after every episode was played, at the scores' bootstrap)."""
+    import importlib.util
+
+    from typer.testing import CliRunner
+
+    from uavintercept.cli import app
+
+    real = importlib.util.find_spec
+    for gone, workers, words in [
+        ({"distributed"}, "2", "distributed not installed: pip install 'uavintercept[sweep]' "
+                               "(--workers 1 plays in this process, without Dask)"),
+        ({"scipy"}, "1", "scipy not installed: pip install 'uavintercept[sweep]'"),
+        ({"scipy", "distributed"}, "2", "scipy and distributed not installed"),
+    ]:  # fmt: skip
+
+        def find_spec(name, *args, gone=gone):
+            return None if name in gone else real(name, *args)
+
+        monkeypatch.setattr(importlib.util, "find_spec", find_spec)
+        out = tmp_path / "-".join(sorted(gone))
+        args = ["leaderboard", "--tasks", "literal", "--episodes", "1", "--workers", workers]
+        res = CliRunner().invoke(app, [*args, "--out", str(out)])
+        assert res.exit_code == 2, res.output
+        lines = res.output.strip().splitlines()
+        assert len(lines) == 1 and words in lines[0], res.output
+        assert not (out / "episodes").exists() or not any((out / "episodes").iterdir())
 
 
 @pytest.mark.slow

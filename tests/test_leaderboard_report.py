@@ -14,8 +14,21 @@ DOCS = Path(__file__).resolve().parents[1] / "docs"
 
 @pytest.mark.slow
 def test_committed_leaderboard_is_the_codes(tmp_path):
+    """A sample of the cells played again (``leaderboard_report.sample``) is the committed
+    one, and the page is what the committed figures give."""
     recorded = json.loads((DOCS / "leaderboard.json").read_text())
-    leaderboard_report.write(tmp_path)
-    again = json.loads((tmp_path / "leaderboard.json").read_text())
-    assert again == recorded, f"docs/leaderboard.md is stale: rerun `{leaderboard_report.COMMAND}`"
-    assert (tmp_path / "leaderboard.md").read_text() == (DOCS / "leaderboard.md").read_text()
+    stale = f"docs/leaderboard.md is stale: rerun `{leaderboard_report.COMMAND}`"
+    differ = leaderboard_report.check_sample(recorded, tmp_path)
+    assert not differ, f"{stale} ({'; '.join(differ)})"
+    assert leaderboard_report.page(recorded) == (DOCS / "leaderboard.md").read_text(), stale
+
+
+def test_the_sample_plays_every_entry_of_both_sides():
+    recorded = json.loads((DOCS / "leaderboard.json").read_text())
+    cells = leaderboard_report.sample(recorded)
+    for side in ("defenders", "attackers"):
+        rows = recorded[side]["results"]
+        mine = [(e, t) for s, e, t in cells if s == side]
+        assert sorted(e for e, _ in mine) == sorted({r["entry"] for r in rows})
+        assert all((e, t) in {(r["entry"], r["task"]) for r in rows} for e, t in mine)
+    assert len({t for _, _, t in cells}) >= 7

@@ -47,6 +47,7 @@ from uavintercept.state import (
     GameState,
     HeadingMemos,
     Outcome,
+    Pictures,
     TeamState,
     TrackState,
     World,
@@ -147,6 +148,19 @@ def detect(params, state) -> Detections:
     return Detections(by_d, by_a, np.zeros(len(state.done), np.uint64))
 
 
+def _pictures(params, tracks_) -> Pictures:
+    """Every defender's picture the network's track (perfect links, SPEC 12.3)."""
+    B, M = tracks_.tracked.shape
+    N = params.defenders.count
+    pics = Pictures.empty(B, N, M)
+    v = params.attackers.speed
+    est = np.stack([*np.moveaxis(tracks_.pos, -1, 0), v * np.cos(tracks_.heading),
+                    v * np.sin(tracks_.heading)], axis=-1)  # fmt: skip
+    pics.known[:] = tracks_.tracked[:, None]
+    pics.est[:] = np.where(tracks_.tracked[..., None], est, 0.0)[:, None]
+    return pics
+
+
 def reference_rollout(params, defenders, attackers, state, rngs):
     """``game.loop.rollout`` written with unfused calls and no heading memos, step by step."""
     B, N = state.defenders.active.shape
@@ -161,7 +175,7 @@ def reference_rollout(params, defenders, attackers, state, rngs):
     while step < params.steps and not state.done.all():
         det = detect(params, state)
         _knowledge(params, state, det, no_memos.defenders, tracks_, know)
-        world = World(params, state, no_memos, det, tracks_, know, log)
+        world = World(params, state, no_memos, det, tracks_, know, log, _pictures(params, tracks_))
         wish_d, mem_d = defenders.act(params, defender_view(world), mem_d)
         wish_a, mem_a = attackers.act(params, attacker_view(world), mem_a)
         moved_d = move_team(params, state.defenders, params.defenders, wish_d, state.done)

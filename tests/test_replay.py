@@ -11,13 +11,20 @@ import re
 import numpy as np
 import pandas as pd
 import pytest
-from replay_runs import unpack, write_fig8, write_two_attackers
+from replay_runs import (
+    PICTURE_KEYS,
+    unpack,
+    write_fig8,
+    write_sensing,
+    write_two_attackers,
+    write_without_pictures,
+)
 from typer.testing import CliRunner
 
 from uavintercept.cli import app
 from uavintercept.config.loading import load_scenario
 from uavintercept.records.store import open_trajectories
-from uavintercept.viz.overlays import attacker_cell, vo_cone
+from uavintercept.viz.overlays import attacker_cell, sigma_ellipse, vo_cone
 from uavintercept.viz.replay import replay_payload, write_replay
 from uavintercept.viz.replay.export import DEFAULT_EPISODES
 from uavintercept.viz.replay.page import finite
@@ -86,6 +93,97 @@ def test_cells_and_cones_are_the_figures_own(fig8_run, fig8_payload):
     assert dist < 25.0  # a threat within sensing range, its cone well defined
     assert unpack(arrays["cone_phi"])[k, 0, i] == pytest.approx(phi, abs=1e-6)
     assert unpack(arrays["cone_gamma"])[k, 0, i] == pytest.approx(gamma, abs=1e-6)
+
+
+@pytest.fixture(scope="module")
+def sensing_run(tmp_path_factory):
+    """Noisy Kalman tracks and 40 km links (SPEC 12): each defender's own picture."""
+    return write_sensing(tmp_path_factory.mktemp("sensing") / "run")
+
+
+def test_pictures_are_the_recording(fig8_run, fig8_payload, sensing_run):
+    traj = open_trajectories(sensing_run).episode(0)
+    arrays = replay_payload(sensing_run)["episodes"][0]["arrays"]
+    for key in ("track_known", "track_pos"):
+        np.testing.assert_array_equal(unpack(arrays[key]), traj[key][:, 0], err_msg=key)
+    # the exact filter with perfect links: every estimate held is the truth, drawn from att_pos;
+    # its covariances are zero, no ellipse
+    traj = open_trajectories(fig8_run).episode(0)
+    arrays = fig8_payload["episodes"][0]["arrays"]
+    held = traj["track_known"][:, 0]
+    np.testing.assert_array_equal(unpack(arrays["track_known"]), held)
+    assert held.any() and "track_pos" not in arrays and "track_ellipse" not in arrays
+    drawn = held & traj["att_active"][:, 0, None]  # (the last row repeats the last sensed one)
+    truth = np.broadcast_to(traj["att_pos"][:, 0, None], traj["track_pos"][:, 0].shape)
+    np.testing.assert_array_equal(traj["track_pos"][:-1, 0][drawn[:-1]], truth[:-1][drawn[:-1]])
+    assert not traj["track_cov"].any()
+    assert fig8_payload["scenario"]["comms"] == {"range_km": None, "limited": False}
+
+
+def test_ellipses_are_the_recorded_covariances(sensing_run):
+    payload = replay_payload(sensing_run)
+    assert payload["scenario"]["comms"] == {"range_km": 40.0, "limited": True}
+    traj = open_trajectories(sensing_run).episode(0)
+    held, cov = traj["track_known"][:, 0], traj["track_cov"][:, 0]
+    ellipse = unpack(payload["episodes"][0]["arrays"]["track_ellipse"])
+    assert ellipse.shape == (*held.shape, 3) and ellipse.dtype == np.float32
+    expected = np.stack(sigma_ellipse(cov[..., 0], cov[..., 1], cov[..., 2]), -1)
+    np.testing.assert_array_equal(ellipse, expected.astype(np.float32))
+    assert held.any() and (ellipse[held][:, 0] > 0).all()  # every estimate held has one
+    # the pictures differ: at some step two defenders' estimates of a1 are over 1 km apart
+    pos = traj["track_pos"][:, 0, :, 0]  # (T, N, 2), M = 1
+    apart = np.abs(pos[:, :, None] - pos[:, None, :]).max(-1)  # (T, N, N)
+    assert (apart[held[:, :, None, 0] & held[:, None, :, 0]] > 1.0).any()
+
+
+def test_a_run_recorded_without_pictures(tmp_path):
+    run = write_without_pictures(tmp_path / "run", t_max_s=60.0)
+    assert not set(PICTURE_KEYS) & set(open_trajectories(run).episode(0).data)
+    (part,) = replay_payload(run)["episodes"]
+    assert not {"track_known", "track_pos", "track_ellipse"} & set(part["arrays"])
+    assert "def_pos" in part["arrays"] and part["steps"] == 61
+
+
+def _covariances(rng, count: int) -> np.ndarray:
+    """(count, 2, 2) random symmetric positive definite matrices; a quarter of them nearly
+    singular (rank one plus 1e-12 I: an ellipse that is almost a segment)."""
+    a = rng.normal(size=(count, 2, 2)) * rng.uniform(0.01, 3.0, (count, 1, 1))
+    a[: count // 4, :, 1] = 0.0
+    return a @ a.transpose(0, 2, 1) + np.eye(2) * 1e-12
+
+
+def test_sigma_ellipse_is_the_eigen_decomposition():
+    """Semi-axes 2 sqrt(lambda) and the major axis an eigenvector (numpy's eigh the oracle);
+    every point of the ellipse at Mahalanobis distance 2 from its centre."""
+    cov = _covariances(np.random.default_rng(26), 500)
+    major, minor, theta = sigma_ellipse(cov[:, 0, 0], cov[:, 0, 1], cov[:, 1, 1])
+    lam, vec = np.linalg.eigh(cov)  # ascending eigenvalues
+    scale = np.sqrt(lam[:, 1])
+    np.testing.assert_allclose(major, 2 * scale, rtol=1e-9)
+    assert (np.abs(minor - 2 * np.sqrt(np.maximum(lam[:, 0], 0))) <= 1e-6 * scale).all()
+    assert (major >= minor).all() and (minor >= 0).all()
+    assert (np.abs(theta) <= np.pi / 2 + 1e-12).all()
+    axis = np.stack([np.cos(theta), np.sin(theta)], -1)
+    aligned = np.abs(np.einsum("ni,ni->n", axis, vec[:, :, 1]))  # |cos| of the angle between
+    distinct = lam[:, 1] - lam[:, 0] > 1e-6 * lam[:, 1]
+    np.testing.assert_allclose(aligned[distinct], 1.0, atol=1e-6)
+    t = np.linspace(0, 2 * np.pi, 13)
+    ok = minor > 1e-3 * major  # (a degenerate ellipse has no inverse to test against)
+    normal = np.stack([-axis[:, 1], axis[:, 0]], -1)
+    points = (major[:, None, None] * np.cos(t)[None, :, None] * axis[:, None]
+              + minor[:, None, None] * np.sin(t)[None, :, None] * normal[:, None])  # fmt: skip
+    inv = np.linalg.inv(cov[ok])
+    mahalanobis2 = np.einsum("nti,nij,ntj->nt", points[ok], inv, points[ok])
+    np.testing.assert_allclose(mahalanobis2, 4.0, rtol=1e-6)
+
+
+def test_sigma_ellipse_cases():
+    # isotropic: a circle of radius 2 sigma; axis-aligned; a 45-degree tilt; a zero covariance
+    major, minor, theta = sigma_ellipse([4.0, 9.0, 1.0, 0.0, 1.0], [0.0, 0.0, 0.0, 0.0, 0.5],
+                                        [4.0, 1.0, 9.0, 0.0, 1.0])  # fmt: skip
+    np.testing.assert_allclose(major, [4.0, 6.0, 6.0, 0.0, 2 * np.sqrt(1.5)])
+    np.testing.assert_allclose(minor, [4.0, 2.0, 2.0, 0.0, 2 * np.sqrt(0.5)])
+    np.testing.assert_allclose(theta, [0.0, 0.0, np.pi / 2, 0.0, np.pi / 4])
 
 
 def test_events_agree_with_the_tables(fig8_run, fig8_payload):

@@ -266,13 +266,31 @@ def test_the_scenario_round_trips_strategy_options(montecarlo):
 
 
 def test_examples_plugin_declares_its_entry_point():
-    """The installable example plug-in (examples/plugin) names its strategy in the group."""
+    """The installable example plug-in (examples/plugin) names its strategies in the group."""
     import tomllib
     from pathlib import Path
 
     root = Path(__file__).parents[1] / "examples" / "plugin"
     meta = tomllib.loads((root / "pyproject.toml").read_text())
     assert meta["project"]["entry-points"][registry.GROUP] == {
-        "weave": "uavintercept_weave:WeavingAttacker"
+        "weave": "uavintercept_weave:WeavingAttacker",
+        "lead-pursuit": "uavintercept_weave.lead:LeadPursuit",
     }
     assert textwrap.dedent((root / "weave.toml").read_text()).count('strategy = "weave"') == 1
+
+
+@pytest.mark.slow
+def test_the_example_plugins_strategies_keep_the_contract(monkeypatch):
+    """Both strategies of examples/plugin (imported from its sources: it need not be
+    installed) pass check_strategy; the defenders' lead catches the literal attacker."""
+    from pathlib import Path
+
+    monkeypatch.syspath_prepend(str(Path(__file__).parents[1] / "examples" / "plugin" / "src"))
+    from uavintercept_weave import WeavingAttacker
+    from uavintercept_weave.lead import LeadPursuit
+
+    for strategy in (LeadPursuit(), WeavingAttacker()):
+        lines = check_strategy(strategy)
+        assert len(lines) == 5 and "imperfect sensing and limited links" in lines[3]
+    res = simulate(load_scenario("seed-montecarlo"), episodes=20, defenders=LeadPursuit(), record=0)
+    assert (res.episodes.outcome == "captured").mean() >= 0.8

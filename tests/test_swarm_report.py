@@ -7,18 +7,32 @@ from pathlib import Path
 
 import pytest
 
-from uavintercept.experiments import swarm_report
+from uavintercept.experiments import swarm_report, swarm_verdict
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"
 
 
 @pytest.mark.slow
-def test_committed_swarm_report_is_the_codes(tmp_path):
+def test_committed_swarm_report_is_the_codes():
+    """A sample of the cells played again (``swarm_report.sample``) is the committed one, and
+    the page is what the committed figures give."""
     recorded = json.loads((DOCS / "swarms.json").read_text())
-    swarm_report.write(tmp_path, recorded["episodes"])
-    again = json.loads((tmp_path / "swarms.json").read_text())
-    assert again == recorded, f"docs/swarms.md is stale: rerun `{recorded['command']} --out docs`"
-    assert (tmp_path / "swarms.md").read_text() == (DOCS / "swarms.md").read_text()
+    stale = f"docs/swarms.md is stale: rerun `{recorded['command']} --out docs`"
+    assert recorded["command"] == f"{swarm_report.COMMAND} --episodes {recorded['episodes']}"
+    differ = swarm_report.check_sample(recorded)
+    assert not differ, f"{stale} ({'; '.join(differ)})"
+    page = swarm_report.render(swarm_report.ordered(recorded["cells"]), recorded["episodes"])
+    assert page == (DOCS / "swarms.md").read_text(), stale
+
+
+def test_the_sample_meets_every_method_with_both_attackers_each_in_every_layout():
+    cells = swarm_report.sample()
+    assert len(cells) == len(set(cells)) == 8
+    assert {(a, m) for _, a, m in cells} == {
+        (a, m) for a in swarm_report.ATTACKERS for m in swarm_report.METHODS
+    }
+    for attacker in swarm_report.ATTACKERS:
+        assert sorted(n for n, a, _ in cells if a == attacker) == sorted(swarm_report.layouts())
 
 
 def _cell(breached, ci, alone, paired=0.9, median=500.0, predicted=None, captured=None):
@@ -44,13 +58,13 @@ def test_the_verdict_and_the_reasons_follow_the_figures():
         "matching": _cell(3.0, (2.8, 3.2), 0.2, predicted=3.9),
     }
     facts = {"a": {"vo-evasion": cells, "saturation": cells}}
-    verdict = swarm_report.verdict(facts)
+    verdict = swarm_verdict.verdict(facts)
     assert verdict[0].startswith("- `a` against `vo-evasion`: `roles` breaches least (1.00 of 4)")
     assert "within the intervals of `hungarian`" in verdict[0] and "`matching` most" in verdict[0]
-    why = "\n".join(swarm_report.why(facts))
+    why = "\n".join(swarm_verdict.why(facts))
     assert "gives attackers up" in why and "20% of its steps" in why  # matching alone > hungarian
     assert "above the number captured in `a` against `vo-evasion`" in why  # 3.9 > 1.0 + 0.5
     assert "travel decides" not in why  # nearest breaches more than hungarian here
     assert "the roles hold" in why
     cells["matching"]["alone"] = 0.0  # no longer true: the sentence goes
-    assert "gives attackers up" not in "\n".join(swarm_report.why(facts))
+    assert "gives attackers up" not in "\n".join(swarm_verdict.why(facts))

@@ -157,7 +157,8 @@ def test_the_summary_gives_the_mean_breached_with_its_interval(tmp_path):
 
 
 def test_the_snapshot_draws_the_assignment_of_a_swarm(evading):
-    from uavintercept.viz.snapshot import assignment_step, snapshot_figure
+    from uavintercept.viz.overlays import assignment_step
+    from uavintercept.viz.snapshot import snapshot_figure
     from uavintercept.viz.style import legend_items
 
     s = evading.replace(**{"defense.assignment": "hungarian", "t_max_s": 500.0})

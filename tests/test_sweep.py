@@ -409,5 +409,6 @@ def test_example_sweeps_are_valid(path):
     assert text == path.read_text()
     command = f"uavintercept sweep examples/sweeps/{path.name} --out results/{path.stem}"
     assert command in text  # each file says how it is run
-    cells = {"outcome-map-study": 800, "paired-evasion": 4, "turn-rate-capture-radius": 40}
+    cells = {"outcome-map-study": 800, "paired-evasion": 4, "turn-rate-capture-radius": 40,
+             "sensing": 26}  # fmt: skip
     assert len(design.cells) == cells[path.stem]

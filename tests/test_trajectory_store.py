@@ -227,8 +227,11 @@ def test_recorder_blocks_give_the_stacked_steps():
             det = Ns(by_defenders=rng.random((B, N, M)) < 0.5,
                      by_attackers=rng.random((B, M, N)) < 0.5)  # fmt: skip
             role = rng.integers(0, 4, (B, N)).astype(np.int8)
+            pics = Ns(known=det.by_defenders, est=rng.random((B, N, M, 4)),
+                      cov=rng.random((B, N, M, 4, 4)))  # fmt: skip
             rec.record(state, det, Ns(tracked=det.by_defenders[:, 0]),
-                       Ns(known=det.by_attackers), {"role": role}, {})  # fmt: skip
+                       Ns(known=det.by_attackers), pics, {"role": role}, {})  # fmt: skip
+            state.pics = pics
             state.det, state.role = det, role
         else:
             rec.finish(state)
@@ -237,6 +240,12 @@ def test_recorder_blocks_give_the_stacked_steps():
     want_pos = np.stack([s.defenders.pos[rows].astype(np.float32) for s in steps])
     np.testing.assert_array_equal(out["def_pos"], want_pos, strict=True)
     np.testing.assert_array_equal(out["time_s"], np.stack([s.time_s[rows] for s in steps]))
+    track_pos = [s.pics.est[rows][..., :2].astype(np.float32) for s in steps[:-1]]
+    np.testing.assert_array_equal(out["track_pos"], np.stack([*track_pos, track_pos[-1]]))
+    cov = [s.pics.cov[rows][..., [0, 0, 1], [0, 1, 1]].astype(np.float32) for s in steps[:-1]]
+    np.testing.assert_array_equal(out["track_cov"], np.stack([*cov, cov[-1]]))
+    known = [s.pics.known[rows] for s in steps[:-1]]
+    np.testing.assert_array_equal(out["track_known"], np.stack([*known, known[-1]]))
     roles = [s.role[rows] for s in steps[:-1]]
     np.testing.assert_array_equal(out["defenders.role"], np.stack([*roles, roles[-1]]))
     assert out["defenders.role"].dtype == np.int8 and len(out["seen_by_attackers"]) == T + 1

@@ -5,7 +5,8 @@ checks what the drivers rely on: the interface, the shapes and dtypes of memory 
 finite headings for every agent in play, that ``act`` leaves the view alone, determinism
 under the seed, the same results for any batch size and any cut of a run into chunks, and,
 for a strategy with a per-episode kernel, the same results from the fused driver as from
-the batch path. A broken strategy gets a :class:`StrategyCheckError` that says what is wrong
+the batch path, on perfect sensing and on imperfect sensing with limited links (SPEC 12).
+A broken strategy gets a :class:`StrategyCheckError` that says what is wrong
 and how to fix it.
 """
 
@@ -30,6 +31,16 @@ from uavintercept.strategies.registry import build_strategy
 OPPONENTS = {"defenders": "vo-evasion", "attackers": "voronoi-defense"}
 CHECK_SCENARIO = "seed-montecarlo"
 CHECK_T_MAX_S = 600.0  # long enough for detections and evasions, short enough to be quick
+IMPERFECT = {  # SPEC 12: the views' own pictures differ from the network's (12.3-12.4)
+    "defenders.sensor.p_detect": 0.8,
+    "defenders.sensor.noise_km": 0.3,
+    "tracking.filter": "kalman",
+    "attackers.sensor.p_detect": 0.8,
+    "comms.range_km": 40.0,
+    "comms.delay_s": 2.0,
+    "comms.loss": 0.2,
+    "comms.attackers_range_km": 20.0,
+}
 
 
 class StrategyCheckError(AssertionError):
@@ -246,6 +257,14 @@ def check_strategy(
     _tables_equal(first, joined, "a run cut into two chunks gives other results", name)
     passed.append("the same results for any batch size and any cut into chunks")
 
+    imperfect = scenario.replace(**IMPERFECT)
+    before = probe.calls
+    noisy = simulate(imperfect, episodes=episodes, seed=seed, record=0, **_kw(probe_sides))
+    passed.append(
+        f"imperfect sensing and limited links (SPEC 12: each defender's own picture in the "
+        f"view): the same checks ({probe.calls - before} calls of act)"
+    )
+
     game = GameParams.from_scenario(scenario)
     k = strategy.kernel(game) if callable(getattr(strategy, "kernel", None)) else None
     if k is not None:
@@ -258,7 +277,12 @@ def check_strategy(
             passed.append("kernel: the opponent has none, so the fused driver was not tried")
         else:
             _tables_equal(first, probed, "the fused driver and the batch path differ", name)
-            passed.append("kernel: the fused driver equals the batch path")
+            fused = simulate(imperfect, episodes=episodes, seed=seed, record=0, **_kw(sides))
+            _tables_equal(
+                fused, noisy, "with imperfect sensing and limited links, the fused driver and "
+                "the batch path differ", name,
+            )  # fmt: skip
+            passed.append("kernel: the fused driver equals the batch path (also on SPEC 12)")
     return passed
 
 

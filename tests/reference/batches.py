@@ -88,6 +88,11 @@ def minimal_game(region, *, dt: float = 1.0, boundary: int = 0, center=(0.0, 0.0
         share_knowledge=True,
         track_filter=0,
         process_noise=1e-4,
+        comms_limited=False,
+        comms_range=np.inf,
+        comms_delay=0,
+        comms_loss=0.0,
+        attackers_comms_range=np.inf,
         defenders=none,
         attackers=none,
     )

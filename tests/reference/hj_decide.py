@@ -2,9 +2,9 @@
 against (``tests/test_hj_kernels.py``), built on ``ValueTable.interpolate`` (itself tested against
 SciPy's ``RegularGridInterpolator``).
 
-These are the rules of ``uavintercept.hj.strategies`` (see its docstring), written with whole
-arrays: every defender-attacker pair interpolated at once, the lowest value chosen with
-``argmin``, the bang-bang turn from the switching function.
+These are the rules of ``uavintercept.hj.strategies`` and ``hj.evasion`` (see their
+docstrings), written with whole arrays: every defender-attacker pair interpolated at once,
+the lowest value chosen with ``argmin``, the bang-bang turn from the switching function.
 """
 
 from __future__ import annotations

@@ -6,6 +6,7 @@ from uavintercept.cli import app
 @app.command()
 def strategies() -> None:
     """List the strategies: built in, and from installed plug-ins, one line each."""
+    from rich.markup import escape
     from rich.table import Table
 
     from uavintercept.cli.display import console
@@ -16,7 +17,8 @@ def strategies() -> None:
         t.add_column(col)
     table = known_strategies()
     for name, info in sorted(table.items(), key=lambda kv: (kv[1].team, kv[0])):
-        t.add_row(name, info.team, info.origin, info.summary)
+        # (as text, not markup: 'pip install "uavintercept[hj]"' keeps its [hj])
+        t.add_row(*(escape(c) for c in (name, info.team, info.origin, info.summary)))
     console.print(t)
 
 

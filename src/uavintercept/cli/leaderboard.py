@@ -13,11 +13,14 @@ def _names(text: str | None) -> list[str] | None:
     return None if text is None else [n.strip() for n in text.split(",")]
 
 
+STANDARD = "standard-v2"  # experiments.leaderboard.STANDARD (here as text: --help stays light)
+
+
 @app.command()
 @user_errors
 def leaderboard(
     out: Annotated[Path, typer.Option(help="the leaderboard's directory")],
-    suite: Annotated[str, typer.Option(help="the suite (standard-v1)")] = "standard-v1",
+    suite: Annotated[str, typer.Option(help="the suite (standard-v2, or standard-v1)")] = STANDARD,
     defenders: Annotated[
         str | None,
         typer.Option(help="defender entries, comma-separated: names, plug-ins, learned:PATH"),

@@ -68,11 +68,16 @@ class Helper:
     Attributes:
         proc: the process.
         jobs: its jobs' qualified names, in order.
+        given: each job's place among the jobs :func:`share` was given (it leaves out a
+            user's functions): a wait for the first ``n`` of those waits for these.
         done: the jobs done (every one once the process has ended).
     """
 
-    def __init__(self, proc: subprocess.Popen, jobs: list[str]) -> None:
+    def __init__(
+        self, proc: subprocess.Popen, jobs: list[str], given: Sequence[int] | None = None
+    ) -> None:
         self.proc, self.jobs = proc, jobs
+        self.given = list(range(len(jobs)) if given is None else given)
         self.done = 0
         self._progress = threading.Condition()
         threading.Thread(target=self._read, daemon=True).start()
@@ -93,9 +98,10 @@ class Helper:
             self._progress.notify_all()
 
     def wait(self, jobs: int | None = None, timeout: float = WAIT_S) -> bool:
-        """Return once the first ``jobs`` jobs (None: all) are done or the helper ended, or
-        after ``timeout`` s; whether they are done."""
-        want = len(self.jobs) if jobs is None else jobs
+        """Return once those of the first ``jobs`` jobs given to :func:`share` (None: all)
+        that it handed on are done or the helper ended, or after ``timeout`` s; whether they
+        are done."""
+        want = len(self.jobs) if jobs is None else sum(1 for g in self.given if g < jobs)
         with self._progress:
             return self._progress.wait_for(lambda: self.done >= want, timeout=timeout)
 
@@ -116,11 +122,12 @@ def share(jobs: Sequence[tuple]) -> Helper | None:
     Returns:
         The helper, or None where none is wanted, no job is left, or none can start.
     """
-    todo = []
-    for func, sig in jobs:
+    todo, given = [], []
+    for place, (func, sig) in enumerate(jobs):
         if is_the_packages(func) and getattr(func, "stats", None) is not None:
             py = func.py_func
             todo.append((py.__module__, py.__qualname__, tuple(sig)))
+            given.append(place)
     if not todo or not wanted():
         return None
     try:
@@ -130,7 +137,7 @@ def share(jobs: Sequence[tuple]) -> Helper | None:
     proc = _with_jobs(payload)
     if proc is None:
         return None
-    helper = Helper(proc, [qualname for _, qualname, _ in todo])
+    helper = Helper(proc, [qualname for _, qualname, _ in todo], given)
     with _LOCK:
         _RUNNING.append(helper)
     return helper

@@ -9,6 +9,7 @@ its options' ranges.
 
 from __future__ import annotations
 
+import math
 import numbers
 import warnings
 
@@ -20,6 +21,7 @@ MAX_BATCH_SIZE = 100_000  # episodes simulated at once
 MAX_RECORD = 10_000  # episodes whose trajectories one run records
 MAX_STEPS = 10_000_000  # t_max_s / dt_s: time steps of one episode
 MAX_AGENTS = 4_096  # agents of one team (SPEC 11.5)
+MAX_DELAY_STEPS = 1_000  # comms.delay_s / dt_s: steps a message may travel (SPEC 12.3)
 MAX_MAGNITUDE = 1e9  # every number of a scenario: |x| <= 1e9 (km, s, deg, ...)
 MAX_CONFIG_BYTES = 1 << 20  # a scenario (or any TOML the project reads): at most 1 MiB
 MAX_CONFIG_DEPTH = 16  # tables and arrays nested at most this deep
@@ -79,6 +81,17 @@ def check_steps(t_max_s: float, dt_s: float) -> None:
             f"t_max_s / dt_s: at most {MAX_STEPS:,} time steps an episode (got t_max_s = "
             f"{t_max_s:g} and dt_s = {dt_s:g}, {steps:.3g} steps); use a larger dt_s or a "
             "smaller t_max_s"
+        )
+
+
+def check_delay(delay_s: float, dt_s: float) -> None:
+    """``comms.delay_s / dt_s`` at most ``MAX_DELAY_STEPS`` (each step of delay keeps a copy
+    of every picture in flight)."""
+    steps = math.ceil(delay_s / dt_s - 1e-9)
+    if steps > MAX_DELAY_STEPS:
+        raise LimitError(
+            f"comms.delay_s: at most {MAX_DELAY_STEPS:,} time steps of delay (got delay_s = "
+            f"{delay_s:g} and dt_s = {dt_s:g}, {steps:,} steps)"
         )
 
 

@@ -15,7 +15,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from uavintercept.config.scenario import Scenario, Team
+from uavintercept.config.parts import Team
+from uavintercept.config.scenario import Scenario
 
 TIME_TOL_S = 1e-9  # a time within this of t_max counts as reaching it
 
@@ -66,6 +67,10 @@ class TeamParams(NamedTuple):
         return self.speed.shape[0]
 
 
+def _or_inf(value: float | None) -> float:
+    return math.inf if value is None else float(value)
+
+
 class GameParams(NamedTuple):
     """Everything numeric the rules of a step need.
 
@@ -88,6 +93,10 @@ class GameParams(NamedTuple):
         share_knowledge: attackers pool what they see (SPEC 10.1).
         track_filter: ``TrackFilter`` code of the defenders' network track (SPEC 12.2);
             process_noise: the Kalman filter's q, km^2/s^3.
+        comms_limited: the defenders' links are not perfect, so each keeps its own picture
+            (SPEC 12.3); comms_range: a link's range, km (inf: any); comms_delay: a
+            message's delay, steps; comms_loss: the probability a message is lost;
+            attackers_comms_range: the range of the attackers' sharing, km (inf: any).
         defenders, attackers: TeamParams.
     """
 
@@ -109,6 +118,11 @@ class GameParams(NamedTuple):
     share_knowledge: bool
     track_filter: int
     process_noise: float
+    comms_limited: bool
+    comms_range: float
+    comms_delay: int
+    comms_loss: float
+    attackers_comms_range: float
     launch_s: np.ndarray
     defenders: TeamParams
     attackers: TeamParams
@@ -135,6 +149,11 @@ class GameParams(NamedTuple):
             share_knowledge=bool(s.attackers.share_knowledge),
             track_filter=int(s.tracking.filter),
             process_noise=float(s.tracking.process_noise),
+            comms_limited=bool(s.comms.limited),
+            comms_range=_or_inf(s.comms.range_km),
+            comms_delay=s.comms.delay_steps(s.dt_s),
+            comms_loss=float(s.comms.loss),
+            attackers_comms_range=_or_inf(s.comms.attackers_range_km),
             launch_s=np.ascontiguousarray(s.attackers.per_agent("launch_s"), np.float64),
             defenders=TeamParams.from_team(s.defenders, s.dt_s),
             attackers=TeamParams.from_team(s.attackers, s.dt_s),

@@ -142,7 +142,7 @@ class Engine:
         """Reorder the rows of a play just made (``order``: new row -> old row)."""
         p = self.stepper
         w = p.world
-        p.world = w._make((w.game, *take_rows(w.batched(), order)))
+        p.world = w.with_batched(take_rows(w.batched(), order))
         p.scratch = StepScratch.empty(p.world.state)
         p.mem_d, p.mem_a = take_rows(p.mem_d, order), take_rows(p.mem_a, order)
 

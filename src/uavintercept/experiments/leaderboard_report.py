@@ -1,8 +1,13 @@
-"""``docs/leaderboard.md`` and ``docs/leaderboard.json``: standard-v1 for every built-in
-defence and attacker strategy and the example's trained policy, written by the leaderboard.
+"""``docs/leaderboard.md`` and ``docs/leaderboard.json``: the standard suite (standard-v2)
+for every built-in defence and attacker strategy and the example's trained policy, written
+by the leaderboard.
 
-Usage: ``python3 -m uavintercept.experiments.leaderboard_report --out docs [--workers N]``
-(``tests/test_leaderboard_report.py``, slow, fails when the committed page is stale).
+Usage: ``python3 -m uavintercept.experiments.leaderboard_report --out docs [--workers N]``.
+The slow test ``tests/test_leaderboard_report.py`` fails when the committed page is stale: it
+plays again a sample of the cells (:func:`sample`: one task per entry, every entry of both
+sides, seven of the eight tasks) and compares each to its committed row exactly, and renders
+the page again from the committed figures. Regenerating and ``git diff docs/leaderboard.*``
+checks every cell.
 """
 
 from __future__ import annotations
@@ -12,7 +17,7 @@ import json
 import tempfile
 from pathlib import Path
 
-from uavintercept.experiments.leaderboard import load_suite, make_plan, play, write_board
+from uavintercept.experiments.leaderboard import STANDARD, load_suite, make_plan, play, write_board
 from uavintercept.experiments.leaderboard.scores import markdown
 from uavintercept.files import write_atomically
 from uavintercept.records.json_safe import finite
@@ -24,8 +29,8 @@ ROOT = Path(__file__).resolve().parents[3]
 
 
 def boards(work: Path, workers: int | None) -> dict[str, dict]:
-    """Both sides' boards of standard-v1 (defenders: the built-ins and the policy)."""
-    suite = load_suite("standard-v1")
+    """Both sides' boards of the standard suite (defenders: the built-ins and the policy)."""
+    suite = load_suite(STANDARD)
     policy = f"learned:{ROOT / POLICY}"
     out = {}
     for side, entries in (
@@ -39,22 +44,57 @@ def boards(work: Path, workers: int | None) -> dict[str, dict]:
     return out
 
 
+def sample(recorded: dict[str, dict]) -> list[tuple[str, str, str]]:
+    """(side, entry, task) cells to play again: entry k of a side on the task (3k + o) mod n
+    of the n tasks it played (o: 0 for the defenders, 1 for the attackers)."""
+    cells = []
+    for offset, side in enumerate(("defenders", "attackers")):
+        rows = recorded[side]["results"]
+        entries = list(dict.fromkeys(r["entry"] for r in rows))
+        for k, entry in enumerate(entries):
+            tasks = [r["task"] for r in rows if r["entry"] == entry]
+            cells.append((side, entry, tasks[(3 * k + offset) % len(tasks)]))
+    return cells
+
+
+def check_sample(recorded: dict[str, dict], work: Path, workers: int | None = None) -> list[str]:
+    """Play the :func:`sample` cells again; what differs from the recorded rows (none: the
+    sample is current)."""
+    suite = load_suite(STANDARD)
+    policy = f"learned:{ROOT / POLICY}"
+    differ = []
+    for n, (side, entry, task) in enumerate(sample(recorded)):
+        name = policy if entry == f"learned:{POLICY}" else entry
+        plan = make_plan(suite, side, [name], [task])
+        play(plan, out=work / f"{n}", workers=workers)
+        (row,) = relabel(write_board(plan, work / f"{n}"), policy, f"learned:{POLICY}")["results"]
+        want = next(
+            r for r in recorded[side]["results"] if (r["entry"], r["task"]) == (entry, task)
+        )
+        if row != want:
+            keys = sorted(k for k in {*row, *want} if row.get(k) != want.get(k))
+            differ.append(f"{side} {entry} on {task}: {', '.join(keys)}")
+    return differ
+
+
 def relabel(board: dict, old: str, new: str) -> dict:
     """The board with the policy's absolute path written as the repository's relative one
-    (and without the environment: the page's numbers do not depend on it)."""
+    (and without the environment and the entries' origins: the page's numbers do not
+    depend on them)."""
     text = json.dumps(finite(board)).replace(json.dumps(old)[1:-1], json.dumps(new)[1:-1])
     data = json.loads(text)
     data.pop("environment")
+    data.pop("entries")
     return data
 
 
 def page(found: dict[str, dict]) -> str:
     """The whole docs page."""
-    suite = load_suite("standard-v1")
+    suite = load_suite(STANDARD)
     lines = [
         MARKER,
         "",
-        "# The standard benchmark: standard-v1",
+        f"# The standard benchmark: {STANDARD}",
         "",
         "A fixed, versioned suite of interception tasks on which any strategy is scored, and the "
         "command that scores it:",
@@ -83,9 +123,15 @@ def page(found: dict[str, dict]) -> str:
         s = t.spec
         lines.append(f"| `{s.name}` | {s.summary} | `{s.attackers}` | `{s.defenders}` | "
                      f"{s.episodes} | {s.seed} |")  # fmt: skip
+    left = suite.head.left_out
     lines += [
         "",
-        "Left out: " + "; ".join(suite.head.left_out) + ".",
+        ("Left out: " + "; ".join(left) + ".")
+        if left
+        else (
+            "`standard-v1` is this suite less the task `sensing-links` (left out until SPEC 12 "
+            "was in the simulator): `--suite standard-v1` still plays it."
+        ),
         "",
         "## Scoring",
         "",
@@ -101,12 +147,19 @@ def page(found: dict[str, dict]) -> str:
         "## Submitting an entry",
         "",
         "Package the strategy as a plug-in (an entry point in the group "
-        "`uavintercept.strategies`, docs/writing-a-strategy.md), or a trained policy as a "
-        "policy file (`examples/train_cem.py --save FILE`, then `learned:FILE`); run "
-        "`uavintercept leaderboard --defenders NAME --out DIR` (or `--attackers`) at the "
-        "suite's own episode counts, and send the package with the `leaderboard.json` it "
-        "produced: it names the suite's version, the package's version and commit, and the "
-        "Python, Numba and NumPy versions, so anyone can rerun it.",
+        "`uavintercept.strategies`, docs/writing-a-strategy.md; `examples/plugin/` is one, "
+        "with a strategy for each side), or a trained policy as a policy file "
+        "(`examples/train_cem.py --save FILE`, with the `rl` extra; then `learned:FILE`). "
+        "Install the plug-in beside uavintercept with the `sweep` extra (from the checkout, "
+        '`pip install ".[sweep]" PLUGIN`: uavintercept is not on PyPI); run `uavintercept '
+        "leaderboard --defenders NAME --out DIR` (or `--attackers`: each side is its own "
+        "board) at the suite's own episode counts, and send the package with the "
+        "`leaderboard.json` it produced: it names the suite's version, the package's version "
+        "(and commit, where it runs from a checkout), the Python, Numba and NumPy versions, "
+        "and each entry's origin (a plug-in's distribution and version, a policy file's "
+        "SHA-256), so anyone can rerun it. `tests/test_leaderboard_fresh_venv.py` (slow) "
+        "does this in a fresh virtual environment: a plug-in and a policy trained there, "
+        "ranked beside a built-in by one command.",
         "",
         "## Results",
         "",
@@ -116,7 +169,7 @@ def page(found: dict[str, dict]) -> str:
     ]
     for side in ("defenders", "attackers"):
         body = markdown({**found[side], "environment": {"package_version": found[side]["version"]}})
-        lines += [line.replace("# standard-v1", "### standard-v1", 1) if line.startswith("# ")
+        lines += [line.replace(f"# {STANDARD}", f"### {STANDARD}", 1) if line.startswith("# ")
                   else line.replace("## ", "#### ", 1) if line.startswith("## ") else line
                   for line in body.splitlines()[2:]]  # fmt: skip
         lines.append("")

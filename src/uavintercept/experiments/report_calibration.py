@@ -7,6 +7,12 @@ by ``uavintercept calibrate``) or from ``seed-calibrated`` played again by ``rep
 
 from __future__ import annotations
 
+from uavintercept.experiments.calibration_verdict import (
+    feasibility_lines,
+    precision_lines,
+    target_format,
+    verdict_lines,
+)
 from uavintercept.experiments.report_format import pct, sec
 from uavintercept.experiments.stats import wilson_interval
 
@@ -41,42 +47,104 @@ def _header(d: dict) -> list[str]:
         f"{b['rungs'][-1]} pairs, {tr['pruned'] - tr['invalid']} stopped earlier and "
         f"{tr['invalid']} were refused by validation. The best {b['final_top']} were played "
         f"again on {b['final_pairs']} pairs at seeds {', '.join(map(str, b['final_seeds']))} "
-        f"and ranked by their mean distance. Its processes used {cpu:.0f} s of CPU "
+        + (
+            "and ranked by their figures outside the targets' ranges, then by their mean distance"
+            if any(t.get("range") for t in d["targets"])
+            else "and ranked by their mean distance"
+        )
+        + f". Its processes used {cpu:.0f} s of CPU "
         f"({wall:.0f} s of wall time on a shared two-core machine; {runs} run(s) of the "
         f"command played trials, {len(c['sessions']) - runs} only the final stage); the "
         f"trials' games took {c['trial_cpu_s']:.0f} s of it, the re-evaluation and the "
         f"sensitivity runs {c['finish_cpu_s']:.0f} s.",
         "",
-        "Distance = sum of the targets' gaps (relative: |x − y| / y; log: |ln(x / y)|; "
-        "absolute: |x − y|); a target counts as met when its gap is at most *near*.",
+        _distance_text(d["targets"]),
         "",
-        "| target | statistic | study | gap | near |",
-        "| --- | --- | --- | --- | --- |",
+        "| target | statistic | study | gap | standard error, at least | met |",
+        "| --- | --- | --- | --- | --- | --- |",
     ]
     for t in d["targets"]:
+        floor = _floor(t)
         lines.append(
             f"| {t['name']} | `{t['statistic']}` | {t['study']:.4g} | {t['gap']} | "
-            f"{t['near']:.3g} |"
+            f"{'' if t['gap'] != 'z' else f'{floor:.3g}'} | {_met_rule(t)} |"
         )
     return lines + [""]
 
 
+GAP_TEXT = {
+    "z": "z: |x − y| / SE, in standard errors of the figure as the trial played it: for a "
+    "proportion the binomial sqrt(y (1 − y) / n) at the study's value over the n pairs it "
+    "was counted on, never below the floor in the table; for any other figure the floor "
+    "alone (the target's se, or a quarter of its range: the range read as ±2 standard "
+    "errors)",
+    "relative": "relative: |x − y| / y",
+    "log": "log: |ln(x / y)|",
+    "absolute": "absolute: |x − y|",
+}
+
+
+def _distance_text(targets: list[dict]) -> str:
+    kinds = list(dict.fromkeys(t["gap"] for t in targets))
+    ranged = any(t.get("range") for t in targets)
+    return f"Distance = sum of the targets' gaps ({'; '.join(GAP_TEXT[k] for k in kinds)}). " + (
+        "A target with a range (the study's precision) counts as met when its figure "
+        "lies inside it; one without, when its gap is at most *near*."
+        if ranged
+        else "A target counts as met when its gap is at most *near*."
+    )
+
+
+def _floor(t: dict) -> float:
+    if t.get("se") is not None:
+        return t["se"]
+    r = t.get("range")
+    return (r[1] - r[0]) / 4 if r else 0.0
+
+
+def _met_rule(t: dict) -> str:
+    r = t.get("range")
+    if r:
+        f = target_format(t)
+        return f"inside {f(r[0])} to {f(r[1])}"
+    return f"gap at most {t['near']:.3g}"
+
+
+SHOWN = 10  # re-evaluated configurations shown in the table
+
+
 def _best(d: dict) -> list[str]:
     b = d["budget"]
+    ranged = [t for t in d["targets"] if t.get("range")]
+    order = (
+        f"ranked by their figures outside the targets' ranges ({len(ranged)} targets x "
+        f"{len(b['final_seeds'])} seeds), then by mean distance"
+        if ranged
+        else "ranked by mean distance"
+    )
+    shown = d["best"][:SHOWN]
     lines = [
         f"### Best configurations ({b['final_pairs']} pairs, seeds "
         f"{', '.join(map(str, b['final_seeds']))}: mean (min to max))",
         "",
-        "| trial | distance | Fig. 8 share | P(ΔT > 0) | max ΔT | captured in both arms "
+        f"The {len(d['best'])} re-evaluated, {order}"
+        + (f"; the first {len(shown)} shown" if len(shown) < len(d["best"]) else "")
+        + ".",
+        "",
+        "| trial | distance |"
+        + (" outside the ranges |" if ranged else "")
+        + " Fig. 8 share | P(ΔT > 0) | max ΔT | captured in both arms "
         "| capture rate, evasion / none |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
+        "| --- | --- |" + (" --- |" if ranged else "") + " --- | --- | --- | --- | --- |",
     ]
-    for r in d["best"]:
+    for r in shown:
         s = r["spread"]
         dist = r["distances"]
         lines.append(
-            f"| {r['trial']} | {r['mean_distance']:.2f} ({min(dist):.2f} to {max(dist):.2f}) | "
-            f"{pct(s['fig8.engagement_share']['mean'])} | {_band(s['paired.p_positive'], pct)} | "
+            f"| {r['trial']} | {r['mean_distance']:.2f} ({min(dist):.2f} to {max(dist):.2f}) |"
+            + (f" {r.get('misses', 0)} |" if ranged else "")
+            + f" {pct(s['fig8.engagement_share']['mean'])} | "
+            f"{_band(s['paired.p_positive'], pct)} | "
             f"{_band(s['paired.max'], lambda x: sec(x, 2))} | "
             f"{_band(s['paired.both_captured_share'], pct)} | "
             f"{pct(s['paired.capture_rate_evasion']['mean'])} / "
@@ -124,7 +192,7 @@ def _preset(d: dict, rerun: dict) -> list[str]:
             f"{pct(s['paired.capture_rate_no_evasion'])} | "
             f"{pct(s['paired.breach_rate_evasion'])} / {pct(s['paired.breach_rate_no_evasion'])} |"
         )
-    return lines + [""]
+    return lines + ["", *precision_lines(d, rerun)]
 
 
 def _wilson(s: dict) -> str:
@@ -189,74 +257,6 @@ def _sensitivity(d: dict) -> list[str]:
     return lines + [""]
 
 
-def _feasibility(d: dict) -> list[str]:
-    f = d["feasibility"]
-    checks = set(f["checks"])
-    lines = [
-        "### Which figures are met together",
-        "",
-        f"Of the {f['trials']} trials played on {f['pairs']} pairs, how many meet each figure "
-        "(gap at most *near*) alone and in pairs"
-        + (f"; {', '.join(sorted(checks))} are checks, counted but not searched" if checks else "")
-        + ":",
-        "",
-        "| figures | trials |",
-        "| --- | --- |",
-    ]
-    lines += [f"| {name} | {n} |" for name, n in f["alone"].items()]
-    lines += [f"| {name} | {n} |" for name, n in f["together"].items()]
-    lines += [f"| all {len(f['alone']) - len(checks)} targets | {f['all_targets']} |"]
-    if checks:
-        lines += [f"| all targets and checks | {f['all']} |"]
-    lines += [
-        "",
-        "The closest each target comes among the trials that meet every other target:",
-        "",
-        "| target | study | trials meeting the others | closest value |",
-        "| --- | --- | --- | --- |",
-    ]
-    study = {t["name"]: t["study"] for t in d["targets"]}
-    for name, c in f["closest_given_the_others"].items():
-        value = "n/a" if c["value"] is None else f"{c['value']:.4g}"
-        lines.append(f"| {name} | {study[name]:.4g} | {c['trials']} | {value} |")
-    return lines + [""]
-
-
-def _verdict(d: dict, rerun: dict) -> list[str]:
-    best = d["best"][0]
-    near = {t["name"]: t["near"] for t in d["targets"]}
-    missed = [name for name, g in best["gaps"].items() if g > near[name]]
-    figures = ", ".join(
-        f"{t['name']} {best['spread'][t['statistic']]['mean']:.4g} (study {t['study']:.4g})"
-        for t in d["targets"]
-    )
-    head = (
-        "meets every target within its *near*"
-        if not missed
-        else f"misses {', '.join(missed)} (beyond *near*)"
-    )
-    lines = [
-        f"**Joint verdict.** The best configuration (trial {best['trial']}, mean distance "
-        f"{best['mean_distance']:.2f} over seeds {', '.join(map(str, best['seeds']))}) {head}: "
-        f"{figures}."
-    ]
-    s = rerun["per_seed"][0]
-    p = s["paired.p_positive"]
-    if p is not None and p == p:
-        n = round(s["paired.both_captured_share"] * s["paired.pairs"])
-        lo, hi = wilson_interval(round(p * n), n)
-        study_p = next(
-            (t["study"] for t in d["targets"] if t["statistic"] == "paired.p_positive"), None
-        )
-        if study_p is not None and not lo <= study_p <= hi:
-            side = "below" if hi < study_p else "above"
-            lines[-1] += (
-                f" P(ΔT > 0) stays {side} the study's {pct(study_p)} beyond Monte Carlo error "
-                f"(95% Wilson {pct(lo)} to {pct(hi)} at seed {rerun['seeds'][0]})."
-            )
-    return lines + [""]
-
-
 def calibration_section(facts: dict) -> list[str]:
     """Section 4 of the report (empty without the calibration's data)."""
     d = facts.get("calibration")
@@ -269,6 +269,6 @@ def calibration_section(facts: dict) -> list[str]:
         *_preset(d, rerun),
         *_importances(d),
         *_sensitivity(d),
-        *_feasibility(d),
-        *_verdict(d, rerun),
+        *feasibility_lines(d),
+        *verdict_lines(d, rerun),
     ]

@@ -25,7 +25,7 @@ def recorded_settings(directory: Path) -> dict:
     if "settings" in facts:
         return dict(facts["settings"])
     names = [v["name"] for v in facts["variants"]]
-    from uavintercept.experiments.reproduce import VARIANTS
+    from uavintercept.experiments.variants import VARIANTS
 
     every = names == [v.name for v in VARIANTS]
     cal = facts["calibration_episodes"]

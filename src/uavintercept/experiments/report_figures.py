@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 from pathlib import Path
+from textwrap import fill
 
 import numpy as np
 
 from uavintercept.config.scenario import Scenario
+from uavintercept.experiments.calibration_verdict import tradeoff_points
 from uavintercept.records.signed import signature
 from uavintercept.records.trajectory import Trajectories
 from uavintercept.viz.labels import place_labels
@@ -115,5 +117,51 @@ def delta_t_plot(delta_s: np.ndarray, path: Path, study_max_s: float, study_p: f
     cdf.set_title("empirical CDF", fontsize=10)
     hist.set_title("histogram", fontsize=10)
     fig.tight_layout()
+    fig.savefig(path, metadata=PNG_METADATA)
+    return path
+
+
+def tradeoff_plot(data: dict, path: Path) -> Path | None:
+    """P(Delta T > 0) against max Delta T for the calibration's trials that meet the other
+    targets, with the study's precision as a box (``tradeoff_points``); None without them."""
+    t = tradeoff_points(data)
+    if t is None:
+        return None
+    fig = figure(figsize=(11.0, 5.2), dpi=100)
+    ax = fig.subplots()
+    plo, phi = t["p"].get("range") or (None, None)
+    mlo, mhi = t["max"].get("range") or (None, None)
+    if plo is not None and mlo is not None:
+        ax.fill_between([mlo, mhi], plo, phi, color="#2ca02c", alpha=0.15, lw=0,
+                        label="the study's precision")  # fmt: skip
+    if t["others"]:
+        _, x, y = zip(*t["others"], strict=True)
+        ax.scatter(x, y, s=14, color="#1f77b4", alpha=0.6,
+                   label=fill(f"trials meeting {', '.join(t['rest'])} ({len(x)})", 36))  # fmt: skip
+    if t["all"]:
+        _, x, y = zip(*t["all"], strict=True)
+        ax.scatter(x, y, s=30, facecolors="none", edgecolors="#2ca02c",
+                   label=f"... and the two plotted ({len(x)})")  # fmt: skip
+    if t["preset"]:
+        x, y = zip(*t["preset"], strict=True)
+        name = f"seed-calibrated (trial {t['preset_trial']}), each final seed"
+        ax.scatter(x, y, marker="x", s=70, color="#d62728", label=name, zorder=6)
+    study = f"the study: {t['max']['study']:.2f} s, {100 * t['p']['study']:.1f}%"
+    ax.scatter([t["max"]["study"]], [t["p"]["study"]], marker="*", s=110, color="#000000",
+               label=study, zorder=5)  # fmt: skip
+    ax.set_xlabel(f"max ΔT (s), {t['pairs']} pairs")
+    ax.set_ylabel("P(ΔT > 0)")
+    right = 2 * (mhi if mhi is not None else t["max"]["study"])
+    beyond = sum(x > right for _, x, _ in t["others"])
+    ax.set_xlim(0, right)
+    if beyond:
+        ax.annotate(f"{beyond} trial(s) beyond {right:.1f} s →", xy=(0.99, 0.02),
+                    xycoords="axes fraction", ha="right", fontsize=8)  # fmt: skip
+    ax.yaxis.set_major_formatter(lambda v, _: f"{100 * v:.0f}%")
+    ax.set_title(
+        f"Calibration trials on {t['pairs']} pairs that meet the other targets", fontsize=10
+    )
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)
+    fig.subplots_adjust(left=0.07, right=0.68, bottom=0.11, top=0.93)
     fig.savefig(path, metadata=PNG_METADATA)
     return path

@@ -10,16 +10,16 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from uavintercept.config.loading import load_scenario
-from uavintercept.config.scenario import Scenario, ScenarioError
+from uavintercept.config.scenario import Scenario
 from uavintercept.experiments.paired import run_experiment
 from uavintercept.experiments.requirements import first_pass, kinematic_requirements, wide_pairs
 from uavintercept.experiments.stats import STUDY
+from uavintercept.experiments.variants import VARIANTS, variant_by_name
 from uavintercept.files import is_temporary
 from uavintercept.game.simulate import simulate
 from uavintercept.records.output import (
@@ -36,65 +36,6 @@ from uavintercept.version import __version__
 COMMAND = "reproduce"  # what the report's files are signed with (``records.signed``)
 REPORT, FACTS, REPLAY = "reproduction.md", "reproduction.json", "fig8-replay.html"
 FIG8, DELTA_T = "fig8-panels.png", "delta-t.png"  # in ``figures/``
-
-
-@dataclass(frozen=True)
-class Variant:
-    """A calibration variant: a name, what it changes, and the scenario changes."""
-
-    name: str
-    description: str
-    changes: dict = field(default_factory=dict)
-
-
-SEAM_FREE_SWATH_KM = 30.0  # SPEC 4.4's conservative swath (~13% overlap)
-AGILE = {"defenders.max_turn_rate_deg_s": 25.0, "attackers.max_turn_rate_deg_s": 25.0}
-VARIANTS = (  # SPEC 6(c)-5 and the issue's grid
-    Variant("base", "seed-montecarlo as shipped: 5 deg/s, dt 1 s, r_c 1 km, study roles"),
-    Variant("dt-0.1", "time step 0.1 s at the same 5 deg/s (0.5 deg per step)", {"dt_s": 0.1}),
-    Variant("agile-25", "turn rate 25 deg/s for both teams (5 deg per 0.2 s)", AGILE),
-    Variant("rc-3", "capture radius 3 km", {"capture_radius_km": 3.0}),
-    Variant(
-        "simple-guard",
-        "guard = defender nearest O at detection, always DR",
-        {"defense.guard_rule": "nearest_center_at_detection", "defense.guard_mode": "dr_only"},
-    ),
-    Variant(
-        "switching-guard",
-        "guard switches AR / DR / overlap by clearance (Pan-style)",
-        {"defense.guard_mode": "switching"},
-    ),
-    Variant(
-        "hunter-pp",
-        "hunter flies straight at the attacker (pure pursuit)",
-        {"defense.roles.hunter": "PURE_PURSUIT"},
-    ),
-    Variant(
-        "hunter-pp-agile",
-        "pure-pursuit hunter at 25 deg/s",
-        {"defense.roles.hunter": "PURE_PURSUIT", **AGILE},
-    ),
-    Variant(
-        "cross-tracks",
-        "search tracks across the threat axis",
-        {"search.track_direction": "cross_threat_axis"},
-    ),
-    Variant(
-        "visible-only",
-        "the attacker counts only defenders it sees now",
-        {"tracking.attacker_memory": "visible_only"},
-    ),
-    Variant(
-        "track-loss",
-        "defenders keep the track only while a fan holds it (+30 s)",
-        {"tracking.defenders": "track_loss"},
-    ),
-    Variant(
-        "swath-30",
-        "search swath 30 km, SPEC 4.4's conservative option (no seam between pieces)",
-        {"search.swath_km": SEAM_FREE_SWATH_KM},
-    ),
-)
 
 
 WORK_KIND = "reproduction"  # the kind of the work directory (``records.output``)
@@ -134,17 +75,6 @@ def prepare_work(work: Path) -> None:
     make_dirs(work, "the work directory")
     with writing_into(work, "cannot write into the work directory"):
         mark_directory(work, WORK_KIND)
-
-
-def variant_by_name(names: list[str] | None) -> list[Variant]:
-    """The named variants (all when None); unknown names raise ScenarioError."""
-    if names is None:
-        return list(VARIANTS)
-    known = {v.name: v for v in VARIANTS}
-    bad = [n for n in names if n not in known]
-    if bad:
-        raise ScenarioError(f"--variants: unknown {bad}; choose from {', '.join(known)}")
-    return [known[n] for n in names]
 
 
 def fig8_facts(scenario: Scenario) -> tuple[dict, object]:
@@ -244,8 +174,9 @@ def reproduce(
     Returns:
         The path of the report.
     """
+    from uavintercept.experiments.calibration_verdict import TRADEOFF, tradeoff_points
     from uavintercept.experiments.report import write_report
-    from uavintercept.experiments.report_figures import delta_t_plot, fig8_panels
+    from uavintercept.experiments.report_figures import delta_t_plot, fig8_panels, tradeoff_plot
     from uavintercept.run_files import write_run
     from uavintercept.viz.replay import write_replay
 
@@ -256,6 +187,10 @@ def reproduce(
     out = Path(out)
     figures = out / "figures"
     written = [out / REPORT, out / FACTS, out / REPLAY, figures / FIG8, figures / DELTA_T]
+    cal_path = Path(calibration) if calibration is not None else out / "calibration.json"
+    data = json.loads(cal_path.read_text()) if cal_path.exists() else None
+    if data is not None and tradeoff_points(data) is not None:
+        written.append(figures / TRADEOFF)
     for path in written:  # refuse a user's file, or a place that cannot be made, up front
         check_replaceable(path, COMMAND, force)
     make_dirs(figures, "the report's directory")
@@ -289,14 +224,15 @@ def reproduce(
             }
         )
     closest = min(rows, key=lambda r: r["distance"]) if rows else None
-    joint, data = None, None
-    cal_path = Path(calibration) if calibration is not None else out / "calibration.json"
-    if cal_path.exists():  # the joint calibration's data (uavintercept calibrate)
+    joint = None
+    if data is not None:  # the joint calibration's data (uavintercept calibrate)
         from uavintercept.experiments.calibrate.rerun import rerun_preset
 
         say(f"joint calibration: {cal_path}, seed-calibrated played again")
-        data = json.loads(cal_path.read_text())
         joint = {"file": cal_path.name, "rerun": rerun_preset(data, one_pass_s=need["one_pass_s"])}
+        if figures / TRADEOFF in written:
+            with replacing(figures / TRADEOFF, COMMAND, force) as tmp:
+                tradeoff_plot(data, tmp)
     facts = {
         "written_by": signature(COMMAND),
         "version": __version__,

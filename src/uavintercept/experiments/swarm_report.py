@@ -8,9 +8,11 @@ and the attackers the assignment predicts stopped (11.2-11.3: at the first detec
 the largest over the episode) against those actually captured.
 
 Run ``python3 -m uavintercept.experiments.swarm_report`` (``--episodes``, ``--out``) to
-write ``swarms.md`` and ``swarms.json`` (the figures and the settings) into ``docs/``; the
-slow test ``tests/test_swarm_report.py`` reruns it with the recorded settings and fails when
-a figure differs.
+write ``swarms.md`` and ``swarms.json`` (the figures and the settings) into ``docs/``. The
+slow test ``tests/test_swarm_report.py`` fails when they are stale: it plays again a sample
+of the cells (:func:`sample`: every method against both attackers, each attacker in every
+layout), compares each to its committed figures exactly, and renders the page again from
+the committed figures. Regenerating and ``git diff docs/swarms.*`` checks every cell.
 """
 
 from __future__ import annotations
@@ -25,9 +27,9 @@ import numpy as np
 
 from uavintercept.config.loading import load_scenario
 from uavintercept.config.scenario import Scenario
+from uavintercept.experiments.swarm_verdict import METHODS, figure, verdict, why
 
 COMMAND = "python3 -m uavintercept.experiments.swarm_report"
-METHODS = ("roles", "nearest", "hungarian", "matching")
 ATTACKERS = ("saturation", "vo-evasion")
 EPISODES = 100
 
@@ -60,6 +62,40 @@ def layouts() -> dict[str, tuple[str, Scenario]]:
                 }
             ),
         ),
+    }
+
+
+def sample() -> list[tuple[str, str, str]]:
+    """(layout, attacker, method) cells to play again: method i against attacker a in the
+    layout (i + 2a) mod 4, so that every method meets both attackers and each attacker
+    every layout."""
+    names = list(layouts())
+    return [
+        (names[(i + 2 * a) % len(names)], attacker, method)
+        for i, method in enumerate(METHODS)
+        for a, attacker in enumerate(ATTACKERS)
+    ]
+
+
+def check_sample(recorded: dict) -> list[str]:
+    """Play the :func:`sample` cells again (at the recorded episodes); what differs from the
+    recorded figures (none: the sample is current)."""
+    bases = layouts()
+    differ = []
+    for name, attacker, method in sample():
+        s = bases[name][1].replace(**{"attackers.strategy": attacker, "defense.assignment": method})
+        got, want = cell(s, recorded["episodes"]), recorded["cells"][name][attacker][method]
+        if got != want:
+            keys = sorted(k for k in {*got, *want} if got.get(k) != want.get(k))
+            differ.append(f"{name} / {attacker} / {method}: {', '.join(keys)}")
+    return differ
+
+
+def ordered(cells: dict) -> dict:
+    """``cells`` (read back from ``swarms.json``, its keys sorted) in the page's order: the
+    layouts', then ``ATTACKERS``' and ``METHODS``'."""
+    return {
+        name: {a: {m: cells[name][a][m] for m in METHODS} for a in ATTACKERS} for name in layouts()
     }
 
 
@@ -116,10 +152,6 @@ def compute(episodes: int = EPISODES) -> dict:
     return facts
 
 
-def _f(x, digits: int = 2) -> str:
-    return "—" if x is None else f"{x:.{digits}f}"
-
-
 def render(facts: dict, episodes: int) -> str:
     """The Markdown page of ``facts`` (see ``compute``)."""
     lines = [
@@ -159,131 +191,19 @@ def render(facts: dict, episodes: int) -> str:
                 c = facts[name][attacker][method]
                 lo, hi = c["breached_ci95"]
                 pred = (
-                    f"{_f(c['predicted_at_detection'])} / {_f(c['predicted_max'])}"
+                    f"{figure(c['predicted_at_detection'])} / {figure(c['predicted_max'])}"
                     if "predicted_at_detection" in c
                     else "—"
                 )
                 lines.append(
-                    f"| `{method}` | {_f(c['breached_mean'])} [{_f(lo)}, {_f(hi)}] | "
-                    f"{_f(c['captured_mean'])} | {_f(c['median_interception_s'], 1)} | {pred} | "
+                    f"| `{method}` | {figure(c['breached_mean'])} [{figure(lo)}, {figure(hi)}] | "
+                    f"{figure(c['captured_mean'])} | {figure(c['median_interception_s'], 1)} | "
+                    f"{pred} | "
                     f"{c['alone']:.0%} | {c['paired']:.0%} |"
                 )
             lines.append("")
     lines += ["## What wins where", "", *verdict(facts), "", "## Why", "", *why(facts), ""]
     return "\n".join(lines)
-
-
-def verdict(facts: dict) -> list[str]:
-    """Which method breaches least in each layout and against each attacker, said from the
-    figures (a difference inside both intervals is called a tie)."""
-    out = []
-    for name in facts:
-        for attacker, cells in facts[name].items():
-            best = min(METHODS, key=lambda m: (cells[m]["breached_mean"], METHODS.index(m)))
-            b = cells[best]
-            tied = [
-                m
-                for m in METHODS
-                if m != best and cells[m]["breached_ci95"][0] <= b["breached_ci95"][1]
-            ]
-            worst = max(METHODS, key=lambda m: cells[m]["breached_mean"])
-            text = (
-                f"- `{name}` against `{attacker}`: `{best}` breaches least "
-                f"({_f(b['breached_mean'])} of {b['attackers']})"
-            )
-            if tied:
-                text += ", within the intervals of " + ", ".join(f"`{m}`" for m in tied)
-            else:
-                text += ", clearly ahead of every other method"
-            text += f"; `{worst}` most ({_f(cells[worst]['breached_mean'])})."
-            out.append(text)
-    return out
-
-
-def _span(values) -> str:
-    lo, hi = min(values), max(values)
-    return f"{lo:.0%}" if f"{lo:.0%}" == f"{hi:.0%}" else f"{lo:.0%}–{hi:.0%}"
-
-
-def why(facts: dict) -> list[str]:
-    """What the figures say of the reasons, each statement made only where the figures
-    bear it out (the page is regenerated, so a sentence that stops being true goes)."""
-    cells = [c for name in facts for c in facts[name].values()]
-    alone = {m: [c[m]["alone"] for c in cells] for m in METHODS}
-    out = []
-    if min(alone["matching"]) > max(alone["hungarian"]):
-        out.append(
-            "- **`matching` gives attackers up.** It assigns a defender only where the "
-            "prediction of 11.2 says it arrives first, and sends the others to the attackers "
-            "they dominate: an attacker no one is predicted to stop gets no defender. A "
-            f"tracked attacker is alone in {_span(alone['matching'])} of its steps under "
-            f"`matching`, against {_span(alone['hungarian'])} under `hungarian`, whose rounds "
-            "give every attacker a defender before any gets a second."
-        )
-    over = [
-        (name, a)
-        for name in facts
-        for a, c in facts[name].items()
-        if c["matching"]["predicted_max"] > c["matching"]["captured_mean"] + 0.5
-    ]
-    under = [
-        (name, a)
-        for name in facts
-        for a, c in facts[name].items()
-        if c["matching"]["predicted_max"] < c["matching"]["captured_mean"] - 0.5
-    ]
-    if over or under:
-        text = "- **The prediction is a prediction.** Straight flight, one turn and no evasion"
-        text += " (11.2) misjudge who stops whom under turn limits:"
-        if over:
-            text += " the matching's largest predicted number stopped is above the number "
-            text += "captured in " + ", ".join(f"`{n}` against `{a}`" for n, a in over)
-        if over and under:
-            text += ";"
-        if under:
-            text += " it is below it in " + ", ".join(f"`{n}` against `{a}`" for n, a in under)
-            text += " (the Voronoi roles capture attackers the prediction gives up)"
-        out.append(text + ".")
-    far = [
-        name
-        for name in facts
-        for a, c in facts[name].items()
-        if a == "vo-evasion"
-        and c["hungarian"]["median_interception_s"] is not None
-        and c["nearest"]["median_interception_s"] is not None
-        and c["hungarian"]["median_interception_s"] > c["nearest"]["median_interception_s"]
-        and c["nearest"]["breached_ci95"][1] < c["hungarian"]["breached_ci95"][0]
-    ]
-    if far:
-        out.append(
-            "- **Few defenders: travel decides.** In "
-            + ", ".join(f"`{n}`" for n in far)
-            + " `nearest` breaches fewer than `hungarian` and captures sooner (median T). "
-            "The figures show the effect, not its cause; the likely one is that each round "
-            "of least total time gives every attacker a defender, so some cross the field to "
-            "reach theirs, and with one or two defenders per attacker the time lost crossing "
-            "is the margin the attackers need, where `nearest` keeps every defender on the "
-            "attacker closest to it."
-        )
-    roles_first = [
-        name
-        for name in facts
-        if all(
-            c["roles"]["breached_ci95"][0] <= min(c[m]["breached_mean"] for m in METHODS)
-            for c in facts[name].values()
-        )
-    ]
-    if roles_first:
-        paired = [c["roles"]["paired"] for n in roles_first for c in facts[n].values()]
-        out.append(
-            "- **Twice as many defenders: the roles hold.** In "
-            + ", ".join(f"`{n}`" for n in roles_first)
-            + " the roles of 10.1 breach least, or within the interval of the least: they "
-            "give each attacker a hunter at its first detection and a guard (2.4, 2.6) "
-            f"(two or more defenders on a tracked attacker in {_span(paired)} of its steps), "
-            "without a prediction that could give one up."
-        )
-    return out
 
 
 def write(out: Path, episodes: int = EPISODES) -> dict:

@@ -127,7 +127,9 @@ def run_driver(
             for f in futures:
                 compiled(f.result, what)
         if recorder is not None:  # the state at t, with what both sides sensed and decided
-            recorder.record(before, world.seen, world.tracks, world.know, mem_d, mem_a)
+            recorder.record(
+                before, world.seen, world.tracks, world.know, world.pictures, mem_d, mem_a
+            )
         step = stop
         if on_step is not None:
             on_step(step, state)

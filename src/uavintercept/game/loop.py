@@ -20,7 +20,7 @@ from uavintercept.game import fused
 from uavintercept.game.initial import EpisodeRngs
 from uavintercept.game.step import StepScratch, advance_batch, sense_batch
 from uavintercept.records.recorder import Recorder
-from uavintercept.rules.sensing.detect import perfect_sensors
+from uavintercept.rules.sensing.detect import perfect_sensing, perfect_sensors
 from uavintercept.state import (
     AttackerView,
     DefenderView,
@@ -88,7 +88,9 @@ class Stepper:
                 "imperfect sensors (SPEC 12.1) draw from each episode's sensing stream: "
                 "give sense_keys, or the EpisodeRngs of game.initial.initial_state"
             )
-        self.world = World.start(game, own_arrays(state), sense_key=sense_keys)
+        self.world = World.start(
+            game, own_arrays(state), sense_key=sense_keys, imperfect=not perfect_sensing(game)
+        )
         self.scratch = StepScratch.empty(self.world.state)
         self.mem_d = defenders.init_memory(game, self.world.state, rngs)
         self.mem_a = attackers.init_memory(game, self.world.state, rngs)
@@ -147,7 +149,7 @@ class Stepper:
             wish_a, self.mem_a = self.decide("attackers", a_view, self.mem_a)
         if recorder is not None:
             w = self.world
-            recorder.record(w.state, w.seen, w.tracks, w.know, self.mem_d, self.mem_a)
+            recorder.record(w.state, w.seen, w.tracks, w.know, w.pictures, self.mem_d, self.mem_a)
         if last is None:
             last = np.full(self.state.done.shape, self.steps + 1 >= self.game.steps)
         scratch = self.scratch._replace(wish_d=_headings(wish_d), wish_a=_headings(wish_a))

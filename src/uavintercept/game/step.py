@@ -72,7 +72,10 @@ def before_decisions(b: int, world: World) -> None:
             seen.by_attackers[b, j, i] = False
     if world.state.done[b]:
         return
-    sense_episode(b, world.game, world.state, world.memos, seen, world.tracks, world.know)
+    sense_episode(
+        b, world.game, world.state, world.memos, seen, world.tracks, world.know, world.pictures,
+        world.imperfect,
+    )  # fmt: skip
 
 
 @kernel

@@ -148,8 +148,9 @@ def game_scenario(base: Scenario, table: ValueTable) -> Scenario:
 def strategy_for(name: str, team: str, scenario: Scenario, table: ValueTable):
     """The strategy ``name`` for ``scenario``: an hj strategy playing ``table``, any other
     built as its name says."""
+    from uavintercept.hj.evasion import HJEvasion
     from uavintercept.hj.finisher import HJVoronoiDefense
-    from uavintercept.hj.strategies import HJEvasion, HJPursuit
+    from uavintercept.hj.strategies import HJPursuit
     from uavintercept.strategies import build_strategy
 
     own = {"hj-pursuit": HJPursuit, "hj-voronoi": HJVoronoiDefense, "hj-evasion": HJEvasion}

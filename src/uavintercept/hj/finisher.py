@@ -7,7 +7,7 @@ holds it. This is the second multi-defender rule of ``docs/optimal-play.md``: th
 the attacker away from the protected area, and the HJ solution closes each capture it can
 force.
 
-The kernel is composed: ``voronoi-defense``'s own kernel (``voronoi_defense.decide_assigned``,
+The kernel is composed: ``voronoi-defense``'s own kernel (``voronoi_kernels.decide_assigned``,
 with its memory, options and scratch nested in this strategy's), then the pursuit of
 ``hj.kernels`` over the defence's headings.
 """
@@ -30,6 +30,7 @@ from uavintercept.hj.table import ValueTable
 from uavintercept.hj.tables import find_table
 from uavintercept.state import GameState
 from uavintercept.strategies.base import StrategyBase, StrategyKernel
+from uavintercept.strategies.own_picture import load_picture
 from uavintercept.strategies.voronoi_defense import (
     VoronoiDefense,
     VoronoiMemory,
@@ -37,7 +38,7 @@ from uavintercept.strategies.voronoi_defense import (
     VoronoiScratch,
     voronoi_scratch,
 )
-from uavintercept.strategies.voronoi_defense import decide_assigned as voronoi_decide
+from uavintercept.strategies.voronoi_kernels import decide_assigned as voronoi_decide
 
 ROLES = int(Assignment.ROLES)
 
@@ -113,12 +114,17 @@ def decide_finisher(b, game, view, memory, options, scratch, heading):
 
     (The strategy kernel contract: ``view`` DefenderView, ``memory`` FinisherMemory,
     ``options`` FinisherOptions, ``scratch`` FinisherScratch, ``heading`` (B, N) out, rad.)
+    Where the defenders' pictures differ (limited links, SPEC 12.3) each defender's capture
+    set is judged on its own picture (:func:`finish_by_picture`).
     """
     voronoi_decide(b, game, view, memory.voronoi, options.voronoi, scratch.voronoi, heading)
     N = view.own.heading.shape[1]
     for i in range(N):
         memory.hj_mode[b, i] = hk.MODE_IDLE
     if not memory.voronoi.engaged[b]:  # (the defence's flag for this step)
+        return
+    if not view.pictures_shared[b]:
+        finish_by_picture(b, game, view, memory, options, scratch, heading)
         return
     lowest = hk.pursue_episode(
         b, options.table, view.own, view.tracked, view.target_pos, view.target_heading,
@@ -127,11 +133,43 @@ def decide_finisher(b, game, view, memory, options, scratch, heading):
         memory.voronoi.assign.target,
     )  # fmt: skip
     for i in range(N):
-        if scratch.mode[b, i] == hk.MODE_INSIDE:
-            heading[b, i] = scratch.optimal[b, i]
-            memory.hj_mode[b, i] = hk.MODE_INSIDE
+        finish(b, i, memory, scratch, heading)
     if lowest < -options.hold_km and math.isnan(memory.first_inside_s[b]):
         memory.first_inside_s[b] = view.time_s[b]
+
+
+@kernel
+def finish_by_picture(b, game, view, memory, options, scratch, heading):
+    """The finisher judged once per distinct picture of episode ``b`` (the groups the
+    defence's ``by_picture`` made), each defender on its own. ([INTERP] with an assignment,
+    a defender pursues the attacker its own picture's plan set it on, ``target``.)"""
+    ps = scratch.voronoi.pictures
+    grouped = options.voronoi.assign.method != ROLES and view.tracked.shape[1] > 1
+    lowest = math.inf
+    for i in range(ps.leader.shape[1]):
+        if ps.leader[b, i] != i:
+            continue
+        load_picture(b, i, view, ps)
+        hk.pursue_episode(
+            b, options.table, view.own, ps.tracked, ps.pos, ps.heading,
+            game.defenders.turn_step, scratch.hj, scratch.optimal, scratch.mode,
+            scratch.target, scratch.value, grouped, memory.voronoi.target,
+        )  # fmt: skip
+        for k in range(i, ps.leader.shape[1]):
+            if ps.leader[b, k] == i:
+                finish(b, k, memory, scratch, heading)
+                if scratch.value[b, k] < lowest:  # (nan: none in the box)
+                    lowest = scratch.value[b, k]
+    if lowest < -options.hold_km and math.isnan(memory.first_inside_s[b]):
+        memory.first_inside_s[b] = view.time_s[b]
+
+
+@kernel
+def finish(b, i, memory, scratch, heading) -> None:
+    """Defender ``i`` flies the optimal pursuit where it holds its target in its capture set."""
+    if scratch.mode[b, i] == hk.MODE_INSIDE:
+        heading[b, i] = scratch.optimal[b, i]
+        memory.hj_mode[b, i] = hk.MODE_INSIDE
 
 
 @dataclass(frozen=True, eq=False)

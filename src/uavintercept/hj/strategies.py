@@ -1,26 +1,23 @@
-"""``hj-pursuit`` (defenders) and ``hj-evasion`` (attackers): optimal 1v1 play from a solved table.
+"""``hj-pursuit`` (defenders): optimal 1v1 play from a solved table (``hj-evasion``, its
+attackers' counterpart, is ``hj.evasion``).
 
-Both read the cached solution for the scenario's kinematics (``uavintercept hj solve``) and
-decide in a per-episode kernel (the strategy kernel contract of ``docs/writing-a-strategy.md``),
+It reads the cached solution for the scenario's kinematics (``uavintercept hj solve``) and
+decides in a per-episode kernel (the strategy kernel contract of ``docs/writing-a-strategy.md``),
 so that any pairing with another kernel strategy plays in the fused driver; ``act`` is
 ``StrategyBase``'s, which plays the same kernel over a batch. The table's interpolation and the
 bang-bang turns are ``hj.kernels``.
 
-Rules beyond the 1v1 game (documented in ``docs/optimal-play.md``):
+Rules beyond the 1v1 game (documented in ``docs/optimal-play.md``): defenders act only on
+attackers the network tracks (``view.tracked``; with limited links, SPEC 12.3, each on the
+attackers its own picture tracks). Until one is tracked they fly the search of
+``voronoi-defense`` (SPEC §4, its kernel pieces). Each defender then plays its own 1v1
+against the tracked attacker of lowest value V (the one it is best placed to capture); an
+attacker outside the table's box counts after every one inside it, nearest first, and is
+chased by pure pursuit until it comes inside the box.
 
-- Defenders act only on attackers the network tracks (``view.tracked``). Until one is tracked
-  they fly the search of ``voronoi-defense`` (SPEC §4, its kernel pieces). Each defender then
-  plays its own 1v1 against the tracked attacker of lowest value V (the one it is best placed
-  to capture); an attacker outside the table's box counts after every one inside it, nearest
-  first, and is chased by pure pursuit until it comes inside the box.
-- Attackers act only on defenders they know (``view.known``). Each flies at the centre O of
-  the protected area while every known defender's value exceeds ``margin_km``; otherwise it
-  plays the optimal evasion against the known defender of lowest value (a least-restrictive
-  safety filter). The default margin is two steps of the largest closing, 2 (v_d + v_a) dt.
-
-Recorded ``hj_mode`` codes (``kernels.MODE_*``): 0 idle (defenders: searching; attackers:
-flying at O), 1 chase (defenders only: the target is outside the box, pure pursuit), 2 outside
-(optimal play on V: outside the capture set), 3 inside (optimal play on R: inside it).
+Recorded ``hj_mode`` codes (``kernels.MODE_*``): 0 idle (searching), 1 chase (the target is
+outside the box, pure pursuit), 2 outside (optimal play on V: outside the capture set), 3
+inside (optimal play on R: inside it).
 """
 
 from __future__ import annotations
@@ -49,6 +46,12 @@ from uavintercept.rules.defense.engagement import engaged_episode
 from uavintercept.rules.search.follow import SearchProgress, Waypoints, search_episode
 from uavintercept.state import GameState
 from uavintercept.strategies.base import StrategyBase, StrategyKernel
+from uavintercept.strategies.own_picture import (
+    PictureScratch,
+    group_by_picture,
+    load_picture,
+    picture_view,
+)
 from uavintercept.strategies.voronoi_defense import VoronoiDefense
 
 
@@ -96,10 +99,24 @@ ROLES = int(Assignment.ROLES)
 
 
 class PursuitScratch(NamedTuple):
-    """``hj-pursuit``'s scratch: the interpolation's and the assignment's."""
+    """``hj-pursuit``'s scratch: the interpolation's, the assignment's, and the pictures'
+    (limited links, SPEC 12.3) with ``value`` (B, N) km, a picture's plan's V."""
 
     hj: hk.HJScratch
     assign: AssignScratch
+    pictures: PictureScratch
+    value: np.ndarray
+
+
+def pursuit_scratch(game: GameParams, batch: int, method: int) -> PursuitScratch:
+    """Scratch for ``batch`` episodes of ``game`` (assignment ``method``)."""
+    N, M = game.defenders.count, game.attackers.count
+    return PursuitScratch(
+        hk.HJScratch.empty(),
+        AssignScratch.empty(N, M, method),
+        PictureScratch.empty(batch, N, M),
+        np.empty((batch, N)),
+    )
 
 
 @kernel
@@ -108,37 +125,89 @@ def decide_pursuit(b, game, view, memory, options, scratch, heading):
 
     (The strategy kernel contract: ``view`` DefenderView, ``memory`` PursuitMemory,
     ``options`` PursuitOptions, ``scratch`` PursuitScratch, ``heading`` (B, N) out, rad.)
+    Where the defenders' pictures differ (limited links, SPEC 12.3) each defender plays on
+    its own picture (:func:`pursuit_by_picture`).
     """
-    own = view.own
+    if not view.pictures_shared[b]:
+        pursuit_by_picture(b, game, view, memory, options, scratch, heading)
+        return
     engaged = engaged_episode(b, view.tracked)
     if engaged:
-        grouped = False
-        if options.assign.method != ROLES:  # SPEC 11.3 (one attacker: every defender on it)
-            assign_episode(
-                b, view.time_s[b], own, view.tracked, view.target_pos, view.target_heading,
-                game.defenders, game.attackers.speed, game.center, game.radius, game.dt,
-                options.assign, memory.assign, scratch.assign,
-            )  # fmt: skip
-            grouped = view.tracked.shape[1] > 1
-        lowest = hk.pursue_episode(
-            b, options.table, own, view.tracked, view.target_pos, view.target_heading,
-            game.defenders.turn_step, scratch.hj, heading, memory.hj_mode, memory.target,
-            memory.value, grouped, memory.assign.target,
-        )  # fmt: skip
+        lowest = pursue(b, game, view, memory, options, scratch, heading, memory.hj_mode,
+                        memory.target, memory.value)  # fmt: skip
         if lowest < -options.hold_km and math.isnan(memory.first_inside_s[b]):
             memory.first_inside_s[b] = view.time_s[b]
-    else:  # returning to the search after a lost track: the nearest waypoint first
-        for i in range(own.heading.shape[1]):
-            heading[b, i] = own.heading[b, i]
-            memory.hj_mode[b, i] = hk.MODE_IDLE
-            memory.target[b, i] = -1
-            memory.value[b, i] = np.nan
-        search_episode(b, own, options.plan, memory.engaged[b], memory.progress, heading)
+    else:
+        searching(b, view, memory, options, memory.engaged[b], heading, memory.hj_mode,
+                  memory.target, memory.value)  # fmt: skip
     memory.engaged[b] = engaged
 
 
-def _scratch(game: GameParams, batch: int) -> hk.HJScratch:
-    return hk.HJScratch.empty()
+@kernel
+def pursuit_by_picture(b, game, view, memory, options, scratch, heading):
+    """The pursuit played once per distinct picture of episode ``b`` (``own_picture``), each
+    defender taking its decision from its own picture: the optimal pursuit where its picture
+    tracks an attacker, the search where it tracks none. ([INTERP] as in ``voronoi-defense``
+    the team's memory is shared by the plans: the search progress, the assignment's memory
+    of 11.3; the episode is engaged when some picture is.)"""
+    ps = scratch.pictures
+    pv = picture_view(view, ps)
+    was, engaged_any, lowest = memory.engaged[b], False, math.inf
+    group_by_picture(b, view, ps.leader)
+    for i in range(ps.leader.shape[1]):
+        if ps.leader[b, i] != i:
+            continue
+        load_picture(b, i, view, ps)
+        if engaged_episode(b, ps.tracked):
+            engaged_any = True
+            pursue(b, game, pv, memory, options, scratch, ps.heading_out, ps.role, ps.target,
+                   scratch.value)  # fmt: skip
+        else:
+            searching(b, pv, memory, options, was, ps.heading_out, ps.role, ps.target,
+                      scratch.value)  # fmt: skip
+        for k in range(i, ps.leader.shape[1]):
+            if ps.leader[b, k] == i:
+                heading[b, k] = ps.heading_out[b, k]
+                memory.hj_mode[b, k] = ps.role[b, k]
+                memory.target[b, k] = ps.target[b, k]
+                memory.value[b, k] = scratch.value[b, k]
+                if scratch.value[b, k] < lowest:  # (nan: none in the box)
+                    lowest = scratch.value[b, k]
+    if lowest < -options.hold_km and math.isnan(memory.first_inside_s[b]):
+        memory.first_inside_s[b] = view.time_s[b]
+    memory.engaged[b] = engaged_any
+
+
+@kernel
+def pursue(b, game, view, memory, options, scratch, heading, mode, target, value) -> float:
+    """The optimal pursuit on the view's tracks (assigned by SPEC 11.3 unless ``roles``):
+    ``heading``, ``mode``, ``target`` and ``value`` (B, N) out; returns the lowest V, km."""
+    grouped = False
+    if options.assign.method != ROLES:  # SPEC 11.3 (one attacker: every defender on it)
+        assign_episode(
+            b, view.time_s[b], view.own, view.tracked, view.target_pos, view.target_heading,
+            game.defenders, game.attackers.speed, game.center, game.radius, game.dt,
+            options.assign, memory.assign, scratch.assign,
+        )  # fmt: skip
+        grouped = view.tracked.shape[1] > 1
+    return hk.pursue_episode(
+        b, options.table, view.own, view.tracked, view.target_pos, view.target_heading,
+        game.defenders.turn_step, scratch.hj, heading, mode, target, value, grouped,
+        memory.assign.target,
+    )  # fmt: skip
+
+
+@kernel
+def searching(b, view, memory, options, resume, heading, mode, target, value) -> None:
+    """The search's headings (``resume``: returning after a lost track, the nearest waypoint
+    first), ``mode`` idle, no ``target`` or ``value``: (B, N) out each."""
+    own = view.own
+    for i in range(own.heading.shape[1]):
+        heading[b, i] = own.heading[b, i]
+        mode[b, i] = hk.MODE_IDLE
+        target[b, i] = -1
+        value[b, i] = np.nan
+    search_episode(b, own, options.plan, resume, memory.progress, heading)
 
 
 def table_summary(table: ValueTable) -> dict:
@@ -194,12 +263,7 @@ class HJPursuit(StrategyBase):
         )
         method = int(self.search.options.assignment)
         return StrategyKernel(
-            decide_pursuit,
-            options,
-            lambda game, batch: PursuitScratch(
-                hk.HJScratch.empty(),
-                AssignScratch.empty(game.defenders.count, game.attackers.count, method),
-            ),
+            decide_pursuit, options, lambda game, batch: pursuit_scratch(game, batch, method)
         )
 
     def initial_headings(self, game: GameParams, start: GameState) -> np.ndarray:
@@ -226,102 +290,3 @@ class HJPursuit(StrategyBase):
             "hj_first_inside_s": memory.first_inside_s,
             **matching_columns(int(self.search.options.assignment), memory.assign),
         }
-
-
-class EvasionOptions(NamedTuple):
-    """``hj-evasion``'s constants: the table and the filter's margin, km."""
-
-    table: hk.TableArrays
-    margin_km: float
-
-
-class EvasionMemory(NamedTuple):
-    """What ``hj-evasion`` keeps: ``hj_mode`` (B, M) int8, ``threat`` (B, M) int64 (the
-    defender evaded, -1: none), ``value`` (B, M) km (the lowest V of a known defender in the
-    box, nan: none), all recorded; ``evasion_steps`` (B,) int64, steps in which some attacker
-    evaded."""
-
-    hj_mode: np.ndarray
-    threat: np.ndarray
-    value: np.ndarray
-    evasion_steps: np.ndarray
-
-
-@kernel
-def decide_evasion(b, game, view, memory, options, scratch, heading):
-    """Episode ``b``: theta* at O, or the optimal evasion of the most dangerous known defender.
-
-    (The strategy kernel contract: ``view`` AttackerView, ``memory`` EvasionMemory,
-    ``options`` EvasionOptions, ``scratch`` kernels.HJScratch, ``heading`` (B, M) out, rad.)
-    """
-    evading = hk.evade_episode(
-        b, options.table, view.own, view.known, view.threat_pos, view.threat_heading,
-        game.center, options.margin_km, game.attackers.turn_step, scratch, heading,
-        memory.hj_mode, memory.threat, memory.value,
-    )  # fmt: skip
-    memory.evasion_steps[b] += evading
-
-
-@dataclass(frozen=True, eq=False)
-class HJEvasion(StrategyBase):
-    """Attackers: fly at O, evading optimally when a known defender nears its HJ capture set.
-
-    Attributes:
-        table: the solved game.
-        margin_km: evade when some known defender's V is below this, km (None: two steps of
-            the largest closing, 2 (v_d + v_a) dt).
-
-    Recorded per step: ``hj_mode`` (``kernels.MODE_*``), ``threat`` (the defender evaded, -1:
-    none), ``value`` (its V, km; nan when no known defender is inside the box). Per episode:
-    ``hj_evasion_steps``.
-    """
-
-    team: ClassVar[str] = "attackers"
-    record: ClassVar[tuple[str, ...]] = ("hj_mode", "threat", "value")
-    table: ValueTable = field(default=None, repr=False)  # type: ignore[assignment]
-    margin_km: float | None = None
-
-    def __post_init__(self) -> None:
-        m = self.margin_km
-        if m is not None and not (isinstance(m, int | float) and math.isfinite(m) and m >= 0):
-            raise ValueError(f"margin_km: a distance >= 0 in km, or unset (got {m!r})")
-
-    @classmethod
-    def from_scenario(cls, scenario: Scenario, margin_km: float | None = None) -> HJEvasion:
-        """The cached table for the scenario's kinematics (option: ``margin_km``)."""
-        return cls(table=find_table(scenario, "hj-evasion", "attackers"), margin_km=margin_km)
-
-    @classmethod
-    def for_table(cls, scenario: Scenario, table: ValueTable) -> HJEvasion:
-        """The strategy playing ``table`` (whatever is cached)."""
-        return cls(table=table)
-
-    def describe(self) -> dict:
-        """The table."""
-        return table_summary(self.table)
-
-    def margin(self, game: GameParams) -> float:
-        """The filter's margin, km."""
-        if self.margin_km is not None:
-            return float(self.margin_km)
-        k = self.table.spec.kinematics
-        return 2.0 * (k.defender_speed_km_s + k.attacker_speed_km_s) * game.dt
-
-    def kernel(self, game: GameParams) -> StrategyKernel:
-        """:func:`decide_evasion` with the table and the margin as its options."""
-        options = EvasionOptions(hk.TableArrays.of(self.table), self.margin(game))
-        return StrategyKernel(decide_evasion, options, _scratch)
-
-    def init_memory(self, game: GameParams, start: GameState, rngs) -> EvasionMemory:
-        """The record and a per-episode count of evading steps."""
-        B, M = start.attackers.active.shape
-        return EvasionMemory(
-            np.zeros((B, M), np.int8),
-            np.full((B, M), -1, np.int64),
-            np.full((B, M), np.nan),
-            np.zeros(B, np.int64),
-        )
-
-    def episode_columns(self, memory: EvasionMemory) -> dict[str, np.ndarray]:
-        """``hj_evasion_steps``: steps in which some attacker evaded."""
-        return {"hj_evasion_steps": memory.evasion_steps}

@@ -93,13 +93,20 @@ class Recorder:
         ):
             self._put(key, value)
 
-    def record(self, state, det, tracks, knowledge, mem_d, mem_a) -> None:
-        """Record the state at t with what both sides sensed and decided from it."""
+    def record(self, state, det, tracks, knowledge, pictures, mem_d, mem_a) -> None:
+        """Record the state at t with what both sides sensed and decided from it (with each
+        defender's picture, SPEC 12.4: ``track_known`` (N, M), ``track_pos`` (N, M, 2), and
+        ``track_cov`` (N, M, 3), its position covariance's (xx, xy, yy), km^2)."""
         self._state(state)
         self._put("seen_by_defenders", det.by_defenders)
         self._put("seen_by_attackers", det.by_attackers)
         self._put("tracked", tracks.tracked)
         self._put("known", knowledge.known)
+        self._put("track_known", pictures.known)
+        self._put("track_pos", pictures.est[:, :, :, :2].astype(np.float32))
+        cov = pictures.cov
+        self._put("track_cov", np.stack([cov[..., 0, 0], cov[..., 0, 1], cov[..., 1, 1]], -1)
+                  .astype(np.float32))  # fmt: skip
         for team, mem in (("defenders", mem_d), ("attackers", mem_a)):
             for key in self.keys[team]:
                 self._put(f"{team}.{key}", memory_field(mem, key))

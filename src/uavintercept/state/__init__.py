@@ -9,6 +9,7 @@ package imports NumPy only, none of the package's layers (``config``, ``rules``,
 from uavintercept.state.game import GameState, HeadingMemos, Outcome, TeamState
 from uavintercept.state.knowledge import AttackerKnowledge, Detections, TrackState
 from uavintercept.state.log import EventLog
+from uavintercept.state.pictures import Pictures
 from uavintercept.state.rollout import Rollout
 from uavintercept.state.views import AttackerView, DefenderView, attacker_view, defender_view
 from uavintercept.state.world import World
@@ -22,6 +23,7 @@ __all__ = [
     "GameState",
     "HeadingMemos",
     "Outcome",
+    "Pictures",
     "Rollout",
     "TeamState",
     "TrackState",

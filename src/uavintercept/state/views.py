@@ -29,6 +29,17 @@ class DefenderView(NamedTuple):
         target_heading: (B, M) rad, the tracks' headings (valid where tracked).
         first_detector: (B, M) int64, the defender that first detected j (-1: not yet).
         seen: (B, N, M) bool, this step's fan detections.
+        own_tracked: (B, N, M) bool, defender i's own picture holds attacker j (SPEC 12.4).
+        own_target_pos: (B, N, M, 2) km, its estimate of j's position (valid where held).
+        own_target_vel: (B, N, M, 2) km/s, its estimate of j's velocity.
+        own_target_cov: (B, N, M, 2, 2) km^2, the position estimate's covariance (zeros
+            with the exact filter).
+        pictures_shared: (B,) bool, every defender's picture is the network's this step
+            (always with perfect links, SPEC 12.3): the network fields are each one's own.
+
+    With limited links (``[comms]``) the network fields (``tracked``, ``target_pos``,
+    ``target_heading``) are: tracked by some picture, at the estimate with the latest
+    measurement (SPEC 12.4).
     """
 
     own: TeamState
@@ -40,6 +51,11 @@ class DefenderView(NamedTuple):
     target_heading: np.ndarray
     first_detector: np.ndarray
     seen: np.ndarray
+    own_tracked: np.ndarray
+    own_target_pos: np.ndarray
+    own_target_vel: np.ndarray
+    own_target_cov: np.ndarray
+    pictures_shared: np.ndarray
 
 
 class AttackerView(NamedTuple):
@@ -71,7 +87,7 @@ class AttackerView(NamedTuple):
 
 def defender_view(world: World) -> DefenderView:
     """The defenders' view at time t (the world's arrays, not copies)."""
-    state, tracks = world.state, world.tracks
+    state, tracks, pics = world.state, world.tracks, world.pictures
     return DefenderView(
         state.defenders,
         world.memos.defenders,
@@ -82,6 +98,11 @@ def defender_view(world: World) -> DefenderView:
         tracks.heading,
         tracks.first_detector,
         world.seen.by_defenders,
+        pics.known,
+        pics.est[:, :, :, 0:2],
+        pics.est[:, :, :, 2:4],
+        pics.cov[:, :, :, 0:2, 0:2],
+        pics.shared,
     )
 
 

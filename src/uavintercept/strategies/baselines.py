@@ -8,7 +8,7 @@ from typing import ClassVar, NamedTuple
 
 import numpy as np
 
-from uavintercept.compile.jit import kernel
+from uavintercept.compile.jit import kernel, njit
 from uavintercept.config.options import Assignment, DefenseOptions, RoleCode
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
@@ -101,27 +101,40 @@ def pursue_assigned(b, game, view, memory, options, scratch, heading):
     pursue_targets(b, game, view, memory, heading, True)
 
 
+@njit(cache=True)
+def _target(b: int, i: int, j: int, view, mine: bool) -> tuple[float, float]:
+    """Attacker j's position as defender i knows it: its own picture's (``mine``) or the
+    network's."""
+    if mine:
+        return view.own_target_pos[b, i, j, 0], view.own_target_pos[b, i, j, 1]
+    return view.target_pos[b, j, 0], view.target_pos[b, j, 1]
+
+
 @kernel
 def pursue_targets(b, game, view, memory, heading, grouped) -> None:
     """Each defender at its attacker (``grouped``: the one assigned, else the nearest
     tracked), else on its loiter pattern."""
     own = view.own
     M = view.tracked.shape[1]
+    mine = not view.pictures_shared[b]  # each on its own picture (limited links, SPEC 12.3)
     for i in range(own.heading.shape[1]):
         x, y = own.pos[b, i, 0], own.pos[b, i, 1]
         best, best_d = -1, np.inf
         if grouped:
             best = memory.assign.target[b, i]
+            if mine and best >= 0 and not view.own_tracked[b, i, best]:
+                best = -1
         else:
             for j in range(M):
-                if view.tracked[b, j]:
-                    dx, dy = x - view.target_pos[b, j, 0], y - view.target_pos[b, j, 1]
+                if view.own_tracked[b, i, j] if mine else view.tracked[b, j]:
+                    tx, ty = _target(b, i, j, view, mine)
+                    dx, dy = x - tx, y - ty
                     d = math.sqrt(dx * dx + dy * dy)
                     if d < best_d:
                         best, best_d = j, d
         memory.target[b, i] = best
         if best >= 0:
-            tx, ty = view.target_pos[b, best, 0], view.target_pos[b, best, 1]
+            tx, ty = _target(b, i, best, view, mine)
             heading[b, i] = math.atan2(ty - y, tx - x)
             memory.role[b, i] = PURE_PURSUIT
         else:

@@ -13,70 +13,32 @@ A factory is a class with ``from_scenario(scenario, **options)``, or a callable
 
 from __future__ import annotations
 
-import dataclasses
-import functools
 import importlib
-import inspect
-import re
-from dataclasses import dataclass
-from importlib import metadata
-from importlib.metadata import entry_points
 from typing import Any
 
 from uavintercept.config.scenario import Scenario, ScenarioError
+from uavintercept.strategies.plugins import (
+    GROUP,
+    describe_factory,
+    extras,
+    load_entry_point,
+    plugin_entry_points,
+)
+from uavintercept.strategies.strategy_info import TEAMS, StrategyInfo
 
-GROUP = "uavintercept.strategies"
-DISTRIBUTION = "uavintercept"  # this package: its own entry points name its extras' strategies
-TEAMS = ("defenders", "attackers")
+__all__ = [
+    "GROUP",
+    "LEARNED_PREFIX",
+    "TEAMS",
+    "StrategyInfo",
+    "build_strategy",
+    "known_strategies",
+    "name_of",
+    "register_strategy",
+    "strategy_info",
+]
+
 LEARNED_PREFIX = "learned:"  # a policy file's strategy (``strategies.learned``)
-
-
-@dataclass(frozen=True)
-class StrategyInfo:
-    """A strategy known by name.
-
-    Attributes:
-        name: its name in scenario files and on the command line.
-        team: ``"defenders"`` or ``"attackers"``.
-        summary: one line on what it does.
-        factory: a class with ``from_scenario`` or a callable ``(scenario, **options)``.
-        origin: where it comes from: ``"built-in"``, ``"registered"`` (by a program), or
-            ``"plug-in <distribution> <version>"``.
-    """
-
-    name: str
-    team: str
-    summary: str
-    factory: Any
-    origin: str
-
-    def build(self, scenario: Scenario, options: dict | None = None):
-        """The strategy for ``scenario`` (with the scenario's strategy options)."""
-        options = dict(options or {})
-        make = getattr(self.factory, "from_scenario", self.factory)
-        try:
-            strategy = make(scenario, **options)
-        except ScenarioError:
-            raise
-        except TypeError as err:
-            if options:
-                raise ScenarioError(
-                    f"{self.team}.strategy_options: strategy '{self.name}' does not take "
-                    f"these options ({err}; got {options})"
-                ) from None
-            raise
-        except ValueError as err:  # a strategy refusing its settings: the user's to fix
-            where = "strategy_options" if options else "strategy"
-            raise ScenarioError(f"{self.team}.{where}: {err}") from None
-        team = getattr(strategy, "team", None)
-        if team != self.team:
-            raise ScenarioError(
-                f"{self.team}.strategy: '{self.name}' built a strategy whose team is {team!r}, "
-                f"not '{self.team}'"
-            )
-        return strategy
-
-
 _REGISTERED: dict[str, StrategyInfo] = {}
 
 
@@ -111,58 +73,6 @@ def _builtins() -> dict[str, StrategyInfo]:
     return {n: StrategyInfo(n, t, s, f, "built-in") for n, t, s, f in table}
 
 
-def _extras() -> dict[str, StrategyInfo]:
-    """The strategies of the package's extras (``hj-*``), named like the built-ins: this
-    package's own entry points in the group (``pyproject.toml``), each marked with the extra
-    it needs (``[hj]``); their origin says whether that extra is installed (importing one
-    imports none of the extra's packages)."""
-    out = {}
-    for ep in _own_entry_points():
-        extra = (ep.extras or ["?"])[0]
-        if extra_installed(ep.dist, extra):
-            origin = f"built-in (extra {extra})"
-        else:
-            origin = f'needs the {extra} extra: pip install "{DISTRIBUTION}[{extra}]"'
-        out[ep.name] = dataclasses.replace(_own_strategy(ep.name), origin=origin)
-    return out
-
-
-@functools.cache
-def _own_entry_points() -> tuple:
-    found = []
-    for ep in entry_points(group=GROUP):
-        dist = getattr(ep, "dist", None)
-        if dist is not None and dist.name == DISTRIBUTION:
-            found.append(ep)
-    return tuple(found)
-
-
-@functools.cache
-def _own_strategy(name: str) -> StrategyInfo:
-    ep = next(ep for ep in _own_entry_points() if ep.name == name)
-    return _load_plugin(name, ep, "built-in")
-
-
-def extra_installed(dist, extra: str) -> bool:
-    """Whether every requirement of ``dist``'s extra ``extra`` is installed (read from the
-    packages' metadata: nothing is imported)."""
-    for line in dist.requires or ():
-        name, _, marker = line.partition(";")
-        if not re.search(rf"""extra\s*==\s*["']{re.escape(extra)}["']""", marker):
-            continue
-        try:
-            metadata.version(re.match(r"[A-Za-z0-9._-]+", name.strip()).group(0))
-        except metadata.PackageNotFoundError:
-            return False
-    return True
-
-
-def _describe(factory: Any) -> tuple[str | None, str]:
-    team = getattr(factory, "team", None)
-    doc = inspect.getdoc(factory) or ""
-    return team, doc.splitlines()[0] if doc else ""
-
-
 def register_strategy(
     name: str,
     factory: Any,
@@ -186,14 +96,14 @@ def register_strategy(
     """
     if not name or not all(c.isalnum() or c in "-_." for c in name):
         raise ValueError(f"strategy name {name!r}: use letters, digits, '-', '_' and '.'")
-    own_team, own_summary = _describe(factory)
+    own_team, own_summary = describe_factory(factory)
     team = team or own_team
     if team not in TEAMS:
         raise ValueError(
             f"strategy {name!r}: team must be 'defenders' or 'attackers' (got {team!r}); give "
             "team= or a 'team' attribute on the factory"
         )
-    if name in _builtins() or name in _extras():
+    if name in _builtins() or name in extras():
         raise ValueError(f"strategy {name!r} is built in and cannot be replaced")
     if name in _REGISTERED and not replace:
         raise ValueError(f"strategy {name!r} is already registered (pass replace=True)")
@@ -202,40 +112,12 @@ def register_strategy(
     return info
 
 
-def _plugins() -> dict[str, StrategyInfo]:
-    found = {}
-    for ep in entry_points(group=GROUP):
-        dist = getattr(ep, "dist", None)
-        if dist is not None and dist.name == DISTRIBUTION:
-            continue  # the extras' (``_extras``)
-        origin = f"plug-in {dist.name} {dist.version}" if dist is not None else "plug-in"
-        found[ep.name] = (ep, origin)
-    return found
-
-
-def _load_plugin(name: str, ep, origin: str) -> StrategyInfo:
-    try:
-        factory = ep.load()
-    except Exception as err:  # a broken plug-in is the user's to fix: say which one
-        raise ScenarioError(
-            f"strategy '{name}': the plug-in entry point {ep.value!r} ({origin}) fails to "
-            f"load: {type(err).__name__}: {err}"
-        ) from None
-    team, summary = _describe(factory)
-    if team not in TEAMS:
-        raise ScenarioError(
-            f"strategy '{name}': the plug-in {ep.value!r} ({origin}) has no team attribute "
-            "('defenders' or 'attackers')"
-        )
-    return StrategyInfo(name, team, summary, factory, origin)
-
-
 def known_strategies() -> dict[str, StrategyInfo]:
     """Every strategy known by name: built-ins, registered, installed plug-ins (loaded)."""
-    table = {**_builtins(), **_extras()}
-    for name, (ep, origin) in _plugins().items():
+    table = {**_builtins(), **extras()}
+    for name, (ep, origin) in plugin_entry_points().items():
         if name not in table:
-            table[name] = _load_plugin(name, ep, origin)
+            table[name] = load_entry_point(name, ep, origin)
     table.update(_REGISTERED)
     return table
 
@@ -249,11 +131,11 @@ def strategy_info(name: str, team: str) -> StrategyInfo:
     """
     if name.startswith(LEARNED_PREFIX):
         return _learned(name, team)
-    info = _builtins().get(name) or _extras().get(name) or _REGISTERED.get(name)
+    info = _builtins().get(name) or extras().get(name) or _REGISTERED.get(name)
     if info is None:
-        plugin = _plugins().get(name)
+        plugin = plugin_entry_points().get(name)
         if plugin is not None:
-            info = _load_plugin(name, *plugin)
+            info = load_entry_point(name, *plugin)
         elif ":" in name:
             info = _reference(name, team)
     if info is None:
@@ -295,7 +177,7 @@ def _reference(name: str, team: str) -> StrategyInfo:
         factory = getattr(importlib.import_module(module), attr)
     except (ImportError, AttributeError) as err:
         raise ScenarioError(f"{team}.strategy: '{name}' does not import ({err})") from None
-    own_team, summary = _describe(factory)
+    own_team, summary = describe_factory(factory)
     return StrategyInfo(name, own_team or team, summary, factory, "module reference")
 
 
@@ -316,7 +198,7 @@ def name_of(strategy: Any) -> str:
     if isinstance(strategy, LearnedStrategy):
         return strategy.name
     cls = type(strategy)
-    own = (*_builtins().values(), *_extras().values(), *_REGISTERED.values())
+    own = (*_builtins().values(), *extras().values(), *_REGISTERED.values())
     for info in own:  # (first without the plug-ins' entry points: a scan of every package)
         if info.factory is cls:
             return info.name

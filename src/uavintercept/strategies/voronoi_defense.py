@@ -14,169 +14,29 @@ loop, and ``act`` (``StrategyBase``) plays it over a batch.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from typing import ClassVar, NamedTuple
+from typing import ClassVar
 
 import numpy as np
 
-from uavintercept.compile.jit import kernel
 from uavintercept.config.options import Assignment, DefenseOptions, RoleCode, Roles
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
-from uavintercept.rules.assignment.assign import (
-    AssignmentMemory,
-    AssignOptions,
-    AssignScratch,
-    assign_episode,
-    matching_columns,
-)
-from uavintercept.rules.defense.engagement import combine_episode, engaged_episode
-from uavintercept.rules.defense.roles import RoleBook, RoleOptions, RoleScratch, defense_episode
-from uavintercept.rules.search.follow import SearchProgress, Waypoints, search_episode
+from uavintercept.rules.assignment.assign import AssignmentMemory, AssignOptions, matching_columns
+from uavintercept.rules.defense.roles import RoleBook, RoleOptions
+from uavintercept.rules.search.follow import SearchProgress, Waypoints
 from uavintercept.rules.search.plan import SearchPlan, pass_radius_km
-from uavintercept.rules.voronoi.cells import Cells, CellScratch, cells_episode
 from uavintercept.state import DefenderView, GameState
 from uavintercept.strategies.base import StrategyBase, StrategyKernel
-
-
-class VoronoiOptions(NamedTuple):
-    """The defence's constants: the search plan, the Voronoi neighbour threshold eps_len
-    (km), the role map and the assignment of defenders to attackers (SPEC 11.3)."""
-
-    plan: Waypoints
-    min_edge_km: float
-    roles: RoleOptions
-    assign: AssignOptions
-
-
-class VoronoiMemory(NamedTuple):
-    """What the defence keeps between steps, (B, ...) each.
-
-    Attributes:
-        progress: the SearchProgress of every defender.
-        engaged: (B,) bool, the episode defended at the previous step (a lost track sends
-            the defenders back to their nearest waypoint).
-        book: the RoleBook (hunters, guards).
-        role: (B, N) int8 ``RoleCode`` executed (recorded).
-        target: (B, N) int64 the attacker each defender acts on (-1; recorded).
-        cell_area: (B, M) km^2 of each attacker's cell on the tracks (nan when untracked;
-            recorded).
-        area_steps, area_growth_steps: (B,) int64 steps with a cell area at both ends, and
-            those in which some attacker's area grew (SPEC 2.2 under turn limits).
-        assign: the AssignmentMemory of SPEC 11.3 (``defense.assignment`` other than
-            ``roles``); ``matched`` (B, N): the defenders it predicts stop their attackers.
-    """
-
-    progress: SearchProgress
-    engaged: np.ndarray
-    book: RoleBook
-    role: np.ndarray
-    target: np.ndarray
-    cell_area: np.ndarray
-    area_steps: np.ndarray
-    area_growth_steps: np.ndarray
-    assign: AssignmentMemory
-
-    @property
-    def matched(self) -> np.ndarray:
-        """(B, N) bool: the defender stops its attacker by the assignment's prediction (SPEC
-        11.3; their sum is the matching's size with ``matching``; False with ``roles``)."""
-        return self.assign.stops
-
-
-class VoronoiScratch(NamedTuple):
-    """One thread's scratch: the search and defence headings (B, N), the attackers' Cells
-    and the cells', roles' and assignment's own scratch."""
-
-    wish: np.ndarray
-    desired: np.ndarray
-    cells: Cells
-    cell: CellScratch
-    roles: RoleScratch
-    assign: AssignScratch
-
-
-def voronoi_scratch(game: GameParams, batch: int, method: int = 0) -> VoronoiScratch:
-    """Scratch for a batch of ``batch`` episodes of ``game`` (assignment ``method``)."""
-    N, M, K = game.defenders.count, game.attackers.count, game.region.shape[0]
-    return VoronoiScratch(
-        np.empty((batch, N)),
-        np.empty((batch, N)),
-        Cells.empty(batch, M, N, K),
-        CellScratch.empty(M, N, K),
-        RoleScratch.empty(N, M),
-        AssignScratch.empty(N, M, method),
-    )
-
-
-def _scratch_for(method: int):
-    """The scratch factory (game, batch) -> VoronoiScratch of an assignment method."""
-    return lambda game, batch: voronoi_scratch(game, batch, method)
-
-
-ROLES = int(Assignment.ROLES)
-
-
-@kernel
-def decide(b, game, view, memory, options, scratch, heading):
-    """Episode ``b``: search where no attacker is tracked, the Voronoi roles elsewhere.
-
-    (The strategy kernel contract: ``game`` GameParams, ``view`` DefenderView, ``memory``
-    VoronoiMemory, ``options`` VoronoiOptions, ``scratch`` VoronoiScratch, ``heading``
-    (B, N) out, rad.) The roles of SPEC 2.6 and 10.1 (``defense.assignment = "roles"``);
-    :func:`decide_assigned` plays the other methods: two kernels, so that a driver compiles
-    the assignment's solvers only where it plays them.
-    """
-    engaged = search_or_cells(b, game, view, memory, options, scratch)
-    roles_and_headings(b, game, view, memory, options, scratch, heading, engaged, False)
-
-
-@kernel
-def decide_assigned(b, game, view, memory, options, scratch, heading):
-    """:func:`decide` with ``defense.assignment`` (SPEC 11.3): each attacker's roles played
-    by the defenders assigned to it (with one attacker, the roles of 10.1)."""
-    engaged = search_or_cells(b, game, view, memory, options, scratch)
-    if options.assign.method != ROLES:
-        assign_episode(
-            b, view.time_s[b], view.own, view.tracked, view.target_pos, view.target_heading,
-            game.defenders, game.attackers.speed, game.center, game.radius, game.dt,
-            options.assign, memory.assign, scratch.assign,
-        )  # fmt: skip
-    grouped = options.assign.method != ROLES and view.tracked.shape[1] > 1
-    roles_and_headings(b, game, view, memory, options, scratch, heading, engaged, grouped)
-
-
-@kernel
-def search_or_cells(b, game, view, memory, options, scratch) -> bool:
-    """The search's headings where no attacker is tracked, else the attackers' cells; returns
-    whether the episode defends."""
-    own = view.own
-    wish, cells = scratch.wish, scratch.cells
-    engaged = engaged_episode(b, view.tracked)
-    for i in range(own.heading.shape[1]):
-        wish[b, i] = own.heading[b, i]
-    if not engaged:  # returning to the search after a lost track: the nearest waypoint first
-        search_episode(b, own, options.plan, memory.engaged[b], memory.progress, wish)
-    else:
-        cells_episode(
-            b, view.target_pos, view.tracked, own, game.region, game.center,
-            options.min_edge_km, cells, scratch.cell,
-        )  # fmt: skip
-    return engaged
-
-
-@kernel
-def roles_and_headings(b, game, view, memory, options, scratch, heading, engaged, grouped):
-    """The roles' desired headings (``grouped``: by the assignment), merged with the search's."""
-    desired, cells = scratch.desired, scratch.cells
-    defense_episode(
-        b, view, cells, game.center, game.radius, options.roles, memory.book, scratch.roles,
-        desired, memory.role, memory.target, grouped, memory.assign.target, memory.assign.rank,
-    )  # fmt: skip
-    combine_episode(
-        b, engaged, view.tracked, desired, scratch.wish, cells.area, memory.cell_area,
-        memory.area_steps, memory.area_growth_steps, heading, memory.cell_area,
-    )  # fmt: skip
-    memory.engaged[b] = engaged
+from uavintercept.strategies.voronoi_kernels import (
+    ROLES,
+    VoronoiMemory,
+    VoronoiOptions,
+    VoronoiScratch,
+    decide,
+    decide_assigned,
+    scratch_for,
+    voronoi_scratch,
+)
 
 
 @dataclass(frozen=True)
@@ -240,7 +100,7 @@ class VoronoiDefense(StrategyBase):
             AssignOptions.of(o, game.capture_radius),
         )
         play = decide if o.assignment == Assignment.ROLES else decide_assigned
-        return StrategyKernel(play, options, _scratch_for(int(o.assignment)))
+        return StrategyKernel(play, options, scratch_for(int(o.assignment)))
 
     def initial_headings(self, game: GameParams, start: GameState) -> np.ndarray:
         """Each defender starts heading at its first waypoint (SPEC 6(b)) beyond the follower's
@@ -315,4 +175,16 @@ class AreaReductionDefense(UniformDefense):
     behaviour: ClassVar[RoleCode] = RoleCode.AREA_REDUCTION
 
 
-__all__ = ["AreaReductionDefense", "PiersonDefense", "VoronoiDefense", "DefenderView"]
+__all__ = [
+    "ROLES",
+    "AreaReductionDefense",
+    "DefenderView",
+    "PiersonDefense",
+    "VoronoiDefense",
+    "VoronoiMemory",
+    "VoronoiOptions",
+    "VoronoiScratch",
+    "decide",
+    "decide_assigned",
+    "voronoi_scratch",
+]

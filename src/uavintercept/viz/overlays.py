@@ -1,5 +1,6 @@
 """Overlays that explain decisions: velocity-obstacle cones, the search division, sweeps,
-and an attacker's Voronoi cell. Downstream of the simulation, like ``snapshot``.
+an attacker's Voronoi cell, a track's 2-sigma ellipse, and a swarm's assignment. Downstream
+of the simulation, like ``snapshot``.
 
 Every overlay of an attacker is drawn in that attacker's colour (``style.attacker_color``) and
 noted for the legend (``style.note``).
@@ -60,6 +61,27 @@ def vo_cone(attacker_xy, threat_xy, threat_radius_km: float):
     dist = np.hypot(los[..., 0], los[..., 1])
     gamma = np.arcsin(np.minimum(1.0, threat_radius_km / np.maximum(dist, 1e-9)))
     return np.arctan2(los[..., 1], los[..., 0]), gamma, dist
+
+
+def sigma_ellipse(cov_xx, cov_xy, cov_yy, sigmas: float = 2.0):
+    """The ``sigmas``-sigma ellipse of a 2-D Gaussian position with covariance
+    [[xx, xy], [xy, yy]] (km^2; a track's ``track_cov``, SPEC 12.2).
+
+    The eigenvalues of the symmetric 2 x 2 matrix, lambda = (xx + yy) / 2 +- sqrt(((xx - yy) /
+    2)^2 + xy^2), give the semi-axes ``sigmas * sqrt(lambda)``; the major axis is at
+    theta = atan2(2 xy, xx - yy) / 2 (an isotropic covariance: a circle, theta = 0). Rounding
+    can make the smaller eigenvalue a hair negative: it is taken as 0.
+
+    Returns:
+        major, minor (...) km, major >= minor >= 0; theta (...) rad, the major axis's
+        direction, counter-clockwise from +x, in [-pi/2, pi/2].
+    """
+    xx, xy, yy = (np.asarray(v, float) for v in (cov_xx, cov_xy, cov_yy))
+    mean, half_diff = (xx + yy) / 2, (xx - yy) / 2
+    radius = np.hypot(half_diff, xy)
+    major = sigmas * np.sqrt(np.maximum(mean + radius, 0.0))
+    minor = sigmas * np.sqrt(np.maximum(mean - radius, 0.0))
+    return major, minor, np.arctan2(2 * xy, xx - yy) / 2
 
 
 def first_evader(traj: Trajectories, episode: int) -> int | None:
@@ -193,3 +215,34 @@ def draw_attacker_cell(
         label = f"{attacker_name(attacker)}'s Voronoi cell"
         label += f" when first tracked, t = {traj['time_s'][k, e]:.0f} s" if when else ""
         note(ax, "cell", CELL_EDGE, label)
+
+
+def assignment_step(traj: Trajectories, e: int) -> int | None:
+    """The step of column ``e`` at which the most attackers in play have a defender acting
+    on them (``defenders.target``; the first of equals), or None: no swarm (one attacker) or
+    no assignment recorded."""
+    target = traj.data.get("defenders.target")
+    if target is None or traj["att_active"].shape[2] < 2:
+        return None
+    n = traj.steps(traj.episodes[e])
+    tg, active = target[:n, e], traj["att_active"][:n, e]  # (T, N), (T, M)
+    M = active.shape[1]
+    covered = np.stack([(tg == j).any(axis=1) & active[:, j] for j in range(M)], -1).sum(-1)
+    return int(np.argmax(covered)) if covered.max() > 0 else None
+
+
+def draw_assignment(ax, traj: Trajectories, e: int) -> None:
+    """Swarms (SPEC 11.3): at the step when the most attackers have a defender
+    (:func:`assignment_step`), a thin line from each defender to the attacker it acts on, in
+    that attacker's colour, both at their positions of that step."""
+    k = assignment_step(traj, e)
+    if k is None:
+        return
+    tg, dpos, apos = traj["defenders.target"][k, e], traj["def_pos"][k, e], traj["att_pos"][k, e]
+    t = traj["time_s"][k, e]
+    for i, j in enumerate(tg):
+        if j >= 0 and traj["att_active"][k, e, j]:
+            c = attacker_color(int(j))
+            ax.plot(*np.stack([dpos[i], apos[j]]).T, "-", color=c, lw=0.7, alpha=0.7)
+            ax.plot(*dpos[i], ".", color=c, ms=3, alpha=0.7)
+            note(ax, "assignment", c, f"defender to its assigned attacker, t = {t:.0f} s")

@@ -20,6 +20,7 @@ from uavintercept.strategies.base import RoleCode
 from uavintercept.viz.labels import Label, place_labels
 from uavintercept.viz.overlays import (
     CASE_NAMES,
+    draw_assignment,
     draw_attacker_cell,
     draw_division,
     draw_evasion,
@@ -285,37 +286,6 @@ def snapshot_figure(traj: Trajectories, scenario: Scenario, episode: int, title:
                    frameon=False, title="close-up (tracks as on the map)")  # fmt: skip
         place_labels(zax, [lab for lab in zoom_names if _inside(zax, lab.xy)])
     return fig
-
-
-def assignment_step(traj: Trajectories, e: int) -> int | None:
-    """The step of column ``e`` at which the most attackers in play have a defender acting
-    on them (``defenders.target``; the first of equals), or None: no swarm (one attacker) or
-    no assignment recorded."""
-    target = traj.data.get("defenders.target")
-    if target is None or traj["att_active"].shape[2] < 2:
-        return None
-    n = traj.steps(traj.episodes[e])
-    tg, active = target[:n, e], traj["att_active"][:n, e]  # (T, N), (T, M)
-    M = active.shape[1]
-    covered = np.stack([(tg == j).any(axis=1) & active[:, j] for j in range(M)], -1).sum(-1)
-    return int(np.argmax(covered)) if covered.max() > 0 else None
-
-
-def draw_assignment(ax, traj: Trajectories, e: int) -> None:
-    """Swarms (SPEC 11.3): at the step when the most attackers have a defender
-    (:func:`assignment_step`), a thin line from each defender to the attacker it acts on, in
-    that attacker's colour, both at their positions of that step."""
-    k = assignment_step(traj, e)
-    if k is None:
-        return
-    tg, dpos, apos = traj["defenders.target"][k, e], traj["def_pos"][k, e], traj["att_pos"][k, e]
-    t = traj["time_s"][k, e]
-    for i, j in enumerate(tg):
-        if j >= 0 and traj["att_active"][k, e, j]:
-            c = attacker_color(int(j))
-            ax.plot(*np.stack([dpos[i], apos[j]]).T, "-", color=c, lw=0.7, alpha=0.7)
-            ax.plot(*dpos[i], ".", color=c, ms=3, alpha=0.7)
-            note(ax, "assignment", c, f"defender to its assigned attacker, t = {t:.0f} s")
 
 
 def _inside(ax, xy) -> bool:

@@ -1,9 +1,11 @@
 """After the search: the best trials re-evaluated, a sensitivity table, importances.
 
 - **Re-evaluation.** The ``final_top`` complete trials of lowest distance are played again on
-  ``final_pairs`` pairs at every seed of ``final_seeds``; they are ranked by their mean
-  distance over those seeds (the search's own value is one draw, and the smallest of many
-  noisy draws is biased low: the re-evaluation removes that winner's curse).
+  ``final_pairs`` pairs at every seed of ``final_seeds``; they are ranked first by how many
+  of their figures (one per seed and target with a ``range``) fall outside the study's
+  precision, then by their mean distance over those seeds (the search's own value is one
+  draw, and the smallest of many noisy draws is biased low: the re-evaluation removes that
+  winner's curse). Without ranges, the mean distance alone ranks them.
 - **Sensitivity.** Around the best, each parameter alone moves to its neighbours
   (``space.neighbours``: every other choice, or a step of the range down and up), played on
   ``final_pairs`` pairs at the first final seed: what each change does to the figures.
@@ -27,7 +29,7 @@ import numpy as np
 
 from uavintercept.config.scenario import Scenario, ScenarioError
 from uavintercept.experiments.calibrate import space
-from uavintercept.experiments.calibrate.distance import distance
+from uavintercept.experiments.calibrate.distance import distance, outside
 from uavintercept.experiments.calibrate.evaluate import evaluate, spread
 from uavintercept.experiments.calibrate.model import CalibrationFile
 from uavintercept.experiments.calibrate.search import optuna_module
@@ -86,6 +88,7 @@ def reevaluate(study, cal: CalibrationFile, mc: Scenario, fig8: Scenario, say) -
                 )
             )
         dists = [distance(s, cal.target) for s in per_seed]
+        misses = [outside(cal.target, s) for s in per_seed]
         rows.append(
             {
                 "trial": t.number,
@@ -95,12 +98,14 @@ def reevaluate(study, cal: CalibrationFile, mc: Scenario, fig8: Scenario, say) -
                 "distances": [d for d, _ in dists],
                 "mean_distance": float(np.mean([d for d, _ in dists])),
                 "gaps": {k: float(np.mean([g[k] for _, g in dists])) for k in dists[0][1]},
+                "outside": misses,
+                "misses": sum(len(m) for m in misses),
                 "seeds": cal.budget.final_seeds,
                 "per_seed": per_seed,
                 "spread": spread(per_seed),
             }
         )
-    return sorted(rows, key=lambda r: (r["mean_distance"], r["trial"]))
+    return sorted(rows, key=lambda r: (r["misses"], r["mean_distance"], r["trial"]))
 
 
 def sensitivity(study, cal: CalibrationFile, mc: Scenario, fig8: Scenario, best: dict, say):

@@ -13,25 +13,23 @@ from __future__ import annotations
 import json
 import warnings
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import Field, ValidationError, field_validator, model_validator
 
 from uavintercept.config import limits
 from uavintercept.config.describe import describe_error, other_kind
 from uavintercept.config.loading import load_scenario
 from uavintercept.config.reading import parse_toml, plain_config, read_config_text
 from uavintercept.config.scenario import Scenario, ScenarioError
-from uavintercept.experiments.calibrate.distance import STATISTICS
-from uavintercept.experiments.stats import STUDY
+from uavintercept.experiments.calibrate.tables import Param, TableModel, Target
 
-Scalar = bool | int | float | str
-Choice = Scalar | dict[str, object]
 PositiveInt = Annotated[int, Field(ge=1)]
 Trials = Annotated[int, Field(ge=1, le=limits.MAX_TRIALS)]
 Pairs = Annotated[int, Field(ge=1, le=limits.MAX_EPISODES)]
 Final = Annotated[int, Field(ge=1, le=limits.MAX_FINAL)]
 Seed = Annotated[int, Field(ge=0, lt=limits.SEED_BOUND)]
+__all__ = ["Budget", "CalibrationError", "CalibrationFile", "Param", "Target", "load_calibration"]
 NEEDS = (
     'a calibration file needs name = "...", at least one [[target]] and one [[param]] '
     "table (see examples/calibrate-study.toml, or `uavintercept calibrate --schema`)"
@@ -43,108 +41,7 @@ class CalibrationError(ScenarioError):
     """A calibration file or directory that cannot be used; one readable line."""
 
 
-class _Frozen(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
-
-
-class Target(_Frozen):
-    """One figure to match: a statistic and the study's value (SPEC 6(d))."""
-
-    statistic: str = Field(description="a name of distance.STATISTICS, e.g. 'paired.max'")
-    study: float | str = Field(description="the study's value, or a key of stats.STUDY")
-    gap: Literal["relative", "log", "absolute"] = "relative"
-    scale: Annotated[float, Field(gt=0)] | None = None
-    weight: Annotated[float, Field(gt=0)] = 1.0
-    near: Annotated[float, Field(gt=0)] = 0.25  # a gap this small counts as reproduced
-    label: str | None = None
-
-    @field_validator("statistic")
-    @classmethod
-    def _known_statistic(cls, v: str) -> str:
-        if v not in STATISTICS:
-            raise ValueError(f"unknown statistic '{v}'; choose from {', '.join(STATISTICS)}")
-        return v
-
-    @field_validator("study")
-    @classmethod
-    def _known_study_key(cls, v: float | str) -> float | str:
-        if isinstance(v, str) and v not in STUDY:
-            raise ValueError(f"'{v}' is not a key of the study's figures ({', '.join(STUDY)})")
-        return v
-
-    @property
-    def value(self) -> float:
-        """The study's value as a number."""
-        return float(STUDY[self.study]) if isinstance(self.study, str) else float(self.study)
-
-    @property
-    def name(self) -> str:
-        """The label, or the statistic's name."""
-        return self.label or self.statistic
-
-    @model_validator(mode="after")
-    def _gap_needs(self) -> Target:
-        if self.gap in ("relative", "log") and not self.value > 0:
-            raise ValueError(f"gap = '{self.gap}' needs a positive study value (got {self.value})")
-        return self
-
-
-class Param(_Frozen):
-    """One searched parameter: scenario key(s) or a derived name, and its range or choices."""
-
-    key: str | list[str] | None = Field(None, description="dotted scenario key(s), one value")
-    derived: str | None = Field(None, description="a name of space.DERIVED")
-    range: tuple[float, float] | None = None
-    log: bool = False
-    integer: bool = False
-    choices: list[Choice] | None = Field(None, description='values; "none" means absent')
-    labels: list[str] | None = None
-    name: str | None = None
-
-    @model_validator(mode="after")
-    def _one_of_each(self) -> Param:
-        from uavintercept.experiments.calibrate.space import DERIVED
-
-        tables = any(isinstance(c, dict) for c in self.choices or [])
-        if tables and (self.key is not None or self.derived is not None):
-            raise ValueError("choices that are tables of changes take no key and no derived")
-        if not tables and (self.key is None) == (self.derived is None):
-            raise ValueError("give exactly one of key (scenario key or keys) and derived")
-        if self.derived is not None and self.derived not in DERIVED:
-            raise ValueError(f"derived: unknown '{self.derived}'; choose from {', '.join(DERIVED)}")
-        if (self.range is None) == (self.choices is None):
-            raise ValueError(f"{self.label}: give exactly one of range and choices")
-        if self.range is not None:
-            lo, hi = self.range
-            if not lo < hi:
-                raise ValueError(f"{self.label}: range must be [low, high] with low < high")
-            if self.log and not lo > 0:
-                raise ValueError(f"{self.label}: a log range needs low > 0 (got {lo})")
-        elif self.log or self.integer:
-            raise ValueError(f"{self.label}: log and integer apply to ranges, not choices")
-        if self.choices is not None:
-            if len(self.choices) < 2:
-                raise ValueError(f"{self.label}: give at least two choices")
-            if self.labels is not None and len(self.labels) != len(self.choices):
-                raise ValueError(f"{self.label}: {len(self.labels)} labels for {len(self.choices)}")
-        return self
-
-    @property
-    def label(self) -> str:
-        """The name Optuna and the report use."""
-        if self.name:
-            return self.name
-        if self.derived:
-            return self.derived
-        return self.key if isinstance(self.key, str) else "+".join(self.key or ["changes"])
-
-    @property
-    def keys(self) -> list[str]:
-        """The scenario keys this parameter sets (empty for derived ones)."""
-        return [] if self.key is None else [self.key] if isinstance(self.key, str) else self.key
-
-
-class Budget(_Frozen):
+class Budget(TableModel):
     """How many episodes each stage spends (SPEC 6(c) pairs)."""
 
     trials: Trials = 300
@@ -172,7 +69,7 @@ class Budget(_Frozen):
         return v
 
 
-class CalibrationFile(_Frozen):
+class CalibrationFile(TableModel):
     """The whole file."""
 
     name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_.-]+$")]

@@ -16,7 +16,8 @@ import numpy as np
 
 from uavintercept.config.reading import flatten
 from uavintercept.config.scenario import Scenario
-from uavintercept.experiments.calibrate.distance import gap
+from uavintercept.experiments.calibrate.distance import met as meets
+from uavintercept.experiments.calibrate.distance import target_gap
 from uavintercept.experiments.calibrate.model import CalibrationFile
 from uavintercept.experiments.calibrate.search import finished, optuna_module
 from uavintercept.experiments.calibrate.space import apply_changes
@@ -60,7 +61,7 @@ def _last_rung_stats(study, cal: CalibrationFile) -> list[dict]:
     """The statistics of every complete trial on the last rung's pairs (with its changes)."""
     key = f"rung{len(cal.budget.rungs) - 1}"
     return [
-        {**t.user_attrs[key]["stats"], "changes": t.user_attrs["changes"]}
+        {**t.user_attrs[key]["stats"], "changes": t.user_attrs["changes"], "trial": t.number}
         for t in study.get_trials(deepcopy=False)
         if key in t.user_attrs
     ]
@@ -70,15 +71,15 @@ def feasibility(study, cal: CalibrationFile) -> dict:
     """How many complete trials (last rung) meet each target and check, alone and in pairs;
     and for each target, the closest value among the trials meeting every other target.
 
-    Met: the gap at most ``near``. A pair that no trial meets together, while each is met
-    alone, is a pair of the study's figures the searched space cannot reproduce at once.
+    Met: inside the target's ``range``, or without one a gap at most ``near``
+    (``distance.met``). A pair that no trial meets together, while each is met alone, is a
+    pair of the study's figures the searched space cannot reproduce at once. ``points``: every
+    trial's target figures and which targets it meets (the report's trade-off figure).
     """
     stats = _last_rung_stats(study, cal)
     every = [*cal.target, *cal.check]
-    gaps = {
-        t.name: [gap(s.get(t.statistic), t.value, t.gap, t.scale) for s in stats] for t in every
-    }
-    met = {t.name: [g <= t.near for g in gaps[t.name]] for t in every}
+    gaps = {t.name: [target_gap(t, s) for s in stats] for t in every}
+    met = {t.name: [meets(t, s) for s in stats] for t in every}
     together = {
         f"{a} & {b}": sum(x and y for x, y in zip(met[a], met[b], strict=True))
         for a, b in itertools.combinations(met, 2)
@@ -96,12 +97,21 @@ def feasibility(study, cal: CalibrationFile) -> dict:
         "pairs": cal.budget.rungs[-1],
         "trials": len(stats),
         "near": {t.name: t.near for t in every},
+        "range": {t.name: t.range for t in every if t.range is not None},
         "checks": [t.name for t in cal.check],
         "alone": {k: sum(v) for k, v in met.items()},
         "together": together,
         "all_targets": sum(all(met[n][i] for n in targets) for i in range(len(stats))),
         "all": sum(all(col) for col in zip(*met.values(), strict=True)) if stats else 0,
         "closest_given_the_others": closest,
+        "points": [
+            {
+                "trial": s["trial"],
+                "values": {t.statistic: s.get(t.statistic) for t in cal.target},
+                "met": [t.name for t in cal.target if met[t.name][i]],
+            }
+            for i, s in enumerate(stats)
+        ],
     }
 
 
@@ -165,6 +175,8 @@ def build(
                 "weight": t.weight,
                 "scale": t.scale,
                 "near": t.near,
+                "se": t.se,
+                "range": t.range,
             }
             for t in cal.target
         ],  # fmt: skip
@@ -183,6 +195,7 @@ def build(
                 "study": t.value,
                 "gap": t.gap,
                 "near": t.near,
+                "range": t.range,
             }
             for t in cal.check
         ],  # fmt: skip

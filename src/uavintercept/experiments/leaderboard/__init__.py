@@ -5,6 +5,20 @@ resumable), ``scores`` (scores, ranks, ``leaderboard.json`` and ``.md``), ``page
 
 from uavintercept.experiments.leaderboard.play import Plan, make_plan, play
 from uavintercept.experiments.leaderboard.scores import write_board
-from uavintercept.experiments.leaderboard.suite import SuiteError, load_suite, suite_names
+from uavintercept.experiments.leaderboard.suite import (
+    STANDARD,
+    SuiteError,
+    load_suite,
+    suite_names,
+)
 
-__all__ = ["Plan", "SuiteError", "load_suite", "make_plan", "play", "suite_names", "write_board"]
+__all__ = [
+    "STANDARD",
+    "Plan",
+    "SuiteError",
+    "load_suite",
+    "make_plan",
+    "play",
+    "suite_names",
+    "write_board",
+]

@@ -34,7 +34,7 @@ from uavintercept.experiments.sweep.tasks import Task as Block
 from uavintercept.files import write_atomically
 from uavintercept.records import resumable
 from uavintercept.records.output import check_output_dir
-from uavintercept.strategies.registry import LEARNED_PREFIX, build_strategy
+from uavintercept.strategies.registry import LEARNED_PREFIX, build_strategy, strategy_info
 from uavintercept.version import __version__
 
 KIND = "leaderboard"
@@ -94,6 +94,24 @@ def resolved(entry: str) -> tuple[str, str | None]:
     return f"{LEARNED_PREFIX}{path}", digest
 
 
+def entry_record(entry: str, side: str) -> dict:
+    """What an entry was: the strategy it played under, where that comes from (``built-in``,
+    ``plug-in <distribution> <version>``, ``policy file``), its factory, and the SHA-256 of
+    its policy file (None for other entries)."""
+    strategy, digest = resolved(entry)
+    info = strategy_info(strategy, side)
+    made = info.factory
+    module = getattr(made, "__module__", None) or type(made).__module__
+    name = getattr(made, "__qualname__", None) or type(made).__qualname__
+    return {
+        "entry": entry,
+        "strategy": strategy,
+        "origin": info.origin,
+        "factory": f"{module}:{name}",
+        "policy_sha256": digest,
+    }
+
+
 def make_plan(
     suite: Suite,
     side: str,
@@ -135,7 +153,10 @@ def make_plan(
                 if "another observation layout" in message:
                     skipped.append((task.name, entry, message.split(": ", 1)[-1]))
                     continue
-                raise SuiteError(f"{option}: entry {entry!r} on task {task.name}: {err}") from None
+                raise SuiteError(
+                    f"{option}: entry {entry!r} on task {task.name}: {err}"
+                    + _other_side(strategy, side)
+                ) from None
             n = episodes or task.spec.episodes
             block = min(n, task.spec.block or n)
             cells.append(Cell(len(cells), task, entry, strategy, sc, n, block))
@@ -144,6 +165,15 @@ def make_plan(
             why = skipped[-1][2] if skipped else "no task selected"
             raise SuiteError(f"{option}: entry {entry!r} can play no task of {suite.name} ({why})")
     return Plan(suite, side, tuple(names), chosen, tuple(cells), tuple(skipped), episodes)
+
+
+def _other_side(strategy: str, side: str) -> str:
+    """A hint for an entry of the other side (each side is its own board), else ''."""
+    try:
+        strategy_info(strategy, OTHER[side])
+    except ScenarioError:
+        return ""
+    return f" (rank it with --{OTHER[side]}: each side is its own board)"
 
 
 def manifest(plan: Plan) -> dict:

@@ -9,7 +9,9 @@ of episodes ending in a capture with its Wilson interval, and the median interce
 of the captured episodes with its 95% percentile-bootstrap interval (the sweep's
 ``arm_statistics``). Entries are ranked by their mean score over the tasks (those that
 played every task first); the mean's interval is the mean of the tasks' interval ends, and
-two neighbours whose intervals overlap are marked.
+two neighbours whose intervals overlap are marked. ``leaderboard.json`` also says what each
+entry was (the strategy it played under, where that comes from, its factory, a policy file's
+SHA-256) and the versions it was played with.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from uavintercept.experiments.leaderboard.play import Plan
+from uavintercept.experiments.leaderboard.play import Plan, entry_record
 from uavintercept.experiments.leaderboard.suite import OTHER
 from uavintercept.experiments.stats import wilson_interval
 from uavintercept.experiments.sweep.outputs import arm_statistics
@@ -96,16 +98,20 @@ def ranking(plan: Plan, results: list[dict]) -> list[dict]:
     return rows
 
 
-def commit() -> str | None:
-    """The git commit of the package's source checkout, if it is one (else None)."""
-    here = Path(__file__).resolve().parent
+def commit(source: Path | None = None) -> str | None:
+    """The git commit of the package's source checkout, where it runs from one; else None,
+    also where it is installed in a virtual environment inside another repository (whose
+    commit is not the package's): ``source`` (default this module) must be tracked there."""
+    source = Path(__file__).resolve() if source is None else source
     try:
-        res = subprocess.run(
-            ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, timeout=10
-        )
+        for words in (["ls-files", "--error-unmatch", source.name], ["rev-parse", "HEAD"]):
+            res = subprocess.run(["git", *words], cwd=source.parent, capture_output=True,
+                                 text=True, timeout=10)  # fmt: skip
+            if res.returncode != 0:
+                return None
     except (OSError, subprocess.SubprocessError):
         return None
-    return res.stdout.strip() if res.returncode == 0 else None
+    return res.stdout.strip()
 
 
 def environment() -> dict:
@@ -135,6 +141,7 @@ def summarize(plan: Plan, out: Path) -> dict:
         else "fraction of attackers not stopped",
         "episodes_override": plan.episodes,
         "environment": environment(),
+        "entries": [entry_record(e, plan.side) for e in plan.entries],
         "tasks": [
             {
                 "name": t.name,

@@ -18,10 +18,12 @@ from pydantic import Field, ValidationError, model_validator
 
 from uavintercept.config.describe import describe_error
 from uavintercept.config.loading import load_scenario
+from uavintercept.config.parts import Frozen
 from uavintercept.config.reading import flatten, parse_toml, plain_config
-from uavintercept.config.scenario import Frozen, Scenario, ScenarioError
+from uavintercept.config.scenario import Scenario, ScenarioError
 
 SUITES_PACKAGE = "uavintercept.experiments.leaderboard.suites"
+STANDARD = "standard-v2"  # the current standard suite (standard-v1: the same less SPEC 12)
 SIDES = ("defenders", "attackers")
 OTHER = {"defenders": "attackers", "attackers": "defenders"}
 Count = Annotated[int, Field(ge=1, le=1_000_000)]
@@ -100,7 +102,7 @@ class Suite:
 
     @property
     def name(self) -> str:
-        """``standard-v1``."""
+        """``standard-v2``, say."""
         return self.head.name
 
     def select(self, names: list[str] | None) -> tuple[Task, ...]:

@@ -15,6 +15,7 @@ a few tasks' tables whatever the size of the sweep. Dask reruns a task whose wor
 
 from __future__ import annotations
 
+import importlib.util
 import itertools
 import logging
 from collections.abc import Callable, Iterable, Iterator
@@ -82,6 +83,26 @@ def max_workers() -> int:
     return WORKERS_PER_CORE * cores()
 
 
+def check_installed(engine: Engine) -> None:
+    """Refuse, before anything is played, an engine whose packages are missing: SciPy (the
+    statistics: qmc samples, bootstrap intervals) always, Dask unless in-process.
+
+    Raises:
+        SweepError: one line naming what is missing and the extra that installs it.
+    """
+    wanted = ["scipy"] + ([] if engine.in_process else ["distributed"])
+    missing = [name for name in wanted if importlib.util.find_spec(name) is None]
+    if missing:
+        alone = (
+            " (--workers 1 plays in this process, without Dask)"
+            if missing == ["distributed"]
+            else ""
+        )
+        raise SweepError(
+            f"{' and '.join(missing)} not installed: pip install 'uavintercept[sweep]'{alone}"
+        )
+
+
 @contextmanager
 def started(engine: Engine) -> Iterator[Callable[..., None]]:
     """Start (or connect to) the engine; yields ``run(jobs, key_prefix=, on_result=)``, which
@@ -92,9 +113,11 @@ def started(engine: Engine) -> Iterator[Callable[..., None]]:
     this process.
 
     Raises:
-        SweepError: nothing listens at the scheduler's address, what answers is not a Dask
-            scheduler, or it shows no worker in time.
+        SweepError: the sweep extra is not installed (:func:`check_installed`), nothing
+            listens at the scheduler's address, what answers is not a Dask scheduler, or it
+            shows no worker in time.
     """
+    check_installed(engine)
     if engine.in_process:
 
         def run_here(jobs: Iterable[Job], *, key_prefix: str, on_result: OnResult) -> None:

@@ -29,16 +29,21 @@ from typing import NamedTuple
 
 import numpy as np
 
-from uavintercept.compile.jit import kernel, njit
+from uavintercept.compile.jit import kernel
 from uavintercept.config.options import Assignment
-from uavintercept.rules.assignment.hungarian import HungarianScratch, solve
-from uavintercept.rules.assignment.predict import breach_time, intercept_time
-
-NEAREST = int(Assignment.NEAREST)
-HUNGARIAN = int(Assignment.HUNGARIAN)
-MATCHING = int(Assignment.MATCHING)
-PENALTY_S = 1e4  # K: a pair that does not dominate costs this much more (hungarian)
-NEVER_S = 1e6  # an infinite intercept time in the cost matrix
+from uavintercept.rules.assignment.hungarian import HungarianScratch
+from uavintercept.rules.assignment.methods import (
+    HUNGARIAN,
+    MATCHING,
+    NEAREST,
+    above_any_sum,
+    matching_assignment,
+    nearest_columns,
+    predict_pairs,
+    solve_rounds,
+    total_cost,
+)
+from uavintercept.rules.assignment.rank import rank_rows
 
 
 class AssignOptions(NamedTuple):
@@ -147,199 +152,6 @@ class AssignScratch(NamedTuple):
         )
 
 
-@njit(cache=True)
-def _predict(b, own, params, tgt_pos, tgt_heading, tgt_speed, center, radius, rc, dt,
-                   rows, nR, cols, nJ, tau, breach) -> None:  # fmt: skip
-    """tau[r, c] of active defender rows[r] against tracked attacker cols[c] (each turning
-    at params.turn_step / dt rad/s), and breach[c]."""
-    for c in range(nJ):
-        j = cols[c]
-        ux = tgt_speed[j] * math.cos(tgt_heading[b, j])
-        uy = tgt_speed[j] * math.sin(tgt_heading[b, j])
-        qx, qy = tgt_pos[b, j, 0], tgt_pos[b, j, 1]
-        breach[c] = breach_time(qx, qy, ux, uy, center[0], center[1], radius)
-        for r in range(nR):
-            i = rows[r]
-            rate = params.turn_step[i] / dt
-            tau[r, c] = intercept_time(own.pos[b, i, 0], own.pos[b, i, 1], params.speed[i],
-                                       own.heading[b, i], rate, qx, qy, ux, uy, rc)  # fmt: skip
-
-
-@njit(cache=True)
-def _pair_cost(method: int, tau: float, breach: float, big: float) -> float:
-    """A pair's entry in the solver's matrix (``hungarian`` or ``matching``)."""
-    dominates = tau < breach
-    if method == MATCHING:
-        return tau if dominates else big
-    return (tau if math.isfinite(tau) else NEVER_S) + (0.0 if dominates else PENALTY_S)
-
-
-@njit(cache=True)
-def _solve_rounds(method, tau, breach, big, nR, nJ, cost, pick, free, out, solver) -> None:
-    """``out[r]`` = a column for every row r: least-cost rounds, each column at most once a
-    round (``hungarian``), or the one least-cost round (``matching``: rows left without a
-    column get -1)."""
-    for r in range(nR):
-        free[r] = True
-        out[r] = -1
-    left = nR
-    while left > 0:
-        if left <= nJ:  # the free rows each get a distinct column
-            k = 0
-            for r in range(nR):
-                if free[r]:
-                    for c in range(nJ):
-                        cost[k, c] = _pair_cost(method, tau[r, c], breach[c], big)
-                    k += 1
-            solve(cost, left, nJ, solver, pick)
-            k = 0
-            for r in range(nR):
-                if free[r]:
-                    out[r], free[r] = pick[k], False
-                    k += 1
-            return
-        free_rows = 0  # more rows than columns: each column gets a distinct free row
-        for r in range(nR):
-            if free[r]:
-                for c in range(nJ):
-                    cost[c, free_rows] = _pair_cost(method, tau[r, c], breach[c], big)
-                free_rows += 1
-        solve(cost, nJ, left, solver, pick)
-        for c in range(nJ):
-            k = 0
-            for r in range(nR):
-                if free[r]:
-                    if k == pick[c]:
-                        out[r] = c
-                    k += 1
-        for r in range(nR):
-            if out[r] >= 0:
-                free[r] = False
-        left -= nJ
-        if method == MATCHING:
-            return
-
-
-@njit(cache=True)
-def _nearest(b, own, tgt_pos, rows, nR, cols, nJ, out) -> float:
-    """Each row's nearest column (the lower index of equals); the sum of the distances."""
-    total = 0.0
-    for r in range(nR):
-        i = rows[r]
-        best, best_d = 0, np.inf
-        for c in range(nJ):
-            j = cols[c]
-            d = math.hypot(own.pos[b, i, 0] - tgt_pos[b, j, 0], own.pos[b, i, 1] - tgt_pos[b, j, 1])
-            if d < best_d:
-                best, best_d = c, d
-        out[r] = best
-        total += best_d
-    return total
-
-
-@njit(cache=True)
-def _above_any_sum(tau, breach, nR, nJ) -> float:
-    """A cost above any sum of a matching's dominating intercept times (``matching``)."""
-    top = 0.0
-    for r in range(nR):
-        for c in range(nJ):
-            if tau[r, c] < breach[c]:
-                top = max(top, tau[r, c])
-    return (min(nR, nJ) + 1) * (top + 1.0)
-
-
-@njit(cache=True)
-def _matching(b, own, tgt_pos, tau, breach, nR, nJ, rows, cols, cost, pick, free, out,
-              solver) -> int:  # fmt: skip
-    """The ``matching`` assignment into ``out`` (columns); returns the matching's size."""
-    big = _above_any_sum(tau, breach, nR, nJ)
-    _solve_rounds(MATCHING, tau, breach, big, nR, nJ, cost, pick, free, out, solver)
-    size = 0
-    for r in range(nR):  # keep the dominating pairs only
-        c = out[r]
-        if c >= 0 and tau[r, c] < breach[c]:
-            size += 1
-        else:
-            out[r] = -1
-    for r in range(nR):  # the others, in turn: the dominated attacker soonest to breach
-        if out[r] >= 0:
-            continue
-        best, best_t = -1, np.inf
-        for c in range(nJ):
-            if tau[r, c] < breach[c] and breach[c] < best_t:
-                best, best_t = c, breach[c]
-        if best < 0:  # dominates none: the nearest
-            i = rows[r]
-            best_d = np.inf
-            for c in range(nJ):
-                j = cols[c]
-                d = math.hypot(own.pos[b, i, 0] - tgt_pos[b, j, 0],
-                               own.pos[b, i, 1] - tgt_pos[b, j, 1])  # fmt: skip
-                if d < best_d:
-                    best, best_d = c, d
-        out[r] = best
-    return size
-
-
-@njit(cache=True)
-def _total(method, b, own, tgt_pos, tau, breach, nR, rows, cols, col_of, big) -> float:
-    """The total cost of the assignment ``col_of`` (a column per row) under ``method``."""
-    total = 0.0
-    for r in range(nR):
-        c = col_of[r]
-        if method == NEAREST:
-            i, j = rows[r], cols[c]
-            total += math.hypot(own.pos[b, i, 0] - tgt_pos[b, j, 0],
-                                own.pos[b, i, 1] - tgt_pos[b, j, 1])  # fmt: skip
-        else:
-            total += _pair_cost(method, tau[r, c], breach[c], big)
-    return total
-
-
-@njit(cache=True)
-def _before(tau, col_of, r, s) -> bool:
-    """Row r sorts before row s: by column, then by intercept time, then by index."""
-    cr, cs = col_of[r], col_of[s]
-    if cr != cs:
-        return cr < cs
-    tr, ts = tau[r, cr], tau[s, cs]
-    if tr != ts:
-        return tr < ts
-    return r < s
-
-
-@njit(cache=True)
-def _rank(b, tau, nR, rows, col_of, order, merge, rank) -> None:
-    """rank[b, rows[r]]: row r's place among the rows of its column ``col_of[r]`` by
-    ``tau`` (a bottom-up merge sort of the rows by (column, tau, index), O(N log N))."""
-    for r in range(nR):
-        order[r] = r
-    width = 1
-    while width < nR:
-        lo = 0
-        while lo < nR:
-            mid, hi = min(lo + width, nR), min(lo + 2 * width, nR)
-            p, q = lo, mid
-            for k in range(lo, hi):
-                if p < mid and (q >= hi or not _before(tau, col_of, order[q], order[p])):
-                    merge[k] = order[p]
-                    p += 1
-                else:
-                    merge[k] = order[q]
-                    q += 1
-            lo = hi
-        for k in range(nR):
-            order[k] = merge[k]
-        width *= 2
-    place = 0
-    for k in range(nR):
-        r = order[k]
-        if k > 0 and col_of[order[k - 1]] != col_of[r]:
-            place = 0
-        rank[b, rows[r]] = place
-        place += 1
-
-
 @kernel
 def assign_episode(b, time_s, own, tracked, tgt_pos, tgt_heading, params, tgt_speed, center,
                    radius, dt, opt, mem, scratch) -> None:  # fmt: skip
@@ -381,18 +193,18 @@ def assign_episode(b, time_s, own, tracked, tgt_pos, tgt_heading, params, tgt_sp
     due = changed or time_s >= mem.last_s[b] + opt.reassign_s - 1e-9
     if not (due or invalid) or nR == 0:
         return
-    _predict(b, own, params, tgt_pos, tgt_heading, tgt_speed, center, radius,
-                   opt.capture_radius, dt, rows, nR, cols, nJ, tau, breach)  # fmt: skip
+    predict_pairs(b, own, params, tgt_pos, tgt_heading, tgt_speed, center, radius,
+                  opt.capture_radius, dt, rows, nR, cols, nJ, tau, breach)  # fmt: skip
     big = 0.0
     if opt.method == NEAREST:
-        _nearest(b, own, tgt_pos, rows, nR, cols, nJ, new)
+        nearest_columns(b, own, tgt_pos, rows, nR, cols, nJ, new)
     elif opt.method == HUNGARIAN:
-        _solve_rounds(HUNGARIAN, tau, breach, 0.0, nR, nJ, scratch.cost, scratch.pick,
-                      scratch.free, new, scratch.solver)  # fmt: skip
+        solve_rounds(HUNGARIAN, tau, breach, 0.0, nR, nJ, scratch.cost, scratch.pick,
+                     scratch.free, new, scratch.solver)  # fmt: skip
     elif opt.method == MATCHING:
-        _matching(b, own, tgt_pos, tau, breach, nR, nJ, rows, cols, scratch.cost, scratch.pick,
-                  scratch.free, new, scratch.solver)  # fmt: skip
-        big = _above_any_sum(tau, breach, nR, nJ)
+        matching_assignment(b, own, tgt_pos, tau, breach, nR, nJ, rows, cols, scratch.cost,
+                            scratch.pick, scratch.free, new, scratch.solver)  # fmt: skip
+        big = above_any_sum(tau, breach, nR, nJ)
     else:
         raise ValueError("defense.assignment: not a method of this kernel")
     keep = not invalid and not math.isinf(mem.last_s[b])
@@ -403,8 +215,10 @@ def assign_episode(b, time_s, own, tracked, tgt_pos, tgt_heading, params, tgt_sp
             for c in range(nJ):
                 if cols[c] == mem.target[b, rows[r]]:
                     current[r] = c
-        cur_cost = _total(opt.method, b, own, tgt_pos, tau, breach, nR, rows, cols, current, big)
-        new_cost = _total(opt.method, b, own, tgt_pos, tau, breach, nR, rows, cols, new, big)
+        cur_cost = total_cost(
+            opt.method, b, own, tgt_pos, tau, breach, nR, rows, cols, current, big
+        )
+        new_cost = total_cost(opt.method, b, own, tgt_pos, tau, breach, nR, rows, cols, new, big)
         keep = not new_cost < (1.0 - opt.margin) * cur_cost
     if keep:
         col_of = scratch.current
@@ -412,7 +226,7 @@ def assign_episode(b, time_s, own, tracked, tgt_pos, tgt_heading, params, tgt_sp
         col_of = new
         for r in range(nR):
             mem.target[b, rows[r]] = cols[new[r]]
-    _rank(b, tau, nR, rows, col_of, scratch.order, scratch.merge, mem.rank)
+    rank_rows(b, tau, nR, rows, col_of, scratch.order, scratch.merge, mem.rank)
     size = 0  # the attackers a dominating defender is assigned (the first of them by rank)
     for r in range(nR):
         i, c = rows[r], col_of[r]

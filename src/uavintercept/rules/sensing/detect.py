@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from uavintercept.compile.jit import kernel, njit
+from uavintercept.config.options import TrackFilter
 from uavintercept.config.params import GameParams, TeamParams
 from uavintercept.rules.sensing.draws import counter_normals, counter_uniform
 from uavintercept.state import TeamState
@@ -26,6 +27,15 @@ def perfect_sensors(game: GameParams) -> bool:
         bool(np.all(t.p_detect == 1.0) and np.all(t.p_detect_far == 1.0))
         and bool(np.all(t.noise_km == 0.0))
         for t in (game.defenders, game.attackers)
+    )
+
+
+def perfect_sensing(game: GameParams) -> bool:
+    """Perfect sensors, exact tracks and perfect links (SPEC 5(b)): nothing of SPEC 12 plays."""
+    return (
+        perfect_sensors(game)
+        and game.track_filter == TrackFilter.EXACT
+        and not (game.comms_limited or game.attackers_comms_range < math.inf)
     )
 
 

@@ -30,6 +30,7 @@ DETECT_BY_DEFENDERS = 0  # the kinds of draw
 DETECT_BY_ATTACKERS = 1
 NOISE_BY_DEFENDERS = 2  # (and 3: a measurement takes two uniforms)
 NOISE_BY_ATTACKERS = 4  # (and 5)
+LOSS = 6  # a message between defenders lost (SPEC 12.3): (sender, receiver)
 
 
 @njit(cache=True)

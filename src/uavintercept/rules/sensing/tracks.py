@@ -31,7 +31,15 @@ from uavintercept.rules.sensing.draws import (
 )
 from uavintercept.rules.sensing.fan import fan_detect_episode
 from uavintercept.rules.sensing.kalman import kalman_tracks_episode
-from uavintercept.state import AttackerKnowledge, Detections, GameState, HeadingMemos, TrackState
+from uavintercept.rules.sensing.pictures import copy_network_episode, pictures_episode
+from uavintercept.state import (
+    AttackerKnowledge,
+    Detections,
+    GameState,
+    HeadingMemos,
+    Pictures,
+    TrackState,
+)
 
 
 @njit(cache=True)
@@ -148,6 +156,8 @@ def attacker_memory_episode(
                     know.pair_first_s[b, j, i] = t
         for j in range(M):
             seer = first_seer if game.share_knowledge else (j if seen[b, j, i] else -1)
+            if seer >= 0 and seer != j and game.share_knowledge:
+                seer = _seer_in_range(b, j, i, seen, a_pos, game.attackers_comms_range)
             visible = seer >= 0
             was_known = know.known[b, j, i]
             if visible:
@@ -195,6 +205,20 @@ def attacker_memory_episode(
 
 
 @njit(cache=True)
+def _seer_in_range(b: int, j: int, i: int, seen: np.ndarray, a_pos: np.ndarray, reach: float):
+    """The lowest-numbered attacker seeing defender ``i`` that shares with attacker ``j``:
+    ``j`` itself or one within ``comms.attackers_range_km`` (SPEC 12.3); -1 if none."""
+    for k in range(seen.shape[1]):
+        if seen[b, k, i]:
+            if k == j or reach == np.inf:
+                return k
+            dx, dy = a_pos[b, k, 0] - a_pos[b, j, 0], a_pos[b, k, 1] - a_pos[b, j, 1]
+            if dx * dx + dy * dy <= reach * reach:
+                return k
+    return -1
+
+
+@njit(cache=True)
 def _no_memo(b: int, j: int, i: int, memo: np.ndarray) -> None:
     for k in range(3):
         memo[b, j, i, k] = np.nan
@@ -209,18 +233,44 @@ def sense_episode(
     seen: Detections,
     tracks: TrackState,
     know: AttackerKnowledge,
+    pics: Pictures,
+    imperfect: bool | None,
 ) -> None:
     """Episode ``b``'s sensing step at time t: both sides' fan tests (into ``seen``, whose
-    row holds zeros on entry), each detection kept with its probability (SPEC 12.1), then
-    the defenders' tracks (with ``tracking.filter = "kalman"`` their filters, SPEC 12.2) and
-    the attackers' known sets."""
+    row holds zeros on entry), then the defenders' tracks, each defender's picture and the
+    attackers' known sets.
+
+    ``imperfect`` (``World.imperfect``) is None where everything of SPEC 12 is perfect: the
+    branches it guards are then pruned before compiling, so a driver of the study's game
+    holds none of 12's code. Otherwise each detection is kept with its probability (12.1),
+    the tracks are Kalman-filtered (12.2) and the pictures spread over limited links (12.3,
+    ``pictures``), each where the scenario asks for it.
+    """
     d, a = state.defenders, state.attackers
     key, step = seen.key[b], step_index(state.time_s[b], game.dt)
     fan_detect_episode(b, d, game.defenders, memos.defenders, a, seen.by_defenders)
     fan_detect_episode(b, a, game.attackers, memos.attackers, d, seen.by_attackers)
-    thin_episode(b, step, key, DETECT_BY_DEFENDERS, d, game.defenders, a, seen.by_defenders)
-    thin_episode(b, step, key, DETECT_BY_ATTACKERS, a, game.attackers, d, seen.by_attackers)
+    if imperfect is not None:
+        thin_episode(b, step, key, DETECT_BY_DEFENDERS, d, game.defenders, a, seen.by_defenders)
+        thin_episode(b, step, key, DETECT_BY_ATTACKERS, a, game.attackers, d, seen.by_attackers)
     defender_tracks_episode(b, game, state, seen.by_defenders, tracks)
-    if game.track_filter == TrackFilter.KALMAN:
-        kalman_tracks_episode(b, game, state, seen.by_defenders, key, step, tracks)
+    if imperfect is None:
+        copy_network_episode(b, game, tracks, pics)
+    else:
+        imperfect_pictures_episode(b, game, state, seen.by_defenders, key, step, tracks, pics)
     attacker_memory_episode(b, game, state, seen.by_attackers, memos.defenders, know, key, step)
+
+
+@kernel
+def imperfect_pictures_episode(
+    b: int, game: GameParams, state: GameState, seen: np.ndarray, key: np.uint64, step: int,
+    tracks: TrackState, pics: Pictures,
+) -> None:  # fmt: skip
+    """The network's Kalman filters (12.2) and the pictures (12.3): over limited links each
+    defender's own, else the network's copied."""
+    if game.comms_limited:
+        pictures_episode(b, game, state, seen, key, step, tracks, pics)
+        return
+    if game.track_filter == TrackFilter.KALMAN:
+        kalman_tracks_episode(b, game, state, seen, key, step, tracks)
+    copy_network_episode(b, game, tracks, pics)

@@ -202,13 +202,16 @@ def length_scale_km(region: np.ndarray) -> float:
 
 
 def view_observation(game: GameParams, team: str, view, scale_km: float) -> np.ndarray:
-    """(B, P, F) observations of ``team`` from its view (what the team knows): the defenders'
-    shared tracks, or each attacker's known set."""
+    """(B, P, F) observations of ``team`` from its view (what the team knows): each
+    defender's own picture (SPEC 12.4; the network's tracks where every picture is the
+    network's), or each attacker's known set."""
     if team == "defenders":
+        shared = view.pictures_shared[:, None, None]
+        vel = view.own_target_vel
         held, held_pos, held_heading = (
-            view.tracked[:, None, :],
-            view.target_pos[:, None, :, :],
-            view.target_heading[:, None, :],
+            np.where(shared, view.tracked[:, None, :], view.own_tracked),
+            np.where(shared[..., None], view.target_pos[:, None, :, :], view.own_target_pos),
+            np.where(shared, view.target_heading[:, None, :], np.arctan2(vel[..., 1], vel[..., 0])),
         )
     elif team == "attackers":
         held, held_pos, held_heading = view.known, view.threat_pos, view.threat_heading

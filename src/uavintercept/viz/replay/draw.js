@@ -257,8 +257,8 @@ function timeStamp(ctx, ep, k) {
   ctx.fillStyle = "#222"; ctx.fillText(text, 14, 26);
 }
 
-// Draw step k of ep; returns the milliseconds it took.
-function drawMap(canvas, ep, k, layers, selected, hovered) {
+// Draw step k of ep, with defender `picture`'s picture (-1: none); returns the milliseconds.
+function drawMap(canvas, ep, k, layers, selected, hovered, picture) {
   const t0 = performance.now();
   const ctx = canvas.getContext("2d", { alpha: false });  // opaque: cheaper to composite
   ctx.setTransform(1, 0, 0, 1, 0, 0);
@@ -269,10 +269,12 @@ function drawMap(canvas, ep, k, layers, selected, hovered) {
     for (let i = 0; i < N; i++) fan(ctx, defXY(ep, k, i), defHeading(ep, k, i), SC.sensors.defenders, COLORS.defFan);
     for (let j = 0; j < M; j++) if (attActive(ep, k, j)) fan(ctx, attXY(ep, k, j), attHeading(ep, k, j), SC.sensors.attackers, COLORS.attFan);
   }
+  drawn.links = layers.links ? linksLayer(ctx, ep, k) : [];
   if (layers.trails) trails(ctx, ep, k);
   if (layers.assign && ep.a.target) assignments(ctx, ep, k);
   if (layers.vo) evasionOverlay(ctx, ep, k);
   if (layers.marks) marksLayer(ctx, ep, k);
+  drawn.picture = picture >= 0 ? pictureLayer(ctx, ep, k, picture) : null;
   agents(ctx, ep, k, layers, [[selected, 2.5], [hovered, 1]]);
   timeStamp(ctx, ep, k);
   return performance.now() - t0;

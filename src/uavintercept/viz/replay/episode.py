@@ -2,8 +2,10 @@
 
 Everything the page draws that is not a position, a heading or a fan is computed in Python at
 export time, by the functions the figures use (``viz.overlays``): each attacker's Voronoi cell
-per step while it is tracked (SPEC 2.1, 10.1) and the collision cone of every threat while it
-evades (SPEC 1.1). The page only decodes the arrays and draws them.
+per step while it is tracked (SPEC 2.1, 10.1), the collision cone of every threat while it
+evades (SPEC 1.1), and the 2-sigma ellipse of each defender's estimate of each attacker (SPEC
+12.2). The page only decodes the arrays and draws them (and finds the links of SPEC 12.3, a
+distance test like the fans', from the recorded positions).
 
 Arrays are packed as little-endian bytes in base64 (``pack``): time-major like the recording,
 index [k, i] for step k and agent i. Positions and headings keep the recording's float32, so
@@ -18,7 +20,7 @@ import numpy as np
 
 from uavintercept.config.scenario import Scenario
 from uavintercept.records.trajectory import Trajectories
-from uavintercept.viz.overlays import attacker_cell, vo_cone
+from uavintercept.viz.overlays import attacker_cell, sigma_ellipse, vo_cone
 
 # recorded key -> (name in the page, dtype); keys a strategy did not record are left out
 RECORDED = {
@@ -33,6 +35,7 @@ RECORDED = {
     "seen_by_attackers": ("seen_by_attackers", "u1"),  # (T, M, N)
     "tracked": ("tracked", "u1"),  # (T, M)
     "known": ("known", "u1"),  # (T, M, N)
+    "track_known": ("track_known", "u1"),  # (T, N, M) each defender's picture, SPEC 12.4
     "defenders.role": ("role", "i1"),  # (T, N) RoleCode
     "defenders.target": ("target", "<i4"),  # (T, N) attacker index, -1 none
     "defenders.cell_area": ("cell_area", "<f4"),  # (T, M) km^2
@@ -62,7 +65,7 @@ def episode_arrays(traj: Trajectories, scenario: Scenario, episode: int) -> dict
     ``cell_xy[cell_start[k * M + j] : cell_start[k * M + j + 1]]`` (empty while it is not
     tracked or has left the game); ``cone_phi`` and ``cone_gamma`` (T, M, N) rad, the
     line-of-sight bearing and the half-angle of defender i's collision cone seen from attacker
-    j, meaningful where ``threats`` is set.
+    j, meaningful where ``threats`` is set; and the estimates of the pictures (``_pictures``).
     """
     e, n = traj.column(episode), traj.steps(episode)
     data = {key: traj[key][:n, e] for key in RECORDED if key in traj.data}
@@ -73,6 +76,33 @@ def episode_arrays(traj: Trajectories, scenario: Scenario, episode: int) -> dict
         att, dfn = data["att_pos"].astype(float), data["def_pos"].astype(float)
         phi, gamma, _ = vo_cone(att[:, :, None, :], dfn[:, None, :, :], scenario.threat_radius_km)
         out["cone_phi"], out["cone_gamma"] = pack(phi, "<f4"), pack(gamma, "<f4")
+    out.update(_pictures(traj, e, n))
+    return out
+
+
+def _pictures(traj: Trajectories, e: int, n: int) -> dict[str, dict]:
+    """Each defender's estimates of the attackers (SPEC 12.2-12.4), beside ``track_known``.
+
+    ``track_pos`` (T, N, M, 2) km as recorded, left out when every estimate the page would
+    draw (held, of an attacker in the game) is the recorded true position (the exact filter
+    with perfect links: the page then draws ``att_pos``, the same float32 numbers; the last
+    row, a repeat of the last sensed one by ``Recorder.finish``, is not compared);
+    ``track_ellipse`` (T, N, M, 3), the 2-sigma ellipse of each estimate (``sigma_ellipse``:
+    semi-major and semi-minor axes, km, and the major axis's direction, rad), left out when
+    every recorded covariance is zero (the exact filter). Runs recorded before the pictures
+    have neither.
+    """
+    out = {}
+    if "track_pos" in traj.data:
+        est, truth = traj["track_pos"][: n - 1, e], traj["att_pos"][: n - 1, e]
+        drawn = traj["track_known"][: n - 1, e] & traj["att_active"][: n - 1, e][:, None]
+        if not np.array_equal(est[drawn], np.broadcast_to(truth[:, None], est.shape)[drawn]):
+            out["track_pos"] = pack(traj["track_pos"][:n, e], "<f4")
+    if "track_cov" in traj.data:
+        cov = traj["track_cov"][:n, e]
+        if cov.any():
+            major, minor, theta = sigma_ellipse(cov[..., 0], cov[..., 1], cov[..., 2])
+            out["track_ellipse"] = pack(np.stack([major, minor, theta], -1), "<f4")
     return out
 
 

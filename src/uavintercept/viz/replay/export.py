@@ -192,6 +192,8 @@ def _scenario(s: Scenario) -> dict:
             "defenders": [s.defenders.sensor.range_km, s.defenders.sensor.half_angle_deg],
             "attackers": [s.attackers.sensor.range_km, s.attackers.sensor.half_angle_deg],
         },
+        # the defenders' links (SPEC 12.3): range None = any distance (every pair linked)
+        "comms": {"range_km": s.comms.range_km, "limited": s.comms.limited},
     }
 
 

@@ -16,7 +16,8 @@ from uavintercept.records.json_safe import finite
 
 FORMAT = "uavintercept-replay"
 FORMAT_VERSION = 1
-SCRIPTS = ("data.js", "draw.js", "timeline.js", "panels.js", "ui.js")  # inlined in this order
+# inlined in this order
+SCRIPTS = ("data.js", "draw.js", "picture.js", "timeline.js", "panels.js", "ui.js")
 _SLOT = re.compile(r"/\*@(TITLE|STYLE|SCRIPT|DATA)@\*/")
 
 

@@ -5,6 +5,7 @@ const LAYERS = [
   ["fans", "sensor fans"],
   ["cell", "attacker's Voronoi cell (while tracked)"],
   ["assign", "each defender's attacker (assignment lines)"],
+  ["links", "communication links between defenders"],
   ["vo", "threat circles and velocity-obstacle cones (while evading)"],
   ["division", "search division"],
   ["sweeps", "planned sweeps"],
@@ -99,6 +100,7 @@ function agentDetails(ep, k, agent) {
     (agent.team === "d" ? "role: " : "state: ") + row.state,
     "tracks: " + row.tracks,
   ];
+  if (agent.team === "d" && ep.a.track_known) lines.push(pictureText(ep, k, agent.n));
   if (agent.team === "a" && attActive(ep, k, agent.n)) {  // (out of the game: records stale)
     const j = agent.n, o = k * M + j;
     if (ep.a.threats) lines.push("threats: " + (listOf("d", (i) => threat(ep, k, j, i)).join(", ") || "none"));
@@ -130,11 +132,36 @@ function buildLayers(box, layers, onToggle) {
     if ((key === "division" || key === "sweeps") && !PAYLOAD.search) continue;
     if (key === "vo" && !PAYLOAD.episodes.some((part) => "threats" in part.arrays)) continue;
     if (key === "assign" && !PAYLOAD.episodes.some((part) => "target" in part.arrays)) continue;
+    const links = key === "links" ? linksLabel() : null;
+    if (key === "links" && !links) continue;
     const input = el("input", { type: "checkbox", "data-layer": key, id: "layer-" + key });
     input.checked = layers[key];
     input.addEventListener("change", () => onToggle(key, input.checked));
-    box.append(el("label", { for: "layer-" + key }, input, " " + label));
+    const row = el("label", { for: "layer-" + key }, input, " " + (links ? links.text : label));
+    if (links) {
+      row.title = links.title;
+      input.disabled = links.off; input.checked = layers[key] && !links.off;
+    }
+    box.append(row);
   }
+}
+
+// The links layer's label and tooltip: drawn only with a finite comms.range_km (with none,
+// every pair of defenders is linked: a complete graph, not drawn); not offered at all when the
+// defenders' links are perfect (the defaults: every picture is the network's).
+function linksLabel() {
+  const R = linkRange(), rule = "a link joins two active defenders within comms.range_km of each other (SPEC 12.3), at this step's positions; a message on it can still be delayed (comms.delay_s) or lost (comms.loss). Drawn only when the range is finite.";
+  if (R !== null && R !== undefined) return { text: "communication links (defenders within " + R + " km)", title: rule, off: false };
+  if (SC.comms && SC.comms.limited) return { text: "communication links: none drawn (no range limit: every pair is linked)", title: rule, off: true };
+  return null;
+}
+
+// The "picture of" selector: none, or a defender whose picture of the attackers is drawn.
+function buildPicture(select, onPick) {
+  select.replaceChildren(el("option", { value: "-1" }, "none"));
+  for (let i = 0; i < N; i++) select.append(el("option", { value: String(i) }, defLabel(i)));
+  select.closest("label").hidden = !hasPictures();
+  select.addEventListener("change", () => onPick(Number(select.value)));
 }
 
 function svg(inner) {
@@ -164,6 +191,12 @@ function legendEntries(ep) {
   L.push(["fans", '<path d="M4 8L26 1A14 14 0 0 1 26 15Z" fill="rgba(214,39,40,0.12)" stroke="#d62728" stroke-width="0.6"/>', "attacker sensor fan"]);
   L.push(["cell", '<path d="M3 13L8 2L26 4L24 14Z" fill="rgba(253,174,107,0.25)" stroke="#e6550d"/>', "attacker's Voronoi cell (while tracked)"]);
   if (ep.a.target) L.push(["assign", '<path d="M3 8H27" stroke="#555" stroke-width="0.8" stroke-opacity="0.7"/>', "defender to the attacker it acts on (assignment)"]);
+  if (linkRange() !== null && linkRange() !== undefined) L.push(["links", '<path d="M3 8H27" stroke="' + STYLE.defender + '" stroke-width="1.1" stroke-opacity="0.6" stroke-dasharray="4 3"/>', "communication link (defenders within " + linkRange() + " km)"]);
+  if (ep.a.track_known) {
+    L.push(["picture", '<ellipse cx="15" cy="8" rx="12" ry="6" fill="rgba(85,85,85,0.1)" stroke="#555" stroke-width="1.2"/><circle cx="15" cy="8" r="3" fill="none" stroke="#555" stroke-width="1.5"/>', "the chosen picture's estimate of an attacker and its 2σ ellipse, in its colour"]);
+    L.push(["picture", '<circle cx="6" cy="8" r="3" fill="none" stroke="#555" stroke-width="1.5"/><path d="M9 8H22" stroke="#555" stroke-width="0.8"/><path d="M28 8L20 4L20 12Z" fill="#555"/>', "estimate to the true attacker"]);
+    L.push(["picture", '<circle cx="15" cy="8" r="6.5" fill="none" stroke="' + STYLE.defender + '" stroke-width="1.5" stroke-dasharray="3 2"/>', "the defender whose picture is drawn"]);
+  }
   if (ep.a.threats) {
     L.push(["vo", '<circle cx="15" cy="8" r="6.5" fill="none" stroke="#d62728" stroke-dasharray="2 3"/>', "threat circle (radius " + SC.threat_radius_km + " km) of a threatening defender"]);
     L.push(["vo", '<path d="M2 8L28 2M2 8L28 14" stroke="#d62728" stroke-width="0.8"/>', "velocity-obstacle cone (tangent rays)"]);

@@ -5,6 +5,7 @@ const SPEEDS = [1, 2, 5, 10, 20, 30, 60, 120, 300];  // simulated seconds per se
 const state = {
   ep: null, k: 0, cursor: 0, playing: false, lastTs: 0, speed: 30, dirty: true,
   selected: null, hovered: null, layers: Object.fromEntries(LAYERS.map(([key]) => [key, true])),
+  picture: -1,  // the defender whose picture is drawn, -1 none (its legend entries: "picture")
   agentCells: null, eventItems: [], currentEvent: -1,
 };
 const frameLog = [];  // [timestamp ms, draw ms] of each frame drawn while playing
@@ -64,7 +65,7 @@ function render(ts) {
     const p = state.selected.team === "d" ? defXY(ep, k, state.selected.n) : attXY(ep, k, state.selected.n);
     view.cx = p[0]; view.cy = p[1];
   }
-  const ms = drawMap($("map"), ep, k, state.layers, state.selected, state.hovered);
+  const ms = drawMap($("map"), ep, k, state.layers, state.selected, state.hovered, state.picture);
   if (state.playing && ts !== undefined && ts - panelTs < 1000 / PANEL_HZ) return ms;
   panelTs = state.playing && ts !== undefined ? ts : -Infinity;
   drawTimeline($("timeline"), ep, k);
@@ -228,11 +229,14 @@ function init() {
     redraw();
   });
   $("scrub").addEventListener("input", () => { setPlaying(false); seek(Number($("scrub").value)); });
-  buildLayers($("layers"), state.layers, (key, on) => {
+  const toggle = (key, on) => {
     state.layers[key] = on;
     document.querySelectorAll('#legend li[data-layer="' + key + '"]').forEach((li) => li.classList.toggle("off", !on));
     redraw();
-  });
+  };
+  state.layers.picture = false;
+  buildLayers($("layers"), state.layers, toggle);
+  buildPicture($("picture"), (i) => { state.picture = i; toggle("picture", i >= 0); });
   document.addEventListener("keydown", onKey);
   pointer();
   new ResizeObserver(resize).observe($("map-box"));
@@ -261,6 +265,10 @@ window.uavReplay = Object.freeze({
     const p = label[0] === "d" ? defXY(state.ep, state.k, n) : attXY(state.ep, state.k, n);
     return [sx(p[0]), sy(p[1])];
   },
+  screenXY(x, y) { return [sx(x), sy(y)]; },  // where the point (x, y) km is drawn now
+  // what the last frame drew of the chosen picture ({defender, items: [{attacker, est, truth,
+  // ellipse}]} or null) and the links ([[i, n], ...], defender indices), as plain data
+  drawn() { return JSON.parse(JSON.stringify(drawn)); },
 });
 
 init();
