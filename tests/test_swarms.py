@@ -170,6 +170,10 @@ def test_the_snapshot_draws_the_assignment_of_a_swarm(evading):
     fig = snapshot_figure(traj, s, 0)
     labels = legend_items(fig.axes[0])[1]
     assert any(lab.startswith("defender to its assigned attacker, t = ") for lab in labels)
+    fig.canvas.draw()  # the map's legend (wrapped labels) ends left of the close-up and its axis
+    assert len(fig.axes) == 3, "an attacker evaded: the close-up is drawn"
+    box = fig.axes[1].get_legend().get_window_extent()
+    assert box.x1 < fig.axes[2].get_tightbbox().x0
     one = simulate(load_scenario("seed-fig8"), record=1).trajectories
     assert assignment_step(one, 0) is None  # one attacker: no lines
 

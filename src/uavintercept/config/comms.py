@@ -2,17 +2,17 @@
 
 from __future__ import annotations
 
-import math
 from typing import Annotated
 
 from pydantic import Field
 
-from uavintercept.config.options import NonNegative, _Options
+from uavintercept.config import limits
+from uavintercept.config.options import NonNegative, Options
 
 RangeKm = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 
 
-class CommsOptions(_Options):
+class CommsOptions(Options):
     """Communication between the agents of a team (SPEC 12.3).
 
     ``range_km``: a link joins two defenders within this distance (unset: any distance);
@@ -29,8 +29,8 @@ class CommsOptions(_Options):
     attackers_range_km: RangeKm | None = None
 
     def delay_steps(self, dt_s: float) -> int:
-        """The delay in whole steps of ``dt_s`` (s): ceil(delay_s / dt_s)."""
-        return int(math.ceil(self.delay_s / dt_s - 1e-9))
+        """The delay in whole steps of ``dt_s`` (s): ``limits.delay_steps``."""
+        return limits.delay_steps(self.delay_s, dt_s)
 
     @property
     def limited(self) -> bool:

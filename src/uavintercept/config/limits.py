@@ -84,10 +84,16 @@ def check_steps(t_max_s: float, dt_s: float) -> None:
         )
 
 
+def delay_steps(delay_s: float, dt_s: float) -> int:
+    """A delay of ``delay_s`` (s) in whole steps of ``dt_s`` (s): ceil(delay_s / dt_s), with
+    a margin of 1e-9 steps for rounding (2.0 s at 0.5 s steps is 4 steps, not 5)."""
+    return int(math.ceil(delay_s / dt_s - 1e-9))
+
+
 def check_delay(delay_s: float, dt_s: float) -> None:
     """``comms.delay_s / dt_s`` at most ``MAX_DELAY_STEPS`` (each step of delay keeps a copy
     of every picture in flight)."""
-    steps = math.ceil(delay_s / dt_s - 1e-9)
+    steps = delay_steps(delay_s, dt_s)
     if steps > MAX_DELAY_STEPS:
         raise LimitError(
             f"comms.delay_s: at most {MAX_DELAY_STEPS:,} time steps of delay (got delay_s = "

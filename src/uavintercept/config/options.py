@@ -14,7 +14,10 @@ from pydantic import BaseModel, ConfigDict, Field, GetCoreSchemaHandler, GetJson
 from pydantic_core import core_schema
 
 
-class _Options(BaseModel):
+class Options(BaseModel):
+    """The base of every table of a scenario file: frozen, no unknown keys, strict types, no
+    NaN or infinity."""
+
     model_config = ConfigDict(frozen=True, extra="forbid", strict=True, allow_inf_nan=False)
 
 
@@ -218,7 +221,7 @@ NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 
 
-class EvasionOptions(_Options):
+class EvasionOptions(Options):
     """Velocity-obstacle evasion switches (SPEC §1, 1(c))."""
 
     enabled: bool = True
@@ -232,7 +235,7 @@ class EvasionOptions(_Options):
     horizon_s: Positive | None = None  # closest-approach horizon tau_max (off when absent)
 
 
-class Roles(_Options):
+class Roles(Options):
     """The role map of SPEC 2.6: the behaviour of the hunter, the guard and the others."""
 
     hunter: RoleCode = RoleCode.AREA_REDUCTION
@@ -240,7 +243,7 @@ class Roles(_Options):
     others: RoleCode = RoleCode.PURSUIT
 
 
-class DefenseOptions(_Options):
+class DefenseOptions(Options):
     """Voronoi defence and the baseline defenders' settings (SPEC §2, 2.6)."""
 
     roles: Roles = Roles()
@@ -255,14 +258,14 @@ class DefenseOptions(_Options):
     reassign_margin: NonNegative = 0.1  # hysteresis: a new one must cost this fraction less
 
 
-class SaturationOptions(_Options):
+class SaturationOptions(Options):
     """The ``saturation`` attackers' dogleg (SPEC 11.4)."""
 
     leg_s: Positive = 60.0  # the dogleg switches sides this often, s
     max_offset_deg: Annotated[float, Field(gt=0, lt=90)] = 60.0  # the largest dogleg offset
 
 
-class SearchOptions(_Options):
+class SearchOptions(Options):
     """Anchored division and parallel search (SPEC §4)."""
 
     region: SearchRegion = SearchRegion.SECTOR
@@ -274,7 +277,7 @@ class SearchOptions(_Options):
     randomize_phase: bool = False  # P1's optional second factor (SPEC 6(c)-1)
 
 
-class TrackingOptions(_Options):
+class TrackingOptions(Options):
     """Information model (SPEC §5(b)) and the defenders' track filter (SPEC 12.2)."""
 
     defenders: DefenderTracks = DefenderTracks.PERSISTENT
@@ -285,13 +288,13 @@ class TrackingOptions(_Options):
     process_noise: NonNegative = 1e-4  # q of the Kalman filter's Q, km^2/s^3 (SPEC 12.2)
 
 
-class MotionOptions(_Options):
+class MotionOptions(Options):
     """Kinematics at the region's edge."""
 
     boundary: Boundary = Boundary.CLAMP
 
 
-class ExperimentOptions(_Options):
+class ExperimentOptions(Options):
     """Protocol P1 (SPEC 6(c))."""
 
     pairs: Annotated[int, Field(ge=1)] = 330

@@ -8,6 +8,7 @@ no display is needed, and pyplot's backend is left as it is. Colours and the leg
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -48,6 +49,7 @@ from uavintercept.viz.style import (  # noqa: F401  (ROLE_* and ATTACKER_COLOR: 
 
 MAP_IN = (7.5, 7.0)  # the map's column: width, and the map's height, inches
 LEGEND_IN = 3.3  # the legend's column, inches
+LEGEND_CHARS = 50  # a longer label of the map's legend wraps: it would run into the close-up
 ZOOM_IN = (5.6, 2.2)  # the close-up's column: width, and the room below it for its legend
 HEIGHT_IN = 8.2
 
@@ -219,7 +221,7 @@ def draw_evasion_zoom(
     ax.set_title(
         f"why {attacker_name(attacker)} turned, t = {traj['time_s'][k, e]:.0f} s: "
         f"{CASE_NAMES.get(case, case)}\nescape margins: counter-clockwise {np.degrees(dp):+.1f}"
-        f" deg, clockwise {np.degrees(dm):+.1f} deg; wished turn {turn:+.1f} deg",
+        f" deg, clockwise {np.degrees(dm):+.1f} deg\nwished turn {turn:+.1f} deg",
         fontsize=8,
     )
 
@@ -269,6 +271,7 @@ def snapshot_figure(traj: Trajectories, scenario: Scenario, episode: int, title:
         names.append(Label(f"E{n + 1}: {traj['time_s'][k, e]:.0f} s", xy, c, fontsize=8))
         note(ax, "evasion", c, f"E1, E2, ...: {attacker_name(evader)}'s first evasions")
     handles, labels = legend_items(ax)
+    labels = [textwrap.fill(lab, LEGEND_CHARS, subsequent_indent="  ") for lab in labels]
     side.legend(handles, labels, loc="upper left", fontsize=7.5, frameon=False, title="map")
     if title:
         ax.set_title(title, fontsize=10)

@@ -42,6 +42,8 @@ from uavintercept.state import GameState, Pictures, TrackState
 
 @njit(cache=True)
 def _true_state(est: np.ndarray, a_pos: np.ndarray, heading: float, speed: float) -> None:
+    """``est`` (4,): the state at ``a_pos`` (2,) km, flying ``heading`` (rad) at ``speed``
+    (km/s)."""
     est[0], est[1] = a_pos[0], a_pos[1]
     est[2], est[3] = speed * math.cos(heading), speed * math.sin(heading)
 
@@ -65,9 +67,7 @@ def copy_network_episode(b: int, game: GameParams, tracks: TrackState, pics: Pic
                     for c in range(4):
                         pics.cov[b, i, j, r, c] = tracks.cov[b, j, r, c]
             else:
-                e[0], e[1] = tracks.pos[b, j, 0], tracks.pos[b, j, 1]
-                e[2] = v * math.cos(tracks.heading[b, j])
-                e[3] = v * math.sin(tracks.heading[b, j])
+                _true_state(e, tracks.pos[b, j], tracks.heading[b, j], v)
             pics.est_s[b, i, j] = tracks.est_s[b, j] if kalman else tracks.last_seen_s[b, j]
             pics.meas_s[b, i, j] = tracks.last_seen_s[b, j]
     pics.shared[b] = True
