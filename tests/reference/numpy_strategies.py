@@ -1,11 +1,11 @@
 """Strategies written with NumPy over the batch (no kernel): the batch path's test cases and
 an oracle of the built-in kernels they equal (pure pursuit, the centroid-free direct).
 
-Their headings come from the C library's ``atan2``, as the kernels' do: on a CPU with
-AVX-512, NumPy's own ``arctan2`` runs SIMD code that can differ from it in the last bit,
-and over hundreds of steps an episode then ends a few hundredths of a second apart (seen on
-an AMD EPYC with AVX-512: 890.347 s against 890.387 s). Their stations, like the built-in's,
-use NumPy's.
+Their bearings come from the C library's ``atan2``, as the kernels' and the built-ins'
+memories do (``uavintercept.libm``), written here with ``np.frompyfunc`` of its own: on a
+CPU with AVX-512 NumPy's ``arctan2`` differs from it in the last bit, and over hundreds of
+steps an episode then ends a few hundredths of a second apart (seen on an AMD EPYC with
+AVX-512: 890.347 s against 890.387 s).
 """
 
 from __future__ import annotations
@@ -50,8 +50,7 @@ class NumpyPurePursuit(StrategyBase):
 
     def init_memory(self, game, start, rngs):
         pos = start.defenders.pos
-        rel = pos - game.center  # (NumPy's arctan2, cos and sin, as the built-in's memory)
-        out = np.arctan2(rel[..., 1], rel[..., 0])
+        out = bearing(game.center, pos)
         reach = game.radius + self.loiter_offset_km
         station = game.center + reach * np.stack([np.cos(out), np.sin(out)], axis=-1)
         station = np.clip(station, game.region.min(axis=0), game.region.max(axis=0))

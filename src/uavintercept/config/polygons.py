@@ -8,6 +8,8 @@ import math
 
 import numpy as np
 
+from uavintercept.libm import arctan2
+
 
 def signed_area(P: np.ndarray) -> float:
     """The shoelace area of a polygon (K, 2), km^2: positive counter-clockwise."""
@@ -63,7 +65,7 @@ def check_convex_polygon(vertices: object, name: str = "region_vertices") -> np.
         raise ValueError(f"{name} is clockwise; give the vertices counter-clockwise")
     en = np.roll(e, -1, axis=0)
     cross = e[:, 0] * en[:, 1] - e[:, 1] * en[:, 0]
-    turn = np.arctan2(cross, np.sum(e * en, axis=1))
+    turn = arctan2(cross, np.sum(e * en, axis=1))
     if np.any(cross < -1e-12 * elen * np.roll(elen, -1)) or abs(turn.sum() - 2 * math.pi) > 1e-6:
         k = int(np.argmin(cross)) + 1
         raise ValueError(f"{name} is not convex (reflex or winding turn at vertex {k % len(P)})")

@@ -16,6 +16,7 @@ from uavintercept.config.options import Spread
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
 from uavintercept.game.seeding import first_uniforms, stream_keys
+from uavintercept.libm import arctan2
 from uavintercept.rules.launch import launched_at_start
 from uavintercept.rules.search.partition import chord_anchors
 from uavintercept.state import GameState, Outcome, TeamState
@@ -136,7 +137,7 @@ def _headings(given_deg, pos: np.ndarray, center: np.ndarray, toward: bool) -> n
     """Configured headings, else toward O (attackers, SPEC 6(b)) or away from O (defenders)."""
     if given_deg is not None:
         h = np.radians(np.asarray(given_deg, float))
-        h = np.arctan2(np.sin(h), np.cos(h))  # into (-pi, pi]
+        h = arctan2(np.sin(h), np.cos(h))  # into (-pi, pi]
         return np.ascontiguousarray(np.broadcast_to(h, pos.shape[:2]), np.float64)
     d = (center - pos) if toward else (pos - center)
-    return np.arctan2(d[..., 1], d[..., 0])
+    return arctan2(d[..., 1], d[..., 0])

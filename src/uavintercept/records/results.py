@@ -18,6 +18,7 @@ import numpy as np
 import pandas as pd
 
 from uavintercept.config.scenario import Scenario
+from uavintercept.libm import arctan2
 from uavintercept.records.columns import ATTACKER_COLUMNS, EPISODE_COLUMNS, OUTCOMES  # noqa: F401
 from uavintercept.records.json_safe import finite
 from uavintercept.records.store import TrajectoryStore
@@ -41,7 +42,7 @@ def _first_time(a: np.ndarray, axis: int) -> np.ndarray:
 def start_bearings_deg(params: GameParams, start_pos: np.ndarray) -> np.ndarray:
     """(B, M) bearings of the attackers' starts from the protected area's centre, degrees."""
     rel = start_pos - params.center
-    return np.degrees(np.arctan2(rel[..., 1], rel[..., 0]))
+    return np.degrees(arctan2(rel[..., 1], rel[..., 0]))
 
 
 def episode_columns(

@@ -12,6 +12,7 @@ from uavintercept.compile.jit import kernel, njit
 from uavintercept.config.options import Assignment, DefenseOptions, RoleCode
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
+from uavintercept.libm import arctan2
 from uavintercept.rules.assignment.assign import (
     AssignmentMemory,
     AssignOptions,
@@ -190,7 +191,7 @@ class PurePursuitDefenders(StrategyBase):
         """Stations (B, N, 2) from the start positions, and roles (B, N)."""
         pos = start.defenders.pos
         rel = pos - game.center
-        out = np.arctan2(rel[..., 1], rel[..., 0])
+        out = arctan2(rel[..., 1], rel[..., 0])
         reach = game.radius + self.loiter_offset_km
         station = game.center + reach * np.stack([np.cos(out), np.sin(out)], axis=-1)
         lo, hi = game.region.min(axis=0), game.region.max(axis=0)

@@ -25,6 +25,7 @@ from uavintercept.compile.jit import kernel
 from uavintercept.config.options import SaturationOptions
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
+from uavintercept.libm import arctan2
 from uavintercept.state import GameState
 from uavintercept.strategies.base import StrategyKernel
 from uavintercept.strategies.vo_evasion import (
@@ -159,7 +160,7 @@ class SaturationAttacker(VOEvasionAttacker):
         """``vo-evasion``'s memory, each attacker's aim point and the swarm's arrival T*."""
         pos = start.attackers.pos  # (B, M, 2): where each attacker enters at its launch
         rel = pos - game.center
-        bearing = np.arctan2(rel[..., 1], rel[..., 0])
+        bearing = arctan2(rel[..., 1], rel[..., 0])
         aim = game.center + game.radius * np.stack([np.cos(bearing), np.sin(bearing)], -1)
         path = np.linalg.norm(aim - pos, axis=-1)  # (B, M) L_j
         arrive = (game.launch_s + path / game.attackers.speed).max(axis=1)

@@ -21,6 +21,7 @@ import numpy as np
 from uavintercept.config.options import Assignment, DefenseOptions, RoleCode, Roles
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
+from uavintercept.libm import arctan2
 from uavintercept.rules.assignment.assign import AssignmentMemory, AssignOptions, matching_columns
 from uavintercept.rules.defense.roles import RoleBook, RoleOptions
 from uavintercept.rules.search.follow import SearchProgress, Waypoints
@@ -112,7 +113,7 @@ class VoronoiDefense(StrategyBase):
         far = (gap >= reach[:, None]) & (np.arange(wps.shape[1]) < counts[:, None])
         k = np.where(far.any(axis=-1), far.argmax(axis=-1), 0)  # (B, N), 0 if none is beyond
         delta = wps[np.arange(len(counts)), k] - start.defenders.pos
-        return np.arctan2(delta[..., 1], delta[..., 0])
+        return arctan2(delta[..., 1], delta[..., 0])
 
     def init_memory(self, game: GameParams, start: GameState, rngs) -> VoronoiMemory:
         """Waypoint progress, role bookkeeping and the cell-area record."""

@@ -31,6 +31,7 @@ import numpy as np
 
 from uavintercept.compile.jit import njit
 from uavintercept.config.params import GameParams
+from uavintercept.libm import arctan2
 from uavintercept.state import GameState, TeamState
 
 OWN = (
@@ -211,7 +212,7 @@ def view_observation(game: GameParams, team: str, view, scale_km: float) -> np.n
         held, held_pos, held_heading = (
             np.where(shared, view.tracked[:, None, :], view.own_tracked),
             np.where(shared[..., None], view.target_pos[:, None, :, :], view.own_target_pos),
-            np.where(shared, view.target_heading[:, None, :], np.arctan2(vel[..., 1], vel[..., 0])),
+            np.where(shared, view.target_heading[:, None, :], arctan2(vel[..., 1], vel[..., 0])),
         )
     elif team == "attackers":
         held, held_pos, held_heading = view.known, view.threat_pos, view.threat_heading
