@@ -67,6 +67,18 @@ def sources_hash(root: Path = ROOT) -> str:
     return digest.hexdigest()
 
 
+def cpu_model() -> str:
+    """The CPU's model name (/proc/cpuinfo; the architecture where that has none): the
+    figures differ several times over between machines of two cores."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.partition(":")[2].strip()
+    except OSError:
+        pass
+    return os.uname().machine
+
+
 def _cli_s(args: list[str]) -> float:
     t0 = time.perf_counter()
     subprocess.run([sys.executable, "-m", "uavintercept", *args], capture_output=True, check=True)
@@ -274,7 +286,7 @@ def main(argv: list[str] | None = None) -> None:
     load = os.getloadavg()[0]
     figures = measure(args.repeats, not args.skip_suite)
     data = {
-        "machine": f"{os.cpu_count()} cores ({os.uname().machine})",
+        "machine": f"{os.cpu_count()} cores ({os.uname().machine}, {cpu_model()})",
         "load_average": load,
         "measured": time.strftime("%Y-%m-%d"),
         "sources": sources_hash(),
