@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 import pytest
+from blas_kernels import require_the_reports_kernels
 
 from uavintercept.experiments import leaderboard_report
 
@@ -16,6 +17,7 @@ DOCS = Path(__file__).resolve().parents[1] / "docs"
 def test_committed_leaderboard_is_the_codes(tmp_path):
     """A sample of the cells played again (``leaderboard_report.sample``) is the committed
     one, and the page is what the committed figures give."""
+    require_the_reports_kernels()
     recorded = json.loads((DOCS / "leaderboard.json").read_text())
     stale = f"docs/leaderboard.md is stale: rerun `{leaderboard_report.COMMAND}`"
     differ = leaderboard_report.check_sample(recorded, tmp_path)

@@ -13,6 +13,7 @@ import shutil
 from pathlib import Path
 
 import pytest
+from blas_kernels import require_the_reports_kernels
 
 from uavintercept.experiments.report_check import differences, recorded_settings, regenerate
 from uavintercept.experiments.reproduce import reproduce
@@ -22,6 +23,7 @@ DOCS = Path(__file__).resolve().parents[1] / "docs"
 
 @pytest.mark.slow
 def test_committed_report_is_the_codes(tmp_path):
+    require_the_reports_kernels()
     regenerate(DOCS, tmp_path / "docs", tmp_path / "work")
     found = differences(DOCS, tmp_path / "docs")
     command = json.loads((DOCS / "reproduction.json").read_text())["command"]

@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 import pytest
+from blas_kernels import require_the_reports_kernels
 
 from uavintercept.experiments import sensing_report
 
@@ -14,6 +15,7 @@ DOCS = Path(__file__).resolve().parents[1] / "docs"
 
 @pytest.mark.slow
 def test_committed_sensing_report_is_the_codes(tmp_path):
+    require_the_reports_kernels()
     recorded = json.loads((DOCS / "sensing.json").read_text())
     sensing_report.write(tmp_path)
     again = json.loads((tmp_path / "sensing.json").read_text())

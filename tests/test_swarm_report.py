@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 import pytest
+from blas_kernels import require_the_reports_kernels
 
 from uavintercept.experiments import swarm_report, swarm_verdict
 
@@ -16,6 +17,7 @@ DOCS = Path(__file__).resolve().parents[1] / "docs"
 def test_committed_swarm_report_is_the_codes():
     """A sample of the cells played again (``swarm_report.sample``) is the committed one, and
     the page is what the committed figures give."""
+    require_the_reports_kernels()
     recorded = json.loads((DOCS / "swarms.json").read_text())
     stale = f"docs/swarms.md is stale: rerun `{recorded['command']} --out docs`"
     assert recorded["command"] == f"{swarm_report.COMMAND} --episodes {recorded['episodes']}"
