@@ -40,6 +40,8 @@ def test_environment_problems_are_one_line(monkeypatch, exc, code, words):
     monkeypatch.setattr(cli_load, "load_with_strategies", _raising(exc))
     res = runner.invoke(app, ["run"])
     lines = res.output.strip().splitlines()
+    if lines[0].startswith("first run of this installation: "):  # (an empty cache: at once)
+        lines = lines[1:]
     assert res.exit_code == code and len(lines) == 1 and words in lines[0], res.output
 
 

@@ -106,15 +106,23 @@ def run_cli(*args: str, cwd: Path) -> subprocess.CompletedProcess:
     )
 
 
+def error_line(stderr: str) -> str:
+    """The one error line of a refused command; before it, at most the notice of an
+    installation's first run (printed at once, before the scenario is read)."""
+    *before, last = stderr.strip().splitlines()
+    assert all(line.startswith("first run of this installation: ") for line in before), stderr
+    assert len(before) <= 1 and last.startswith("error: "), stderr
+    return last
+
+
 def test_run_refuses_a_bad_policy_in_one_line(tmp_path):
     path = save_policy(random_policy(), tmp_path / "d.npz")
     res = run_cli("run", "swarm-8v4", "--defenders", f"learned:{path}", cwd=tmp_path)
     assert res.returncode == 2, res.stderr
-    lines = res.stderr.strip().splitlines()
-    assert len(lines) == 1 and "another observation layout" in lines[0], res.stderr
+    assert "another observation layout" in error_line(res.stderr)
     res = run_cli("run", "--attacker", f"learned:{path}", cwd=tmp_path)
-    assert res.returncode == 2 and "trained for the defenders" in res.stderr, res.stderr
-    assert len(res.stderr.strip().splitlines()) == 1
+    assert res.returncode == 2, res.stderr
+    assert "trained for the defenders" in error_line(res.stderr)
 
 
 @pytest.mark.slow
