@@ -25,14 +25,25 @@ def substep_first(r0, dr, radius):
 coord = st.floats(-10, 10, allow_nan=False)
 
 
+def closest_squared(r0, dr) -> float:
+    """The smallest squared distance over the substeps, km^2."""
+    p = r0[None, :] + np.linspace(0.0, 1.0, SUB + 1)[:, None] * dr[None, :]
+    return float((p * p).sum(axis=1).min())
+
+
 @example(x=4.0, y=5.960464477539063e-08, dx=0.0, dy=0.0, r=4.0)
+@example(x=0.1, y=0.1, dx=0.0, dy=-25.0, r=0.1)  # tangent: closest exactly at r
 @settings(max_examples=400, deadline=None)
 @given(x=coord, y=coord, dx=st.floats(-25, 25), dy=st.floats(-25, 25), r=st.floats(0.1, 5))
 def test_segment_never_misses_substep_crossing(x, y, dx, dy, r):
     r0, dr = np.array([x, y]), np.array([dx, dy])
     exact = first_contact(x, y, dx, dy, r)
     sampled = substep_first(r0, dr, r)
-    if np.isfinite(sampled):
+    # a segment that only grazes the circle (closest within rounding of r) is a contact or
+    # not by the last bit of each side's arithmetic: the rule's discriminant may round below
+    # zero where a substep's squared distance rounds to r^2 exactly
+    graze = closest_squared(r0, dr) >= r * r * (1.0 - 1e-12)
+    if np.isfinite(sampled) and not graze:
         assert np.isfinite(exact)
         assert exact <= sampled + 1e-6  # rounding at a start exactly on the circle
         assert sampled - exact <= 1.0 / SUB + 1e-12
