@@ -7,12 +7,10 @@ from typing import Annotated
 from pydantic import Field
 
 from uavintercept.config import limits
-from uavintercept.config.options import NonNegative, Options
-
-RangeKm = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+from uavintercept.config.base import Frozen, NonNegative, Positive
 
 
-class CommsOptions(Options):
+class CommsOptions(Frozen):
     """Communication between the agents of a team (SPEC 12.3).
 
     ``range_km``: a link joins two defenders within this distance (unset: any distance);
@@ -23,10 +21,10 @@ class CommsOptions(Options):
     links: every picture is the network's track of 5(b), bit for bit.
     """
 
-    range_km: RangeKm | None = None
+    range_km: Positive | None = None
     delay_s: NonNegative = 0.0
     loss: Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)] = 0.0
-    attackers_range_km: RangeKm | None = None
+    attackers_range_km: Positive | None = None
 
     def delay_steps(self, dt_s: float) -> int:
         """The delay in whole steps of ``dt_s`` (s): ``limits.delay_steps``."""

@@ -9,30 +9,17 @@ import math
 from typing import Annotated, Any
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from uavintercept.config import limits
+from uavintercept.config.base import Finite, Frozen, Positive
 from uavintercept.config.options import OnBreach, Spread
 from uavintercept.errors import shown
 
-PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-Finite = Annotated[float, Field(allow_inf_nan=False)]
 # a pair from TOML is a list: lax on the pair itself (a model's ``mode="before"`` validator
 # hands its fields Python lists even in JSON mode), strict on its numbers
 Pair = Annotated[tuple[Finite, Finite], Field(strict=False)]
 Point = Pair
-
-
-class Frozen(BaseModel):
-    """Base for every configuration model: immutable, unknown keys rejected, strict types (a
-    string or a boolean is never read as a number, nor a number as a boolean), finite floats.
-
-    Strict here means: TOML's and JSON's types as they are. A scenario is validated in
-    pydantic's JSON mode (``Scenario.from_dict``), where a list is a tuple and a string names
-    an enum member, as in a TOML file.
-    """
-
-    model_config = ConfigDict(frozen=True, extra="forbid", strict=True, allow_inf_nan=False)
 
 
 class Region(Frozen):
@@ -63,7 +50,7 @@ class ProtectedArea(Frozen):
     """
 
     center_km: Point = (40.0, 40.0)
-    radius_km: PositiveFloat = 25.0
+    radius_km: Positive = 25.0
     on_breach: OnBreach = OnBreach.END
 
     @model_validator(mode="before")
@@ -94,7 +81,7 @@ class Sensor(Frozen):
     w ~ N(0, σ² I₂), km. Each is one value for the team or one per agent.
     """
 
-    range_km: PositiveFloat = 20.0
+    range_km: Positive = 20.0
     half_angle_deg: Annotated[float, Field(gt=0, le=180)] = 60.0
     p_detect: PerAgent = 1.0
     p_detect_far: PerAgent | None = None
@@ -203,7 +190,7 @@ class Attackers(Team):
     count: Annotated[int, Field(ge=1, le=limits.MAX_AGENTS)] = 1
     strategy: str = "direct"
     approach_bearing_deg: Pair = (15.0, 75.0)
-    start_radius_km: PositiveFloat = 145.60
+    start_radius_km: Positive = 145.60
     share_knowledge: bool = True  # attackers pool what they know (SPEC 10.1)
     launch_s: PerAgent = 0.0  # SPEC 11.1: in play from this time, s
     spread: Spread = Spread.INDEPENDENT  # SPEC 11.1: the start bearings of several attackers

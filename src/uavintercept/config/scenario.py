@@ -15,9 +15,17 @@ from typing import Annotated
 from pydantic import Field, ValidationError, model_validator
 
 from uavintercept.config import limits
+from uavintercept.config.base import Frozen, Positive
 from uavintercept.config.comms import CommsOptions
 from uavintercept.config.describe import describe_error, other_kind
-from uavintercept.config.options import (
+from uavintercept.config.parts import (
+    Attackers,
+    Defenders,
+    ProtectedArea,
+    Region,
+)
+from uavintercept.config.reading import parse_toml, plain_config
+from uavintercept.config.tables import (
     DefenseOptions,
     EvasionOptions,
     ExperimentOptions,
@@ -26,15 +34,6 @@ from uavintercept.config.options import (
     SearchOptions,
     TrackingOptions,
 )
-from uavintercept.config.parts import (
-    Attackers,
-    Defenders,
-    Frozen,
-    PositiveFloat,
-    ProtectedArea,
-    Region,
-)
-from uavintercept.config.reading import parse_toml, plain_config
 from uavintercept.errors import ScenarioError, shown
 
 __all__ = ["Scenario", "ScenarioError", "checked_seed"]
@@ -50,10 +49,10 @@ class Scenario(Frozen):
 
     name: str = "custom"
     seed: Annotated[int, Field(ge=0, lt=limits.SEED_BOUND)] = 0
-    dt_s: PositiveFloat = 1.0
-    t_max_s: PositiveFloat = 3000.0
-    threat_radius_km: PositiveFloat = 5.0
-    capture_radius_km: PositiveFloat = 1.0
+    dt_s: Positive = 1.0
+    t_max_s: Positive = 3000.0
+    threat_radius_km: Positive = 5.0
+    capture_radius_km: Positive = 1.0
     # explicit opt-in to capture_radius_km >= threat_radius_km (validation.check_geometry)
     allow_capture_radius_above_threat: bool = False
     region: Region = Region()

@@ -9,9 +9,10 @@ from typing import ClassVar, NamedTuple
 import numpy as np
 
 from uavintercept.compile.jit import kernel, njit
-from uavintercept.config.options import Assignment, DefenseOptions, RoleCode
+from uavintercept.config.options import Assignment, RoleCode
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
+from uavintercept.config.tables import DefenseOptions
 from uavintercept.libm import arctan2
 from uavintercept.rules.assignment.assign import (
     AssignmentMemory,

@@ -22,9 +22,9 @@ from typing import ClassVar, NamedTuple
 import numpy as np
 
 from uavintercept.compile.jit import kernel
-from uavintercept.config.options import SaturationOptions
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
+from uavintercept.config.tables import SaturationOptions
 from uavintercept.libm import arctan2
 from uavintercept.state import GameState
 from uavintercept.strategies.base import StrategyKernel

@@ -16,9 +16,9 @@ from typing import ClassVar, NamedTuple
 import numpy as np
 
 from uavintercept.compile.jit import kernel
-from uavintercept.config.options import EvasionOptions
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
+from uavintercept.config.tables import EvasionOptions
 from uavintercept.rules.evasion.batch import (
     VODecision,
     VOOptions,

@@ -18,9 +18,10 @@ from typing import ClassVar
 
 import numpy as np
 
-from uavintercept.config.options import Assignment, DefenseOptions, RoleCode, Roles
+from uavintercept.config.options import Assignment, RoleCode
 from uavintercept.config.params import GameParams
 from uavintercept.config.scenario import Scenario
+from uavintercept.config.tables import DefenseOptions, Roles
 from uavintercept.libm import arctan2
 from uavintercept.rules.assignment.assign import AssignmentMemory, AssignOptions, matching_columns
 from uavintercept.rules.defense.roles import RoleBook, RoleOptions

@@ -16,9 +16,9 @@ from typing import Annotated, Any
 
 from pydantic import Field, ValidationError, model_validator
 
+from uavintercept.config.base import Frozen
 from uavintercept.config.describe import describe_error
 from uavintercept.config.loading import load_scenario
-from uavintercept.config.parts import Frozen
 from uavintercept.config.reading import flatten, parse_toml, plain_config
 from uavintercept.config.scenario import Scenario, ScenarioError
 

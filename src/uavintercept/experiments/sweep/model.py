@@ -29,13 +29,12 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field, ValidationError, field_validator, model_validator
 
+from uavintercept.config.base import Finite, Frozen
 from uavintercept.config.describe import describe_error, other_kind
 from uavintercept.config.limits import MAX_CELL_EPISODES
-from uavintercept.config.parts import Frozen
 from uavintercept.config.reading import parse_toml, plain_config, read_config_text
 from uavintercept.config.scenario import ScenarioError
 
-Finite = Annotated[float, Field(allow_inf_nan=False)]
 Count = Annotated[int, Field(ge=1, le=MAX_CELL_EPISODES)]
 
 # keys that are not scenario fields: the attackers' start, for outcome maps (docs/sweeps.md)
