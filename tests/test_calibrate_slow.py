@@ -75,12 +75,19 @@ def test_sigkill_mid_search_then_resume(tmp_path):
 
 def test_two_workers_share_one_study(tmp_path):
     file, out = tiny_file(tmp_path, trials=8), tmp_path / "out"
-    helper = subprocess.Popen(
-        _command(file, out, "--search-only"), env=_env(), stderr=subprocess.PIPE, text=True
-    )
-    # started together: both may make the study's tables at once (open_study retries)
+    # the helper fills the study up to 4 trials, the main worker (started once the helper has
+    # finished one) up to the file's 8, so each plays some whatever the machine's load: with
+    # both started at once and both aiming at 8, a loaded machine let one play them all
+    helper = subprocess.Popen(_command(file, out, "--search-only", "--trials", "4"),
+                              env=_env(), stderr=subprocess.PIPE, text=True)  # fmt: skip
+    seen = []
+    for line in helper.stderr:
+        seen.append(line)
+        if line.startswith("trial "):
+            break
     main = subprocess.run(_command(file, out), env=_env(), capture_output=True, text=True)
-    _, helper_err = helper.communicate(timeout=600)
+    _, rest = helper.communicate(timeout=600)
+    helper_err = "".join(seen) + rest
     assert helper.returncode == 0 and main.returncode == 0, main.stderr + helper_err
     study = _study(out)
     counted = [t for t in study.trials if t.state.is_finished() and t.state.name != "FAIL"]
